@@ -1,0 +1,258 @@
+"""Static equilibrium of the journal, eqs. (14)–(15), by Newton–Raphson.
+
+For a rotor loaded by its weight only (velocities and accelerations zero), the shells'
+law enters only through the relative position ``d = (1 + kp) q_J`` (eq. 15), so the
+film equation ``f_shell(d, 0) = W`` is solved for ``d`` once and the journal and shell
+positions follow: ``q_J = d / (1 + kp)``, ``q_B = -kp q_J``.
+
+The start is closed-form: the short-bearing film is isotropic, so ``|A(d)|`` depends on
+``eps`` alone and the attitude angle obeys ``tan(phi) = pi sqrt(1 - eps^2) / (4 eps)``.
+A 1-D bracketed root in ``eps`` gives the start, and Newton–Raphson with the analytic
+Jacobian of eq. (14) polishes it to machine precision in the 2-D problem the paper
+solves. No hand-picked initial guess is needed at any speed.
+
+References
+----------
+.. [1] Seed paper, Section 4, eqs. (14)–(15).
+.. [2] M. I. Friswell et al., *Dynamics of Rotating Machines*, CUP 2010, Section 5.5.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .errors import EquilibriumError, InputError
+from .film import shell_force_jacobian
+from .model import Case
+
+__all__ = ["Equilibrium", "EquilibriumLocus", "equilibrium_locus", "find_equilibrium"]
+
+_EPS_MAX = 1.0 - 1e-12
+
+
+def _load_function(eps: float) -> float:
+    """|A(d)| / (K0 omega) as a function of eps: eps sqrt(16 eps^2 + pi^2 s) / (4 s^2)."""
+    s = 1.0 - eps * eps
+    return eps * math.sqrt(16.0 * eps * eps + math.pi**2 * s) / (4.0 * s * s)
+
+
+def _closed_form_start(load: np.ndarray, speed: float, k0: float, c: float) -> np.ndarray:
+    w = float(np.hypot(*load))
+    if w == 0.0:
+        return np.zeros(2)
+    target = w / (k0 * speed)
+    if _load_function(_EPS_MAX) < target:
+        raise EquilibriumError(
+            f"no equilibrium at {speed:g} rad/s: the film cannot carry {w:.6g} N without "
+            f"the journal touching the shell (eccentricity ratio would exceed {_EPS_MAX})"
+        )
+    eps = brentq(lambda x: math.log(_load_function(x) / target), 1e-150, _EPS_MAX,
+                 xtol=1e-16, rtol=4 * np.finfo(float).eps) if target > 1e-150 else 0.0
+    # The film force at zero velocity points at attitude angle phi behind the line of
+    # centres: f = |f| (cos(-phi') n + ...); rotate the load direction back by it.
+    s = 1.0 - eps * eps
+    angle_f_from_n = math.atan2(-math.pi * eps / (4.0 * s**1.5), eps * eps / (s * s))
+    gamma = math.atan2(load[1], load[0]) - angle_f_from_n
+    return eps * c * np.array([math.cos(gamma), math.sin(gamma)])
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """Static equilibrium of one case at one speed.
+
+    Attributes
+    ----------
+    case : Case
+    speed : float
+        rad/s.
+    journal_position : ndarray, shape (2,)
+        q_JEQ (y, z), m.
+    shell_position : ndarray, shape (2,)
+        q_BEQ = -kp q_JEQ (y, z), m.
+    relative_position : ndarray, shape (2,)
+        d = q_J - q_B, m: what the film sees.
+    eccentricity_ratio : float
+        |d| / c.
+    attitude_angle_deg : float or None
+        Angle from the static load to the line of centres, in the sense of rotation, deg;
+        None when there is no static load.
+    iterations : int
+        Newton–Raphson iterations after the closed-form start.
+    residual : float
+        Norm of the force balance 2 f_B + f_G at the solution, N.
+    """
+
+    case: Case
+    speed: float
+    journal_position: np.ndarray
+    shell_position: np.ndarray
+    relative_position: np.ndarray
+    eccentricity_ratio: float
+    attitude_angle_deg: float | None
+    iterations: int
+    residual: float
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready summary in SI units (the ``oilwhirl equilibrium --json`` keys)."""
+        return {
+            "speed": self.speed,
+            "journal_position": self.journal_position.tolist(),
+            "shell_position": self.shell_position.tolist(),
+            "relative_position": self.relative_position.tolist(),
+            "eccentricity_ratio": self.eccentricity_ratio,
+            "attitude_angle_deg": self.attitude_angle_deg,
+            "newton_iterations": self.iterations,
+            "residual_N": self.residual,
+            "control": {"law": self.case.control.law, "kp": self.case.control.kp,
+                        "kd": self.case.control.kd},
+        }
+
+
+def _check_speed(speed: float) -> float:
+    if not (isinstance(speed, int | float | np.floating) and math.isfinite(speed)
+            and speed > 0):
+        raise InputError(f"speed must be a positive finite angular speed in rad/s, "
+                         f"got {speed!r}")
+    return float(speed)
+
+
+def find_equilibrium(case: Case, speed: float, *, initial: np.ndarray | None = None,
+                     rtol: float = 1e-13, max_iterations: int = 50) -> Equilibrium:
+    """Static equilibrium of eq. (14) (fixed shells) or eq. (15) (P or PD law).
+
+    Parameters
+    ----------
+    case : Case
+    speed : float
+        Rotor angular speed, rad/s (> 0: a film needs rotation).
+    initial : array_like, shape (2,), optional
+        Start Newton from this relative position ``d`` (m) instead of the closed form.
+    rtol : float
+        Newton stops when the force residual is below ``rtol`` times the load.
+    max_iterations : int
+
+    Returns
+    -------
+    Equilibrium
+
+    Raises
+    ------
+    EquilibriumError
+        If the load cannot be carried below eps = 1 - 1e-12 or Newton does not converge.
+
+    Examples
+    --------
+    >>> from oilwhirl import find_equilibrium, paper_case
+    >>> eq = find_equilibrium(paper_case(), 314.0)
+    >>> round(eq.eccentricity_ratio, 4)
+    0.1213
+    """
+    speed = _check_speed(speed)
+    b = case.bearing
+    k0, c = b.film_coefficient, b.radial_clearance
+    # Eq. (14): 2 f_B,journal + f_G = 0 with f_B,journal = -f_shell, so f_shell = W.
+    load = np.asarray(case.static_load_per_bearing)
+    w = float(np.hypot(*load))
+    if initial is None:
+        d = _closed_form_start(load, speed, k0, c)
+    else:
+        d = np.array(initial, dtype=float).reshape(2)
+        if not np.hypot(*d) < _EPS_MAX * c:
+            raise InputError("initial relative position must lie inside the clearance")
+    iterations = 0
+    residual = math.inf
+    for iterations in range(max_iterations + 1):  # noqa: B007
+        fy, fz, kd, _bm = shell_force_jacobian(d[0], d[1], 0.0, 0.0, speed, k0, c)
+        r = np.array([fy, fz]) - load
+        residual = 2.0 * float(np.hypot(*r))
+        if residual <= rtol * max(w, 1e-300) * 2.0 or w == 0.0:
+            break
+        step = np.linalg.solve(kd, r)
+        # Damped step: never let a Newton iterate leave the clearance circle.
+        lam = 1.0
+        while np.hypot(*(d - lam * step)) >= _EPS_MAX * c and lam > 1e-12:
+            lam *= 0.5
+        d = d - lam * step
+    else:
+        raise EquilibriumError(
+            f"Newton-Raphson did not converge at {speed:g} rad/s in {max_iterations} "
+            f"iterations (force residual {residual:.3g} N)", partial=d)
+    kp = case.control.kp
+    q_j = d / (1.0 + kp)
+    q_b = -kp * q_j
+    eps = float(np.hypot(*d) / c)
+    if w > 0.0:
+        ang = math.atan2(d[1], d[0]) - math.atan2(load[1], load[0])
+        attitude: float | None = math.degrees((ang + math.pi) % (2 * math.pi) - math.pi)
+    else:
+        attitude = None
+    return Equilibrium(case=case, speed=speed, journal_position=q_j, shell_position=q_b,
+                       relative_position=d, eccentricity_ratio=eps,
+                       attitude_angle_deg=attitude, iterations=iterations,
+                       residual=residual)
+
+
+@dataclass(frozen=True)
+class EquilibriumLocus:
+    """Equilibria of one case over a range of speeds (Fig. 4).
+
+    Attributes
+    ----------
+    case : Case
+    speeds : ndarray, shape (n,)
+        rad/s.
+    journal_positions : ndarray, shape (n, 2)
+        m.
+    shell_positions : ndarray, shape (n, 2)
+        m.
+    eccentricity_ratios : ndarray, shape (n,)
+    attitude_angles_deg : ndarray, shape (n,)
+    """
+
+    case: Case
+    speeds: np.ndarray
+    journal_positions: np.ndarray
+    shell_positions: np.ndarray
+    eccentricity_ratios: np.ndarray
+    attitude_angles_deg: np.ndarray
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready, SI units."""
+        return {
+            "control": {"law": self.case.control.law, "kp": self.case.control.kp,
+                        "kd": self.case.control.kd},
+            "speeds": self.speeds.tolist(),
+            "journal_positions": self.journal_positions.tolist(),
+            "shell_positions": self.shell_positions.tolist(),
+            "eccentricity_ratios": self.eccentricity_ratios.tolist(),
+            "attitude_angles_deg": self.attitude_angles_deg.tolist(),
+        }
+
+
+def equilibrium_locus(case: Case, speeds: np.ndarray) -> EquilibriumLocus:
+    """Equilibrium of ``case`` at every speed in ``speeds`` (rad/s), Fig. 4.
+
+    Raises
+    ------
+    EquilibriumError
+        At the first speed where no equilibrium is found.
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    if speeds.ndim != 1 or speeds.size == 0:
+        raise InputError("speeds must be a non-empty 1-D array of angular speeds in rad/s")
+    eqs = [find_equilibrium(case, float(w)) for w in speeds]
+    nan = float("nan")
+    return EquilibriumLocus(
+        case=case,
+        speeds=speeds,
+        journal_positions=np.array([e.journal_position for e in eqs]),
+        shell_positions=np.array([e.shell_position for e in eqs]),
+        eccentricity_ratios=np.array([e.eccentricity_ratio for e in eqs]),
+        attitude_angles_deg=np.array([nan if e.attitude_angle_deg is None
+                                      else e.attitude_angle_deg for e in eqs]),
+    )
+

@@ -1,0 +1,277 @@
+"""Short-bearing pi-film forces, eqs. (3)–(10) of the seed paper, with both squeeze terms.
+
+The film force is written once, here, as compiled scalar kernels that the Python API,
+the equilibrium and linear analyses and the transient integrators all call.
+
+Sign convention (see ``PHYSICS.md``): eqs. (8)–(9) as printed give the force the journal
+exerts on the shell, ``f_shell``; the force **on the journal** is ``-f_shell``.
+
+In the relative displacement ``d = q_J - q_B`` and relative velocity ``u = dq_J - dq_B``
+the force is affine in ``u``::
+
+    f_shell(d, u) = A(d) + B(d) u
+
+with the unit vectors ``n = d/|d|`` (line of centres) and ``t = J n`` (``J`` = rotation
+by +90 deg, the sense of rotation of the rotor)::
+
+    A = K0 w [ eps^2/s^2 n - pi eps / (4 s^1.5) t ]
+    B = K0/c [ pi (1+2 eps^2)/(2 s^2.5) n n' - 2 eps/s^2 (n t' + t n') + pi/(2 s^1.5) t t' ]
+
+where ``K0 = eta R L (L/c)^2`` and ``s = 1 - eps^2``. ``A`` is the position-dependent part
+(the film stiffness comes from it) and ``B`` is the film damping matrix, symmetric and
+positive definite. Both stay finite as ``eps -> 0``: at the centre ``B = K0 pi/(2c) I``.
+
+References
+----------
+.. [1] Seed paper, eqs. (3)–(10).
+.. [2] E. Kramer, *Dynamics of Rotors and Foundations*, Springer, 1993 (short pi-film).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .errors import ContactError
+from .model import Bearing
+
+__all__ = [
+    "FilmForce",
+    "eccentricity_ratio",
+    "film_coefficients",
+    "film_force",
+    "film_force_split",
+    "sommerfeld_number",
+]
+
+_PI = math.pi
+_TINY = 1e-300
+
+
+@njit(cache=True, fastmath=False)
+def _frame(dy: float, dz: float, c: float) -> tuple[float, float, float, float]:
+    """(eps, e, n_y, n_z); an arbitrary direction when the journal is exactly centred."""
+    e = math.hypot(dy, dz)
+    if e > _TINY:
+        return e / c, e, dy / e, dz / e
+    return 0.0, 0.0, 1.0, 0.0
+
+
+@njit(cache=True)
+def shell_force_split(dy, dz, omega, k0, c):  # type: ignore[no-untyped-def]
+    """A(d) and B(d) of ``f_shell = A + B u``: (ay, az, byy, byz, bzz); B is symmetric."""
+    eps, _e, ny, nz = _frame(dy, dz, c)
+    ty, tz = -nz, ny
+    s = 1.0 - eps * eps
+    alpha = eps * eps / (s * s)
+    beta = -_PI * eps / (4.0 * s**1.5)
+    ay = k0 * omega * (alpha * ny + beta * ty)
+    az = k0 * omega * (alpha * nz + beta * tz)
+    a = _PI * (1.0 + 2.0 * eps * eps) / (2.0 * s**2.5)
+    b = -2.0 * eps / (s * s)
+    cc = _PI / (2.0 * s**1.5)
+    g = k0 / c
+    byy = g * (a * ny * ny + 2.0 * b * ny * ty + cc * ty * ty)
+    byz = g * (a * ny * nz + b * (ny * tz + ty * nz) + cc * ty * tz)
+    bzz = g * (a * nz * nz + 2.0 * b * nz * tz + cc * tz * tz)
+    return ay, az, byy, byz, bzz
+
+
+@njit(cache=True)
+def shell_force(dy, dz, uy, uz, omega, k0, c):  # type: ignore[no-untyped-def]
+    """Force (y, z) that the journal exerts on the shell, N (eqs. 7–9 as printed)."""
+    ay, az, byy, byz, bzz = shell_force_split(dy, dz, omega, k0, c)
+    return ay + byy * uy + byz * uz, az + byz * uy + bzz * uz
+
+
+@njit(cache=True)
+def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c):  # type: ignore[no-untyped-def]
+    """f_shell and its analytic Jacobians.
+
+    Returns ``(fy, fz, Kd, B)`` with ``Kd[i, j] = d f_i / d d_j`` (2x2 array) and
+    ``B[i, j] = d f_i / d u_j`` (2x2 array).
+    """
+    eps, e, ny, nz = _frame(dy, dz, c)
+    ty, tz = -nz, ny
+    s = 1.0 - eps * eps
+    # Position part A = K0 w (alpha n + beta t) and its derivatives in eps.
+    alpha = eps * eps / (s * s)
+    beta = -_PI * eps / (4.0 * s**1.5)
+    dalpha = 2.0 * eps * (1.0 + eps * eps) / s**3
+    dbeta = -_PI * (1.0 + 2.0 * eps * eps) / (4.0 * s**2.5)
+    # alpha/eps and beta/eps, finite at the centre: dn/dd = t t'/e, dt/dd = -n t'/e.
+    alpha_e = eps / (s * s)
+    beta_e = -_PI / (4.0 * s**1.5)
+    # Velocity part B = K0/c (a n n' + b (n t' + t n') + cc t t').
+    a = _PI * (1.0 + 2.0 * eps * eps) / (2.0 * s**2.5)
+    b = -2.0 * eps / (s * s)
+    cc = _PI / (2.0 * s**1.5)
+    da = 3.0 * _PI * eps * (3.0 + 2.0 * eps * eps) / (2.0 * s**3.5)
+    db = -2.0 * (1.0 + 3.0 * eps * eps) / s**3
+    dcc = 3.0 * _PI * eps / (2.0 * s**2.5)
+    amc_e = 3.0 * _PI * eps / (2.0 * s**2.5)  # (a - cc)/eps
+    b_e = -2.0 / (s * s)  # b/eps
+    un = ny * uy + nz * uz
+    ut = ty * uy + tz * uz
+    w = k0 * omega
+    g = k0 / c
+    P = a * un + b * ut
+    Q = b * un + cc * ut
+    fy = w * (alpha * ny + beta * ty) + g * (P * ny + Q * ty)
+    fz = w * (alpha * nz + beta * tz) + g * (P * nz + Q * tz)
+    # d f / d d = c_nn n n' + c_nt n t' + c_tn t n' + c_tt t t'  (all divided by c)
+    c_nn = (w * dalpha + g * (da * un + db * ut)) / c
+    c_tn = (w * dbeta + g * (db * un + dcc * ut)) / c
+    c_nt = (-w * beta_e + g * (amc_e * ut - 2.0 * b_e * un)) / c
+    c_tt = (w * alpha_e + g * (amc_e * un + 2.0 * b_e * ut)) / c
+    kd = np.empty((2, 2))
+    kd[0, 0] = c_nn * ny * ny + c_nt * ny * ty + c_tn * ty * ny + c_tt * ty * ty
+    kd[0, 1] = c_nn * ny * nz + c_nt * ny * tz + c_tn * ty * nz + c_tt * ty * tz
+    kd[1, 0] = c_nn * nz * ny + c_nt * nz * ty + c_tn * tz * ny + c_tt * tz * ty
+    kd[1, 1] = c_nn * nz * nz + c_nt * nz * tz + c_tn * tz * nz + c_tt * tz * tz
+    bm = np.empty((2, 2))
+    bm[0, 0] = g * (a * ny * ny + 2.0 * b * ny * ty + cc * ty * ty)
+    bm[0, 1] = g * (a * ny * nz + b * (ny * tz + ty * nz) + cc * ty * tz)
+    bm[1, 0] = bm[0, 1]
+    bm[1, 1] = g * (a * nz * nz + 2.0 * b * nz * tz + cc * tz * tz)
+    _ = e
+    return fy, fz, kd, bm
+
+
+# ----------------------------------------------------------------------------------------
+# Python API
+# ----------------------------------------------------------------------------------------
+
+
+def eccentricity_ratio(bearing: Bearing, relative_position: np.ndarray) -> float:
+    """eps = |q_J - q_B| / c (eq. 10), dimensionless."""
+    d = np.asarray(relative_position, dtype=float)
+    return float(math.hypot(d[0], d[1]) / bearing.radial_clearance)
+
+
+def sommerfeld_number(bearing: Bearing, speed: float, load: float) -> float:
+    """Sommerfeld number S = eta N L D / W (R/c)^2, with N = speed/(2 pi) in rev/s.
+
+    Parameters
+    ----------
+    bearing : Bearing
+    speed : float
+        Rotor angular speed, rad/s.
+    load : float
+        Static load carried by this bearing, N.
+    """
+    n = speed / (2 * math.pi)
+    b = bearing
+    return (b.viscosity * n * b.length * b.journal_diameter / load
+            * (b.journal_radius / b.radial_clearance) ** 2)
+
+
+def _require_film(bearing: Bearing, d: np.ndarray) -> None:
+    eps = eccentricity_ratio(bearing, d)
+    if not eps < 1.0:
+        raise ContactError(
+            f"journal touches the shell: eccentricity ratio {eps:.6g} >= 1 "
+            "(the short-bearing film force is singular there)",
+            eccentricity_ratio=eps,
+        )
+
+
+class FilmForce:
+    """Film force of one bearing at a given relative state.
+
+    Attributes
+    ----------
+    on_journal : ndarray, shape (2,)
+        Force on the journal (y, z), N.
+    on_shell : ndarray, shape (2,)
+        Force transmitted to the shell, N (``= -on_journal``; eqs. 7–9 as printed).
+    position_part : ndarray, shape (2,)
+        ``A(d)``: the part of ``on_shell`` that depends on the relative position only, N.
+    velocity_matrix : ndarray, shape (2, 2)
+        ``B(d)``, N s/m: ``on_shell = position_part + velocity_matrix @ u``.
+    eccentricity_ratio : float
+    """
+
+    __slots__ = ("eccentricity_ratio", "on_journal", "on_shell", "position_part",
+                 "velocity_matrix")
+
+    def __init__(self, on_shell: np.ndarray, position_part: np.ndarray,
+                 velocity_matrix: np.ndarray, eps: float) -> None:
+        self.on_shell = on_shell
+        self.on_journal = -on_shell
+        self.position_part = position_part
+        self.velocity_matrix = velocity_matrix
+        self.eccentricity_ratio = eps
+
+    def __repr__(self) -> str:
+        return (f"FilmForce(on_journal={self.on_journal!r}, "
+                f"eccentricity_ratio={self.eccentricity_ratio:.6g})")
+
+
+def film_force_split(bearing: Bearing, speed: float,
+                     relative_position: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``A(d)`` (N) and ``B(d)`` (N s/m) with ``f_shell = A + B u``.
+
+    Raises
+    ------
+    ContactError
+        If ``|d| >= c``.
+    """
+    d = np.asarray(relative_position, dtype=float)
+    _require_film(bearing, d)
+    ay, az, byy, byz, bzz = shell_force_split(d[0], d[1], float(speed),
+                                              bearing.film_coefficient,
+                                              bearing.radial_clearance)
+    return np.array([ay, az]), np.array([[byy, byz], [byz, bzz]])
+
+
+def film_force(bearing: Bearing, speed: float, relative_position: np.ndarray,
+               relative_velocity: np.ndarray = (0.0, 0.0)) -> FilmForce:  # type: ignore[assignment]
+    """Short-bearing pi-film force at relative position ``d`` and velocity ``u``.
+
+    Parameters
+    ----------
+    bearing : Bearing
+    speed : float
+        Rotor angular speed omega, rad/s.
+    relative_position : array_like, shape (2,)
+        ``d = q_J - q_B`` (y, z), m.
+    relative_velocity : array_like, shape (2,)
+        ``u = dq_J - dq_B`` (y, z), m/s.
+
+    Returns
+    -------
+    FilmForce
+
+    References
+    ----------
+    Seed paper, eqs. (4)–(10).
+
+    Examples
+    --------
+    >>> from oilwhirl import Bearing, film_force
+    >>> f = film_force(Bearing(), 314.0, [0.1199 * 40.5e-6, -0.0187 * 40.5e-6])
+    >>> round(float(f.on_journal[1]), 2)  # carries half the 0.78 kg rotor's weight
+    3.83
+    """
+    a, b = film_force_split(bearing, speed, relative_position)
+    u = np.asarray(relative_velocity, dtype=float)
+    return FilmForce(a + b @ u, a, b, eccentricity_ratio(bearing, relative_position))
+
+
+def film_coefficients(bearing: Bearing, speed: float,
+                      relative_position: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The film's own stiffness and damping at relative position ``d`` (zero velocity).
+
+    ``K[i, j] = -d F_i / d d_j`` and ``C[i, j] = -d F_i / d u_j`` for the force ``F`` on
+    the journal, in N/m and N s/m: the classical bearing coefficients, independent of
+    any shell controller.
+    """
+    d = np.asarray(relative_position, dtype=float)
+    _require_film(bearing, d)
+    _fy, _fz, kd, bm = shell_force_jacobian(d[0], d[1], 0.0, 0.0, float(speed),
+                                            bearing.film_coefficient,
+                                            bearing.radial_clearance)
+    return kd, bm
