@@ -1,9 +1,54 @@
-"""oilwhirl: oil whirl and oil whip of rigid rotors in short journal bearings."""
-from .errors import ContactError, EquilibriumError, InputError, OilwhirlError
-from .film import (FilmForce, eccentricity_ratio, film_coefficients, film_force,
-                   film_force_split, sommerfeld_number)
-from .model import Bearing, Case, Controller, Rotor, paper_case
-__version__ = "0.1.0"
+"""oilwhirl: oil whirl and oil whip of rigid rotors in short journal bearings.
+
+The public API, in the order the analyses build on each other:
+
+- the case: :class:`Rotor`, :class:`Bearing`, :class:`Controller`, :class:`Case`,
+  :func:`paper_case`;
+- the film: :func:`film_force`, :func:`film_force_split`, :func:`film_coefficients`;
+- statics: :func:`find_equilibrium`, :func:`equilibrium_locus`;
+- linear analysis: :func:`linearize`, :func:`stability_vs_speed`.
+"""
+
 from .equilibrium import Equilibrium, EquilibriumLocus, equilibrium_locus, find_equilibrium
+from .errors import ContactError, EquilibriumError, InputError, OilwhirlError
+from .film import (
+    FilmForce,
+    eccentricity_ratio,
+    film_coefficients,
+    film_force,
+    film_force_split,
+    sommerfeld_number,
+)
 from .linear import LinearModel, linearize
+from .model import Bearing, Case, Controller, Rotor, paper_case
 from .stability import StabilityAnalysis, speed_grid, stability_vs_speed
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Bearing",
+    "Case",
+    "ContactError",
+    "Controller",
+    "Equilibrium",
+    "EquilibriumError",
+    "EquilibriumLocus",
+    "FilmForce",
+    "InputError",
+    "LinearModel",
+    "OilwhirlError",
+    "Rotor",
+    "StabilityAnalysis",
+    "__version__",
+    "eccentricity_ratio",
+    "equilibrium_locus",
+    "film_coefficients",
+    "film_force",
+    "film_force_split",
+    "find_equilibrium",
+    "linearize",
+    "paper_case",
+    "sommerfeld_number",
+    "speed_grid",
+    "stability_vs_speed",
+]

@@ -172,6 +172,8 @@ def find_equilibrium(case: Case, speed: float, *, initial: np.ndarray | None = N
         if residual <= rtol * max(w, 1e-300) * 2.0 or w == 0.0:
             break
         step = np.linalg.solve(kd, r)
+        if np.hypot(*step) <= 8 * np.finfo(float).eps * np.hypot(*d):
+            break  # converged to round-off (ill-conditioned as eps -> 1)
         # Damped step: never let a Newton iterate leave the clearance circle.
         lam = 1.0
         while np.hypot(*(d - lam * step)) >= _EPS_MAX * c and lam > 1e-12:
@@ -183,7 +185,7 @@ def find_equilibrium(case: Case, speed: float, *, initial: np.ndarray | None = N
             f"iterations (force residual {residual:.3g} N)", partial=d)
     kp = case.control.kp
     q_j = d / (1.0 + kp)
-    q_b = -kp * q_j
+    q_b = -kp * q_j + 0.0  # + 0.0 turns -0.0 into 0.0
     eps = float(np.hypot(*d) / c)
     if w > 0.0:
         ang = math.atan2(d[1], d[0]) - math.atan2(load[1], load[0])

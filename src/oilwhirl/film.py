@@ -60,7 +60,7 @@ def _frame(dy: float, dz: float, c: float) -> tuple[float, float, float, float]:
 
 
 @njit(cache=True)
-def shell_force_split(dy, dz, omega, k0, c):  # type: ignore[no-untyped-def]
+def shell_force_split(dy, dz, omega, k0, c):
     """A(d) and B(d) of ``f_shell = A + B u``: (ay, az, byy, byz, bzz); B is symmetric."""
     eps, _e, ny, nz = _frame(dy, dz, c)
     ty, tz = -nz, ny
@@ -80,14 +80,14 @@ def shell_force_split(dy, dz, omega, k0, c):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def shell_force(dy, dz, uy, uz, omega, k0, c):  # type: ignore[no-untyped-def]
+def shell_force(dy, dz, uy, uz, omega, k0, c):
     """Force (y, z) that the journal exerts on the shell, N (eqs. 7–9 as printed)."""
     ay, az, byy, byz, bzz = shell_force_split(dy, dz, omega, k0, c)
     return ay + byy * uy + byz * uz, az + byz * uy + bzz * uz
 
 
 @njit(cache=True)
-def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c):  # type: ignore[no-untyped-def]
+def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c):
     """f_shell and its analytic Jacobians.
 
     Returns ``(fy, fz, Kd, B)`` with ``Kd[i, j] = d f_i / d d_j`` (2x2 array) and

@@ -136,7 +136,7 @@ def linearize(case: Case, speed: float, *,
     --------
     >>> from oilwhirl import linearize, paper_case
     >>> lm = linearize(paper_case(), 733.0)
-    >>> lam = lm.eigenvalues[0]
+    >>> lam = complex(lm.eigenvalues[0])
     >>> round(lam.real, 1), round(abs(lam.imag), 1)
     (-26.5, 368.7)
     """

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields, replace
-from typing import Literal
+from typing import ClassVar, Literal
 
 from .errors import InputError
 
@@ -34,8 +34,8 @@ ControlLaw = Literal["none", "p", "pd"]
 
 
 def _check(owner: str, name: str, value: object, unit: str, *, allow_zero: bool = False) -> None:
-    ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-    if ok:
+    ok = False
+    if isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value):
         ok = value >= 0 if allow_zero else value > 0
     if not ok:
         need = "a non-negative" if allow_zero else "a positive"
@@ -64,7 +64,7 @@ class Rotor:
     mass: float = 0.780
     unbalance_eccentricity: float = 16.5e-6
 
-    _UNITS = {"mass": "kg", "unbalance_eccentricity": "m"}
+    _UNITS: ClassVar[dict[str, str]] = {"mass": "kg", "unbalance_eccentricity": "m"}
 
     def __post_init__(self) -> None:
         _check_all(self, "rotor", self._UNITS, ("unbalance_eccentricity",))
@@ -91,8 +91,8 @@ class Bearing:
     radial_clearance: float = 40.5e-6
     viscosity: float = 0.004
 
-    _UNITS = {"journal_diameter": "m", "length": "m", "radial_clearance": "m",
-              "viscosity": "Pa*s"}
+    _UNITS: ClassVar[dict[str, str]] = {"journal_diameter": "m", "length": "m",
+                                        "radial_clearance": "m", "viscosity": "Pa*s"}
 
     def __post_init__(self) -> None:
         _check_all(self, "bearing", self._UNITS, ())

@@ -1,0 +1,206 @@
+"""Figures. Each function only draws what an analysis computed and returns the Figure.
+
+No pyplot state is used: figures are plain :class:`matplotlib.figure.Figure` objects,
+so plotting works headless and never opens a window.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import tempfile
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, ParamSpec, TypeVar
+
+import matplotlib as mpl
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter
+
+from .equilibrium import EquilibriumLocus
+from .stability import StabilityAnalysis
+
+__all__ = ["plot_eigenvalues", "plot_equilibrium_locus", "plot_max_real_part", "save_figure"]
+
+P = ParamSpec("P")
+R = TypeVar("R")
+_STYLE: dict[str, Any] = {"font.size": 10, "axes.grid": True, "grid.alpha": 0.3}
+_COLORS = ["#1f4e9c", "#c0392b", "#27864a", "#8e44ad", "#d68910", "#17a2b8", "#555555"]
+
+
+def _styled(func: Callable[P, R]) -> Callable[P, R]:
+    """Draw under oilwhirl's style without touching the caller's matplotlib settings."""
+
+    @functools.wraps(func)
+    def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
+        with mpl.rc_context(_STYLE):  # type: ignore[arg-type]
+            return func(*args, **kwargs)
+
+    return wrapper
+
+
+def _figure(width: float, height: float) -> Figure:
+    return Figure(figsize=(width, height), dpi=150, layout="constrained")
+
+
+def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
+    """Write ``fig`` to ``path`` atomically (a temporary file renamed into place)."""
+    target = Path(path)
+    fmt = target.suffix.lstrip(".") or "png"
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fig.savefig(fh, format=fmt)
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return target
+
+
+@_styled
+def plot_equilibrium_locus(loci: Sequence[EquilibriumLocus], *,
+                           marked_speeds: Sequence[float] = (10, 100, 314, 1000, 10000),
+                           ) -> Figure:
+    """Fig. 4: equilibrium of the journal centre vs speed, uncontrolled and P-controlled.
+
+    (a) the locus of the journal centre in the (y, z) plane with the clearance circle;
+    (b) its distance from the shell centre's reference position vs speed.
+    """
+    fig = _figure(10.5, 4.6)
+    ax_a, ax_b = fig.subplots(1, 2, width_ratios=[1.0, 1.15])
+    c_um = loci[0].case.bearing.radial_clearance * 1e6
+    for k, loc in enumerate(loci):
+        col = _COLORS[k % len(_COLORS)]
+        q = loc.journal_positions * 1e6
+        lab = loc.case.control.label
+        ax_a.plot(q[:, 0], q[:, 1], color=col, lw=1.6, label=lab)
+        ax_b.semilogx(loc.speeds, np.hypot(q[:, 0], q[:, 1]), color=col, lw=1.6, label=lab)
+        for w in marked_speeds:
+            if loc.speeds[0] <= w <= loc.speeds[-1]:
+                y = np.interp(w, loc.speeds, q[:, 0])
+                z = np.interp(w, loc.speeds, q[:, 1])
+                ax_a.plot(y, z, "o", ms=3.5, color=col)
+                if k == 0 and w in (marked_speeds[0], marked_speeds[1],
+                                    marked_speeds[2]):
+                    ax_a.annotate(f"{w:g} rad/s", (y, z), textcoords="offset points",
+                                  xytext=(7, -3), fontsize=7.5, color=col)
+    ax_a.plot(0, 0, "+", color="k", ms=9)
+    ax_a.set_aspect("equal")
+    allq = np.concatenate([loc.journal_positions for loc in loci]) * 1e6
+    span = max(np.ptp(allq[:, 0]), np.ptp(allq[:, 1]), 1e-3)
+    pad = 0.12 * span
+    ax_a.set_xlim(min(allq[:, 0].min(), 0) - pad, allq[:, 0].max() + 2.5 * pad)
+    ax_a.set_ylim(allq[:, 1].min() - pad, max(allq[:, 1].max(), 0) + pad)
+    ax_a.set_xlabel("journal centre $y_J$ [µm]")
+    ax_a.set_ylabel("journal centre $z_J$ [µm]")
+    ax_a.set_title(f"(a) locus of the journal centre (+: shell centre, c = {c_um:g} µm)",
+                   fontsize=9.5)
+    ax_a.legend(fontsize=8, loc="lower left")
+    ax_b.set_xlabel("angular speed ω [rad/s]")
+    ax_b.set_ylabel("journal displacement $|q_{JEQ}|$ [µm]")
+    ax_b.set_title("(b) distance from the reference position")
+    ax_b.legend(fontsize=8)
+    ax_b.set_ylim(bottom=0)
+    fig.suptitle("Equilibrium position of the uncontrolled and P-controlled rotor (Fig. 4)")
+    return fig
+
+
+def _mark_events(ax: Any, sa: StabilityAnalysis) -> None:
+    if sa.real_pair_merge_speed is not None:
+        ax.axvline(sa.real_pair_merge_speed, color="0.45", ls=":", lw=1)
+    if sa.threshold_speed is not None:
+        ax.axvline(sa.threshold_speed, color="#c0392b", ls="--", lw=1)
+
+
+def _split_branches(lam: np.ndarray) -> list[list[int]]:
+    """Group eigenvalue branches whose real parts are of very different size."""
+    med = np.median(np.abs(lam.real), axis=0) + 1e-300
+    order = list(np.argsort(med))
+    ratios = [med[order[i + 1]] / med[order[i]] for i in range(len(order) - 1)]
+    if not ratios or max(ratios) < 10.0:
+        return [order]
+    cut = int(np.argmax(ratios)) + 1
+    return [order[:cut], order[cut:]]
+
+
+@_styled
+def plot_eigenvalues(sa: StabilityAnalysis) -> Figure:
+    """Fig. 15: real (a) and imaginary (b) parts of all four eigenvalues vs speed.
+
+    When some real parts are orders of magnitude larger than others (the paper's rotor:
+    about -1e4 1/s against -30 1/s), panel (a) is split into two linear axes so that the
+    sign change of the small ones stays readable.
+    """
+    fig = _figure(10.5, 4.8)
+    lam = sa.eigenvalues
+    groups = _split_branches(lam)
+    if len(groups) == 2:
+        axd = fig.subplot_mosaic([["re0", "im"], ["re1", "im"]],
+                                 height_ratios=[2.0, 1.0], sharex=True)
+        re_axes = [axd["re0"], axd["re1"]]
+    else:
+        axd = fig.subplot_mosaic([["re0", "im"]])
+        re_axes = [axd["re0"]]
+    ax_b = axd["im"]
+    styles = ["-", (0, (5, 3))]
+    for ax, group in zip(re_axes, groups, strict=True):
+        for j, k in enumerate(group):
+            col = _COLORS[k % len(_COLORS)]
+            ax.plot(sa.speeds, lam[:, k].real, color=col, lw=1.5, ls=styles[j % 2],
+                    label=f"λ{k + 1}")
+        ax.legend(fontsize=7.5, loc="best", ncols=2)
+        _mark_events(ax, sa)
+    for k in range(lam.shape[1]):
+        ax_b.plot(sa.speeds, lam[:, k].imag, color=_COLORS[k % len(_COLORS)], lw=1.5,
+                  label=f"λ{k + 1}")
+    re_axes[0].axhline(0.0, color="k", lw=0.8)
+    _mark_events(ax_b, sa)
+    for ax in (*re_axes, ax_b):
+        ax.set_xlim(sa.speeds[0], sa.speeds[-1])
+    re_axes[-1].set_xlabel("angular speed ω [rad/s]")
+    ax_b.set_xlabel("angular speed ω [rad/s]")
+    for ax in re_axes:
+        ax.set_ylabel("$λ_{Re}$ [1/s]")
+    re_axes[0].set_title("(a) real parts" + (" (two scales)" if len(re_axes) == 2 else ""))
+    ax_b.set_ylabel("imaginary part $λ_{Im}$ [rad/s]")
+    ax_b.set_title("(b) imaginary parts")
+    notes = []
+    if sa.real_pair_merge_speed is not None:
+        notes.append(f"real pair merges at {sa.real_pair_merge_speed:.1f} rad/s (dotted)")
+    if sa.threshold_speed is not None:
+        notes.append(f"unstable above {sa.threshold_speed:.1f} rad/s (dashed)")
+    if notes:
+        ax_b.text(0.02, 0.98, "\n".join(notes), transform=ax_b.transAxes, va="top",
+                  fontsize=8, bbox={"fc": "white", "ec": "0.7", "alpha": 0.9})
+    ax_b.legend(fontsize=7.5, loc="lower left", ncols=2)
+    fig.suptitle(f"Eigenvalues of the linearised rotor system, {sa.case.control.label} "
+                 "(Fig. 15)")
+    return fig
+
+
+@_styled
+def plot_max_real_part(families: Sequence[Sequence[StabilityAnalysis]], *,
+                       titles: Sequence[str] = ("(a) P controller", "(b) PD controller"),
+                       ) -> Figure:
+    """Fig. 16: the largest real part of the eigenvalues vs speed, one panel per family."""
+    fig = _figure(max(6.4, 5.4 * len(families)), 4.6)
+    axes = np.atleast_1d(fig.subplots(1, len(families)))
+    for ax, family, title in zip(axes, families, titles, strict=False):
+        for k, sa in enumerate(family):
+            col = _COLORS[k % len(_COLORS)]
+            lab = sa.case.control.label
+            if sa.threshold_speed is not None:
+                lab += f" (unstable > {sa.threshold_speed:.0f} rad/s)"
+                ax.plot(sa.threshold_speed, 0.0, "o", color=col, ms=4)
+            ax.plot(sa.speeds, sa.max_real_part, color=col, lw=1.5, label=lab)
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_xlabel("angular speed ω [rad/s]")
+        ax.set_ylabel("largest real part $λ_{Re}$ [1/s]")
+        ax.set_title(title)
+        ax.legend(fontsize=7.5)
+        ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _p: f"{v:g}"))
+    fig.suptitle("Largest real part of the eigenvalues with shell control (Fig. 16)",
+                 fontsize=11)
+    return fig
