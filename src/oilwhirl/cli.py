@@ -258,7 +258,7 @@ def _cmd_stability(args: argparse.Namespace) -> int:
         return EXIT_OK
 
     def show(v: float | None, unit: str, fmt: str = ".2f") -> str:
-        return "none in range" if v is None else f"{v:{fmt}} {unit}"
+        return "none in range" if v is None else f"{v:{fmt}} {unit}".rstrip()
 
     print(f"{case.name}, {case.control.label}, "
           f"{args.speed_min:g}-{args.speed_max:g} rad/s, {args.points} speeds")
