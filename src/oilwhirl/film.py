@@ -53,7 +53,7 @@ _TINY = 1e-300
 @njit(cache=True, fastmath=False)
 def _frame(dy: float, dz: float, c: float) -> tuple[float, float, float, float]:
     """(eps, e, n_y, n_z); an arbitrary direction when the journal is exactly centred."""
-    e = math.hypot(dy, dz)
+    e = math.sqrt(dy * dy + dz * dz)  # not hypot: |d| < c, no overflow, and 3x faster
     if e > _TINY:
         return e / c, e, dy / e, dz / e
     return 0.0, 0.0, 1.0, 0.0
@@ -65,13 +65,14 @@ def shell_force_split(dy, dz, omega, k0, c):
     eps, _e, ny, nz = _frame(dy, dz, c)
     ty, tz = -nz, ny
     s = 1.0 - eps * eps
+    s15 = s * math.sqrt(s)  # s**1.5 without a pow() call: this is the hot loop
     alpha = eps * eps / (s * s)
-    beta = -_PI * eps / (4.0 * s**1.5)
+    beta = -_PI * eps / (4.0 * s15)
     ay = k0 * omega * (alpha * ny + beta * ty)
     az = k0 * omega * (alpha * nz + beta * tz)
-    a = _PI * (1.0 + 2.0 * eps * eps) / (2.0 * s**2.5)
+    a = _PI * (1.0 + 2.0 * eps * eps) / (2.0 * s15 * s)
     b = -2.0 * eps / (s * s)
-    cc = _PI / (2.0 * s**1.5)
+    cc = _PI / (2.0 * s15)
     g = k0 / c
     byy = g * (a * ny * ny + 2.0 * b * ny * ty + cc * ty * ty)
     byz = g * (a * ny * nz + b * (ny * tz + ty * nz) + cc * ty * tz)
@@ -87,31 +88,34 @@ def shell_force(dy, dz, uy, uz, omega, k0, c):
 
 
 @njit(cache=True)
-def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c):
-    """f_shell and its analytic Jacobians.
+def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c):
+    """f_shell and its analytic Jacobians as a flat tuple (no allocation, for hot loops).
 
-    Returns ``(fy, fz, Kd, B)`` with ``Kd[i, j] = d f_i / d d_j`` (2x2 array) and
-    ``B[i, j] = d f_i / d u_j`` (2x2 array).
+    Returns ``(fy, fz, k00, k01, k10, k11, b00, b01, b11)`` with
+    ``k_ij = d f_i / d d_j`` and ``b_ij = d f_i / d u_j`` (B is symmetric).
     """
-    eps, e, ny, nz = _frame(dy, dz, c)
+    eps, _e, ny, nz = _frame(dy, dz, c)
     ty, tz = -nz, ny
     s = 1.0 - eps * eps
+    s2 = s * s
+    s15 = s * math.sqrt(s)
+    s25 = s15 * s
     # Position part A = K0 w (alpha n + beta t) and its derivatives in eps.
-    alpha = eps * eps / (s * s)
-    beta = -_PI * eps / (4.0 * s**1.5)
-    dalpha = 2.0 * eps * (1.0 + eps * eps) / s**3
-    dbeta = -_PI * (1.0 + 2.0 * eps * eps) / (4.0 * s**2.5)
+    alpha = eps * eps / s2
+    beta = -_PI * eps / (4.0 * s15)
+    dalpha = 2.0 * eps * (1.0 + eps * eps) / (s2 * s)
+    dbeta = -_PI * (1.0 + 2.0 * eps * eps) / (4.0 * s25)
     # alpha/eps and beta/eps, finite at the centre: dn/dd = t t'/e, dt/dd = -n t'/e.
-    alpha_e = eps / (s * s)
-    beta_e = -_PI / (4.0 * s**1.5)
+    alpha_e = eps / s2
+    beta_e = -_PI / (4.0 * s15)
     # Velocity part B = K0/c (a n n' + b (n t' + t n') + cc t t').
-    a = _PI * (1.0 + 2.0 * eps * eps) / (2.0 * s**2.5)
-    b = -2.0 * eps / (s * s)
-    cc = _PI / (2.0 * s**1.5)
-    da = 3.0 * _PI * eps * (3.0 + 2.0 * eps * eps) / (2.0 * s**3.5)
-    db = -2.0 * (1.0 + 3.0 * eps * eps) / s**3
-    dcc = 3.0 * _PI * eps / (2.0 * s**2.5)
-    amc_e = 3.0 * _PI * eps / (2.0 * s**2.5)  # (a - cc)/eps
+    a = _PI * (1.0 + 2.0 * eps * eps) / (2.0 * s25)
+    b = -2.0 * eps / s2
+    cc = _PI / (2.0 * s15)
+    da = 3.0 * _PI * eps * (3.0 + 2.0 * eps * eps) / (2.0 * s25 * s)
+    db = -2.0 * (1.0 + 3.0 * eps * eps) / (s2 * s)
+    dcc = 3.0 * _PI * eps / (2.0 * s25)
+    amc_e = 3.0 * _PI * eps / (2.0 * s25)  # (a - cc)/eps
     b_e = -2.0 / (s * s)  # b/eps
     un = ny * uy + nz * uz
     ut = ty * uy + tz * uz
@@ -126,17 +130,29 @@ def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c):
     c_tn = (w * dbeta + g * (db * un + dcc * ut)) / c
     c_nt = (-w * beta_e + g * (amc_e * ut - 2.0 * b_e * un)) / c
     c_tt = (w * alpha_e + g * (amc_e * un + 2.0 * b_e * ut)) / c
+    k00 = c_nn * ny * ny + c_nt * ny * ty + c_tn * ty * ny + c_tt * ty * ty
+    k01 = c_nn * ny * nz + c_nt * ny * tz + c_tn * ty * nz + c_tt * ty * tz
+    k10 = c_nn * nz * ny + c_nt * nz * ty + c_tn * tz * ny + c_tt * tz * ty
+    k11 = c_nn * nz * nz + c_nt * nz * tz + c_tn * tz * nz + c_tt * tz * tz
+    b00 = g * (a * ny * ny + 2.0 * b * ny * ty + cc * ty * ty)
+    b01 = g * (a * ny * nz + b * (ny * tz + ty * nz) + cc * ty * tz)
+    b11 = g * (a * nz * nz + 2.0 * b * nz * tz + cc * tz * tz)
+    return fy, fz, k00, k01, k10, k11, b00, b01, b11
+
+
+@njit(cache=True)
+def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c):
+    """f_shell and its analytic Jacobians.
+
+    Returns ``(fy, fz, Kd, B)`` with ``Kd[i, j] = d f_i / d d_j`` (2x2 array) and
+    ``B[i, j] = d f_i / d u_j`` (2x2 array).
+    """
+    fy, fz, k00, k01, k10, k11, b00, b01, b11 = shell_force_jacobian_entries(
+        dy, dz, uy, uz, omega, k0, c)
     kd = np.empty((2, 2))
-    kd[0, 0] = c_nn * ny * ny + c_nt * ny * ty + c_tn * ty * ny + c_tt * ty * ty
-    kd[0, 1] = c_nn * ny * nz + c_nt * ny * tz + c_tn * ty * nz + c_tt * ty * tz
-    kd[1, 0] = c_nn * nz * ny + c_nt * nz * ty + c_tn * tz * ny + c_tt * tz * ty
-    kd[1, 1] = c_nn * nz * nz + c_nt * nz * tz + c_tn * tz * nz + c_tt * tz * tz
+    kd[0, 0], kd[0, 1], kd[1, 0], kd[1, 1] = k00, k01, k10, k11
     bm = np.empty((2, 2))
-    bm[0, 0] = g * (a * ny * ny + 2.0 * b * ny * ty + cc * ty * ty)
-    bm[0, 1] = g * (a * ny * nz + b * (ny * tz + ty * nz) + cc * ty * tz)
-    bm[1, 0] = bm[0, 1]
-    bm[1, 1] = g * (a * nz * nz + 2.0 * b * nz * tz + cc * tz * tz)
-    _ = e
+    bm[0, 0], bm[0, 1], bm[1, 0], bm[1, 1] = b00, b01, b01, b11
     return fy, fz, kd, bm
 
 

@@ -1,0 +1,206 @@
+"""Equations of motion of the rotor (eqs. 2, 7–13) as compiled kernels.
+
+State ``y = (q_y, q_z, v_y, v_z)``: the journal's position and velocity. Under the shell
+law ``q_B = -kp q - kd v`` (eqs. 11–12; kp = kd = 0 for fixed shells, eq. 13) the film
+sees ``d = (1 + kp) q + kd v`` and ``u = (1 + kp) v + kd a``. With ``f_shell = A + B u``
+(see :mod:`oilwhirl.film`) the acceleration appears on both sides of eq. (2); it is a 2x2
+linear solve, not a DAE::
+
+    (m I + 2 kd B(d)) a = -2 A(d) - 2 (1 + kp) B(d) v + f_G + f_U(t)
+
+The analytic Jacobian follows from differentiating that identity::
+
+    (m I + 2 kd B) da/dq = -2 (1 + kp) K(d, u)
+    (m I + 2 kd B) da/dv = -2 kd K(d, u) - 2 (1 + kp) B(d)
+
+with ``K(d, u) = d f_shell / d d`` at the actual relative velocity ``u``.
+
+A second, linear problem ``y' = A y + b cos(W t)`` with a closed-form solution shares
+the integrators, so that they can be verified on their own.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .film import shell_force_jacobian_entries, shell_force_split
+from .model import Case, Controller
+
+__all__ = ["LINEAR", "ROTOR", "linear_parameters", "rotor_outputs", "rotor_parameters"]
+
+ROTOR = 0
+LINEAR = 1
+
+# Layout of the rotor parameter vector.
+P_MASS, P_K0, P_C, P_OMEGA, P_KP, P_KD, P_UNBALANCE, P_WEIGHT = range(8)
+N_ROTOR_PARAMETERS = 8
+
+
+def rotor_parameters(case: Case, speed: float, control: Controller) -> np.ndarray:
+    """Pack what the compiled right-hand side needs, SI units."""
+    m = case.rotor.mass
+    p = np.empty(N_ROTOR_PARAMETERS)
+    p[P_MASS] = m
+    p[P_K0] = case.bearing.film_coefficient
+    p[P_C] = case.bearing.radial_clearance
+    p[P_OMEGA] = speed
+    p[P_KP] = control.kp
+    p[P_KD] = control.kd
+    p[P_UNBALANCE] = m * case.rotor.unbalance_eccentricity * speed**2
+    p[P_WEIGHT] = m * case.gravity
+    return p
+
+
+def linear_parameters(a: np.ndarray, b: np.ndarray, forcing_frequency: float) -> np.ndarray:
+    """Pack ``y' = a y + b cos(W t)`` (the verification problem)."""
+    a = np.asarray(a, dtype=float)
+    n = a.shape[0]
+    return np.concatenate([[float(n), forcing_frequency], a.ravel(), np.asarray(b, float)])
+
+
+@njit(cache=True)
+def _relative(y, p):
+    kp1 = 1.0 + p[P_KP]
+    kd = p[P_KD]
+    return kp1 * y[0] + kd * y[2], kp1 * y[1] + kd * y[3]
+
+
+@njit(cache=True)
+def rotor_gap(y, p):
+    """Eccentricity ratio |d| / c of the state ``y``."""
+    dy, dz = _relative(y, p)
+    return math.sqrt(dy * dy + dz * dz) / p[P_C]
+
+
+@njit(cache=True)
+def _acceleration(t, y, p):
+    """(ay, az, byy, byz, bzz, mt_inverse entries...) or NaN ay on contact."""
+    m, k0, c, w = p[P_MASS], p[P_K0], p[P_C], p[P_OMEGA]
+    kp1, kd = 1.0 + p[P_KP], p[P_KD]
+    dy, dz = _relative(y, p)
+    ay, az, byy, byz, bzz = shell_force_split(dy, dz, w, k0, c)
+    ph = w * t
+    ry = -2.0 * ay - 2.0 * kp1 * (byy * y[2] + byz * y[3]) + p[P_UNBALANCE] * math.cos(ph)
+    rz = (-2.0 * az - 2.0 * kp1 * (byz * y[2] + bzz * y[3]) + p[P_UNBALANCE] * math.sin(ph)
+          - p[P_WEIGHT])
+    m11 = m + 2.0 * kd * byy
+    m12 = 2.0 * kd * byz
+    m22 = m + 2.0 * kd * bzz
+    det = m11 * m22 - m12 * m12
+    i11, i12, i22 = m22 / det, -m12 / det, m11 / det
+    return i11 * ry + i12 * rz, i12 * ry + i22 * rz, i11, i12, i22
+
+
+@njit(cache=True)
+def rotor_rhs(t, y, p, out):
+    """dy/dt into ``out``; returns 1 (and leaves ``out``) if the journal touches the shell."""
+    if rotor_gap(y, p) >= 1.0:
+        return 1
+    acc_y, acc_z, _i11, _i12, _i22 = _acceleration(t, y, p)
+    out[0] = y[2]
+    out[1] = y[3]
+    out[2] = acc_y
+    out[3] = acc_z
+    return 0
+
+
+@njit(cache=True)
+def rotor_jacobian(t, y, p, jac, dfdt):
+    """Analytic d(dy/dt)/dy into ``jac`` (4x4) and d(dy/dt)/dt into ``dfdt``."""
+    if rotor_gap(y, p) >= 1.0:
+        return 1
+    k0, c, w = p[P_K0], p[P_C], p[P_OMEGA]
+    kp1, kd = 1.0 + p[P_KP], p[P_KD]
+    acc_y, acc_z, i11, i12, i22 = _acceleration(t, y, p)
+    dy, dz = _relative(y, p)
+    uy = kp1 * y[2] + kd * acc_y
+    uz = kp1 * y[3] + kd * acc_z
+    _fy, _fz, k00, k01, k10, k11, b00, b01, b11 = shell_force_jacobian_entries(
+        dy, dz, uy, uz, w, k0, c)
+    for i in range(4):
+        for j in range(4):
+            jac[i, j] = 0.0
+    jac[0, 2] = 1.0
+    jac[1, 3] = 1.0
+    for j in range(2):
+        k0j, k1j = (k00, k10) if j == 0 else (k01, k11)
+        b0j, b1j = (b00, b01) if j == 0 else (b01, b11)
+        gq0 = -2.0 * kp1 * k0j
+        gq1 = -2.0 * kp1 * k1j
+        gv0 = -2.0 * kd * k0j - 2.0 * kp1 * b0j
+        gv1 = -2.0 * kd * k1j - 2.0 * kp1 * b1j
+        jac[2, j] = i11 * gq0 + i12 * gq1
+        jac[3, j] = i12 * gq0 + i22 * gq1
+        jac[2, 2 + j] = i11 * gv0 + i12 * gv1
+        jac[3, 2 + j] = i12 * gv0 + i22 * gv1
+    ph = w * t
+    gy = -p[P_UNBALANCE] * w * math.sin(ph)
+    gz = p[P_UNBALANCE] * w * math.cos(ph)
+    dfdt[0] = 0.0
+    dfdt[1] = 0.0
+    dfdt[2] = i11 * gy + i12 * gz
+    dfdt[3] = i12 * gy + i22 * gz
+    return 0
+
+
+@njit(cache=True)
+def linear_rhs(t, y, p, out):
+    n = int(p[0])
+    cw = math.cos(p[1] * t)
+    for i in range(n):
+        s = p[2 + n * n + i] * cw
+        for j in range(n):
+            s += p[2 + i * n + j] * y[j]
+        out[i] = s
+    return 0
+
+
+@njit(cache=True)
+def linear_jacobian(t, y, p, jac, dfdt):
+    n = int(p[0])
+    sw = -p[1] * math.sin(p[1] * t)
+    for i in range(n):
+        for j in range(n):
+            jac[i, j] = p[2 + i * n + j]
+        dfdt[i] = p[2 + n * n + i] * sw
+    return 0
+
+
+@njit(cache=True)
+def rotor_outputs(t, y, yp, p):
+    """Per sample, from the dense output ``y`` and its derivative ``yp``: relative position
+    and velocity, film force on one journal, shell position and velocity, eccentricity.
+
+    The film force is taken from the equation of motion, ``F = (m a - f_G - f_U) / 2``,
+    with the acceleration ``a`` of the smooth dense output, not from ``F(d, u)`` of the
+    interpolated state: near the shell the film damping reaches 1e9 N s/m, so a velocity
+    error at the tolerance (1e-6 m/s) would show up as kilonewtons of spurious force.
+    """
+    n = t.size
+    d = np.empty((n, 2))
+    u = np.empty((n, 2))
+    force = np.empty((n, 2))
+    shell = np.empty((n, 2))
+    shell_v = np.empty((n, 2))
+    eps = np.empty(n)
+    m = p[P_MASS]
+    kp, kd = p[P_KP], p[P_KD]
+    for k in range(n):
+        yk = y[k]
+        ay, az = yp[k, 2], yp[k, 3]
+        dy, dz = _relative(yk, p)
+        eps[k] = math.sqrt(dy * dy + dz * dz) / p[P_C]
+        d[k, 0], d[k, 1] = dy, dz
+        u[k, 0] = (1.0 + kp) * yk[2] + kd * ay
+        u[k, 1] = (1.0 + kp) * yk[3] + kd * az
+        ph = p[P_OMEGA] * t[k]
+        force[k, 0] = 0.5 * (m * ay - p[P_UNBALANCE] * math.cos(ph))
+        force[k, 1] = 0.5 * (m * az - p[P_UNBALANCE] * math.sin(ph) + p[P_WEIGHT])
+        shell[k, 0] = -kp * yk[0] - kd * yk[2]
+        shell[k, 1] = -kp * yk[1] - kd * yk[3]
+        shell_v[k, 0] = -kp * yk[2] - kd * ay
+        shell_v[k, 1] = -kp * yk[3] - kd * az
+    return d, u, force, shell, shell_v, eps

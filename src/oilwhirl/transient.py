@@ -1,0 +1,348 @@
+"""Nonlinear transient response (eq. 2 with eqs. 7–13), with a controller switch-off.
+
+The run is split into phases: the shell law given (``control``) from t = 0 to
+``switch_off_at``, then fixed shells to ``t_end``. At the switch-off instant the journal's
+position and velocity are continuous, but the shells jump from ``-kp q - kd v`` to 0, so
+the relative displacement ``d`` and velocity ``u`` that the film sees jump too: the
+integrator stops exactly there and restarts from the same journal state with the new law.
+Samples at ``t >= switch_off_at`` belong to the phase after it.
+
+Each phase is integrated in chunks of simulated time by a compiled integrator
+(:mod:`oilwhirl.integrators`), so that progress can be reported and a failure keeps
+everything computed before it.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .dynamics import ROTOR, rotor_outputs, rotor_parameters
+from .equilibrium import find_equilibrium
+from .errors import InputError
+from .integrators import (
+    CONTACT,
+    DONE,
+    MAX_STEPS,
+    N_STATS,
+    S_ACCEPTED,
+    S_CONTACT_REJECTS,
+    S_NFEV,
+    S_NJEV,
+    S_NLU,
+    S_REJECTED,
+    STEP_BUFFER_FULL,
+    integrate_chunk,
+)
+from .model import Case, Controller
+
+__all__ = ["METHODS", "PhaseStats", "Simulation", "simulate"]
+
+METHODS = ("auto", "dp5", "rodas4")
+CONTACT_RATIO = 1.0 - 1e-9
+"""The run stops when the accepted solution has |d|/c >= this (journal on the shell)."""
+
+
+@dataclass(frozen=True)
+class PhaseStats:
+    """Solver diagnostics of one phase (one shell law)."""
+
+    control: Controller
+    method: str
+    t_start: float
+    t_end: float
+    status: str
+    accepted_steps: int
+    rejected_steps: int
+    rhs_evaluations: int
+    jacobian_evaluations: int
+    lu_decompositions: int
+    contact_rejections: int
+    wall_time_s: float
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready."""
+        return {
+            "control": {"law": self.control.law, "kp": self.control.kp, "kd": self.control.kd},
+            "method": self.method, "t_start": self.t_start, "t_end": self.t_end,
+            "status": self.status, "steps": self.accepted_steps,
+            "rejected_steps": self.rejected_steps, "rhs_evaluations": self.rhs_evaluations,
+            "jacobian_evaluations": self.jacobian_evaluations,
+            "lu_decompositions": self.lu_decompositions,
+            "contact_rejections": self.contact_rejections, "wall_time_s": self.wall_time_s,
+        }
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """A transient run: time histories on the output grid and solver diagnostics.
+
+    Arrays have one row per sample; vectors are (y, z) in SI units. Film forces are per
+    bearing (the rotor has two identical ones).
+
+    Attributes
+    ----------
+    case : Case
+    speed : float
+        rad/s.
+    control : Controller
+        Law in force before ``switch_off_at`` (for the whole run if that is None).
+    switch_off_at : float or None
+        s.
+    t : ndarray, shape (n,)
+        s.
+    journal_position, journal_velocity, journal_acceleration : ndarray, shape (n, 2)
+        m, m/s, m/s^2.
+    shell_position, shell_velocity : ndarray, shape (n, 2)
+        m, m/s (what the actuators must deliver).
+    relative_position : ndarray, shape (n, 2)
+        d = q_J - q_B, m.
+    film_force : ndarray, shape (n, 2)
+        Force of the oil film on one journal, N.
+    transmitted_force : ndarray, shape (n, 2)
+        Force one bearing passes to the stationary part, N: the film force on the shell
+        (= -film_force), carried to the casing by the massless shell and its actuator.
+    eccentricity_ratio : ndarray, shape (n,)
+        |d| / c.
+    phase : ndarray of int, shape (n,)
+        0 before the switch-off, 1 after.
+    status : str
+        "ok", "contact" or "step_size_collapse".
+    message : str
+    t_reached : float
+        Time the integration reached (= t_end unless it stopped early).
+    phases : tuple of PhaseStats
+    """
+
+    case: Case
+    speed: float
+    control: Controller
+    switch_off_at: float | None
+    t_end: float
+    t: np.ndarray
+    journal_position: np.ndarray
+    journal_velocity: np.ndarray
+    journal_acceleration: np.ndarray
+    shell_position: np.ndarray
+    shell_velocity: np.ndarray
+    relative_position: np.ndarray
+    film_force: np.ndarray
+    transmitted_force: np.ndarray
+    eccentricity_ratio: np.ndarray
+    phase: np.ndarray
+    status: str
+    message: str
+    t_reached: float
+    rtol: float
+    atol: float
+    phases: tuple[PhaseStats, ...] = field(default_factory=tuple)
+
+    @property
+    def complete(self) -> bool:
+        """True if the run reached ``t_end``."""
+        return self.status == "ok"
+
+    @property
+    def rotor_frequency_hz(self) -> float:
+        """omega / (2 pi)."""
+        return self.speed / (2 * math.pi)
+
+    @property
+    def wall_time_s(self) -> float:
+        """Integration wall time, all phases."""
+        return sum(ph.wall_time_s for ph in self.phases)
+
+    def totals(self) -> dict[str, int]:
+        """Steps, rejected steps, right-hand-side and Jacobian evaluations, all phases."""
+        return {
+            "steps": sum(ph.accepted_steps for ph in self.phases),
+            "rejected_steps": sum(ph.rejected_steps for ph in self.phases),
+            "rhs_evaluations": sum(ph.rhs_evaluations for ph in self.phases),
+            "jacobian_evaluations": sum(ph.jacobian_evaluations for ph in self.phases),
+        }
+
+
+def _check_positive(name: str, value: float) -> float:
+    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+        raise InputError(f"{name} must be a positive finite number, got {value!r}")
+    return float(value)
+
+
+def _output_grid(t_end: float, speed: float, samples_per_period: int,
+                 output_dt: float | None) -> np.ndarray:
+    dt = output_dt if output_dt is not None else 2 * math.pi / speed / samples_per_period
+    n = math.floor(t_end / dt + 1e-9) + 1
+    t = np.arange(n) * dt
+    if t[-1] < t_end - 1e-12 * t_end:
+        t = np.append(t, t_end)
+    return t
+
+
+def simulate(case: Case, speed: float, *, t_end: float, control: Controller | None = None,
+             switch_off_at: float | None = None, initial: np.ndarray | None = None,
+             method: str = "auto", rtol: float = 1e-8, atol: float = 1e-8,
+             samples_per_period: int = 64, output_dt: float | None = None,
+             chunk: float = 0.25, max_steps: int = 50_000_000,
+             progress: Callable[[float, float], None] | None = None) -> Simulation:
+    """Integrate the nonlinear equations of motion of the rotor.
+
+    Parameters
+    ----------
+    case : Case
+    speed : float
+        Rotor angular speed omega, rad/s.
+    t_end : float
+        End of the run, s.
+    control : Controller, optional
+        Shell law from t = 0 (default: the case's).
+    switch_off_at : float, optional
+        Time in (0, t_end) when the controller is switched off (shells fixed after it).
+    initial : array_like, shape (4,), optional
+        (q_y, q_z, v_y, v_z) at t = 0 in m and m/s. Default: the static equilibrium of the
+        law in force at t = 0, at rest.
+    method : {"auto", "dp5", "rodas4"}
+        "dp5" is the paper's Dormand–Prince 5(4); "rodas4" the L-stable Rosenbrock
+        method. "auto" uses dp5 while a controller acts and rodas4 on fixed shells, where
+        the film becomes stiff as the orbit nears the shell (measured: see benchmarks).
+    rtol : float
+        Relative tolerance of the local error.
+    atol : float
+        Absolute tolerance in units of the clearance: c * atol for positions and
+        c * omega * atol for velocities.
+    samples_per_period : int
+        Output samples per revolution on the uniform grid (ignored if ``output_dt``).
+    output_dt : float, optional
+        Output sampling interval, s.
+    chunk : float
+        Simulated time integrated per compiled call, s (progress granularity).
+    max_steps : int
+        Step budget per phase.
+    progress : callable, optional
+        Called as ``progress(t_reached, t_end)`` after each chunk.
+
+    Returns
+    -------
+    Simulation
+        ``status`` says whether the run finished; a run that ends on contact keeps every
+        sample up to the contact.
+    """
+    speed = _check_positive("speed", speed)
+    t_end = _check_positive("t_end", t_end)
+    rtol = _check_positive("rtol", rtol)
+    atol = _check_positive("atol", atol)
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if not (isinstance(samples_per_period, int) and samples_per_period >= 4):
+        raise InputError("samples_per_period must be an integer >= 4")
+    if output_dt is not None:
+        output_dt = _check_positive("output_dt", output_dt)
+    if switch_off_at is not None:
+        switch_off_at = float(switch_off_at)
+        if not (math.isfinite(switch_off_at) and 0.0 < switch_off_at < t_end):
+            raise InputError(f"switch-off time must lie in (0, t_end = {t_end:g} s), "
+                             f"got {switch_off_at!r}")
+    control = case.control if control is None else control
+    if switch_off_at is not None and control.law == "none":
+        raise InputError("switching off needs a controller: the law before switch-off "
+                         "is 'none'")
+    c = case.bearing.radial_clearance
+    if initial is None:
+        eq = find_equilibrium(case.with_control(control), speed)
+        y0 = np.r_[eq.journal_position, 0.0, 0.0]
+    else:
+        y0 = np.asarray(initial, dtype=float).reshape(4)
+        if not np.all(np.isfinite(y0)):
+            raise InputError("initial state must be 4 finite numbers (q_y, q_z, v_y, v_z)")
+    t_grid = _output_grid(t_end, speed, samples_per_period, output_dt)
+    phases_spec = [(0.0, switch_off_at if switch_off_at is not None else t_end, control)]
+    if switch_off_at is not None:
+        phases_spec.append((switch_off_at, t_end, Controller.none()))
+    atol_vec = np.array([atol * c, atol * c, atol * c * speed, atol * c * speed])
+
+    ys = np.empty((t_grid.size, 4))
+    yps = np.empty((t_grid.size, 4))
+    t_parts: list[np.ndarray] = []
+    y_parts: list[np.ndarray] = []
+    yp_parts: list[np.ndarray] = []
+    phase_ids: list[np.ndarray] = []
+    out_params: list[np.ndarray] = []
+    stats_list: list[PhaseStats] = []
+    status_name, message = "ok", f"reached t = {t_end:g} s"
+    y = y0
+    t_reached = 0.0
+    for k, (ta, tb, law) in enumerate(phases_spec):
+        last_phase = k == len(phases_spec) - 1
+        mask = (t_grid >= ta) & ((t_grid <= tb) if last_phase else (t_grid < tb))
+        t_out = np.ascontiguousarray(t_grid[mask])
+        y_out = ys[: t_out.size]
+        yp_out = yps[: t_out.size]
+        p = rotor_parameters(case, speed, law)
+        phase_method = method if method != "auto" else ("rodas4" if law.law == "none"
+                                                         else "dp5")
+        stats = np.zeros(N_STATS, dtype=np.int64)
+        i_out, h, t = 0, 0.0, ta
+        status = DONE
+        wall = time.perf_counter()
+        empty_t, empty_y = np.zeros(0), np.zeros((0, 4))
+        while True:
+            stop = min(tb, t + chunk)
+            status, t, y, h, i_out, _ = integrate_chunk(
+                ROTOR, phase_method, p, t, y, stop, h0=h, hmax=math.inf, rtol=rtol,
+                atol=atol_vec, t_out=t_out, y_out=y_out, yp_out=yp_out, i_out=i_out,
+                step_t=empty_t,
+                step_y=empty_y, i_step=0, max_steps=max_steps - int(stats[S_ACCEPTED]),
+                contact_ratio=CONTACT_RATIO, stats=stats)
+            if progress is not None:
+                progress(t, t_end)
+            if status != DONE or stop >= tb:
+                break
+        wall = time.perf_counter() - wall
+        t_reached = t
+        name = {DONE: "ok", CONTACT: "contact", MAX_STEPS: "step_limit",
+                STEP_BUFFER_FULL: "ok"}.get(status, "step_size_collapse")
+        stats_list.append(PhaseStats(
+            control=law, method=phase_method, t_start=ta, t_end=t, status=name,
+            accepted_steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]),
+            rhs_evaluations=int(stats[S_NFEV]), jacobian_evaluations=int(stats[S_NJEV]),
+            lu_decompositions=int(stats[S_NLU]),
+            contact_rejections=int(stats[S_CONTACT_REJECTS]), wall_time_s=wall))
+        t_parts.append(t_out[:i_out].copy())
+        y_parts.append(y_out[:i_out].copy())
+        yp_parts.append(yp_out[:i_out].copy())
+        phase_ids.append(np.full(i_out, k, dtype=np.int64))
+        out_params.append(p)
+        if status != DONE:
+            eps = float(np.hypot(*((1 + law.kp) * y[:2] + law.kd * y[2:])) / c)
+            if status == CONTACT:
+                status_name = "contact"
+                message = (f"journal touches the shell at t = {t:.9g} s (eccentricity "
+                           f"ratio {eps:.10f}); results up to that time are kept")
+            elif status == MAX_STEPS:
+                status_name = "step_limit"
+                message = f"step limit {max_steps} reached at t = {t:.9g} s"
+            else:
+                status_name = "step_size_collapse"
+                message = (f"step size collapsed to {h:.3g} s at t = {t:.9g} s "
+                           f"(eccentricity ratio {eps:.6f})")
+            break
+    outputs = [rotor_outputs(tp, yq, yd, pp)
+               for tp, yq, yd, pp in zip(t_parts, y_parts, yp_parts, out_params, strict=True)]
+
+    def cat(idx: int) -> np.ndarray:
+        return np.concatenate([o[idx] for o in outputs])
+
+    t_all = np.concatenate(t_parts)
+    y_all = np.concatenate(y_parts)
+    film = cat(2)
+    return Simulation(
+        case=case, speed=speed, control=control, switch_off_at=switch_off_at, t_end=t_end,
+        t=t_all, journal_position=y_all[:, :2], journal_velocity=y_all[:, 2:],
+        journal_acceleration=np.concatenate(yp_parts)[:, 2:], shell_position=cat(3) + 0.0,
+        shell_velocity=cat(4) + 0.0, relative_position=cat(0), film_force=film,
+        transmitted_force=-film, eccentricity_ratio=cat(5), phase=np.concatenate(phase_ids),
+        status=status_name, message=message, t_reached=t_reached, rtol=rtol, atol=atol,
+        phases=tuple(stats_list))
