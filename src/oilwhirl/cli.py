@@ -11,6 +11,7 @@ import argparse
 import json
 import math
 import sys
+import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
@@ -56,7 +57,36 @@ def _positive_int(text: str) -> int:
     return n
 
 
+def _window(text: str) -> tuple[float, float]:
+    parts = text.split(":")
+    if len(parts) != 2:
+        raise argparse.ArgumentTypeError(f"expected A:B (times in s), got {text!r}")
+    try:
+        a, b = (parse_quantity(x, "time", "window") for x in parts)
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc).split(": ", 1)[-1]) from None
+    if not b > a:
+        raise argparse.ArgumentTypeError(f"window {text!r} is empty: A must be less than B")
+    return a, b
+
+
+def _positive(kind: str, name: str) -> Callable[[str], float]:
+    base = _quantity(kind, name)
+
+    def convert(text: str) -> float:
+        v = base(text)
+        if not v > 0:
+            raise argparse.ArgumentTypeError(f"expected a positive value, got {text!r}")
+        return v
+
+    convert.__name__ = name
+    return convert
+
+
 _SPEED = _quantity("angular_speed", "speed")
+_POSITIVE_TIME = _positive("time", "time")
+_TIME_VALUE = _quantity("time", "time")
+_POSITIVE_NUMBER = _positive("dimensionless", "tolerance")
 _GAIN = _quantity("dimensionless", "kp")
 _TIME = _quantity("time", "kd")
 
@@ -136,6 +166,39 @@ def build_parser() -> argparse.ArgumentParser:
                    help="derivative gains for --law pd (default 1 s)")
     _add_case_options(p, gains=False)
     _add_output_options(p, plot=True)
+
+    p = sub.add_parser("simulate", help="nonlinear transient response (Figs. 5-14)")
+    p.add_argument("--speed", type=_SPEED, required=True, metavar="W",
+                   help="rotor speed: rad/s, or with a unit ('3000 rpm')")
+    p.add_argument("--t-end", type=_POSITIVE_TIME, required=True, metavar="T",
+                   help="end of the run (s, or with a unit)")
+    p.add_argument("--switch-off", type=_TIME_VALUE, metavar="T0",
+                   help="switch the controller off at this time (s)")
+    p.add_argument("--window", type=_window, action="append", metavar="A:B",
+                   help="time window to analyse, repeatable (default: the settled part "
+                   "before switch-off and the last quarter of the run)")
+    p.add_argument("--method", choices=("auto", "dp5", "rodas4"), default="auto",
+                   help="integrator: dp5 (Dormand-Prince 5(4), the paper's), rodas4 "
+                   "(L-stable Rosenbrock), auto = dp5 under control, rodas4 after "
+                   "(default)")
+    p.add_argument("--rtol", type=_POSITIVE_NUMBER, default=1e-7, metavar="R",
+                   help="relative tolerance (default 1e-7)")
+    p.add_argument("--atol", type=_POSITIVE_NUMBER, default=1e-7, metavar="A",
+                   help="absolute tolerance in clearances (c; c*omega for velocities; "
+                   "default 1e-7)")
+    p.add_argument("--samples-per-period", type=_positive_int, default=64, metavar="N",
+                   help="output samples per revolution (default 64)")
+    p.add_argument("--out", metavar="FILE",
+                   help="write the time history: FILE.npz (arrays + metadata JSON inside) "
+                   "or FILE.csv (+ FILE.csv.json)")
+    p.add_argument("--force", action="store_true", help="overwrite --out if it exists")
+    p.add_argument("--detail", type=_TIME_VALUE, action="append", metavar="T",
+                   help="time of a zoomed detail in the --plot figures, repeatable")
+    _add_case_options(p)
+    _add_output_options(p)
+    p.add_argument("--plot", metavar="PREFIX",
+                   help="write PREFIX_orbits.png, PREFIX_z.png, PREFIX_spectra.png, "
+                   "PREFIX_force_y.png, PREFIX_force_z.png")
     return parser
 
 
@@ -342,6 +405,130 @@ def _cmd_gain_sweep(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+class _Progress:
+    """A one-line progress bar on stderr, shown only on a terminal after the first second."""
+
+    def __init__(self, enabled: bool) -> None:
+        self.enabled = enabled
+        self.start = time.perf_counter()
+        self.last = 0.0
+        self.shown = False
+
+    def __call__(self, t: float, t_end: float) -> None:
+        now = time.perf_counter()
+        if not self.enabled or now - self.start < 1.0 or now - self.last < 0.1:
+            return
+        self.last = now
+        frac = min(1.0, t / t_end)
+        bar = "#" * int(30 * frac)
+        sys.stderr.write(f"\r  simulating [{bar:<30}] {100 * frac:5.1f}%  "
+                         f"t = {t:7.3f} / {t_end:g} s")
+        sys.stderr.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        if self.shown:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+def _plot_prefix(prefix: str | None) -> Path | None:
+    if prefix is None:
+        return None
+    p = Path(prefix)
+    if not p.parent.is_dir():
+        raise InputError(f"cannot write {prefix!r}_*.png: directory {str(p.parent)!r} "
+                         "does not exist")
+    return p
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from .analysis import default_windows, spectrum, summarize  # noqa: PLC0415
+    from .results_io import check_output_path, write_simulation  # noqa: PLC0415
+    from .transient import simulate  # noqa: PLC0415
+
+    case = _case(args)
+    out = check_output_path(args.out, force=args.force) if args.out else None
+    prefix = _plot_prefix(args.plot)
+    if args.switch_off is not None and not 0 < args.switch_off < args.t_end:
+        raise InputError(f"--switch-off must lie in (0, --t-end = {args.t_end:g} s), "
+                         f"got {args.switch_off:g} s")
+    for a, b in args.window or []:
+        if a < 0 or b > args.t_end:
+            raise InputError(f"--window {a:g}:{b:g} lies outside the run (0 to "
+                             f"{args.t_end:g} s)")
+    progress = _Progress(sys.stderr.isatty() and not args.json)
+    try:
+        sim = simulate(case, args.speed, t_end=args.t_end, switch_off_at=args.switch_off,
+                       method=args.method, rtol=args.rtol, atol=args.atol,
+                       samples_per_period=args.samples_per_period, progress=progress)
+    finally:
+        progress.close()
+    windows = args.window or default_windows(sim)
+    if not sim.complete:  # keep what was computed: clip the windows to the reached time
+        windows = [(a, min(b, sim.t_reached)) for a, b in windows
+                   if min(b, sim.t_reached) - a > 16 * (2 * math.pi / sim.speed)]
+    summary = summarize(sim, windows) if windows else None
+    summary_dict = summary.as_dict() if summary else {"windows": []}
+    totals = sim.totals()
+    report: dict[str, Any] = {
+        **summary_dict,
+        "status": sim.status, "complete": sim.complete, "message": sim.message,
+        **totals, "wall_time_s": sim.wall_time_s,
+        "speed": sim.speed, "t_end": sim.t_end, "t_reached": sim.t_reached,
+        "switch_off_at": sim.switch_off_at,
+        "control": {"law": sim.control.law, "kp": sim.control.kp, "kd": sim.control.kd},
+        "rotor_frequency_hz": sim.rotor_frequency_hz,
+        "phases": [ph.as_dict() for ph in sim.phases],
+    }
+    written = []
+    if out is not None:
+        written = [str(f) for f in write_simulation(sim, out, summary_dict)]
+        report["out"] = written
+    if prefix is not None and summary is not None:
+        from .plotting import (  # noqa: PLC0415
+            plot_orbits,
+            plot_spectra,
+            plot_time_history,
+            save_figure,
+        )
+
+        details = args.detail or ([sim.switch_off_at] if sim.switch_off_at else []) + [
+            0.95 * sim.t_reached]
+        figs = {
+            "orbits": plot_orbits(sim, windows=windows),
+            "z": plot_time_history(sim, quantity="z", details=details),
+            "spectra": plot_spectra([spectrum(sim, a, b) for a, b in windows]),
+            "force_y": plot_time_history(sim, quantity="force_y", details=details),
+            "force_z": plot_time_history(sim, quantity="force_z", details=details),
+        }
+        for name, fig in figs.items():
+            target = prefix.with_name(f"{prefix.name}_{name}.png")
+            save_figure(fig, target)
+            written.append(str(target))
+        report["figures"] = written[len(report.get("out", [])):]
+    if args.json:
+        _emit_json(report)
+    else:
+        print(f"{case.name}, {sim.speed:g} rad/s, {sim.control.label}"
+              + (f" switched off at {sim.switch_off_at:g} s" if sim.switch_off_at else "")
+              + f", 0-{sim.t_end:g} s: {sim.status} ({sim.message})")
+        print(f"  {totals['steps']} steps, {totals['rejected_steps']} rejected, "
+              f"{totals['rhs_evaluations']} rhs and {totals['jacobian_evaluations']} "
+              f"Jacobian evaluations, {sim.wall_time_s:.3f} s")
+        for w in summary.windows if summary else []:
+            print(f"  window {w.t_start:g}-{w.t_end:g} s: max e/c {w.max_eccentricity_ratio:.5f}"
+                  f", p-p z {w.peak_to_peak_z * 1e6:.3f} um, dominant "
+                  f"{w.dominant_frequency_hz:.3f} Hz ({w.frequency_ratio:.4f} x rotor), "
+                  f"force amplitude y/z {w.force_amplitude_y:.4f}/{w.force_amplitude_z:.4f} N")
+        if summary and summary.force_amplitude_ratio:
+            ry, rz = summary.force_amplitude_ratio
+            print(f"  film-force amplitude ratio last/first window: y {ry:.4f}, z {rz:.4f}")
+        for f in written:
+            print(f"  wrote {f}")
+    return EXIT_OK if sim.complete else EXIT_FAILED
+
+
 _COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "init": _cmd_init,
     "equilibrium": _cmd_equilibrium,
@@ -349,6 +536,7 @@ _COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "stability": _cmd_stability,
     "locus": _cmd_locus,
     "gain-sweep": _cmd_gain_sweep,
+    "simulate": _cmd_simulate,
 }
 
 

@@ -18,10 +18,20 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter
 
+from .analysis import Spectrum
 from .equilibrium import EquilibriumLocus
 from .stability import StabilityAnalysis
+from .transient import Simulation
 
-__all__ = ["plot_eigenvalues", "plot_equilibrium_locus", "plot_max_real_part", "save_figure"]
+__all__ = [
+    "plot_eigenvalues",
+    "plot_equilibrium_locus",
+    "plot_max_real_part",
+    "plot_orbits",
+    "plot_spectra",
+    "plot_time_history",
+    "save_figure",
+]
 
 P = ParamSpec("P")
 R = TypeVar("R")
@@ -206,4 +216,143 @@ def plot_max_real_part(families: Sequence[Sequence[StabilityAnalysis]], *,
         ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _p: f"{v:g}"))
     fig.suptitle("Largest real part of the eigenvalues with shell control (Fig. 16)",
                  fontsize=11)
+    return fig
+
+
+# ----------------------------------------------------------------------------------------
+# Transient response (Figs. 5-14)
+# ----------------------------------------------------------------------------------------
+
+
+def _phase_label(sim: Simulation, k: int) -> str:
+    if sim.switch_off_at is None:
+        return sim.control.label
+    return f"controlled ({sim.control.label})" if k == 0 else "controller switched off"
+
+
+def _speed_tag(sim: Simulation) -> str:
+    tag = f"ω = {sim.speed:g} rad/s"
+    if sim.switch_off_at is not None:
+        tag += f", {sim.control.label} off at {sim.switch_off_at:g} s"
+    return tag
+
+
+@_styled
+def plot_orbits(sim: Simulation, *, windows: Sequence[tuple[float, float]]) -> Figure:
+    """Figs. 5 and 7: orbits of the journal centre, controlled and uncontrolled together.
+
+    ``windows`` are the time windows drawn, first the controlled one.
+    """
+    fig = _figure(5.6, 5.4)
+    ax = fig.subplots()
+    c_um = sim.case.bearing.radial_clearance * 1e6
+    phi = np.linspace(0, 2 * np.pi, 361)
+    ax.plot(c_um * np.cos(phi), c_um * np.sin(phi), color="0.55", ls="--", lw=0.9,
+            label=f"clearance circle (c = {c_um:g} µm)")
+    styles = [("#c0392b", 2.4, "o"), ("#1f4e9c", 0.9, None)]
+    for k, (a, b) in enumerate(windows):
+        m = (sim.t >= a) & (sim.t <= b)
+        q = sim.journal_position[m] * 1e6
+        col, lw, marker = styles[min(k, 1)]
+        label = f"{_phase_label(sim, int(sim.phase[m][0]) if m.any() else k)}, {a:g}-{b:g} s"
+        ax.plot(q[:, 0], q[:, 1], color=col, lw=lw, label=label, zorder=3 - k)
+        if marker and np.ptp(q) < 0.02 * c_um:
+            ax.plot(q[:, 0].mean(), q[:, 1].mean(), marker, color=col, ms=5, zorder=4)
+    ax.plot(0, 0, "+", color="k", ms=10)
+    ax.set_aspect("equal")
+    lim = 1.15 * c_um
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_xlabel("journal centre $y_J$ [µm]")
+    ax.set_ylabel("journal centre $z_J$ [µm]")
+    ax.legend(fontsize=7.5, loc="upper right")
+    ax.set_title(f"Orbits of the journal centre, {_speed_tag(sim)}", fontsize=9.5)
+    return fig
+
+
+def _detail_windows(sim: Simulation, details: Sequence[float], periods: float
+                    ) -> list[tuple[float, float]]:
+    t_rev = 2 * np.pi / sim.speed
+    span = periods * t_rev
+    out = []
+    for t0 in details:
+        a = min(max(t0 - span / 2, 0.0), sim.t_reached - span)
+        out.append((max(a, 0.0), min(a + span, sim.t_reached)))
+    return out
+
+
+@_styled
+def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence[float] = (),
+                      periods: float = 12.0) -> Figure:
+    """Figs. 6, 8, 9 (displacement) and 11-14 (film force): the whole history (a) and
+    zoomed details around the given times (b, c, ...), each ``periods`` revolutions long.
+
+    ``quantity``: "y" or "z" (journal displacement, µm), "force_y" or "force_z" (film
+    force on one journal, N).
+    """
+    if quantity in ("y", "z"):
+        data = sim.journal_position[:, "yz".index(quantity)] * 1e6
+        ylabel = f"journal displacement ${quantity}_J$ [µm]"
+        what = f"{quantity} displacement of the journal centre"
+    else:
+        comp = quantity[-1]
+        data = sim.film_force[:, "yz".index(comp)]
+        ylabel = f"film force $f_{{B{comp}}}$ on one journal [N]"
+        what = f"{comp} component of the hydraulic force"
+    wins = _detail_windows(sim, details, periods)
+    n = 1 + len(wins)
+    fig = _figure(10.5, 2.6 * n + 0.4)
+    axes = np.atleast_1d(fig.subplots(n, 1))
+    ax = axes[0]
+    ax.plot(sim.t, data, color="#1f4e9c", lw=0.5, rasterized=True)
+    if sim.switch_off_at is not None:
+        ax.axvline(sim.switch_off_at, color="#c0392b", ls="--", lw=1,
+                   label=f"controller off at {sim.switch_off_at:g} s")
+        ax.legend(fontsize=8, loc="upper left")
+    for (a, b) in wins:
+        ax.axvspan(a, b, color="#d68910", alpha=0.25, lw=0)
+    ax.set_xlim(sim.t[0], sim.t_end)
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"(a) {what}, {_speed_tag(sim)}", fontsize=9.5)
+    for k, (a, b) in enumerate(wins, start=1):
+        ax = axes[k]
+        m = (sim.t >= a) & (sim.t <= b)
+        ax.plot(sim.t[m], data[m], color="#1f4e9c", lw=1.0)
+        if sim.switch_off_at is not None and a <= sim.switch_off_at <= b:
+            ax.axvline(sim.switch_off_at, color="#c0392b", ls="--", lw=1)
+        ax.set_xlim(a, b)
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"({chr(ord('a') + k)}) detail at {0.5 * (a + b):.4g} s "
+                     f"({periods:g} revolutions)", fontsize=9.5)
+    return fig
+
+
+@_styled
+def plot_spectra(spectra: Sequence[Spectrum], *, max_ratio: float = 3.0) -> Figure:
+    """Fig. 10: amplitude spectra of the z displacement, one panel per window."""
+    fig = _figure(5.2 * len(spectra), 4.0)
+    axes = np.atleast_1d(fig.subplots(1, len(spectra)))
+    for k, (ax, sp) in enumerate(zip(axes, spectra, strict=True)):
+        scale, unit = (1e6, "µm") if sp.unit == "m" else (1.0, sp.unit)
+        fmax = max_ratio * sp.rotor_frequency_hz
+        m = sp.frequency_hz <= fmax
+        ax.plot(sp.frequency_hz[m], sp.amplitude[m] * scale, color="#1f4e9c", lw=1.1)
+        for r in (0.5, 1.0, 2.0):
+            ax.axvline(r * sp.rotor_frequency_hz, color="0.6", ls=":", lw=0.9)
+            ax.text(r * sp.rotor_frequency_hz, 1.0, f" {r:g}×", transform=ax.get_xaxis_transform(),
+                    fontsize=7.5, va="top", color="0.35")
+        peaks = sp.peaks(1)
+        if peaks:
+            f0, a0 = peaks[0]
+            ax.annotate(f"{f0:.2f} Hz\n= {f0 / sp.rotor_frequency_hz:.3f} × rotor",
+                        (f0, a0 * scale), textcoords="offset points", xytext=(12, -18),
+                        fontsize=8, arrowprops={"arrowstyle": "-", "color": "0.4"})
+        ax.set_xlim(0, fmax)
+        ax.set_ylim(bottom=0)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel(f"amplitude of {sp.label} [{unit}]")
+        ax.set_title(f"({chr(ord('a') + k)}) {sp.t_start:g}-{sp.t_end:g} s", fontsize=9.5)
+    fig.suptitle("Frequency spectrum of the journal displacement (Hann window)", fontsize=10)
     return fig

@@ -174,12 +174,10 @@ def _check_positive(name: str, value: float) -> float:
 
 def _output_grid(t_end: float, speed: float, samples_per_period: int,
                  output_dt: float | None) -> np.ndarray:
+    """Uniform grid from 0 to t_end inclusive; the step is nudged so that t_end is on it."""
     dt = output_dt if output_dt is not None else 2 * math.pi / speed / samples_per_period
-    n = math.floor(t_end / dt + 1e-9) + 1
-    t = np.arange(n) * dt
-    if t[-1] < t_end - 1e-12 * t_end:
-        t = np.append(t, t_end)
-    return t
+    n = max(1, round(t_end / dt))
+    return np.linspace(0.0, t_end, n + 1)
 
 
 def simulate(case: Case, speed: float, *, t_end: float, control: Controller | None = None,
@@ -216,7 +214,8 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     samples_per_period : int
         Output samples per revolution on the uniform grid (ignored if ``output_dt``).
     output_dt : float, optional
-        Output sampling interval, s.
+        Output sampling interval, s. Either way the grid is uniform from 0 to ``t_end``
+        inclusive, its step nudged (by less than half a step over the run) to fit.
     chunk : float
         Simulated time integrated per compiled call, s (progress granularity).
     max_steps : int
