@@ -77,7 +77,7 @@ def rotor_gap(y, p):
 
 @njit(cache=True)
 def _acceleration(t, y, p):
-    """(ay, az, byy, byz, bzz, mt_inverse entries...) or NaN ay on contact."""
+    """(ay, az) and the entries (i11, i12, i22) of (m I + 2 kd B)^-1."""
     m, k0, c, w = p[P_MASS], p[P_K0], p[P_C], p[P_OMEGA]
     kp1, kd = 1.0 + p[P_KP], p[P_KD]
     dy, dz = _relative(y, p)
@@ -86,18 +86,22 @@ def _acceleration(t, y, p):
     ry = -2.0 * ay - 2.0 * kp1 * (byy * y[2] + byz * y[3]) + p[P_UNBALANCE] * math.cos(ph)
     rz = (-2.0 * az - 2.0 * kp1 * (byz * y[2] + bzz * y[3]) + p[P_UNBALANCE] * math.sin(ph)
           - p[P_WEIGHT])
+    if kd == 0.0:
+        inv_m = 1.0 / m
+        return ry * inv_m, rz * inv_m, inv_m, 0.0, inv_m
     m11 = m + 2.0 * kd * byy
     m12 = 2.0 * kd * byz
     m22 = m + 2.0 * kd * bzz
-    det = m11 * m22 - m12 * m12
-    i11, i12, i22 = m22 / det, -m12 / det, m11 / det
+    inv_det = 1.0 / (m11 * m22 - m12 * m12)
+    i11, i12, i22 = m22 * inv_det, -m12 * inv_det, m11 * inv_det
     return i11 * ry + i12 * rz, i12 * ry + i22 * rz, i11, i12, i22
 
 
 @njit(cache=True)
 def rotor_rhs(t, y, p, out):
     """dy/dt into ``out``; returns 1 (and leaves ``out``) if the journal touches the shell."""
-    if rotor_gap(y, p) >= 1.0:
+    dy, dz = _relative(y, p)
+    if dy * dy + dz * dz >= p[P_C] * p[P_C]:
         return 1
     acc_y, acc_z, _i11, _i12, _i22 = _acceleration(t, y, p)
     out[0] = y[2]

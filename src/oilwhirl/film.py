@@ -55,7 +55,8 @@ def _frame(dy: float, dz: float, c: float) -> tuple[float, float, float, float]:
     """(eps, e, n_y, n_z); an arbitrary direction when the journal is exactly centred."""
     e = math.sqrt(dy * dy + dz * dz)  # not hypot: |d| < c, no overflow, and 3x faster
     if e > _TINY:
-        return e / c, e, dy / e, dz / e
+        inv = 1.0 / e
+        return e / c, e, dy * inv, dz * inv
     return 0.0, 0.0, 1.0, 0.0
 
 
@@ -64,15 +65,17 @@ def shell_force_split(dy, dz, omega, k0, c):
     """A(d) and B(d) of ``f_shell = A + B u``: (ay, az, byy, byz, bzz); B is symmetric."""
     eps, _e, ny, nz = _frame(dy, dz, c)
     ty, tz = -nz, ny
-    s = 1.0 - eps * eps
-    s15 = s * math.sqrt(s)  # s**1.5 without a pow() call: this is the hot loop
-    alpha = eps * eps / (s * s)
-    beta = -_PI * eps / (4.0 * s15)
+    e2 = eps * eps
+    s = 1.0 - e2
+    inv_s = 1.0 / s
+    inv_s15 = inv_s / math.sqrt(s)  # s**-1.5 without pow(): this is the hot loop
+    alpha = e2 * inv_s * inv_s
+    beta = -0.25 * _PI * eps * inv_s15
     ay = k0 * omega * (alpha * ny + beta * ty)
     az = k0 * omega * (alpha * nz + beta * tz)
-    a = _PI * (1.0 + 2.0 * eps * eps) / (2.0 * s15 * s)
-    b = -2.0 * eps / (s * s)
-    cc = _PI / (2.0 * s15)
+    a = 0.5 * _PI * (1.0 + 2.0 * e2) * inv_s15 * inv_s
+    b = -2.0 * eps * inv_s * inv_s
+    cc = 0.5 * _PI * inv_s15
     g = k0 / c
     byy = g * (a * ny * ny + 2.0 * b * ny * ty + cc * ty * ty)
     byz = g * (a * ny * nz + b * (ny * tz + ty * nz) + cc * ty * tz)

@@ -195,7 +195,7 @@ def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_out,
     y_new = np.empty(n)
     err = np.empty(n)
     y = y.copy()
-    if _f(kind, t, y, p, k1) != 0:
+    if _gap(kind, y, p) >= contact_ratio or _f(kind, t, y, p, k1) != 0:
         return CONTACT, t, y, h, i_out, i_step
     stats[S_NFEV] += 1
     while i_out < t_out.size and t_out[i_out] <= t:
@@ -355,7 +355,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_o
     y_new = np.empty(n)
     f_new = np.empty(n)
     y = y.copy()
-    if _f(kind, t, y, p, f0) != 0:
+    if _gap(kind, y, p) >= contact_ratio or _f(kind, t, y, p, f0) != 0:
         return CONTACT, t, y, h, i_out, i_step
     stats[S_NFEV] += 1
     while i_out < t_out.size and t_out[i_out] <= t:

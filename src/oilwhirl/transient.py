@@ -262,8 +262,6 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         phases_spec.append((switch_off_at, t_end, Controller.none()))
     atol_vec = np.array([atol * c, atol * c, atol * c * speed, atol * c * speed])
 
-    ys = np.empty((t_grid.size, 4))
-    yps = np.empty((t_grid.size, 4))
     t_parts: list[np.ndarray] = []
     y_parts: list[np.ndarray] = []
     yp_parts: list[np.ndarray] = []
@@ -277,8 +275,8 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         last_phase = k == len(phases_spec) - 1
         mask = (t_grid >= ta) & ((t_grid <= tb) if last_phase else (t_grid < tb))
         t_out = np.ascontiguousarray(t_grid[mask])
-        y_out = ys[: t_out.size]
-        yp_out = yps[: t_out.size]
+        y_out = np.empty((t_out.size, 4))
+        yp_out = np.empty((t_out.size, 4))
         p = rotor_parameters(case, speed, law)
         phase_method = method if method != "auto" else ("rodas4" if law.law == "none"
                                                          else "dp5")
@@ -309,9 +307,9 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
             rhs_evaluations=int(stats[S_NFEV]), jacobian_evaluations=int(stats[S_NJEV]),
             lu_decompositions=int(stats[S_NLU]),
             contact_rejections=int(stats[S_CONTACT_REJECTS]), wall_time_s=wall))
-        t_parts.append(t_out[:i_out].copy())
-        y_parts.append(y_out[:i_out].copy())
-        yp_parts.append(yp_out[:i_out].copy())
+        t_parts.append(t_out[:i_out])
+        y_parts.append(y_out[:i_out])
+        yp_parts.append(yp_out[:i_out])
         phase_ids.append(np.full(i_out, k, dtype=np.int64))
         out_params.append(p)
         if status != DONE:

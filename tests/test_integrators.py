@@ -1,0 +1,196 @@
+"""The compiled integrators on their own: order, closed forms, stiffness, scipy, contact."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import scipy.linalg
+from numpy.testing import assert_allclose
+from scipy.integrate import solve_ivp
+
+from oilwhirl import Controller, film_force, find_equilibrium, paper_case
+from oilwhirl.dynamics import LINEAR, ROTOR, linear_parameters, rotor_parameters
+from oilwhirl.integrators import (
+    CONTACT,
+    DONE,
+    N_STATS,
+    S_ACCEPTED,
+    S_NFEV,
+    S_NJEV,
+    S_CONTACT_REJECTS,
+    S_REJECTED,
+    integrate_chunk,
+)
+
+METHODS = ["dp5", "rodas4"]
+
+
+def run(kind, method, p, y0, t_end, *, rtol=1e-8, atol=1e-10, t_out=None, h0=0.0,
+        hmax=math.inf, max_steps=10**7):  # type: ignore[no-untyped-def]
+    n = len(y0)
+    t_out = np.array([t_end]) if t_out is None else np.asarray(t_out, dtype=float)
+    y_out = np.zeros((t_out.size, n))
+    yp_out = np.zeros((t_out.size, n))
+    stats = np.zeros(N_STATS, dtype=np.int64)
+    status, t, y, _h, i_out, _ = integrate_chunk(
+        kind, method, p, 0.0, np.asarray(y0, float), t_end, h0=h0, hmax=hmax, rtol=rtol,
+        atol=np.full(n, atol), t_out=t_out, y_out=y_out, yp_out=yp_out, i_out=0,
+        step_t=np.zeros(0), step_y=np.zeros((0, n)), i_step=0, max_steps=max_steps,
+        contact_ratio=1 - 1e-9, stats=stats)
+    return status, t, y, y_out[:i_out], yp_out[:i_out], stats
+
+
+# y' = A y + b cos(W t): a damped oscillator driven off resonance.
+A_OSC = np.array([[0.0, 1.0], [-400.0, -2.0]])
+B_OSC = np.array([0.0, 50.0])
+W_OSC = 13.0
+Y0_OSC = np.array([1.0, 0.0])
+
+
+def closed_form(a, b, w, y0, t):  # type: ignore[no-untyped-def]
+    """exp of the augmented autonomous system (y, cos W t, sin W t): exact solution."""
+    n = a.shape[0]
+    big = np.zeros((n + 2, n + 2))
+    big[:n, :n] = a
+    big[:n, n] = b
+    big[n, n + 1] = -w
+    big[n + 1, n] = w
+    z0 = np.r_[y0, 1.0, 0.0]
+    zs = np.array([scipy.linalg.expm(big * ti) @ z0 for ti in np.atleast_1d(t)])
+    ys = zs[:, :n]
+    dys = ys @ a.T + np.outer(zs[:, n], b)
+    return ys, dys
+
+
+@pytest.mark.parametrize(("method", "order"), [("dp5", 5), ("rodas4", 4)])
+def test_observed_order_of_convergence(method, order) -> None:  # type: ignore[no-untyped-def]
+    """Fixed steps h = T/N (tolerance made irrelevant): the error falls as h^order."""
+    p = linear_parameters(A_OSC, B_OSC, W_OSC)
+    t_end = 1.0
+    exact = closed_form(A_OSC, B_OSC, W_OSC, Y0_OSC, t_end)[0][0]
+    hs, errs = [], []
+    for n in (100, 200, 400, 800):
+        h = t_end / n
+        status, _t, y, _yo, _yp, stats = run(LINEAR, method, p, Y0_OSC, t_end, rtol=1e3,
+                                            atol=1e3, h0=h, hmax=h)
+        assert status == DONE
+        assert stats[S_ACCEPTED] in (n, n + 1)
+        hs.append(h)
+        errs.append(np.abs(y - exact).max())
+    slope = np.polyfit(np.log(hs), np.log(errs), 1)[0]
+    assert slope == pytest.approx(order, abs=0.25)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_linear_closed_form_and_dense_output(method) -> None:  # type: ignore[no-untyped-def]
+    """Adaptive run at rtol 1e-10 against the matrix exponential, at 500 output times
+    (dense output) and their derivatives."""
+    p = linear_parameters(A_OSC, B_OSC, W_OSC)
+    t_out = np.linspace(0.0, 2.0, 501)
+    status, _t, y, yo, ypo, stats = run(LINEAR, method, p, Y0_OSC, 2.0, rtol=1e-10,
+                                        atol=1e-12, t_out=t_out)
+    assert status == DONE
+    ys, dys = closed_form(A_OSC, B_OSC, W_OSC, Y0_OSC, t_out)
+    scale = np.abs(ys).max()
+    assert np.abs(y - ys[-1]).max() < 1e-8 * scale
+    assert np.abs(yo - ys).max() < 1e-7 * scale   # dense output between steps
+    assert np.abs(ypo - dys).max() < 1e-5 * np.abs(dys).max()
+    assert stats[S_NFEV] > 0
+    assert (stats[S_NJEV] > 0) == (method == "rodas4")
+
+
+def test_stiff_linear_system_favours_rodas4() -> None:
+    """A decay of -1e6 1/s next to the oscillator: L-stable Rodas4 steps over it, DP5 is
+    held to |h lambda| < 3.3 (Hairer & Wanner II, Section IV.2)."""
+    a = np.zeros((3, 3))
+    a[:2, :2] = A_OSC
+    a[2, 2] = -1e6
+    a[2, 0] = 1e3
+    p = linear_parameters(a, np.r_[B_OSC, 0.0], W_OSC)
+    y0 = np.array([1.0, 0.0, 0.5])
+    exact = closed_form(a, np.r_[B_OSC, 0.0], W_OSC, y0, 1.0)[0][0]
+    res = {m: run(LINEAR, m, p, y0, 1.0, rtol=1e-6, atol=1e-8) for m in METHODS}
+    for _status, _t, y, *_rest in res.values():
+        assert np.abs(y - exact).max() < 1e-4
+    assert res["rodas4"][5][S_ACCEPTED] < 1000
+    assert res["dp5"][5][S_ACCEPTED] > 3.3e5 * 0.9 / 3.3
+
+
+def _literal_rotor_rhs(case, w, kp, kd):  # type: ignore[no-untyped-def]
+    """Eq. (2) with eqs. (7)-(12), written independently: film force from
+    oilwhirl.film_force at (d, u), the acceleration solved from its affine dependence."""
+    m = case.rotor.mass
+    me = m * case.rotor.unbalance_eccentricity * w * w
+
+    def rhs(t, y):  # type: ignore[no-untyped-def]
+        q, v = y[:2], y[2:]
+        d = (1 + kp) * q + kd * v
+        ext = np.array([me * math.cos(w * t), me * math.sin(w * t) - m * case.gravity])
+        f0 = film_force(case.bearing, w, d, (1 + kp) * v).on_journal
+        # F(u + kd a) = F(u) + kd dF/du a, dF/du = -B from two probes of the affine force.
+        bcols = [film_force(case.bearing, w, d, (1 + kp) * v + e).on_journal - f0
+                 for e in np.eye(2)]
+        dfdu = np.column_stack(bcols)
+        a = np.linalg.solve(m * np.eye(2) - 2 * kd * dfdu, 2 * f0 + ext)
+        return np.r_[v, a]
+
+    return rhs
+
+
+@pytest.mark.parametrize(("law", "scipy_method"), [
+    (Controller.none(), "DOP853"), (Controller.pd(5.0, 1.0), "Radau")])
+@pytest.mark.parametrize("method", METHODS)
+def test_rotor_against_scipy(method, law, scipy_method) -> None:  # type: ignore[no-untyped-def]
+    """The paper's rotor at 733 rad/s, 0.04 s from a displaced start: oilwhirl's kernels at
+    rtol 1e-10 against scipy (DOP853 / Radau, rtol 1e-12) on an independent right-hand side."""
+    case = paper_case()
+    w = 733.0
+    c = case.bearing.radial_clearance
+    offset = np.array([0.2 * c, 0.1 * c]) / (1 + law.kp)  # the film sees (1 + kp) q
+    q0 = find_equilibrium(case.with_control(law), w).journal_position + offset
+    y0 = np.r_[q0, 0.0, 0.0]
+    t_out = np.linspace(0, 0.04, 41)
+    p = rotor_parameters(case, w, law)
+    status, _t, _y, yo, _yp, _stats = run(ROTOR, method, p, y0, 0.04, rtol=1e-10,
+                                          atol=1e-10 * c, t_out=t_out)
+    assert status == DONE
+    ref = solve_ivp(_literal_rotor_rhs(case, w, law.kp, law.kd), (0, 0.04), y0,
+                    method=scipy_method, rtol=1e-12, atol=1e-14 * c, t_eval=t_out)
+    assert ref.success
+    assert_allclose(yo[:, :2], ref.y[:2].T, rtol=0, atol=1e-6 * c)
+
+
+def test_contact_stops_with_a_status_and_no_nan() -> None:
+    """A start on (or beyond) the shell stops at once with a contact status."""
+    case = paper_case()
+    c = case.bearing.radial_clearance
+    p = rotor_parameters(case, 733.0, Controller.none())
+    for start in (1.0, 1.0 - 1e-10, 1.2):
+        y0 = np.array([start * c, 0.0, 0.0, 0.0])
+        for method in METHODS:
+            status, t, y, _yo, _yp, _stats = run(ROTOR, method, p, y0, 0.01)
+            assert status == CONTACT
+            assert t == 0.0
+            assert np.all(np.isfinite(y))
+
+
+def test_trial_stages_on_the_shell_are_rejected_not_nan() -> None:
+    """Driven at the shell at 10 m/s from eps = 0.99999, trial stages land beyond the shell:
+    they are rejected and retried smaller; whatever the end, nothing is NaN."""
+    case = paper_case()
+    c = case.bearing.radial_clearance
+    p = rotor_parameters(case, 733.0, Controller.none())
+    y0 = np.array([0.99999 * c, 0.0, 10.0, 0.0])
+    for method in METHODS:
+        status, t, y, yo, _yp, stats = run(ROTOR, method, p, y0, 1e-3, max_steps=20_000,
+                                           h0=1e-5, t_out=np.linspace(0, 1e-3, 11))
+        assert status in (DONE, CONTACT, 3)
+        assert np.all(np.isfinite(y))
+        assert np.all(np.isfinite(yo))
+        assert np.hypot(*y[:2]) < c
+        assert 0 < t <= 1e-3
+        assert stats[S_REJECTED] > 0
+        if method == "dp5":  # the explicit stages overshoot; Rodas4's implicit ones do not
+            assert stats[S_CONTACT_REJECTS] > 0

@@ -1,0 +1,234 @@
+"""Transient response: the paper's Section 5 observations (Figs. 5-14) and the run API."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from oilwhirl import Controller, InputError, find_equilibrium, paper_case
+from oilwhirl.analysis import amplitude_spectrum, default_windows, summarize
+from oilwhirl.cli import main
+from oilwhirl.transient import simulate
+
+PD = Controller.pd(5.0, 1.0)
+
+
+@pytest.fixture(scope="module")
+def run_314():  # type: ignore[no-untyped-def]
+    return simulate(paper_case(), 314.0, t_end=40.0, control=PD, switch_off_at=10.0)
+
+
+@pytest.fixture(scope="module")
+def run_733():  # type: ignore[no-untyped-def]
+    return simulate(paper_case(), 733.0, t_end=40.0, control=PD, switch_off_at=10.0)
+
+
+def test_314_forced_vibration_small_change(run_314) -> None:  # type: ignore[no-untyped-def]
+    """Paper, Figs. 5, 6, 11, 12: at 314 rad/s the controlled orbit is a point, after
+    switch-off the rotor keeps a forced vibration at the rotor frequency and the change of
+    the film forces is negligible. oilwhirl: controlled orbit 0.005 um peak to peak,
+    uncontrolled 1.6 um, frequency ratio 1.000 in both, force amplitudes +0.6 % (y)
+    and +1.3 % (z)."""
+    s = summarize(run_314)
+    before, after = s.windows
+    c = paper_case().bearing.radial_clearance
+    assert run_314.complete
+    assert before.peak_to_peak_z < 1e-3 * c
+    assert after.peak_to_peak_z > 100 * before.peak_to_peak_z
+    assert after.max_eccentricity_ratio < 0.2
+    assert before.frequency_ratio == pytest.approx(1.0, abs=2e-3)
+    assert after.frequency_ratio == pytest.approx(1.0, abs=2e-3)
+    ry, rz = s.force_amplitude_ratio
+    assert ry == pytest.approx(1.0, abs=0.03)
+    assert rz == pytest.approx(1.0, abs=0.03)
+
+
+def test_733_self_excited_period_doubling(run_733) -> None:  # type: ignore[no-untyped-def]
+    """Paper, Figs. 7-10, 13, 14: at 733 rad/s the amplitude grows after switch-off until
+    the orbit fills the bearing gap, with twice the period of rotation (dominant frequency
+    omega/(4 pi)), and the film-force amplitudes rise ("by about 70 %"). oilwhirl: max
+    e/c 0.9936, frequency ratio 0.5000, force amplitudes +45 % (y) and +37 % (z) over
+    the last quarter of the run (the paper reads its figures; see the report)."""
+    s = summarize(run_733)
+    before, after = s.windows
+    assert run_733.complete
+    assert before.max_eccentricity_ratio < 0.15
+    assert after.max_eccentricity_ratio > 0.99
+    assert before.frequency_ratio == pytest.approx(1.0, abs=2e-3)
+    assert after.frequency_ratio == pytest.approx(0.5, abs=2e-3)
+    ry, rz = s.force_amplitude_ratio
+    assert 1.2 < ry < 2.0
+    assert 1.2 < rz < 2.0
+
+
+def test_controlled_forces_balance_the_unbalance(run_733) -> None:  # type: ignore[no-untyped-def]
+    """Under PD control the journal hardly moves, so the film force on each journal is
+    minus half of weight plus unbalance force: amplitude m e w^2 / 2 = 3.457 N."""
+    r = paper_case().rotor
+    s = summarize(run_733).windows[0]
+    expected = r.mass * r.unbalance_eccentricity * 733.0**2 / 2
+    assert s.force_amplitude_y == pytest.approx(expected, rel=1e-3)
+    assert s.force_amplitude_z == pytest.approx(expected, rel=1e-3)
+
+
+def test_switch_off_jump_is_explicit() -> None:
+    """At switch-off the journal state is continuous (a Taylor step from the last sample
+    before lands on the first sample after); the shells jump from -kp q - kd v to 0."""
+    sim = simulate(paper_case(), 733.0, t_end=2.5, control=PD, switch_off_at=2.0,
+                   output_dt=1e-4, rtol=1e-10, atol=1e-10)
+    i = int(np.argmin(np.abs(sim.t - 2.0)))
+    assert sim.t[i] == pytest.approx(2.0, abs=1e-12)
+    assert sim.phase[i - 1] == 0
+    assert sim.phase[i] == 1
+    q, v, a = sim.journal_position, sim.journal_velocity, sim.journal_acceleration
+    dt = sim.t[i] - sim.t[i - 1]
+    taylor = q[i - 1] + v[i - 1] * dt + 0.5 * a[i - 1] * dt**2
+    assert np.abs(q[i] - taylor).max() < 1e-3 * np.abs(v[i - 1]).max() * dt
+    assert_allclose(sim.shell_position[i - 1], -5 * q[i - 1] - 1.0 * v[i - 1], rtol=1e-12)
+    assert np.abs(sim.shell_position[i - 1]).max() > 1e-7
+    assert np.all(sim.shell_position[i:] == 0.0)
+    assert_allclose(sim.relative_position[i:], q[i:], rtol=0, atol=0)
+
+
+def test_methods_agree_on_the_paper_case() -> None:
+    """dp5 alone and auto (dp5 then rodas4) give the same run at 314 rad/s to 12 s."""
+    runs = [simulate(paper_case(), 314.0, t_end=12.0, control=PD, switch_off_at=10.0,
+                     method=m, rtol=1e-9, atol=1e-9) for m in ("dp5", "rodas4", "auto")]
+    c = paper_case().bearing.radial_clearance
+    for other in runs[1:]:
+        assert_allclose(other.journal_position, runs[0].journal_position, rtol=0,
+                        atol=1e-5 * c)
+        assert_allclose(other.film_force, runs[0].film_force, rtol=0, atol=1e-3)
+    assert [ph.method for ph in runs[2].phases] == ["dp5", "rodas4"]
+
+
+def test_default_initial_state_is_the_equilibrium_at_rest() -> None:
+    sim = simulate(paper_case(), 500.0, t_end=0.05, control=PD)
+    eq = find_equilibrium(paper_case().with_control(PD), 500.0)
+    assert_allclose(sim.journal_position[0], eq.journal_position, rtol=1e-14)
+    assert_allclose(sim.journal_velocity[0], 0.0, atol=0)
+
+
+def test_balanced_rotor_stays_at_equilibrium() -> None:
+    """No unbalance, below the threshold: the equilibrium is a solution of eq. (2)."""
+    from dataclasses import replace
+
+    case = paper_case()
+    case = replace(case, rotor=replace(case.rotor, unbalance_eccentricity=0.0))
+    sim = simulate(case, 600.0, t_end=0.2, method="rodas4", rtol=1e-10, atol=1e-12)
+    eq = find_equilibrium(case, 600.0)
+    assert np.abs(sim.journal_position - eq.journal_position).max() < 1e-9 * 40.5e-6
+
+
+def test_hann_spectrum_amplitude_and_frequency() -> None:
+    """A sinusoid of amplitude A at a non-bin frequency: peak A within the Hann
+    scalloping loss (<= 15 %, Harris 1978) and frequency refined to 1e-3 of a bin."""
+    t = np.arange(8192) / 2000.0
+    f0 = 58.3333
+    freq, amp = amplitude_spectrum(t, 3.0 * np.sin(2 * np.pi * f0 * t) + 0.5)
+    assert 3.0 * 0.85 <= amp.max() <= 3.0 * 1.0001
+    from oilwhirl.analysis import Spectrum
+
+    sp = Spectrum(frequency_hz=freq, amplitude=amp, t_start=0, t_end=1, quantity="z",
+                  unit="m", rotor_frequency_hz=116.67, label="x")
+    assert sp.peaks(1)[0][0] == pytest.approx(f0, abs=1e-3 * (freq[1] - freq[0]) * 50)
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"t_end": 0.0}, "t_end"), ({"t_end": float("nan")}, "t_end"),
+    ({"t_end": 1.0, "rtol": 0.0}, "rtol"), ({"t_end": 1.0, "atol": -1.0}, "atol"),
+    ({"t_end": 1.0, "switch_off_at": 1.0}, "switch-off"),
+    ({"t_end": 1.0, "switch_off_at": 0.0}, "switch-off"),
+    ({"t_end": 1.0, "method": "rk4"}, "method"),
+    ({"t_end": 1.0, "initial": [0, 0, float("nan"), 0]}, "initial"),
+])
+def test_bad_simulation_input(kwargs, message) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(InputError, match=message):
+        simulate(paper_case(), 300.0, control=PD, **kwargs)
+    with pytest.raises(InputError, match="speed"):
+        simulate(paper_case(), -3.0, t_end=1.0)
+
+
+def _cli(capsys, *argv: str):  # type: ignore[no-untyped-def]
+    try:
+        code = main(list(argv))
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_cli_simulate_json_and_files(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    out = tmp_path / "run.npz"
+    code, text, err = _cli(capsys, "simulate", "--speed", "733", "--t-end", "3",
+                           "--switch-off", "1.5", "--control", "pd", "--kp", "5", "--kd",
+                           "1 s", "--json", "--out", str(out), "--plot", str(tmp_path / "f"))
+    assert code == 0, err
+    assert err == ""  # no progress bar with --json or off a terminal
+    d = json.loads(text)
+    for key in ("windows", "status", "steps", "rejected_steps", "rhs_evaluations",
+                "wall_time_s"):
+        assert key in d
+    for w in d["windows"]:
+        for key in ("t_start", "t_end", "max_eccentricity_ratio", "max_journal_displacement",
+                    "peak_to_peak_z", "dominant_frequency_hz", "frequency_ratio",
+                    "force_amplitude_y", "force_amplitude_z", "max_shell_displacement"):
+            assert key in w
+    data = np.load(out)
+    meta = json.loads(str(data["metadata"]))
+    assert meta["complete"] is True
+    assert meta["columns"]["journal_z"] == "m"
+    assert data["t"].size == data["journal_z"].size
+    for name in ("orbits", "z", "spectra", "force_y", "force_z"):
+        assert (tmp_path / f"f_{name}.png").stat().st_size > 10_000
+    # refuses to overwrite without --force
+    code, _, err = _cli(capsys, "simulate", "--speed", "733", "--t-end", "1", "--out",
+                        str(out))
+    assert code == 2
+    assert "--force" in err
+
+
+def test_cli_simulate_csv_with_sidecar(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    out = tmp_path / "run.csv"
+    code, _text, err = _cli(capsys, "simulate", "--speed", "400", "--t-end", "0.5",
+                            "--out", str(out))
+    assert code == 0, err
+    meta = json.loads((tmp_path / "run.csv.json").read_text())
+    header = out.read_text().splitlines()[0]
+    assert header.startswith("t [s],journal_y [m]")
+    assert meta["status"] == "ok"
+
+
+BAD_SIM = [
+    (["simulate", "--speed", "733", "--t-end", "0"], "positive"),
+    (["simulate", "--speed", "733", "--t-end", "-1"], "positive"),
+    (["simulate", "--speed", "733", "--t-end", "nan"], "not finite"),
+    (["simulate", "--speed", "733", "--t-end", "10", "--switch-off", "12",
+      "--control", "pd", "--kp", "5", "--kd", "1"], "--switch-off must lie"),
+    (["simulate", "--speed", "733", "--t-end", "10", "--rtol", "0"], "positive"),
+    (["simulate", "--speed", "733", "--t-end", "10", "--window", "5:2"], "empty"),
+    (["simulate", "--speed", "733", "--t-end", "10", "--window", "5:20"], "outside"),
+    (["simulate", "--speed", "733", "--t-end", "10", "--out", "/nope/run.npz"],
+     "does not exist"),
+    (["simulate", "--speed", "733", "--t-end", "10", "--out", "run.txt"], "ending in"),
+    (["simulate", "--speed", "733", "--t-end", "10", "--switch-off", "5"],
+     "needs a controller"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), BAD_SIM, ids=[" ".join(a) for a, _ in BAD_SIM])
+def test_cli_simulate_bad_input(capsys, argv, message) -> None:  # type: ignore[no-untyped-def]
+    code, out, err = _cli(capsys, *argv)
+    assert code == 2
+    assert message in err
+    assert len(err.strip().splitlines()) == 1
+    assert out == ""
+
+
+def test_default_windows(run_733) -> None:  # type: ignore[no-untyped-def]
+    assert default_windows(run_733) == [(5.0, 10.0), (32.5, 40.0)]
+    assert math.isclose(run_733.t[-1], 40.0)
