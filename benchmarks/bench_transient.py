@@ -8,14 +8,13 @@ Case: the paper's rotor, 733 rad/s, PD kp = 5, kd = 1 s until 10 s, then off, to
 3. Tolerance study: the late-orbit (35-40 s) maximum eccentricity ratio and 1 - eps
    against a 1e-10 reference; the loosest tolerance that keeps 4 significant digits when
    halved is reported.
-4. Against scipy.integrate.solve_ivp(method="RK45") with a plain Python right-hand side
+4. Against scipy.integrate.solve_ivp(method="RK45") with a plain numpy right-hand side
    at the same tolerance over the first 11 s, side by side in this run (the baseline is
    slow: it takes minutes). ``--quick`` skips it.
 """
 
 from __future__ import annotations
 
-import math
 import os
 import statistics
 import subprocess
@@ -24,6 +23,7 @@ import tempfile
 import time
 
 import numpy as np
+from scipy.integrate import solve_ivp
 
 from oilwhirl import Controller, paper_case
 from oilwhirl.transient import simulate
@@ -55,38 +55,43 @@ def late_max_eps(sim) -> float:  # type: ignore[no-untyped-def]
     return float(sim.eccentricity_ratio[sim.t >= 35.0].max())
 
 
-def python_rhs():  # type: ignore[no-untyped-def]
-    """Eq. (2) with eqs. (7)-(12) in plain Python floats, the PD law until 10 s."""
+def numpy_rhs():  # type: ignore[no-untyped-def]
+    """Eq. (2) with eqs. (7)-(12) as a user would first write it with numpy: the baseline.
+
+    The PD law acts until 10 s; the acceleration under it comes from the film force being
+    affine in the relative velocity (PHYSICS.md).
+    """
     b, r = CASE.bearing, CASE.rotor
     m, c, g = r.mass, b.radial_clearance, CASE.gravity
     k0 = b.film_coefficient
     me = m * r.unbalance_eccentricity * W * W
 
-    def film(dy, dz, uy, uz):  # force on the journal, eqs. (7)-(9) with the sign flipped
-        e = math.hypot(dy, dz)
-        eps, gam = e / c, math.atan2(dz, dy)
-        ed = (dy * uy + dz * uz) / (e * c)
-        gd = (dy * uz - dz * uy) / (e * e)
-        s = 1 - eps * eps
-        fr = k0 * ((W - 2 * gd) * eps**2 / s**2 + math.pi * (1 + 2 * eps**2) * ed / (2 * s**2.5))
-        ft = -k0 * ((W - 2 * gd) * math.pi * eps / (4 * s**1.5) + 2 * eps * ed / s**2)
-        cg, sg = math.cos(gam), math.sin(gam)
-        return -(fr * cg - ft * sg), -(fr * sg + ft * cg)
+    def film_on_journal(d, u):  # type: ignore[no-untyped-def]
+        e = np.linalg.norm(d)
+        eps = e / c
+        gam = np.arctan2(d[1], d[0])
+        eps_dot = np.dot(d, u) / (e * c)
+        gam_dot = (d[0] * u[1] - d[1] * u[0]) / e**2
+        s = 1.0 - eps**2
+        fr = k0 * ((W - 2 * gam_dot) * eps**2 / s**2
+                   + np.pi * (1 + 2 * eps**2) * eps_dot / (2 * s**2.5))
+        ft = -k0 * ((W - 2 * gam_dot) * np.pi * eps / (4 * s**1.5) + 2 * eps * eps_dot / s**2)
+        rot = np.array([[np.cos(gam), -np.sin(gam)], [np.sin(gam), np.cos(gam)]])
+        return -(rot @ np.array([fr, ft]))
 
     def rhs(t, y):  # type: ignore[no-untyped-def]
         kp, kd = (5.0, 1.0) if t < 10.0 else (0.0, 0.0)
-        dy, dz = (1 + kp) * y[0] + kd * y[2], (1 + kp) * y[1] + kd * y[3]
-        uy, uz = (1 + kp) * y[2], (1 + kp) * y[3]
-        f0 = film(dy, dz, uy, uz)
-        ey, ez = me * math.cos(W * t), me * math.sin(W * t) - m * g
+        q, v = y[:2], y[2:]
+        d = (1 + kp) * q + kd * v
+        u = (1 + kp) * v
+        f_ext = np.array([me * np.cos(W * t), me * np.sin(W * t) - m * g])
+        f0 = film_on_journal(d, u)
         if kd == 0.0:
-            return np.array([y[2], y[3], (2 * f0[0] + ey) / m, (2 * f0[1] + ez) / m])
-        fy = film(dy, dz, uy + 1.0, uz)
-        fz = film(dy, dz, uy, uz + 1.0)
-        mat = np.array([[m - 2 * kd * (fy[0] - f0[0]), -2 * kd * (fz[0] - f0[0])],
-                        [-2 * kd * (fy[1] - f0[1]), m - 2 * kd * (fz[1] - f0[1])]])
-        a = np.linalg.solve(mat, [2 * f0[0] + ey, 2 * f0[1] + ez])
-        return np.array([y[2], y[3], a[0], a[1]])
+            a = (2 * f0 + f_ext) / m
+        else:
+            dfdu = np.column_stack([film_on_journal(d, u + e) - f0 for e in np.eye(2)])
+            a = np.linalg.solve(m * np.eye(2) - 2 * kd * dfdu, 2 * f0 + f_ext)
+        return np.concatenate([v, a])
 
     return rhs
 
@@ -133,29 +138,28 @@ def main() -> None:
 
     if quick:
         return
-    from scipy.integrate import solve_ivp
-
     tol = 1e-7
     atol = np.array([tol * C, tol * C, tol * C * W, tol * C * W])
-    t = time.perf_counter()
-    ours = run(t_end=11.0, tol=tol, method="dp5")
-    t_ours = time.perf_counter() - t
-    ours_times = []
-    for _ in range(3):
+    timings = {}
+    for method in ("auto", "dp5"):
+        ts = []
+        for _ in range(3):
+            t = time.perf_counter()
+            ours = run(t_end=11.0, tol=tol, method=method)
+            ts.append(time.perf_counter() - t)
+        timings[method] = (statistics.median(ts), ours)
+    y0 = np.r_[timings["auto"][1].journal_position[0], 0.0, 0.0]
+    with np.errstate(all="ignore"):  # trial stages past the shell give NaN: RK45 rejects them
         t = time.perf_counter()
-        run(t_end=11.0, tol=tol, method="dp5")
-        ours_times.append(time.perf_counter() - t)
-    t_ours = statistics.median(ours_times)
-    y0 = np.r_[ours.journal_position[0], 0.0, 0.0]
-    t = time.perf_counter()
-    ref_ivp = solve_ivp(python_rhs(), (0.0, 11.0), y0, method="RK45", rtol=tol, atol=atol)
-    t_ivp = time.perf_counter() - t
-    print(f"4. first 11 s (switch-off at 10 s), rtol = {tol:g}: oilwhirl dp5 median "
-          f"{t_ours:.3f} s ({ours.totals()['steps']} steps); scipy RK45 + Python rhs "
-          f"{t_ivp:.1f} s ({ref_ivp.t.size - 1} steps, {ref_ivp.nfev} rhs); "
-          f"ratio {t_ivp / t_ours:.0f}x")
-    end = ours.journal_position[-1]
-    print(f"   end states agree to {np.abs(end - ref_ivp.y[:2, -1]).max() / C:.1e} c")
+        ref_ivp = solve_ivp(numpy_rhs(), (0.0, 11.0), y0, method="RK45", rtol=tol, atol=atol)
+        t_ivp = time.perf_counter() - t
+    print(f"4. first 11 s (switch-off at 10 s), rtol = {tol:g}: scipy RK45 + numpy rhs "
+          f"{t_ivp:.1f} s ({ref_ivp.t.size - 1} steps, {ref_ivp.nfev} rhs, {ref_ivp.message})")
+    for method, (wall, ours) in timings.items():
+        end = ours.journal_position[-1]
+        print(f"   oilwhirl {method:>4}: median {wall:.3f} s ({ours.totals()['steps']} steps): "
+              f"{t_ivp / wall:.0f}x faster; end state differs by "
+              f"{np.abs(end - ref_ivp.y[:2, -1]).max() / C:.1e} c")
 
 
 if __name__ == "__main__":

@@ -17,9 +17,9 @@ from oilwhirl.integrators import (
     DONE,
     N_STATS,
     S_ACCEPTED,
+    S_CONTACT_REJECTS,
     S_NFEV,
     S_NJEV,
-    S_CONTACT_REJECTS,
     S_REJECTED,
     integrate_chunk,
 )

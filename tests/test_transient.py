@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
 from oilwhirl import Controller, InputError, find_equilibrium, paper_case
-from oilwhirl.analysis import amplitude_spectrum, default_windows, summarize
+from oilwhirl.analysis import Spectrum, amplitude_spectrum, default_windows, summarize
 from oilwhirl.cli import main
 from oilwhirl.transient import simulate
 
@@ -115,8 +116,6 @@ def test_default_initial_state_is_the_equilibrium_at_rest() -> None:
 
 def test_balanced_rotor_stays_at_equilibrium() -> None:
     """No unbalance, below the threshold: the equilibrium is a solution of eq. (2)."""
-    from dataclasses import replace
-
     case = paper_case()
     case = replace(case, rotor=replace(case.rotor, unbalance_eccentricity=0.0))
     sim = simulate(case, 600.0, t_end=0.2, method="rodas4", rtol=1e-10, atol=1e-12)
@@ -131,8 +130,6 @@ def test_hann_spectrum_amplitude_and_frequency() -> None:
     f0 = 58.3333
     freq, amp = amplitude_spectrum(t, 3.0 * np.sin(2 * np.pi * f0 * t) + 0.5)
     assert 3.0 * 0.85 <= amp.max() <= 3.0 * 1.0001
-    from oilwhirl.analysis import Spectrum
-
     sp = Spectrum(frequency_hz=freq, amplitude=amp, t_start=0, t_end=1, quantity="z",
                   unit="m", rotor_frequency_hz=116.67, label="x")
     assert sp.peaks(1)[0][0] == pytest.approx(f0, abs=1e-3 * (freq[1] - freq[0]) * 50)

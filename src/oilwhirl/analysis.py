@@ -98,7 +98,11 @@ def _window_mask(sim: Simulation, t_start: float, t_end: float) -> np.ndarray:
     if t_start < 0 or t_end > sim.t_end + 1e-9:
         raise InputError(f"window {t_start:g}:{t_end:g} s lies outside the run "
                          f"(0 to {sim.t_end:g} s)")
-    mask = (sim.t >= t_start) & (sim.t <= t_end)
+    # Half-open [t_start, t_end): a window that ends at the switch-off instant must not
+    # take the first sample after it. A window ending at the end of the run keeps it.
+    mask = (sim.t >= t_start) & (sim.t < t_end)
+    if t_end >= sim.t_end:
+        mask |= sim.t == sim.t_end
     if np.count_nonzero(mask) < 8:
         raise InputError(f"window {t_start:g}:{t_end:g} s holds fewer than 8 samples"
                          + ("" if sim.complete else
@@ -180,7 +184,8 @@ class WindowSummary:
 
 
 def analyze_window(sim: Simulation, t_start: float, t_end: float) -> WindowSummary:
-    """Orbit, frequency and force measures of ``sim`` over ``[t_start, t_end]`` (s)."""
+    """Orbit, frequency and force measures of ``sim`` over ``[t_start, t_end)`` (s; the
+    last sample of the run is included when ``t_end`` is the end of the run)."""
     mask = _window_mask(sim, t_start, t_end)
     q = sim.journal_position[mask]
     f = sim.film_force[mask]

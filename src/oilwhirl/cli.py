@@ -167,6 +167,14 @@ def build_parser() -> argparse.ArgumentParser:
     _add_case_options(p, gains=False)
     _add_output_options(p, plot=True)
 
+    p = sub.add_parser("paper", help="reproduce the whole seed paper: figures, report, summary")
+    p.add_argument("--out", default="oilwhirl-paper", metavar="DIR",
+                   help="output directory (default ./oilwhirl-paper)")
+    p.add_argument("--quick", action="store_true",
+                   help="a fast smoke version: 5 s transients, coarse sweeps")
+    p.add_argument("--force", action="store_true",
+                   help="write into a non-empty directory that is not earlier output")
+
     p = sub.add_parser("simulate", help="nonlinear transient response (Figs. 5-14)")
     p.add_argument("--speed", type=_SPEED, required=True, metavar="W",
                    help="rotor speed: rad/s, or with a unit ('3000 rpm')")
@@ -529,6 +537,21 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return EXIT_OK if sim.complete else EXIT_FAILED
 
 
+def _cmd_paper(args: argparse.Namespace) -> int:
+    from .paper import reproduce_paper  # noqa: PLC0415
+
+    def show(msg: str) -> None:
+        print(msg, file=sys.stderr, flush=True)
+
+    summary = reproduce_paper(args.out, quick=args.quick, force=args.force, progress=show)
+    print(f"oilwhirl paper: wrote {len(summary['figures'])} figures, report.md, report.html "
+          f"and summary.json to {args.out} in {summary['wall_time_s']:.1f} s")
+    for r in summary["comparison"]:
+        print(f"  {r['verdict']:<28} {r['quantity']}: paper {r['paper']}, "
+              f"oilwhirl {r['oilwhirl']}")
+    return EXIT_OK
+
+
 _COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "init": _cmd_init,
     "equilibrium": _cmd_equilibrium,
@@ -537,6 +560,7 @@ _COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "locus": _cmd_locus,
     "gain-sweep": _cmd_gain_sweep,
     "simulate": _cmd_simulate,
+    "paper": _cmd_paper,
 }
 
 

@@ -212,7 +212,7 @@ def plot_max_real_part(families: Sequence[Sequence[StabilityAnalysis]], *,
         ax.set_xlabel("angular speed ω [rad/s]")
         ax.set_ylabel("largest real part $λ_{Re}$ [1/s]")
         ax.set_title(title)
-        ax.legend(fontsize=7.5)
+        ax.legend(fontsize=7.5, loc="best")
         ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _p: f"{v:g}"))
     fig.suptitle("Largest real part of the eigenvalues with shell control (Fig. 16)",
                  fontsize=11)
@@ -251,7 +251,7 @@ def plot_orbits(sim: Simulation, *, windows: Sequence[tuple[float, float]]) -> F
             label=f"clearance circle (c = {c_um:g} µm)")
     styles = [("#c0392b", 2.4, "o"), ("#1f4e9c", 0.9, None)]
     for k, (a, b) in enumerate(windows):
-        m = (sim.t >= a) & (sim.t <= b)
+        m = (sim.t >= a) & ((sim.t < b) | ((b >= sim.t_end) & (sim.t == sim.t_end)))
         q = sim.journal_position[m] * 1e6
         col, lw, marker = styles[min(k, 1)]
         label = f"{_phase_label(sim, int(sim.phase[m][0]) if m.any() else k)}, {a:g}-{b:g} s"
@@ -283,9 +283,10 @@ def _detail_windows(sim: Simulation, details: Sequence[float], periods: float
 
 @_styled
 def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence[float] = (),
-                      periods: float = 12.0) -> Figure:
+                      periods: float = 12.0, show_full: bool = True) -> Figure:
     """Figs. 6, 8, 9 (displacement) and 11-14 (film force): the whole history (a) and
-    zoomed details around the given times (b, c, ...), each ``periods`` revolutions long.
+    zoomed details around the given times (b, c, ...), each ``periods`` revolutions long
+    (``show_full=False`` draws the details only, as in Fig. 9).
 
     ``quantity``: "y" or "z" (journal displacement, µm), "force_y" or "force_z" (film
     force on one journal, N).
@@ -300,23 +301,24 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
         ylabel = f"film force $f_{{B{comp}}}$ on one journal [N]"
         what = f"{comp} component of the hydraulic force"
     wins = _detail_windows(sim, details, periods)
-    n = 1 + len(wins)
+    n = int(show_full) + len(wins)
     fig = _figure(10.5, 2.6 * n + 0.4)
-    axes = np.atleast_1d(fig.subplots(n, 1))
-    ax = axes[0]
-    ax.plot(sim.t, data, color="#1f4e9c", lw=0.5, rasterized=True)
-    if sim.switch_off_at is not None:
-        ax.axvline(sim.switch_off_at, color="#c0392b", ls="--", lw=1,
-                   label=f"controller off at {sim.switch_off_at:g} s")
-        ax.legend(fontsize=8, loc="upper left")
-    for (a, b) in wins:
-        ax.axvspan(a, b, color="#d68910", alpha=0.25, lw=0)
-    ax.set_xlim(sim.t[0], sim.t_end)
-    ax.set_xlabel("time t [s]")
-    ax.set_ylabel(ylabel)
-    ax.set_title(f"(a) {what}, {_speed_tag(sim)}", fontsize=9.5)
-    for k, (a, b) in enumerate(wins, start=1):
-        ax = axes[k]
+    axes = list(np.atleast_1d(fig.subplots(n, 1)))
+    letters = iter("abcdefgh")
+    if show_full:
+        ax = axes.pop(0)
+        ax.plot(sim.t, data, color="#1f4e9c", lw=0.5, rasterized=True)
+        if sim.switch_off_at is not None:
+            ax.axvline(sim.switch_off_at, color="#c0392b", ls="--", lw=1,
+                       label=f"controller off at {sim.switch_off_at:g} s")
+            ax.legend(fontsize=8, loc="upper left")
+        for a, b in wins:
+            ax.axvspan(a, b, color="#d68910", alpha=0.25, lw=0)
+        ax.set_xlim(sim.t[0], sim.t_end)
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"({next(letters)}) {what}, {_speed_tag(sim)}", fontsize=9.5)
+    for ax, (a, b) in zip(axes, wins, strict=True):
         m = (sim.t >= a) & (sim.t <= b)
         ax.plot(sim.t[m], data[m], color="#1f4e9c", lw=1.0)
         if sim.switch_off_at is not None and a <= sim.switch_off_at <= b:
@@ -324,8 +326,10 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
         ax.set_xlim(a, b)
         ax.set_xlabel("time t [s]")
         ax.set_ylabel(ylabel)
-        ax.set_title(f"({chr(ord('a') + k)}) detail at {0.5 * (a + b):.4g} s "
-                     f"({periods:g} revolutions)", fontsize=9.5)
+        title = f"({next(letters)}) detail at {0.5 * (a + b):.4g} s ({periods:g} revolutions)"
+        if not show_full:
+            title += f": {what}, {_speed_tag(sim)}"
+        ax.set_title(title, fontsize=9.5)
     return fig
 
 

@@ -1,0 +1,436 @@
+"""``oilwhirl paper``: every analysis of the seed paper on its rotor, figure by figure.
+
+Writes one PNG per paper figure, ``report.md`` and ``report.html`` (a section per paper
+section and a table of every number the paper states against oilwhirl's), and
+``summary.json``. Each file is written atomically as soon as it is ready, so an
+interrupted run keeps what it finished and never leaves a half-written file.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import __version__
+from .analysis import RunSummary, spectrum, summarize
+from .equilibrium import equilibrium_locus
+from .errors import InputError
+from .model import Controller, paper_case
+from .plotting import (
+    plot_eigenvalues,
+    plot_equilibrium_locus,
+    plot_max_real_part,
+    plot_orbits,
+    plot_spectra,
+    plot_time_history,
+    save_figure,
+)
+from .report import Figure, Heading, Paragraph, Table, to_html, to_markdown
+from .results_io import write_atomic
+from .stability import StabilityAnalysis, stability_vs_speed
+from .transient import Simulation, simulate
+
+__all__ = ["FIGURES", "MARKER", "PaperSettings", "reproduce_paper"]
+
+MARKER = ".oilwhirl-paper"
+"""File that marks a directory as oilwhirl paper output (safe to overwrite)."""
+
+FIGURES = {
+    "fig04_equilibrium.png": "Fig. 4",
+    "fig05_orbits_314.png": "Fig. 5",
+    "fig06_z_314.png": "Fig. 6",
+    "fig07_orbits_733.png": "Fig. 7",
+    "fig08_z_733.png": "Fig. 8",
+    "fig09_z_details_733.png": "Fig. 9",
+    "fig10_spectra_733.png": "Fig. 10",
+    "fig11_force_y_314.png": "Fig. 11",
+    "fig12_force_z_314.png": "Fig. 12",
+    "fig13_force_y_733.png": "Fig. 13",
+    "fig14_force_z_733.png": "Fig. 14",
+    "fig15_eigenvalues.png": "Fig. 15",
+    "fig16_pd_stability.png": "Fig. 16",
+}
+
+KP, KD = 5.0, 1.0  # the paper's transient gains (Section 5)
+
+
+@dataclass(frozen=True)
+class PaperSettings:
+    """What the run covers; ``quick`` shortens the transients for a smoke test."""
+
+    quick: bool = False
+
+    @property
+    def t_end(self) -> float:
+        return 5.0 if self.quick else 40.0
+
+    @property
+    def switch_off(self) -> float:
+        return 2.5 if self.quick else 10.0
+
+    @property
+    def rtol(self) -> float:
+        return 1e-6 if self.quick else 1e-7
+
+    @property
+    def points(self) -> int:
+        return 80 if self.quick else 400
+
+    def details(self, name: str) -> tuple[float, ...]:
+        """Zoom times: the paper's (Figs. 6, 9, 11-14), scaled into a quick run."""
+        full = {"z_314": (15.0,), "z_733": (10.0, 38.0), "force_314": (15.0,),
+                "force_733": (15.7,)}[name]
+        if not self.quick:
+            return full
+        return tuple(self.switch_off + (t - 10.0) * (self.t_end - self.switch_off) / 30.0
+                     for t in full)
+
+
+def _prepare(out: Path, force: bool) -> None:
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out {str(out)!r} is a file, expected a directory")
+    if out.is_dir() and any(out.iterdir()) and not (out / MARKER).exists() and not force:
+        raise InputError(f"{str(out)!r} is not empty and is not earlier oilwhirl paper "
+                         "output; choose another --out or use --force")
+    if not out.parent.is_dir():
+        raise InputError(f"cannot create {str(out)!r}: directory {str(out.parent)!r} "
+                         "does not exist")
+    out.mkdir(exist_ok=True)
+    write_atomic(out / MARKER, json.dumps({"generator": "oilwhirl paper",
+                                           "oilwhirl_version": __version__}).encode())
+
+
+def _versions() -> dict[str, str]:
+    out = {"python": platform.python_version(), "oilwhirl": __version__}
+    for dist in ("numpy", "scipy", "numba", "llvmlite", "matplotlib", "pint"):
+        try:
+            out[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:  # pragma: no cover - all are dependencies
+            out[dist] = "not installed"
+    return out
+
+
+def _rel(ours: float, paper: float) -> str:
+    return f"{(ours - paper) / paper * 100:+.3f} %"
+
+
+def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
+                    force: bool = False,
+                    progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Run every analysis of the seed paper and write figures, report and summary.
+
+    Parameters
+    ----------
+    out : path
+        Output directory (created; a non-empty directory that is not earlier oilwhirl
+        output is refused unless ``force``).
+    quick : bool
+        Shorter transients (5 s, switch-off at 2.5 s) and coarser sweeps: a smoke test.
+    progress : callable, optional
+        Called with a one-line message as each piece is done.
+
+    Returns
+    -------
+    dict
+        The content of ``summary.json``.
+    """
+    out = Path(out)
+    _prepare(out, force)
+    st = PaperSettings(quick=quick)
+    start = time.perf_counter()
+
+    def say(msg: str) -> None:
+        if progress is not None:
+            progress(f"[{time.perf_counter() - start:6.1f} s] {msg}")
+
+    def fig(name: str, figure: Any) -> None:
+        save_figure(figure, out / name)
+        say(f"wrote {name}")
+
+    case = paper_case()
+    c = case.bearing.radial_clearance
+    numbers: dict[str, Any] = {}
+
+    # --- Fig. 4: equilibrium locus --------------------------------------------------
+    speeds = np.geomspace(10.0, 10_000.0, 60 if quick else 300)
+    kps = (0.0, 1.0, 2.0, 5.0)
+    loci = [equilibrium_locus(case.with_control(Controller.p(k) if k else Controller.none()),
+                              speeds) for k in kps]
+    fig("fig04_equilibrium.png", plot_equilibrium_locus(loci))
+    r0 = np.hypot(*loci[0].journal_positions.T)
+    scaling = max(float(np.abs(loc.journal_positions * (1 + k) - loci[0].journal_positions)
+                        .max() / c) for k, loc in zip(kps, loci, strict=True))
+    numbers["equilibrium"] = {
+        "eccentricity_ratio": {f"{w:g}": float(np.interp(w, speeds,
+                                                          loci[0].eccentricity_ratios))
+                               for w in (10.0, 314.0, 733.0, 10_000.0)},
+        "approaches_centre_monotonically": bool(np.all(np.diff(r0) < 0) and r0[-1] > 0),
+        "p_scaling_max_deviation_in_clearances": scaling,
+    }
+
+    # --- Figs. 15-16: linear stability ----------------------------------------------
+    grid = np.linspace(100.0, 3000.0, st.points)
+    free = stability_vs_speed(case, grid)
+    fig("fig15_eigenvalues.png", plot_eigenvalues(free))
+    wide = np.linspace(100.0, 4000.0, st.points)
+    p_family = [stability_vs_speed(case.with_control(
+        Controller.p(k) if k else Controller.none()), wide) for k in kps]
+    pd_family = [stability_vs_speed(case.with_control(Controller.pd(k, KD)), wide)
+                 for k in kps]
+    fig("fig16_pd_stability.png", plot_max_real_part([p_family, pd_family]))
+
+    def thr(sa: StabilityAnalysis) -> float | None:
+        return sa.threshold_speed
+
+    numbers["stability"] = {
+        "threshold_speed": free.threshold_speed,
+        "real_pair_merge_speed": free.real_pair_merge_speed,
+        "whirl_ratio_at_threshold": free.whirl_ratio_at_threshold,
+        "p_thresholds": {f"{k:g}": thr(sa) for k, sa in zip(kps, p_family, strict=True)},
+        "pd_thresholds_kd_1s": {f"{k:g}": thr(sa) for k, sa in zip(kps, pd_family,
+                                                                    strict=True)},
+        "pd_range": [float(wide[0]), float(wide[-1])],
+    }
+
+    # --- Figs. 5-14: transients at 314 and 733 rad/s --------------------------------
+    pd = Controller.pd(KP, KD)
+    sims: dict[int, Simulation] = {}
+    summaries: dict[int, RunSummary] = {}
+    for w in (314, 733):
+        say(f"simulating {w} rad/s, PD kp = {KP:g}, kd = {KD:g} s off at "
+            f"{st.switch_off:g} s, to {st.t_end:g} s")
+        sim = simulate(case, float(w), t_end=st.t_end, control=pd,
+                       switch_off_at=st.switch_off, rtol=st.rtol, atol=st.rtol)
+        if not sim.complete:
+            raise InputError(f"the {w} rad/s run stopped early: {sim.message}")
+        sims[w] = sim
+        summaries[w] = summarize(sim)
+        say(f"  {sim.totals()['steps']} steps in {sim.wall_time_s:.2f} s")
+    for w, orbit_fig, z_fig in ((314, "fig05_orbits_314.png", "fig06_z_314.png"),
+                                (733, "fig07_orbits_733.png", "fig08_z_733.png")):
+        sim = sims[w]
+        wins = [(s.t_start, s.t_end) for s in summaries[w].windows]
+        fig(orbit_fig, plot_orbits(sim, windows=wins))
+        fig(z_fig, plot_time_history(sim, quantity="z",
+                                     details=st.details("z_314") if w == 314 else ()))
+    fig("fig09_z_details_733.png", plot_time_history(sims[733], quantity="z",
+                                                     details=st.details("z_733"),
+                                                     show_full=False))
+    wins733 = [(s.t_start, s.t_end) for s in summaries[733].windows]
+    fig("fig10_spectra_733.png", plot_spectra([spectrum(sims[733], a, b) for a, b in wins733]))
+    for w, names in ((314, ("fig11_force_y_314.png", "fig12_force_z_314.png")),
+                     (733, ("fig13_force_y_733.png", "fig14_force_z_733.png"))):
+        key = "force_314" if w == 314 else "force_733"
+        for name, q in zip(names, ("force_y", "force_z"), strict=True):
+            fig(name, plot_time_history(sims[w], quantity=q, details=st.details(key)))
+    for w in (314, 733):
+        s = summaries[w]
+        numbers[f"transient_{w}"] = {
+            **s.as_dict(),
+            "status": sims[w].status,
+            **sims[w].totals(),
+            "wall_time_s": sims[w].wall_time_s,
+        }
+
+    # --- report --------------------------------------------------------------------
+    comparison = _comparison(numbers, summaries, free, p_family, pd_family, c, quick)
+    summary = {
+        "generator": "oilwhirl paper",
+        "quick": quick,
+        "settings": {"t_end": st.t_end, "switch_off_at": st.switch_off, "kp": KP, "kd": KD,
+                     "rtol": st.rtol, "atol_in_clearances": st.rtol},
+        "versions": _versions(),
+        "figures": FIGURES,
+        "comparison": comparison,
+        "numbers": numbers,
+        "wall_time_s": time.perf_counter() - start,
+    }
+    blocks = _report_blocks(summary, comparison, numbers, st)
+    write_atomic(out / "report.md", to_markdown(blocks).encode())
+    say("wrote report.md")
+    write_atomic(out / "report.html",
+                 to_html(blocks, "oilwhirl: the seed paper reproduced", out).encode())
+    say("wrote report.html")
+    summary["wall_time_s"] = time.perf_counter() - start
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2, allow_nan=False).encode())
+    say("wrote summary.json")
+    return summary
+
+
+def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
+                free: StabilityAnalysis, p_family: list[StabilityAnalysis],
+                pd_family: list[StabilityAnalysis], c: float, quick: bool
+                ) -> list[dict[str, Any]]:
+    """Every number the paper states, with its source, oilwhirl's value and a verdict."""
+    rows: list[dict[str, Any]] = []
+
+    def row(quantity: str, source: str, paper: Any, ours: Any, rel: str, verdict: str,
+            note: str = "") -> None:
+        rows.append({"quantity": quantity, "source": source, "paper": paper,
+                     "oilwhirl": ours, "relative_difference": rel, "verdict": verdict,
+                     "note": note})
+
+    merge, threshold = free.real_pair_merge_speed, free.threshold_speed
+    row("speed where the two real eigenvalues merge [rad/s]", "Section 5, Fig. 15b", 1108,
+        round(merge, 2) if merge else None, _rel(merge, 1108) if merge else "n/a",
+        "agrees" if merge and abs(merge / 1108 - 1) < 5e-3 else "disagrees")
+    row("speed where the largest real part becomes positive [rad/s]", "Section 5, Fig. 15a",
+        1359, round(threshold, 2) if threshold else None,
+        _rel(threshold, 1359) if threshold else "n/a",
+        "agrees" if threshold and abs(threshold / 1359 - 1) < 5e-3 else "disagrees")
+    b314, a314 = summaries[314].windows
+    b733, a733 = summaries[733].windows
+    ry, rz = summaries[733].force_amplitude_ratio or (float("nan"), float("nan"))
+    q_note = " (quick run: 5 s, not the paper's 40 s)" if quick else ""
+    row("rise of the film-force amplitudes after switch-off at 733 rad/s",
+        "Section 5, Figs. 13-14", "about +70 %",
+        f"y {100 * (ry - 1):+.1f} %, z {100 * (rz - 1):+.1f} %", "n/a (a reading)",
+        "agrees in kind, not in size" if min(ry, rz) > 1.1 else "disagrees",
+        "half the peak-to-peak force on one journal, last quarter of the run over the "
+        "settled controlled window; the paper reads its figures and does not say which "
+        "measure it used. No reading of oilwhirl's force histories (peak magnitude, "
+        "RMS, detail at 15.7 s) gives +70 %; the linear results above agree to 0.03 %, "
+        "so the difference lies in the large-orbit nonlinear response" + q_note)
+    r314y, r314z = summaries[314].force_amplitude_ratio or (float("nan"), float("nan"))
+    row("change of the film forces after switch-off at 314 rad/s",
+        "Section 5, Figs. 11-12", "negligible",
+        f"y {100 * (r314y - 1):+.2f} %, z {100 * (r314z - 1):+.2f} %", "n/a (a reading)",
+        "agrees" if max(abs(r314y - 1), abs(r314z - 1)) < 0.05 else "disagrees", q_note)
+    row("dominant frequency / rotor frequency at 733 rad/s, controller off",
+        "Section 5, Figs. 9-10 (double period)", 0.5, round(a733.frequency_ratio, 5),
+        _rel(a733.frequency_ratio, 0.5),
+        "agrees" if abs(a733.frequency_ratio - 0.5) < 5e-3 else "disagrees", q_note)
+    row("dominant frequency / rotor frequency at 314 rad/s, controller off",
+        "Section 5, Figs. 5-6 (unchanged frequency)", 1.0, round(a314.frequency_ratio, 5),
+        _rel(a314.frequency_ratio, 1.0),
+        "agrees" if abs(a314.frequency_ratio - 1) < 5e-3 else "disagrees", q_note)
+    row("orbit after switch-off at 733 rad/s (max e/c)", "Section 5, Fig. 7 (fills the gap)",
+        "fills the whole bearing gap", round(a733.max_eccentricity_ratio, 5), "n/a",
+        "agrees" if a733.max_eccentricity_ratio > 0.95 else "disagrees", q_note)
+    row("controlled orbits (peak-to-peak z / clearance)", "Section 5, Figs. 5, 7 (points)",
+        "appear as points",
+        f"314: {b314.peak_to_peak_z / c:.1e}, 733: {b733.peak_to_peak_z / c:.1e}", "n/a",
+        "agrees" if max(b314.peak_to_peak_z, b733.peak_to_peak_z) < 1e-2 * c
+        else "disagrees")
+    p_thr = [sa.threshold_speed for sa in p_family]
+    row("P control: threshold vs kp = 0, 1, 2, 5 [rad/s]", "Section 5, Fig. 16a",
+        "rises with kp", ", ".join("none" if t is None else f"{t:.0f}" for t in p_thr),
+        "n/a", "agrees" if all(t is not None for t in p_thr)
+        and bool(np.all(np.diff(np.array(p_thr, dtype=float)) > 0)) else "disagrees",
+        "about sqrt(1 + kp) times 1359 rad/s (PHYSICS.md)")
+    pd_thr = [sa.threshold_speed for sa in pd_family]
+    row("PD control (kd = 1 s, kp = 0, 1, 2, 5): threshold", "Section 5, Fig. 16b",
+        "stable at all investigated speeds", ", ".join("none" if t is None else f"{t:.0f}"
+                                                     for t in pd_thr)
+        + f" over {pd_family[0].speeds[0]:g}-{pd_family[0].speeds[-1]:g} rad/s", "n/a",
+        "agrees" if all(t is None and sa.stable_at_start for t, sa in
+                        zip(pd_thr, pd_family, strict=True)) else "disagrees",
+        "largest real parts " + ", ".join(f"{sa.max_real_part.max():.3g}" for sa in pd_family)
+        + " 1/s: the controller pole -(1 + kp)/kd, at every speed")
+    eq = numbers["equilibrium"]
+    row("equilibrium vs speed, uncontrolled and P", "Section 5, Fig. 4",
+        "approaches the shell centre, reached only at infinite speed",
+        f"e/c = {eq['eccentricity_ratio']['10']:.4f} at 10 rad/s, "
+        f"{eq['eccentricity_ratio']['10000']:.5f} at 10000 rad/s; P scales it by "
+        f"1/(1 + kp) to {eq['p_scaling_max_deviation_in_clearances']:.1e} c", "n/a",
+        "agrees" if eq["approaches_centre_monotonically"] else "disagrees")
+    row("self-excited vibration below the linear threshold", "Section 5, last paragraph",
+        "can start somewhat below it",
+        f"at 733 rad/s, {733 / threshold:.2f} of the threshold" if threshold else "n/a",
+        "n/a", "agrees" if threshold and a733.frequency_ratio < 0.6 else "disagrees",
+        "the unbalance (16.5 um against 40.5 um) is large; the paper's "
+        "'something lower' understates it")
+    return rows
+
+
+def _report_blocks(summary: dict[str, Any], comparison: list[dict[str, Any]],
+                   numbers: dict[str, Any], st: PaperSettings) -> list[Any]:
+    v = summary["versions"]
+    stab = numbers["stability"]
+    blocks: list[Any] = [
+        Heading("oilwhirl: the seed paper, reproduced", 1),
+        Paragraph("*Reducing excessive vibration of rigid rotors mounted with hydrodynamic "
+                  "bearings by controlled excitation of the rotor supports*: every figure and "
+                  "every number of the paper, recomputed by oilwhirl "
+                  f"{v['oilwhirl']} (Python {v['python']}, numpy {v['numpy']}, scipy "
+                  f"{v['scipy']}, numba {v['numba']}, matplotlib {v['matplotlib']})."
+                  + (" QUICK RUN: the transients are shortened to 5 s (switch-off at 2.5 s); "
+                     "run `oilwhirl paper` without --quick for the paper's 40 s." if st.quick
+                     else "")),
+        Heading("Numbers: the paper against oilwhirl"),
+        Table(("quantity", "source", "paper", "oilwhirl", "relative difference", "verdict",
+               "note"),
+              tuple((r["quantity"], r["source"], str(r["paper"]), str(r["oilwhirl"]),
+                     r["relative_difference"], r["verdict"], r["note"]) for r in comparison)),
+        Heading("2. The investigated rotor system"),
+        Paragraph("Rotor mass 0.780 kg, journal diameter 29.94 mm, bearing length 15 mm, "
+                  "radial clearance 40.5 um, oil viscosity 0.004 Pa s, unbalance "
+                  "eccentricity 16.5 um; gravity 9.81 m/s^2 (not stated in the paper). The "
+                  "bore radius R = r_J + c = 15.0105 mm enters eqs. (8)-(9)."),
+        Heading("3. The computational model"),
+        Paragraph("Short-bearing pi-film forces, eqs. (7)-(9) with both squeeze terms, in the "
+                  "relative displacement and velocity of journal and shell. As printed they "
+                  "are the force on the shell; the force on the journal is their negative "
+                  "(PHYSICS.md), which puts the equilibrium to the +y side, slightly below "
+                  "the shell centre. The shells follow q_B = -kp q_J - kd dq_J/dt "
+                  "(eqs. 11-12); the acceleration then enters the film velocity and eq. (2) "
+                  "is solved for it as a 2x2 linear system."),
+        Heading("4-5. Static equilibrium (Fig. 4)"),
+        Figure("fig04_equilibrium.png",
+               "Fig. 4: equilibrium position of the journal centre from 10 to 10000 rad/s, "
+               "uncontrolled and under P control (kp = 1, 2, 5). Newton-Raphson from the "
+               "closed-form short-bearing start."),
+        Heading("5. Transient response (Figs. 5-14)"),
+        Paragraph(f"Dormand-Prince 5(4) while the PD controller (kp = {KP:g}, kd = {KD:g} s) "
+                  f"acts, the L-stable Rosenbrock method Rodas4 after it is switched off at "
+                  f"{st.switch_off:g} s (the film is stiff once the orbit nears the shell), "
+                  f"rtol = {st.rtol:g}, to {st.t_end:g} s. Windows analysed: the second half "
+                  "of the controlled phase and the last quarter of the run."),
+    ]
+    for name, caption in (
+        ("fig05_orbits_314.png", "Fig. 5: orbits, controlled (a point) and uncontrolled, "
+                                 "314 rad/s."),
+        ("fig06_z_314.png", "Fig. 6: time history of z and its detail at 15 s, 314 rad/s."),
+        ("fig07_orbits_733.png", "Fig. 7: orbits at 733 rad/s: after switch-off the orbit "
+                                 "fills the bearing gap."),
+        ("fig08_z_733.png", "Fig. 8: time history of z at 733 rad/s."),
+        ("fig09_z_details_733.png", "Fig. 9: details at 10 s (switch-off) and 38 s (double "
+                                    "period), 733 rad/s."),
+        ("fig10_spectra_733.png", "Fig. 10: spectra of z with the controller on (a) and off "
+                                  "(b), 733 rad/s: the response moves from 1x to 0.5x."),
+        ("fig11_force_y_314.png", "Fig. 11: y component of the hydraulic force, detail at 15 s, "
+                                  "314 rad/s."),
+        ("fig12_force_z_314.png", "Fig. 12: z component of the hydraulic force, detail at 15 s, "
+                                  "314 rad/s."),
+        ("fig13_force_y_733.png", "Fig. 13: y component of the hydraulic force, detail at "
+                                  "15.7 s, 733 rad/s."),
+        ("fig14_force_z_733.png", "Fig. 14: z component of the hydraulic force, detail at "
+                                  "15.7 s, 733 rad/s."),
+    ):
+        blocks.append(Figure(name, caption if not st.quick else
+                             caption + " (quick run: times scaled into 0-5 s)"))
+    blocks += [
+        Heading("5. Stability of the equilibrium (Figs. 15-16)"),
+        Paragraph(f"Threshold {stab['threshold_speed']:.2f} rad/s and real-pair merge "
+                  f"{stab['real_pair_merge_speed']:.2f} rad/s, both refined by Brent's method "
+                  "between grid speeds; whirl frequency ratio at the threshold "
+                  f"{stab['whirl_ratio_at_threshold']:.4f}."),
+        Figure("fig15_eigenvalues.png", "Fig. 15: real (a) and imaginary (b) parts of the four "
+                                        "eigenvalues of the uncontrolled system."),
+        Figure("fig16_pd_stability.png", "Fig. 16: largest real part with the P controller "
+                                         "(a, kp = 0, 1, 2, 5) and the PD controller "
+                                         "(b, kd = 1 s, kp = 0, 1, 2, 5)."),
+        Heading("Reproduce"),
+        Paragraph("`oilwhirl paper --out DIR` (add `--quick` for the smoke version). Every "
+                  "number above is in `summary.json`; the figures are the PNGs beside this "
+                  f"report. Total wall time of this run: {summary['wall_time_s']:.1f} s."),
+    ]
+    return blocks

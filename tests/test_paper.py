@@ -1,0 +1,68 @@
+"""``oilwhirl paper``: the whole paper end to end (quick version) and its file contract."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from oilwhirl.cli import main
+from oilwhirl.paper import FIGURES, MARKER
+
+
+def _run(capsys, *argv: str):  # type: ignore[no-untyped-def]
+    try:
+        code = main(list(argv))
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    return code, *capsys.readouterr()
+
+
+def test_paper_quick_end_to_end(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    out = tmp_path / "paper"
+    code, text, err = _run(capsys, "paper", "--quick", "--out", str(out))
+    assert code == 0, err
+    for name in FIGURES:
+        data = (out / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n", name
+        assert len(data) > 20_000, name
+    assert "wrote fig04_equilibrium.png" in err  # progress display
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["quick"] is True
+    for dist in ("oilwhirl", "numpy", "scipy", "numba", "matplotlib", "pint", "python"):
+        assert dist in summary["versions"]
+    rows = {r["source"]: r for r in summary["comparison"]}
+    assert rows["Section 5, Fig. 15b"]["verdict"] == "agrees"
+    assert rows["Section 5, Fig. 15a"]["verdict"] == "agrees"
+    assert rows["Section 5, Fig. 16b"]["verdict"] == "agrees"
+    assert all(r["source"] for r in summary["comparison"])
+    assert len(summary["comparison"]) >= 10
+    md = (out / "report.md").read_text()
+    for name in FIGURES:
+        assert f"]({name})" in md
+    assert "1108" in md
+    assert "1359" in md
+    html = (out / "report.html").read_text()
+    assert html.count("data:image/png;base64,") == len(FIGURES)
+    assert "src=\"fig" not in html  # self-contained
+    assert not list(out.glob(".*.tmp"))
+    assert "agrees" in text
+    # an earlier output directory is overwritten without --force
+    code, _, err = _run(capsys, "paper", "--quick", "--out", str(out))
+    assert code == 0, err
+
+
+def test_paper_refuses_a_foreign_directory(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    (tmp_path / "thesis.tex").write_text("precious")
+    code, _out, err = _run(capsys, "paper", "--quick", "--out", str(tmp_path))
+    assert code == 2
+    assert "not earlier oilwhirl paper output" in err
+    assert len(err.strip().splitlines()) == 1
+    assert not (tmp_path / MARKER).exists()
+
+
+@pytest.mark.parametrize("bad", ["/nonexistent-dir/paper"])
+def test_paper_bad_out(capsys, bad) -> None:  # type: ignore[no-untyped-def]
+    code, _, err = _run(capsys, "paper", "--quick", "--out", bad)
+    assert code == 2
+    assert "does not exist" in err
