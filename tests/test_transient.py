@@ -11,7 +11,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from oilwhirl import Controller, InputError, find_equilibrium, paper_case
-from oilwhirl.analysis import Spectrum, amplitude_spectrum, default_windows, summarize
+from oilwhirl.analysis import Spectrum, amplitude_spectrum, default_windows, spectrum, summarize
 from oilwhirl.cli import main
 from oilwhirl.transient import simulate
 
@@ -229,3 +229,52 @@ def test_cli_simulate_bad_input(capsys, argv, message) -> None:  # type: ignore[
 def test_default_windows(run_733) -> None:  # type: ignore[no-untyped-def]
     assert default_windows(run_733) == [(5.0, 10.0), (32.5, 40.0)]
     assert math.isclose(run_733.t[-1], 40.0)
+
+
+def test_every_step_output_and_its_derivatives() -> None:
+    """output="steps": a sample per accepted step (plus each phase's start, so the
+    switch-off instant appears twice, once per law); forces from the equation of motion
+    agree with the uniform-grid run."""
+    kw = {"t_end": 0.6, "control": PD, "switch_off_at": 0.3, "rtol": 1e-9, "atol": 1e-9}
+    steps = simulate(paper_case(), 733.0, output="steps", **kw)
+    grid = simulate(paper_case(), 733.0, **kw)
+    n_steps = sum(ph.accepted_steps for ph in steps.phases)
+    assert steps.t.size == n_steps + 2
+    assert np.all(np.diff(steps.t) >= 0)
+    assert np.count_nonzero(steps.t == 0.3) == 2
+    late = grid.t > 0.35  # where the steps are short enough to interpolate linearly
+    fz = np.interp(grid.t[late], steps.t, steps.film_force[:, 1])
+    assert np.abs(fz - grid.film_force[late, 1]).max() < 0.05
+    summary = summarize(steps)  # orbit and force measures work; a spectrum does not
+    assert summary.windows[1].max_eccentricity_ratio > 0.0
+    assert summary.windows[0].frequency_ratio is None
+    with pytest.raises(InputError, match="uniform"):
+        spectrum(steps, 0.0, 0.3)
+
+
+def test_interruption_keeps_what_was_finished() -> None:
+    """Ctrl-C (here raised from the progress callback) ends the run between chunks: the
+    result keeps every sample before it, marked as interrupted."""
+
+    def stop_after_one_second(t: float, _t_end: float) -> None:
+        if t > 1.0:
+            raise KeyboardInterrupt
+
+    sim = simulate(paper_case(), 733.0, t_end=4.0, control=PD, switch_off_at=2.0,
+                   progress=stop_after_one_second)
+    assert sim.status == "interrupted"
+    assert not sim.complete
+    assert 1.0 < sim.t_reached < 2.0
+    assert sim.t[-1] <= sim.t_reached
+    assert np.all(np.isfinite(sim.film_force))
+
+
+def test_methods_agree_at_733_through_the_switch_off() -> None:
+    """dp5 and rodas4 on the stiff growth after switch-off at 733 rad/s (to 10.6 s)."""
+    runs = [simulate(paper_case(), 733.0, t_end=10.6, control=PD, switch_off_at=10.0,
+                     method=m, rtol=1e-9, atol=1e-9) for m in ("dp5", "rodas4")]
+    c = paper_case().bearing.radial_clearance
+    late = runs[0].t > 10.0
+    assert_allclose(runs[1].journal_position[late], runs[0].journal_position[late], rtol=0,
+                    atol=1e-4 * c)
+    assert_allclose(runs[1].film_force[late], runs[0].film_force[late], rtol=0, atol=0.02)

@@ -119,7 +119,11 @@ _QUANTITIES = {
 
 
 def spectrum(sim: Simulation, t_start: float, t_end: float, quantity: str = "z") -> Spectrum:
-    """Amplitude spectrum of ``quantity`` ("y", "z", "force_y", "force_z") over a window."""
+    """Amplitude spectrum of ``quantity`` ("y", "z", "force_y", "force_z") over a window.
+
+    Needs the uniform output (``simulate(..., output="grid")``): samples at every step
+    are refused, since interpolating coarse steps would alias the spectrum.
+    """
     if quantity not in _QUANTITIES:
         raise InputError(f"quantity must be one of {', '.join(_QUANTITIES)}, got {quantity!r}")
     attr, col, unit, label = _QUANTITIES[quantity]
@@ -136,7 +140,8 @@ class WindowSummary:
 
     ``force_amplitude_*`` is half the peak-to-peak of the film force on one journal.
     ``frequency_ratio`` is the dominant frequency of the journal's z displacement over
-    the rotor frequency omega / (2 pi) (1 = synchronous, 0.5 = period doubling).
+    the rotor frequency omega / (2 pi) (1 = synchronous, 0.5 = period doubling); both are
+    None for output at every step, which cannot give a spectrum.
     """
 
     t_start: float
@@ -148,8 +153,8 @@ class WindowSummary:
     orbit_z_range: tuple[float, float]
     peak_to_peak_y: float
     peak_to_peak_z: float
-    dominant_frequency_hz: float
-    frequency_ratio: float
+    dominant_frequency_hz: float | None
+    frequency_ratio: float | None
     peaks: tuple[tuple[float, float], ...]
     force_amplitude_y: float
     force_amplitude_z: float
@@ -178,9 +183,10 @@ class WindowSummary:
             "max_shell_velocity": self.max_shell_velocity,
         }
 
-    def _ratio(self, f: float) -> float:
-        return f / self.dominant_frequency_hz * self.frequency_ratio if self.frequency_ratio \
-            else float("nan")
+    def _ratio(self, f: float) -> float | None:
+        if not self.dominant_frequency_hz or self.frequency_ratio is None:
+            return None
+        return f / self.dominant_frequency_hz * self.frequency_ratio
 
 
 def analyze_window(sim: Simulation, t_start: float, t_end: float) -> WindowSummary:
@@ -189,9 +195,12 @@ def analyze_window(sim: Simulation, t_start: float, t_end: float) -> WindowSumma
     mask = _window_mask(sim, t_start, t_end)
     q = sim.journal_position[mask]
     f = sim.film_force[mask]
-    spec = spectrum(sim, t_start, t_end, "z")
-    peaks = tuple(spec.peaks(4))
-    dom = peaks[0][0] if peaks else 0.0
+    dt = np.diff(sim.t[mask])
+    if np.ptp(dt) <= 1e-6 * dt.mean():
+        peaks = tuple(spectrum(sim, t_start, t_end, "z").peaks(4))
+        dom: float | None = peaks[0][0] if peaks else 0.0
+    else:
+        peaks, dom = (), None
     return WindowSummary(
         t_start=float(t_start), t_end=float(t_end), samples=int(mask.sum()),
         max_eccentricity_ratio=float(sim.eccentricity_ratio[mask].max()),
@@ -199,8 +208,8 @@ def analyze_window(sim: Simulation, t_start: float, t_end: float) -> WindowSumma
         orbit_y_range=(float(q[:, 0].min()), float(q[:, 0].max())),
         orbit_z_range=(float(q[:, 1].min()), float(q[:, 1].max())),
         peak_to_peak_y=float(np.ptp(q[:, 0])), peak_to_peak_z=float(np.ptp(q[:, 1])),
-        dominant_frequency_hz=float(dom),
-        frequency_ratio=float(dom / sim.rotor_frequency_hz),
+        dominant_frequency_hz=dom,
+        frequency_ratio=None if dom is None else dom / sim.rotor_frequency_hz,
         peaks=peaks,
         force_amplitude_y=float(np.ptp(f[:, 0]) / 2), force_amplitude_z=float(np.ptp(f[:, 1]) / 2),
         max_transmitted_force=float(np.hypot(*sim.transmitted_force[mask].T).max()),

@@ -27,6 +27,7 @@ from .units import parse_quantity
 EXIT_OK = 0
 EXIT_USAGE = 2
 EXIT_FAILED = 3  # the analysis ran but could not finish (contact, no equilibrium)
+EXIT_INTERRUPTED = 130  # Ctrl-C; a transient keeps and writes what it finished
 
 
 class _Parser(argparse.ArgumentParser):
@@ -196,6 +197,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "default 1e-7)")
     p.add_argument("--samples-per-period", type=_positive_int, default=64, metavar="N",
                    help="output samples per revolution (default 64)")
+    p.add_argument("--every-step", action="store_true",
+                   help="output at every accepted step instead of the uniform grid")
     p.add_argument("--out", metavar="FILE",
                    help="write the time history: FILE.npz (arrays + metadata JSON inside) "
                    "or FILE.csv (+ FILE.csv.json)")
@@ -469,7 +472,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     try:
         sim = simulate(case, args.speed, t_end=args.t_end, switch_off_at=args.switch_off,
                        method=args.method, rtol=args.rtol, atol=args.atol,
-                       samples_per_period=args.samples_per_period, progress=progress)
+                       samples_per_period=args.samples_per_period,
+                       output="steps" if args.every_step else "grid", progress=progress)
     finally:
         progress.close()
     windows = args.window or default_windows(sim)
@@ -506,10 +510,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         figs = {
             "orbits": plot_orbits(sim, windows=windows),
             "z": plot_time_history(sim, quantity="z", details=details),
-            "spectra": plot_spectra([spectrum(sim, a, b) for a, b in windows]),
             "force_y": plot_time_history(sim, quantity="force_y", details=details),
             "force_z": plot_time_history(sim, quantity="force_z", details=details),
         }
+        if not args.every_step:  # a spectrum needs the uniform grid
+            figs["spectra"] = plot_spectra([spectrum(sim, a, b) for a, b in windows])
         for name, fig in figs.items():
             target = prefix.with_name(f"{prefix.name}_{name}.png")
             save_figure(fig, target)
@@ -525,9 +530,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
               f"{totals['rhs_evaluations']} rhs and {totals['jacobian_evaluations']} "
               f"Jacobian evaluations, {sim.wall_time_s:.3f} s")
         for w in summary.windows if summary else []:
+            freq = ("no spectrum (every-step output)" if w.frequency_ratio is None else
+                    f"dominant {w.dominant_frequency_hz:.3f} Hz "
+                    f"({w.frequency_ratio:.4f} x rotor)")
             print(f"  window {w.t_start:g}-{w.t_end:g} s: max e/c {w.max_eccentricity_ratio:.5f}"
-                  f", p-p z {w.peak_to_peak_z * 1e6:.3f} um, dominant "
-                  f"{w.dominant_frequency_hz:.3f} Hz ({w.frequency_ratio:.4f} x rotor), "
+                  f", p-p z {w.peak_to_peak_z * 1e6:.3f} um, {freq}, "
                   f"force amplitude y/z {w.force_amplitude_y:.4f}/{w.force_amplitude_z:.4f} N")
         if summary and summary.force_amplitude_ratio:
             ry, rz = summary.force_amplitude_ratio
@@ -581,7 +588,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_FAILED
     except KeyboardInterrupt:
         print(f"oilwhirl {args.command}: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

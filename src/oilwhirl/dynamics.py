@@ -174,6 +174,13 @@ def linear_jacobian(t, y, p, jac, dfdt):
 
 
 @njit(cache=True)
+def rotor_derivatives(t, y, p, out):
+    """dy/dt at each sample (rows of ``y``) into ``out``: the derivative at step points."""
+    for k in range(t.size):
+        rotor_rhs(t[k], y[k], p, out[k])
+
+
+@njit(cache=True)
 def rotor_outputs(t, y, yp, p):
     """Per sample, from the dense output ``y`` and its derivative ``yp``: relative position
     and velocity, film force on one journal, shell position and velocity, eccentricity.

@@ -289,6 +289,8 @@ def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
     b314, a314 = summaries[314].windows
     b733, a733 = summaries[733].windows
     ry, rz = summaries[733].force_amplitude_ratio or (float("nan"), float("nan"))
+    f733 = a733.frequency_ratio if a733.frequency_ratio is not None else float("nan")
+    f314 = a314.frequency_ratio if a314.frequency_ratio is not None else float("nan")
     q_note = " (quick run: 5 s, not the paper's 40 s)" if quick else ""
     row("rise of the film-force amplitudes after switch-off at 733 rad/s",
         "Section 5, Figs. 13-14", "about +70 %",
@@ -305,13 +307,11 @@ def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
         f"y {100 * (r314y - 1):+.2f} %, z {100 * (r314z - 1):+.2f} %", "n/a (a reading)",
         "agrees" if max(abs(r314y - 1), abs(r314z - 1)) < 0.05 else "disagrees", q_note)
     row("dominant frequency / rotor frequency at 733 rad/s, controller off",
-        "Section 5, Figs. 9-10 (double period)", 0.5, round(a733.frequency_ratio, 5),
-        _rel(a733.frequency_ratio, 0.5),
-        "agrees" if abs(a733.frequency_ratio - 0.5) < 5e-3 else "disagrees", q_note)
+        "Section 5, Figs. 9-10 (double period)", 0.5, round(f733, 5), _rel(f733, 0.5),
+        "agrees" if abs(f733 - 0.5) < 5e-3 else "disagrees", q_note)
     row("dominant frequency / rotor frequency at 314 rad/s, controller off",
-        "Section 5, Figs. 5-6 (unchanged frequency)", 1.0, round(a314.frequency_ratio, 5),
-        _rel(a314.frequency_ratio, 1.0),
-        "agrees" if abs(a314.frequency_ratio - 1) < 5e-3 else "disagrees", q_note)
+        "Section 5, Figs. 5-6 (unchanged frequency)", 1.0, round(f314, 5), _rel(f314, 1.0),
+        "agrees" if abs(f314 - 1) < 5e-3 else "disagrees", q_note)
     row("orbit after switch-off at 733 rad/s (max e/c)", "Section 5, Fig. 7 (fills the gap)",
         "fills the whole bearing gap", round(a733.max_eccentricity_ratio, 5), "n/a",
         "agrees" if a733.max_eccentricity_ratio > 0.95 else "disagrees", q_note)
@@ -345,7 +345,7 @@ def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
     row("self-excited vibration below the linear threshold", "Section 5, last paragraph",
         "can start somewhat below it",
         f"at 733 rad/s, {733 / threshold:.2f} of the threshold" if threshold else "n/a",
-        "n/a", "agrees" if threshold and a733.frequency_ratio < 0.6 else "disagrees",
+        "n/a", "agrees" if threshold and f733 < 0.6 else "disagrees",
         "the unbalance (16.5 um against 40.5 um) is large; the paper's "
         "'something lower' understates it")
     return rows

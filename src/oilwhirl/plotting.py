@@ -241,32 +241,51 @@ def _speed_tag(sim: Simulation) -> str:
 def plot_orbits(sim: Simulation, *, windows: Sequence[tuple[float, float]]) -> Figure:
     """Figs. 5 and 7: orbits of the journal centre, controlled and uncontrolled together.
 
-    ``windows`` are the time windows drawn, first the controlled one.
+    ``windows`` are the time windows drawn, first the controlled one. When the orbits are
+    small against the clearance an inset shows them enlarged.
     """
-    fig = _figure(5.6, 5.4)
+    fig = _figure(5.8, 5.6)
     ax = fig.subplots()
     c_um = sim.case.bearing.radial_clearance * 1e6
     phi = np.linspace(0, 2 * np.pi, 361)
     ax.plot(c_um * np.cos(phi), c_um * np.sin(phi), color="0.55", ls="--", lw=0.9,
             label=f"clearance circle (c = {c_um:g} µm)")
-    styles = [("#c0392b", 2.4, "o"), ("#1f4e9c", 0.9, None)]
+    styles = [("#c0392b", 2.4), ("#1f4e9c", 0.9)]
+    drawn = []
     for k, (a, b) in enumerate(windows):
         m = (sim.t >= a) & ((sim.t < b) | ((b >= sim.t_end) & (sim.t == sim.t_end)))
         q = sim.journal_position[m] * 1e6
-        col, lw, marker = styles[min(k, 1)]
+        col, lw = styles[min(k, 1)]
         label = f"{_phase_label(sim, int(sim.phase[m][0]) if m.any() else k)}, {a:g}-{b:g} s"
         ax.plot(q[:, 0], q[:, 1], color=col, lw=lw, label=label, zorder=3 - k)
-        if marker and np.ptp(q) < 0.02 * c_um:
-            ax.plot(q[:, 0].mean(), q[:, 1].mean(), marker, color=col, ms=5, zorder=4)
+        if np.ptp(q) < 0.02 * c_um:
+            ax.plot(q[:, 0].mean(), q[:, 1].mean(), "o", color=col, ms=4, zorder=4)
+        drawn.append((q, col, lw))
     ax.plot(0, 0, "+", color="k", ms=10)
     ax.set_aspect("equal")
-    lim = 1.15 * c_um
+    lim = 1.12 * c_um
     ax.set_xlim(-lim, lim)
     ax.set_ylim(-lim, lim)
     ax.set_xlabel("journal centre $y_J$ [µm]")
     ax.set_ylabel("journal centre $z_J$ [µm]")
-    ax.legend(fontsize=7.5, loc="upper right")
-    ax.set_title(f"Orbits of the journal centre, {_speed_tag(sim)}", fontsize=9.5)
+    ax.legend(fontsize=7, loc="lower left", framealpha=0.95)
+    ax.set_title(f"Orbits of the journal centre, {_speed_tag(sim)}", fontsize=9)
+    allq = np.concatenate([q for q, _c, _w in drawn]) if drawn else np.zeros((1, 2))
+    span = max(np.ptp(allq[:, 0]), np.ptp(allq[:, 1]))
+    if 0 < span < 0.25 * c_um:
+        ins = ax.inset_axes((0.6, 0.56, 0.38, 0.38))
+        for q, col, lw in drawn:
+            ins.plot(q[:, 0], q[:, 1], color=col, lw=lw)
+            if np.ptp(q) < 0.02 * span:
+                ins.plot(q[:, 0].mean(), q[:, 1].mean(), "o", color=col, ms=4)
+        ins.plot(0, 0, "+", color="k", ms=8)
+        pad = 0.15 * span
+        ins.set_xlim(min(allq[:, 0].min(), 0) - pad, max(allq[:, 0].max(), 0) + pad)
+        ins.set_ylim(min(allq[:, 1].min(), 0) - pad, max(allq[:, 1].max(), 0) + pad)
+        ins.set_aspect("equal", adjustable="datalim")
+        ins.tick_params(labelsize=6.5)
+        ins.text(0.04, 0.94, "enlarged [µm]", transform=ins.transAxes, fontsize=7,
+                 va="top")
     return fig
 
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .dynamics import ROTOR, rotor_outputs, rotor_parameters
+from .dynamics import ROTOR, rotor_derivatives, rotor_outputs, rotor_parameters
 from .equilibrium import find_equilibrium
 from .errors import InputError
 from .integrators import (
@@ -184,7 +184,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
              switch_off_at: float | None = None, initial: np.ndarray | None = None,
              method: str = "auto", rtol: float = 1e-8, atol: float = 1e-8,
              samples_per_period: int = 64, output_dt: float | None = None,
-             chunk: float = 0.25, max_steps: int = 50_000_000,
+             output: str = "grid", chunk: float = 0.25, max_steps: int = 50_000_000,
              progress: Callable[[float, float], None] | None = None) -> Simulation:
     """Integrate the nonlinear equations of motion of the rotor.
 
@@ -216,6 +216,9 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     output_dt : float, optional
         Output sampling interval, s. Either way the grid is uniform from 0 to ``t_end``
         inclusive, its step nudged (by less than half a step over the run) to fit.
+    output : {"grid", "steps"}
+        "grid": samples on the uniform grid (dense output; needed for spectra).
+        "steps": one sample at every accepted step (and at t = 0).
     chunk : float
         Simulated time integrated per compiled call, s (progress granularity).
     max_steps : int
@@ -226,13 +229,15 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     Returns
     -------
     Simulation
-        ``status`` says whether the run finished; a run that ends on contact keeps every
-        sample up to the contact.
+        ``status`` says whether the run finished; a run that ends on contact, or is
+        interrupted (Ctrl-C), keeps every sample up to there.
     """
     speed = _check_positive("speed", speed)
     t_end = _check_positive("t_end", t_end)
     rtol = _check_positive("rtol", rtol)
     atol = _check_positive("atol", atol)
+    if output not in ("grid", "steps"):
+        raise InputError(f"output must be 'grid' or 'steps', got {output!r}")
     if method not in METHODS:
         raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     if not (isinstance(samples_per_period, int) and samples_per_period >= 4):
@@ -284,23 +289,51 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         i_out, h, t = 0, 0.0, ta
         status = DONE
         wall = time.perf_counter()
-        empty_t, empty_y = np.zeros(0), np.zeros((0, 4))
+        if output == "steps":
+            t_out = np.array([ta])  # the phase's first state, then every accepted step
+            y_out, yp_out = np.empty((1, 4)), np.empty((1, 4))
+            step_t, step_y = np.empty(65_536), np.empty((65_536, 4))
+        else:
+            step_t, step_y = np.zeros(0), np.zeros((0, 4))
+        step_parts: list[tuple[np.ndarray, np.ndarray]] = []
+        i_step = 0
+        interrupted = False
         while True:
             stop = min(tb, t + chunk)
-            status, t, y, h, i_out, _ = integrate_chunk(
-                ROTOR, phase_method, p, t, y, stop, h0=h, hmax=math.inf, rtol=rtol,
-                atol=atol_vec, t_out=t_out, y_out=y_out, yp_out=yp_out, i_out=i_out,
-                step_t=empty_t,
-                step_y=empty_y, i_step=0, max_steps=max_steps - int(stats[S_ACCEPTED]),
-                contact_ratio=CONTACT_RATIO, stats=stats)
-            if progress is not None:
-                progress(t, t_end)
-            if status != DONE or stop >= tb:
+            try:
+                status, t, y, h, i_out, i_step = integrate_chunk(
+                    ROTOR, phase_method, p, t, y, stop, h0=h, hmax=math.inf, rtol=rtol,
+                    atol=atol_vec, t_out=t_out, y_out=y_out, yp_out=yp_out, i_out=i_out,
+                    step_t=step_t, step_y=step_y, i_step=i_step,
+                    max_steps=max_steps - int(stats[S_ACCEPTED]),
+                    contact_ratio=CONTACT_RATIO, stats=stats)
+                if progress is not None:
+                    progress(t, t_end)
+            except KeyboardInterrupt:
+                interrupted = True  # Ctrl-C lands between chunks: keep what is finished
+            if output == "steps" and i_step > 0 and (
+                    interrupted or status != DONE or stop >= tb):
+                step_parts.append((step_t[:i_step].copy(), step_y[:i_step].copy()))
+                i_step = 0
+                if status == STEP_BUFFER_FULL and not interrupted:
+                    status = DONE
+                    continue
+            if interrupted or status != DONE or stop >= tb:
                 break
+        if output == "steps":
+            extra_t = [st for st, _sy in step_parts]
+            extra_y = [sy for _st, sy in step_parts]
+            t_out = np.concatenate([t_out[:i_out], *extra_t])
+            y_out = np.concatenate([y_out[:i_out], *extra_y])
+            yp_out = np.empty_like(y_out)
+            rotor_derivatives(t_out, y_out, p, yp_out)
+            i_out = t_out.size
         wall = time.perf_counter() - wall
         t_reached = t
         name = {DONE: "ok", CONTACT: "contact", MAX_STEPS: "step_limit",
                 STEP_BUFFER_FULL: "ok"}.get(status, "step_size_collapse")
+        if interrupted:
+            name = "interrupted"
         stats_list.append(PhaseStats(
             control=law, method=phase_method, t_start=ta, t_end=t, status=name,
             accepted_steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]),
@@ -312,6 +345,10 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         yp_parts.append(yp_out[:i_out])
         phase_ids.append(np.full(i_out, k, dtype=np.int64))
         out_params.append(p)
+        if interrupted:
+            status_name = "interrupted"
+            message = f"interrupted at t = {t:.9g} s; results up to that time are kept"
+            break
         if status != DONE:
             eps = float(np.hypot(*((1 + law.kp) * y[:2] + law.kd * y[2:])) / c)
             if status == CONTACT:
