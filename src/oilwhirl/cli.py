@@ -347,15 +347,14 @@ def _cmd_stability(args: argparse.Namespace) -> int:
 
 def _cmd_locus(args: argparse.Namespace) -> int:
     from .equilibrium import equilibrium_locus  # noqa: PLC0415
+    from .stability import speed_grid  # noqa: PLC0415
 
     base = _case(args)
     target = _plot_target(args.plot)
+    speed_grid(args.speed_min, args.speed_max, args.points)  # the range checks
     speeds = np.geomspace(args.speed_min, args.speed_max, args.points)
-    if not args.speed_max > args.speed_min:
-        raise InputError("the speed range is empty: speed-max must exceed speed-min")
-    loci = [equilibrium_locus(base.with_control(
-        Controller.none() if kp == 0 else Controller.p(kp)), speeds)
-        for kp in args.kp_values]
+    loci = [equilibrium_locus(base.with_control(Controller.proportional(kp)), speeds)
+            for kp in args.kp_values]
     if target is not None:
         from .plotting import plot_equilibrium_locus, save_figure  # noqa: PLC0415
 
@@ -385,8 +384,7 @@ def _cmd_gain_sweep(args: argparse.Namespace) -> int:
     target = _plot_target(args.plot)
     grid = speed_grid(args.speed_min, args.speed_max, args.points)
     if args.law == "p":
-        controllers = [Controller.none() if kp == 0 else Controller.p(kp)
-                       for kp in args.kp_values]
+        controllers = [Controller.proportional(kp) for kp in args.kp_values]
     else:
         controllers = [Controller.pd(kp, kd) for kp in args.kp_values
                        for kd in args.kd_values]

@@ -168,6 +168,11 @@ class Controller:
         return cls(law="p", kp=kp)
 
     @classmethod
+    def proportional(cls, kp: float) -> Controller:
+        """``p(kp)``, or fixed shells when kp = 0 (a family of P gains that starts at 0)."""
+        return cls.p(kp) if kp else cls.none()
+
+    @classmethod
     def pd(cls, kp: float, kd: float) -> Controller:
         """Proportional-derivative law (eqs. 11–12)."""
         return cls(law="pd", kp=kp, kd=kd)

@@ -21,6 +21,7 @@ import numpy as np
 
 from . import __version__
 from .analysis import RunSummary, spectrum, summarize
+from .atomic import write_atomic
 from .equilibrium import equilibrium_locus
 from .errors import InputError
 from .model import Controller, paper_case
@@ -34,7 +35,6 @@ from .plotting import (
     save_figure,
 )
 from .report import Figure, Heading, Paragraph, Table, to_html, to_markdown
-from .results_io import write_atomic
 from .stability import StabilityAnalysis, stability_vs_speed
 from .transient import Simulation, simulate
 
@@ -162,7 +162,7 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     # --- Fig. 4: equilibrium locus --------------------------------------------------
     speeds = np.geomspace(10.0, 10_000.0, 60 if quick else 300)
     kps = (0.0, 1.0, 2.0, 5.0)
-    loci = [equilibrium_locus(case.with_control(Controller.p(k) if k else Controller.none()),
+    loci = [equilibrium_locus(case.with_control(Controller.proportional(k)),
                               speeds) for k in kps]
     fig("fig04_equilibrium.png", plot_equilibrium_locus(loci))
     r0 = np.hypot(*loci[0].journal_positions.T)
@@ -182,7 +182,7 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     fig("fig15_eigenvalues.png", plot_eigenvalues(free))
     wide = np.linspace(100.0, 4000.0, st.points)
     p_family = [stability_vs_speed(case.with_control(
-        Controller.p(k) if k else Controller.none()), wide) for k in kps]
+        Controller.proportional(k)), wide) for k in kps]
     pd_family = [stability_vs_speed(case.with_control(Controller.pd(k, KD)), wide)
                  for k in kps]
     fig("fig16_pd_stability.png", plot_max_real_part([p_family, pd_family]))

@@ -7,8 +7,8 @@ so plotting works headless and never opens a window.
 from __future__ import annotations
 
 import functools
+import io
 import os
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, ParamSpec, TypeVar
@@ -19,6 +19,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter
 
 from .analysis import Spectrum
+from .atomic import write_atomic
 from .equilibrium import EquilibriumLocus
 from .stability import StabilityAnalysis
 from .transient import Simulation
@@ -55,21 +56,11 @@ def _figure(width: float, height: float) -> Figure:
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
-    """Write ``fig`` to ``path`` atomically (a temporary file renamed into place)."""
+    """Write ``fig`` to ``path`` atomically; the format follows the suffix (png, pdf, svg)."""
     target = Path(path)
-    fmt = target.suffix.lstrip(".") or "png"
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format=fmt)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it 0600; a figure is for sharing
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return target
+    buf = io.BytesIO()
+    fig.savefig(buf, format=target.suffix.lstrip(".") or "png")
+    return write_atomic(target, buf.getvalue())
 
 
 @_styled

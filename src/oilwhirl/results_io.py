@@ -10,17 +10,17 @@ from __future__ import annotations
 import io
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from . import __version__
+from .atomic import write_atomic
 from .errors import InputError
 from .transient import Simulation
 
-__all__ = ["COLUMNS", "check_output_path", "metadata", "write_atomic", "write_simulation"]
+__all__ = ["COLUMNS", "check_output_path", "metadata", "write_simulation"]
 
 # column name -> (attribute, index or None, unit)
 COLUMNS: dict[str, tuple[str, int | None, str]] = {
@@ -54,21 +54,6 @@ def check_output_path(path: str | os.PathLike[str], *, force: bool,
     if p.exists() and not force:
         raise InputError(f"{str(p)!r} exists; use --force to overwrite it")
     return p
-
-
-def write_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same directory."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def metadata(sim: Simulation, summary: dict[str, Any] | None = None) -> dict[str, Any]:
