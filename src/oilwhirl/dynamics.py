@@ -61,21 +61,21 @@ def linear_parameters(a: np.ndarray, b: np.ndarray, forcing_frequency: float) ->
     return np.concatenate([[float(n), forcing_frequency], a.ravel(), np.asarray(b, float)])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _relative(y, p):
     kp1 = 1.0 + p[P_KP]
     kd = p[P_KD]
     return kp1 * y[0] + kd * y[2], kp1 * y[1] + kd * y[3]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rotor_gap(y, p):
     """Eccentricity ratio |d| / c of the state ``y``."""
     dy, dz = _relative(y, p)
     return math.sqrt(dy * dy + dz * dz) / p[P_C]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _acceleration(t, y, p):
     """(ay, az) and the entries (i11, i12, i22) of (m I + 2 kd B)^-1."""
     m, k0, c, w = p[P_MASS], p[P_K0], p[P_C], p[P_OMEGA]
@@ -97,7 +97,7 @@ def _acceleration(t, y, p):
     return i11 * ry + i12 * rz, i12 * ry + i22 * rz, i11, i12, i22
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rotor_rhs(t, y, p, out):
     """dy/dt into ``out``; returns 1 (and leaves ``out``) if the journal touches the shell."""
     dy, dz = _relative(y, p)

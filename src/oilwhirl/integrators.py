@@ -57,7 +57,7 @@ N_STATS = 6
 METHODS = {"dp5": 0, "rodas4": 1}
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _f(kind, t, y, p, out):
     if kind == ROTOR:
         return rotor_rhs(t, y, p, out)
@@ -71,14 +71,14 @@ def _jac(kind, t, y, p, jac, dfdt):
     return linear_jacobian(t, y, p, jac, dfdt)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _gap(kind, y, p):
     if kind == ROTOR:
         return rotor_gap(y, p)
     return 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _err_norm(err, y0, y1, rtol, atol):
     n = err.size
     s = 0.0
@@ -114,7 +114,7 @@ def _initial_step(kind, p, t, y, f0, rtol, atol, order, hmax, tmp, f1):
     return min(100.0 * h, h1, hmax)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _lu_factor(a, piv):
     """In-place LU with partial pivoting of a small dense matrix; False if singular."""
     n = a.shape[0]
@@ -142,7 +142,7 @@ def _lu_factor(a, piv):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _lu_solve(a, piv, b):
     n = a.shape[0]
     for k in range(n):
