@@ -11,6 +11,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from oilwhirl import Controller, InputError, find_equilibrium, paper_case
+from oilwhirl import transient as transient_module
 from oilwhirl.analysis import Spectrum, amplitude_spectrum, default_windows, spectrum, summarize
 from oilwhirl.cli import main
 from oilwhirl.transient import simulate
@@ -278,3 +279,26 @@ def test_methods_agree_at_733_through_the_switch_off() -> None:
     assert_allclose(runs[1].journal_position[late], runs[0].journal_position[late], rtol=0,
                     atol=1e-4 * c)
     assert_allclose(runs[1].film_force[late], runs[0].film_force[late], rtol=0, atol=0.02)
+
+
+def test_cli_partial_run_is_written_and_marked(capsys, tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """A run that stops early (here: contact declared at e/c = 0.5, so that the 733 rad/s
+    whirl after switch-off reaches it) exits 3 with one line on stderr, and its file holds
+    every sample up to the stop, marked incomplete."""
+    monkeypatch.setattr(transient_module, "CONTACT_RATIO", 0.5)
+    out = tmp_path / "partial.npz"
+    code, text, err = _cli(capsys, "simulate", "--speed", "733", "--t-end", "6",
+                           "--switch-off", "1", "--control", "pd", "--kp", "5", "--kd", "1",
+                           "--out", str(out), "--json")
+    assert code == 3
+    assert len(err.strip().splitlines()) == 1
+    assert "touches the shell" in err
+    d = json.loads(text)
+    assert d["status"] == "contact"
+    assert d["complete"] is False
+    data = np.load(out)
+    meta = json.loads(str(data["metadata"]))
+    assert meta["complete"] is False
+    assert 1.0 < meta["t_reached"] < 6.0
+    assert data["t"][-1] <= meta["t_reached"]
+    assert np.all(np.isfinite(data["film_force_z"]))

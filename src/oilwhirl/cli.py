@@ -539,6 +539,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             print(f"  film-force amplitude ratio last/first window: y {ry:.4f}, z {rz:.4f}")
         for f in written:
             print(f"  wrote {f}")
+    if not sim.complete:
+        kept = f"; partial results in {', '.join(written)}" if written else ""
+        print(f"oilwhirl simulate: stopped early: {sim.message}{kept}", file=sys.stderr)
+    if sim.status == "interrupted":
+        return EXIT_INTERRUPTED
     return EXIT_OK if sim.complete else EXIT_FAILED
 
 
