@@ -484,7 +484,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     report: dict[str, Any] = {
         **summary_dict,
         "status": sim.status, "complete": sim.complete, "message": sim.message,
-        **totals, "wall_time_s": sim.wall_time_s,
+        **totals, "wall_time_s": sim.wall_time_s, "compile_time_s": sim.compile_time_s,
         "speed": sim.speed, "t_end": sim.t_end, "t_reached": sim.t_reached,
         "switch_off_at": sim.switch_off_at,
         "control": {"law": sim.control.law, "kp": sim.control.kp, "kd": sim.control.kd},

@@ -27,21 +27,25 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
+import time
 
 import numpy as np
 from numba import njit
 
 from .dynamics import (
+    LINEAR,
     ROTOR,
     linear_jacobian,
+    linear_parameters,
     linear_rhs,
     rotor_gap,
     rotor_jacobian,
     rotor_rhs,
 )
 
-__all__ = ["STATUS_MESSAGES", "integrate_chunk"]
+__all__ = ["STATUS_MESSAGES", "compile_kernels", "integrate_chunk"]
 
 DONE, CONTACT, COLLAPSE, MAX_STEPS, STEP_BUFFER_FULL = 0, 1, 2, 3, 4
 STATUS_MESSAGES = {
@@ -521,3 +525,19 @@ def integrate_chunk(kind: int, method: str, p: np.ndarray, t0: float, y0: np.nda
         int(i_step), int(max_steps), float(contact_ratio), stats)
     return int(status), float(t), y, float(h), int(i_out), int(i_step)
 
+
+
+@functools.cache
+def compile_kernels() -> float:
+    """Compile (or load from numba's disk cache) both integrators; returns the seconds it
+    took. Called before timing a run so that its wall time is integration only."""
+    start = time.perf_counter()
+    n = 4
+    p = linear_parameters(-np.eye(n), np.zeros(n), 1.0)
+    for method in METHODS:
+        integrate_chunk(LINEAR, method, p, 0.0, np.ones(n), 1e-3, h0=0.0, hmax=math.inf,
+                        rtol=1e-6, atol=np.full(n, 1e-6), t_out=np.zeros(1),
+                        y_out=np.zeros((1, n)), yp_out=np.zeros((1, n)), i_out=0,
+                        step_t=np.zeros(1), step_y=np.zeros((1, n)), i_step=0,
+                        max_steps=10, contact_ratio=1.0, stats=np.zeros(N_STATS, np.int64))
+    return time.perf_counter() - start

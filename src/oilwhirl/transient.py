@@ -36,6 +36,7 @@ from .integrators import (
     S_NLU,
     S_REJECTED,
     STEP_BUFFER_FULL,
+    compile_kernels,
     integrate_chunk,
 )
 from .model import Case, Controller
@@ -116,6 +117,9 @@ class Simulation:
     t_reached : float
         Time the integration reached (= t_end unless it stopped early).
     phases : tuple of PhaseStats
+        Solver counters and integration wall time per phase.
+    compile_time_s : float
+        Time this call spent compiling or loading the kernels (0 once they are loaded).
     """
 
     case: Case
@@ -140,6 +144,7 @@ class Simulation:
     rtol: float
     atol: float
     phases: tuple[PhaseStats, ...] = field(default_factory=tuple)
+    compile_time_s: float = 0.0
 
     @property
     def complete(self) -> bool:
@@ -266,6 +271,9 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     if switch_off_at is not None:
         phases_spec.append((switch_off_at, t_end, Controller.none()))
     atol_vec = np.array([atol * c, atol * c, atol * c * speed, atol * c * speed])
+    compile_start = time.perf_counter()
+    compile_kernels()
+    compile_time = time.perf_counter() - compile_start
 
     t_parts: list[np.ndarray] = []
     y_parts: list[np.ndarray] = []
@@ -379,4 +387,4 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         shell_velocity=cat(4) + 0.0, relative_position=cat(0), film_force=film,
         transmitted_force=-film, eccentricity_ratio=cat(5), phase=np.concatenate(phase_ids),
         status=status_name, message=message, t_reached=t_reached, rtol=rtol, atol=atol,
-        phases=tuple(stats_list))
+        phases=tuple(stats_list), compile_time_s=compile_time)
