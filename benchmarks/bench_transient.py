@@ -136,6 +136,13 @@ def main() -> None:
         print(f"   loosest tolerance with 4 significant digits of max e/c, confirmed by "
               f"halving: {max(ok):.1e}")
 
+    print("   per-phase choice of method, 0-12 s (switch-off at 10 s), rtol 1e-7:")
+    for method in ("dp5", "rodas4"):
+        s12 = run(t_end=12.0, tol=1e-7, method=method)
+        for ph in s12.phases:
+            print(f"     {method:>6} {ph.control.label:<18} {ph.t_start:4.0f}-{ph.t_end:<4.0f} s: "
+                  f"{ph.accepted_steps:>8} steps, {ph.wall_time_s:.3f} s")
+    print("     -> auto = dp5 while a controller acts, rodas4 on fixed shells")
     if quick:
         return
     tol = 1e-7
