@@ -181,9 +181,10 @@ def rotor_derivatives(t, y, p, out):
 
 
 @njit(cache=True)
-def rotor_outputs(t, y, yp, p):
+def rotor_outputs(t, y, yp, params, phase):
     """Per sample, from the dense output ``y`` and its derivative ``yp``: relative position
     and velocity, film force on one journal, shell position and velocity, eccentricity.
+    Sample k uses the parameter row ``params[phase[k]]`` (the law in force then).
 
     The film force is taken from the equation of motion, ``F = (m a - f_G - f_U) / 2``,
     with the acceleration ``a`` of the smooth dense output, not from ``F(d, u)`` of the
@@ -197,9 +198,10 @@ def rotor_outputs(t, y, yp, p):
     shell = np.empty((n, 2))
     shell_v = np.empty((n, 2))
     eps = np.empty(n)
-    m = p[P_MASS]
-    kp, kd = p[P_KP], p[P_KD]
     for k in range(n):
+        p = params[phase[k]]
+        m = p[P_MASS]
+        kp, kd = p[P_KP], p[P_KD]
         yk = y[k]
         ay, az = yp[k, 2], yp[k, 3]
         dy, dz = _relative(yk, p)
@@ -210,8 +212,8 @@ def rotor_outputs(t, y, yp, p):
         ph = p[P_OMEGA] * t[k]
         force[k, 0] = 0.5 * (m * ay - p[P_UNBALANCE] * math.cos(ph))
         force[k, 1] = 0.5 * (m * az - p[P_UNBALANCE] * math.sin(ph) + p[P_WEIGHT])
-        shell[k, 0] = -kp * yk[0] - kd * yk[2]
-        shell[k, 1] = -kp * yk[1] - kd * yk[3]
-        shell_v[k, 0] = -kp * yk[2] - kd * ay
-        shell_v[k, 1] = -kp * yk[3] - kd * az
+        shell[k, 0] = 0.0 - kp * yk[0] - kd * yk[2]  # 0.0 - ...: no negative zeros
+        shell[k, 1] = 0.0 - kp * yk[1] - kd * yk[3]
+        shell_v[k, 0] = 0.0 - kp * yk[2] - kd * ay
+        shell_v[k, 1] = 0.0 - kp * yk[3] - kd * az
     return d, u, force, shell, shell_v, eps

@@ -167,6 +167,42 @@ def _lu_solve(a, piv, b):
         b[i] = s / a[i, i]
 
 
+@njit(cache=True, inline="always")
+def _begin(kind, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stats):
+    """Common start of both methods: contact check, f(t0, y0), outputs at t <= t0.
+
+    Returns (False, i_out) if the start is already on the shell."""
+    if _gap(kind, y, p) >= contact_ratio or _f(kind, t, y, p, f0) != 0:
+        return False, i_out
+    stats[S_NFEV] += 1
+    while i_out < t_out.size and t_out[i_out] <= t:
+        y_out[i_out, :] = y
+        yp_out[i_out, :] = f0
+        i_out += 1
+    return True, i_out
+
+
+@njit(cache=True, inline="always")
+def _next_step(t, h, hmax, t_end):
+    """(h, last, collapsed): the step clipped to hmax and to land exactly on t_end."""
+    h = min(h, hmax)
+    last = False
+    if t + 1.01 * h >= t_end:
+        h = t_end - t
+        last = True
+    collapsed = h <= 16.0 * np.finfo(np.float64).eps * max(abs(t), 1e-300) or h < 1e-300
+    return h, last, collapsed
+
+
+@njit(cache=True, inline="always")
+def _record_step(t, y, step_t, step_y, i_step):
+    if step_t.size > 0:
+        step_t[i_step] = t
+        step_y[i_step, :] = y
+        i_step += 1
+    return i_step
+
+
 # Dormand–Prince 5(4) coefficients (Dormand & Prince 1980; Hairer et al. 1993, Table 5.2).
 _C2, _C3, _C4, _C5 = 0.2, 0.3, 0.8, 8.0 / 9.0
 _A21 = 0.2
@@ -199,13 +235,9 @@ def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_out,
     y_new = np.empty(n)
     err = np.empty(n)
     y = y.copy()
-    if _gap(kind, y, p) >= contact_ratio or _f(kind, t, y, p, k1) != 0:
+    ok, i_out = _begin(kind, p, t, y, k1, t_out, y_out, yp_out, i_out, contact_ratio, stats)
+    if not ok:
         return CONTACT, t, y, h, i_out, i_step
-    stats[S_NFEV] += 1
-    while i_out < t_out.size and t_out[i_out] <= t:
-        y_out[i_out, :] = y
-        yp_out[i_out, :] = k1
-        i_out += 1
     if h <= 0.0:
         h = _initial_step(kind, p, t, y, k1, rtol, atol, 5.0, hmax, ys, k2)
         stats[S_NFEV] += 1
@@ -218,12 +250,8 @@ def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_out,
     while True:
         if steps >= max_steps:
             return MAX_STEPS, t, y, h, i_out, i_step
-        h = min(h, hmax)
-        last = False
-        if t + 1.01 * h >= t_end:
-            h = t_end - t
-            last = True
-        if h <= 16.0 * np.finfo(np.float64).eps * max(abs(t), 1e-300) or h < 1e-300:
+        h, last, collapsed = _next_step(t, h, hmax, t_end)
+        if collapsed:
             return (CONTACT if last_contact else COLLAPSE), t, y, h, i_out, i_step
         steps += 1
         for i in range(n):
@@ -294,10 +322,7 @@ def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_out,
             for i in range(n):
                 y[i] = y_new[i]
                 k1[i] = k7[i]
-            if step_t.size > 0:
-                step_t[i_step] = t
-                step_y[i_step, :] = y
-                i_step += 1
+            i_step = _record_step(t, y, step_t, step_y, i_step)
             reject = False
             last_contact = False
             if _gap(kind, y, p) >= contact_ratio:
@@ -359,13 +384,9 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_o
     y_new = np.empty(n)
     f_new = np.empty(n)
     y = y.copy()
-    if _gap(kind, y, p) >= contact_ratio or _f(kind, t, y, p, f0) != 0:
+    ok, i_out = _begin(kind, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stats)
+    if not ok:
         return CONTACT, t, y, h, i_out, i_step
-    stats[S_NFEV] += 1
-    while i_out < t_out.size and t_out[i_out] <= t:
-        y_out[i_out, :] = y
-        yp_out[i_out, :] = f0
-        i_out += 1
     if h <= 0.0:
         h = _initial_step(kind, p, t, y, f0, rtol, atol, 4.0, hmax, ys, fs)
         stats[S_NFEV] += 1
@@ -379,12 +400,8 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_o
     while True:
         if steps >= max_steps:
             return MAX_STEPS, t, y, h, i_out, i_step
-        h = min(h, hmax)
-        last = False
-        if t + 1.01 * h >= t_end:
-            h = t_end - t
-            last = True
-        if h <= 16.0 * np.finfo(np.float64).eps * max(abs(t), 1e-300) or h < 1e-300:
+        h, last, collapsed = _next_step(t, h, hmax, t_end)
+        if collapsed:
             return (CONTACT if last_contact else COLLAPSE), t, y, h, i_out, i_step
         steps += 1
         if need_jac:
@@ -486,10 +503,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_o
             for i in range(n):
                 y[i] = y_new[i]
                 f0[i] = f_new[i]
-            if step_t.size > 0:
-                step_t[i_step] = t
-                step_y[i_step, :] = y
-                i_step += 1
+            i_step = _record_step(t, y, step_t, step_y, i_step)
             need_jac = True
             reject = False
             last_contact = False

@@ -371,20 +371,17 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
                 message = (f"step size collapsed to {h:.3g} s at t = {t:.9g} s "
                            f"(eccentricity ratio {eps:.6f})")
             break
-    outputs = [rotor_outputs(tp, yq, yd, pp)
-               for tp, yq, yd, pp in zip(t_parts, y_parts, yp_parts, out_params, strict=True)]
-
-    def cat(idx: int) -> np.ndarray:
-        return np.concatenate([o[idx] for o in outputs])
-
     t_all = np.concatenate(t_parts)
     y_all = np.concatenate(y_parts)
-    film = cat(2)
+    yp_all = np.concatenate(yp_parts)
+    phase = np.concatenate(phase_ids)
+    d, _u, film, shell, shell_v, ecc = rotor_outputs(t_all, y_all, yp_all,
+                                                     np.array(out_params), phase)
     return Simulation(
         case=case, speed=speed, control=control, switch_off_at=switch_off_at, t_end=t_end,
         t=t_all, journal_position=y_all[:, :2], journal_velocity=y_all[:, 2:],
-        journal_acceleration=np.concatenate(yp_parts)[:, 2:], shell_position=cat(3) + 0.0,
-        shell_velocity=cat(4) + 0.0, relative_position=cat(0), film_force=film,
-        transmitted_force=-film, eccentricity_ratio=cat(5), phase=np.concatenate(phase_ids),
-        status=status_name, message=message, t_reached=t_reached, rtol=rtol, atol=atol,
+        journal_acceleration=yp_all[:, 2:], shell_position=shell, shell_velocity=shell_v,
+        relative_position=d, film_force=film, transmitted_force=-film,
+        eccentricity_ratio=ecc, phase=phase, status=status_name, message=message,
+        t_reached=t_reached, rtol=rtol, atol=atol,
         phases=tuple(stats_list), compile_time_s=compile_time)
