@@ -111,7 +111,7 @@ def rotor_rhs(t, y, p, out):
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rotor_jacobian(t, y, p, jac, dfdt):
     """Analytic d(dy/dt)/dy into ``jac`` (4x4) and d(dy/dt)/dt into ``dfdt``."""
     if rotor_gap(y, p) >= 1.0:

@@ -68,7 +68,7 @@ def _f(kind, t, y, p, out):
     return linear_rhs(t, y, p, out)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _jac(kind, t, y, p, jac, dfdt):
     if kind == ROTOR:
         return rotor_jacobian(t, y, p, jac, dfdt)
