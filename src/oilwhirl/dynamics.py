@@ -181,10 +181,11 @@ def rotor_derivatives(t, y, p, out):
 
 
 @njit(cache=True)
-def rotor_outputs(t, y, yp, params, phase):
-    """Per sample, from the dense output ``y`` and its derivative ``yp``: relative position
-    and velocity, film force on one journal, shell position and velocity, eccentricity.
-    Sample k uses the parameter row ``params[phase[k]]`` (the law in force then).
+def rotor_outputs(t, y, yp, params, phase, cos_wt, sin_wt):
+    """Per sample, from the dense output ``y`` and its derivative ``yp``: relative position,
+    film force on one journal, shell position and velocity, eccentricity ratio.
+    Sample k uses the parameter row ``params[phase[k]]`` (the law in force then);
+    ``cos_wt``, ``sin_wt`` are cos and sin of omega t (numpy computes them faster).
 
     The film force is taken from the equation of motion, ``F = (m a - f_G - f_U) / 2``,
     with the acceleration ``a`` of the smooth dense output, not from ``F(d, u)`` of the
@@ -193,27 +194,24 @@ def rotor_outputs(t, y, yp, params, phase):
     """
     n = t.size
     d = np.empty((n, 2))
-    u = np.empty((n, 2))
     force = np.empty((n, 2))
     shell = np.empty((n, 2))
     shell_v = np.empty((n, 2))
     eps = np.empty(n)
-    for k in range(n):
-        p = params[phase[k]]
-        m = p[P_MASS]
-        kp, kd = p[P_KP], p[P_KD]
-        yk = y[k]
+    for k in range(n):  # scalar indexing only: a row view per sample costs more than this
+        j = phase[k]
+        m, c = params[j, P_MASS], params[j, P_C]
+        kp, kd = params[j, P_KP], params[j, P_KD]
+        qy, qz, vy, vz = y[k, 0], y[k, 1], y[k, 2], y[k, 3]
         ay, az = yp[k, 2], yp[k, 3]
-        dy, dz = _relative(yk, p)
-        eps[k] = math.sqrt(dy * dy + dz * dz) / p[P_C]
+        dy = (1.0 + kp) * qy + kd * vy
+        dz = (1.0 + kp) * qz + kd * vz
+        eps[k] = math.sqrt(dy * dy + dz * dz) / c
         d[k, 0], d[k, 1] = dy, dz
-        u[k, 0] = (1.0 + kp) * yk[2] + kd * ay
-        u[k, 1] = (1.0 + kp) * yk[3] + kd * az
-        ph = p[P_OMEGA] * t[k]
-        force[k, 0] = 0.5 * (m * ay - p[P_UNBALANCE] * math.cos(ph))
-        force[k, 1] = 0.5 * (m * az - p[P_UNBALANCE] * math.sin(ph) + p[P_WEIGHT])
-        shell[k, 0] = 0.0 - kp * yk[0] - kd * yk[2]  # 0.0 - ...: no negative zeros
-        shell[k, 1] = 0.0 - kp * yk[1] - kd * yk[3]
-        shell_v[k, 0] = 0.0 - kp * yk[2] - kd * ay
-        shell_v[k, 1] = 0.0 - kp * yk[3] - kd * az
-    return d, u, force, shell, shell_v, eps
+        force[k, 0] = 0.5 * (m * ay - params[j, P_UNBALANCE] * cos_wt[k])
+        force[k, 1] = 0.5 * (m * az - params[j, P_UNBALANCE] * sin_wt[k] + params[j, P_WEIGHT])
+        shell[k, 0] = 0.0 - kp * qy - kd * vy  # 0.0 - ...: no negative zeros
+        shell[k, 1] = 0.0 - kp * qz - kd * vz
+        shell_v[k, 0] = 0.0 - kp * vy - kd * ay
+        shell_v[k, 1] = 0.0 - kp * vz - kd * az
+    return d, force, shell, shell_v, eps

@@ -284,12 +284,13 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     status_name, message = "ok", f"reached t = {t_end:g} s"
     y = y0
     t_reached = 0.0
+    # Grid output: the phases fill consecutive rows of one set of arrays (no copies).
+    ys, yps = np.empty((t_grid.size, 4)), np.empty((t_grid.size, 4))
     for k, (ta, tb, law) in enumerate(phases_spec):
         last_phase = k == len(phases_spec) - 1
-        mask = (t_grid >= ta) & ((t_grid <= tb) if last_phase else (t_grid < tb))
-        t_out = np.ascontiguousarray(t_grid[mask])
-        y_out = np.empty((t_out.size, 4))
-        yp_out = np.empty((t_out.size, 4))
+        i0 = int(np.searchsorted(t_grid, ta, side="left"))
+        i1 = int(np.searchsorted(t_grid, tb, side="right" if last_phase else "left"))
+        t_out, y_out, yp_out = t_grid[i0:i1], ys[i0:i1], yps[i0:i1]
         p = rotor_parameters(case, speed, law)
         phase_method = method if method != "auto" else ("rodas4" if law.law == "none"
                                                          else "dp5")
@@ -371,12 +372,16 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
                 message = (f"step size collapsed to {h:.3g} s at t = {t:.9g} s "
                            f"(eccentricity ratio {eps:.6f})")
             break
-    t_all = np.concatenate(t_parts)
-    y_all = np.concatenate(y_parts)
-    yp_all = np.concatenate(yp_parts)
+    if output == "grid":  # the filled rows are a prefix of the preallocated arrays
+        n = sum(part.shape[0] for part in t_parts)
+        t_all, y_all, yp_all = t_grid[:n], ys[:n], yps[:n]
+    else:
+        t_all, y_all = np.concatenate(t_parts), np.concatenate(y_parts)
+        yp_all = np.concatenate(yp_parts)
     phase = np.concatenate(phase_ids)
-    d, _u, film, shell, shell_v, ecc = rotor_outputs(t_all, y_all, yp_all,
-                                                     np.array(out_params), phase)
+    wt = speed * t_all
+    d, film, shell, shell_v, ecc = rotor_outputs(t_all, y_all, yp_all, np.array(out_params),
+                                                 phase, np.cos(wt), np.sin(wt))
     return Simulation(
         case=case, speed=speed, control=control, switch_off_at=switch_off_at, t_end=t_end,
         t=t_all, journal_position=y_all[:, :2], journal_velocity=y_all[:, 2:],
