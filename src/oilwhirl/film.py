@@ -83,13 +83,6 @@ def shell_force_split(dy, dz, omega, k0, c):
     return ay, az, byy, byz, bzz
 
 
-@njit(cache=True)
-def shell_force(dy, dz, uy, uz, omega, k0, c):
-    """Force (y, z) that the journal exerts on the shell, N (eqs. 7–9 as printed)."""
-    ay, az, byy, byz, bzz = shell_force_split(dy, dz, omega, k0, c)
-    return ay + byy * uy + byz * uz, az + byz * uy + bzz * uz
-
-
 @njit(cache=True, inline="always")
 def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c):
     """f_shell and its analytic Jacobians as a flat tuple (no allocation, for hot loops).

@@ -45,20 +45,13 @@ from .dynamics import (
     rotor_rhs,
 )
 
-__all__ = ["STATUS_MESSAGES", "compile_kernels", "integrate_chunk"]
+__all__ = ["METHODS", "compile_kernels", "integrate_chunk"]
 
 DONE, CONTACT, COLLAPSE, MAX_STEPS, STEP_BUFFER_FULL = 0, 1, 2, 3, 4
-STATUS_MESSAGES = {
-    DONE: "reached the end time",
-    CONTACT: "journal touches the shell",
-    COLLAPSE: "step size collapsed",
-    MAX_STEPS: "step limit of this chunk reached",
-    STEP_BUFFER_FULL: "step output buffer full",
-}
 # stats layout
 S_ACCEPTED, S_REJECTED, S_NFEV, S_NJEV, S_NLU, S_CONTACT_REJECTS = range(6)
 N_STATS = 6
-METHODS = {"dp5": 0, "rodas4": 1}
+METHODS = ("dp5", "rodas4")
 
 
 @njit(cache=True, inline="always")

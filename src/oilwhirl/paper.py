@@ -187,16 +187,13 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
                  for k in kps]
     fig("fig16_pd_stability.png", plot_max_real_part([p_family, pd_family]))
 
-    def thr(sa: StabilityAnalysis) -> float | None:
-        return sa.threshold_speed
-
     numbers["stability"] = {
         "threshold_speed": free.threshold_speed,
         "real_pair_merge_speed": free.real_pair_merge_speed,
         "whirl_ratio_at_threshold": free.whirl_ratio_at_threshold,
-        "p_thresholds": {f"{k:g}": thr(sa) for k, sa in zip(kps, p_family, strict=True)},
-        "pd_thresholds_kd_1s": {f"{k:g}": thr(sa) for k, sa in zip(kps, pd_family,
-                                                                    strict=True)},
+        "p_thresholds": {f"{k:g}": sa.threshold_speed for k, sa in zip(kps, p_family, strict=True)},
+        "pd_thresholds_kd_1s": {f"{k:g}": sa.threshold_speed
+                                for k, sa in zip(kps, pd_family, strict=True)},
         "pd_range": [float(wide[0]), float(wide[-1])],
     }
 

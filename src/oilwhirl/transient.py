@@ -39,11 +39,12 @@ from .integrators import (
     compile_kernels,
     integrate_chunk,
 )
+from .integrators import METHODS as INTEGRATORS
 from .model import Case, Controller
 
 __all__ = ["METHODS", "PhaseStats", "Simulation", "simulate"]
 
-METHODS = ("auto", "dp5", "rodas4")
+METHODS = ("auto", *INTEGRATORS)
 CONTACT_RATIO = 1.0 - 1e-9
 """The run stops when the accepted solution has |d|/c >= this (journal on the shell)."""
 
