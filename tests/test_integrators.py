@@ -36,7 +36,8 @@ def run(kind, method, p, y0, t_end, *, rtol=1e-8, atol=1e-10, t_out=None, h0=0.0
     stats = np.zeros(N_STATS, dtype=np.int64)
     status, t, y, _h, i_out, _ = integrate_chunk(
         kind, method, p, 0.0, np.asarray(y0, float), t_end, h0=h0, hmax=hmax, rtol=rtol,
-        atol=np.full(n, atol), t_out=t_out, y_out=y_out, yp_out=yp_out, i_out=0,
+        atol=np.full(n, atol), error_weights=np.zeros((0, n)), error_atol=np.zeros(0),
+        t_out=t_out, y_out=y_out, yp_out=yp_out, i_out=0,
         step_t=np.zeros(0), step_y=np.zeros((0, n)), i_step=0, max_steps=max_steps,
         contact_ratio=1 - 1e-9, stats=stats)
     return status, t, y, y_out[:i_out], yp_out[:i_out], stats

@@ -207,7 +207,7 @@ BAD_SIM = [
     (["simulate", "--speed", "733", "--t-end", "nan"], "not finite"),
     (["simulate", "--speed", "733", "--t-end", "10", "--switch-off", "12",
       "--control", "pd", "--kp", "5", "--kd", "1"], "--switch-off must lie"),
-    (["simulate", "--speed", "733", "--t-end", "10", "--rtol", "0"], "positive"),
+    (["simulate", "--speed", "733", "--t-end", "10", "--rtol", "0"], "must lie in"),
     (["simulate", "--speed", "733", "--t-end", "10", "--window", "5:2"], "empty"),
     (["simulate", "--speed", "733", "--t-end", "10", "--window", "5:20"], "outside"),
     (["simulate", "--speed", "733", "--t-end", "10", "--out", "/nope/run.npz"],

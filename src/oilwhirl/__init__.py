@@ -6,9 +6,17 @@ The public API, in the order the analyses build on each other:
   :func:`paper_case`;
 - the film: :func:`film_force`, :func:`film_force_split`, :func:`film_coefficients`;
 - statics: :func:`find_equilibrium`, :func:`equilibrium_locus`;
-- linear analysis: :func:`linearize`, :func:`stability_vs_speed`.
+- linear analysis: :func:`linearize`, :func:`stability_vs_speed`;
+- transients: :func:`simulate` (a :class:`Simulation`), analysed by :func:`summarize`.
 """
 
+from importlib.metadata import version as _version
+
+from ._numba_cache import ensure_cache_dir
+
+ensure_cache_dir()  # before numba is imported by the modules below
+
+from .analysis import RunSummary, WindowSummary, summarize
 from .equilibrium import Equilibrium, EquilibriumLocus, equilibrium_locus, find_equilibrium
 from .errors import ContactError, EquilibriumError, InputError, OilwhirlError
 from .film import (
@@ -22,8 +30,9 @@ from .film import (
 from .linear import LinearModel, linearize
 from .model import Bearing, Case, Controller, Rotor, paper_case
 from .stability import StabilityAnalysis, speed_grid, stability_vs_speed
+from .transient import Simulation, simulate
 
-__version__ = "0.1.0"
+__version__ = _version("oilwhirl")
 
 __all__ = [
     "Bearing",
@@ -38,7 +47,10 @@ __all__ = [
     "LinearModel",
     "OilwhirlError",
     "Rotor",
+    "RunSummary",
+    "Simulation",
     "StabilityAnalysis",
+    "WindowSummary",
     "__version__",
     "eccentricity_ratio",
     "equilibrium_locus",
@@ -48,7 +60,9 @@ __all__ = [
     "find_equilibrium",
     "linearize",
     "paper_case",
+    "simulate",
     "sommerfeld_number",
     "speed_grid",
     "stability_vs_speed",
+    "summarize",
 ]

@@ -24,6 +24,7 @@ from .errors import InputError
 from .transient import Simulation
 
 __all__ = [
+    "MIN_SPECTRUM_REVOLUTIONS",
     "RunSummary",
     "Spectrum",
     "WindowSummary",
@@ -33,6 +34,11 @@ __all__ = [
     "spectrum",
     "summarize",
 ]
+
+
+MIN_SPECTRUM_REVOLUTIONS = 4
+"""A window shorter than this many revolutions gives no dominant frequency: the Hann
+window's main lobe is 4 bins wide, so fewer revolutions cannot tell 1x from 0.5x."""
 
 
 @dataclass(frozen=True)
@@ -161,6 +167,8 @@ class WindowSummary:
     max_transmitted_force: float
     max_shell_displacement: float
     max_shell_velocity: float
+    revolutions: float = math.nan
+    note: str | None = None
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready (the ``windows`` entries of ``oilwhirl simulate --json``)."""
@@ -181,6 +189,8 @@ class WindowSummary:
             "max_transmitted_force": self.max_transmitted_force,
             "max_shell_displacement": self.max_shell_displacement,
             "max_shell_velocity": self.max_shell_velocity,
+            "revolutions": self.revolutions,
+            "note": self.note,
         }
 
     def _ratio(self, f: float) -> float | None:
@@ -196,11 +206,18 @@ def analyze_window(sim: Simulation, t_start: float, t_end: float) -> WindowSumma
     q = sim.journal_position[mask]
     f = sim.film_force[mask]
     dt = np.diff(sim.t[mask])
-    if np.ptp(dt) <= 1e-6 * dt.mean():
-        peaks = tuple(spectrum(sim, t_start, t_end, "z").peaks(4))
-        dom: float | None = peaks[0][0] if peaks else 0.0
+    revolutions = (min(t_end, sim.t_reached) - t_start) * sim.rotor_frequency_hz
+    note = None
+    dom: float | None = None
+    peaks: tuple[tuple[float, float], ...] = ()
+    if np.ptp(dt) > 1e-6 * dt.mean():
+        note = "output at every step gives no spectrum"
+    elif revolutions < MIN_SPECTRUM_REVOLUTIONS:
+        note = (f"{revolutions:.2g} revolutions are too few for a frequency (at least "
+                f"{MIN_SPECTRUM_REVOLUTIONS})")
     else:
-        peaks, dom = (), None
+        peaks = tuple(spectrum(sim, t_start, t_end, "z").peaks(4))
+        dom = peaks[0][0] if peaks else 0.0
     return WindowSummary(
         t_start=float(t_start), t_end=float(t_end), samples=int(mask.sum()),
         max_eccentricity_ratio=float(sim.eccentricity_ratio[mask].max()),
@@ -215,6 +232,7 @@ def analyze_window(sim: Simulation, t_start: float, t_end: float) -> WindowSumma
         max_transmitted_force=float(np.hypot(*sim.transmitted_force[mask].T).max()),
         max_shell_displacement=float(np.hypot(*sim.shell_position[mask].T).max()),
         max_shell_velocity=float(np.hypot(*sim.shell_velocity[mask].T).max()),
+        revolutions=float(revolutions), note=note,
     )
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -19,9 +20,12 @@ from typing import Any, NoReturn
 import numpy as np
 
 from . import __version__
+from .atomic import write_atomic
 from .casefile import case_to_toml, load_case
 from .errors import ContactError, EquilibriumError, InputError, OilwhirlError
 from .model import CONTROL_LAWS, Case, Controller, paper_case
+from .options import DEFAULT_ATOL, DEFAULT_RTOL, TOLERANCE_RANGE, check_tolerance
+from .paths import check_writable_dir
 from .units import parse_quantity
 
 EXIT_OK = 0
@@ -31,7 +35,13 @@ EXIT_INTERRUPTED = 130  # Ctrl-C; a transient keeps and writes what it finished
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse that reports a usage error in one line, not a usage block."""
+    """argparse that reports a usage error in one line, not a usage block, and reads
+    ``-1e-6`` as a (negative) number, not as an option, so that its check can say why
+    it is refused."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
     def error(self, message: str) -> NoReturn:
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
@@ -48,27 +58,59 @@ def _quantity(kind: str, name: str) -> Callable[[str], float]:
     return convert
 
 
-def _positive_int(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if n < 2:
-        raise argparse.ArgumentTypeError(f"expected at least 2, got {n}")
-    return n
-
-
 def _window(text: str) -> tuple[float, float]:
     parts = text.split(":")
+    expected = "expected A:B with two times, e.g. 5:10 or '5 s:10 s'"
     if len(parts) != 2:
-        raise argparse.ArgumentTypeError(f"expected A:B (times in s), got {text!r}")
+        raise argparse.ArgumentTypeError(f"{expected}, got {text!r}")
     try:
         a, b = (parse_quantity(x, "time", "window") for x in parts)
-    except InputError as exc:
-        raise argparse.ArgumentTypeError(str(exc).split(": ", 1)[-1]) from None
+    except InputError:
+        bad = next(x for x in parts if not _is_time(x))
+        raise argparse.ArgumentTypeError(f"{bad.strip()!r} in {text!r} is not a time; "
+                                         f"{expected}") from None
     if not b > a:
         raise argparse.ArgumentTypeError(f"window {text!r} is empty: A must be less than B")
     return a, b
+
+
+def _is_time(text: str) -> bool:
+    try:
+        parse_quantity(text, "time", "window")
+    except InputError:
+        return False
+    return True
+
+
+def _tolerance(name: str) -> Callable[[str], float]:
+    def convert(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number such as 1e-7, got {text!r}"
+                                             ) from None
+        try:
+            return check_tolerance(name, value)
+        except InputError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    convert.__name__ = name
+    return convert
+
+
+def _count(minimum: int) -> Callable[[str], int]:
+    def convert(text: str) -> int:
+        try:
+            n = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}"
+                                             ) from None
+        if n < minimum:
+            raise argparse.ArgumentTypeError(f"expected at least {minimum}, got {n}")
+        return n
+
+    convert.__name__ = "count"
+    return convert
 
 
 def _positive(kind: str, name: str) -> Callable[[str], float]:
@@ -87,7 +129,6 @@ def _positive(kind: str, name: str) -> Callable[[str], float]:
 _SPEED = _quantity("angular_speed", "speed")
 _POSITIVE_TIME = _positive("time", "time")
 _TIME_VALUE = _quantity("time", "time")
-_POSITIVE_NUMBER = _positive("dimensionless", "tolerance")
 _GAIN = _quantity("dimensionless", "kp")
 _TIME = _quantity("time", "kd")
 
@@ -116,7 +157,7 @@ def _add_range(p: argparse.ArgumentParser, lo: float | None, hi: float | None,
                    + (f"; default {lo:g} rad/s" if lo else ""))
     p.add_argument("--speed-max", type=_SPEED, required=hi is None, default=hi, metavar="B",
                    help="highest speed" + (f"; default {hi:g} rad/s" if hi else ""))
-    p.add_argument("--points", type=_positive_int, default=points, metavar="N",
+    p.add_argument("--points", type=_count(2), default=points, metavar="N",
                    help=f"speeds in the grid (default {points})")
 
 
@@ -163,7 +204,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--law", choices=("p", "pd"), default="p", help="controller family")
     p.add_argument("--kp-values", type=_GAIN, nargs="+", default=[0.0, 1.0, 2.0, 5.0],
                    metavar="K", help="proportional gains (default 0 1 2 5)")
-    p.add_argument("--kd-values", type=_TIME, nargs="+", default=[1.0], metavar="S",
+    p.add_argument("--kd-values", type=_TIME, nargs="+", metavar="S",
                    help="derivative gains for --law pd (default 1 s)")
     _add_case_options(p, gains=False)
     _add_output_options(p, plot=True)
@@ -190,12 +231,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help="integrator: dp5 (Dormand-Prince 5(4), the paper's), rodas4 "
                    "(L-stable Rosenbrock), auto = dp5 under control, rodas4 after "
                    "(default)")
-    p.add_argument("--rtol", type=_POSITIVE_NUMBER, default=1e-7, metavar="R",
-                   help="relative tolerance (default 1e-7)")
-    p.add_argument("--atol", type=_POSITIVE_NUMBER, default=1e-7, metavar="A",
-                   help="absolute tolerance in clearances (c; c*omega for velocities; "
-                   "default 1e-7)")
-    p.add_argument("--samples-per-period", type=_positive_int, default=64, metavar="N",
+    lo, hi = TOLERANCE_RANGE
+    p.add_argument("--rtol", type=_tolerance("--rtol"), default=DEFAULT_RTOL, metavar="R",
+                   help=f"relative tolerance, {lo:g} to {hi:g} (default {DEFAULT_RTOL:g})")
+    p.add_argument("--atol", type=_tolerance("--atol"), default=DEFAULT_ATOL, metavar="A",
+                   help="absolute tolerance in clearances of the film's relative "
+                   "displacement; the journal's own state is held tighter by the "
+                   f"controller's gain (default {DEFAULT_ATOL:g})")
+    p.add_argument("--max-steps", type=_count(1), default=50_000_000, metavar="N",
+                   help="step budget per phase (default 50000000)")
+    p.add_argument("--samples-per-period", type=_count(4), default=64, metavar="N",
                    help="output samples per revolution (default 64)")
     p.add_argument("--every-step", action="store_true",
                    help="output at every accepted step instead of the uniform grid")
@@ -217,23 +262,41 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _case(args: argparse.Namespace) -> Case:
+    """The case file (or the paper's rotor) with the command line's control overrides.
+
+    ``--control p`` needs ``--kp`` and ``--control pd`` needs ``--kp`` and ``--kd``; a gain
+    left out is taken from the case file only when the case has that same law.
+    """
     case = load_case(args.case) if args.case else paper_case()
     law = getattr(args, "control", None)
     kp = getattr(args, "kp", None)
     kd = getattr(args, "kd", None)
     if law is None and kp is None and kd is None:
         return case
-    law = law or case.control.law
+    own = case.control
+    if law is None:  # gains alone adjust the case's own law
+        law = own.law
+        if law == "none":
+            raise InputError("--kp and --kd need --control p or pd (the case's law is "
+                             "'none')")
     if law == "none":
-        if kp or kd:
-            raise InputError("--kp and --kd need --control p or pd (the law is 'none')")
+        if kp is not None or kd is not None:
+            raise InputError("--kp and --kd need --control p or pd, not none")
         return case.with_control(Controller.none())
-    kp = case.control.kp if kp is None else kp
+    if law == "p" and kd is not None:
+        raise InputError("--kd needs --control pd (the P law has no derivative gain)")
+    same = own.law == law
+    kp = own.kp if kp is None and same else kp
+    kd = own.kd if kd is None and same and law == "pd" else kd
+    missing = [flag for flag, v in (("--kp", kp), ("--kd", kd if law == "pd" else 0.0))
+               if v is None]
+    if missing:
+        source = "" if args.case is None else f"; the case file's law is {own.law!r}"
+        raise InputError(f"--control {law} needs {' and '.join(missing)}{source}")
+    assert kp is not None
     if law == "p":
-        if kd:
-            raise InputError("--kd needs --control pd")
         return case.with_control(Controller.p(kp))
-    kd = case.control.kd if kd is None else kd
+    assert kd is not None
     return case.with_control(Controller.pd(kp, kd))
 
 
@@ -245,10 +308,9 @@ def _plot_target(path: str | None) -> Path | None:
     if path is None:
         return None
     p = Path(path)
-    if not p.parent.is_dir():
-        raise InputError(f"cannot write {path!r}: directory {str(p.parent)!r} does not exist")
     if p.suffix.lower() not in {".png", ".pdf", ".svg"}:
         raise InputError(f"--plot {path!r}: expected a file name ending in .png, .pdf or .svg")
+    check_writable_dir(p.parent, path)
     return p
 
 
@@ -258,12 +320,13 @@ def _fmt_vec(v: np.ndarray, scale: float = 1e6) -> str:
 
 def _cmd_init(args: argparse.Namespace) -> int:
     p = Path(args.file)
+    if p.is_dir():
+        raise InputError(f"{args.file!r} is a directory; expected a file name such as "
+                         "rotor.toml")
     if p.exists() and not args.force:
         raise InputError(f"{args.file!r} exists; use --force to overwrite it")
-    if not p.parent.is_dir():
-        raise InputError(f"cannot write {args.file!r}: directory {str(p.parent)!r} "
-                         "does not exist")
-    p.write_text(case_to_toml(paper_case()), encoding="utf-8")
+    check_writable_dir(p.parent, args.file)
+    write_atomic(p, case_to_toml(paper_case()).encode("utf-8"))
     print(f"wrote {p}: the paper's rotor; edit it and pass it with --case {p}")
     return EXIT_OK
 
@@ -384,10 +447,13 @@ def _cmd_gain_sweep(args: argparse.Namespace) -> int:
     target = _plot_target(args.plot)
     grid = speed_grid(args.speed_min, args.speed_max, args.points)
     if args.law == "p":
+        if args.kd_values is not None:
+            raise InputError("--kd-values needs --law pd (the P law has no derivative "
+                             "gain)")
         controllers = [Controller.proportional(kp) for kp in args.kp_values]
     else:
         controllers = [Controller.pd(kp, kd) for kp in args.kp_values
-                       for kd in args.kd_values]
+                       for kd in (args.kd_values or [1.0])]
     family = [stability_vs_speed(base.with_control(c), grid) for c in controllers]
     if target is not None:
         from .plotting import plot_max_real_part, save_figure  # noqa: PLC0415
@@ -415,23 +481,32 @@ def _cmd_gain_sweep(args: argparse.Namespace) -> int:
 
 
 class _Progress:
-    """A one-line progress bar on stderr, shown only on a terminal after the first second."""
+    """A one-line progress bar with an ETA on stderr, on a terminal after the first second.
 
-    def __init__(self, enabled: bool) -> None:
+    ``progress(done, total)`` with any unit of work (simulated seconds, speeds).
+    """
+
+    def __init__(self, enabled: bool, what: str = "simulating", unit: str = "s") -> None:
         self.enabled = enabled
+        self.what = what
+        self.unit = unit
         self.start = time.perf_counter()
         self.last = 0.0
         self.shown = False
 
-    def __call__(self, t: float, t_end: float) -> None:
+    def __call__(self, done: float, total: float) -> None:
         now = time.perf_counter()
         if not self.enabled or now - self.start < 1.0 or now - self.last < 0.1:
             return
         self.last = now
-        frac = min(1.0, t / t_end)
+        frac = min(1.0, done / total)
         bar = "#" * int(30 * frac)
-        sys.stderr.write(f"\r  simulating [{bar:<30}] {100 * frac:5.1f}%  "
-                         f"t = {t:7.3f} / {t_end:g} s")
+        eta = (now - self.start) * (1.0 - frac) / frac if frac > 0 else math.inf
+        eta_text = f"{eta:6.0f} s left" if math.isfinite(eta) else ""
+        count = (f"t = {done:7.3f} / {total:g} s" if self.unit == "s"
+                 else f"{done:.0f} / {total:.0f} {self.unit}")
+        sys.stderr.write(f"\r  {self.what} [{bar:<30}] {100 * frac:5.1f}%  {count}  "
+                         f"{eta_text}")
         sys.stderr.flush()
         self.shown = True
 
@@ -445,32 +520,113 @@ def _plot_prefix(prefix: str | None) -> Path | None:
     if prefix is None:
         return None
     p = Path(prefix)
-    if not p.parent.is_dir():
-        raise InputError(f"cannot write {prefix!r}_*.png: directory {str(p.parent)!r} "
-                         "does not exist")
+    check_writable_dir(p.parent, f"{prefix}_*.png")
     return p
 
 
-def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .analysis import default_windows, spectrum, summarize  # noqa: PLC0415
-    from .results_io import check_output_path, write_simulation  # noqa: PLC0415
-    from .transient import simulate  # noqa: PLC0415
+def _check_simulate_args(args: argparse.Namespace) -> None:
+    from .analysis import MIN_SPECTRUM_REVOLUTIONS  # noqa: PLC0415
 
-    case = _case(args)
-    out = check_output_path(args.out, force=args.force) if args.out else None
-    prefix = _plot_prefix(args.plot)
     if args.switch_off is not None and not 0 < args.switch_off < args.t_end:
         raise InputError(f"--switch-off must lie in (0, --t-end = {args.t_end:g} s), "
                          f"got {args.switch_off:g} s")
+    revolution = 2 * math.pi / args.speed
     for a, b in args.window or []:
         if a < 0 or b > args.t_end:
             raise InputError(f"--window {a:g}:{b:g} lies outside the run (0 to "
                              f"{args.t_end:g} s)")
+        if (b - a) / revolution < MIN_SPECTRUM_REVOLUTIONS:
+            raise InputError(
+                f"--window {a:g}:{b:g} spans {(b - a) / revolution:.2g} revolutions at "
+                f"{args.speed:g} rad/s; a frequency needs at least "
+                f"{MIN_SPECTRUM_REVOLUTIONS} ({MIN_SPECTRUM_REVOLUTIONS * revolution:.3g} s)")
+    for t in args.detail or []:
+        if not 0 <= t <= args.t_end:
+            raise InputError(f"--detail {t:g} lies outside the run (0 to {args.t_end:g} s)")
+        if args.plot is None:
+            raise InputError("--detail sets a zoom of the --plot figures; add --plot PREFIX")
+
+
+def _simulation_report(sim: Any, summary: Any, summary_dict: dict[str, Any]
+                       ) -> dict[str, Any]:
+    return {
+        **summary_dict,
+        "status": sim.status, "complete": sim.complete, "message": sim.message,
+        **sim.totals(), "wall_time_s": sim.wall_time_s, "compile_time_s": sim.compile_time_s,
+        "speed": sim.speed, "t_end": sim.t_end, "t_reached": sim.t_reached,
+        "switch_off_at": sim.switch_off_at,
+        "control": {"law": sim.control.law, "kp": sim.control.kp, "kd": sim.control.kd},
+        "rotor_frequency_hz": sim.rotor_frequency_hz,
+        "rtol": sim.rtol, "atol": sim.atol,
+        "phases": [ph.as_dict() for ph in sim.phases],
+        "out": [], "figures": [],
+    }
+
+
+def _simulation_figures(sim: Any, windows: list[tuple[float, float]], prefix: Path,
+                        details: list[float] | None, every_step: bool) -> list[str]:
+    from .analysis import spectrum  # noqa: PLC0415
+    from .plotting import (  # noqa: PLC0415
+        plot_orbits,
+        plot_spectra,
+        plot_time_history,
+        save_figure,
+    )
+
+    details = details or ([sim.switch_off_at] if sim.switch_off_at else []) + [
+        0.95 * sim.t_reached]
+    figs = {
+        "orbits": plot_orbits(sim, windows=windows),
+        "z": plot_time_history(sim, quantity="z", details=details),
+        "force_y": plot_time_history(sim, quantity="force_y", details=details),
+        "force_z": plot_time_history(sim, quantity="force_z", details=details),
+    }
+    if not every_step:  # a spectrum needs the uniform grid
+        figs["spectra"] = plot_spectra([spectrum(sim, a, b) for a, b in windows])
+    written = []
+    for name, fig in figs.items():
+        target = prefix.with_name(f"{prefix.name}_{name}.png")
+        save_figure(fig, target)
+        written.append(str(target))
+    return written
+
+
+def _print_simulation(case: Case, sim: Any, summary: Any, written: list[str]) -> None:
+    totals = sim.totals()
+    print(f"{case.name}, {sim.speed:g} rad/s, {sim.control.label}"
+          + (f" switched off at {sim.switch_off_at:g} s" if sim.switch_off_at else "")
+          + f", 0-{sim.t_end:g} s: {sim.status} ({sim.message})")
+    print(f"  {totals['steps']} steps, {totals['rejected_steps']} rejected, "
+          f"{totals['rhs_evaluations']} rhs and {totals['jacobian_evaluations']} "
+          f"Jacobian evaluations, {sim.wall_time_s:.3f} s")
+    for w in summary.windows if summary else []:
+        freq = (f"no frequency ({w.note})" if w.frequency_ratio is None else
+                f"dominant {w.dominant_frequency_hz:.3f} Hz "
+                f"({w.frequency_ratio:.4f} x rotor)")
+        print(f"  window {w.t_start:g}-{w.t_end:g} s: max e/c {w.max_eccentricity_ratio:.5f}"
+              f", p-p z {w.peak_to_peak_z * 1e6:.4g} um, {freq}, "
+              f"force amplitude y/z {w.force_amplitude_y:.4f}/{w.force_amplitude_z:.4f} N")
+    if summary and summary.force_amplitude_ratio:
+        ry, rz = summary.force_amplitude_ratio
+        print(f"  film-force amplitude ratio last/first window: y {ry:.4f}, z {rz:.4f}")
+    for f in written:
+        print(f"  wrote {f}")
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from .analysis import default_windows, summarize  # noqa: PLC0415
+    from .results_io import check_output_path, write_simulation  # noqa: PLC0415
+    from .transient import simulate  # noqa: PLC0415
+
+    case = _case(args)
+    _check_simulate_args(args)
+    out = check_output_path(args.out, force=args.force) if args.out else None
+    prefix = _plot_prefix(args.plot)
     progress = _Progress(sys.stderr.isatty() and not args.json)
     try:
         sim = simulate(case, args.speed, t_end=args.t_end, switch_off_at=args.switch_off,
                        method=args.method, rtol=args.rtol, atol=args.atol,
-                       samples_per_period=args.samples_per_period,
+                       max_steps=args.max_steps, samples_per_period=args.samples_per_period,
                        output="steps" if args.every_step else "grid", progress=progress)
     finally:
         progress.close()
@@ -480,66 +636,22 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
                    if min(b, sim.t_reached) - a > 16 * (2 * math.pi / sim.speed)]
     summary = summarize(sim, windows) if windows else None
     summary_dict = summary.as_dict() if summary else {"windows": []}
-    totals = sim.totals()
-    report: dict[str, Any] = {
-        **summary_dict,
-        "status": sim.status, "complete": sim.complete, "message": sim.message,
-        **totals, "wall_time_s": sim.wall_time_s, "compile_time_s": sim.compile_time_s,
-        "speed": sim.speed, "t_end": sim.t_end, "t_reached": sim.t_reached,
-        "switch_off_at": sim.switch_off_at,
-        "control": {"law": sim.control.law, "kp": sim.control.kp, "kd": sim.control.kd},
-        "rotor_frequency_hz": sim.rotor_frequency_hz,
-        "phases": [ph.as_dict() for ph in sim.phases],
-    }
-    written = []
+    report = _simulation_report(sim, summary, summary_dict)
+    for w in summary.windows if summary else []:
+        if w.note:
+            print(f"oilwhirl simulate: warning: window {w.t_start:g}-{w.t_end:g} s: {w.note}",
+                  file=sys.stderr)
     if out is not None:
-        written = [str(f) for f in write_simulation(sim, out, summary_dict)]
-        report["out"] = written
+        report["out"] = [str(f) for f in write_simulation(sim, out, summary_dict)]
     if prefix is not None and summary is not None:
-        from .plotting import (  # noqa: PLC0415
-            plot_orbits,
-            plot_spectra,
-            plot_time_history,
-            save_figure,
-        )
-
-        details = args.detail or ([sim.switch_off_at] if sim.switch_off_at else []) + [
-            0.95 * sim.t_reached]
-        figs = {
-            "orbits": plot_orbits(sim, windows=windows),
-            "z": plot_time_history(sim, quantity="z", details=details),
-            "force_y": plot_time_history(sim, quantity="force_y", details=details),
-            "force_z": plot_time_history(sim, quantity="force_z", details=details),
-        }
-        if not args.every_step:  # a spectrum needs the uniform grid
-            figs["spectra"] = plot_spectra([spectrum(sim, a, b) for a, b in windows])
-        for name, fig in figs.items():
-            target = prefix.with_name(f"{prefix.name}_{name}.png")
-            save_figure(fig, target)
-            written.append(str(target))
-        report["figures"] = written[len(report.get("out", [])):]
+        report["figures"] = _simulation_figures(sim, windows, prefix, args.detail,
+                                                args.every_step)
     if args.json:
         _emit_json(report)
     else:
-        print(f"{case.name}, {sim.speed:g} rad/s, {sim.control.label}"
-              + (f" switched off at {sim.switch_off_at:g} s" if sim.switch_off_at else "")
-              + f", 0-{sim.t_end:g} s: {sim.status} ({sim.message})")
-        print(f"  {totals['steps']} steps, {totals['rejected_steps']} rejected, "
-              f"{totals['rhs_evaluations']} rhs and {totals['jacobian_evaluations']} "
-              f"Jacobian evaluations, {sim.wall_time_s:.3f} s")
-        for w in summary.windows if summary else []:
-            freq = ("no spectrum (every-step output)" if w.frequency_ratio is None else
-                    f"dominant {w.dominant_frequency_hz:.3f} Hz "
-                    f"({w.frequency_ratio:.4f} x rotor)")
-            print(f"  window {w.t_start:g}-{w.t_end:g} s: max e/c {w.max_eccentricity_ratio:.5f}"
-                  f", p-p z {w.peak_to_peak_z * 1e6:.3f} um, {freq}, "
-                  f"force amplitude y/z {w.force_amplitude_y:.4f}/{w.force_amplitude_z:.4f} N")
-        if summary and summary.force_amplitude_ratio:
-            ry, rz = summary.force_amplitude_ratio
-            print(f"  film-force amplitude ratio last/first window: y {ry:.4f}, z {rz:.4f}")
-        for f in written:
-            print(f"  wrote {f}")
+        _print_simulation(case, sim, summary, report["out"] + report["figures"])
     if not sim.complete:
+        written = report["out"] + report["figures"]
         kept = f"; partial results in {', '.join(written)}" if written else ""
         print(f"oilwhirl simulate: stopped early: {sim.message}{kept}", file=sys.stderr)
     if sim.status == "interrupted":
@@ -574,10 +686,39 @@ _COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
 }
 
 
+_COMPILE_NOTICE = "oilwhirl: compiling numerical kernels (once, about 30 s)..."
+
+
+def _announce_compiling() -> None:
+    """Say so on stderr, once, when numba really compiles (not when it loads its cache).
+
+    numba emits a ``numba:compile`` event for each compilation and none for a cache hit.
+    """
+    from numba.core import event  # noqa: PLC0415 - not needed by `init`
+
+    class Notice(event.Listener):
+        def on_start(self, event: event.Event) -> None:
+            if not _COMPILE_STATE["said"]:
+                _COMPILE_STATE["said"] = True
+                print(_COMPILE_NOTICE, file=sys.stderr, flush=True)
+
+        def on_end(self, event: event.Event) -> None:
+            pass
+
+    if not _COMPILE_STATE["listening"]:
+        _COMPILE_STATE["listening"] = True
+        event.register("numba:compile", Notice())
+
+
+_COMPILE_STATE = {"listening": False, "said": False}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``oilwhirl`` command; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    if args.command != "init":
+        _announce_compiling()
     try:
         return _COMMANDS[args.command](args)
     except InputError as exc:
@@ -589,6 +730,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OilwhirlError as exc:
         print(f"oilwhirl {args.command}: failed: {exc}", file=sys.stderr)
         return EXIT_FAILED
+    except OSError as exc:  # the output went away or filled up after the checks
+        where = f" {exc.filename!r}" if exc.filename else ""
+        print(f"oilwhirl {args.command}: error: cannot write{where}: "
+              f"{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_USAGE
     except KeyboardInterrupt:
         print(f"oilwhirl {args.command}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

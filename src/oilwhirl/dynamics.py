@@ -29,7 +29,14 @@ from numba import njit
 from .film import shell_force_jacobian_entries, shell_force_split
 from .model import Case, Controller
 
-__all__ = ["LINEAR", "ROTOR", "linear_parameters", "rotor_outputs", "rotor_parameters"]
+__all__ = [
+    "LINEAR",
+    "ROTOR",
+    "linear_parameters",
+    "rotor_error_control",
+    "rotor_outputs",
+    "rotor_parameters",
+]
 
 ROTOR = 0
 LINEAR = 1
@@ -54,6 +61,29 @@ def rotor_parameters(case: Case, speed: float, control: Controller) -> np.ndarra
     return p
 
 
+def rotor_error_control(case: Case, speed: float, control: Controller, atol: float
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Absolute tolerances of the state and the monitored combinations for one shell law.
+
+    ``atol`` is in clearances. The film sees ``d = (1 + kp) q + kd v``, not the journal's
+    own ``q``: under a law the journal moves less than the film by the kinematic gain
+    ``G = sqrt((1 + kp)^2 + (kd omega)^2)`` (harmonic motion at the rotor speed), so the
+    state is held to ``atol c / G`` (``atol c omega / G`` for velocities) and the error of
+    ``d`` itself to ``atol c``. Without the law (G = 1, d = q) this is the plain scaling.
+
+    Returns ``(atol_state, error_weights, error_atol)`` for the integrators.
+    """
+    c = case.bearing.radial_clearance
+    kp1, kd = 1.0 + control.kp, control.kd
+    gain = math.hypot(kp1, kd * speed)
+    a_q = atol * c / gain
+    atol_state = np.array([a_q, a_q, a_q * speed, a_q * speed])
+    if control.law == "none":
+        return atol_state, np.zeros((0, 4)), np.zeros(0)
+    weights = np.array([[kp1, 0.0, kd, 0.0], [0.0, kp1, 0.0, kd]])
+    return atol_state, weights, np.full(2, atol * c)
+
+
 def linear_parameters(a: np.ndarray, b: np.ndarray, forcing_frequency: float) -> np.ndarray:
     """Pack ``y' = a y + b cos(W t)`` (the verification problem)."""
     a = np.asarray(a, dtype=float)
@@ -61,21 +91,21 @@ def linear_parameters(a: np.ndarray, b: np.ndarray, forcing_frequency: float) ->
     return np.concatenate([[float(n), forcing_frequency], a.ravel(), np.asarray(b, float)])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _relative(y, p):
     kp1 = 1.0 + p[P_KP]
     kd = p[P_KD]
     return kp1 * y[0] + kd * y[2], kp1 * y[1] + kd * y[3]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def rotor_gap(y, p):
     """Eccentricity ratio |d| / c of the state ``y``."""
     dy, dz = _relative(y, p)
     return math.sqrt(dy * dy + dz * dz) / p[P_C]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _acceleration(t, y, p):
     """(ay, az) and the entries (i11, i12, i22) of (m I + 2 kd B)^-1."""
     m, k0, c, w = p[P_MASS], p[P_K0], p[P_C], p[P_OMEGA]
@@ -97,7 +127,7 @@ def _acceleration(t, y, p):
     return i11 * ry + i12 * rz, i12 * ry + i22 * rz, i11, i12, i22
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def rotor_rhs(t, y, p, out):
     """dy/dt into ``out``; returns 1 (and leaves ``out``) if the journal touches the shell."""
     dy, dz = _relative(y, p)
@@ -111,7 +141,7 @@ def rotor_rhs(t, y, p, out):
     return 0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def rotor_jacobian(t, y, p, jac, dfdt):
     """Analytic d(dy/dt)/dy into ``jac`` (4x4) and d(dy/dt)/dt into ``dfdt``."""
     if rotor_gap(y, p) >= 1.0:
@@ -150,7 +180,7 @@ def rotor_jacobian(t, y, p, jac, dfdt):
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def linear_rhs(t, y, p, out):
     n = int(p[0])
     cw = math.cos(p[1] * t)
@@ -162,7 +192,7 @@ def linear_rhs(t, y, p, out):
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def linear_jacobian(t, y, p, jac, dfdt):
     n = int(p[0])
     sw = -p[1] * math.sin(p[1] * t)
@@ -173,14 +203,14 @@ def linear_jacobian(t, y, p, jac, dfdt):
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rotor_derivatives(t, y, p, out):
     """dy/dt at each sample (rows of ``y``) into ``out``: the derivative at step points."""
     for k in range(t.size):
         rotor_rhs(t[k], y[k], p, out[k])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rotor_outputs(t, y, yp, params, phase, cos_wt, sin_wt):
     """Per sample, from the dense output ``y`` and its derivative ``yp``: relative position,
     film force on one journal, shell position and velocity, eccentricity ratio.

@@ -50,7 +50,7 @@ _PI = math.pi
 _TINY = 1e-300
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _frame(dy: float, dz: float, c: float) -> tuple[float, float, float, float]:
     """(eps, e, n_y, n_z); an arbitrary direction when the journal is exactly centred."""
     e = math.sqrt(dy * dy + dz * dz)  # not hypot: |d| < c, no overflow, and 3x faster
@@ -60,7 +60,7 @@ def _frame(dy: float, dz: float, c: float) -> tuple[float, float, float, float]:
     return 0.0, 0.0, 1.0, 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def shell_force_split(dy, dz, omega, k0, c):
     """A(d) and B(d) of ``f_shell = A + B u``: (ay, az, byy, byz, bzz); B is symmetric."""
     eps, _e, ny, nz = _frame(dy, dz, c)
@@ -83,7 +83,7 @@ def shell_force_split(dy, dz, omega, k0, c):
     return ay, az, byy, byz, bzz
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c):
     """f_shell and its analytic Jacobians as a flat tuple (no allocation, for hot loops).
 
@@ -136,7 +136,7 @@ def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c):
     return fy, fz, k00, k01, k10, k11, b00, b01, b11
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c):
     """f_shell and its analytic Jacobians.
 

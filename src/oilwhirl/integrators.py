@@ -54,38 +54,57 @@ N_STATS = 6
 METHODS = ("dp5", "rodas4")
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _f(kind, t, y, p, out):
     if kind == ROTOR:
         return rotor_rhs(t, y, p, out)
     return linear_rhs(t, y, p, out)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _jac(kind, t, y, p, jac, dfdt):
     if kind == ROTOR:
         return rotor_jacobian(t, y, p, jac, dfdt)
     return linear_jacobian(t, y, p, jac, dfdt)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _gap(kind, y, p):
     if kind == ROTOR:
         return rotor_gap(y, p)
     return 0.0
 
 
-@njit(cache=True, inline="always")
-def _err_norm(err, y0, y1, rtol, atol):
+@njit(cache=True, error_model="numpy", inline="always")
+def _err_norm(err, y0, y1, rtol, atol, ew, eatol):
+    """RMS of the local error, scaled, over the state and the monitored combinations.
+
+    Row ``r`` of ``ew`` is a linear combination of the state whose error is controlled
+    too, with absolute tolerance ``eatol[r]`` (for the rotor under a shell law: the
+    relative displacement ``d = (1 + kp) q + kd v`` that the film sees).
+    """
     n = err.size
     s = 0.0
     for i in range(n):
         sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]))
-        s += (err[i] / sc) ** 2
-    return math.sqrt(s / n)
+        x = err[i] / sc
+        s += x * x
+    m = eatol.size
+    for r in range(m):
+        e = 0.0
+        a = 0.0
+        b = 0.0
+        for i in range(n):
+            e += ew[r, i] * err[i]
+            a += ew[r, i] * y0[i]
+            b += ew[r, i] * y1[i]
+        sc = eatol[r] + rtol * max(abs(a), abs(b))
+        x = e / sc
+        s += x * x
+    return math.sqrt(s / (n + m))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _initial_step(kind, p, t, y, f0, rtol, atol, order, hmax, tmp, f1):
     """Hairer's HINIT: a first step that makes the local error about the tolerance."""
     n = y.size
@@ -111,7 +130,7 @@ def _initial_step(kind, p, t, y, f0, rtol, atol, order, hmax, tmp, f1):
     return min(100.0 * h, h1, hmax)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _lu_factor(a, piv):
     """In-place LU with partial pivoting of a small dense matrix; False if singular."""
     n = a.shape[0]
@@ -139,7 +158,7 @@ def _lu_factor(a, piv):
     return True
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _lu_solve(a, piv, b):
     n = a.shape[0]
     for k in range(n):
@@ -160,7 +179,7 @@ def _lu_solve(a, piv, b):
         b[i] = s / a[i, i]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _begin(kind, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stats):
     """Common start of both methods: contact check, f(t0, y0), outputs at t <= t0.
 
@@ -175,7 +194,7 @@ def _begin(kind, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stats)
     return True, i_out
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _next_step(t, h, hmax, t_end):
     """(h, last, collapsed): the step clipped to hmax and to land exactly on t_end."""
     h = min(h, hmax)
@@ -187,7 +206,7 @@ def _next_step(t, h, hmax, t_end):
     return h, last, collapsed
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _record_step(t, y, step_t, step_y, i_step):
     if step_t.size > 0:
         step_t[i_step] = t
@@ -213,9 +232,9 @@ _D4, _D5 = -10690763975.0 / 1880347072.0, 701980252875.0 / 199316789632.0
 _D6, _D7 = -1453857185.0 / 822651844.0, 69997945.0 / 29380423.0
 
 
-@njit(cache=True)
-def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_out, step_t, step_y,
-         i_step, max_steps, contact_ratio, stats):
+@njit(cache=True, error_model="numpy")
+def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, yp_out, i_out,
+         step_t, step_y, i_step, max_steps, contact_ratio, stats):
     n = y.size
     k1 = np.empty(n)
     k2 = np.empty(n)
@@ -284,20 +303,15 @@ def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_out,
         for i in range(n):
             err[i] = h * (_E1 * k1[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i]
                           + _E6 * k6[i] + _E7 * k7[i])
-        errn = _err_norm(err, y, y_new, rtol, atol)
+        errn = _err_norm(err, y, y_new, rtol, atol, ew, eatol)
         fac11 = errn**expo1
         if errn <= 1.0:
-            fac = fac11 / facold**beta
-            fac = max(0.1, min(5.0, fac / 0.9))
-            h_new = h / fac
-            if reject:
-                h_new = min(h_new, h)
-            facold = max(errn, 1e-4)
-            stats[S_ACCEPTED] += 1
             # dense output (Hairer's CONTD5) for grid points in (t, t + h]
             t_new = t_end if last else t + h
-            while i_out < t_out.size and t_out[i_out] <= t_new:
-                th = (t_out[i_out] - t) / h
+            j_out = i_out
+            outside = False
+            while j_out < t_out.size and t_out[j_out] <= t_new:
+                th = (t_out[j_out] - t) / h
                 th1 = 1.0 - th
                 for i in range(n):
                     ydiff = y_new[i] - y[i]
@@ -307,10 +321,29 @@ def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_out,
                               + _D6 * k6[i] + _D7 * k7[i])
                     g = bspl + th * (r4 + th1 * r5)
                     q = ydiff + th1 * g
-                    y_out[i_out, i] = y[i] + th * q
+                    y_out[j_out, i] = y[i] + th * q
                     dq = -g + th1 * (r4 + (1.0 - 2.0 * th) * r5)
-                    yp_out[i_out, i] = (q + th * dq) / h
-                i_out += 1
+                    yp_out[j_out, i] = (q + th * dq) / h
+                if _gap(kind, y_out[j_out], p) >= contact_ratio:
+                    outside = True
+                    break
+                j_out += 1
+            if outside:
+                # The interpolant leaves the film inside the step: not a solution either.
+                stats[S_REJECTED] += 1
+                stats[S_CONTACT_REJECTS] += 1
+                last_contact = True
+                reject = True
+                h *= 0.5
+                continue
+            i_out = j_out
+            fac = fac11 / facold**beta
+            fac = max(0.1, min(5.0, fac / 0.9))
+            h_new = h / fac
+            if reject:
+                h_new = min(h_new, h)
+            facold = max(errn, 1e-4)
+            stats[S_ACCEPTED] += 1
             t = t_new
             for i in range(n):
                 y[i] = y_new[i]
@@ -356,10 +389,9 @@ _RD31, _RD32, _RD33 = -0.6762803392801253e00, 0.6087714651680015e01, 0.164308432
 _RD34, _RD35 = 0.2476722511418386e02, -0.6594389125716872e01
 
 
-@njit(cache=True)
-def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_out, step_t,
-            step_y,
-            i_step, max_steps, contact_ratio, stats):
+@njit(cache=True, error_model="numpy")
+def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, yp_out, i_out,
+            step_t, step_y, i_step, max_steps, contact_ratio, stats):
     n = y.size
     f0 = np.empty(n)
     fs = np.empty(n)
@@ -464,12 +496,38 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_o
             h *= 0.25
             continue
         stats[S_NFEV] += 6
-        errn = _err_norm(k6, y, y_new, rtol, atol)
-        fac = max(1.0 / 6.0, min(5.0, errn**0.25 / 0.9))
+        errn = _err_norm(k6, y, y_new, rtol, atol, ew, eatol)
+        fac = max(1.0 / 6.0, min(5.0, math.sqrt(math.sqrt(errn)) / 0.9))
         h_new = h / fac
         if errn <= 1.0:
+            t_new = t_end if last else t + h
+            j_out = i_out
+            outside = False
+            while j_out < t_out.size and t_out[j_out] <= t_new:
+                sg = (t_out[j_out] - t) / h
+                sg1 = 1.0 - sg
+                for i in range(n):
+                    r2 = (_RD21 * k1[i] + _RD22 * k2[i] + _RD23 * k3[i] + _RD24 * k4[i]
+                          + _RD25 * k5[i])
+                    r3 = (_RD31 * k1[i] + _RD32 * k2[i] + _RD33 * k3[i] + _RD34 * k4[i]
+                          + _RD35 * k5[i])
+                    y_out[j_out, i] = sg1 * y[i] + sg * (y_new[i] + sg1 * (r2 + sg * r3))
+                    yp_out[j_out, i] = (y_new[i] - y[i] + (1.0 - 2.0 * sg) * r2
+                                        + sg * (2.0 - 3.0 * sg) * r3) / h
+                if _gap(kind, y_out[j_out], p) >= contact_ratio:
+                    outside = True
+                    break
+                j_out += 1
+            if outside:
+                stats[S_REJECTED] += 1
+                stats[S_CONTACT_REJECTS] += 1
+                last_contact = True
+                reject = True
+                h *= 0.5
+                continue
+            i_out = j_out
             if not first:
-                facgus = (h_acc / h) * (errn**2 / err_acc) ** 0.25 / 0.9
+                facgus = (h_acc / h) * math.sqrt(errn / math.sqrt(err_acc)) / 0.9
                 facgus = max(1.0 / 6.0, min(5.0, facgus))
                 fac = max(fac, facgus)
                 h_new = h / fac
@@ -479,19 +537,6 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_o
             if reject:
                 h_new = min(h_new, h)
             stats[S_ACCEPTED] += 1
-            t_new = t_end if last else t + h
-            while i_out < t_out.size and t_out[i_out] <= t_new:
-                sg = (t_out[i_out] - t) / h
-                sg1 = 1.0 - sg
-                for i in range(n):
-                    r2 = (_RD21 * k1[i] + _RD22 * k2[i] + _RD23 * k3[i] + _RD24 * k4[i]
-                          + _RD25 * k5[i])
-                    r3 = (_RD31 * k1[i] + _RD32 * k2[i] + _RD33 * k3[i] + _RD34 * k4[i]
-                          + _RD35 * k5[i])
-                    y_out[i_out, i] = sg1 * y[i] + sg * (y_new[i] + sg1 * (r2 + sg * r3))
-                    yp_out[i_out, i] = (y_new[i] - y[i] + (1.0 - 2.0 * sg) * r2
-                                        + sg * (2.0 - 3.0 * sg) * r3) / h
-                i_out += 1
             t = t_new
             for i in range(n):
                 y[i] = y_new[i]
@@ -515,21 +560,23 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, t_out, y_out, yp_out, i_o
 
 def integrate_chunk(kind: int, method: str, p: np.ndarray, t0: float, y0: np.ndarray,
                     t_end: float, *, h0: float, hmax: float, rtol: float, atol: np.ndarray,
-                    t_out: np.ndarray, y_out: np.ndarray, yp_out: np.ndarray, i_out: int,
-                    step_t: np.ndarray,
+                    error_weights: np.ndarray, error_atol: np.ndarray, t_out: np.ndarray,
+                    y_out: np.ndarray, yp_out: np.ndarray, i_out: int, step_t: np.ndarray,
                     step_y: np.ndarray, i_step: int, max_steps: int, contact_ratio: float,
                     stats: np.ndarray) -> tuple[int, float, np.ndarray, float, int, int]:
     """One call of a compiled integrator from ``t0`` towards ``t_end``.
 
-    Returns ``(status, t, y, h_next, i_out, i_step)``; ``y_out`` (the dense output) and
-    ``yp_out`` (its time derivative) rows ``[i_out_in, i_out)`` and ``step_*`` rows
-    ``[i_step_in, i_step)`` were written, ``stats`` updated in place.
+    ``error_weights`` (m x n) and ``error_atol`` (m) add linear combinations of the state
+    to the error control (m may be 0). Returns ``(status, t, y, h_next, i_out, i_step)``;
+    ``y_out`` (the dense output) and ``yp_out`` (its time derivative) rows
+    ``[i_out_in, i_out)`` and ``step_*`` rows ``[i_step_in, i_step)`` were written,
+    ``stats`` updated in place.
     """
     kernel = _dp5 if method == "dp5" else _rodas4
     status, t, y, h, i_out, i_step = kernel(
         kind, p, float(t0), np.ascontiguousarray(y0, dtype=float), float(t_end), float(h0),
-        float(hmax), float(rtol), atol, t_out, y_out, yp_out, int(i_out), step_t, step_y,
-        int(i_step), int(max_steps), float(contact_ratio), stats)
+        float(hmax), float(rtol), atol, error_weights, error_atol, t_out, y_out, yp_out,
+        int(i_out), step_t, step_y, int(i_step), int(max_steps), float(contact_ratio), stats)
     return int(status), float(t), y, float(h), int(i_out), int(i_step)
 
 
@@ -543,7 +590,8 @@ def compile_kernels() -> float:
     p = linear_parameters(-np.eye(n), np.zeros(n), 1.0)
     for method in METHODS:
         integrate_chunk(LINEAR, method, p, 0.0, np.ones(n), 1e-3, h0=0.0, hmax=math.inf,
-                        rtol=1e-6, atol=np.full(n, 1e-6), t_out=np.zeros(1),
+                        rtol=1e-6, atol=np.full(n, 1e-6), error_weights=np.zeros((0, n)),
+                        error_atol=np.zeros(0), t_out=np.zeros(1),
                         y_out=np.zeros((1, n)), yp_out=np.zeros((1, n)), i_out=0,
                         step_t=np.zeros(1), step_y=np.zeros((1, n)), i_step=0,
                         max_steps=10, contact_ratio=1.0, stats=np.zeros(N_STATS, np.int64))

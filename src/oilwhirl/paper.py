@@ -25,6 +25,7 @@ from .atomic import write_atomic
 from .equilibrium import equilibrium_locus
 from .errors import InputError
 from .model import Controller, paper_case
+from .paths import check_writable_dir
 from .plotting import (
     plot_eigenvalues,
     plot_equilibrium_locus,
@@ -100,9 +101,10 @@ def _prepare(out: Path, force: bool) -> None:
     if out.is_dir() and any(out.iterdir()) and not (out / MARKER).exists() and not force:
         raise InputError(f"{str(out)!r} is not empty and is not earlier oilwhirl paper "
                          "output; choose another --out or use --force")
-    if not out.parent.is_dir():
-        raise InputError(f"cannot create {str(out)!r}: directory {str(out.parent)!r} "
-                         "does not exist")
+    if out.is_dir():
+        check_writable_dir(out, str(out / "report.md"))
+    else:
+        check_writable_dir(out.parent, str(out))
     out.mkdir(exist_ok=True)
     write_atomic(out / MARKER, json.dumps({"generator": "oilwhirl paper",
                                            "oilwhirl_version": __version__}).encode())

@@ -18,6 +18,7 @@ import numpy as np
 from . import __version__
 from .atomic import write_atomic
 from .errors import InputError
+from .paths import check_writable_dir
 from .transient import Simulation
 
 __all__ = ["COLUMNS", "check_output_path", "metadata", "write_simulation"]
@@ -49,8 +50,7 @@ def check_output_path(path: str | os.PathLike[str], *, force: bool,
     if p.suffix.lower() not in suffixes:
         raise InputError(f"--out {str(p)!r}: expected a file name ending in "
                          f"{' or '.join(suffixes)}")
-    if not p.parent.is_dir():
-        raise InputError(f"cannot write {str(p)!r}: directory {str(p.parent)!r} does not exist")
+    check_writable_dir(p.parent, str(p))
     if p.exists() and not force:
         raise InputError(f"{str(p)!r} exists; use --force to overwrite it")
     return p

@@ -15,16 +15,24 @@ everything computed before it.
 from __future__ import annotations
 
 import math
+import numbers
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .dynamics import ROTOR, rotor_derivatives, rotor_outputs, rotor_parameters
+from .dynamics import (
+    ROTOR,
+    rotor_derivatives,
+    rotor_error_control,
+    rotor_outputs,
+    rotor_parameters,
+)
 from .equilibrium import find_equilibrium
 from .errors import InputError
 from .integrators import (
+    COLLAPSE,
     CONTACT,
     DONE,
     MAX_STEPS,
@@ -40,9 +48,21 @@ from .integrators import (
     integrate_chunk,
 )
 from .integrators import METHODS as INTEGRATORS
+from .interrupt import deferred_interrupt
 from .model import Case, Controller
+from .options import DEFAULT_ATOL, DEFAULT_RTOL, check_tolerance
+from .resources import available_memory, format_bytes
 
-__all__ = ["METHODS", "PhaseStats", "Simulation", "simulate"]
+__all__ = [
+    "DEFAULT_ATOL",
+    "DEFAULT_RTOL",
+    "METHODS",
+    "PhaseStats",
+    "Simulation",
+    "auto_method",
+    "check_tolerance",
+    "simulate",
+]
 
 METHODS = ("auto", *INTEGRATORS)
 CONTACT_RATIO = 1.0 - 1e-9
@@ -172,25 +192,101 @@ class Simulation:
         }
 
 
+AUTO_STIFFNESS_RATIO = 100.0
+"""``auto`` takes dp5 while the fastest film mode is slower than this many times omega."""
+
+
+def auto_method(control: Controller, speed: float) -> str:
+    """The integrator ``method="auto"`` uses for one shell law at one speed.
+
+    Without a derivative gain the film damping ``B`` acts on the rotor's own 0.78 kg and
+    grows without bound towards the shell: the equations are stiff, and the L-stable
+    Rodas4 takes 10 to 1000 times fewer steps than an explicit method (measured in
+    ``benchmarks/bench_transient.py``). A derivative gain adds the mass ``2 kd B``, which
+    caps the fastest film mode at ``(1 + kp) / kd`` whatever ``B`` is; while that is below
+    ``AUTO_STIFFNESS_RATIO`` times the speed, Dormand–Prince 5(4) (the paper's method) is
+    cheaper per step and takes about as few.
+    """
+    if control.kd > 0.0 and (1.0 + control.kp) / control.kd < AUTO_STIFFNESS_RATIO * speed:
+        return "dp5"
+    return "rodas4"
+
+
+CHUNK_STEPS = 100_000
+"""At most this many steps per compiled call, so that Ctrl-C and progress are prompt."""
+BYTES_PER_SAMPLE = 260
+"""Memory one output sample takes through the run and its analysis (state, derivative,
+film and shell outputs, masks), measured; used to refuse runs that cannot fit."""
+
+
 def _check_positive(name: str, value: float) -> float:
-    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+    if not (isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+            and math.isfinite(value) and value > 0):
         raise InputError(f"{name} must be a positive finite number, got {value!r}")
     return float(value)
+
+
+def output_samples(t_end: float, speed: float, samples_per_period: int,
+                   output_dt: float | None) -> int:
+    """Number of samples on the uniform output grid of a run (0 to t_end inclusive)."""
+    dt = output_dt if output_dt is not None else 2 * math.pi / speed / samples_per_period
+    return max(1, round(t_end / dt)) + 1
+
+
+def _check_memory(n_samples: int) -> None:
+    need = n_samples * BYTES_PER_SAMPLE
+    have = available_memory()
+    if need > 0.8 * have:
+        raise InputError(
+            f"the output grid would hold {n_samples:.4g} samples, about "
+            f"{format_bytes(need)} in memory, but {format_bytes(have)} is available; "
+            "lower t_end or samples_per_period (--t-end, --samples-per-period), or use a "
+            "coarser output_dt")
 
 
 def _output_grid(t_end: float, speed: float, samples_per_period: int,
                  output_dt: float | None) -> np.ndarray:
     """Uniform grid from 0 to t_end inclusive; the step is nudged so that t_end is on it."""
-    dt = output_dt if output_dt is not None else 2 * math.pi / speed / samples_per_period
-    n = max(1, round(t_end / dt))
-    return np.linspace(0.0, t_end, n + 1)
+    return np.linspace(0.0, t_end, output_samples(t_end, speed, samples_per_period,
+                                                  output_dt))
+
+
+def _initial_state(case: Case, speed: float, control: Controller,
+                   initial: np.ndarray | None) -> np.ndarray:
+    if initial is None:
+        eq = find_equilibrium(case.with_control(control), speed)
+        return np.r_[eq.journal_position, 0.0, 0.0]
+    y0 = np.asarray(initial, dtype=float).reshape(4)
+    if not np.all(np.isfinite(y0)):
+        raise InputError("initial state must be 4 finite numbers (q_y, q_z, v_y, v_z)")
+    return y0
+
+
+_STATUS_NAMES = {DONE: "ok", CONTACT: "contact", MAX_STEPS: "step_limit",
+                 STEP_BUFFER_FULL: "ok", COLLAPSE: "step_size_collapse"}
+
+
+def _stop_message(status: int, t: float, h: float, eps: float, max_steps: int,
+                  method: str) -> str:
+    if status == CONTACT:
+        return (f"journal touches the shell at t = {t:.9g} s (eccentricity ratio "
+                f"{eps:.10f}); results up to that time are kept")
+    if status == MAX_STEPS:
+        hint = ("; dp5 is limited by stability where the film is stiff: method 'auto' "
+                "(the default) or 'rodas4' is the method for this"
+                if method == "dp5" else "")
+        return (f"step limit of {max_steps} steps per phase reached at t = {t:.9g} s "
+                f"(raise it with --max-steps / max_steps){hint}")
+    return (f"step size collapsed to {h:.3g} s at t = {t:.9g} s (eccentricity ratio "
+            f"{eps:.6f})")
 
 
 def simulate(case: Case, speed: float, *, t_end: float, control: Controller | None = None,
              switch_off_at: float | None = None, initial: np.ndarray | None = None,
-             method: str = "auto", rtol: float = 1e-8, atol: float = 1e-8,
+             method: str = "auto", rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
              samples_per_period: int = 64, output_dt: float | None = None,
              output: str = "grid", chunk: float = 0.25, max_steps: int = 50_000_000,
+             contact_ratio: float | None = None,
              progress: Callable[[float, float], None] | None = None) -> Simulation:
     """Integrate the nonlinear equations of motion of the rotor.
 
@@ -210,13 +306,14 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         law in force at t = 0, at rest.
     method : {"auto", "dp5", "rodas4"}
         "dp5" is the paper's Dormand–Prince 5(4); "rodas4" the L-stable Rosenbrock
-        method. "auto" uses dp5 while a controller acts and rodas4 on fixed shells, where
-        the film becomes stiff as the orbit nears the shell (measured: see benchmarks).
+        method. "auto" chooses per phase (:func:`auto_method`): dp5 while a derivative
+        gain keeps the film modes slow, rodas4 otherwise.
     rtol : float
-        Relative tolerance of the local error.
+        Relative tolerance of the local error, in [1e-13, 1e-2].
     atol : float
-        Absolute tolerance in units of the clearance: c * atol for positions and
-        c * omega * atol for velocities.
+        Absolute tolerance in clearances, in [1e-13, 1e-2]: the film's relative
+        displacement is held to ``atol c`` and the journal's state to that divided by
+        the controller's kinematic gain (:func:`~oilwhirl.dynamics.rotor_error_control`).
     samples_per_period : int
         Output samples per revolution on the uniform grid (ignored if ``output_dt``).
     output_dt : float, optional
@@ -226,9 +323,13 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         "grid": samples on the uniform grid (dense output; needed for spectra).
         "steps": one sample at every accepted step (and at t = 0).
     chunk : float
-        Simulated time integrated per compiled call, s (progress granularity).
+        Simulated time integrated per compiled call at most, s (progress granularity);
+        a call also ends after ``CHUNK_STEPS`` steps.
     max_steps : int
         Step budget per phase.
+    contact_ratio : float, optional
+        The run stops on contact when an accepted state has |d|/c at or above this
+        (default ``CONTACT_RATIO`` = 1 - 1e-9).
     progress : callable, optional
         Called as ``progress(t_reached, t_end)`` after each chunk.
 
@@ -236,20 +337,31 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     -------
     Simulation
         ``status`` says whether the run finished; a run that ends on contact, or is
-        interrupted (Ctrl-C), keeps every sample up to there.
+        interrupted (Ctrl-C, handled between chunks), keeps every sample up to there.
+
+    Raises
+    ------
+    InputError
+        A bad parameter, or an output grid that cannot fit in memory.
     """
     speed = _check_positive("speed", speed)
     t_end = _check_positive("t_end", t_end)
-    rtol = _check_positive("rtol", rtol)
-    atol = _check_positive("atol", atol)
+    rtol = check_tolerance("rtol", rtol)
+    atol = check_tolerance("atol", atol)
     if output not in ("grid", "steps"):
         raise InputError(f"output must be 'grid' or 'steps', got {output!r}")
     if method not in METHODS:
         raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-    if not (isinstance(samples_per_period, int) and samples_per_period >= 4):
+    if not (isinstance(samples_per_period, numbers.Integral) and samples_per_period >= 4):
         raise InputError("samples_per_period must be an integer >= 4")
+    if not (isinstance(max_steps, numbers.Integral) and max_steps >= 1):
+        raise InputError(f"max_steps must be a positive integer, got {max_steps!r}")
     if output_dt is not None:
         output_dt = _check_positive("output_dt", output_dt)
+    chunk = _check_positive("chunk", chunk)
+    contact = CONTACT_RATIO if contact_ratio is None else float(contact_ratio)
+    if not 0.0 < contact <= 1.0:
+        raise InputError(f"contact_ratio must lie in (0, 1], got {contact_ratio!r}")
     if switch_off_at is not None:
         switch_off_at = float(switch_off_at)
         if not (math.isfinite(switch_off_at) and 0.0 < switch_off_at < t_end):
@@ -259,19 +371,14 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     if switch_off_at is not None and control.law == "none":
         raise InputError("switching off needs a controller: the law before switch-off "
                          "is 'none'")
-    c = case.bearing.radial_clearance
-    if initial is None:
-        eq = find_equilibrium(case.with_control(control), speed)
-        y0 = np.r_[eq.journal_position, 0.0, 0.0]
-    else:
-        y0 = np.asarray(initial, dtype=float).reshape(4)
-        if not np.all(np.isfinite(y0)):
-            raise InputError("initial state must be 4 finite numbers (q_y, q_z, v_y, v_z)")
-    t_grid = _output_grid(t_end, speed, samples_per_period, output_dt)
+    n_grid = output_samples(t_end, speed, int(samples_per_period), output_dt)
+    if output == "grid":
+        _check_memory(n_grid)
+    y0 = _initial_state(case, speed, control, initial)
+    t_grid = _output_grid(t_end, speed, int(samples_per_period), output_dt)
     phases_spec = [(0.0, switch_off_at if switch_off_at is not None else t_end, control)]
     if switch_off_at is not None:
         phases_spec.append((switch_off_at, t_end, Controller.none()))
-    atol_vec = np.array([atol * c, atol * c, atol * c * speed, atol * c * speed])
     compile_start = time.perf_counter()
     compile_kernels()
     compile_time = time.perf_counter() - compile_start
@@ -285,94 +392,87 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     status_name, message = "ok", f"reached t = {t_end:g} s"
     y = y0
     t_reached = 0.0
+    c = case.bearing.radial_clearance
     # Grid output: the phases fill consecutive rows of one set of arrays (no copies).
     ys, yps = np.empty((t_grid.size, 4)), np.empty((t_grid.size, 4))
-    for k, (ta, tb, law) in enumerate(phases_spec):
-        last_phase = k == len(phases_spec) - 1
-        i0 = int(np.searchsorted(t_grid, ta, side="left"))
-        i1 = int(np.searchsorted(t_grid, tb, side="right" if last_phase else "left"))
-        t_out, y_out, yp_out = t_grid[i0:i1], ys[i0:i1], yps[i0:i1]
-        p = rotor_parameters(case, speed, law)
-        phase_method = method if method != "auto" else ("rodas4" if law.law == "none"
-                                                         else "dp5")
-        stats = np.zeros(N_STATS, dtype=np.int64)
-        i_out, h, t = 0, 0.0, ta
-        status = DONE
-        wall = time.perf_counter()
-        if output == "steps":
-            t_out = np.array([ta])  # the phase's first state, then every accepted step
-            y_out, yp_out = np.empty((1, 4)), np.empty((1, 4))
-            step_t, step_y = np.empty(65_536), np.empty((65_536, 4))
-        else:
-            step_t, step_y = np.zeros(0), np.zeros((0, 4))
-        step_parts: list[tuple[np.ndarray, np.ndarray]] = []
-        i_step = 0
-        interrupted = False
-        while True:
-            stop = min(tb, t + chunk)
-            try:
+    with deferred_interrupt() as sigint:
+        for k, (ta, tb, law) in enumerate(phases_spec):
+            last_phase = k == len(phases_spec) - 1
+            i0 = int(np.searchsorted(t_grid, ta, side="left"))
+            i1 = int(np.searchsorted(t_grid, tb, side="right" if last_phase else "left"))
+            t_out, y_out, yp_out = t_grid[i0:i1], ys[i0:i1], yps[i0:i1]
+            p = rotor_parameters(case, speed, law)
+            atol_vec, err_w, err_atol = rotor_error_control(case, speed, law, atol)
+            phase_method = method if method != "auto" else auto_method(law, speed)
+            stats = np.zeros(N_STATS, dtype=np.int64)
+            i_out, h, t = 0, 0.0, ta
+            status = DONE
+            wall = time.perf_counter()
+            if output == "steps":
+                t_out = np.array([ta])  # the phase's first state, then every accepted step
+                y_out, yp_out = np.empty((1, 4)), np.empty((1, 4))
+                step_t, step_y = np.empty(65_536), np.empty((65_536, 4))
+            else:
+                step_t, step_y = np.zeros(0), np.zeros((0, 4))
+            step_parts: list[tuple[np.ndarray, np.ndarray]] = []
+            i_step = 0
+            interrupted = False
+            while True:
+                stop = min(tb, t + chunk)
+                left = max_steps - int(stats[S_ACCEPTED])
+                budget = min(left, CHUNK_STEPS)
                 status, t, y, h, i_out, i_step = integrate_chunk(
                     ROTOR, phase_method, p, t, y, stop, h0=h, hmax=math.inf, rtol=rtol,
-                    atol=atol_vec, t_out=t_out, y_out=y_out, yp_out=yp_out, i_out=i_out,
-                    step_t=step_t, step_y=step_y, i_step=i_step,
-                    max_steps=max_steps - int(stats[S_ACCEPTED]),
-                    contact_ratio=CONTACT_RATIO, stats=stats)
-                if progress is not None:
-                    progress(t, t_end)
-            except KeyboardInterrupt:
-                interrupted = True  # Ctrl-C lands between chunks: keep what is finished
-            if output == "steps" and i_step > 0 and (
-                    interrupted or status != DONE or stop >= tb):
-                step_parts.append((step_t[:i_step].copy(), step_y[:i_step].copy()))
-                i_step = 0
-                if status == STEP_BUFFER_FULL and not interrupted:
+                    atol=atol_vec, error_weights=err_w, error_atol=err_atol, t_out=t_out,
+                    y_out=y_out, yp_out=yp_out, i_out=i_out, step_t=step_t, step_y=step_y,
+                    i_step=i_step, max_steps=budget, contact_ratio=contact, stats=stats)
+                chunk_over = status == MAX_STEPS and budget < left  # not the run's limit
+                if chunk_over:
                     status = DONE
-                    continue
-            if interrupted or status != DONE or stop >= tb:
+                interrupted = sigint.requested
+                if progress is not None and not interrupted:
+                    try:
+                        progress(t, t_end)
+                    except KeyboardInterrupt:
+                        interrupted = True
+                buffer_full = status == STEP_BUFFER_FULL
+                if output == "steps" and i_step > 0 and (
+                        interrupted or status != DONE or stop >= tb or buffer_full):
+                    step_parts.append((step_t[:i_step].copy(), step_y[:i_step].copy()))
+                    i_step = 0
+                if buffer_full:
+                    status = DONE
+                if interrupted or status != DONE or (stop >= tb and t >= tb):
+                    break
+            if output == "steps":
+                t_out = np.concatenate([t_out[:i_out], *(st for st, _sy in step_parts)])
+                y_out = np.concatenate([y_out[:i_out], *(sy for _st, sy in step_parts)])
+                yp_out = np.empty_like(y_out)
+                rotor_derivatives(t_out, y_out, p, yp_out)
+                i_out = t_out.size
+            wall = time.perf_counter() - wall
+            t_reached = t
+            name = "interrupted" if interrupted else _STATUS_NAMES[status]
+            stats_list.append(PhaseStats(
+                control=law, method=phase_method, t_start=ta, t_end=t, status=name,
+                accepted_steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]),
+                rhs_evaluations=int(stats[S_NFEV]), jacobian_evaluations=int(stats[S_NJEV]),
+                lu_decompositions=int(stats[S_NLU]),
+                contact_rejections=int(stats[S_CONTACT_REJECTS]), wall_time_s=wall))
+            t_parts.append(t_out[:i_out])
+            y_parts.append(y_out[:i_out])
+            yp_parts.append(yp_out[:i_out])
+            phase_ids.append(np.full(i_out, k, dtype=np.int64))
+            out_params.append(p)
+            if interrupted:
+                status_name = "interrupted"
+                message = f"interrupted at t = {t:.9g} s; results up to that time are kept"
                 break
-        if output == "steps":
-            extra_t = [st for st, _sy in step_parts]
-            extra_y = [sy for _st, sy in step_parts]
-            t_out = np.concatenate([t_out[:i_out], *extra_t])
-            y_out = np.concatenate([y_out[:i_out], *extra_y])
-            yp_out = np.empty_like(y_out)
-            rotor_derivatives(t_out, y_out, p, yp_out)
-            i_out = t_out.size
-        wall = time.perf_counter() - wall
-        t_reached = t
-        name = {DONE: "ok", CONTACT: "contact", MAX_STEPS: "step_limit",
-                STEP_BUFFER_FULL: "ok"}.get(status, "step_size_collapse")
-        if interrupted:
-            name = "interrupted"
-        stats_list.append(PhaseStats(
-            control=law, method=phase_method, t_start=ta, t_end=t, status=name,
-            accepted_steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]),
-            rhs_evaluations=int(stats[S_NFEV]), jacobian_evaluations=int(stats[S_NJEV]),
-            lu_decompositions=int(stats[S_NLU]),
-            contact_rejections=int(stats[S_CONTACT_REJECTS]), wall_time_s=wall))
-        t_parts.append(t_out[:i_out])
-        y_parts.append(y_out[:i_out])
-        yp_parts.append(yp_out[:i_out])
-        phase_ids.append(np.full(i_out, k, dtype=np.int64))
-        out_params.append(p)
-        if interrupted:
-            status_name = "interrupted"
-            message = f"interrupted at t = {t:.9g} s; results up to that time are kept"
-            break
-        if status != DONE:
-            eps = float(np.hypot(*((1 + law.kp) * y[:2] + law.kd * y[2:])) / c)
-            if status == CONTACT:
-                status_name = "contact"
-                message = (f"journal touches the shell at t = {t:.9g} s (eccentricity "
-                           f"ratio {eps:.10f}); results up to that time are kept")
-            elif status == MAX_STEPS:
-                status_name = "step_limit"
-                message = f"step limit {max_steps} reached at t = {t:.9g} s"
-            else:
-                status_name = "step_size_collapse"
-                message = (f"step size collapsed to {h:.3g} s at t = {t:.9g} s "
-                           f"(eccentricity ratio {eps:.6f})")
-            break
+            if status != DONE:
+                eps = float(np.hypot(*((1 + law.kp) * y[:2] + law.kd * y[2:])) / c)
+                status_name = _STATUS_NAMES[status]
+                message = _stop_message(status, t, h, eps, max_steps, phase_method)
+                break
     if output == "grid":  # the filled rows are a prefix of the preallocated arrays
         n = sum(part.shape[0] for part in t_parts)
         t_all, y_all, yp_all = t_grid[:n], ys[:n], yps[:n]

@@ -1,0 +1,7 @@
+"""``python -m oilwhirl``: the same as the ``oilwhirl`` command."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())
