@@ -66,6 +66,11 @@ def case_from_dict(data: dict[str, Any], *, source: str = "case") -> Case:
                 values[section][key] = parse_quantity(raw, kind, name)
     ctl = values["control"]
     law = ctl.get("law", "pd" if "kd" in ctl else "p" if "kp" in ctl else "none")
+    needed = {"none": (), "p": ("kp",), "pd": ("kp", "kd")}[law]
+    missing = [k for k in needed if k not in ctl]
+    if missing:
+        raise InputError(f"{source}: [control] law = {law!r} needs "
+                         f"{' and '.join(missing)} (its gains are not assumed to be 0)")
     name = data.get("name", Path(source).stem if source != "case" else "case")
     if not isinstance(name, str):
         raise InputError(f"{source}: name must be a string, got {name!r}")

@@ -385,7 +385,12 @@ def _cmd_stability(args: argparse.Namespace) -> int:
 
     case = _case(args)
     target = _plot_target(args.plot)
-    sa = stability_vs_speed(case, speed_grid(args.speed_min, args.speed_max, args.points))
+    grid = speed_grid(args.speed_min, args.speed_max, args.points)
+    progress = _Progress(sys.stderr.isatty() and not args.json, "eigenvalues", "speeds")
+    try:
+        sa = stability_vs_speed(case, grid, progress=progress)
+    finally:
+        progress.close()
     if target is not None:
         from .plotting import plot_eigenvalues, save_figure  # noqa: PLC0415
 
@@ -571,6 +576,7 @@ def _simulation_figures(sim: Any, windows: list[tuple[float, float]], prefix: Pa
         plot_spectra,
         plot_time_history,
         save_figure,
+        window_label,
     )
 
     details = details or ([sim.switch_off_at] if sim.switch_off_at else []) + [
@@ -582,7 +588,10 @@ def _simulation_figures(sim: Any, windows: list[tuple[float, float]], prefix: Pa
         "force_z": plot_time_history(sim, quantity="force_z", details=details),
     }
     if not every_step:  # a spectrum needs the uniform grid
-        figs["spectra"] = plot_spectra([spectrum(sim, a, b) for a, b in windows])
+        figs["spectra"] = plot_spectra(
+            [spectrum(sim, a, b) for a, b in windows],
+            titles=[window_label(sim, a, b) for a, b in windows],
+            subject=f"ω = {sim.speed:g} rad/s: {sim.case.name}")
     written = []
     for name, fig in figs.items():
         target = prefix.with_name(f"{prefix.name}_{name}.png")

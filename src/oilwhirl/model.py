@@ -11,8 +11,11 @@ References
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field, fields, replace
 from typing import ClassVar, Literal
+
+import numpy as np
 
 from .errors import InputError
 
@@ -33,20 +36,26 @@ CONTROL_LAWS = ("none", "p", "pd")
 ControlLaw = Literal["none", "p", "pd"]
 
 
-def _check(owner: str, name: str, value: object, unit: str, *, allow_zero: bool = False) -> None:
-    ok = False
-    if isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value):
-        ok = value >= 0 if allow_zero else value > 0
+def _check(owner: str, name: str, value: object, unit: str, *, allow_zero: bool = False
+           ) -> float:
+    """``value`` as a float if it is a finite (positive or non-negative) real number.
+
+    numpy scalars are numbers too (``numbers.Real``); booleans are not."""
+    number = (float(value) if isinstance(value, numbers.Real)
+              and not isinstance(value, bool | np.bool_) else math.nan)
+    ok = math.isfinite(number) and (number >= 0 if allow_zero else number > 0)
     if not ok:
         need = "a non-negative" if allow_zero else "a positive"
         raise InputError(f"{owner}.{name} must be {need} finite number in {unit}, got {value!r}")
+    return number
 
 
 def _check_all(obj: object, owner: str, units: dict[str, str], zero_ok: tuple[str, ...]) -> None:
     for f in fields(obj):  # type: ignore[arg-type]
         if f.name in units:
-            _check(owner, f.name, getattr(obj, f.name), units[f.name],
-                   allow_zero=f.name in zero_ok)
+            value = _check(owner, f.name, getattr(obj, f.name), units[f.name],
+                           allow_zero=f.name in zero_ok)
+            object.__setattr__(obj, f.name, value)  # frozen: store the plain float
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -149,8 +158,9 @@ class Controller:
                 f"control.law must be one of {', '.join(map(repr, CONTROL_LAWS))}, "
                 f"got {self.law!r}"
             )
-        _check("control", "kp", self.kp, "1 (dimensionless)", allow_zero=True)
-        _check("control", "kd", self.kd, "s", allow_zero=True)
+        object.__setattr__(self, "kp", _check("control", "kp", self.kp, "1 (dimensionless)",
+                                              allow_zero=True))
+        object.__setattr__(self, "kd", _check("control", "kd", self.kd, "s", allow_zero=True))
         if self.law == "none" and (self.kp or self.kd):
             raise InputError("control.kp and control.kd need law = 'p' or 'pd', "
                              "but law is 'none'")
@@ -201,7 +211,8 @@ class Case:
     name: str = "paper rotor"
 
     def __post_init__(self) -> None:
-        _check("environment", "gravity", self.gravity, "m/s^2", allow_zero=True)
+        object.__setattr__(self, "gravity", _check("environment", "gravity", self.gravity,
+                                                   "m/s^2", allow_zero=True))
         for attr, cls in (("rotor", Rotor), ("bearing", Bearing), ("control", Controller)):
             if not isinstance(getattr(self, attr), cls):
                 raise InputError(f"case.{attr} must be a {cls.__name__}")

@@ -22,9 +22,10 @@ import numpy as np
 from . import __version__
 from .analysis import RunSummary, spectrum, summarize
 from .atomic import write_atomic
-from .equilibrium import equilibrium_locus
+from .equilibrium import equilibrium_locus, find_equilibrium
 from .errors import InputError
 from .model import Controller, paper_case
+from .options import DEFAULT_ATOL, DEFAULT_RTOL
 from .paths import check_writable_dir
 from .plotting import (
     plot_eigenvalues,
@@ -34,6 +35,7 @@ from .plotting import (
     plot_spectra,
     plot_time_history,
     save_figure,
+    window_label,
 )
 from .report import Figure, Heading, Paragraph, Table, to_html, to_markdown
 from .stability import StabilityAnalysis, stability_vs_speed
@@ -79,7 +81,11 @@ class PaperSettings:
 
     @property
     def rtol(self) -> float:
-        return 1e-6 if self.quick else 1e-7
+        return 1e-6 if self.quick else DEFAULT_RTOL
+
+    @property
+    def atol(self) -> float:
+        return 1e-6 if self.quick else DEFAULT_ATOL
 
     @property
     def points(self) -> int:
@@ -166,13 +172,12 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     kps = (0.0, 1.0, 2.0, 5.0)
     loci = [equilibrium_locus(case.with_control(Controller.proportional(k)),
                               speeds) for k in kps]
-    fig("fig04_equilibrium.png", plot_equilibrium_locus(loci))
+    fig("fig04_equilibrium.png", plot_equilibrium_locus(loci, paper_figure="Fig. 4"))
     r0 = np.hypot(*loci[0].journal_positions.T)
     scaling = max(float(np.abs(loc.journal_positions * (1 + k) - loci[0].journal_positions)
                         .max() / c) for k, loc in zip(kps, loci, strict=True))
     numbers["equilibrium"] = {
-        "eccentricity_ratio": {f"{w:g}": float(np.interp(w, speeds,
-                                                          loci[0].eccentricity_ratios))
+        "eccentricity_ratio": {f"{w:g}": find_equilibrium(case, w).eccentricity_ratio
                                for w in (10.0, 314.0, 733.0, 10_000.0)},
         "approaches_centre_monotonically": bool(np.all(np.diff(r0) < 0) and r0[-1] > 0),
         "p_scaling_max_deviation_in_clearances": scaling,
@@ -181,13 +186,14 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     # --- Figs. 15-16: linear stability ----------------------------------------------
     grid = np.linspace(100.0, 3000.0, st.points)
     free = stability_vs_speed(case, grid)
-    fig("fig15_eigenvalues.png", plot_eigenvalues(free))
+    fig("fig15_eigenvalues.png", plot_eigenvalues(free, paper_figure="Fig. 15"))
     wide = np.linspace(100.0, 4000.0, st.points)
     p_family = [stability_vs_speed(case.with_control(
         Controller.proportional(k)), wide) for k in kps]
     pd_family = [stability_vs_speed(case.with_control(Controller.pd(k, KD)), wide)
                  for k in kps]
-    fig("fig16_pd_stability.png", plot_max_real_part([p_family, pd_family]))
+    fig("fig16_pd_stability.png", plot_max_real_part([p_family, pd_family],
+                                                         paper_figure="Fig. 16"))
 
     numbers["stability"] = {
         "threshold_speed": free.threshold_speed,
@@ -207,7 +213,7 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
         say(f"simulating {w} rad/s, PD kp = {KP:g}, kd = {KD:g} s off at "
             f"{st.switch_off:g} s, to {st.t_end:g} s")
         sim = simulate(case, float(w), t_end=st.t_end, control=pd,
-                       switch_off_at=st.switch_off, rtol=st.rtol, atol=st.rtol)
+                       switch_off_at=st.switch_off, rtol=st.rtol, atol=st.atol)
         if not sim.complete:
             raise InputError(f"the {w} rad/s run stopped early: {sim.message}")
         sims[w] = sim
@@ -224,7 +230,10 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
                                                      details=st.details("z_733"),
                                                      show_full=False))
     wins733 = [(s.t_start, s.t_end) for s in summaries[733].windows]
-    fig("fig10_spectra_733.png", plot_spectra([spectrum(sims[733], a, b) for a, b in wins733]))
+    fig("fig10_spectra_733.png", plot_spectra(
+        [spectrum(sims[733], a, b) for a, b in wins733],
+        titles=[window_label(sims[733], a, b) for a, b in wins733],
+        subject="ω = 733 rad/s (Fig. 10)"))
     for w, names in ((314, ("fig11_force_y_314.png", "fig12_force_z_314.png")),
                      (733, ("fig13_force_y_733.png", "fig14_force_z_733.png"))):
         key = "force_314" if w == 314 else "force_733"
@@ -245,7 +254,7 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
         "generator": "oilwhirl paper",
         "quick": quick,
         "settings": {"t_end": st.t_end, "switch_off_at": st.switch_off, "kp": KP, "kd": KD,
-                     "rtol": st.rtol, "atol_in_clearances": st.rtol},
+                     "rtol": st.rtol, "atol_in_clearances": st.atol},
         "versions": _versions(),
         "figures": FIGURES,
         "comparison": comparison,
@@ -256,7 +265,8 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     write_atomic(out / "report.md", to_markdown(blocks).encode())
     say("wrote report.md")
     write_atomic(out / "report.html",
-                 to_html(blocks, "oilwhirl: the seed paper reproduced", out).encode())
+                 to_html(blocks, "oilwhirl: the seed paper reproduced"
+                         + (" (quick run)" if quick else ""), out).encode())
     say("wrote report.html")
     summary["wall_time_s"] = time.perf_counter() - start
     write_atomic(out / "summary.json", json.dumps(summary, indent=2, allow_nan=False).encode())
@@ -295,11 +305,11 @@ def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
         "Section 5, Figs. 13-14", "about +70 %",
         f"y {100 * (ry - 1):+.1f} %, z {100 * (rz - 1):+.1f} %", "n/a (a reading)",
         "agrees in kind, not in size" if min(ry, rz) > 1.1 else "disagrees",
-        "half the peak-to-peak force on one journal, last quarter of the run over the "
-        "settled controlled window; the paper reads its figures and does not say which "
-        "measure it used. No reading of oilwhirl's force histories (peak magnitude, "
-        "RMS, detail at 15.7 s) gives +70 %; the linear results above agree to 0.03 %, "
-        "so the difference lies in the large-orbit nonlinear response" + q_note)
+        "half the peak-to-peak force on one journal, last quarter of the time after the "
+        "switch-off over the settled controlled window; the paper reads its figures and "
+        "does not say which measure it used. No reading of oilwhirl's force histories "
+        "(peak magnitude, RMS, detail at 15.7 s) gives +70 %; the linear results above "
+        "agree to 0.03 %, so the difference lies in the large-orbit nonlinear response" + q_note)
     r314y, r314z = summaries[314].force_amplitude_ratio or (float("nan"), float("nan"))
     row("change of the film forces after switch-off at 314 rad/s",
         "Section 5, Figs. 11-12", "negligible",
@@ -324,7 +334,8 @@ def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
         "rises with kp", ", ".join("none" if t is None else f"{t:.0f}" for t in p_thr),
         "n/a", "agrees" if all(t is not None for t in p_thr)
         and bool(np.all(np.diff(np.array(p_thr, dtype=float)) > 0)) else "disagrees",
-        "about sqrt(1 + kp) times 1359 rad/s (PHYSICS.md)")
+        "close to sqrt(1 + kp) times 1359 rad/s: P multiplies the film stiffness seen by "
+        "the journal by 1 + kp")
     pd_thr = [sa.threshold_speed for sa in pd_family]
     row("PD control (kd = 1 s, kp = 0, 1, 2, 5): threshold", "Section 5, Fig. 16b",
         "stable at all investigated speeds", ", ".join("none" if t is None else f"{t:.0f}"
@@ -338,15 +349,18 @@ def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
     row("equilibrium vs speed, uncontrolled and P", "Section 5, Fig. 4",
         "approaches the shell centre, reached only at infinite speed",
         f"e/c = {eq['eccentricity_ratio']['10']:.4f} at 10 rad/s, "
-        f"{eq['eccentricity_ratio']['10000']:.5f} at 10000 rad/s; P scales it by "
-        f"1/(1 + kp) to {eq['p_scaling_max_deviation_in_clearances']:.1e} c", "n/a",
+        f"{eq['eccentricity_ratio']['10000']:.5f} at 10000 rad/s; under P the journal's "
+        "equilibrium is the uncontrolled one divided by 1 + kp (eq. 15; largest "
+        f"deviation {eq['p_scaling_max_deviation_in_clearances']:.1e} c, rounding)", "n/a",
         "agrees" if eq["approaches_centre_monotonically"] else "disagrees")
     row("self-excited vibration below the linear threshold", "Section 5, last paragraph",
-        "can start somewhat below it",
+        "can start 'something lower' than the threshold",
         f"at 733 rad/s, {733 / threshold:.2f} of the threshold" if threshold else "n/a",
-        "n/a", "agrees" if threshold and f733 < 0.6 else "disagrees",
-        "the unbalance (16.5 um against 40.5 um) is large; the paper's "
-        "'something lower' understates it")
+        "n/a", "agrees in kind, far larger than stated" if threshold and f733 < 0.6
+        else "disagrees",
+        "the paper's own Figs. 7-10 show it at 0.54 of the threshold; the unbalance "
+        "(16.5 um against a 40.5 um clearance) is large, and the stability of the "
+        "unbalance response, not of the equilibrium, decides it")
     return rows
 
 
@@ -355,7 +369,8 @@ def _report_blocks(summary: dict[str, Any], comparison: list[dict[str, Any]],
     v = summary["versions"]
     stab = numbers["stability"]
     blocks: list[Any] = [
-        Heading("oilwhirl: the seed paper, reproduced", 1),
+        Heading("oilwhirl: the seed paper, reproduced"
+                + (" (QUICK RUN: shortened transients)" if st.quick else ""), 1),
         Paragraph("*Reducing excessive vibration of rigid rotors mounted with hydrodynamic "
                   "bearings by controlled excitation of the rotor supports*: every figure and "
                   "every number of the paper, recomputed by oilwhirl "
@@ -377,9 +392,11 @@ def _report_blocks(summary: dict[str, Any], comparison: list[dict[str, Any]],
         Heading("3. The computational model"),
         Paragraph("Short-bearing pi-film forces, eqs. (7)-(9) with both squeeze terms, in the "
                   "relative displacement and velocity of journal and shell. As printed they "
-                  "are the force on the shell; the force on the journal is their negative "
-                  "(PHYSICS.md), which puts the equilibrium to the +y side, slightly below "
-                  "the shell centre. The shells follow q_B = -kp q_J - kd dq_J/dt "
+                  "give a radial force that points from the shell centre towards the journal: "
+                  "that is the force the journal exerts on the shell, and the force on the "
+                  "journal is its negative (only that sign puts the equilibrium to the +y "
+                  "side, slightly below the shell centre, as Fig. 4 shows, and only that sign "
+                  "agrees with eq. 21). The shells follow q_B = -kp q_J - kd dq_J/dt "
                   "(eqs. 11-12); the acceleration then enters the film velocity and eq. (2) "
                   "is solved for it as a 2x2 linear system."),
         Heading("4-5. Static equilibrium (Fig. 4)"),
@@ -392,7 +409,8 @@ def _report_blocks(summary: dict[str, Any], comparison: list[dict[str, Any]],
                   f"acts, the L-stable Rosenbrock method Rodas4 after it is switched off at "
                   f"{st.switch_off:g} s (the film is stiff once the orbit nears the shell), "
                   f"rtol = {st.rtol:g}, to {st.t_end:g} s. Windows analysed: the second half "
-                  "of the controlled phase and the last quarter of the run."),
+                  "of the controlled phase, and the last quarter of the time after the "
+                  "switch-off."),
     ]
     for name, caption in (
         ("fig05_orbits_314.png", "Fig. 5: orbits, controlled (a point) and uncontrolled, "

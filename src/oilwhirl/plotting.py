@@ -25,6 +25,7 @@ from .stability import StabilityAnalysis
 from .transient import Simulation
 
 __all__ = [
+    "figure_title",
     "plot_eigenvalues",
     "plot_equilibrium_locus",
     "plot_max_real_part",
@@ -32,6 +33,7 @@ __all__ = [
     "plot_spectra",
     "plot_time_history",
     "save_figure",
+    "window_label",
 ]
 
 P = ParamSpec("P")
@@ -55,6 +57,11 @@ def _figure(width: float, height: float) -> Figure:
     return Figure(figsize=(width, height), dpi=150, layout="constrained")
 
 
+def figure_title(what: str, case_name: str, paper_figure: str | None) -> str:
+    """The paper's figure number for the paper's own figures, else the case's name."""
+    return f"{what} ({paper_figure})" if paper_figure else f"{what}: {case_name}"
+
+
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
     """Write ``fig`` to ``path`` atomically; the format follows the suffix (png, pdf, svg)."""
     target = Path(path)
@@ -66,7 +73,7 @@ def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
 @_styled
 def plot_equilibrium_locus(loci: Sequence[EquilibriumLocus], *,
                            marked_speeds: Sequence[float] = (10, 100, 314, 1000, 10000),
-                           ) -> Figure:
+                           paper_figure: str | None = None) -> Figure:
     """Fig. 4: equilibrium of the journal centre vs speed, uncontrolled and P-controlled.
 
     (a) the locus of the journal centre in the (y, z) plane with the clearance circle;
@@ -75,6 +82,7 @@ def plot_equilibrium_locus(loci: Sequence[EquilibriumLocus], *,
     fig = _figure(10.5, 4.6)
     ax_a, ax_b = fig.subplots(1, 2, width_ratios=[1.0, 1.15])
     c_um = loci[0].case.bearing.radial_clearance * 1e6
+    r_max = max(float(np.hypot(*loc.journal_positions.T).max()) for loc in loci) * 1e6
     for k, loc in enumerate(loci):
         col = _COLORS[k % len(_COLORS)]
         q = loc.journal_positions * 1e6
@@ -86,10 +94,11 @@ def plot_equilibrium_locus(loci: Sequence[EquilibriumLocus], *,
                 y = np.interp(w, loc.speeds, q[:, 0])
                 z = np.interp(w, loc.speeds, q[:, 1])
                 ax_a.plot(y, z, "o", ms=3.5, color=col)
-                if k == 0 and w in (marked_speeds[0], marked_speeds[1],
-                                    marked_speeds[2]):
-                    ax_a.annotate(f"{w:g} rad/s", (y, z), textcoords="offset points",
-                                  xytext=(7, -3), fontsize=7.5, color=col)
+                r = float(np.hypot(y, z))
+                if r > 0.13 * r_max:  # no labels where the dots crowd at the centre
+                    ax_a.annotate(f"{w:g}", (y, z), textcoords="offset points",
+                                  xytext=(6, -2), fontsize=7, color=col)
+                ax_b.plot(w, r, "o", ms=3.5, color=col)
     ax_a.plot(0, 0, "+", color="k", ms=9)
     ax_a.set_aspect("equal")
     allq = np.concatenate([loc.journal_positions for loc in loci]) * 1e6
@@ -101,13 +110,15 @@ def plot_equilibrium_locus(loci: Sequence[EquilibriumLocus], *,
     ax_a.set_ylabel("journal centre $z_J$ [µm]")
     ax_a.set_title(f"(a) locus of the journal centre (+: shell centre, c = {c_um:g} µm)",
                    fontsize=9.5)
-    ax_a.legend(fontsize=8, loc="lower left")
+    ax_a.legend(fontsize=8, loc="lower left", title="dots: speed [rad/s]",
+                title_fontsize=7.5)
     ax_b.set_xlabel("angular speed ω [rad/s]")
     ax_b.set_ylabel("journal displacement $|q_{JEQ}|$ [µm]")
     ax_b.set_title("(b) distance from the reference position")
     ax_b.legend(fontsize=8)
     ax_b.set_ylim(bottom=0)
-    fig.suptitle("Equilibrium position of the uncontrolled and P-controlled rotor (Fig. 4)")
+    fig.suptitle(figure_title("Equilibrium position of the uncontrolled and P-controlled "
+                              "rotor", loci[0].case.name, paper_figure))
     return fig
 
 
@@ -130,7 +141,7 @@ def _split_branches(lam: np.ndarray) -> list[list[int]]:
 
 
 @_styled
-def plot_eigenvalues(sa: StabilityAnalysis) -> Figure:
+def plot_eigenvalues(sa: StabilityAnalysis, *, paper_figure: str | None = None) -> Figure:
     """Fig. 15: real (a) and imaginary (b) parts of all four eigenvalues vs speed.
 
     When some real parts are orders of magnitude larger than others (the paper's rotor:
@@ -179,15 +190,15 @@ def plot_eigenvalues(sa: StabilityAnalysis) -> Figure:
         ax_b.text(0.02, 0.98, "\n".join(notes), transform=ax_b.transAxes, va="top",
                   fontsize=8, bbox={"fc": "white", "ec": "0.7", "alpha": 0.9})
     ax_b.legend(fontsize=7.5, loc="lower left", ncols=2)
-    fig.suptitle(f"Eigenvalues of the linearised rotor system, {sa.case.control.label} "
-                 "(Fig. 15)")
+    fig.suptitle(figure_title(f"Eigenvalues of the linearised rotor system, "
+                              f"{sa.case.control.label}", sa.case.name, paper_figure))
     return fig
 
 
 @_styled
 def plot_max_real_part(families: Sequence[Sequence[StabilityAnalysis]], *,
                        titles: Sequence[str] = ("(a) P controller", "(b) PD controller"),
-                       ) -> Figure:
+                       paper_figure: str | None = None) -> Figure:
     """Fig. 16: the largest real part of the eigenvalues vs speed, one panel per family."""
     fig = _figure(max(6.4, 5.4 * len(families)), 4.6)
     axes = np.atleast_1d(fig.subplots(1, len(families)))
@@ -203,10 +214,11 @@ def plot_max_real_part(families: Sequence[Sequence[StabilityAnalysis]], *,
         ax.set_xlabel("angular speed ω [rad/s]")
         ax.set_ylabel("largest real part $λ_{Re}$ [1/s]")
         ax.set_title(title)
-        ax.legend(fontsize=7.5, loc="best")
+        ax.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=2,
+                  frameon=False)
         ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _p: f"{v:g}"))
-    fig.suptitle("Largest real part of the eigenvalues with shell control (Fig. 16)",
-                 fontsize=11)
+    fig.suptitle(figure_title("Largest real part of the eigenvalues with shell control",
+                              families[0][0].case.name, paper_figure), fontsize=11)
     return fig
 
 
@@ -218,7 +230,14 @@ def plot_max_real_part(families: Sequence[Sequence[StabilityAnalysis]], *,
 def _phase_label(sim: Simulation, k: int) -> str:
     if sim.switch_off_at is None:
         return sim.control.label
-    return f"controlled ({sim.control.label})" if k == 0 else "controller switched off"
+    return f"controller on ({sim.control.label})" if k == 0 else "controller off"
+
+
+def window_label(sim: Simulation, t_start: float, t_end: float) -> str:
+    """``controller on (PD kp=5 kd=1 s), 5-10 s``: the law in force over a window."""
+    m = (sim.t >= t_start) & (sim.t < t_end)
+    k = int(sim.phase[m][0]) if m.any() else 0
+    return f"{_phase_label(sim, k)}, {t_start:g}-{t_end:g} s"
 
 
 def _speed_tag(sim: Simulation) -> str:
@@ -228,55 +247,67 @@ def _speed_tag(sim: Simulation) -> str:
     return tag
 
 
+def _length_scale(span_m: float) -> tuple[float, str]:
+    """(factor, unit) that shows a length of ``span_m`` metres with readable numbers."""
+    return (1e9, "nm") if span_m < 1e-7 else (1e6, "µm")
+
+
+def _window_mask(sim: Simulation, a: float, b: float) -> np.ndarray:
+    return (sim.t >= a) & ((sim.t < b) | ((b >= sim.t_end) & (sim.t == sim.t_end)))
+
+
+_ORBIT_STYLES = [("#c0392b", 2.0), ("#1f4e9c", 0.9), ("#27864a", 0.9), ("#8e44ad", 0.9)]
+
+
 @_styled
 def plot_orbits(sim: Simulation, *, windows: Sequence[tuple[float, float]]) -> Figure:
-    """Figs. 5 and 7: orbits of the journal centre, controlled and uncontrolled together.
+    """Figs. 5 and 7: orbits of the journal centre, controlled and uncontrolled.
 
-    ``windows`` are the time windows drawn, first the controlled one. When the orbits are
-    small against the clearance an inset shows them enlarged.
+    Panel (a) draws every window's orbit in the clearance circle. Each orbit smaller than
+    a quarter of the clearance also gets a panel of its own, enlarged about its mean
+    position (in nm when it is below 0.1 µm), so that the controlled orbit, a point in
+    (a), shows its shape.
     """
-    fig = _figure(5.8, 5.6)
-    ax = fig.subplots()
-    c_um = sim.case.bearing.radial_clearance * 1e6
+    c = sim.case.bearing.radial_clearance
+    orbits = []
+    for k, (a, b) in enumerate(windows):
+        m = _window_mask(sim, a, b)
+        q = sim.journal_position[m]
+        col, lw = _ORBIT_STYLES[min(k, len(_ORBIT_STYLES) - 1)]
+        orbits.append((q, col, lw, window_label(sim, a, b)))
+    small = [o for o in orbits if o[0].size and np.ptp(o[0], axis=0).max() < 0.25 * c]
+    fig = _figure(4.6 * (1 + len(small)) + 0.4, 5.3)
+    axes = list(np.atleast_1d(fig.subplots(1, 1 + len(small))))
+    ax = axes[0]
+    c_um = c * 1e6
     phi = np.linspace(0, 2 * np.pi, 361)
     ax.plot(c_um * np.cos(phi), c_um * np.sin(phi), color="0.55", ls="--", lw=0.9,
             label=f"clearance circle (c = {c_um:g} µm)")
-    styles = [("#c0392b", 2.4), ("#1f4e9c", 0.9)]
-    drawn = []
-    for k, (a, b) in enumerate(windows):
-        m = (sim.t >= a) & ((sim.t < b) | ((b >= sim.t_end) & (sim.t == sim.t_end)))
-        q = sim.journal_position[m] * 1e6
-        col, lw = styles[min(k, 1)]
-        label = f"{_phase_label(sim, int(sim.phase[m][0]) if m.any() else k)}, {a:g}-{b:g} s"
-        ax.plot(q[:, 0], q[:, 1], color=col, lw=lw, label=label, zorder=3 - k)
-        if np.ptp(q) < 0.02 * c_um:
-            ax.plot(q[:, 0].mean(), q[:, 1].mean(), "o", color=col, ms=4, zorder=4)
-        drawn.append((q, col, lw))
+    for k, (q, col, lw, label) in enumerate(orbits):
+        ax.plot(q[:, 0] * 1e6, q[:, 1] * 1e6, color=col, lw=lw, label=label, zorder=3 - k)
+        if q.size and np.ptp(q, axis=0).max() < 0.02 * c:
+            ax.plot(*(q.mean(axis=0) * 1e6), "o", color=col, ms=4, zorder=4)
     ax.plot(0, 0, "+", color="k", ms=10)
     ax.set_aspect("equal")
-    lim = 1.12 * c_um
+    lim = 1.08 * c_um
     ax.set_xlim(-lim, lim)
     ax.set_ylim(-lim, lim)
     ax.set_xlabel("journal centre $y_J$ [µm]")
     ax.set_ylabel("journal centre $z_J$ [µm]")
-    ax.legend(fontsize=7, loc="lower left", framealpha=0.95)
-    ax.set_title(f"Orbits of the journal centre, {_speed_tag(sim)}", fontsize=9)
-    allq = np.concatenate([q for q, _c, _w in drawn]) if drawn else np.zeros((1, 2))
-    span = max(np.ptp(allq[:, 0]), np.ptp(allq[:, 1]))
-    if 0 < span < 0.25 * c_um:
-        ins = ax.inset_axes((0.6, 0.56, 0.38, 0.38))
-        for q, col, lw in drawn:
-            ins.plot(q[:, 0], q[:, 1], color=col, lw=lw)
-            if np.ptp(q) < 0.02 * span:
-                ins.plot(q[:, 0].mean(), q[:, 1].mean(), "o", color=col, ms=4)
-        ins.plot(0, 0, "+", color="k", ms=8)
-        pad = 0.15 * span
-        ins.set_xlim(min(allq[:, 0].min(), 0) - pad, max(allq[:, 0].max(), 0) + pad)
-        ins.set_ylim(min(allq[:, 1].min(), 0) - pad, max(allq[:, 1].max(), 0) + pad)
-        ins.set_aspect("equal", adjustable="datalim")
-        ins.tick_params(labelsize=6.5)
-        ins.text(0.04, 0.94, "enlarged [µm]", transform=ins.transAxes, fontsize=7,
-                 va="top")
+    ax.set_title("(a) in the clearance circle (+: shell centre)", fontsize=9.5)
+    for letter, axk, (q, col, lw, label) in zip("bcdefg", axes[1:], small, strict=False):
+        centre = q.mean(axis=0)
+        span = float(np.ptp(q, axis=0).max())
+        scale, unit = _length_scale(span)
+        rel = (q - centre) * scale
+        axk.plot(rel[:, 0], rel[:, 1], color=col, lw=max(lw, 1.2))
+        axk.set_aspect("equal", adjustable="datalim")
+        axk.set_xlabel(f"$y_J - {centre[0] * 1e6:.4g}$ µm [{unit}]")
+        axk.set_ylabel(f"$z_J - ({centre[1] * 1e6:.4g}$ µm) [{unit}]")
+        axk.set_title(f"({letter}) enlarged: {label.split(',')[0]}", fontsize=9.5)
+    fig.legend(loc="outside lower center", ncols=min(3, len(orbits) + 1), fontsize=8,
+               handles=ax.get_legend_handles_labels()[0])
+    fig.suptitle(f"Orbits of the journal centre, {_speed_tag(sim)}", fontsize=10)
     return fig
 
 
@@ -291,6 +322,22 @@ def _detail_windows(sim: Simulation, details: Sequence[float], periods: float
     return out
 
 
+def _headroom(ax: Any, fraction: float = 0.16) -> None:
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, hi + fraction * (hi - lo))
+
+
+def _mark_switch_off(ax: Any, sim: Simulation, *, text: bool) -> None:
+    if sim.switch_off_at is None:
+        return
+    ax.axvline(sim.switch_off_at, color="#c0392b", ls="--", lw=1)
+    if text:
+        ax.annotate("controller off", (sim.switch_off_at, 1.0),
+                    xycoords=("data", "axes fraction"), xytext=(3, -3),
+                    textcoords="offset points", va="top", ha="left", fontsize=8,
+                    color="#c0392b")
+
+
 @_styled
 def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence[float] = (),
                       periods: float = 12.0, show_full: bool = True) -> Figure:
@@ -298,12 +345,14 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
     zoomed details around the given times (b, c, ...), each ``periods`` revolutions long
     (``show_full=False`` draws the details only, as in Fig. 9).
 
-    ``quantity``: "y" or "z" (journal displacement, µm), "force_y" or "force_z" (film
-    force on one journal, N).
+    ``quantity``: "y" or "z" (journal displacement, µm or nm, whichever reads better),
+    "force_y" or "force_z" (film force on one journal, N).
     """
     if quantity in ("y", "z"):
-        data = sim.journal_position[:, "yz".index(quantity)] * 1e6
-        ylabel = f"journal displacement ${quantity}_J$ [µm]"
+        raw = sim.journal_position[:, "yz".index(quantity)]
+        scale, unit = _length_scale(float(np.ptp(raw)) if raw.size else 1.0)
+        data = raw * scale
+        ylabel = f"journal displacement ${quantity}_J$ [{unit}]"
         what = f"{quantity} displacement of the journal centre"
     else:
         comp = quantity[-1]
@@ -318,13 +367,16 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
     if show_full:
         ax = axes.pop(0)
         ax.plot(sim.t, data, color="#1f4e9c", lw=0.5, rasterized=True)
-        if sim.switch_off_at is not None:
-            ax.axvline(sim.switch_off_at, color="#c0392b", ls="--", lw=1,
-                       label=f"controller off at {sim.switch_off_at:g} s")
-            ax.legend(fontsize=8, loc="upper left")
+        _mark_switch_off(ax, sim, text=True)
         for a, b in wins:
-            ax.axvspan(a, b, color="#d68910", alpha=0.25, lw=0)
+            mid = 0.5 * (a + b)
+            ax.axvline(mid, color="#d68910", lw=1.2, ls=":")
+            ax.annotate(f"detail at {mid:.3g} s", (mid, 1.0),
+                        xycoords=("data", "axes fraction"), xytext=(3, -3),
+                        textcoords="offset points", va="top", fontsize=7.5,
+                        color="#9a6400")
         ax.set_xlim(sim.t[0], sim.t_end)
+        _headroom(ax)  # the labels of the markers sit above the data
         ax.set_xlabel("time t [s]")
         ax.set_ylabel(ylabel)
         ax.set_title(f"({next(letters)}) {what}, {_speed_tag(sim)}", fontsize=9.5)
@@ -332,7 +384,8 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
         m = (sim.t >= a) & (sim.t <= b)
         ax.plot(sim.t[m], data[m], color="#1f4e9c", lw=1.0)
         if sim.switch_off_at is not None and a <= sim.switch_off_at <= b:
-            ax.axvline(sim.switch_off_at, color="#c0392b", ls="--", lw=1)
+            _mark_switch_off(ax, sim, text=True)
+            _headroom(ax)
         ax.set_xlim(a, b)
         ax.set_xlabel("time t [s]")
         ax.set_ylabel(ylabel)
@@ -344,12 +397,23 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
 
 
 @_styled
-def plot_spectra(spectra: Sequence[Spectrum], *, max_ratio: float = 3.0) -> Figure:
-    """Fig. 10: amplitude spectra of the z displacement, one panel per window."""
+def plot_spectra(spectra: Sequence[Spectrum], *, titles: Sequence[str] | None = None,
+                 subject: str = "", max_ratio: float = 3.0) -> Figure:
+    """Fig. 10: amplitude spectra of the z displacement, one panel per window.
+
+    ``titles`` name the panels (e.g. :func:`window_label`); ``subject`` ends the figure
+    title (e.g. the speed). Amplitudes below 0.1 µm are drawn in nm.
+    """
     fig = _figure(5.2 * len(spectra), 4.0)
     axes = np.atleast_1d(fig.subplots(1, len(spectra)))
+    titles = list(titles) if titles is not None else [
+        f"{sp.t_start:g}-{sp.t_end:g} s" for sp in spectra]
     for k, (ax, sp) in enumerate(zip(axes, spectra, strict=True)):
-        scale, unit = (1e6, "µm") if sp.unit == "m" else (1.0, sp.unit)
+        if sp.unit == "m":
+            scale, unit = _length_scale(float(sp.amplitude[1:].max()) if sp.amplitude.size > 1
+                                        else 1.0)
+        else:
+            scale, unit = 1.0, sp.unit
         fmax = max_ratio * sp.rotor_frequency_hz
         m = sp.frequency_hz <= fmax
         ax.plot(sp.frequency_hz[m], sp.amplitude[m] * scale, color="#1f4e9c", lw=1.1)
@@ -367,6 +431,7 @@ def plot_spectra(spectra: Sequence[Spectrum], *, max_ratio: float = 3.0) -> Figu
         ax.set_ylim(bottom=0)
         ax.set_xlabel("frequency [Hz]")
         ax.set_ylabel(f"amplitude of {sp.label} [{unit}]")
-        ax.set_title(f"({chr(ord('a') + k)}) {sp.t_start:g}-{sp.t_end:g} s", fontsize=9.5)
-    fig.suptitle("Frequency spectrum of the journal displacement (Hann window)", fontsize=10)
+        ax.set_title(f"({chr(ord('a') + k)}) {titles[k]}", fontsize=9)
+    fig.suptitle("Frequency spectrum of the journal displacement (Hann window)"
+                 + (f", {subject}" if subject else ""), fontsize=10)
     return fig

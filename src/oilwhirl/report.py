@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import base64
 import html
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -72,10 +73,15 @@ code { background: #f4f4f4; padding: 0 0.2rem; }
 """
 
 
+_EMPHASIS = re.compile(r"\*([^*\s][^*]*?)\*")
+
+
 def _inline(text: str) -> str:
-    """Escape, then render `code` spans (the only inline markup the report uses)."""
+    """Escape, then render `code` spans and *emphasis* (the inline markup the report
+    uses; a lone asterisk, as in Pa*s, stays as it is)."""
     parts = html.escape(text).split("`")
-    return "".join(f"<code>{p}</code>" if i % 2 else p for i, p in enumerate(parts))
+    return "".join(f"<code>{p}</code>" if i % 2 else _EMPHASIS.sub(r"<em>\1</em>", p)
+                   for i, p in enumerate(parts))
 
 
 def to_html(blocks: list[Block], title: str, directory: Path) -> str:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,10 +26,16 @@ from .equilibrium import find_equilibrium
 from .errors import InputError
 from .linear import _coefficients, eigenvalues_of, state_matrix
 from .model import Case
+from .resources import available_memory, format_bytes
 
 __all__ = ["StabilityAnalysis", "speed_grid", "stability_vs_speed"]
 
 _PERMUTATIONS = np.array(list(itertools.permutations(range(4))))
+BYTES_PER_SPEED = 1200
+"""Memory one speed of a sweep takes: state matrix, eigenvalues (raw and tracked) and
+their JSON form; used to refuse grids that cannot fit."""
+REAL_TOLERANCE = 1e-6
+"""An eigenvalue with |Im| <= this times its modulus is real (see the merge search)."""
 
 
 @dataclass(frozen=True)
@@ -99,15 +106,23 @@ def speed_grid(speed_min: float, speed_max: float, points: int) -> np.ndarray:
                          f"exceed speed-min ({speed_min:g} rad/s)")
     if not (isinstance(points, int) and points >= 2):
         raise InputError(f"points must be an integer >= 2, got {points!r}")
+    need, have = points * BYTES_PER_SPEED, available_memory()
+    if need > 0.8 * have:
+        raise InputError(f"{points} speeds need about {format_bytes(need)} of memory with "
+                         f"their eigenvalues, but {format_bytes(have)} is available; lower "
+                         "--points (the threshold is refined between grid speeds anyway)")
     return np.linspace(speed_min, speed_max, points)
 
 
-def _state_matrices(case: Case, speeds: np.ndarray) -> np.ndarray:
+def _state_matrices(case: Case, speeds: np.ndarray,
+                    progress: Callable[[float, float], None] | None = None) -> np.ndarray:
     mats = np.empty((speeds.size, 4, 4))
     for i, w in enumerate(speeds):
         eq = find_equilibrium(case, float(w))
         k, c, ma, _kf, _cf = _coefficients(case, eq)
         mats[i] = state_matrix(case.rotor.mass, k, c, ma)
+        if progress is not None and i % 1000 == 999:
+            progress(i + 1, speeds.size)
     return mats
 
 
@@ -142,7 +157,9 @@ def _track(lam: np.ndarray) -> np.ndarray:
     return out
 
 
-def stability_vs_speed(case: Case, speeds: np.ndarray, *, xtol: float = 1e-6) -> StabilityAnalysis:
+def stability_vs_speed(case: Case, speeds: np.ndarray, *, xtol: float = 1e-6,
+                       progress: Callable[[float, float], None] | None = None
+                       ) -> StabilityAnalysis:
     """Eigenvalues of eq. (21) over ``speeds`` and the stability threshold.
 
     Parameters
@@ -154,6 +171,8 @@ def stability_vs_speed(case: Case, speeds: np.ndarray, *, xtol: float = 1e-6) ->
         threshold and merge speeds are refined to ``xtol`` between grid points.
     xtol : float
         Absolute tolerance of the refined speeds, rad/s.
+    progress : callable, optional
+        Called as ``progress(speeds_done, speeds_total)`` every 1000 speeds.
 
     Returns
     -------
@@ -170,7 +189,7 @@ def stability_vs_speed(case: Case, speeds: np.ndarray, *, xtol: float = 1e-6) ->
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or speeds.size < 2 or np.any(np.diff(speeds) <= 0):
         raise InputError("speeds must be an increasing 1-D grid of at least 2 speeds")
-    lam = eigenvalues_of(_state_matrices(case, speeds))
+    lam = eigenvalues_of(_state_matrices(case, speeds, progress))
     max_re = lam[:, 0].real
     # --- zero crossings of the largest real part
     crossings: list[tuple[float, int]] = []
@@ -185,8 +204,11 @@ def stability_vs_speed(case: Case, speeds: np.ndarray, *, xtol: float = 1e-6) ->
     if threshold is not None:
         lam_t = _eigenvalues_at(case, threshold)
         whirl = float(abs(lam_t[0].imag) / threshold)
-    # --- two real eigenvalues merging into a complex pair
-    n_real = np.sum(lam.imag == 0.0, axis=1)
+    # --- two real eigenvalues merging into a complex pair. Under PD the controller's pole
+    # -(1 + kp)/kd is (nearly) double at every speed, and rounding splits it into a
+    # "complex" pair with Im ~ 1e-8 |lambda|: that is no merge of the film modes, so an
+    # eigenvalue counts as real up to REAL_TOLERANCE.
+    n_real = np.sum(np.abs(lam.imag) <= REAL_TOLERANCE * np.abs(lam), axis=1)
     merge = None
     for i in np.flatnonzero((n_real[:-1] == 2) & (n_real[1:] == 0)):
         merge = float(brentq(lambda w: _discriminant_sign_function(case, w),
