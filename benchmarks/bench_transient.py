@@ -1,47 +1,68 @@
-"""Benchmarks of the transient integrators (issue 3). Run: python benchmarks/bench_transient.py
+"""Benchmarks of the transient integrators. Run: python benchmarks/bench_transient.py
 
-Case: the paper's rotor, 733 rad/s, PD kp = 5, kd = 1 s until 10 s, then off, to 40 s.
+Paper case: the paper's rotor at 733 rad/s, PD kp = 5, kd = 1 s until 10 s, then fixed
+shells, to 40 s.
 
 1. First-call cost: a fresh process with an empty numba cache (compiles) and a second
    process on the same cache (loads), each timing import + a tiny run.
-2. The whole 40 s case: median wall time of repeated runs, with steps and evaluations.
-3. Tolerance study: the late-orbit (35-40 s) maximum eccentricity ratio and 1 - eps
-   against a 1e-10 reference; the loosest tolerance that keeps 4 significant digits when
-   halved is reported.
-4. Against scipy.integrate.solve_ivp(method="RK45") with a plain numpy right-hand side
-   at the same tolerance over the first 11 s, side by side in this run (the baseline is
-   slow: it takes minutes). ``--quick`` skips it.
+2. The 40 s paper case at the default tolerances: median integration time of 5 runs, and,
+   with ``--against REV``, the same measured in the same run for the commit REV checked
+   out in a temporary ``git worktree`` (a subprocess importing that tree's ``src``).
+3. Tolerance study: for speeds 100-3000 rad/s, uncontrolled, P and PD with kd from 1e-4
+   to 10 s (a controlled first second, then fixed shells), every number of the run
+   summary at the default tolerances against both divided by 100. Printed: the largest
+   relative change per case (``--full``: every number). The goal is < 0.1 %.
+4. Against what a user writes first: ``scipy.integrate.solve_ivp(method="RK45")`` with a
+   numpy right-hand side at rtol 1e-6, atol 1e-12, over 0-1 s (PD to 0.5 s, then fixed
+   shells), side by side in this run; both are compared with a reference (oilwhirl at
+   rtol = atol = 1e-11) so that the speed ratio is quoted at equal or better accuracy.
+   ``--quick`` skips 3 and 4.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from oilwhirl import Controller, paper_case
-from oilwhirl.transient import simulate
+from oilwhirl import Controller, paper_case, simulate, summarize
+from oilwhirl.options import DEFAULT_ATOL, DEFAULT_RTOL
 
 CASE = paper_case()
 W = 733.0
 PD = Controller.pd(5.0, 1.0)
 C = CASE.bearing.radial_clearance
+KEYS = ("max_eccentricity_ratio", "min_film_gap_ratio", "max_journal_displacement",
+        "peak_to_peak_y", "peak_to_peak_z", "dominant_frequency_hz", "force_amplitude_y",
+        "force_amplitude_z", "max_transmitted_force", "max_shell_displacement",
+        "max_shell_velocity")
 
-
-def run(t_end: float = 40.0, tol: float = 1e-7, method: str = "auto", **kw):  # type: ignore[no-untyped-def]
-    return simulate(CASE, W, t_end=t_end, control=PD, switch_off_at=10.0, method=method,
-                    rtol=tol, atol=tol, **kw)
+PAPER_CASE_SNIPPET = """
+import statistics, sys, time
+from oilwhirl import Controller, paper_case
+from oilwhirl.transient import simulate
+case, pd = paper_case(), Controller.pd(5.0, 1.0)
+simulate(case, 733.0, t_end=0.5, control=pd, switch_off_at=0.2)
+walls = []
+for _ in range(5):
+    sim = simulate(case, 733.0, t_end=40.0, control=pd, switch_off_at=10.0,
+                   rtol=1e-7, atol=1e-7)
+    walls.append(sim.wall_time_s)
+print(statistics.median(walls), sum(p.accepted_steps for p in sim.phases))
+"""
 
 
 def first_call_times() -> tuple[float, float]:
     code = ("import time; t = time.perf_counter(); "
-            "from oilwhirl import paper_case, Controller; from oilwhirl.transient import simulate; "
+            "from oilwhirl import paper_case, Controller, simulate; "
             "simulate(paper_case(), 733.0, t_end=0.05, control=Controller.pd(5, 1), "
             "switch_off_at=0.02); print(time.perf_counter() - t)")
     with tempfile.TemporaryDirectory() as cache:
@@ -51,15 +72,80 @@ def first_call_times() -> tuple[float, float]:
     return cold, warm
 
 
-def late_max_eps(sim) -> float:  # type: ignore[no-untyped-def]
-    return float(sim.eccentricity_ratio[sim.t >= 35.0].max())
+def paper_case_in(src: Path) -> tuple[float, int]:
+    """Median integration time and steps of the 40 s case, importing oilwhirl from ``src``."""
+    env = dict(os.environ, PYTHONPATH=str(src))
+    with tempfile.TemporaryDirectory() as cache:
+        env["NUMBA_CACHE_DIR"] = cache  # the other tree compiles its own kernels
+        out = subprocess.check_output([sys.executable, "-c", PAPER_CASE_SNIPPET], env=env,
+                                      cwd=src.parent, text=True)
+    wall, steps = out.split()
+    return float(wall), int(steps)
 
 
-def numpy_rhs():  # type: ignore[no-untyped-def]
+def side_by_side(rev: str | None) -> None:
+    here = Path(__file__).resolve().parents[1] / "src"
+    rows = [("this tree", *paper_case_in(here))]
+    if rev is not None:
+        with tempfile.TemporaryDirectory() as tmp:
+            tree = Path(tmp) / "baseline"
+            subprocess.run(["git", "worktree", "add", "--detach", str(tree), rev],
+                           check=True, capture_output=True, cwd=here.parent)
+            try:
+                rows.append((f"{rev} (worktree)", *paper_case_in(tree / "src")))
+            finally:
+                subprocess.run(["git", "worktree", "remove", "--force", str(tree)],
+                               check=False, capture_output=True, cwd=here.parent)
+    print("2. 40 s paper case (733 rad/s, PD off at 10 s), rtol = atol = 1e-7, median of 5")
+    print("   tree                         integration [s]   steps")
+    for name, wall, steps in rows:
+        print(f"   {name:<28} {wall:14.3f}   {steps:>7}")
+    if len(rows) == 2:
+        print(f"   ratio this/baseline: {rows[0][1] / rows[1][1]:.3f}")
+
+
+def study_cases() -> list[tuple[float, Controller]]:
+    laws = [Controller.none(), Controller.p(1.0), Controller.pd(5.0, 1e-4),
+            Controller.pd(5.0, 1e-2), Controller.pd(5.0, 1.0), Controller.pd(0.0, 10.0)]
+    return [(w, law) for w in (100.0, 733.0, 1500.0, 3000.0) for law in laws]
+
+
+def tolerance_study(full: bool) -> float:
+    print(f"3. tolerance study: default rtol = atol = {DEFAULT_RTOL:g} against /100; 0-2 s, "
+          "law to 1 s, then fixed shells; windows 0.5-1 s (w0) and 1.5-2 s (w1)")
+    print(f"   {'case':<32} {'quantity':<28} {'default':>14} {'tight':>14} {'rel. change':>11}")
+    worst_all = 0.0
+    for w, law in study_cases():
+        switch = 1.0 if law.law != "none" else None
+        runs = [simulate(CASE, w, t_end=2.0, control=law, switch_off_at=switch, rtol=r,
+                         atol=a) for r, a in ((DEFAULT_RTOL, DEFAULT_ATOL),
+                                              (DEFAULT_RTOL / 100, DEFAULT_ATOL / 100))]
+        label = f"{w:g} rad/s, {law.label}"
+        if not all(s.complete for s in runs):
+            print(f"   {label:<32} stopped early: {runs[0].message}")
+            continue
+        a, b = (summarize(s) for s in runs)
+        rows = []
+        for k, (wa, wb) in enumerate(zip(a.windows, b.windows, strict=True)):
+            da, db = wa.as_dict(), wb.as_dict()
+            for key in KEYS:
+                x, y = float(da[key]), float(db[key])  # type: ignore[arg-type]
+                rel = 0.0 if x == y else abs(x - y) / abs(y)
+                rows.append((f"w{k} {key}", x, y, rel))
+        rows.sort(key=lambda r: -r[3])
+        for q, x, y, rel in rows if full else rows[:1]:
+            print(f"   {label:<32} {q:<28} {x:14.7g} {y:14.7g} {rel:11.1e}")
+        worst_all = max(worst_all, rows[0][3])
+    print(f"   largest relative change over all cases and numbers: {worst_all:.1e} "
+          f"({'meets' if worst_all < 1e-3 else 'MISSES'} the 0.1 % goal)")
+    return worst_all
+
+
+def numpy_rhs(switch_off: float):  # type: ignore[no-untyped-def]
     """Eq. (2) with eqs. (7)-(12) as a user would first write it with numpy: the baseline.
 
-    The PD law acts until 10 s; the acceleration under it comes from the film force being
-    affine in the relative velocity (PHYSICS.md).
+    The PD law acts until ``switch_off``; the acceleration under it comes from the film
+    force being affine in the relative velocity.
     """
     b, r = CASE.bearing, CASE.rotor
     m, c, g = r.mass, b.radial_clearance, CASE.gravity
@@ -80,7 +166,7 @@ def numpy_rhs():  # type: ignore[no-untyped-def]
         return -(rot @ np.array([fr, ft]))
 
     def rhs(t, y):  # type: ignore[no-untyped-def]
-        kp, kd = (5.0, 1.0) if t < 10.0 else (0.0, 0.0)
+        kp, kd = (5.0, 1.0) if t < switch_off else (0.0, 0.0)
         q, v = y[:2], y[2:]
         d = (1 + kp) * q + kd * v
         u = (1 + kp) * v
@@ -96,77 +182,59 @@ def numpy_rhs():  # type: ignore[no-untyped-def]
     return rhs
 
 
-def main() -> None:
-    quick = "--quick" in sys.argv
-    cold, warm = first_call_times()
-    print(f"1. first call in a new process: {cold:.2f} s with an empty numba cache "
-          f"(compiles), {warm:.2f} s with the cache from the first (loads)")
-
-    simulate(CASE, W, t_end=0.5, control=PD, switch_off_at=0.2)  # load the compiled kernels
+def against_rk45() -> None:
+    t_end, switch = 1.0, 0.5
+    ref = simulate(CASE, W, t_end=t_end, control=PD, switch_off_at=switch, rtol=1e-11,
+                   atol=1e-11)
     walls = []
     for _ in range(5):
         t = time.perf_counter()
-        sim = run()
+        ours = simulate(CASE, W, t_end=t_end, control=PD, switch_off_at=switch)
         walls.append(time.perf_counter() - t)
-    tot = sim.totals()
-    print(f"2. 40 s case, rtol = atol = 1e-7, method auto: median {statistics.median(walls):.3f}"
-          f" s wall (integration {sim.wall_time_s:.3f} s) over {len(walls)} runs; "
-          f"{tot['steps']} steps, {tot['rejected_steps']} rejected, {tot['rhs_evaluations']} "
-          f"rhs, {tot['jacobian_evaluations']} Jacobian evaluations")
-    for ph in sim.phases:
-        print(f"   phase {ph.control.label:<18} {ph.method:>6}: {ph.accepted_steps:>8} steps, "
-              f"{ph.rejected_steps:>6} rejected, {ph.wall_time_s:.3f} s")
-
-    ref = late_max_eps(run(tol=1e-10))
-    print(f"3. late-orbit (35-40 s) max e/c; reference rtol 1e-10: {ref:.7f} "
-          f"(1 - e/c = {1 - ref:.5e})")
-    print("   tol      max e/c    1 - e/c      |change| vs ref   wall [s]  steps")
-    rows = {}
-    for tol in (1e-5, 3e-6, 1e-6, 5e-7, 2.5e-7, 1e-7, 5e-8):
-        t = time.perf_counter()
-        s = run(tol=tol)
-        wall = time.perf_counter() - t
-        e = late_max_eps(s)
-        rows[tol] = e
-        print(f"   {tol:7.1e}  {e:.7f}  {1 - e:.5e}  {abs(e - ref):.2e}          {wall:6.3f}"
-              f"  {s.totals()['steps']}")
-    ok = [t for t in rows if t / 2 in rows and abs(rows[t] - ref) < 5e-5
-          and f"{rows[t]:.4f}" == f"{rows[t / 2]:.4f}" == f"{ref:.4f}"]
-    if ok:
-        print(f"   loosest tolerance with 4 significant digits of max e/c, confirmed by "
-              f"halving: {max(ok):.1e}")
-
-    print("   per-phase choice of method, 0-12 s (switch-off at 10 s), rtol 1e-7:")
-    for method in ("dp5", "rodas4"):
-        s12 = run(t_end=12.0, tol=1e-7, method=method)
-        for ph in s12.phases:
-            print(f"     {method:>6} {ph.control.label:<18} {ph.t_start:4.0f}-{ph.t_end:<4.0f} s: "
-                  f"{ph.accepted_steps:>8} steps, {ph.wall_time_s:.3f} s")
-    print("     -> auto = dp5 while a controller acts, rodas4 on fixed shells")
-    if quick:
-        return
-    tol = 1e-7
-    atol = np.array([tol * C, tol * C, tol * C * W, tol * C * W])
-    timings = {}
-    for method in ("auto", "dp5"):
-        ts = []
-        for _ in range(3):
-            t = time.perf_counter()
-            ours = run(t_end=11.0, tol=tol, method=method)
-            ts.append(time.perf_counter() - t)
-        timings[method] = (statistics.median(ts), ours)
-    y0 = np.r_[timings["auto"][1].journal_position[0], 0.0, 0.0]
+    wall = statistics.median(walls)
+    y0 = np.r_[ref.journal_position[0], 0.0, 0.0]
+    rhs = numpy_rhs(switch)
     with np.errstate(all="ignore"):  # trial stages past the shell give NaN: RK45 rejects them
         t = time.perf_counter()
-        ref_ivp = solve_ivp(numpy_rhs(), (0.0, 11.0), y0, method="RK45", rtol=tol, atol=atol)
+        parts = [solve_ivp(rhs, (0.0, switch), y0, method="RK45", rtol=1e-6, atol=1e-12,
+                           dense_output=True)]
+        parts.append(solve_ivp(rhs, (switch, t_end), parts[0].y[:, -1], method="RK45",
+                               rtol=1e-6, atol=1e-12, dense_output=True))
         t_ivp = time.perf_counter() - t
-    print(f"4. first 11 s (switch-off at 10 s), rtol = {tol:g}: scipy RK45 + numpy rhs "
-          f"{t_ivp:.1f} s ({ref_ivp.t.size - 1} steps, {ref_ivp.nfev} rhs, {ref_ivp.message})")
-    for method, (wall, ours) in timings.items():
-        end = ours.journal_position[-1]
-        print(f"   oilwhirl {method:>4}: median {wall:.3f} s ({ours.totals()['steps']} steps): "
-              f"{t_ivp / wall:.0f}x faster; end state differs by "
-              f"{np.abs(end - ref_ivp.y[:2, -1]).max() / C:.1e} c")
+
+    def error(t: np.ndarray, q: np.ndarray) -> float:
+        return float(np.abs(q - ref.journal_position[: t.size]).max() / C)
+
+    grid = ref.t
+    q_ivp = np.concatenate([parts[0].sol(grid[grid < switch])[:2].T,
+                            parts[1].sol(grid[grid >= switch])[:2].T])
+    e_ivp, e_ours = error(grid, q_ivp), error(ours.t, ours.journal_position)
+    steps_ivp = sum(p.t.size - 1 for p in parts)
+    print("4. 0-1 s, PD (kp 5, kd 1 s) to 0.5 s then fixed shells, 733 rad/s")
+    print(f"   scipy RK45 + numpy rhs, rtol 1e-6 atol 1e-12: {t_ivp:8.2f} s, {steps_ivp} steps, "
+          f"max |q - q_ref| = {e_ivp:.1e} c")
+    print(f"   oilwhirl defaults (median of 5):               {wall:8.4f} s, "
+          f"{ours.totals()['steps']} steps, max |q - q_ref| = {e_ours:.1e} c")
+    verdict = "equal or better accuracy" if e_ours <= e_ivp else "LESS accurate"
+    print(f"   oilwhirl is {t_ivp / wall:.0f}x faster at {verdict} "
+          "(reference: oilwhirl at rtol = atol = 1e-11)")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="skip the study and scipy")
+    ap.add_argument("--full", action="store_true", help="every row of the tolerance study")
+    ap.add_argument("--against", metavar="REV",
+                    help="also time the 40 s case for this git revision (e.g. HEAD~1)")
+    args = ap.parse_args()
+    cold, warm = first_call_times()
+    print(f"1. first call in a new process: {cold:.2f} s with an empty numba cache "
+          f"(compiles), {warm:.2f} s with the cache from the first (loads)")
+    side_by_side(args.against)
+    if args.quick:
+        return
+    tolerance_study(args.full)
+    against_rk45()
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ import json
 
 import pytest
 
+from oilwhirl import find_equilibrium, paper_case
 from oilwhirl.cli import main
 from oilwhirl.paper import FIGURES, MARKER
 
@@ -44,6 +45,19 @@ def test_paper_quick_end_to_end(capsys, tmp_path) -> None:  # type: ignore[no-un
     assert "1359" in md
     html = (out / "report.html").read_text()
     assert html.count("data:image/png;base64,") == len(FIGURES)
+    # issue 7, item 6: what the report says
+    assert "<em>Reducing excessive vibration" in html
+    assert "*Reducing" not in html
+    assert "QUICK RUN" in md.splitlines()[0]
+    assert "(quick run)" in html
+    assert "PHYSICS.md" not in md  # users of the package do not have it
+    assert "last quarter of the time after the switch-off" in md
+    eps = summary["numbers"]["equilibrium"]["eccentricity_ratio"]
+    for w in ("314", "733"):  # exact Newton solutions, not a grid interpolation
+        assert eps[w] == find_equilibrium(paper_case(), float(w)).eccentricity_ratio
+    assert eps["314"] == pytest.approx(0.1213, abs=5e-5)  # PHYSICS.md check value
+    below = rows["Section 5, last paragraph"]
+    assert below["verdict"] == "agrees in kind, far larger than stated"
     assert "src=\"fig" not in html  # self-contained
     assert not list(out.glob(".*.tmp"))
     assert "agrees" in text

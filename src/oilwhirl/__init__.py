@@ -12,9 +12,9 @@ The public API, in the order the analyses build on each other:
 
 from importlib.metadata import version as _version
 
-from ._numba_cache import ensure_cache_dir
+from ._caches import ensure_cache_dirs
 
-ensure_cache_dir()  # before numba is imported by the modules below
+ensure_cache_dirs()  # before numba and matplotlib are imported by the modules below
 
 from .analysis import RunSummary, WindowSummary, summarize
 from .equilibrium import Equilibrium, EquilibriumLocus, equilibrium_locus, find_equilibrium

@@ -239,7 +239,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "displacement; the journal's own state is held tighter by the "
                    f"controller's gain (default {DEFAULT_ATOL:g})")
     p.add_argument("--max-steps", type=_count(1), default=50_000_000, metavar="N",
-                   help="step budget per phase (default 50000000)")
+                   help="step budget per phase, accepted and rejected (default 50000000)")
     p.add_argument("--samples-per-period", type=_count(4), default=64, metavar="N",
                    help="output samples per revolution (default 64)")
     p.add_argument("--every-step", action="store_true",
@@ -320,12 +320,12 @@ def _fmt_vec(v: np.ndarray, scale: float = 1e6) -> str:
 
 def _cmd_init(args: argparse.Namespace) -> int:
     p = Path(args.file)
+    check_writable_dir(p.parent, args.file)
     if p.is_dir():
         raise InputError(f"{args.file!r} is a directory; expected a file name such as "
                          "rotor.toml")
     if p.exists() and not args.force:
         raise InputError(f"{args.file!r} exists; use --force to overwrite it")
-    check_writable_dir(p.parent, args.file)
     write_atomic(p, case_to_toml(paper_case()).encode("utf-8"))
     print(f"wrote {p}: the paper's rotor; edit it and pass it with --case {p}")
     return EXIT_OK

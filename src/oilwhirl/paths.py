@@ -22,7 +22,12 @@ def check_writable_dir(directory: str | os.PathLike[str], target: str) -> Path:
     ``target`` names what is to be written there, for the message.
     """
     d = Path(directory)
-    if not d.is_dir():
+    try:
+        exists = d.is_dir()
+    except OSError as exc:  # a parent that may not be searched (EACCES)
+        raise InputError(f"cannot write {target!r}: directory {str(d)!r} is not accessible "
+                         f"({exc.strerror or type(exc).__name__})") from None
+    if not exists:
         raise InputError(f"cannot write {target!r}: directory {str(d)!r} does not exist")
     try:
         with tempfile.NamedTemporaryFile(dir=d, prefix=".oilwhirl-probe-"):

@@ -326,7 +326,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         Simulated time integrated per compiled call at most, s (progress granularity);
         a call also ends after ``CHUNK_STEPS`` steps.
     max_steps : int
-        Step budget per phase.
+        Step budget per phase: accepted plus rejected steps.
     contact_ratio : float, optional
         The run stops on contact when an accepted state has |d|/c at or above this
         (default ``CONTACT_RATIO`` = 1 - 1e-9).
@@ -419,7 +419,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
             interrupted = False
             while True:
                 stop = min(tb, t + chunk)
-                left = max_steps - int(stats[S_ACCEPTED])
+                left = max_steps - int(stats[S_ACCEPTED] + stats[S_REJECTED])
                 budget = min(left, CHUNK_STEPS)
                 status, t, y, h, i_out, i_step = integrate_chunk(
                     ROTOR, phase_method, p, t, y, stop, h0=h, hmax=math.inf, rtol=rtol,
