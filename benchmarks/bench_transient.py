@@ -124,7 +124,8 @@ def tolerance_study(full: bool) -> float:
         if not all(s.complete for s in runs):
             print(f"   {label:<32} stopped early: {runs[0].message}")
             continue
-        a, b = (summarize(s) for s in runs)
+        windows = [(0.5, 1.0), (1.5, 2.0)]
+        a, b = (summarize(s, windows) for s in runs)
         rows = []
         for k, (wa, wb) in enumerate(zip(a.windows, b.windows, strict=True)):
             da, db = wa.as_dict(), wb.as_dict()

@@ -195,3 +195,23 @@ def test_trial_stages_on_the_shell_are_rejected_not_nan() -> None:
         assert stats[S_REJECTED] > 0
         if method == "dp5":  # the explicit stages overshoot; Rodas4's implicit ones do not
             assert stats[S_CONTACT_REJECTS] > 0
+
+
+def test_second_order_solve_of_rodas4_equals_a_dense_solve() -> None:
+    """The Schur-complement solve of W = a I - J for J = [[0, I], [J1, J2]] (used for the
+    rotor's (q, v) state) against numpy's dense solve, on random blocks."""
+    from oilwhirl.integrators import _schur_factor, _schur_solve  # noqa: PLC0415
+
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        jac = np.zeros((4, 4))
+        jac[0, 2] = jac[1, 3] = 1.0
+        jac[2:, :] = rng.normal(scale=10.0 ** rng.uniform(-2, 8), size=(2, 4))
+        a = 10.0 ** rng.uniform(0, 7)
+        b = rng.normal(size=4)
+        ok, s00, s01, s10, s11 = _schur_factor(jac, a)
+        assert ok
+        x = b.copy()
+        _schur_solve(jac, a, s00, s01, s10, s11, x)
+        w = a * np.eye(4) - jac
+        assert_allclose(w @ x, b, rtol=0, atol=1e-9 * np.abs(w).max() * np.abs(x).max())

@@ -62,7 +62,8 @@ def relative_changes(speed: float, control: Controller, t_end: float, switch_off
     runs = [simulate(paper_case(), speed, t_end=t_end, control=control,
                      switch_off_at=switch_off, rtol=r, atol=r)
             for r in (oilwhirl.transient.DEFAULT_RTOL, oilwhirl.transient.DEFAULT_RTOL / 100)]
-    a, b = (summarize(s) for s in runs)
+    windows = [(0.5 * switch_off, switch_off), (t_end - 0.5 * switch_off, t_end)]
+    a, b = (summarize(s, windows) for s in runs)
     out = {}
     for k, (wa, wb) in enumerate(zip(a.windows, b.windows, strict=True)):
         da, db = wa.as_dict(), wb.as_dict()

@@ -213,7 +213,7 @@ def analyze_window(sim: Simulation, t_start: float, t_end: float) -> WindowSumma
     if np.ptp(dt) > 1e-6 * dt.mean():
         note = "output at every step gives no spectrum"
     elif revolutions < MIN_SPECTRUM_REVOLUTIONS:
-        note = (f"{revolutions:.2g} revolutions are too few for a frequency (at least "
+        note = (f"{revolutions:.3g} revolutions are too few for a frequency (at least "
                 f"{MIN_SPECTRUM_REVOLUTIONS})")
     else:
         peaks = tuple(spectrum(sim, t_start, t_end, "z").peaks(4))

@@ -3,8 +3,11 @@
 The film force is written once, here, as compiled scalar kernels that the Python API,
 the equilibrium and linear analyses and the transient integrators all call.
 
-Sign convention (see ``PHYSICS.md``): eqs. (8)–(9) as printed give the force the journal
-exerts on the shell, ``f_shell``; the force **on the journal** is ``-f_shell``.
+Sign convention (``docs/model.md``): eqs. (8)–(9) as printed give a radial force pointing
+from the shell centre towards the journal, i.e. the force the journal exerts on the
+shell, ``f_shell``; the force **on the journal** is ``-f_shell``. Only that sign puts the
+equilibrium to the +y side and slightly below the shell centre (Fig. 4), and eq. (21)
+is written for it.
 
 In the relative displacement ``d = q_J - q_B`` and relative velocity ``u = dq_J - dq_B``
 the force is affine in ``u``::

@@ -76,6 +76,12 @@ def _gap(kind, y, p):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _second_order(kind):
+    """Whether y = (x, x') with x' = the second half of y (the rotor's (q, v))."""
+    return kind == ROTOR
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _err_norm(err, y0, y1, rtol, atol, ew, eatol):
     """RMS of the local error, scaled, over the state and the monitored combinations.
 
@@ -177,6 +183,45 @@ def _lu_solve(a, piv, b):
         for j in range(i + 1, n):
             s -= a[i, j] * b[j]
         b[i] = s / a[i, i]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _schur_factor(jac, a):
+    """For y = (x, x') in R^4 with J = [[0, I], [J1, J2]]: the inverse of the 2x2 Schur
+    complement S = a I - J2 - J1 / a of W = a I - J (Hairer's M1 = M2 = 2 structure), as
+    (ok, s00, s01, s10, s11). Half the work of factoring W itself."""
+    ia = 1.0 / a
+    m00 = a - jac[2, 2] - jac[2, 0] * ia
+    m01 = -jac[2, 3] - jac[2, 1] * ia
+    m10 = -jac[3, 2] - jac[3, 0] * ia
+    m11 = a - jac[3, 3] - jac[3, 1] * ia
+    det = m00 * m11 - m01 * m10
+    if det == 0.0:
+        return False, 0.0, 0.0, 0.0, 0.0
+    idet = 1.0 / det
+    return True, m11 * idet, -m01 * idet, -m10 * idet, m00 * idet
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _schur_solve(jac, a, s00, s01, s10, s11, b):
+    """Solve W x = b in place with the factors of :func:`_schur_factor`."""
+    ia = 1.0 / a
+    r0 = b[2] + (jac[2, 0] * b[0] + jac[2, 1] * b[1]) * ia
+    r1 = b[3] + (jac[3, 0] * b[0] + jac[3, 1] * b[1]) * ia
+    x2 = s00 * r0 + s01 * r1
+    x3 = s10 * r0 + s11 * r1
+    b[0] = (b[0] + x2) * ia
+    b[1] = (b[1] + x3) * ia
+    b[2] = x2
+    b[3] = x3
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _w_solve(second_order, e, piv, jac, a, s00, s01, s10, s11, b):
+    if second_order:
+        _schur_solve(jac, a, s00, s01, s10, s11, b)
+    else:
+        _lu_solve(e, piv, b)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -399,6 +444,8 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
     jac = np.empty((n, n))
     e = np.empty((n, n))
     piv = np.empty(n, dtype=np.int64)
+    second_order = _second_order(kind) and n == 4
+    s00 = s01 = s10 = s11 = 0.0
     k1 = np.empty(n)
     k2 = np.empty(n)
     k3 = np.empty(n)
@@ -435,32 +482,36 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
             stats[S_NJEV] += 1
             need_jac = False
         fac_e = 1.0 / (h * _GAMMA)
-        for i in range(n):
-            for j in range(n):
-                e[i, j] = -jac[i, j]
-            e[i, i] += fac_e
         stats[S_NLU] += 1
-        if not _lu_factor(e, piv):
+        if second_order:
+            ok, s00, s01, s10, s11 = _schur_factor(jac, fac_e)
+        else:
+            for i in range(n):
+                for j in range(n):
+                    e[i, j] = -jac[i, j]
+                e[i, i] += fac_e
+            ok = _lu_factor(e, piv)
+        if not ok:
             h *= 0.5
             stats[S_REJECTED] += 1
             continue
         for i in range(n):
             k1[i] = f0[i] + h * _RD1 * ft[i]
-        _lu_solve(e, piv, k1)
+        _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k1)
         for i in range(n):
             ys[i] = y[i] + _RA21 * k1[i]
         bad = _f(kind, t + _RC2 * h, ys, p, fs)
         if bad == 0:
             for i in range(n):
                 k2[i] = fs[i] + _RC21 * k1[i] / h + h * _RD2 * ft[i]
-            _lu_solve(e, piv, k2)
+            _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k2)
             for i in range(n):
                 ys[i] = y[i] + _RA31 * k1[i] + _RA32 * k2[i]
             bad = _f(kind, t + _RC3 * h, ys, p, fs)
         if bad == 0:
             for i in range(n):
                 k3[i] = fs[i] + (_RC31 * k1[i] + _RC32 * k2[i]) / h + h * _RD3 * ft[i]
-            _lu_solve(e, piv, k3)
+            _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k3)
             for i in range(n):
                 ys[i] = y[i] + _RA41 * k1[i] + _RA42 * k2[i] + _RA43 * k3[i]
             bad = _f(kind, t + _RC4 * h, ys, p, fs)
@@ -468,7 +519,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
             for i in range(n):
                 k4[i] = (fs[i] + (_RC41 * k1[i] + _RC42 * k2[i] + _RC43 * k3[i]) / h
                          + h * _RD4 * ft[i])
-            _lu_solve(e, piv, k4)
+            _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k4)
             for i in range(n):
                 ys[i] = y[i] + _RA51 * k1[i] + _RA52 * k2[i] + _RA53 * k3[i] + _RA54 * k4[i]
             bad = _f(kind, t + h, ys, p, fs)
@@ -476,7 +527,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
             for i in range(n):
                 k5[i] = fs[i] + (_RC51 * k1[i] + _RC52 * k2[i] + _RC53 * k3[i]
                                  + _RC54 * k4[i]) / h
-            _lu_solve(e, piv, k5)
+            _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k5)
             for i in range(n):
                 ys[i] += k5[i]
             bad = _f(kind, t + h, ys, p, fs)
@@ -484,7 +535,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
             for i in range(n):
                 k6[i] = fs[i] + (_RC61 * k1[i] + _RC62 * k2[i] + _RC63 * k3[i]
                                  + _RC64 * k4[i] + _RC65 * k5[i]) / h
-            _lu_solve(e, piv, k6)
+            _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k6)
             for i in range(n):
                 y_new[i] = ys[i] + k6[i]
             bad = _f(kind, t + h, y_new, p, f_new)

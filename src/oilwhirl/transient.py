@@ -133,7 +133,7 @@ class Simulation:
     phase : ndarray of int, shape (n,)
         0 before the switch-off, 1 after.
     status : str
-        "ok", "contact" or "step_size_collapse".
+        "ok", "contact", "step_size_collapse", "step_limit" or "interrupted".
     message : str
     t_reached : float
         Time the integration reached (= t_end unless it stopped early).
