@@ -21,6 +21,7 @@ import numpy as np
 from scipy.signal import get_window
 
 from .errors import InputError
+from .results import ComparableResult
 from .transient import Simulation
 
 __all__ = [
@@ -41,8 +42,8 @@ MIN_SPECTRUM_REVOLUTIONS = 4
 window's main lobe is 4 bins wide, so fewer revolutions cannot tell 1x from 0.5x."""
 
 
-@dataclass(frozen=True)
-class Spectrum:
+@dataclass(frozen=True, eq=False)
+class Spectrum(ComparableResult):
     """Single-sided amplitude spectrum of one signal over one time window."""
 
     frequency_hz: np.ndarray

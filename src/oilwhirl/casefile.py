@@ -14,19 +14,22 @@ from pathlib import Path
 from typing import Any
 
 from .errors import InputError
-from .model import CONTROL_LAWS, Bearing, Case, Controller, Rotor
+from .model import CONTROL_LAWS, PARAMETERS, Bearing, Case, Controller, Parameter, Rotor
 from .units import parse_quantity
 
 __all__ = ["SCHEMA", "case_from_dict", "case_to_toml", "load_case"]
 
-# section -> key -> quantity kind (see oilwhirl.units.KINDS); "law" is a string
-SCHEMA: dict[str, dict[str, str]] = {
-    "rotor": {"mass": "mass", "unbalance_eccentricity": "length"},
-    "bearing": {"journal_diameter": "length", "length": "length",
-                "radial_clearance": "length", "viscosity": "viscosity"},
-    "environment": {"gravity": "acceleration"},
-    "control": {"law": "law", "kp": "dimensionless", "kd": "time"},
-}
+def _schema() -> dict[str, dict[str, str]]:
+    out: dict[str, dict[str, str]] = {}
+    for spec in PARAMETERS:
+        section, key = spec.path.split(".")
+        out.setdefault(section, {})[key] = spec.kind
+    return out
+
+
+SCHEMA: dict[str, dict[str, str]] = _schema()
+"""section -> key -> quantity kind (see oilwhirl.units.KINDS; "law" is a string), derived
+from the model's field metadata."""
 _TOP_LEVEL = ("name",)
 
 
@@ -111,37 +114,39 @@ def _num(x: float) -> str:
     return repr(tidy if abs(tidy - x) <= 2 * math.ulp(x) else x).removesuffix(".0")
 
 
+def _value(spec: Parameter, value: float) -> str:
+    scale, unit = spec.display or (1.0, spec.unit)
+    return _num(value * scale) if not unit else f'"{_num(value * scale)} {unit}"'
+
+
 def case_to_toml(case: Case) -> str:
-    """A commented TOML case file describing ``case`` (what ``oilwhirl init`` writes)."""
-    r, b, c = case.rotor, case.bearing, case.control
-    if c.law == "none":
-        control = ('law = "none"   # "none" (fixed shells), "p" or "pd": '
-                   "q_B = -kp q_J - kd dq_J/dt\n"
-                   "# kp = 5        # proportional gain, dimensionless (the paper's value)\n"
-                   '# kd = "1 s"    # derivative gain, used by law = "pd" only\n')
-    else:
-        control = (f'law = "{c.law}"   # "none" (fixed shells), "p" or "pd": '
-                   "q_B = -kp q_J - kd dq_J/dt\n"
-                   f"kp = {_num(c.kp)}   # proportional gain, dimensionless\n"
-                   + (f'kd = "{_num(c.kd)} s"   # derivative gain\n'
-                      if c.law == "pd" else ""))
-    return f'''# oilwhirl case file: a rigid symmetric rotor in two identical short bearings.
-# Values are plain SI numbers or strings with units ("40.5 um", "0.004 Pa*s", "1 s").
-# A key left out takes the value of the seed paper's rotor.
-name = {json.dumps(case.name)}
+    """A commented TOML case file describing ``case`` (what ``oilwhirl init`` writes).
 
-[rotor]
-mass = "{_num(r.mass)} kg"   # total mass; each bearing carries half
-unbalance_eccentricity = "{_num(r.unbalance_eccentricity * 1e6)} um"   # e_T, 0 = balanced
-
-[bearing]
-journal_diameter = "{_num(b.journal_diameter * 1e3)} mm"   # 2 r_J
-length = "{_num(b.length * 1e3)} mm"   # axial length L; short-bearing theory wants L/D small
-radial_clearance = "{_num(b.radial_clearance * 1e6)} um"   # c = R - r_J
-viscosity = "{_num(b.viscosity)} Pa*s"   # dynamic viscosity of the oil
-
-[environment]
-gravity = "{_num(case.gravity)} m/s^2"   # acts in -z
-
-[control]
-{control}'''
+    Generated from the model's parameter descriptions, so every parameter appears with
+    its unit and meaning.
+    """
+    lines = ["# oilwhirl case file: a rigid symmetric rotor in two identical short bearings.",
+             '# Values are plain SI numbers or strings with units ("40.5 um", "0.004 Pa*s", '
+             '"1 s").',
+             "# A key left out takes the value of the seed paper's rotor, except the gains of",
+             '# a control law: law = "p" needs kp, law = "pd" needs kp and kd.',
+             f"name = {json.dumps(case.name)}"]
+    section = ""
+    law = case.control.law
+    for spec in PARAMETERS:
+        sec, key = spec.path.split(".")
+        if sec != section:
+            lines += ["", f"[{sec}]"]
+            section = sec
+        if spec.kind == "law":
+            lines.append(f'law = "{law}"   # {spec.doc}')
+            continue
+        value = case.get_path(spec.path)
+        used = sec != "control" or (key == "kp" and law in ("p", "pd")) or (
+            key == "kd" and law == "pd")
+        if not used:  # the paper's gains, ready to switch on
+            paper = {"kp": 5.0, "kd": 1.0}[key]
+            lines.append(f"# {key} = {_value(spec, paper)}   # {spec.doc} (the paper's value)")
+            continue
+        lines.append(f"{key} = {_value(spec, value)}   # {spec.doc}")
+    return "\n".join(lines) + "\n"

@@ -467,8 +467,7 @@ def _cmd_gain_sweep(args: argparse.Namespace) -> int:
         save_figure(plot_max_real_part([family], titles=[title]), target)
     if args.json:
         _emit_json({"law": args.law, "speeds": grid.tolist(), "results": [
-            {"control": {"law": sa.case.control.law, "kp": sa.case.control.kp,
-                         "kd": sa.case.control.kd},
+            {"control": sa.case.control.as_dict(),
              "threshold_speed": sa.threshold_speed,
              "real_pair_merge_speed": sa.real_pair_merge_speed,
              "whirl_ratio_at_threshold": sa.whirl_ratio_at_threshold,
@@ -560,7 +559,7 @@ def _simulation_report(sim: Any, summary: Any, summary_dict: dict[str, Any]
         **sim.totals(), "wall_time_s": sim.wall_time_s, "compile_time_s": sim.compile_time_s,
         "speed": sim.speed, "t_end": sim.t_end, "t_reached": sim.t_reached,
         "switch_off_at": sim.switch_off_at,
-        "control": {"law": sim.control.law, "kp": sim.control.kp, "kd": sim.control.kd},
+        "control": sim.control.as_dict(),
         "rotor_frequency_hz": sim.rotor_frequency_hz,
         "rtol": sim.rtol, "atol": sim.atol,
         "phases": [ph.as_dict() for ph in sim.phases],

@@ -27,6 +27,7 @@ import numpy as np
 from numba import njit
 
 from .film import shell_force_jacobian_entries, shell_force_split
+from .kinematics import relative_motion, shell_motion
 from .model import Case, Controller
 
 __all__ = [
@@ -93,9 +94,8 @@ def linear_parameters(a: np.ndarray, b: np.ndarray, forcing_frequency: float) ->
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _relative(y, p):
-    kp1 = 1.0 + p[P_KP]
-    kd = p[P_KD]
-    return kp1 * y[0] + kd * y[2], kp1 * y[1] + kd * y[3]
+    dy, dz, _uy, _uz = relative_motion(p[P_KP], p[P_KD], y[0], y[1], y[2], y[3], 0.0, 0.0)
+    return dy, dz
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -149,9 +149,7 @@ def rotor_jacobian(t, y, p, jac, dfdt):
     k0, c, w = p[P_K0], p[P_C], p[P_OMEGA]
     kp1, kd = 1.0 + p[P_KP], p[P_KD]
     acc_y, acc_z, i11, i12, i22 = _acceleration(t, y, p)
-    dy, dz = _relative(y, p)
-    uy = kp1 * y[2] + kd * acc_y
-    uz = kp1 * y[3] + kd * acc_z
+    dy, dz, uy, uz = relative_motion(p[P_KP], kd, y[0], y[1], y[2], y[3], acc_y, acc_z)
     _fy, _fz, k00, k01, k10, k11, b00, b01, b11 = shell_force_jacobian_entries(
         dy, dz, uy, uz, w, k0, c)
     for i in range(4):
@@ -234,14 +232,11 @@ def rotor_outputs(t, y, yp, params, phase, cos_wt, sin_wt):
         kp, kd = params[j, P_KP], params[j, P_KD]
         qy, qz, vy, vz = y[k, 0], y[k, 1], y[k, 2], y[k, 3]
         ay, az = yp[k, 2], yp[k, 3]
-        dy = (1.0 + kp) * qy + kd * vy
-        dz = (1.0 + kp) * qz + kd * vz
+        dy, dz, _uy, _uz = relative_motion(kp, kd, qy, qz, vy, vz, ay, az)
         eps[k] = math.sqrt(dy * dy + dz * dz) / c
         d[k, 0], d[k, 1] = dy, dz
         force[k, 0] = 0.5 * (m * ay - params[j, P_UNBALANCE] * cos_wt[k])
         force[k, 1] = 0.5 * (m * az - params[j, P_UNBALANCE] * sin_wt[k] + params[j, P_WEIGHT])
-        shell[k, 0] = 0.0 - kp * qy - kd * vy  # 0.0 - ...: no negative zeros
-        shell[k, 1] = 0.0 - kp * qz - kd * vz
-        shell_v[k, 0] = 0.0 - kp * vy - kd * ay
-        shell_v[k, 1] = 0.0 - kp * vz - kd * az
+        shell[k, 0], shell[k, 1], shell_v[k, 0], shell_v[k, 1] = shell_motion(
+            kp, kd, qy, qz, vy, vz, ay, az)
     return d, force, shell, shell_v, eps

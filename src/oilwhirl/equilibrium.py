@@ -28,6 +28,7 @@ from scipy.optimize import brentq
 from .errors import EquilibriumError, InputError
 from .film import shell_force_jacobian
 from .model import Case
+from .results import ComparableResult
 
 __all__ = ["Equilibrium", "EquilibriumLocus", "equilibrium_locus", "find_equilibrium"]
 
@@ -60,8 +61,8 @@ def _closed_form_start(load: np.ndarray, speed: float, k0: float, c: float) -> n
     return eps * c * np.array([math.cos(gamma), math.sin(gamma)])
 
 
-@dataclass(frozen=True)
-class Equilibrium:
+@dataclass(frozen=True, eq=False)
+class Equilibrium(ComparableResult):
     """Static equilibrium of one case at one speed.
 
     Attributes
@@ -107,8 +108,7 @@ class Equilibrium:
             "attitude_angle_deg": self.attitude_angle_deg,
             "newton_iterations": self.iterations,
             "residual_N": self.residual,
-            "control": {"law": self.case.control.law, "kp": self.case.control.kp,
-                        "kd": self.case.control.kd},
+            "control": self.case.control.as_dict(),
         }
 
 
@@ -198,8 +198,8 @@ def find_equilibrium(case: Case, speed: float, *, initial: np.ndarray | None = N
                        residual=residual)
 
 
-@dataclass(frozen=True)
-class EquilibriumLocus:
+@dataclass(frozen=True, eq=False)
+class EquilibriumLocus(ComparableResult):
     """Equilibria of one case over a range of speeds (Fig. 4).
 
     Attributes
@@ -225,8 +225,7 @@ class EquilibriumLocus:
     def as_dict(self) -> dict[str, object]:
         """JSON-ready, SI units."""
         return {
-            "control": {"law": self.case.control.law, "kp": self.case.control.kp,
-                        "kd": self.case.control.kd},
+            "control": self.case.control.as_dict(),
             "speeds": self.speeds.tolist(),
             "journal_positions": self.journal_positions.tolist(),
             "shell_positions": self.shell_positions.tolist(),

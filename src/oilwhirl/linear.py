@@ -26,12 +26,13 @@ import numpy as np
 from .equilibrium import Equilibrium, find_equilibrium
 from .film import shell_force_jacobian
 from .model import Case
+from .results import ComparableResult
 
 __all__ = ["LinearModel", "eigenvalues_of", "linearize", "state_matrix"]
 
 
-@dataclass(frozen=True)
-class LinearModel:
+@dataclass(frozen=True, eq=False)
+class LinearModel(ComparableResult):
     """Linearised rotor–bearing system at one speed.
 
     Attributes

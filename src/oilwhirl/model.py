@@ -10,23 +10,28 @@ References
 
 from __future__ import annotations
 
+import difflib
 import math
 import numbers
 from dataclasses import dataclass, field, fields, replace
-from typing import ClassVar, Literal
+from typing import Any, Literal
 
 import numpy as np
 
 from .errors import InputError
+from .units import KINDS, parse_quantity
 
 __all__ = [
     "CONTROL_LAWS",
+    "PARAMETERS",
     "STANDARD_GRAVITY",
     "Bearing",
     "Case",
     "Controller",
+    "Parameter",
     "Rotor",
     "paper_case",
+    "parameter",
 ]
 
 STANDARD_GRAVITY = 9.81
@@ -50,11 +55,24 @@ def _check(owner: str, name: str, value: object, unit: str, *, allow_zero: bool 
     return number
 
 
-def _check_all(obj: object, owner: str, units: dict[str, str], zero_ok: tuple[str, ...]) -> None:
+def param(default: float, *, kind: str, doc: str, display: tuple[float, str] | None = None,
+          zero_ok: bool = False) -> Any:
+    """A case parameter: a dataclass field whose metadata is the one description of it.
+
+    ``kind`` is a quantity kind of :data:`oilwhirl.units.KINDS` (its SI unit is the
+    field's unit); ``display`` the scale and unit a person reads it in (``(1e6, "um")``);
+    ``zero_ok`` whether 0 is allowed. The case-file schema, the ``init`` template, the
+    run metadata and :meth:`Case.replace_path` are all derived from these fields.
+    """
+    return field(default=default, metadata={"kind": kind, "doc": doc, "display": display,
+                                            "zero_ok": zero_ok})
+
+
+def _check_all(obj: object, owner: str) -> None:
     for f in fields(obj):  # type: ignore[arg-type]
-        if f.name in units:
-            value = _check(owner, f.name, getattr(obj, f.name), units[f.name],
-                           allow_zero=f.name in zero_ok)
+        if "kind" in f.metadata and f.metadata["kind"] != "law":
+            value = _check(owner, f.name, getattr(obj, f.name), KINDS[f.metadata["kind"]][0],
+                           allow_zero=f.metadata["zero_ok"])
             object.__setattr__(obj, f.name, value)  # frozen: store the plain float
 
 
@@ -70,13 +88,13 @@ class Rotor:
         Distance e_T of the centre of gravity from the axis of rotation, m (0 = balanced).
     """
 
-    mass: float = 0.780
-    unbalance_eccentricity: float = 16.5e-6
-
-    _UNITS: ClassVar[dict[str, str]] = {"mass": "kg", "unbalance_eccentricity": "m"}
+    mass: float = param(0.780, kind="mass", doc="total mass; each bearing carries half",
+                        display=(1.0, "kg"))
+    unbalance_eccentricity: float = param(
+        16.5e-6, kind="length", doc="e_T, 0 = balanced", display=(1e6, "um"), zero_ok=True)
 
     def __post_init__(self) -> None:
-        _check_all(self, "rotor", self._UNITS, ("unbalance_eccentricity",))
+        _check_all(self, "rotor")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -95,16 +113,18 @@ class Bearing:
         Dynamic viscosity eta of the oil, Pa s.
     """
 
-    journal_diameter: float = 29.94e-3
-    length: float = 15e-3
-    radial_clearance: float = 40.5e-6
-    viscosity: float = 0.004
-
-    _UNITS: ClassVar[dict[str, str]] = {"journal_diameter": "m", "length": "m",
-                                        "radial_clearance": "m", "viscosity": "Pa*s"}
+    journal_diameter: float = param(29.94e-3, kind="length", doc="2 r_J",
+                                    display=(1e3, "mm"))
+    length: float = param(15e-3, kind="length",
+                          doc="axial length L; short-bearing theory wants L/D small",
+                          display=(1e3, "mm"))
+    radial_clearance: float = param(40.5e-6, kind="length", doc="c = R - r_J",
+                                    display=(1e6, "um"))
+    viscosity: float = param(0.004, kind="viscosity", doc="dynamic viscosity of the oil",
+                             display=(1.0, "Pa*s"))
 
     def __post_init__(self) -> None:
-        _check_all(self, "bearing", self._UNITS, ())
+        _check_all(self, "bearing")
         if self.radial_clearance >= self.journal_diameter / 2:
             raise InputError(
                 "bearing.radial_clearance must be much smaller than the journal radius "
@@ -148,9 +168,13 @@ class Controller:
         Derivative gain, s (>= 0).
     """
 
-    law: ControlLaw = "none"
-    kp: float = 0.0
-    kd: float = 0.0
+    law: ControlLaw = field(default="none", metadata={
+        "kind": "law", "doc": '"none" (fixed shells), "p" or "pd": q_B = -kp q_J - kd dq_J/dt',
+        "display": None, "zero_ok": False})
+    kp: float = param(0.0, kind="dimensionless", doc="proportional gain, dimensionless",
+                      display=(1.0, ""), zero_ok=True)
+    kd: float = param(0.0, kind="time", doc='derivative gain, used by law = "pd" only',
+                      display=(1.0, "s"), zero_ok=True)
 
     def __post_init__(self) -> None:
         if self.law not in CONTROL_LAWS:
@@ -158,9 +182,7 @@ class Controller:
                 f"control.law must be one of {', '.join(map(repr, CONTROL_LAWS))}, "
                 f"got {self.law!r}"
             )
-        object.__setattr__(self, "kp", _check("control", "kp", self.kp, "1 (dimensionless)",
-                                              allow_zero=True))
-        object.__setattr__(self, "kd", _check("control", "kd", self.kd, "s", allow_zero=True))
+        _check_all(self, "control")
         if self.law == "none" and (self.kp or self.kd):
             raise InputError("control.kp and control.kd need law = 'p' or 'pd', "
                              "but law is 'none'")
@@ -187,6 +209,10 @@ class Controller:
         """Proportional-derivative law (eqs. 11–12)."""
         return cls(law="pd", kp=kp, kd=kd)
 
+    def as_dict(self) -> dict[str, Any]:
+        """``{"law": ..., "kp": ..., "kd": ...}`` (JSON-ready, SI)."""
+        return {"law": self.law, "kp": self.kp, "kd": self.kd}
+
     @property
     def label(self) -> str:
         """Short human-readable description, e.g. ``PD kp=5 kd=1 s``."""
@@ -206,16 +232,59 @@ class Case:
 
     rotor: Rotor = field(default_factory=Rotor)
     bearing: Bearing = field(default_factory=Bearing)
-    gravity: float = STANDARD_GRAVITY
+    gravity: float = param(STANDARD_GRAVITY, kind="acceleration", doc="acts in -z",
+                           display=(1.0, "m/s^2"), zero_ok=True)
     control: Controller = field(default_factory=Controller)
     name: str = "paper rotor"
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "gravity", _check("environment", "gravity", self.gravity,
-                                                   "m/s^2", allow_zero=True))
+        _check_all(self, "environment")
         for attr, cls in (("rotor", Rotor), ("bearing", Bearing), ("control", Controller)):
             if not isinstance(getattr(self, attr), cls):
                 raise InputError(f"case.{attr} must be a {cls.__name__}")
+        if not isinstance(self.name, str):
+            raise InputError(f"case name must be a string, got {self.name!r}")
+
+    def as_dict(self) -> dict[str, Any]:
+        """``{"name", "rotor", "bearing", "environment", "control"}`` in SI units: the case
+        file's sections, as the run metadata and JSON outputs carry it."""
+        out: dict[str, Any] = {"name": self.name}
+        for spec in PARAMETERS:
+            section, key = spec.path.split(".")
+            out.setdefault(section, {})[key] = self.get_path(spec.path)
+        return out
+
+    def get_path(self, path: str) -> Any:
+        """The value of a dotted case path, e.g. ``"bearing.radial_clearance"`` (SI)."""
+        spec = parameter(path)
+        section, key = spec.path.split(".")
+        return getattr(self if section == "environment" else getattr(self, section), key)
+
+    def replace_path(self, path: str, value: object) -> Case:
+        """A new, validated case with one parameter changed.
+
+        ``path`` is dotted as in a case file (``"bearing.radial_clearance"``,
+        ``"control.kd"``, ``"environment.gravity"``); ``value`` a number in SI or a string
+        with a unit (``"30 um"``). Raises InputError for an unknown path, a wrong unit or
+        an invalid value.
+
+        Examples
+        --------
+        >>> paper_case().replace_path("bearing.radial_clearance", "30 um").bearing.radial_clearance
+        3e-05
+        """
+        spec = parameter(path)
+        section, key = spec.path.split(".")
+        if spec.kind == "law":
+            if not isinstance(value, str) or value.lower() not in CONTROL_LAWS:
+                raise InputError(f"{path}: expected one of "
+                                 f"{', '.join(map(repr, CONTROL_LAWS))}, got {value!r}")
+            new: Any = value.lower()
+        else:
+            new = parse_quantity(value, spec.kind, path)
+        if section == "environment":
+            return replace(self, **{key: new})
+        return replace(self, **{section: replace(getattr(self, section), **{key: new})})
 
     @property
     def static_load_per_bearing(self) -> tuple[float, float]:
@@ -230,3 +299,51 @@ class Case:
 def paper_case() -> Case:
     """The seed paper's rotor (Section 2), uncontrolled."""
     return Case()
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """The description of one case parameter, read off the model's field metadata."""
+
+    path: str
+    """Dotted path as in a case file, e.g. ``"bearing.radial_clearance"``."""
+    kind: str
+    """Quantity kind (:data:`oilwhirl.units.KINDS`), or ``"law"``."""
+    unit: str
+    """SI unit of the value inside oilwhirl."""
+    doc: str
+    default: Any
+    display: tuple[float, str] | None
+    zero_ok: bool
+
+
+def _parameters() -> tuple[Parameter, ...]:
+    out = []
+    for section, owner in (("rotor", Rotor), ("bearing", Bearing), ("environment", Case),
+                           ("control", Controller)):
+        for f in fields(owner):
+            if "kind" not in f.metadata:
+                continue
+            kind = f.metadata["kind"]
+            out.append(Parameter(
+                path=f"{section}.{f.name}", kind=kind,
+                unit="" if kind == "law" else KINDS[kind][0], doc=f.metadata["doc"],
+                default=f.default, display=f.metadata["display"],
+                zero_ok=f.metadata["zero_ok"]))
+    return tuple(out)
+
+
+PARAMETERS: tuple[Parameter, ...] = _parameters()
+"""Every parameter of a case, in case-file order."""
+
+
+def parameter(path: str) -> Parameter:
+    """The :class:`Parameter` at a dotted path; InputError naming the closest valid one."""
+    for spec in PARAMETERS:
+        if spec.path == path:
+            return spec
+    valid = [p.path for p in PARAMETERS]
+    hint = difflib.get_close_matches(str(path), valid, n=1)
+    raise InputError(f"unknown case parameter {path!r}"
+                     + (f" (did you mean {hint[0]!r}?)" if hint else "")
+                     + f"; valid: {', '.join(valid)}")

@@ -59,7 +59,6 @@ def check_output_path(path: str | os.PathLike[str], *, force: bool,
 def metadata(sim: Simulation, summary: dict[str, Any] | None = None) -> dict[str, Any]:
     """Everything needed to interpret (and reproduce) the stored arrays."""
     ctl = sim.control
-    b, r = sim.case.bearing, sim.case.rotor
     meta: dict[str, Any] = {
         "format": "oilwhirl transient run",
         "oilwhirl_version": __version__,
@@ -70,16 +69,10 @@ def metadata(sim: Simulation, summary: dict[str, Any] | None = None) -> dict[str
         "speed": sim.speed,
         "t_end": sim.t_end,
         "switch_off_at": sim.switch_off_at,
-        "control_before_switch_off": {"law": ctl.law, "kp": ctl.kp, "kd": ctl.kd},
+        "control_before_switch_off": ctl.as_dict(),
         "rtol": sim.rtol,
         "atol_in_clearances": sim.atol,
-        "case": {
-            "name": sim.case.name,
-            "rotor": {"mass": r.mass, "unbalance_eccentricity": r.unbalance_eccentricity},
-            "bearing": {"journal_diameter": b.journal_diameter, "length": b.length,
-                        "radial_clearance": b.radial_clearance, "viscosity": b.viscosity},
-            "environment": {"gravity": sim.case.gravity},
-        },
+        "case": sim.case.as_dict(),
         "columns": {name: unit for name, (_a, _i, unit) in COLUMNS.items()},
         "notes": ("SI units. Vectors (y, z): y horizontal, z vertical up. film_force is the "
                   "oil film's force on one journal; transmitted_force is what one bearing "

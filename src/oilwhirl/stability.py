@@ -27,6 +27,7 @@ from .errors import InputError
 from .linear import _coefficients, eigenvalues_of, state_matrix
 from .model import Case
 from .resources import available_memory, format_bytes
+from .results import ComparableResult
 
 __all__ = ["StabilityAnalysis", "speed_grid", "stability_vs_speed"]
 
@@ -38,8 +39,8 @@ REAL_TOLERANCE = 1e-6
 """An eigenvalue with |Im| <= this times its modulus is real (see the merge search)."""
 
 
-@dataclass(frozen=True)
-class StabilityAnalysis:
+@dataclass(frozen=True, eq=False)
+class StabilityAnalysis(ComparableResult):
     """Eigenvalues of the linearised system over a speed range and the speeds that matter.
 
     Attributes
@@ -81,7 +82,7 @@ class StabilityAnalysis:
         """JSON-ready, SI units (the ``oilwhirl stability --json`` keys)."""
         ctl = self.case.control
         return {
-            "control": {"law": ctl.law, "kp": ctl.kp, "kd": ctl.kd},
+            "control": ctl.as_dict(),
             "threshold_speed": self.threshold_speed,
             "real_pair_merge_speed": self.real_pair_merge_speed,
             "whirl_ratio_at_threshold": self.whirl_ratio_at_threshold,

@@ -49,9 +49,11 @@ from .integrators import (
 )
 from .integrators import METHODS as INTEGRATORS
 from .interrupt import deferred_interrupt
+from .kinematics import relative_motion
 from .model import Case, Controller
 from .options import DEFAULT_ATOL, DEFAULT_RTOL, check_tolerance
 from .resources import available_memory, format_bytes
+from .results import ComparableResult
 
 __all__ = [
     "DEFAULT_ATOL",
@@ -84,12 +86,12 @@ class PhaseStats:
     jacobian_evaluations: int
     lu_decompositions: int
     contact_rejections: int
-    wall_time_s: float
+    wall_time_s: float = field(compare=False)
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready."""
         return {
-            "control": {"law": self.control.law, "kp": self.control.kp, "kd": self.control.kd},
+            "control": self.control.as_dict(),
             "method": self.method, "t_start": self.t_start, "t_end": self.t_end,
             "status": self.status, "steps": self.accepted_steps,
             "rejected_steps": self.rejected_steps, "rhs_evaluations": self.rhs_evaluations,
@@ -99,8 +101,8 @@ class PhaseStats:
         }
 
 
-@dataclass(frozen=True)
-class Simulation:
+@dataclass(frozen=True, eq=False)
+class Simulation(ComparableResult):
     """A transient run: time histories on the output grid and solver diagnostics.
 
     Arrays have one row per sample; vectors are (y, z) in SI units. Film forces are per
@@ -165,7 +167,7 @@ class Simulation:
     rtol: float
     atol: float
     phases: tuple[PhaseStats, ...] = field(default_factory=tuple)
-    compile_time_s: float = 0.0
+    compile_time_s: float = field(default=0.0, compare=False)
 
     @property
     def complete(self) -> bool:
@@ -469,7 +471,8 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
                 message = f"interrupted at t = {t:.9g} s; results up to that time are kept"
                 break
             if status != DONE:
-                eps = float(np.hypot(*((1 + law.kp) * y[:2] + law.kd * y[2:])) / c)
+                dy, dz, _uy, _uz = relative_motion(law.kp, law.kd, *y, 0.0, 0.0)
+                eps = math.hypot(dy, dz) / c
                 status_name = _STATUS_NAMES[status]
                 message = _stop_message(status, t, h, eps, max_steps, phase_method)
                 break
