@@ -362,7 +362,7 @@ def test_compiling_is_announced_once_on_stderr_only(tmp_path) -> None:  # type: 
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
     argv = [*OILWHIRL, "equilibrium", "--speed", "314", "--json"]
     first = subprocess.run(argv, capture_output=True, text=True, env=env, check=True)
-    assert first.stderr.count("compiling numerical kernels (once, about 30 s)") == 1
+    assert first.stderr.count("compiling numerical kernels (once, up to a minute)") == 1
     assert json.loads(first.stdout)["speed"] == 314.0
     second = subprocess.run(argv, capture_output=True, text=True, env=env, check=True)
     assert second.stderr == ""

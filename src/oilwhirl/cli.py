@@ -694,7 +694,7 @@ _COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
 }
 
 
-_COMPILE_NOTICE = "oilwhirl: compiling numerical kernels (once, about 30 s)..."
+_COMPILE_NOTICE = "oilwhirl: compiling numerical kernels (once, up to a minute)..."
 
 
 def _announce_compiling() -> None:

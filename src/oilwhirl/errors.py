@@ -13,6 +13,7 @@ __all__ = [
     "EquilibriumError",
     "InputError",
     "OilwhirlError",
+    "SimulationError",
 ]
 
 
@@ -38,3 +39,7 @@ class EquilibriumError(OilwhirlError):
     def __init__(self, message: str, *, partial: Any = None) -> None:
         super().__init__(message)
         self.partial = partial
+
+
+class SimulationError(OilwhirlError):
+    """A transient that an analysis needs whole stopped early (contact, step limit)."""

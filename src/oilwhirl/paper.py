@@ -23,7 +23,7 @@ from . import __version__
 from .analysis import RunSummary, spectrum, summarize
 from .atomic import write_atomic
 from .equilibrium import equilibrium_locus, find_equilibrium
-from .errors import InputError
+from .errors import InputError, SimulationError
 from .model import Controller, paper_case
 from .options import DEFAULT_ATOL, DEFAULT_RTOL
 from .paths import check_writable_dir
@@ -215,7 +215,9 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
         sim = simulate(case, float(w), t_end=st.t_end, control=pd,
                        switch_off_at=st.switch_off, rtol=st.rtol, atol=st.atol)
         if not sim.complete:
-            raise InputError(f"the {w} rad/s run stopped early: {sim.message}")
+            if sim.status == "interrupted":  # Ctrl-C: the figures written so far stay
+                raise KeyboardInterrupt
+            raise SimulationError(f"the {w} rad/s run stopped early: {sim.message}")
         sims[w] = sim
         summaries[w] = summarize(sim)
         say(f"  {sim.totals()['steps']} steps in {sim.wall_time_s:.2f} s")
