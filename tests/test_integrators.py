@@ -7,11 +7,12 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg
+from numba import njit
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
 from oilwhirl import Controller, film_force, find_equilibrium, paper_case
-from oilwhirl.dynamics import LINEAR, ROTOR, linear_parameters, rotor_parameters
+from oilwhirl.dynamics import rotor_parameters, rotor_system
 from oilwhirl.integrators import (
     CONTACT,
     DONE,
@@ -23,8 +24,52 @@ from oilwhirl.integrators import (
     S_REJECTED,
     integrate_chunk,
 )
+from oilwhirl.systems import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
 
 METHODS = ["dp5", "rodas4"]
+
+
+# The verification problem y' = A y + b cos(W t), a system of the integrators' own kind:
+# p = (n, W, A row by row, b).
+@njit(RHS_SIGNATURE)
+def _linear_rhs(t, y, p, out):  # type: ignore[no-untyped-def]
+    n = int(p[0])
+    cw = math.cos(p[1] * t)
+    for i in range(n):
+        s = p[2 + n * n + i] * cw
+        for j in range(n):
+            s += p[2 + i * n + j] * y[j]
+        out[i] = s
+    return 0
+
+
+@njit(JACOBIAN_SIGNATURE)
+def _linear_jacobian(t, y, p, jac, dfdt):  # type: ignore[no-untyped-def]
+    n = int(p[0])
+    sw = -p[1] * math.sin(p[1] * t)
+    for i in range(n):
+        for j in range(n):
+            jac[i, j] = p[2 + i * n + j]
+        dfdt[i] = p[2 + n * n + i] * sw
+    return 0
+
+
+@njit(GAP_SIGNATURE)
+def _no_gap(y, p):  # type: ignore[no-untyped-def]
+    return 0.0
+
+
+LINEAR = System(name="linear", size=0, rhs=_linear_rhs, jacobian=_linear_jacobian,
+                gap=_no_gap)
+
+
+def linear_parameters(a, b, forcing_frequency):  # type: ignore[no-untyped-def]
+    a = np.asarray(a, dtype=float)
+    return np.concatenate([[float(a.shape[0]), forcing_frequency], a.ravel(),
+                           np.asarray(b, float)])
+
+
+ROTOR = rotor_system()
 
 
 def run(kind, method, p, y0, t_end, *, rtol=1e-8, atol=1e-10, t_out=None, h0=0.0,

@@ -15,12 +15,13 @@ The analytic Jacobian follows from differentiating that identity::
 
 with ``K(d, u) = d f_shell / d d`` at the actual relative velocity ``u``.
 
-A second, linear problem ``y' = A y + b cos(W t)`` with a closed-form solution shares
-the integrators, so that they can be verified on their own.
+:func:`rotor_system` hands these kernels to the generic integrators
+(:mod:`oilwhirl.systems`).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -29,18 +30,14 @@ from numba import njit
 from .film import shell_force_jacobian_entries, shell_force_split
 from .kinematics import relative_motion, shell_motion
 from .model import Case, Controller
+from .systems import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
 
 __all__ = [
-    "LINEAR",
-    "ROTOR",
-    "linear_parameters",
     "rotor_error_control",
     "rotor_outputs",
     "rotor_parameters",
+    "rotor_system",
 ]
-
-ROTOR = 0
-LINEAR = 1
 
 # Layout of the rotor parameter vector.
 P_MASS, P_K0, P_C, P_OMEGA, P_KP, P_KD, P_UNBALANCE, P_WEIGHT = range(8)
@@ -83,13 +80,6 @@ def rotor_error_control(case: Case, speed: float, control: Controller, atol: flo
         return atol_state, np.zeros((0, 4)), np.zeros(0)
     weights = np.array([[kp1, 0.0, kd, 0.0], [0.0, kp1, 0.0, kd]])
     return atol_state, weights, np.full(2, atol * c)
-
-
-def linear_parameters(a: np.ndarray, b: np.ndarray, forcing_frequency: float) -> np.ndarray:
-    """Pack ``y' = a y + b cos(W t)`` (the verification problem)."""
-    a = np.asarray(a, dtype=float)
-    n = a.shape[0]
-    return np.concatenate([[float(n), forcing_frequency], a.ravel(), np.asarray(b, float)])
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -179,29 +169,6 @@ def rotor_jacobian(t, y, p, jac, dfdt):
 
 
 @njit(cache=True, error_model="numpy")
-def linear_rhs(t, y, p, out):
-    n = int(p[0])
-    cw = math.cos(p[1] * t)
-    for i in range(n):
-        s = p[2 + n * n + i] * cw
-        for j in range(n):
-            s += p[2 + i * n + j] * y[j]
-        out[i] = s
-    return 0
-
-
-@njit(cache=True, error_model="numpy")
-def linear_jacobian(t, y, p, jac, dfdt):
-    n = int(p[0])
-    sw = -p[1] * math.sin(p[1] * t)
-    for i in range(n):
-        for j in range(n):
-            jac[i, j] = p[2 + i * n + j]
-        dfdt[i] = p[2 + n * n + i] * sw
-    return 0
-
-
-@njit(cache=True, error_model="numpy")
 def rotor_derivatives(t, y, p, out):
     """dy/dt at each sample (rows of ``y``) into ``out``: the derivative at step points."""
     for k in range(t.size):
@@ -240,3 +207,29 @@ def rotor_outputs(t, y, yp, params, phase, cos_wt, sin_wt):
         shell[k, 0], shell[k, 1], shell_v[k, 0], shell_v[k, 1] = shell_motion(
             kp, kd, qy, qz, vy, vz, ay, az)
     return d, force, shell, shell_v, eps
+
+
+def _rhs(t, y, p, out):
+    return rotor_rhs(t, y, p, out)
+
+
+def _jacobian(t, y, p, jac, dfdt):
+    return rotor_jacobian(t, y, p, jac, dfdt)
+
+
+def _gap(y, p):
+    return rotor_gap(y, p)
+
+
+@functools.cache
+def rotor_system() -> System:
+    """The rotor's equations of motion as a :class:`~oilwhirl.systems.System`.
+
+    Compiled for the fixed signatures on first use (and cached on disk by numba), not at
+    import, so that the command line can announce the compilation.
+    """
+    opts = {"cache": True, "error_model": "numpy"}
+    return System(name="rotor", size=4,
+                  rhs=njit(RHS_SIGNATURE, **opts)(_rhs),
+                  jacobian=njit(JACOBIAN_SIGNATURE, **opts)(_jacobian),
+                  gap=njit(GAP_SIGNATURE, **opts)(_gap), second_order=True)

@@ -30,19 +30,16 @@ from __future__ import annotations
 import functools
 import math
 import time
+from typing import Any
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 
-from .dynamics import (
-    LINEAR,
-    ROTOR,
-    linear_jacobian,
-    linear_parameters,
-    linear_rhs,
-    rotor_gap,
-    rotor_jacobian,
-    rotor_rhs,
+from .systems import (
+    GAP_SIGNATURE,
+    JACOBIAN_SIGNATURE,
+    RHS_SIGNATURE,
+    System,
 )
 
 __all__ = ["METHODS", "compile_kernels", "integrate_chunk"]
@@ -52,33 +49,6 @@ DONE, CONTACT, COLLAPSE, MAX_STEPS, STEP_BUFFER_FULL = 0, 1, 2, 3, 4
 S_ACCEPTED, S_REJECTED, S_NFEV, S_NJEV, S_NLU, S_CONTACT_REJECTS = range(6)
 N_STATS = 6
 METHODS = ("dp5", "rodas4")
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _f(kind, t, y, p, out):
-    if kind == ROTOR:
-        return rotor_rhs(t, y, p, out)
-    return linear_rhs(t, y, p, out)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _jac(kind, t, y, p, jac, dfdt):
-    if kind == ROTOR:
-        return rotor_jacobian(t, y, p, jac, dfdt)
-    return linear_jacobian(t, y, p, jac, dfdt)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _gap(kind, y, p):
-    if kind == ROTOR:
-        return rotor_gap(y, p)
-    return 0.0
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _second_order(kind):
-    """Whether y = (x, x') with x' = the second half of y (the rotor's (q, v))."""
-    return kind == ROTOR
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -111,7 +81,7 @@ def _err_norm(err, y0, y1, rtol, atol, ew, eatol):
 
 
 @njit(cache=True, error_model="numpy")
-def _initial_step(kind, p, t, y, f0, rtol, atol, order, hmax, tmp, f1):
+def _initial_step(f, p, t, y, f0, rtol, atol, order, hmax, tmp, f1):
     """Hairer's HINIT: a first step that makes the local error about the tolerance."""
     n = y.size
     dnf = 0.0
@@ -124,7 +94,7 @@ def _initial_step(kind, p, t, y, f0, rtol, atol, order, hmax, tmp, f1):
     h = min(h, hmax)
     for i in range(n):
         tmp[i] = y[i] + h * f0[i]
-    if _f(kind, t + h, tmp, p, f1) != 0:
+    if f(t + h, tmp, p, f1) != 0:
         return min(h, hmax) * 1e-3
     der2 = 0.0
     for i in range(n):
@@ -225,11 +195,11 @@ def _w_solve(second_order, e, piv, jac, a, s00, s01, s10, s11, b):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _begin(kind, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stats):
+def _begin(f, gap, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stats):
     """Common start of both methods: contact check, f(t0, y0), outputs at t <= t0.
 
     Returns (False, i_out) if the start is already on the shell."""
-    if _gap(kind, y, p) >= contact_ratio or _f(kind, t, y, p, f0) != 0:
+    if gap(y, p) >= contact_ratio or f(t, y, p, f0) != 0:
         return False, i_out
     stats[S_NFEV] += 1
     while i_out < t_out.size and t_out[i_out] <= t:
@@ -277,8 +247,7 @@ _D4, _D5 = -10690763975.0 / 1880347072.0, 701980252875.0 / 199316789632.0
 _D6, _D7 = -1453857185.0 / 822651844.0, 69997945.0 / 29380423.0
 
 
-@njit(cache=True, error_model="numpy")
-def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, yp_out, i_out,
+def _dp5(f, gap, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, yp_out, i_out,
          step_t, step_y, i_step, max_steps, contact_ratio, stats):
     n = y.size
     k1 = np.empty(n)
@@ -292,11 +261,11 @@ def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, yp_
     y_new = np.empty(n)
     err = np.empty(n)
     y = y.copy()
-    ok, i_out = _begin(kind, p, t, y, k1, t_out, y_out, yp_out, i_out, contact_ratio, stats)
+    ok, i_out = _begin(f, gap, p, t, y, k1, t_out, y_out, yp_out, i_out, contact_ratio, stats)
     if not ok:
         return CONTACT, t, y, h, i_out, i_step
     if h <= 0.0:
-        h = _initial_step(kind, p, t, y, k1, rtol, atol, 5.0, hmax, ys, k2)
+        h = _initial_step(f, p, t, y, k1, rtol, atol, 5.0, hmax, ys, k2)
         stats[S_NFEV] += 1
     expo1 = 0.2 - 0.04 * 0.75
     beta = 0.04
@@ -313,29 +282,29 @@ def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, yp_
         steps += 1
         for i in range(n):
             ys[i] = y[i] + h * _A21 * k1[i]
-        bad = _f(kind, t + _C2 * h, ys, p, k2)
+        bad = f(t + _C2 * h, ys, p, k2)
         if bad == 0:
             for i in range(n):
                 ys[i] = y[i] + h * (_A31 * k1[i] + _A32 * k2[i])
-            bad = _f(kind, t + _C3 * h, ys, p, k3)
+            bad = f(t + _C3 * h, ys, p, k3)
         if bad == 0:
             for i in range(n):
                 ys[i] = y[i] + h * (_A41 * k1[i] + _A42 * k2[i] + _A43 * k3[i])
-            bad = _f(kind, t + _C4 * h, ys, p, k4)
+            bad = f(t + _C4 * h, ys, p, k4)
         if bad == 0:
             for i in range(n):
                 ys[i] = y[i] + h * (_A51 * k1[i] + _A52 * k2[i] + _A53 * k3[i] + _A54 * k4[i])
-            bad = _f(kind, t + _C5 * h, ys, p, k5)
+            bad = f(t + _C5 * h, ys, p, k5)
         if bad == 0:
             for i in range(n):
                 ys[i] = y[i] + h * (_A61 * k1[i] + _A62 * k2[i] + _A63 * k3[i]
                                     + _A64 * k4[i] + _A65 * k5[i])
-            bad = _f(kind, t + h, ys, p, k6)
+            bad = f(t + h, ys, p, k6)
         if bad == 0:
             for i in range(n):
                 y_new[i] = y[i] + h * (_A71 * k1[i] + _A73 * k3[i] + _A74 * k4[i]
                                        + _A75 * k5[i] + _A76 * k6[i])
-            bad = _f(kind, t + h, y_new, p, k7)
+            bad = f(t + h, y_new, p, k7)
         if bad != 0:
             # A trial stage put the journal on the shell: not a solution, retry smaller.
             stats[S_REJECTED] += 1
@@ -369,7 +338,7 @@ def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, yp_
                     y_out[j_out, i] = y[i] + th * q
                     dq = -g + th1 * (r4 + (1.0 - 2.0 * th) * r5)
                     yp_out[j_out, i] = (q + th * dq) / h
-                if _gap(kind, y_out[j_out], p) >= contact_ratio:
+                if gap(y_out[j_out], p) >= contact_ratio:
                     outside = True
                     break
                 j_out += 1
@@ -396,7 +365,7 @@ def _dp5(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, yp_
             i_step = _record_step(t, y, step_t, step_y, i_step)
             reject = False
             last_contact = False
-            if _gap(kind, y, p) >= contact_ratio:
+            if gap(y, p) >= contact_ratio:
                 return CONTACT, t, y, h_new, i_out, i_step
             if last:
                 return DONE, t, y, h_new, i_out, i_step
@@ -434,9 +403,9 @@ _RD31, _RD32, _RD33 = -0.6762803392801253e00, 0.6087714651680015e01, 0.164308432
 _RD34, _RD35 = 0.2476722511418386e02, -0.6594389125716872e01
 
 
-@njit(cache=True, error_model="numpy")
-def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, yp_out, i_out,
-            step_t, step_y, i_step, max_steps, contact_ratio, stats):
+def _rodas4(f, jac_fn, gap, second_order, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol,
+            t_out, y_out, yp_out, i_out, step_t, step_y, i_step, max_steps, contact_ratio,
+            stats):
     n = y.size
     f0 = np.empty(n)
     fs = np.empty(n)
@@ -444,7 +413,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
     jac = np.empty((n, n))
     e = np.empty((n, n))
     piv = np.empty(n, dtype=np.int64)
-    second_order = _second_order(kind) and n == 4
+    second_order = second_order and n == 4
     s00 = s01 = s10 = s11 = 0.0
     k1 = np.empty(n)
     k2 = np.empty(n)
@@ -456,11 +425,11 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
     y_new = np.empty(n)
     f_new = np.empty(n)
     y = y.copy()
-    ok, i_out = _begin(kind, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stats)
+    ok, i_out = _begin(f, gap, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stats)
     if not ok:
         return CONTACT, t, y, h, i_out, i_step
     if h <= 0.0:
-        h = _initial_step(kind, p, t, y, f0, rtol, atol, 4.0, hmax, ys, fs)
+        h = _initial_step(f, p, t, y, f0, rtol, atol, 4.0, hmax, ys, fs)
         stats[S_NFEV] += 1
     need_jac = True
     reject = False
@@ -477,7 +446,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
             return (CONTACT if last_contact else COLLAPSE), t, y, h, i_out, i_step
         steps += 1
         if need_jac:
-            if _jac(kind, t, y, p, jac, ft) != 0:
+            if jac_fn(t, y, p, jac, ft) != 0:
                 return CONTACT, t, y, h, i_out, i_step
             stats[S_NJEV] += 1
             need_jac = False
@@ -500,21 +469,21 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
         _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k1)
         for i in range(n):
             ys[i] = y[i] + _RA21 * k1[i]
-        bad = _f(kind, t + _RC2 * h, ys, p, fs)
+        bad = f(t + _RC2 * h, ys, p, fs)
         if bad == 0:
             for i in range(n):
                 k2[i] = fs[i] + _RC21 * k1[i] / h + h * _RD2 * ft[i]
             _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k2)
             for i in range(n):
                 ys[i] = y[i] + _RA31 * k1[i] + _RA32 * k2[i]
-            bad = _f(kind, t + _RC3 * h, ys, p, fs)
+            bad = f(t + _RC3 * h, ys, p, fs)
         if bad == 0:
             for i in range(n):
                 k3[i] = fs[i] + (_RC31 * k1[i] + _RC32 * k2[i]) / h + h * _RD3 * ft[i]
             _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k3)
             for i in range(n):
                 ys[i] = y[i] + _RA41 * k1[i] + _RA42 * k2[i] + _RA43 * k3[i]
-            bad = _f(kind, t + _RC4 * h, ys, p, fs)
+            bad = f(t + _RC4 * h, ys, p, fs)
         if bad == 0:
             for i in range(n):
                 k4[i] = (fs[i] + (_RC41 * k1[i] + _RC42 * k2[i] + _RC43 * k3[i]) / h
@@ -522,7 +491,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
             _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k4)
             for i in range(n):
                 ys[i] = y[i] + _RA51 * k1[i] + _RA52 * k2[i] + _RA53 * k3[i] + _RA54 * k4[i]
-            bad = _f(kind, t + h, ys, p, fs)
+            bad = f(t + h, ys, p, fs)
         if bad == 0:
             for i in range(n):
                 k5[i] = fs[i] + (_RC51 * k1[i] + _RC52 * k2[i] + _RC53 * k3[i]
@@ -530,7 +499,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
             _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k5)
             for i in range(n):
                 ys[i] += k5[i]
-            bad = _f(kind, t + h, ys, p, fs)
+            bad = f(t + h, ys, p, fs)
         if bad == 0:
             for i in range(n):
                 k6[i] = fs[i] + (_RC61 * k1[i] + _RC62 * k2[i] + _RC63 * k3[i]
@@ -538,7 +507,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
             _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k6)
             for i in range(n):
                 y_new[i] = ys[i] + k6[i]
-            bad = _f(kind, t + h, y_new, p, f_new)
+            bad = f(t + h, y_new, p, f_new)
         if bad != 0:
             stats[S_REJECTED] += 1
             stats[S_CONTACT_REJECTS] += 1
@@ -565,7 +534,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
                     y_out[j_out, i] = sg1 * y[i] + sg * (y_new[i] + sg1 * (r2 + sg * r3))
                     yp_out[j_out, i] = (y_new[i] - y[i] + (1.0 - 2.0 * sg) * r2
                                         + sg * (2.0 - 3.0 * sg) * r3) / h
-                if _gap(kind, y_out[j_out], p) >= contact_ratio:
+                if gap(y_out[j_out], p) >= contact_ratio:
                     outside = True
                     break
                 j_out += 1
@@ -596,7 +565,7 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
             need_jac = True
             reject = False
             last_contact = False
-            if _gap(kind, y, p) >= contact_ratio:
+            if gap(y, p) >= contact_ratio:
                 return CONTACT, t, y, h_new, i_out, i_step
             if last:
                 return DONE, t, y, h_new, i_out, i_step
@@ -609,13 +578,41 @@ def _rodas4(kind, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, 
             reject = True
 
 
-def integrate_chunk(kind: int, method: str, p: np.ndarray, t0: float, y0: np.ndarray,
+_F8 = types.float64
+_I8 = types.int64
+_V = types.float64[::1]
+_M = types.float64[:, ::1]
+_RESULT = types.Tuple((_I8, _F8, _V, _F8, _I8, _I8))
+_COMMON = (_V, _F8, _V, _F8, _F8, _F8, _F8, _V, _M, _V, _V, _M, _M, _I8, _V, _M, _I8, _I8,
+           _F8, types.int64[::1])
+_RHS = types.FunctionType(RHS_SIGNATURE)
+_JAC = types.FunctionType(JACOBIAN_SIGNATURE)
+_GAP = types.FunctionType(GAP_SIGNATURE)
+
+
+@functools.cache
+def _kernel(method: str) -> Any:
+    """The compiled integrator, built on first use (not at import: so that the command line
+    can say it is compiling) and cached on disk by numba.
+
+    The system's functions are first-class function arguments of a fixed signature, so
+    the integrators are compiled once for every system, and numba's cache can hold them
+    (a function specialised on another dispatcher's type is recompiled in each process).
+    """
+    if method == "dp5":
+        sig = _RESULT(_RHS, _GAP, *_COMMON)
+        return njit(sig, cache=True, error_model="numpy")(_dp5)
+    sig = _RESULT(_RHS, _JAC, _GAP, types.boolean, *_COMMON)
+    return njit(sig, cache=True, error_model="numpy")(_rodas4)
+
+
+def integrate_chunk(system: System, method: str, p: np.ndarray, t0: float, y0: np.ndarray,
                     t_end: float, *, h0: float, hmax: float, rtol: float, atol: np.ndarray,
                     error_weights: np.ndarray, error_atol: np.ndarray, t_out: np.ndarray,
                     y_out: np.ndarray, yp_out: np.ndarray, i_out: int, step_t: np.ndarray,
                     step_y: np.ndarray, i_step: int, max_steps: int, contact_ratio: float,
                     stats: np.ndarray) -> tuple[int, float, np.ndarray, float, int, int]:
-    """One call of a compiled integrator from ``t0`` towards ``t_end``.
+    """One call of a compiled integrator on ``system`` from ``t0`` towards ``t_end``.
 
     ``error_weights`` (m x n) and ``error_atol`` (m) add linear combinations of the state
     to the error control (m may be 0). Returns ``(status, t, y, h_next, i_out, i_step)``;
@@ -623,13 +620,20 @@ def integrate_chunk(kind: int, method: str, p: np.ndarray, t0: float, y0: np.nda
     ``[i_out_in, i_out)`` and ``step_*`` rows ``[i_step_in, i_step)`` were written,
     ``stats`` updated in place.
     """
-    kernel = _dp5 if method == "dp5" else _rodas4
-    status, t, y, h, i_out, i_step = kernel(
-        kind, p, float(t0), np.ascontiguousarray(y0, dtype=float), float(t_end), float(h0),
-        float(hmax), float(rtol), atol, error_weights, error_atol, t_out, y_out, yp_out,
-        int(i_out), step_t, step_y, int(i_step), int(max_steps), float(contact_ratio), stats)
+    common = (np.ascontiguousarray(p, dtype=float), float(t0),
+              np.ascontiguousarray(y0, dtype=float), float(t_end), float(h0), float(hmax),
+              float(rtol), np.ascontiguousarray(atol, dtype=float),
+              np.ascontiguousarray(error_weights, dtype=float).reshape(-1, len(y0)),
+              np.ascontiguousarray(error_atol, dtype=float), t_out, y_out, yp_out,
+              int(i_out), step_t, step_y, int(i_step), int(max_steps), float(contact_ratio),
+              stats)
+    if method == "dp5":
+        result = _kernel("dp5")(system.rhs, system.gap, *common)
+    else:
+        result = _kernel("rodas4")(system.rhs, system.jacobian, system.gap,
+                                   system.second_order, *common)
+    status, t, y, h, i_out, i_step = result
     return int(status), float(t), y, float(h), int(i_out), int(i_step)
-
 
 
 @functools.cache
@@ -637,13 +641,6 @@ def compile_kernels() -> float:
     """Compile (or load from numba's disk cache) both integrators; returns the seconds it
     took. Called before timing a run so that its wall time is integration only."""
     start = time.perf_counter()
-    n = 4
-    p = linear_parameters(-np.eye(n), np.zeros(n), 1.0)
     for method in METHODS:
-        integrate_chunk(LINEAR, method, p, 0.0, np.ones(n), 1e-3, h0=0.0, hmax=math.inf,
-                        rtol=1e-6, atol=np.full(n, 1e-6), error_weights=np.zeros((0, n)),
-                        error_atol=np.zeros(0), t_out=np.zeros(1),
-                        y_out=np.zeros((1, n)), yp_out=np.zeros((1, n)), i_out=0,
-                        step_t=np.zeros(1), step_y=np.zeros((1, n)), i_step=0,
-                        max_steps=10, contact_ratio=1.0, stats=np.zeros(N_STATS, np.int64))
+        _kernel(method)
     return time.perf_counter() - start

@@ -23,11 +23,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .dynamics import (
-    ROTOR,
     rotor_derivatives,
     rotor_error_control,
     rotor_outputs,
     rotor_parameters,
+    rotor_system,
 )
 from .equilibrium import find_equilibrium
 from .errors import InputError
@@ -382,6 +382,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     if switch_off_at is not None:
         phases_spec.append((switch_off_at, t_end, Controller.none()))
     compile_start = time.perf_counter()
+    system = rotor_system()
     compile_kernels()
     compile_time = time.perf_counter() - compile_start
 
@@ -424,7 +425,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
                 left = max_steps - int(stats[S_ACCEPTED] + stats[S_REJECTED])
                 budget = min(left, CHUNK_STEPS)
                 status, t, y, h, i_out, i_step = integrate_chunk(
-                    ROTOR, phase_method, p, t, y, stop, h0=h, hmax=math.inf, rtol=rtol,
+                    system, phase_method, p, t, y, stop, h0=h, hmax=math.inf, rtol=rtol,
                     atol=atol_vec, error_weights=err_w, error_atol=err_atol, t_out=t_out,
                     y_out=y_out, yp_out=yp_out, i_out=i_out, step_t=step_t, step_y=step_y,
                     i_step=i_step, max_steps=budget, contact_ratio=contact, stats=stats)
