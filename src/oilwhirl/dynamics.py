@@ -228,8 +228,8 @@ def rotor_system() -> System:
     Compiled for the fixed signatures on first use (and cached on disk by numba), not at
     import, so that the command line can announce the compilation.
     """
-    opts = {"cache": True, "error_model": "numpy"}
     return System(name="rotor", size=4,
-                  rhs=njit(RHS_SIGNATURE, **opts)(_rhs),
-                  jacobian=njit(JACOBIAN_SIGNATURE, **opts)(_jacobian),
-                  gap=njit(GAP_SIGNATURE, **opts)(_gap), second_order=True)
+                  rhs=njit(RHS_SIGNATURE, cache=True, error_model="numpy")(_rhs),
+                  jacobian=njit(JACOBIAN_SIGNATURE, cache=True, error_model="numpy")(_jacobian),
+                  gap=njit(GAP_SIGNATURE, cache=True, error_model="numpy")(_gap),
+                  second_order=True)
