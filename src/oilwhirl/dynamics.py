@@ -39,24 +39,65 @@ __all__ = [
     "rotor_system",
 ]
 
-# Layout of the rotor parameter vector.
-P_MASS, P_K0, P_C, P_OMEGA, P_KP, P_KD, P_UNBALANCE, P_WEIGHT = range(8)
-N_ROTOR_PARAMETERS = 8
+# Layout of the rotor parameter vector: one case parameter per slot, in SI units.
+(P_MASS, P_ECCENTRICITY, P_GRAVITY, P_VISCOSITY, P_BORE_RADIUS, P_LENGTH, P_C, P_OMEGA,
+ P_ALPHA, P_KP, P_KD) = range(11)
+N_ROTOR_PARAMETERS = 11
 
 
-def rotor_parameters(case: Case, speed: float, control: Controller) -> np.ndarray:
-    """Pack what the compiled right-hand side needs, SI units."""
-    m = case.rotor.mass
+def rotor_parameters(case: Case, speed: float, control: Controller, *,
+                     acceleration: float = 0.0) -> np.ndarray:
+    """Pack what the compiled right-hand side needs, SI units.
+
+    The speed is ``omega(t) = speed + acceleration t`` (rad/s, rad/s^2), the unbalance
+    phase its integral ``speed t + acceleration t^2 / 2``.
+    """
+    b = case.bearing
     p = np.empty(N_ROTOR_PARAMETERS)
-    p[P_MASS] = m
-    p[P_K0] = case.bearing.film_coefficient
-    p[P_C] = case.bearing.radial_clearance
+    p[P_MASS] = case.rotor.mass
+    p[P_ECCENTRICITY] = case.rotor.unbalance_eccentricity
+    p[P_GRAVITY] = case.gravity
+    p[P_VISCOSITY] = b.viscosity
+    p[P_BORE_RADIUS] = b.bore_radius
+    p[P_LENGTH] = b.length
+    p[P_C] = b.radial_clearance
     p[P_OMEGA] = speed
+    p[P_ALPHA] = acceleration
     p[P_KP] = control.kp
     p[P_KD] = control.kd
-    p[P_UNBALANCE] = m * case.rotor.unbalance_eccentricity * speed**2
-    p[P_WEIGHT] = m * case.gravity
     return p
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _film_coefficient(p):
+    """eta R L (L/c)^2 (eqs. 8-9), from its four parameters."""
+    ell_c = p[P_LENGTH] / p[P_C]
+    return p[P_VISCOSITY] * p[P_BORE_RADIUS] * p[P_LENGTH] * ell_c * ell_c
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def speed_at(t, p):
+    """(omega, d omega / dt, phase) at time ``t``: the speed, its rate and its integral."""
+    w0, alpha = p[P_OMEGA], p[P_ALPHA]
+    return w0 + alpha * t, alpha, (w0 + 0.5 * alpha * t) * t
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def unbalance_force(t, p):
+    """The unbalance force on the rotor (y, z), N, and its time derivative.
+
+    The centre of gravity sits at ``e (cos phi, sin phi)`` from the axis, so the rotor
+    feels ``m e (phi'^2 cos phi + phi'' sin phi, phi'^2 sin phi - phi'' cos phi)``: eq. (1)
+    at constant speed, with the angular-acceleration term during a ramp.
+    """
+    w, alpha, ph = speed_at(t, p)
+    me = p[P_MASS] * p[P_ECCENTRICITY]
+    c, s = math.cos(ph), math.sin(ph)
+    fy = me * (w * w * c + alpha * s)
+    fz = me * (w * w * s - alpha * c)
+    dfy = me * (3.0 * alpha * w * c - w * w * w * s)
+    dfz = me * (3.0 * alpha * w * s + w * w * w * c)
+    return fy, fz, dfy, dfz
 
 
 def rotor_error_control(case: Case, speed: float, control: Controller, atol: float
@@ -97,24 +138,26 @@ def rotor_gap(y, p):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _acceleration(t, y, p):
-    """(ay, az) and the entries (i11, i12, i22) of (m I + 2 kd B)^-1."""
-    m, k0, c, w = p[P_MASS], p[P_K0], p[P_C], p[P_OMEGA]
+    """(ay, az), the entries (i11, i12, i22) of (m I + 2 kd B)^-1, and A(d) at unit speed.
+
+    The film's position part is linear in the speed, ``A(d, omega) = omega A1(d)``."""
+    m, c = p[P_MASS], p[P_C]
     kp1, kd = 1.0 + p[P_KP], p[P_KD]
+    w, _alpha, _ph = speed_at(t, p)
     dy, dz = _relative(y, p)
-    ay, az, byy, byz, bzz = shell_force_split(dy, dz, w, k0, c)
-    ph = w * t
-    ry = -2.0 * ay - 2.0 * kp1 * (byy * y[2] + byz * y[3]) + p[P_UNBALANCE] * math.cos(ph)
-    rz = (-2.0 * az - 2.0 * kp1 * (byz * y[2] + bzz * y[3]) + p[P_UNBALANCE] * math.sin(ph)
-          - p[P_WEIGHT])
+    a1y, a1z, byy, byz, bzz = shell_force_split(dy, dz, 1.0, _film_coefficient(p), c)
+    fuy, fuz, _dfy, _dfz = unbalance_force(t, p)
+    ry = -2.0 * w * a1y - 2.0 * kp1 * (byy * y[2] + byz * y[3]) + fuy
+    rz = -2.0 * w * a1z - 2.0 * kp1 * (byz * y[2] + bzz * y[3]) + fuz - m * p[P_GRAVITY]
     if kd == 0.0:
         inv_m = 1.0 / m
-        return ry * inv_m, rz * inv_m, inv_m, 0.0, inv_m
+        return ry * inv_m, rz * inv_m, inv_m, 0.0, inv_m, a1y, a1z
     m11 = m + 2.0 * kd * byy
     m12 = 2.0 * kd * byz
     m22 = m + 2.0 * kd * bzz
     inv_det = 1.0 / (m11 * m22 - m12 * m12)
     i11, i12, i22 = m22 * inv_det, -m12 * inv_det, m11 * inv_det
-    return i11 * ry + i12 * rz, i12 * ry + i22 * rz, i11, i12, i22
+    return i11 * ry + i12 * rz, i12 * ry + i22 * rz, i11, i12, i22, a1y, a1z
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -123,7 +166,7 @@ def rotor_rhs(t, y, p, out):
     dy, dz = _relative(y, p)
     if dy * dy + dz * dz >= p[P_C] * p[P_C]:
         return 1
-    acc_y, acc_z, _i11, _i12, _i22 = _acceleration(t, y, p)
+    acc_y, acc_z, _i11, _i12, _i22, _a1y, _a1z = _acceleration(t, y, p)
     out[0] = y[2]
     out[1] = y[3]
     out[2] = acc_y
@@ -136,12 +179,13 @@ def rotor_jacobian(t, y, p, jac, dfdt):
     """Analytic d(dy/dt)/dy into ``jac`` (4x4) and d(dy/dt)/dt into ``dfdt``."""
     if rotor_gap(y, p) >= 1.0:
         return 1
-    k0, c, w = p[P_K0], p[P_C], p[P_OMEGA]
+    c = p[P_C]
+    w, alpha, _ph = speed_at(t, p)
     kp1, kd = 1.0 + p[P_KP], p[P_KD]
-    acc_y, acc_z, i11, i12, i22 = _acceleration(t, y, p)
+    acc_y, acc_z, i11, i12, i22, a1y, a1z = _acceleration(t, y, p)
     dy, dz, uy, uz = relative_motion(p[P_KP], kd, y[0], y[1], y[2], y[3], acc_y, acc_z)
     _fy, _fz, k00, k01, k10, k11, b00, b01, b11 = shell_force_jacobian_entries(
-        dy, dz, uy, uz, w, k0, c)
+        dy, dz, uy, uz, w, _film_coefficient(p), c)
     for i in range(4):
         for j in range(4):
             jac[i, j] = 0.0
@@ -158,9 +202,9 @@ def rotor_jacobian(t, y, p, jac, dfdt):
         jac[3, j] = i12 * gq0 + i22 * gq1
         jac[2, 2 + j] = i11 * gv0 + i12 * gv1
         jac[3, 2 + j] = i12 * gv0 + i22 * gv1
-    ph = w * t
-    gy = -p[P_UNBALANCE] * w * math.sin(ph)
-    gz = p[P_UNBALANCE] * w * math.cos(ph)
+    _fuy, _fuz, dfuy, dfuz = unbalance_force(t, p)
+    gy = dfuy - 2.0 * alpha * a1y  # the film's A grows with the speed during a ramp
+    gz = dfuz - 2.0 * alpha * a1z
     dfdt[0] = 0.0
     dfdt[1] = 0.0
     dfdt[2] = i11 * gy + i12 * gz
@@ -176,11 +220,10 @@ def rotor_derivatives(t, y, p, out):
 
 
 @njit(cache=True, error_model="numpy")
-def rotor_outputs(t, y, yp, params, phase, cos_wt, sin_wt):
+def rotor_outputs(t, y, yp, params, phase):
     """Per sample, from the dense output ``y`` and its derivative ``yp``: relative position,
     film force on one journal, shell position and velocity, eccentricity ratio.
-    Sample k uses the parameter row ``params[phase[k]]`` (the law in force then);
-    ``cos_wt``, ``sin_wt`` are cos and sin of omega t (numpy computes them faster).
+    Sample k uses the parameter row ``params[phase[k]]`` (the law in force then).
 
     The film force is taken from the equation of motion, ``F = (m a - f_G - f_U) / 2``,
     with the acceleration ``a`` of the smooth dense output, not from ``F(d, u)`` of the
@@ -202,8 +245,9 @@ def rotor_outputs(t, y, yp, params, phase, cos_wt, sin_wt):
         dy, dz, _uy, _uz = relative_motion(kp, kd, qy, qz, vy, vz, ay, az)
         eps[k] = math.sqrt(dy * dy + dz * dz) / c
         d[k, 0], d[k, 1] = dy, dz
-        force[k, 0] = 0.5 * (m * ay - params[j, P_UNBALANCE] * cos_wt[k])
-        force[k, 1] = 0.5 * (m * az - params[j, P_UNBALANCE] * sin_wt[k] + params[j, P_WEIGHT])
+        fuy, fuz, _dfy, _dfz = unbalance_force(t[k], params[j])
+        force[k, 0] = 0.5 * (m * ay - fuy)
+        force[k, 1] = 0.5 * (m * az - fuz + m * params[j, P_GRAVITY])
         shell[k, 0], shell[k, 1], shell_v[k, 0], shell_v[k, 1] = shell_motion(
             kp, kd, qy, qz, vy, vz, ay, az)
     return d, force, shell, shell_v, eps

@@ -484,9 +484,8 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         t_all, y_all = np.concatenate(t_parts), np.concatenate(y_parts)
         yp_all = np.concatenate(yp_parts)
     phase = np.concatenate(phase_ids)
-    wt = speed * t_all
     d, film, shell, shell_v, ecc = rotor_outputs(t_all, y_all, yp_all, np.array(out_params),
-                                                 phase, np.cos(wt), np.sin(wt))
+                                                 phase)
     return Simulation(
         case=case, speed=speed, control=control, switch_off_at=switch_off_at, t_end=t_end,
         t=t_all, journal_position=y_all[:, :2], journal_velocity=y_all[:, 2:],
