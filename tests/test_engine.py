@@ -109,3 +109,87 @@ def test_constant_speed_is_the_zero_ramp() -> None:
     p = rotor_parameters(paper_case(), 500.0, Controller.none())
     assert p[P_OMEGA] == 500.0
     assert p[P_ALPHA] == 0.0
+
+
+# --- control schedules (issue 8, item 4) --------------------------------------------------
+
+def test_a_schedule_switches_off_and_on_again() -> None:
+    """P kp = 0.05 off at 1 s and on again at 2 s at 733 rad/s: three phases, one per
+    interval with its law; the journal's state is continuous at each switch (a Taylor
+    step from the sample before lands on the sample at it); the shells follow -kp q
+    again after 2 s."""
+    from oilwhirl import simulate  # noqa: PLC0415
+
+    p = Controller.p(0.05)
+    sim = simulate(paper_case(), 733.0, t_end=2.5, output_dt=2e-5,
+                   schedule=[(0.0, p), (1.0, Controller.none()), (2.0, p)])
+    assert sim.complete
+    assert [ph.control for ph in sim.phases] == [p, Controller.none(), p]
+    assert sim.switch_off_at == 1.0
+    assert sim.control == p
+    assert sorted(set(sim.phase.tolist())) == [0, 1, 2]
+    q, v, a = sim.journal_position, sim.journal_velocity, sim.journal_acceleration
+    for t_switch in (1.0, 2.0):
+        i = int(np.argmin(np.abs(sim.t - t_switch)))
+        assert sim.t[i] == pytest.approx(t_switch, abs=1e-12)
+        dt = sim.t[i] - sim.t[i - 1]
+        taylor = q[i - 1] + v[i - 1] * dt + 0.5 * a[i - 1] * dt**2
+        assert np.abs(q[i] - taylor).max() < 1e-3 * np.abs(v[i - 1]).max() * dt
+    late = sim.t >= 2.0
+    assert_allclose(sim.shell_position[late], -0.05 * q[late], rtol=1e-12, atol=0)
+    mid = (sim.t >= 1.0) & (sim.t < 2.0)
+    assert np.all(sim.shell_position[mid] == 0.0)
+
+
+def test_switching_on_into_a_whirl_reports_the_contact(capsys) -> None:  # type: ignore[no-untyped-def]
+    """PD kd = 1 s switched on into the developed whirl: the shells would have to jump
+    by kd v, about 13 mm, against a 40.5 um clearance. Contact, said as such, exit 3."""
+    import json  # noqa: PLC0415
+
+    from oilwhirl.cli import main  # noqa: PLC0415
+
+    code = main(["simulate", "--speed", "733", "--t-end", "3", "--control", "pd", "--kp",
+                 "5", "--kd", "1", "--switch-off", "1", "--switch-on", "2", "--json"])
+    out, err = capsys.readouterr()
+    assert code == 3
+    d = json.loads(out)
+    assert d["status"] == "contact"
+    assert "would move the shells by" in d["message"]
+    assert [ph["control"]["law"] for ph in d["phases"]] == ["pd", "none", "pd"]
+    assert [s["t_start"] for s in d["schedule"]] == [0.0, 1.0, 2.0]
+    assert d["t_reached"] == 2.0
+    assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--switch-off", "1", "--switch-off", "2"], "already off"),
+    (["--switch-on", "1", "--switch-on", "2"], "already on"),
+    (["--switch-off", "1", "--switch-on", "1"], "two switches at 1 s"),
+    (["--switch-on", "5"], "must lie in (0, --t-end"),
+])
+def test_bad_schedules(capsys, argv, message) -> None:  # type: ignore[no-untyped-def]
+    from oilwhirl.cli import main  # noqa: PLC0415
+
+    try:
+        code = main(["simulate", "--speed", "733", "--t-end", "3", "--control", "p", "--kp",
+                     "1", *argv])
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    _out, err = capsys.readouterr()
+    assert code == 2
+    assert message in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_api_schedule_checks() -> None:
+    from oilwhirl import InputError, simulate  # noqa: PLC0415
+
+    p = Controller.p(1.0)
+    for schedule, message in (([(0.5, p)], "starts at t = 0"),
+                              ([(0.0, p), (0.5, p), (0.2, p)], "must increase"),
+                              ([(0.0, p), (2.0, p)], "must lie in"),
+                              ([(0.0, "p")], "expected a Controller")):
+        with pytest.raises(InputError, match=message):
+            simulate(paper_case(), 733.0, t_end=1.0, schedule=schedule)
+    with pytest.raises(InputError, match="not both"):
+        simulate(paper_case(), 733.0, t_end=1.0, schedule=[(0.0, p)], switch_off_at=0.5)

@@ -238,15 +238,15 @@ def analyze_window(sim: Simulation, t_start: float, t_end: float) -> WindowSumma
 
 
 def default_windows(sim: Simulation) -> list[tuple[float, float]]:
-    """The settled part before switch-off (its second half) and the last quarter of the run."""
+    """The settled part of each interval of the schedule: the second half of every
+    interval but the last, and the last quarter of the last (with the paper's one
+    switch-off: the second half of the controlled phase and the last quarter of the time
+    after the switch-off)."""
     end = sim.t_reached
-    windows = []
-    if sim.switch_off_at is not None:
-        windows.append((0.5 * sim.switch_off_at, sim.switch_off_at))
-        start_last = max(sim.switch_off_at, end - 0.25 * (end - sim.switch_off_at))
-    else:
-        start_last = 0.75 * end
-    windows.append((start_last, end))
+    starts = [t for t, _law in sim.schedule if t < end]
+    bounds = [*starts[1:], end]
+    windows = [(0.5 * (a + b), b) for a, b in zip(starts[:-1], bounds[:-1], strict=True)]
+    windows.append((max(starts[-1], end - 0.25 * (end - starts[-1])), end))
     return windows
 
 

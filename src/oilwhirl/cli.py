@@ -222,8 +222,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="rotor speed: rad/s, or with a unit ('3000 rpm')")
     p.add_argument("--t-end", type=_POSITIVE_TIME, required=True, metavar="T",
                    help="end of the run (s, or with a unit)")
-    p.add_argument("--switch-off", type=_TIME_VALUE, metavar="T0",
-                   help="switch the controller off at this time (s)")
+    p.add_argument("--switch-off", type=_TIME_VALUE, action="append", metavar="T0",
+                   help="switch the controller off at this time (s); repeatable, "
+                   "alternating with --switch-on")
+    p.add_argument("--switch-on", type=_TIME_VALUE, action="append", metavar="T1",
+                   help="switch the controller (back) on at this time (s), e.g. into a "
+                   "developed whirl; repeatable")
     p.add_argument("--window", type=_window, action="append", metavar="A:B",
                    help="time window to analyse, repeatable (default: the settled part "
                    "before switch-off and the last quarter of the run)")
@@ -531,9 +535,11 @@ def _plot_prefix(prefix: str | None) -> Path | None:
 def _check_simulate_args(args: argparse.Namespace) -> None:
     from .analysis import MIN_SPECTRUM_REVOLUTIONS  # noqa: PLC0415
 
-    if args.switch_off is not None and not 0 < args.switch_off < args.t_end:
-        raise InputError(f"--switch-off must lie in (0, --t-end = {args.t_end:g} s), "
-                         f"got {args.switch_off:g} s")
+    for flag, times in (("--switch-off", args.switch_off), ("--switch-on", args.switch_on)):
+        for t in times or []:
+            if not 0 < t < args.t_end:
+                raise InputError(f"{flag} must lie in (0, --t-end = {args.t_end:g} s), "
+                                 f"got {t:g} s")
     revolution = 2 * math.pi / args.speed
     for a, b in args.window or []:
         if a < 0 or b > args.t_end:
@@ -559,6 +565,7 @@ def _simulation_report(sim: Any, summary: Any, summary_dict: dict[str, Any]
         **sim.totals(), "wall_time_s": sim.wall_time_s, "compile_time_s": sim.compile_time_s,
         "speed": sim.speed, "t_end": sim.t_end, "t_reached": sim.t_reached,
         "switch_off_at": sim.switch_off_at,
+        "schedule": [{"t_start": t, "control": law.as_dict()} for t, law in sim.schedule],
         "control": sim.control.as_dict(),
         "rotor_frequency_hz": sim.rotor_frequency_hz,
         "rtol": sim.rtol, "atol": sim.atol,
@@ -578,8 +585,7 @@ def _simulation_figures(sim: Any, windows: list[tuple[float, float]], prefix: Pa
         window_label,
     )
 
-    details = details or ([sim.switch_off_at] if sim.switch_off_at else []) + [
-        0.95 * sim.t_reached]
+    details = details or [t for t, _law in sim.schedule[1:]] + [0.95 * sim.t_reached]
     figs = {
         "orbits": plot_orbits(sim, windows=windows),
         "z": plot_time_history(sim, quantity="z", details=details),
@@ -601,8 +607,10 @@ def _simulation_figures(sim: Any, windows: list[tuple[float, float]], prefix: Pa
 
 def _print_simulation(case: Case, sim: Any, summary: Any, written: list[str]) -> None:
     totals = sim.totals()
+    switches = ", ".join(f"{'off' if law.law == 'none' else 'on'} at {t:g} s"
+                         for t, law in sim.schedule[1:])
     print(f"{case.name}, {sim.speed:g} rad/s, {sim.control.label}"
-          + (f" switched off at {sim.switch_off_at:g} s" if sim.switch_off_at else "")
+          + (f" switched {switches}" if switches else "")
           + f", 0-{sim.t_end:g} s: {sim.status} ({sim.message})")
     print(f"  {totals['steps']} steps, {totals['rejected_steps']} rejected, "
           f"{totals['rhs_evaluations']} rhs and {totals['jacobian_evaluations']} "
@@ -621,6 +629,32 @@ def _print_simulation(case: Case, sim: Any, summary: Any, written: list[str]) ->
         print(f"  wrote {f}")
 
 
+def _schedule(args: argparse.Namespace, case: Case) -> list[tuple[float, Controller]] | None:
+    """The law in time from --switch-off/--switch-on (None: the law throughout).
+
+    The controller starts on unless the first switch is an --switch-on; switches must
+    alternate."""
+    events = sorted([(t, "off") for t in args.switch_off or []]
+                    + [(t, "on") for t in args.switch_on or []])
+    if not events:
+        return None
+    law = case.control
+    if law.law == "none":
+        raise InputError("switching needs a controller: the law is 'none'; give --control "
+                         "p or pd with its gains")
+    state = "on" if events[0][1] == "off" else "off"
+    schedule = [(0.0, law if state == "on" else Controller.none())]
+    for t, what in events:
+        if what == state:
+            raise InputError(f"--switch-{what} {t:g} s: the controller is already {what} "
+                             "then (switches must alternate)")
+        if t == schedule[-1][0]:
+            raise InputError(f"two switches at {t:g} s")
+        state = what
+        schedule.append((t, law if what == "on" else Controller.none()))
+    return schedule
+
+
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from .analysis import default_windows, summarize  # noqa: PLC0415
     from .results_io import check_output_path, write_simulation  # noqa: PLC0415
@@ -632,7 +666,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     prefix = _plot_prefix(args.plot)
     progress = _Progress(sys.stderr.isatty() and not args.json)
     try:
-        sim = simulate(case, args.speed, t_end=args.t_end, switch_off_at=args.switch_off,
+        sim = simulate(case, args.speed, t_end=args.t_end, schedule=_schedule(args, case),
                        method=args.method, rtol=args.rtol, atol=args.atol,
                        max_steps=args.max_steps, samples_per_period=args.samples_per_period,
                        output="steps" if args.every_step else "grid", progress=progress)

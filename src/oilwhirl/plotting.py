@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import functools
 import io
+import math
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -228,9 +229,10 @@ def plot_max_real_part(families: Sequence[Sequence[StabilityAnalysis]], *,
 
 
 def _phase_label(sim: Simulation, k: int) -> str:
-    if sim.switch_off_at is None:
+    if len(sim.schedule) == 1:
         return sim.control.label
-    return f"controller on ({sim.control.label})" if k == 0 else "controller off"
+    law = sim.schedule[min(k, len(sim.schedule) - 1)][1]
+    return "controller off" if law.law == "none" else f"controller on ({law.label})"
 
 
 def window_label(sim: Simulation, t_start: float, t_end: float) -> str:
@@ -242,8 +244,12 @@ def window_label(sim: Simulation, t_start: float, t_end: float) -> str:
 
 def _speed_tag(sim: Simulation) -> str:
     tag = f"ω = {sim.speed:g} rad/s"
-    if sim.switch_off_at is not None:
-        tag += f", {sim.control.label} off at {sim.switch_off_at:g} s"
+    switches = [f"{'off' if law.law == 'none' else 'on'} at {t:g} s"
+                for t, law in sim.schedule[1:]]
+    if switches:
+        tag += f", {sim.control.label} " + ", ".join(switches)
+    elif sim.schedule[0][1].law != "none":
+        tag += f", {sim.control.label}"
     return tag
 
 
@@ -327,15 +333,20 @@ def _headroom(ax: Any, fraction: float = 0.16) -> None:
     ax.set_ylim(lo, hi + fraction * (hi - lo))
 
 
-def _mark_switch_off(ax: Any, sim: Simulation, *, text: bool) -> None:
-    if sim.switch_off_at is None:
-        return
-    ax.axvline(sim.switch_off_at, color="#c0392b", ls="--", lw=1)
-    if text:
-        ax.annotate("controller off", (sim.switch_off_at, 1.0),
+def _mark_switches(ax: Any, sim: Simulation, a: float = -math.inf, b: float = math.inf
+                   ) -> bool:
+    """Dashed lines, labelled, where the schedule switches the controller; True if any."""
+    marked = False
+    for t, law in sim.schedule[1:]:
+        if not a <= t <= b:
+            continue
+        ax.axvline(t, color="#c0392b", ls="--", lw=1)
+        ax.annotate("controller " + ("off" if law.law == "none" else "on"), (t, 1.0),
                     xycoords=("data", "axes fraction"), xytext=(3, -3),
                     textcoords="offset points", va="top", ha="left", fontsize=8,
                     color="#c0392b")
+        marked = True
+    return marked
 
 
 @_styled
@@ -367,24 +378,23 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
     if show_full:
         ax = axes.pop(0)
         ax.plot(sim.t, data, color="#1f4e9c", lw=0.5, rasterized=True)
-        _mark_switch_off(ax, sim, text=True)
+        _mark_switches(ax, sim)
         for a, b in wins:
             mid = 0.5 * (a + b)
             ax.axvline(mid, color="#d68910", lw=1.2, ls=":")
-            ax.annotate(f"detail at {mid:.3g} s", (mid, 1.0),
-                        xycoords=("data", "axes fraction"), xytext=(3, -3),
+            ax.annotate(f"detail at {mid:.3g} s", (mid, 1.0),  # a row below the switches
+                        xycoords=("data", "axes fraction"), xytext=(3, -14),
                         textcoords="offset points", va="top", fontsize=7.5,
                         color="#9a6400")
         ax.set_xlim(sim.t[0], sim.t_end)
-        _headroom(ax)  # the labels of the markers sit above the data
+        _headroom(ax, 0.28)  # the two rows of marker labels sit above the data
         ax.set_xlabel("time t [s]")
         ax.set_ylabel(ylabel)
         ax.set_title(f"({next(letters)}) {what}, {_speed_tag(sim)}", fontsize=9.5)
     for ax, (a, b) in zip(axes, wins, strict=True):
         m = (sim.t >= a) & (sim.t <= b)
         ax.plot(sim.t[m], data[m], color="#1f4e9c", lw=1.0)
-        if sim.switch_off_at is not None and a <= sim.switch_off_at <= b:
-            _mark_switch_off(ax, sim, text=True)
+        if _mark_switches(ax, sim, a, b):
             _headroom(ax)
         ax.set_xlim(a, b)
         ax.set_xlabel("time t [s]")

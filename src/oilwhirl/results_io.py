@@ -69,6 +69,7 @@ def metadata(sim: Simulation, summary: dict[str, Any] | None = None) -> dict[str
         "speed": sim.speed,
         "t_end": sim.t_end,
         "switch_off_at": sim.switch_off_at,
+        "schedule": [{"t_start": t, "control": law.as_dict()} for t, law in sim.schedule],
         "control_before_switch_off": ctl.as_dict(),
         "rtol": sim.rtol,
         "atol_in_clearances": sim.atol,
@@ -76,8 +77,9 @@ def metadata(sim: Simulation, summary: dict[str, Any] | None = None) -> dict[str
         "columns": {name: unit for name, (_a, _i, unit) in COLUMNS.items()},
         "notes": ("SI units. Vectors (y, z): y horizontal, z vertical up. film_force is the "
                   "oil film's force on one journal; transmitted_force is what one bearing "
-                  "passes to the stationary part. phase 0 = before switch-off, 1 = after; "
-                  "samples at t >= switch_off_at belong to phase 1."),
+                  "passes to the stationary part. phase k = interval k of the schedule "
+                  "(0 = before the switch-off, 1 = after, with one switch-off); samples at a "
+                  "switch time belong to the interval that starts there."),
         "phases": [ph.as_dict() for ph in sim.phases],
     }
     if summary is not None:

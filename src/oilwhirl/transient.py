@@ -1,7 +1,9 @@
 """Nonlinear transient response (eq. 2 with eqs. 7–13), with a controller switch-off.
 
-The run is split into phases: the shell law given (``control``) from t = 0 to
-``switch_off_at``, then fixed shells to ``t_end``. At the switch-off instant the journal's
+The run is split into phases by a schedule of shell laws in time: by default the law
+given (``control``) from t = 0 to ``switch_off_at``, then fixed shells to ``t_end``; in
+general any ``schedule`` of (start time, law), e.g. a controller switched back on into a
+developed whirl. At the switch-off instant the journal's
 position and velocity are continuous, but the shells jump from ``-kp q - kd v`` to 0, so
 the relative displacement ``d`` and velocity ``u`` that the film sees jump too: the
 integrator stops exactly there and restarts from the same journal state with the new law.
@@ -14,10 +16,11 @@ everything computed before it.
 
 from __future__ import annotations
 
+import itertools
 import math
 import numbers
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -49,7 +52,7 @@ from .integrators import (
 )
 from .integrators import METHODS as INTEGRATORS
 from .interrupt import deferred_interrupt
-from .kinematics import relative_motion
+from .kinematics import relative_motion, shell_motion
 from .model import Case, Controller
 from .options import DEFAULT_ATOL, DEFAULT_RTOL, check_tolerance
 from .resources import available_memory, format_bytes
@@ -114,9 +117,13 @@ class Simulation(ComparableResult):
     speed : float
         rad/s.
     control : Controller
-        Law in force before ``switch_off_at`` (for the whole run if that is None).
+        The controller of the run: the law in force before ``switch_off_at`` (for the
+        whole run if the schedule never changes it).
     switch_off_at : float or None
-        s.
+        First time the controller is switched off, s.
+    schedule : tuple of (float, Controller)
+        The law in force from each start time on (the first starts at 0); phase k of
+        the samples is interval k.
     t : ndarray, shape (n,)
         s.
     journal_position, journal_velocity, journal_acceleration : ndarray, shape (n, 2)
@@ -150,6 +157,7 @@ class Simulation(ComparableResult):
     control: Controller
     switch_off_at: float | None
     t_end: float
+    schedule: tuple[tuple[float, Controller], ...]
     t: np.ndarray
     journal_position: np.ndarray
     journal_velocity: np.ndarray
@@ -253,6 +261,41 @@ def _output_grid(t_end: float, speed: float, samples_per_period: int,
                                                   output_dt))
 
 
+def _check_schedule(case: Case, t_end: float, control: Controller | None,
+                    switch_off_at: float | None,
+                    schedule: Sequence[tuple[float, Controller]] | None
+                    ) -> list[tuple[float, Controller]]:
+    """The schedule as [(start, law), ...], from either form, checked."""
+    if schedule is not None:
+        if control is not None or switch_off_at is not None:
+            raise InputError("give either schedule or control/switch_off_at, not both")
+        events = [(float(t), law) for t, law in schedule]
+        if not events or events[0][0] != 0.0:
+            raise InputError("a schedule starts at t = 0")
+        for (ta, _a), (tb, _b) in itertools.pairwise(events):
+            if not tb > ta:
+                raise InputError(f"schedule times must increase, got {ta:g} then {tb:g}")
+        for t, law in events:
+            if not isinstance(law, Controller):
+                raise InputError(f"schedule entry at {t:g} s: expected a Controller, got "
+                                 f"{law!r}")
+            if not (math.isfinite(t) and t < t_end):
+                raise InputError(f"schedule time {t:g} s must lie in [0, t_end = "
+                                 f"{t_end:g} s)")
+        return events
+    control = case.control if control is None else control
+    if switch_off_at is None:
+        return [(0.0, control)]
+    switch_off_at = float(switch_off_at)
+    if not (math.isfinite(switch_off_at) and 0.0 < switch_off_at < t_end):
+        raise InputError(f"switch-off time must lie in (0, t_end = {t_end:g} s), "
+                         f"got {switch_off_at!r}")
+    if control.law == "none":
+        raise InputError("switching off needs a controller: the law before switch-off "
+                         "is 'none'")
+    return [(0.0, control), (switch_off_at, Controller.none())]
+
+
 def _initial_state(case: Case, speed: float, control: Controller,
                    initial: np.ndarray | None) -> np.ndarray:
     if initial is None:
@@ -289,6 +332,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
              samples_per_period: int = 64, output_dt: float | None = None,
              output: str = "grid", chunk: float = 0.25, max_steps: int = 50_000_000,
              contact_ratio: float | None = None,
+             schedule: Sequence[tuple[float, Controller]] | None = None,
              progress: Callable[[float, float], None] | None = None) -> Simulation:
     """Integrate the nonlinear equations of motion of the rotor.
 
@@ -303,6 +347,12 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         Shell law from t = 0 (default: the case's).
     switch_off_at : float, optional
         Time in (0, t_end) when the controller is switched off (shells fixed after it).
+    schedule : sequence of (float, Controller), optional
+        The law in force from each start time on, instead of ``control`` and
+        ``switch_off_at``: the first entry starts at 0, the times increase and stay below
+        ``t_end``. ``[(0, pd), (10, Controller.none()), (20, pd)]`` switches a PD law off
+        at 10 s and on again at 20 s. Switching on where the shells would have to jump
+        further than the clearance allows ends the run with status "contact".
     initial : array_like, shape (4,), optional
         (q_y, q_z, v_y, v_z) at t = 0 in m and m/s. Default: the static equilibrium of the
         law in force at t = 0, at rest.
@@ -364,23 +414,16 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     contact = CONTACT_RATIO if contact_ratio is None else float(contact_ratio)
     if not 0.0 < contact <= 1.0:
         raise InputError(f"contact_ratio must lie in (0, 1], got {contact_ratio!r}")
-    if switch_off_at is not None:
-        switch_off_at = float(switch_off_at)
-        if not (math.isfinite(switch_off_at) and 0.0 < switch_off_at < t_end):
-            raise InputError(f"switch-off time must lie in (0, t_end = {t_end:g} s), "
-                             f"got {switch_off_at!r}")
-    control = case.control if control is None else control
-    if switch_off_at is not None and control.law == "none":
-        raise InputError("switching off needs a controller: the law before switch-off "
-                         "is 'none'")
+    events = _check_schedule(case, t_end, control, switch_off_at, schedule)
+    control = next((law for _t, law in events if law.law != "none"), events[0][1])
+    switch_off_at = next((t for t, law in events[1:] if law.law == "none"), None)
     n_grid = output_samples(t_end, speed, int(samples_per_period), output_dt)
     if output == "grid":
         _check_memory(n_grid)
-    y0 = _initial_state(case, speed, control, initial)
+    y0 = _initial_state(case, speed, events[0][1], initial)
     t_grid = _output_grid(t_end, speed, int(samples_per_period), output_dt)
-    phases_spec = [(0.0, switch_off_at if switch_off_at is not None else t_end, control)]
-    if switch_off_at is not None:
-        phases_spec.append((switch_off_at, t_end, Controller.none()))
+    phases_spec = [(ta, tb, law) for (ta, law), (tb, _next) in
+                   zip(events, [*events[1:], (t_end, events[-1][1])], strict=True)]
     compile_start = time.perf_counter()
     system = rotor_system()
     compile_kernels()
@@ -476,6 +519,13 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
                 eps = math.hypot(dy, dz) / c
                 status_name = _STATUS_NAMES[status]
                 message = _stop_message(status, t, h, eps, max_steps, phase_method)
+                if status == CONTACT and k > 0 and t == ta and law.law != "none":
+                    _qy, _qz, _vy, _vz = shell_motion(law.kp, law.kd, *y, 0.0, 0.0)
+                    message = (f"switching {law.label} on at t = {ta:.9g} s would move the "
+                               f"shells by {math.hypot(_qy, _qz) * 1e6:.4g} um, further than "
+                               f"the clearance allows: the journal would be on the shell "
+                               f"(eccentricity ratio {eps:.4g}); results up to that time "
+                               "are kept")
                 break
     if output == "grid":  # the filled rows are a prefix of the preallocated arrays
         n = sum(part.shape[0] for part in t_parts)
@@ -488,6 +538,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
                                                  phase)
     return Simulation(
         case=case, speed=speed, control=control, switch_off_at=switch_off_at, t_end=t_end,
+        schedule=tuple(events),
         t=t_all, journal_position=y_all[:, :2], journal_velocity=y_all[:, 2:],
         journal_acceleration=yp_all[:, 2:], shell_position=shell, shell_velocity=shell_v,
         relative_position=d, film_force=film, transmitted_force=-film,
