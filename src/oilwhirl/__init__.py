@@ -18,7 +18,7 @@ ensure_cache_dirs()  # before numba and matplotlib are imported by the modules b
 
 from .analysis import RunSummary, WindowSummary, summarize
 from .equilibrium import Equilibrium, EquilibriumLocus, equilibrium_locus, find_equilibrium
-from .errors import ContactError, EquilibriumError, InputError, OilwhirlError
+from .errors import ContactError, EquilibriumError, InputError, OilwhirlError, SimulationError
 from .film import (
     FilmForce,
     eccentricity_ratio,
@@ -49,6 +49,7 @@ __all__ = [
     "Rotor",
     "RunSummary",
     "Simulation",
+    "SimulationError",
     "StabilityAnalysis",
     "WindowSummary",
     "__version__",

@@ -37,6 +37,8 @@ __all__ = [
     "rotor_outputs",
     "rotor_parameters",
     "rotor_system",
+    "rotor_variational_system",
+    "speed_sensitivity",
 ]
 
 # Layout of the rotor parameter vector: one case parameter per slot, in SI units.
@@ -277,3 +279,161 @@ def rotor_system() -> System:
                   jacobian=njit(JACOBIAN_SIGNATURE, cache=True, error_model="numpy")(_jacobian),
                   gap=njit(GAP_SIGNATURE, cache=True, error_model="numpy")(_gap),
                   second_order=True)
+
+
+# ----------------------------------------------------------------------------------------
+# Variational equations: the rotor's state with its sensitivities
+# ----------------------------------------------------------------------------------------
+# State (25): x (4) | Phi = dx/dx0 (4x4, row-major, 16) | s = dx/d omega0 (4) | tau (1),
+# with x' = f, Phi' = J Phi, s' = J s + df/d omega0, tau' = tr J, so that Phi(T) is the
+# monodromy matrix of a periodic orbit and det Phi(T) = exp(tau(T)) checks it (Liouville).
+N_VARIATIONAL = 25
+_PHI, _SENS, _TAU = 4, 20, 24
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def speed_sensitivity(t, y, p, out):
+    """d f / d omega0 of the rotor (the speed parameter; the phase moves by t per rad/s).
+
+    The film's position part is omega A1(d) and the unbalance force m e (omega^2 cos phi +
+    alpha sin phi, ...) with phi = omega0 t + alpha t^2 / 2; the mass matrix
+    m I + 2 kd B(d) does not depend on the speed.
+    """
+    _ay, _az, i11, i12, i22, a1y, a1z = _acceleration(t, y, p)
+    w, alpha, ph = speed_at(t, p)
+    me = p[P_MASS] * p[P_ECCENTRICITY]
+    c, s = math.cos(ph), math.sin(ph)
+    gy = me * (2.0 * w * c - w * w * t * s + alpha * t * c) - 2.0 * a1y
+    gz = me * (2.0 * w * s + w * w * t * c + alpha * t * s) - 2.0 * a1z
+    out[0] = 0.0
+    out[1] = 0.0
+    out[2] = i11 * gy + i12 * gz
+    out[3] = i12 * gy + i22 * gz
+
+
+@njit(cache=True, error_model="numpy")
+def _jacobian_at(t, y, p, jac, dfdt):
+    """rotor_jacobian as an ordinary call: the variational Jacobian calls it ten times,
+    and inlining each copy made its compilation take half a minute."""
+    return rotor_jacobian(t, y, p, jac, dfdt)
+
+
+@njit(cache=True, error_model="numpy")
+def _speed_sensitivity_at(t, y, p, out):
+    speed_sensitivity(t, y, p, out)
+
+
+def _variational_rhs(t, y, p, out):
+    x = y[:4]
+    if rotor_rhs(t, x, p, out[:4]) != 0:
+        return 1
+    jac = np.empty((4, 4))
+    dfdt = np.empty(4)
+    fw = np.empty(4)
+    rotor_jacobian(t, x, p, jac, dfdt)
+    speed_sensitivity(t, x, p, fw)
+    trace = 0.0
+    for i in range(4):
+        trace += jac[i, i]
+        for j in range(4):
+            acc = 0.0
+            for k in range(4):
+                acc += jac[i, k] * y[_PHI + 4 * k + j]
+            out[_PHI + 4 * i + j] = acc
+        acc = fw[i]
+        for k in range(4):
+            acc += jac[i, k] * y[_SENS + k]
+        out[_SENS + i] = acc
+    out[_TAU] = trace
+    return 0
+
+
+def _variational_jacobian(t, y, p, jac, dfdt):
+    """The augmented system's Jacobian: exact diagonal blocks (J, I (x) J, J), and the
+    coupling d(J Phi)/dx, d(J s + f_w)/dx, d tr J/dx and the time derivatives by central
+    differences of the analytic J and f_w (no second derivatives by hand; the error is
+    O(delta^2) ~ 1e-12 relative, far below what Rodas4's order conditions notice)."""
+    x = y[:4].copy()
+    j0 = np.empty((4, 4))
+    f_t = np.empty(4)
+    if _jacobian_at(t, x, p, j0, f_t) != 0:
+        return 1
+    n = y.size
+    for a in range(n):
+        for b in range(n):
+            jac[a, b] = 0.0
+    for i in range(4):
+        for k in range(4):
+            jac[i, k] = j0[i, k]
+            for j in range(4):
+                jac[_PHI + 4 * i + j, _PHI + 4 * k + j] = j0[i, k]
+            jac[_SENS + i, _SENS + k] = j0[i, k]
+        dfdt[i] = f_t[i]
+    c, w = p[P_C], max(abs(p[P_OMEGA]), 1.0)
+    jp = np.empty((4, 4))
+    jm = np.empty((4, 4))
+    fwp = np.empty(4)
+    fwm = np.empty(4)
+    scratch = np.empty(4)
+    xp = np.empty(4)
+    for m in range(5):  # the four state directions, then time
+        if m < 4:
+            scale = c if m < 2 else c * w
+            delta = 1e-6 * max(abs(x[m]), scale)
+            for i in range(4):
+                xp[i] = x[i]
+            xp[m] = x[m] + delta
+            ok = _jacobian_at(t, xp, p, jp, scratch) == 0
+            _speed_sensitivity_at(t, xp, p, fwp)
+            xp[m] = x[m] - delta
+            ok = ok and _jacobian_at(t, xp, p, jm, scratch) == 0
+            _speed_sensitivity_at(t, xp, p, fwm)
+        else:
+            delta = 1e-6 / w
+            ok = _jacobian_at(t + delta, x, p, jp, scratch) == 0
+            _speed_sensitivity_at(t + delta, x, p, fwp)
+            ok = ok and _jacobian_at(t - delta, x, p, jm, scratch) == 0
+            _speed_sensitivity_at(t - delta, x, p, fwm)
+        if not ok:
+            return 1
+        inv = 0.5 / delta
+        trace = 0.0
+        for i in range(4):
+            trace += (jp[i, i] - jm[i, i]) * inv
+            for j in range(4):
+                acc = 0.0
+                for k in range(4):
+                    acc += (jp[i, k] - jm[i, k]) * inv * y[_PHI + 4 * k + j]
+                if m < 4:
+                    jac[_PHI + 4 * i + j, m] = acc
+                else:
+                    dfdt[_PHI + 4 * i + j] = acc
+            acc = (fwp[i] - fwm[i]) * inv
+            for k in range(4):
+                acc += (jp[i, k] - jm[i, k]) * inv * y[_SENS + k]
+            if m < 4:
+                jac[_SENS + i, m] = acc
+            else:
+                dfdt[_SENS + i] = acc
+        if m < 4:
+            jac[_TAU, m] = trace
+        else:
+            dfdt[_TAU] = trace
+    return 0
+
+
+def _variational_gap(y, p):
+    return rotor_gap(y[:4], p)
+
+
+@functools.cache
+def rotor_variational_system() -> System:
+    """The rotor with its variational equations (25 states: x, Phi, dx/d omega0, the
+    integral of tr J) as a :class:`~oilwhirl.systems.System`."""
+    return System(name="rotor-variational", size=N_VARIATIONAL,
+                  rhs=njit(RHS_SIGNATURE, cache=True, error_model="numpy")(_variational_rhs),
+                  jacobian=njit(JACOBIAN_SIGNATURE, cache=True,
+                                error_model="numpy")(_variational_jacobian),
+                  gap=njit(GAP_SIGNATURE, cache=True,
+                           error_model="numpy")(_variational_gap),
+                  second_order=False)

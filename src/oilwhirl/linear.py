@@ -67,6 +67,13 @@ class LinearModel(ComparableResult):
         return self.equilibrium.speed
 
     @property
+    def state_matrix(self) -> np.ndarray:
+        """The 4x4 first-order matrix A of the linearised motion, state (q, v): the
+        eigenvalues of eq. (21) are its eigenvalues."""
+        return state_matrix(self.equilibrium.case.rotor.mass, self.stiffness, self.damping,
+                            self.added_mass)
+
+    @property
     def is_stable(self) -> bool:
         """True if every eigenvalue has a negative real part."""
         return bool(np.max(self.eigenvalues.real) < 0.0)
