@@ -106,7 +106,7 @@ def _initial_step(f, p, t, y, f0, rtol, atol, order, hmax, tmp, f1):
     return min(100.0 * h, h1, hmax)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _lu_factor(a, piv):
     """In-place LU with partial pivoting of a small dense matrix; False if singular."""
     n = a.shape[0]
@@ -155,7 +155,7 @@ def _lu_solve(a, piv, b):
         b[i] = s / a[i, i]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _schur_factor(jac, a):
     """For y = (x, x') in R^4 with J = [[0, I], [J1, J2]]: the inverse of the 2x2 Schur
     complement S = a I - J2 - J1 / a of W = a I - J (Hairer's M1 = M2 = 2 structure), as
@@ -194,7 +194,7 @@ def _w_solve(second_order, e, piv, jac, a, s00, s01, s10, s11, b):
         _lu_solve(e, piv, b)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _begin(f, gap, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stats):
     """Common start of both methods: contact check, f(t0, y0), outputs at t <= t0.
 
@@ -209,7 +209,7 @@ def _begin(f, gap, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stat
     return True, i_out
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _next_step(t, h, hmax, t_end):
     """(h, last, collapsed): the step clipped to hmax and to land exactly on t_end."""
     h = min(h, hmax)
@@ -221,7 +221,7 @@ def _next_step(t, h, hmax, t_end):
     return h, last, collapsed
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _record_step(t, y, step_t, step_y, i_step):
     if step_t.size > 0:
         step_t[i_step] = t
