@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from oilwhirl import Controller, InputError, linearize, paper_case, speed_grid, stability_vs_speed
+from oilwhirl.paper_values import PAPER_VALUES
 
 GRID = np.linspace(100.0, 3000.0, 146)
 
@@ -19,13 +20,12 @@ def uncontrolled():  # type: ignore[no-untyped-def]
 
 def test_paper_threshold_1359(uncontrolled) -> None:  # type: ignore[no-untyped-def]
     """Section 5: the largest real part becomes positive above 1359 rad/s (4 digits)."""
-    assert uncontrolled.threshold_speed == pytest.approx(1359.0, rel=5e-3)
-    assert uncontrolled.threshold_speed == pytest.approx(1359.0, abs=0.5)
+    assert PAPER_VALUES["threshold_speed"].agrees(uncontrolled.threshold_speed)
 
 
 def test_paper_real_pair_merge_1108(uncontrolled) -> None:  # type: ignore[no-untyped-def]
     """Section 5: at 1108 rad/s both real eigenvalues become complex (Fig. 15b)."""
-    assert uncontrolled.real_pair_merge_speed == pytest.approx(1108.0, abs=0.5)
+    assert PAPER_VALUES["real_pair_merge_speed"].agrees(uncontrolled.real_pair_merge_speed)
     below = linearize(uncontrolled.case, 1100.0).eigenvalues
     above = linearize(uncontrolled.case, 1120.0).eigenvalues
     assert np.sum(below.imag == 0) == 2
@@ -44,7 +44,7 @@ def test_threshold_is_refined_not_read_off_the_grid(paper) -> None:
 def test_half_frequency_whirl_at_threshold(uncontrolled) -> None:  # type: ignore[no-untyped-def]
     """Oil whirl of a lightly loaded plain bearing sets on at about half the rotor speed
     (the classical half-frequency whirl, Newkirk & Taylor 1925); here eps = 0.04."""
-    assert uncontrolled.whirl_ratio_at_threshold == pytest.approx(0.5, abs=0.01)
+    assert PAPER_VALUES["whirl_ratio_at_threshold"].agrees(uncontrolled.whirl_ratio_at_threshold)
 
 
 @pytest.mark.parametrize(("kp", "expected"), [(1.0, 1923.0), (2.0, 2356.0)])

@@ -11,9 +11,9 @@ import pytest
 from numpy.testing import assert_allclose
 
 from oilwhirl import Controller, InputError, find_equilibrium, paper_case
-from oilwhirl import transient as transient_module
 from oilwhirl.analysis import Spectrum, amplitude_spectrum, default_windows, spectrum, summarize
 from oilwhirl.cli import main
+from oilwhirl.paper_values import PAPER_VALUES
 from oilwhirl.transient import simulate
 
 PD = Controller.pd(5.0, 1.0)
@@ -62,6 +62,7 @@ def test_733_self_excited_period_doubling(run_733) -> None:  # type: ignore[no-u
     assert after.max_eccentricity_ratio > 0.99
     assert before.frequency_ratio == pytest.approx(1.0, abs=2e-3)
     assert after.frequency_ratio == pytest.approx(0.5, abs=2e-3)
+    assert PAPER_VALUES["frequency_ratio_733_off"].agrees(after.frequency_ratio)
     ry, rz = s.force_amplitude_ratio
     assert 1.2 < ry < 2.0
     assert 1.2 < rz < 2.0
@@ -281,15 +282,14 @@ def test_methods_agree_at_733_through_the_switch_off() -> None:
     assert_allclose(runs[1].film_force[late], runs[0].film_force[late], rtol=0, atol=0.02)
 
 
-def test_cli_partial_run_is_written_and_marked(capsys, tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+def test_cli_partial_run_is_written_and_marked(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
     """A run that stops early (here: contact declared at e/c = 0.5, so that the 733 rad/s
     whirl after switch-off reaches it) exits 3 with one line on stderr, and its file holds
     every sample up to the stop, marked incomplete."""
-    monkeypatch.setattr(transient_module, "CONTACT_RATIO", 0.5)
     out = tmp_path / "partial.npz"
     code, text, err = _cli(capsys, "simulate", "--speed", "733", "--t-end", "6",
                            "--switch-off", "1", "--control", "pd", "--kp", "5", "--kd", "1",
-                           "--out", str(out), "--json")
+                           "--contact-ratio", "0.5", "--out", str(out), "--json")
     assert code == 3
     assert len(err.strip().splitlines()) == 1
     assert "touches the shell" in err

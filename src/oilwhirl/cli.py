@@ -98,6 +98,18 @@ def _tolerance(name: str) -> Callable[[str], float]:
     return convert
 
 
+def _contact_ratio(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number such as 0.95, got {text!r}"
+                                         ) from None
+    if not 0.0 < value <= 1.0:
+        raise argparse.ArgumentTypeError(f"expected an eccentricity ratio in (0, 1], got "
+                                         f"{text!r}")
+    return value
+
+
 def _count(minimum: int) -> Callable[[str], int]:
     def convert(text: str) -> int:
         try:
@@ -244,6 +256,10 @@ def build_parser() -> argparse.ArgumentParser:
                    f"controller's gain (default {DEFAULT_ATOL:g})")
     p.add_argument("--max-steps", type=_count(1), default=50_000_000, metavar="N",
                    help="step budget per phase, accepted and rejected (default 50000000)")
+    p.add_argument("--contact-ratio", type=_contact_ratio, metavar="E",
+                   help="stop on contact when the film's eccentricity ratio reaches E, in "
+                   "(0, 1] (default 1 - 1e-9: the journal on the shell; lower it to stop at "
+                   "a minimum film thickness)")
     p.add_argument("--samples-per-period", type=_count(4), default=64, metavar="N",
                    help="output samples per revolution (default 64)")
     p.add_argument("--every-step", action="store_true",
@@ -669,6 +685,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         sim = simulate(case, args.speed, t_end=args.t_end, schedule=_schedule(args, case),
                        method=args.method, rtol=args.rtol, atol=args.atol,
                        max_steps=args.max_steps, samples_per_period=args.samples_per_period,
+                       contact_ratio=args.contact_ratio,
                        output="steps" if args.every_step else "grid", progress=progress)
     finally:
         progress.close()

@@ -27,6 +27,7 @@ References
 
 from __future__ import annotations
 
+import enum
 import functools
 import math
 import time
@@ -42,9 +43,26 @@ from .systems import (
     System,
 )
 
-__all__ = ["METHODS", "compile_kernels", "integrate_chunk"]
+__all__ = ["METHODS", "Status", "compile_kernels", "integrate_chunk"]
 
-DONE, CONTACT, COLLAPSE, MAX_STEPS, STEP_BUFFER_FULL = 0, 1, 2, 3, 4
+class Status(enum.IntEnum):
+    """Why a compiled integrator returned; ``label`` is the name users see in results."""
+
+    DONE = 0
+    CONTACT = 1
+    COLLAPSE = 2
+    MAX_STEPS = 3
+    STEP_BUFFER_FULL = 4
+
+    @property
+    def label(self) -> str:
+        return _LABELS[self]
+
+
+_LABELS = {Status.DONE: "ok", Status.CONTACT: "contact", Status.COLLAPSE: "step_size_collapse",
+           Status.MAX_STEPS: "step_limit", Status.STEP_BUFFER_FULL: "ok"}
+# plain ints for the compiled kernels
+DONE, CONTACT, COLLAPSE, MAX_STEPS, STEP_BUFFER_FULL = (int(s) for s in Status)
 # stats layout
 S_ACCEPTED, S_REJECTED, S_NFEV, S_NJEV, S_NLU, S_CONTACT_REJECTS = range(6)
 N_STATS = 6

@@ -26,6 +26,7 @@ from .equilibrium import equilibrium_locus, find_equilibrium
 from .errors import InputError, SimulationError
 from .model import Controller, paper_case
 from .options import DEFAULT_ATOL, DEFAULT_RTOL
+from .paper_values import PAPER_VALUES
 from .paths import check_writable_dir
 from .plotting import (
     plot_eigenvalues,
@@ -289,14 +290,19 @@ def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
                      "oilwhirl": ours, "relative_difference": rel, "verdict": verdict,
                      "note": note})
 
+    def numeric(key: str, ours: float | None, digits: int, note: str = "") -> None:
+        ref = PAPER_VALUES[key]
+        unit = f" [{ref.unit}]" if ref.unit else ""
+        row(ref.quantity + unit, ref.source, f"{ref.value:g}",
+            None if ours is None else round(ours, digits),
+            "n/a" if ours is None else _rel(ours, ref.value),
+            "agrees" if ref.agrees(ours) else "disagrees",
+            note or f"within {ref.tolerance:g}{' ' + ref.unit if ref.unit else ''} of the "
+            "paper's value agrees (what its digits support)")
+
     merge, threshold = free.real_pair_merge_speed, free.threshold_speed
-    row("speed where the two real eigenvalues merge [rad/s]", "Section 5, Fig. 15b", 1108,
-        round(merge, 2) if merge else None, _rel(merge, 1108) if merge else "n/a",
-        "agrees" if merge and abs(merge / 1108 - 1) < 5e-3 else "disagrees")
-    row("speed where the largest real part becomes positive [rad/s]", "Section 5, Fig. 15a",
-        1359, round(threshold, 2) if threshold else None,
-        _rel(threshold, 1359) if threshold else "n/a",
-        "agrees" if threshold and abs(threshold / 1359 - 1) < 5e-3 else "disagrees")
+    numeric("real_pair_merge_speed", merge, 2)
+    numeric("threshold_speed", threshold, 2)
     b314, a314 = summaries[314].windows
     b733, a733 = summaries[733].windows
     ry, rz = summaries[733].force_amplitude_ratio or (float("nan"), float("nan"))
@@ -317,12 +323,8 @@ def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
         "Section 5, Figs. 11-12", "negligible",
         f"y {100 * (r314y - 1):+.2f} %, z {100 * (r314z - 1):+.2f} %", "n/a (a reading)",
         "agrees" if max(abs(r314y - 1), abs(r314z - 1)) < 0.05 else "disagrees", q_note)
-    row("dominant frequency / rotor frequency at 733 rad/s, controller off",
-        "Section 5, Figs. 9-10 (double period)", 0.5, round(f733, 5), _rel(f733, 0.5),
-        "agrees" if abs(f733 - 0.5) < 5e-3 else "disagrees", q_note)
-    row("dominant frequency / rotor frequency at 314 rad/s, controller off",
-        "Section 5, Figs. 5-6 (unchanged frequency)", 1.0, round(f314, 5), _rel(f314, 1.0),
-        "agrees" if abs(f314 - 1) < 5e-3 else "disagrees", q_note)
+    numeric("frequency_ratio_733_off", f733, 5, q_note)
+    numeric("frequency_ratio_314_off", f314, 5, q_note)
     row("orbit after switch-off at 733 rad/s (max e/c)", "Section 5, Fig. 7 (fills the gap)",
         "fills the whole bearing gap", round(a733.max_eccentricity_ratio, 5), "n/a",
         "agrees" if a733.max_eccentricity_ratio > 0.95 else "disagrees", q_note)

@@ -35,7 +35,6 @@ from .dynamics import (
 from .equilibrium import find_equilibrium
 from .errors import InputError
 from .integrators import (
-    COLLAPSE,
     CONTACT,
     DONE,
     MAX_STEPS,
@@ -47,6 +46,7 @@ from .integrators import (
     S_NLU,
     S_REJECTED,
     STEP_BUFFER_FULL,
+    Status,
     compile_kernels,
     integrate_chunk,
 )
@@ -307,10 +307,6 @@ def _initial_state(case: Case, speed: float, control: Controller,
     return y0
 
 
-_STATUS_NAMES = {DONE: "ok", CONTACT: "contact", MAX_STEPS: "step_limit",
-                 STEP_BUFFER_FULL: "ok", COLLAPSE: "step_size_collapse"}
-
-
 def _stop_message(status: int, t: float, h: float, eps: float, max_steps: int,
                   method: str) -> str:
     if status == CONTACT:
@@ -498,7 +494,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
                 i_out = t_out.size
             wall = time.perf_counter() - wall
             t_reached = t
-            name = "interrupted" if interrupted else _STATUS_NAMES[status]
+            name = "interrupted" if interrupted else Status(status).label
             stats_list.append(PhaseStats(
                 control=law, method=phase_method, t_start=ta, t_end=t, status=name,
                 accepted_steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]),
@@ -517,7 +513,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
             if status != DONE:
                 dy, dz, _uy, _uz = relative_motion(law.kp, law.kd, *y, 0.0, 0.0)
                 eps = math.hypot(dy, dz) / c
-                status_name = _STATUS_NAMES[status]
+                status_name = Status(status).label
                 message = _stop_message(status, t, h, eps, max_steps, phase_method)
                 if status == CONTACT and k > 0 and t == ta and law.law != "none":
                     _qy, _qz, _vy, _vz = shell_motion(law.kp, law.kd, *y, 0.0, 0.0)
