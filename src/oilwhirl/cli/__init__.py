@@ -1,0 +1,88 @@
+"""The ``oilwhirl`` command: a thin shell over the API.
+
+Every subcommand reads a case (``--case FILE``, default the paper's rotor), applies the
+control overrides, runs one analysis and prints a table or, with ``--json``, one JSON
+object in SI units. Errors in what the user typed give one line on stderr and exit 2.
+Each command lives in its own module and registers its parser here; the options they
+share are defined once in :mod:`oilwhirl.cli.common`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from .. import __version__
+from ..errors import ContactError, EquilibriumError, InputError, OilwhirlError
+from . import paper_command, simulate, statics, sweeps
+from .common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_USAGE, Parser
+
+__all__ = ["build_parser", "main"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``oilwhirl`` command."""
+    parser = Parser(prog="oilwhirl", description=(
+        "Oil whirl and oil whip of a rigid rotor in two short journal bearings whose "
+        "shells may be moved by a P or PD controller."))
+    parser.add_argument("--version", action="version", version=f"oilwhirl {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
+                                parser_class=Parser)
+    for module in (statics, sweeps, paper_command, simulate):
+        module.register(sub)
+    return parser
+
+
+_COMPILE_NOTICE = "oilwhirl: compiling numerical kernels (once, up to a minute)..."
+
+
+def _announce_compiling() -> None:
+    """Say so on stderr, once, when numba really compiles (not when it loads its cache).
+
+    numba emits a ``numba:compile`` event for each compilation and none for a cache hit.
+    """
+    from numba.core import event  # noqa: PLC0415 - not needed by `init`
+
+    class Notice(event.Listener):
+        def on_start(self, event: event.Event) -> None:
+            if not _COMPILE_STATE["said"]:
+                _COMPILE_STATE["said"] = True
+                print(_COMPILE_NOTICE, file=sys.stderr, flush=True)
+
+        def on_end(self, event: event.Event) -> None:
+            pass
+
+    if not _COMPILE_STATE["listening"]:
+        _COMPILE_STATE["listening"] = True
+        event.register("numba:compile", Notice())
+
+
+_COMPILE_STATE = {"listening": False, "said": False}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``oilwhirl`` command; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command != "init":
+        _announce_compiling()
+    try:
+        return int(args.handler(args))
+    except InputError as exc:
+        print(f"oilwhirl {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except (EquilibriumError, ContactError) as exc:
+        print(f"oilwhirl {args.command}: failed: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+    except OilwhirlError as exc:
+        print(f"oilwhirl {args.command}: failed: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+    except OSError as exc:  # the output went away or filled up after the checks
+        where = f" {exc.filename!r}" if exc.filename else ""
+        print(f"oilwhirl {args.command}: error: cannot write{where}: "
+              f"{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"oilwhirl {args.command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED

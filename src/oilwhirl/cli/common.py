@@ -1,0 +1,275 @@
+"""What the commands share: exit statuses, the one-line-error parser, the argument types
+that read quantities with units, the option groups (case and control, output, speed
+range), the case the options describe, JSON output and the progress bar."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, NoReturn
+
+import numpy as np
+
+from ..casefile import load_case
+from ..errors import InputError
+from ..model import CONTROL_LAWS, Case, Controller, paper_case
+from ..options import check_tolerance
+from ..paths import check_writable_dir
+from ..units import parse_quantity
+
+EXIT_OK = 0
+EXIT_USAGE = 2
+EXIT_FAILED = 3  # the analysis ran but could not finish (contact, no equilibrium)
+EXIT_INTERRUPTED = 130  # Ctrl-C; a transient keeps and writes what it finished
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse that reports a usage error in one line, not a usage block, and reads
+    ``-1e-6`` as a (negative) number, not as an option, so that its check can say why
+    it is refused."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+def quantity(kind: str, name: str) -> Callable[[str], float]:
+    def convert(text: str) -> float:
+        try:
+            return parse_quantity(text, kind, name)
+        except InputError as exc:
+            raise argparse.ArgumentTypeError(str(exc).split(": ", 1)[-1]) from None
+
+    convert.__name__ = name  # argparse names the type in its messages
+    return convert
+
+
+def window(text: str) -> tuple[float, float]:
+    parts = text.split(":")
+    expected = "expected A:B with two times, e.g. 5:10 or '5 s:10 s'"
+    if len(parts) != 2:
+        raise argparse.ArgumentTypeError(f"{expected}, got {text!r}")
+    try:
+        a, b = (parse_quantity(x, "time", "window") for x in parts)
+    except InputError:
+        bad = next(x for x in parts if not is_time(x))
+        raise argparse.ArgumentTypeError(f"{bad.strip()!r} in {text!r} is not a time; "
+                                         f"{expected}") from None
+    if not b > a:
+        raise argparse.ArgumentTypeError(f"window {text!r} is empty: A must be less than B")
+    return a, b
+
+
+def is_time(text: str) -> bool:
+    try:
+        parse_quantity(text, "time", "window")
+    except InputError:
+        return False
+    return True
+
+
+def tolerance(name: str) -> Callable[[str], float]:
+    def convert(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number such as 1e-7, got {text!r}"
+                                             ) from None
+        try:
+            return check_tolerance(name, value)
+        except InputError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    convert.__name__ = name
+    return convert
+
+
+def contact_ratio(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number such as 0.95, got {text!r}"
+                                         ) from None
+    if not 0.0 < value <= 1.0:
+        raise argparse.ArgumentTypeError(f"expected an eccentricity ratio in (0, 1], got "
+                                         f"{text!r}")
+    return value
+
+
+def count(minimum: int) -> Callable[[str], int]:
+    def convert(text: str) -> int:
+        try:
+            n = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}"
+                                             ) from None
+        if n < minimum:
+            raise argparse.ArgumentTypeError(f"expected at least {minimum}, got {n}")
+        return n
+
+    convert.__name__ = "count"
+    return convert
+
+
+def positive(kind: str, name: str) -> Callable[[str], float]:
+    base = quantity(kind, name)
+
+    def convert(text: str) -> float:
+        v = base(text)
+        if not v > 0:
+            raise argparse.ArgumentTypeError(f"expected a positive value, got {text!r}")
+        return v
+
+    convert.__name__ = name
+    return convert
+
+
+SPEED = quantity("angular_speed", "speed")
+POSITIVE_TIME = positive("time", "time")
+TIME_VALUE = quantity("time", "time")
+GAIN = quantity("dimensionless", "kp")
+TIME = quantity("time", "kd")
+
+
+def add_speed(p: argparse.ArgumentParser) -> None:
+    """The one-speed option of equilibrium, linearize and simulate."""
+    p.add_argument("--speed", type=SPEED, required=True, metavar="W",
+                   help="rotor speed: rad/s, or with a unit ('3000 rpm')")
+
+
+def add_case_options(p: argparse.ArgumentParser, *, gains: bool = True) -> None:
+    g = p.add_argument_group("case")
+    g.add_argument("--case", metavar="FILE", help="TOML case file (default: the paper's rotor)")
+    if gains:
+        g.add_argument("--control", choices=CONTROL_LAWS,
+                       help="shell law, overriding the case file's")
+        g.add_argument("--kp", type=GAIN, metavar="K", help="proportional gain (plain number)")
+        g.add_argument("--kd", type=TIME, metavar="SECONDS",
+                       help="derivative gain, e.g. 1, '10 ms'")
+
+
+def add_output_options(p: argparse.ArgumentParser, *, plot: bool = False) -> None:
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    if plot:
+        p.add_argument("--plot", metavar="FILE.png", help="write the figure to this file")
+
+
+def add_range(p: argparse.ArgumentParser, lo: float | None, hi: float | None,
+               points: int) -> None:
+    p.add_argument("--speed-min", type=SPEED, required=lo is None, default=lo, metavar="A",
+                   help="lowest speed (rad/s, or with a unit: '1000 rpm')"
+                   + (f"; default {lo:g} rad/s" if lo else ""))
+    p.add_argument("--speed-max", type=SPEED, required=hi is None, default=hi, metavar="B",
+                   help="highest speed" + (f"; default {hi:g} rad/s" if hi else ""))
+    p.add_argument("--points", type=count(2), default=points, metavar="N",
+                   help=f"speeds in the grid (default {points})")
+
+
+def case_from_args(args: argparse.Namespace) -> Case:
+    """The case file (or the paper's rotor) with the command line's control overrides.
+
+    ``--control p`` needs ``--kp`` and ``--control pd`` needs ``--kp`` and ``--kd``; a gain
+    left out is taken from the case file only when the case has that same law.
+    """
+    case = load_case(args.case) if args.case else paper_case()
+    law = getattr(args, "control", None)
+    kp = getattr(args, "kp", None)
+    kd = getattr(args, "kd", None)
+    if law is None and kp is None and kd is None:
+        return case
+    own = case.control
+    if law is None:  # gains alone adjust the case's own law
+        law = own.law
+        if law == "none":
+            raise InputError("--kp and --kd need --control p or pd (the case's law is "
+                             "'none')")
+    if law == "none":
+        if kp is not None or kd is not None:
+            raise InputError("--kp and --kd need --control p or pd, not none")
+        return case.with_control(Controller.none())
+    if law == "p" and kd is not None:
+        raise InputError("--kd needs --control pd (the P law has no derivative gain)")
+    same = own.law == law
+    kp = own.kp if kp is None and same else kp
+    kd = own.kd if kd is None and same and law == "pd" else kd
+    missing = [flag for flag, v in (("--kp", kp), ("--kd", kd if law == "pd" else 0.0))
+               if v is None]
+    if missing:
+        source = "" if args.case is None else f"; the case file's law is {own.law!r}"
+        raise InputError(f"--control {law} needs {' and '.join(missing)}{source}")
+    assert kp is not None
+    if law == "p":
+        return case.with_control(Controller.p(kp))
+    assert kd is not None
+    return case.with_control(Controller.pd(kp, kd))
+
+
+def emit_json(obj: dict[str, Any]) -> None:
+    sys.stdout.write(json.dumps(obj, indent=2, allow_nan=False) + "\n")
+
+
+def plot_target(path: str | None) -> Path | None:
+    if path is None:
+        return None
+    p = Path(path)
+    if p.suffix.lower() not in {".png", ".pdf", ".svg"}:
+        raise InputError(f"--plot {path!r}: expected a file name ending in .png, .pdf or .svg")
+    check_writable_dir(p.parent, path)
+    return p
+
+
+def fmt_vec(v: np.ndarray, scale: float = 1e6) -> str:
+    return f"({v[0] * scale:+.4f}, {v[1] * scale:+.4f})"
+
+
+class Progress:
+    """A one-line progress bar with an ETA on stderr, on a terminal after the first second.
+
+    ``progress(done, total)`` with any unit of work (simulated seconds, speeds).
+    """
+
+    def __init__(self, enabled: bool, what: str = "simulating", unit: str = "s") -> None:
+        self.enabled = enabled
+        self.what = what
+        self.unit = unit
+        self.start = time.perf_counter()
+        self.last = 0.0
+        self.shown = False
+
+    def __call__(self, done: float, total: float) -> None:
+        now = time.perf_counter()
+        if not self.enabled or now - self.start < 1.0 or now - self.last < 0.1:
+            return
+        self.last = now
+        frac = min(1.0, done / total)
+        bar = "#" * int(30 * frac)
+        eta = (now - self.start) * (1.0 - frac) / frac if frac > 0 else math.inf
+        eta_text = f"{eta:6.0f} s left" if math.isfinite(eta) else ""
+        count = (f"t = {done:7.3f} / {total:g} s" if self.unit == "s"
+                 else f"{done:.0f} / {total:.0f} {self.unit}")
+        sys.stderr.write(f"\r  {self.what} [{bar:<30}] {100 * frac:5.1f}%  {count}  "
+                         f"{eta_text}")
+        sys.stderr.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        if self.shown:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+def plot_prefix(prefix: str | None) -> Path | None:
+    if prefix is None:
+        return None
+    p = Path(prefix)
+    check_writable_dir(p.parent, f"{prefix}_*.png")
+    return p

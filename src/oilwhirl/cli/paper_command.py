@@ -1,0 +1,39 @@
+"""``oilwhirl paper``: the whole seed paper."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from .common import (
+    EXIT_OK,
+)
+
+
+def register(sub: Any) -> None:
+    """Add the subcommands of this module to the ``oilwhirl`` parser."""
+    p = sub.add_parser("paper", help="reproduce the whole seed paper: figures, report, summary")
+    p.add_argument("--out", default="oilwhirl-paper", metavar="DIR",
+                   help="output directory (default ./oilwhirl-paper)")
+    p.add_argument("--quick", action="store_true",
+                   help="a fast smoke version: 5 s transients, coarse sweeps")
+    p.add_argument("--force", action="store_true",
+                   help="write into a non-empty directory that is not earlier output")
+    p.set_defaults(handler=_cmd_paper)
+
+
+def _cmd_paper(args: argparse.Namespace) -> int:
+    from ..paper import reproduce_paper  # noqa: PLC0415
+
+    def show(msg: str) -> None:
+        print(msg, file=sys.stderr, flush=True)
+
+    summary = reproduce_paper(args.out, quick=args.quick, force=args.force, progress=show)
+    print(f"oilwhirl paper: wrote {len(summary['figures'])} figures, report.md, report.html "
+          f"and summary.json to {args.out} in {summary['wall_time_s']:.1f} s")
+    for r in summary["comparison"]:
+        print(f"  {r['verdict']:<28} {r['quantity']}: paper {r['paper']}, "
+              f"oilwhirl {r['oilwhirl']}")
+    return EXIT_OK
+

@@ -1,0 +1,108 @@
+"""``oilwhirl init``, ``equilibrium`` and ``linearize``: one case at one speed."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..atomic import write_atomic
+from ..casefile import case_to_toml
+from ..errors import InputError
+from ..model import paper_case
+from ..paths import check_writable_dir
+from .common import (
+    EXIT_OK,
+    add_case_options,
+    add_output_options,
+    add_speed,
+    case_from_args,
+    emit_json,
+    fmt_vec,
+)
+
+
+def register(sub: Any) -> None:
+    """Add the subcommands of this module to the ``oilwhirl`` parser."""
+    p = sub.add_parser("init", help="write a commented case file of the paper's rotor")
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("--force", action="store_true", help="overwrite an existing file")
+    p.set_defaults(handler=_cmd_init)
+
+    p = sub.add_parser("equilibrium", help="static equilibrium at one speed (eqs. 14-15)")
+    add_speed(p)
+    add_case_options(p)
+    add_output_options(p)
+    p.set_defaults(handler=_cmd_equilibrium)
+
+    p = sub.add_parser("linearize", help="stiffness, damping, added mass and eigenvalues")
+    add_speed(p)
+    add_case_options(p)
+    add_output_options(p)
+    p.set_defaults(handler=_cmd_linearize)
+
+
+def _cmd_init(args: argparse.Namespace) -> int:
+    p = Path(args.file)
+    check_writable_dir(p.parent, args.file)
+    if p.is_dir():
+        raise InputError(f"{args.file!r} is a directory; expected a file name such as "
+                         "rotor.toml")
+    if p.exists() and not args.force:
+        raise InputError(f"{args.file!r} exists; use --force to overwrite it")
+    write_atomic(p, case_to_toml(paper_case()).encode("utf-8"))
+    print(f"wrote {p}: the paper's rotor; edit it and pass it with --case {p}")
+    return EXIT_OK
+
+
+def _cmd_equilibrium(args: argparse.Namespace) -> int:
+    from ..equilibrium import find_equilibrium  # noqa: PLC0415
+
+    case = case_from_args(args)
+    eq = find_equilibrium(case, args.speed)
+    if args.json:
+        emit_json(eq.as_dict())
+        return EXIT_OK
+    att = "n/a" if eq.attitude_angle_deg is None else f"{eq.attitude_angle_deg:.3f} deg"
+    print(f"{case.name}, {case.control.label}, speed {eq.speed:g} rad/s "
+          f"({eq.speed * 30 / math.pi:g} rpm)")
+    print(f"  journal position (y, z)  {fmt_vec(eq.journal_position)} um")
+    print(f"  shell position (y, z)    {fmt_vec(eq.shell_position)} um")
+    print(f"  eccentricity ratio e/c   {eq.eccentricity_ratio:.6f}")
+    print(f"  attitude angle           {att}")
+    print(f"  Newton iterations        {eq.iterations} (residual {eq.residual:.2e} N)")
+    return EXIT_OK
+
+
+def _matrix_lines(name: str, m: np.ndarray, unit: str) -> list[str]:
+    return [f"  {name:<12} [{m[0, 0]:+.6e} {m[0, 1]:+.6e}]  {unit}",
+            f"  {'':<12} [{m[1, 0]:+.6e} {m[1, 1]:+.6e}]"]
+
+
+def _cmd_linearize(args: argparse.Namespace) -> int:
+    from ..linear import linearize  # noqa: PLC0415
+
+    case = case_from_args(args)
+    lm = linearize(case, args.speed)
+    if args.json:
+        emit_json(lm.as_dict())
+        return EXIT_OK
+    eq = lm.equilibrium
+    print(f"{case.name}, {case.control.label}, speed {eq.speed:g} rad/s, "
+          f"eccentricity ratio {eq.eccentricity_ratio:.6f}")
+    print("per bearing, rows/columns (y, z), derivatives w.r.t. the journal's own motion:")
+    lines = (_matrix_lines("stiffness", lm.stiffness, "N/m")
+             + _matrix_lines("damping", lm.damping, "N s/m")
+             + _matrix_lines("added mass", lm.added_mass, "kg")
+             + _matrix_lines("film K", lm.film_stiffness, "N/m (film alone)")
+             + _matrix_lines("film C", lm.film_damping, "N s/m (film alone)"))
+    print("\n".join(lines))
+    print("eigenvalues [1/s]:")
+    for z in lm.eigenvalues:
+        print(f"  {z.real:+.6e} {z.imag:+.6e}j")
+    print("stable" if lm.is_stable else "UNSTABLE")
+    return EXIT_OK
+
