@@ -22,6 +22,7 @@ import numbers
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -322,6 +323,101 @@ def _stop_message(status: int, t: float, h: float, eps: float, max_steps: int,
             f"{eps:.6f})")
 
 
+@dataclass(frozen=True)
+class _PhaseRun:
+    """What integrating one interval of the schedule gave."""
+
+    t: np.ndarray
+    y_out: np.ndarray
+    yp_out: np.ndarray
+    y: np.ndarray
+    h: float
+    status: int
+    interrupted: bool
+    stats: PhaseStats
+
+
+def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float,
+               y: np.ndarray, grid: tuple[np.ndarray, np.ndarray, np.ndarray], *,
+               error_control: tuple[np.ndarray, np.ndarray, np.ndarray], method: str,
+               output: str, rtol: float, chunk: float, max_steps: int, contact: float,
+               sigint: Any, progress: Callable[[float, float], None] | None,
+               t_end: float) -> _PhaseRun:
+    """Integrate one interval in chunks (of simulated time and of steps), writing the
+    dense output into ``grid`` (or collecting every step), until ``tb``, a stop, or
+    Ctrl-C between chunks."""
+    atol_vec, err_w, err_atol = error_control
+    t_out, y_out, yp_out = grid
+    stats = np.zeros(N_STATS, dtype=np.int64)
+    i_out, h, t = 0, 0.0, ta
+    status = DONE
+    wall = time.perf_counter()
+    if output == "steps":
+        t_out = np.array([ta])  # the phase's first state, then every accepted step
+        y_out, yp_out = np.empty((1, 4)), np.empty((1, 4))
+        step_t, step_y = np.empty(65_536), np.empty((65_536, 4))
+    else:
+        step_t, step_y = np.zeros(0), np.zeros((0, 4))
+    step_parts: list[tuple[np.ndarray, np.ndarray]] = []
+    i_step = 0
+    interrupted = False
+    while True:
+        stop = min(tb, t + chunk)
+        left = max_steps - int(stats[S_ACCEPTED] + stats[S_REJECTED])
+        budget = min(left, CHUNK_STEPS)
+        status, t, y, h, i_out, i_step = integrate_chunk(
+            system, method, p, t, y, stop, h0=h, hmax=math.inf, rtol=rtol, atol=atol_vec,
+            error_weights=err_w, error_atol=err_atol, t_out=t_out, y_out=y_out,
+            yp_out=yp_out, i_out=i_out, step_t=step_t, step_y=step_y, i_step=i_step,
+            max_steps=budget, contact_ratio=contact, stats=stats)
+        if status == MAX_STEPS and budget < left:  # the chunk's budget, not the run's
+            status = DONE
+        interrupted = sigint.requested
+        if progress is not None and not interrupted:
+            try:
+                progress(t, t_end)
+            except KeyboardInterrupt:
+                interrupted = True
+        buffer_full = status == STEP_BUFFER_FULL
+        if output == "steps" and i_step > 0 and (
+                interrupted or status != DONE or stop >= tb or buffer_full):
+            step_parts.append((step_t[:i_step].copy(), step_y[:i_step].copy()))
+            i_step = 0
+        if buffer_full:
+            status = DONE
+        if interrupted or status != DONE or (stop >= tb and t >= tb):
+            break
+    if output == "steps":
+        t_out = np.concatenate([t_out[:i_out], *(st for st, _sy in step_parts)])
+        y_out = np.concatenate([y_out[:i_out], *(sy for _st, sy in step_parts)])
+        yp_out = np.empty_like(y_out)
+        rotor_derivatives(t_out, y_out, p, yp_out)
+        i_out = t_out.size
+    wall = time.perf_counter() - wall
+    name = "interrupted" if interrupted else Status(status).label
+    phase_stats = PhaseStats(
+        control=law, method=method, t_start=ta, t_end=t, status=name,
+        accepted_steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]),
+        rhs_evaluations=int(stats[S_NFEV]), jacobian_evaluations=int(stats[S_NJEV]),
+        lu_decompositions=int(stats[S_NLU]), contact_rejections=int(stats[S_CONTACT_REJECTS]),
+        wall_time_s=wall)
+    return _PhaseRun(t=t_out[:i_out], y_out=y_out[:i_out], yp_out=yp_out[:i_out], y=y, h=h,
+                     status=status, interrupted=interrupted, stats=phase_stats)
+
+
+def _eccentricity(law: Controller, y: np.ndarray, c: float) -> float:
+    dy, dz, _uy, _uz = relative_motion(law.kp, law.kd, y[0], y[1], y[2], y[3], 0.0, 0.0)
+    return math.hypot(dy, dz) / c
+
+
+def _switch_on_contact(law: Controller, ta: float, y: np.ndarray, c: float) -> str:
+    qy, qz, _vy, _vz = shell_motion(law.kp, law.kd, y[0], y[1], y[2], y[3], 0.0, 0.0)
+    return (f"switching {law.label} on at t = {ta:.9g} s would move the shells by "
+            f"{math.hypot(qy, qz) * 1e6:.4g} um, further than the clearance allows: the "
+            f"journal would be on the shell (eccentricity ratio {_eccentricity(law, y, c):.4g});"
+            " results up to that time are kept")
+
+
 def simulate(case: Case, speed: float, *, t_end: float, control: Controller | None = None,
              switch_off_at: float | None = None, initial: np.ndarray | None = None,
              method: str = "auto", rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
@@ -442,86 +538,31 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
             last_phase = k == len(phases_spec) - 1
             i0 = int(np.searchsorted(t_grid, ta, side="left"))
             i1 = int(np.searchsorted(t_grid, tb, side="right" if last_phase else "left"))
-            t_out, y_out, yp_out = t_grid[i0:i1], ys[i0:i1], yps[i0:i1]
             p = rotor_parameters(case, speed, law)
-            atol_vec, err_w, err_atol = rotor_error_control(case, speed, law, atol)
-            phase_method = method if method != "auto" else auto_method(law, speed)
-            stats = np.zeros(N_STATS, dtype=np.int64)
-            i_out, h, t = 0, 0.0, ta
-            status = DONE
-            wall = time.perf_counter()
-            if output == "steps":
-                t_out = np.array([ta])  # the phase's first state, then every accepted step
-                y_out, yp_out = np.empty((1, 4)), np.empty((1, 4))
-                step_t, step_y = np.empty(65_536), np.empty((65_536, 4))
-            else:
-                step_t, step_y = np.zeros(0), np.zeros((0, 4))
-            step_parts: list[tuple[np.ndarray, np.ndarray]] = []
-            i_step = 0
-            interrupted = False
-            while True:
-                stop = min(tb, t + chunk)
-                left = max_steps - int(stats[S_ACCEPTED] + stats[S_REJECTED])
-                budget = min(left, CHUNK_STEPS)
-                status, t, y, h, i_out, i_step = integrate_chunk(
-                    system, phase_method, p, t, y, stop, h0=h, hmax=math.inf, rtol=rtol,
-                    atol=atol_vec, error_weights=err_w, error_atol=err_atol, t_out=t_out,
-                    y_out=y_out, yp_out=yp_out, i_out=i_out, step_t=step_t, step_y=step_y,
-                    i_step=i_step, max_steps=budget, contact_ratio=contact, stats=stats)
-                chunk_over = status == MAX_STEPS and budget < left  # not the run's limit
-                if chunk_over:
-                    status = DONE
-                interrupted = sigint.requested
-                if progress is not None and not interrupted:
-                    try:
-                        progress(t, t_end)
-                    except KeyboardInterrupt:
-                        interrupted = True
-                buffer_full = status == STEP_BUFFER_FULL
-                if output == "steps" and i_step > 0 and (
-                        interrupted or status != DONE or stop >= tb or buffer_full):
-                    step_parts.append((step_t[:i_step].copy(), step_y[:i_step].copy()))
-                    i_step = 0
-                if buffer_full:
-                    status = DONE
-                if interrupted or status != DONE or (stop >= tb and t >= tb):
-                    break
-            if output == "steps":
-                t_out = np.concatenate([t_out[:i_out], *(st for st, _sy in step_parts)])
-                y_out = np.concatenate([y_out[:i_out], *(sy for _st, sy in step_parts)])
-                yp_out = np.empty_like(y_out)
-                rotor_derivatives(t_out, y_out, p, yp_out)
-                i_out = t_out.size
-            wall = time.perf_counter() - wall
-            t_reached = t
-            name = "interrupted" if interrupted else Status(status).label
-            stats_list.append(PhaseStats(
-                control=law, method=phase_method, t_start=ta, t_end=t, status=name,
-                accepted_steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]),
-                rhs_evaluations=int(stats[S_NFEV]), jacobian_evaluations=int(stats[S_NJEV]),
-                lu_decompositions=int(stats[S_NLU]),
-                contact_rejections=int(stats[S_CONTACT_REJECTS]), wall_time_s=wall))
-            t_parts.append(t_out[:i_out])
-            y_parts.append(y_out[:i_out])
-            yp_parts.append(yp_out[:i_out])
-            phase_ids.append(np.full(i_out, k, dtype=np.int64))
+            run = _run_phase(
+                system, p, law, ta, tb, y, (t_grid[i0:i1], ys[i0:i1], yps[i0:i1]),
+                error_control=rotor_error_control(case, speed, law, atol),
+                method=method if method != "auto" else auto_method(law, speed),
+                output=output, rtol=rtol, chunk=chunk, max_steps=max_steps,
+                contact=contact, sigint=sigint, progress=progress, t_end=t_end)
+            y, t_reached = run.y, run.stats.t_end
+            stats_list.append(run.stats)
+            t_parts.append(run.t)
+            y_parts.append(run.y_out)
+            yp_parts.append(run.yp_out)
+            phase_ids.append(np.full(run.t.size, k, dtype=np.int64))
             out_params.append(p)
-            if interrupted:
+            if run.interrupted:
                 status_name = "interrupted"
-                message = f"interrupted at t = {t:.9g} s; results up to that time are kept"
+                message = (f"interrupted at t = {t_reached:.9g} s; results up to that time "
+                           "are kept")
                 break
-            if status != DONE:
-                dy, dz, _uy, _uz = relative_motion(law.kp, law.kd, *y, 0.0, 0.0)
-                eps = math.hypot(dy, dz) / c
-                status_name = Status(status).label
-                message = _stop_message(status, t, h, eps, max_steps, phase_method)
-                if status == CONTACT and k > 0 and t == ta and law.law != "none":
-                    _qy, _qz, _vy, _vz = shell_motion(law.kp, law.kd, *y, 0.0, 0.0)
-                    message = (f"switching {law.label} on at t = {ta:.9g} s would move the "
-                               f"shells by {math.hypot(_qy, _qz) * 1e6:.4g} um, further than "
-                               f"the clearance allows: the journal would be on the shell "
-                               f"(eccentricity ratio {eps:.4g}); results up to that time "
-                               "are kept")
+            if run.status != DONE:
+                status_name = Status(run.status).label
+                message = _stop_message(run.status, t_reached, run.h,
+                                        _eccentricity(law, y, c), max_steps, run.stats.method)
+                if run.status == CONTACT and k > 0 and t_reached == ta and law.law != "none":
+                    message = _switch_on_contact(law, ta, y, c)
                 break
     if output == "grid":  # the filled rows are a prefix of the preallocated arrays
         n = sum(part.shape[0] for part in t_parts)
