@@ -20,10 +20,11 @@ from typing import Any
 import numpy as np
 
 from . import __version__
-from .analysis import RunSummary, spectrum, summarize
+from .analysis import RunSummary, summarize
 from .atomic import write_atomic
 from .equilibrium import equilibrium_locus, find_equilibrium
 from .errors import InputError, SimulationError
+from .figures import simulation_figures
 from .model import Controller, paper_case
 from .options import DEFAULT_ATOL, DEFAULT_RTOL
 from .paper_values import PAPER_VALUES
@@ -32,11 +33,8 @@ from .plotting import (
     plot_eigenvalues,
     plot_equilibrium_locus,
     plot_max_real_part,
-    plot_orbits,
-    plot_spectra,
     plot_time_history,
     save_figure,
-    window_label,
 )
 from .report import Figure, Heading, Paragraph, Table, to_html, to_markdown
 from .stability import StabilityAnalysis, stability_vs_speed
@@ -222,26 +220,22 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
         sims[w] = sim
         summaries[w] = summarize(sim)
         say(f"  {sim.totals()['steps']} steps in {sim.wall_time_s:.2f} s")
-    for w, orbit_fig, z_fig in ((314, "fig05_orbits_314.png", "fig06_z_314.png"),
-                                (733, "fig07_orbits_733.png", "fig08_z_733.png")):
-        sim = sims[w]
+    names = {314: {"orbits": "fig05_orbits_314.png", "z": "fig06_z_314.png",
+                   "force_y": "fig11_force_y_314.png", "force_z": "fig12_force_z_314.png"},
+             733: {"orbits": "fig07_orbits_733.png", "z": "fig08_z_733.png",
+                   "spectra": "fig10_spectra_733.png", "force_y": "fig13_force_y_733.png",
+                   "force_z": "fig14_force_z_733.png"}}
+    details = {314: {"z": st.details("z_314"), "force": st.details("force_314")},
+               733: {"z": (), "force": st.details("force_733")}}
+    for w in (314, 733):
         wins = [(s.t_start, s.t_end) for s in summaries[w].windows]
-        fig(orbit_fig, plot_orbits(sim, windows=wins))
-        fig(z_fig, plot_time_history(sim, quantity="z",
-                                     details=st.details("z_314") if w == 314 else ()))
-    fig("fig09_z_details_733.png", plot_time_history(sims[733], quantity="z",
-                                                     details=st.details("z_733"),
-                                                     show_full=False))
-    wins733 = [(s.t_start, s.t_end) for s in summaries[733].windows]
-    fig("fig10_spectra_733.png", plot_spectra(
-        [spectrum(sims[733], a, b) for a, b in wins733],
-        titles=[window_label(sims[733], a, b) for a, b in wins733],
-        subject="ω = 733 rad/s (Fig. 10)"))
-    for w, names in ((314, ("fig11_force_y_314.png", "fig12_force_z_314.png")),
-                     (733, ("fig13_force_y_733.png", "fig14_force_z_733.png"))):
-        key = "force_314" if w == 314 else "force_733"
-        for name, q in zip(names, ("force_y", "force_z"), strict=True):
-            fig(name, plot_time_history(sims[w], quantity=q, details=st.details(key)))
+        figs = simulation_figures(sims[w], wins, details=details[w],
+                                  subject=f"ω = {w} rad/s (Fig. 10)")
+        for key, name in names[w].items():
+            fig(name, figs[key])
+        if w == 733:
+            fig("fig09_z_details_733.png", plot_time_history(
+                sims[733], quantity="z", details=st.details("z_733"), show_full=False))
     for w in (314, 733):
         s = summaries[w]
         numbers[f"transient_{w}"] = {

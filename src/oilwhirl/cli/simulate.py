@@ -124,30 +124,12 @@ def _simulation_report(sim: Any, summary: Any, summary_dict: dict[str, Any]
 
 
 def _simulation_figures(sim: Any, windows: list[tuple[float, float]], prefix: Path,
-                        details: list[float] | None, every_step: bool) -> list[str]:
-    from ..analysis import spectrum  # noqa: PLC0415
-    from ..plotting import (  # noqa: PLC0415
-        plot_orbits,
-        plot_spectra,
-        plot_time_history,
-        save_figure,
-        window_label,
-    )
+                        details: list[float] | None) -> list[str]:
+    from ..figures import simulation_figures  # noqa: PLC0415
+    from ..plotting import save_figure  # noqa: PLC0415
 
-    details = details or [t for t, _law in sim.schedule[1:]] + [0.95 * sim.t_reached]
-    figs = {
-        "orbits": plot_orbits(sim, windows=windows),
-        "z": plot_time_history(sim, quantity="z", details=details),
-        "force_y": plot_time_history(sim, quantity="force_y", details=details),
-        "force_z": plot_time_history(sim, quantity="force_z", details=details),
-    }
-    if not every_step:  # a spectrum needs the uniform grid
-        figs["spectra"] = plot_spectra(
-            [spectrum(sim, a, b) for a, b in windows],
-            titles=[window_label(sim, a, b) for a, b in windows],
-            subject=f"ω = {sim.speed:g} rad/s: {sim.case.name}")
     written = []
-    for name, fig in figs.items():
+    for name, fig in simulation_figures(sim, windows, details=details).items():
         target = prefix.with_name(f"{prefix.name}_{name}.png")
         save_figure(fig, target)
         written.append(str(target))
@@ -236,8 +218,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     if out is not None:
         report["out"] = [str(f) for f in write_simulation(sim, out, summary_dict)]
     if prefix is not None and summary is not None:
-        report["figures"] = _simulation_figures(sim, windows, prefix, args.detail,
-                                                args.every_step)
+        report["figures"] = _simulation_figures(sim, windows, prefix, args.detail)
     if args.json:
         emit_json(report)
     else:
