@@ -16,7 +16,9 @@ shells, to 40 s.
    numpy right-hand side at rtol 1e-6, atol 1e-12, over 0-1 s (PD to 0.5 s, then fixed
    shells), side by side in this run; both are compared with a reference (oilwhirl at
    rtol = atol = 1e-11) so that the speed ratio is quoted at equal or better accuracy.
-   ``--quick`` skips 3 and 4.
+5. The per-law choice of ``method="auto"``: dp5 against rodas4 over 1 s for P and PD
+   laws at 100-3000 rad/s (steps and time), the measurement behind ``auto_method``.
+   ``--quick`` skips 3, 4 and 5.
 """
 
 from __future__ import annotations
@@ -221,6 +223,28 @@ def against_rk45() -> None:
           "(reference: oilwhirl at rtol = atol = 1e-11)")
 
 
+def method_choice() -> None:
+    from oilwhirl.transient import auto_method  # noqa: PLC0415
+
+    print("5. dp5 against rodas4 over 0-1 s, default tolerances (what auto picks is marked)")
+    print(f"   {'speed':>6} {'law':<22} {'dp5 steps':>10} {'dp5 [s]':>8} {'rodas4 steps':>12}"
+          f" {'rodas4 [s]':>10}  auto")
+    laws = [Controller.p(1.0), Controller.pd(5.0, 1e-4), Controller.pd(0.0, 1e-3),
+            Controller.pd(5.0, 1.0)]
+    for w in (100.0, 733.0, 1500.0, 3000.0):
+        for law in laws:
+            row = {}
+            for m in ("dp5", "rodas4"):
+                t = time.perf_counter()
+                sim = simulate(CASE, w, t_end=1.0, control=law, method=m, max_steps=5_000_000)
+                row[m] = (sim.totals()["steps"], time.perf_counter() - t, sim.status)
+            faster = min(row, key=lambda k: row[k][1])
+            pick = auto_method(law, w)
+            print(f"   {w:6g} {law.label:<22} {row['dp5'][0]:>10} {row['dp5'][1]:8.3f} "
+                  f"{row['rodas4'][0]:>12} {row['rodas4'][1]:10.3f}  {pick}"
+                  + ("" if pick == faster else f" (faster here: {faster})"))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="skip the study and scipy")
@@ -236,6 +260,7 @@ def main() -> None:
         return
     tolerance_study(args.full)
     against_rk45()
+    method_choice()
 
 
 if __name__ == "__main__":
