@@ -1,0 +1,45 @@
+"""``oilwhirl floquet``: the periodic unbalance response at one speed and its stability."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from .common import (
+    EXIT_OK,
+    add_case_options,
+    add_output_options,
+    add_speed,
+    case_from_args,
+    emit_json,
+)
+
+
+def register(sub: Any) -> None:
+    """Add the subcommand to the ``oilwhirl`` parser."""
+    p = sub.add_parser("floquet", help="periodic unbalance response and its Floquet "
+                       "multipliers (shooting)")
+    add_speed(p)
+    add_case_options(p)
+    add_output_options(p)
+    p.set_defaults(handler=_cmd_floquet)
+
+
+def _cmd_floquet(args: argparse.Namespace) -> int:
+    from ..floquet import floquet  # noqa: PLC0415
+
+    case = case_from_args(args)
+    result = floquet(case, args.speed)
+    if args.json:
+        emit_json(result.as_dict())
+        return EXIT_OK
+    print(f"{case.name}, {case.control.label}, speed {result.speed:g} rad/s: periodic "
+          f"unbalance response (period {result.period * 1e3:.4g} ms)")
+    for z in result.multipliers:
+        print(f"  multiplier {z.real:+.6f} {z.imag:+.6f}j   |mu| = {abs(z):.6f}")
+    verdict = "stable" if result.stable else "UNSTABLE"
+    print(f"  {verdict}: largest |multiplier| {result.max_multiplier_modulus:.6f}; max e/c "
+          f"on the orbit {result.max_eccentricity_ratio:.5f}")
+    print(f"  shooting residual {result.shooting_residual:.1e} (scaled), multiplier check "
+          f"{result.multiplier_check:.1e}, {result.newton_iterations} Newton iterations")
+    return EXIT_OK

@@ -1,0 +1,173 @@
+"""The periodic unbalance response and its Floquet multipliers, by single shooting.
+
+The unbalance forces the rotor with period ``T = 2 pi / omega``. A periodic response is a
+fixed point of the period map ``x0 -> x(T; x0)``; Newton's method on
+``x(T; x0) - x0 = 0`` uses the monodromy matrix ``Phi(T) = dx(T)/dx0`` of the
+variational equations (:mod:`oilwhirl.variational`) as its Jacobian (``Phi - I``), and
+the eigenvalues of ``Phi`` at the solution are the Floquet multipliers: the response is
+stable while all lie inside the unit circle. A multiplier leaving through -1 is a period
+doubling (the half-frequency response of the paper's Figs. 9-10).
+
+Newton starts from the steady harmonic response of the linearised rotor (eqs. 16-21)
+about the equilibrium. Every result reports its own accuracy: the shooting residual
+and Liouville's check of the monodromy matrix.
+
+References
+----------
+.. [1] R. Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer 2010,
+   Ch. 7 (periodic solutions, shooting, monodromy matrix).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import EquilibriumError, InputError
+from .linear import linearize
+from .model import Case, Controller
+from .options import DEFAULT_ATOL, DEFAULT_RTOL
+from .results import ComparableResult
+from .transient import simulate
+from .variational import Variational, integrate_variational
+
+__all__ = ["FloquetResult", "floquet"]
+
+
+@dataclass(frozen=True, eq=False)
+class FloquetResult(ComparableResult):
+    """A periodic unbalance response and its stability (SI units).
+
+    Attributes
+    ----------
+    case : Case
+    speed : float
+        rad/s.
+    period : float
+        2 pi / omega, s.
+    initial_state : ndarray, shape (4,)
+        (q_y, q_z, v_y, v_z) on the orbit at t = 0 (a multiple of the period).
+    multipliers : ndarray, shape (4,)
+        Eigenvalues of the monodromy matrix, largest modulus first.
+    monodromy : ndarray, shape (4, 4)
+    max_multiplier_modulus : float
+    stable : bool
+        All multipliers inside the unit circle.
+    max_eccentricity_ratio : float
+        Largest |d|/c of the film over the orbit.
+    max_journal_displacement : float
+        Largest |q_J| over the orbit, m.
+    shooting_residual : float
+        |x(T) - x(0)| scaled by the clearance (positions) and c omega (velocities).
+    multiplier_check : float
+        Liouville's check of the monodromy matrix (:class:`~oilwhirl.variational.Variational`).
+    newton_iterations : int
+    """
+
+    case: Case
+    speed: float
+    period: float
+    initial_state: np.ndarray
+    multipliers: np.ndarray
+    monodromy: np.ndarray
+    max_multiplier_modulus: float
+    stable: bool
+    max_eccentricity_ratio: float
+    max_journal_displacement: float
+    shooting_residual: float
+    multiplier_check: float
+    newton_iterations: int
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready (the ``oilwhirl floquet --json`` keys)."""
+        return {
+            "speed": self.speed, "period": self.period,
+            "control": self.case.control.as_dict(),
+            "multipliers": [[float(z.real), float(z.imag)] for z in self.multipliers],
+            "max_multiplier_modulus": self.max_multiplier_modulus, "stable": self.stable,
+            "max_eccentricity_ratio": self.max_eccentricity_ratio,
+            "max_journal_displacement": self.max_journal_displacement,
+            "initial_state": self.initial_state.tolist(),
+            "shooting_residual": self.shooting_residual,
+            "multiplier_check": self.multiplier_check,
+            "newton_iterations": self.newton_iterations,
+        }
+
+
+def _linear_start(case: Case, speed: float) -> np.ndarray:
+    """x(0) of the steady harmonic response of the linearised rotor about equilibrium."""
+    lm = linearize(case, speed)
+    m = case.rotor.mass
+    dyn = (-speed**2 * (m * np.eye(2) + 2.0 * lm.added_mass) + 2j * speed * lm.damping
+           + 2.0 * lm.stiffness)
+    force = m * case.rotor.unbalance_eccentricity * speed**2 * np.array([1.0, -1.0j])
+    x = np.linalg.solve(dyn, force)
+    return np.r_[lm.equilibrium.journal_position + x.real, (1j * speed * x).real]
+
+
+def floquet(case: Case, speed: float, *, control: Controller | None = None,
+            initial: np.ndarray | None = None, method: str = "rodas4",
+            rtol: float = DEFAULT_RTOL * 1e-2, atol: float = DEFAULT_ATOL * 1e-2,
+            tol: float = 1e-9, max_iterations: int = 30) -> FloquetResult:
+    """Find the periodic unbalance response at ``speed`` and its Floquet multipliers.
+
+    Parameters
+    ----------
+    case, speed
+        The rotor and omega (rad/s); ``control`` overrides the case's law.
+    initial : array_like, shape (4,), optional
+        A state near the orbit at t = 0 (default: the linearised steady response).
+    method : {"rodas4", "dp5"}
+        Integrator of the variational equations.
+    rtol, atol
+        Their tolerances (tighter than a transient's: the multipliers need Phi).
+    tol : float
+        Newton stops when the scaled shooting residual is below this.
+
+    Raises
+    ------
+    EquilibriumError
+        Newton does not converge (the result of the last iterate is in ``partial``).
+    SimulationError
+        The orbit meets the shell.
+    """
+    if not (isinstance(max_iterations, int) and max_iterations >= 1):
+        raise InputError("max_iterations must be a positive integer")
+    law = case.control if control is None else control
+    case = case.with_control(law)
+    period = 2.0 * math.pi / speed
+    c = case.bearing.radial_clearance
+    scale = np.array([c, c, c * speed, c * speed]) / math.hypot(1.0 + law.kp, law.kd * speed)
+    x0 = _linear_start(case, speed) if initial is None else np.asarray(initial, float)
+    v: Variational | None = None
+    residual = math.inf
+    iteration = 0
+    while iteration < max_iterations:
+        iteration += 1
+        v = integrate_variational(case, speed, x0, period, method=method, rtol=rtol,
+                                  atol=atol)
+        r = v.state - x0
+        residual = float(np.abs(r / scale).max())
+        if residual < tol:
+            break
+        x0 = x0 + np.linalg.solve(v.phi - np.eye(4), -r)
+    if residual >= tol:
+        raise EquilibriumError(
+            f"shooting for the periodic response at {speed:g} rad/s did not converge in "
+            f"{max_iterations} Newton iterations (scaled residual {residual:.3g})",
+            partial=x0)
+    assert v is not None
+    orbit = simulate(case, speed, t_end=period, initial=x0, rtol=rtol, atol=atol,
+                     samples_per_period=256)
+    mu = np.linalg.eigvals(v.phi)
+    mu = mu[np.argsort(-np.abs(mu), kind="stable")]
+    return FloquetResult(
+        case=case, speed=float(speed), period=period, initial_state=x0.copy(),
+        multipliers=mu, monodromy=v.phi, max_multiplier_modulus=float(np.abs(mu).max()),
+        stable=bool(np.abs(mu).max() < 1.0),
+        max_eccentricity_ratio=float(orbit.eccentricity_ratio.max()),
+        max_journal_displacement=float(np.hypot(*orbit.journal_position.T).max()),
+        shooting_residual=residual,
+        multiplier_check=v.liouville_error, newton_iterations=iteration)

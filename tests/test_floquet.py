@@ -1,0 +1,85 @@
+"""Floquet stability of the periodic unbalance response (a first piece of issue 10):
+closed forms, and direct integration confirming what the multipliers say."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+
+import numpy as np
+from numpy.testing import assert_allclose
+
+from oilwhirl import Controller, linearize, paper_case, simulate
+from oilwhirl.cli import main
+from oilwhirl.floquet import floquet
+
+CASE = paper_case()
+C = CASE.bearing.radial_clearance
+
+
+def test_lti_case_multipliers_are_exp_lambda_t() -> None:
+    """A balanced rotor: the periodic 'response' is the equilibrium and the multipliers
+    are exp(lambda T) of eq. (21)'s eigenvalues (an independent code path), to 1e-7."""
+    case = replace(CASE, rotor=replace(CASE.rotor, unbalance_eccentricity=0.0))
+    f = floquet(case, 600.0, rtol=1e-12, atol=1e-12)
+    lam = linearize(case, 600.0).eigenvalues
+    expected = np.exp(lam * f.period)
+    assert_allclose(np.sort_complex(f.multipliers), np.sort_complex(expected), rtol=1e-7,
+                    atol=1e-12)
+    assert f.shooting_residual < 1e-9
+
+
+def test_pd_controller_pole_multiplier() -> None:
+    """Under PD the controller's double pole -(1 + kp)/kd gives two multipliers
+    exp(-(1 + kp) T / kd) (here exp(-6 T) = 0.9499 at 733 rad/s)."""
+    f = floquet(CASE, 733.0, control=Controller.pd(5.0, 1.0))
+    near = f.multipliers[np.argsort(np.abs(f.multipliers - np.exp(-6.0 * f.period)))[:2]]
+    assert_allclose(near, np.exp(-6.0 * f.period), rtol=1e-5)
+    assert f.stable
+
+
+def _distance_after(f, periods: int, kick: float) -> float:  # type: ignore[no-untyped-def]
+    """|x - orbit| / c after ``periods`` revolutions of direct integration from the orbit
+    plus a small kick along y (the orbit is periodic: compare at whole periods)."""
+    x0 = f.initial_state + np.array([kick * C, 0.0, 0.0, 0.0])
+    sim = simulate(f.case, f.speed, t_end=periods * f.period, initial=x0, rtol=1e-10,
+                   atol=1e-10, output_dt=f.period)
+    return float(np.hypot(*(sim.journal_position[-1] - f.initial_state[:2])) / C)
+
+
+def test_direct_integration_agrees_with_the_multipliers() -> None:
+    """314 rad/s: stable (|mu| = 0.53), a kick of 1e-4 c decays; 733 rad/s: unstable
+    through a multiplier below -1 (period doubling, the paper's Figs. 9-10), the kick
+    grows. Checked on both sides of the loss of stability."""
+    stable, unstable = floquet(CASE, 314.0), floquet(CASE, 733.0)
+    assert stable.stable
+    assert not unstable.stable
+    assert unstable.multipliers[0].real < -1.0
+    assert abs(unstable.multipliers[0].imag) < 1e-12
+    assert _distance_after(stable, 20, 1e-4) < 1e-4 * 0.6**20 * 10
+    assert _distance_after(unstable, 60, 1e-6) > 1e-6 * 1.05**60 * 0.1
+
+
+def test_period_doubling_speed_is_bracketed_by_direct_integration() -> None:
+    """The largest multiplier crosses -1 between 500 and 733 rad/s; direct integration
+    around the speed Floquet finds decays just below and grows just above it."""
+    from scipy.optimize import brentq  # noqa: PLC0415
+
+    w_pd = brentq(lambda w: floquet(CASE, w).multipliers[0].real + 1.0, 500.0, 733.0,
+                  xtol=0.01)
+    below, above = floquet(CASE, w_pd - 30.0), floquet(CASE, w_pd + 30.0)
+    assert below.stable
+    assert not above.stable
+    assert _distance_after(below, 80, 1e-6) < 1e-6
+    assert _distance_after(above, 80, 1e-6) > 1e-6
+
+
+def test_cli_floquet_keys(capsys) -> None:  # type: ignore[no-untyped-def]
+    assert main(["floquet", "--speed", "733", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    for key in ("multipliers", "max_multiplier_modulus", "stable", "max_eccentricity_ratio",
+                "max_journal_displacement", "period", "shooting_residual",
+                "multiplier_check"):
+        assert key in d
+    assert d["stable"] is False
+    assert d["max_multiplier_modulus"] > 1.0
