@@ -56,6 +56,11 @@ def test_paper_quick_end_to_end(capsys, tmp_path) -> None:  # type: ignore[no-un
     for w in ("314", "733"):  # exact Newton solutions, not a grid interpolation
         assert eps[w] == find_equilibrium(paper_case(), float(w)).eccentricity_ratio
     assert eps["314"] == pytest.approx(0.1213, abs=5e-5)  # PHYSICS.md check value
+    # beyond the paper: the unbalance response loses stability between the paper's two
+    # transient speeds (stable at 314, period-doubled at 733; test_floquet.py checks it
+    # by direct integration)
+    assert 314 < summary["numbers"]["floquet"]["period_doubling_speed"] < 733
+    assert "Beyond the paper" in md
     below = rows["Section 5, last paragraph"]
     assert below["verdict"] == "agrees in kind, far larger than stated"
     assert "src=\"fig" not in html  # self-contained

@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from scipy.optimize import brentq
 
 from . import __version__
 from .analysis import RunSummary, summarize
@@ -25,6 +26,7 @@ from .atomic import write_atomic
 from .equilibrium import equilibrium_locus, find_equilibrium
 from .errors import InputError, SimulationError
 from .figures import simulation_figures
+from .floquet import floquet
 from .model import Controller, paper_case
 from .options import DEFAULT_ATOL, DEFAULT_RTOL
 from .paper_values import PAPER_VALUES
@@ -204,6 +206,11 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
         "pd_range": [float(wide[0]), float(wide[-1])],
     }
 
+    # --- beyond the paper: where the unbalance response loses stability -----------
+    numbers["floquet"] = _floquet_numbers(case)
+    say(f"the unbalance response loses stability at "
+        f"{numbers['floquet']['period_doubling_speed']:.1f} rad/s (Floquet)")
+
     # --- Figs. 5-14: transients at 314 and 733 rad/s --------------------------------
     pd = Controller.pd(KP, KD)
     sims: dict[int, Simulation] = {}
@@ -269,6 +276,23 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     write_atomic(out / "summary.json", json.dumps(summary, indent=2, allow_nan=False).encode())
     say("wrote summary.json")
     return summary
+
+
+def _floquet_numbers(case: Any) -> dict[str, Any]:
+    """The period doubling of the unbalance response (a multiplier through -1), located by
+    Brent's method on the largest multiplier's real part + 1, and the multipliers at the
+    paper's two transient speeds, uncontrolled and under its PD law."""
+    w_pd = float(brentq(lambda w: floquet(case, w).multipliers[0].real + 1.0, 400.0, 733.0,
+                        xtol=0.01))
+    at = {f"{w}": floquet(case, float(w)) for w in (314, 733)}
+    pd = floquet(case, 733.0, control=Controller.pd(KP, KD))
+    return {
+        "period_doubling_speed": w_pd,
+        "max_multiplier_modulus": {k: f.max_multiplier_modulus for k, f in at.items()},
+        "largest_multiplier": {k: [float(f.multipliers[0].real), float(f.multipliers[0].imag)]
+                               for k, f in at.items()},
+        "max_multiplier_modulus_733_pd": pd.max_multiplier_modulus,
+    }
 
 
 def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
@@ -356,9 +380,12 @@ def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
         f"at 733 rad/s, {733 / threshold:.2f} of the threshold" if threshold else "n/a",
         "n/a", "agrees in kind, far larger than stated" if threshold and f733 < 0.6
         else "disagrees",
-        "the paper's own Figs. 7-10 show it at 0.54 of the threshold; the unbalance "
-        "(16.5 um against a 40.5 um clearance) is large, and the stability of the "
-        "unbalance response, not of the equilibrium, decides it")
+        "the paper's own Figs. 7-10 show it at 0.54 of the threshold; the stability of the "
+        "unbalance response, not of the equilibrium, decides it: its Floquet multiplier "
+        f"leaves the unit circle through -1 at {numbers['floquet']['period_doubling_speed']:.1f}"
+        f" rad/s, {numbers['floquet']['period_doubling_speed'] / threshold:.2f} of the "
+        "threshold (a period doubling: the half-frequency response of Figs. 9-10)"
+        if threshold else "")
     return rows
 
 
@@ -443,6 +470,23 @@ def _report_blocks(summary: dict[str, Any], comparison: list[dict[str, Any]],
         Figure("fig16_pd_stability.png", "Fig. 16: largest real part with the P controller "
                                          "(a, kp = 0, 1, 2, 5) and the PD controller "
                                          "(b, kd = 1 s, kp = 0, 1, 2, 5)."),
+        Heading("Beyond the paper: where self-excited vibration really starts"),
+        Paragraph("The paper's objective is the speed range free of self-excited vibration. "
+                  "Its answer, the stability of the equilibrium (1359 rad/s), is contradicted "
+                  "by its own transient at 733 rad/s. The unbalance (16.5 um against a "
+                  "40.5 um clearance) forces a periodic response whose stability is decided "
+                  "by its Floquet multipliers (shooting on the period map with the monodromy "
+                  "matrix of the variational equations, `oilwhirl floquet`). The largest "
+                  "multiplier leaves the unit circle through -1 at "
+                  f"{numbers['floquet']['period_doubling_speed']:.1f} rad/s, "
+                  f"{numbers['floquet']['period_doubling_speed'] / stab['threshold_speed']:.2f}"
+                  " of the linear threshold: a period doubling, the half-frequency vibration "
+                  "of Figs. 9-10 (multiplier "
+                  f"{numbers['floquet']['largest_multiplier']['733'][0]:.3f} at 733 rad/s, "
+                  f"{numbers['floquet']['largest_multiplier']['314'][0]:.3f} at 314 rad/s). "
+                  "Under the paper's PD law the response at 733 rad/s is stable (largest "
+                  f"|multiplier| {numbers['floquet']['max_multiplier_modulus_733_pd']:.3f}). "
+                  "Continuation in speed and the stability maps are future work."),
         Heading("Reproduce"),
         Paragraph("`oilwhirl paper --out DIR` (add `--quick` for the smoke version). Every "
                   "number above is in `summary.json`; the figures are the PNGs beside this "
