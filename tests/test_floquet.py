@@ -83,3 +83,12 @@ def test_cli_floquet_keys(capsys) -> None:  # type: ignore[no-untyped-def]
         assert key in d
     assert d["stable"] is False
     assert d["max_multiplier_modulus"] > 1.0
+
+
+def test_both_integrators_give_the_same_multipliers() -> None:
+    """dp5 (what "auto" takes here) and rodas4 with the augmented Jacobian: an
+    independent path through the engine, the same orbit and multipliers to 1e-7."""
+    a = floquet(CASE, 500.0, method="dp5")
+    b = floquet(CASE, 500.0, method="rodas4")
+    assert_allclose(a.multipliers, b.multipliers, rtol=0, atol=1e-7)
+    assert_allclose(a.initial_state[:2], b.initial_state[:2], rtol=0, atol=1e-9 * C)
