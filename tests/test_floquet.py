@@ -92,3 +92,12 @@ def test_both_integrators_give_the_same_multipliers() -> None:
     b = floquet(CASE, 500.0, method="rodas4")
     assert_allclose(a.multipliers, b.multipliers, rtol=0, atol=1e-7)
     assert_allclose(a.initial_state[:2], b.initial_state[:2], rtol=0, atol=1e-9 * C)
+
+
+def test_cli_floquet_plot(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    png = tmp_path / "fq.png"
+    assert main(["floquet", "--speed", "314", "--plot", str(png)]) == 0
+    out, err = capsys.readouterr()
+    assert "stable" in out
+    assert err == ""
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

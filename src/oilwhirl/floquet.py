@@ -64,6 +64,8 @@ class FloquetResult(ComparableResult):
     multiplier_check : float
         Liouville's check of the monodromy matrix (:class:`~oilwhirl.variational.Variational`).
     newton_iterations : int
+    orbit_position : ndarray, shape (n, 2)
+        The journal's position over one period (256 samples), m.
     """
 
     case: Case
@@ -79,6 +81,7 @@ class FloquetResult(ComparableResult):
     shooting_residual: float
     multiplier_check: float
     newton_iterations: int
+    orbit_position: np.ndarray
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready (the ``oilwhirl floquet --json`` keys)."""
@@ -191,4 +194,5 @@ def floquet(case: Case, speed: float, *, control: Controller | None = None,
         max_eccentricity_ratio=float(orbit.eccentricity_ratio.max()),
         max_journal_displacement=float(np.hypot(*orbit.journal_position.T).max()),
         shooting_residual=residual,
-        multiplier_check=v.liouville_error, newton_iterations=iteration)
+        multiplier_check=v.liouville_error, newton_iterations=iteration,
+        orbit_position=orbit.journal_position.copy())

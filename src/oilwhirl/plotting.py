@@ -29,6 +29,7 @@ __all__ = [
     "figure_title",
     "plot_eigenvalues",
     "plot_equilibrium_locus",
+    "plot_floquet",
     "plot_max_real_part",
     "plot_orbits",
     "plot_spectra",
@@ -444,4 +445,57 @@ def plot_spectra(spectra: Sequence[Spectrum], *, titles: Sequence[str] | None = 
         ax.set_title(f"({chr(ord('a') + k)}) {titles[k]}", fontsize=9)
     fig.suptitle("Frequency spectrum of the journal displacement (Hann window)"
                  + (f", {subject}" if subject else ""), fontsize=10)
+    return fig
+
+
+@_styled
+def plot_floquet(result: Any) -> Figure:
+    """The periodic unbalance response in the clearance circle (a), enlarged about its
+    mean (b), and its Floquet multipliers with the unit circle (c)."""
+    fig = _figure(14.0, 4.9)
+    ax_a, ax_b, ax_c = fig.subplots(1, 3)
+    case = result.case
+    c_um = case.bearing.radial_clearance * 1e6
+    q = result.orbit_position
+    phi = np.linspace(0, 2 * np.pi, 361)
+    col = "#1f4e9c" if result.stable else "#c0392b"
+    ax_a.plot(c_um * np.cos(phi), c_um * np.sin(phi), color="0.55", ls="--", lw=0.9)
+    ax_a.plot(q[:, 0] * 1e6, q[:, 1] * 1e6, color=col, lw=1.4)
+    ax_a.plot(0, 0, "+", color="k", ms=9)
+    ax_a.set_aspect("equal")
+    lim = 1.08 * c_um
+    ax_a.set_xlim(-lim, lim)
+    ax_a.set_ylim(-lim, lim)
+    ax_a.set_xlabel("journal centre $y_J$ [µm]")
+    ax_a.set_ylabel("journal centre $z_J$ [µm]")
+    ax_a.set_title(f"(a) orbit in the clearance circle (c = {c_um:g} µm)", fontsize=9.5)
+    centre = q.mean(axis=0)
+    scale, unit = _length_scale(float(np.ptp(q, axis=0).max()))
+    ax_b.plot((q[:, 0] - centre[0]) * scale, (q[:, 1] - centre[1]) * scale, color=col, lw=1.4)
+    ax_b.set_aspect("equal", adjustable="datalim")
+    ax_b.set_xlabel(f"$y_J - {centre[0] * 1e6:.4g}$ µm [{unit}]")
+    ax_b.set_ylabel(f"$z_J - ({centre[1] * 1e6:.4g}$ µm) [{unit}]")
+    ax_b.set_title(f"(b) enlarged; max e/c = {result.max_eccentricity_ratio:.4f}",
+                   fontsize=9.5)
+    ax_c.plot(np.cos(phi), np.sin(phi), color="0.4", lw=1.0, label="unit circle")
+    mu = result.multipliers
+    ax_c.plot(mu.real, mu.imag, "o", color=col, ms=7, label="multipliers")
+    listing = "\n".join(f"μ{k + 1} = {z.real:+.4f} {z.imag:+.4f}j  (|μ| = {abs(z):.4f})"
+                        for k, z in enumerate(mu))
+    ax_c.text(0.02, 0.98, listing, transform=ax_c.transAxes, va="top", fontsize=7.5,
+              family="monospace", bbox={"fc": "white", "ec": "0.7", "alpha": 0.9})
+    r = max(1.15, 1.1 * float(np.abs(mu).max()))
+    ax_c.set_xlim(-r, r)
+    ax_c.set_ylim(-r, r)
+    ax_c.set_aspect("equal")
+    ax_c.axhline(0, color="0.8", lw=0.8)
+    ax_c.axvline(0, color="0.8", lw=0.8)
+    ax_c.set_xlabel("Re μ [1]")
+    ax_c.set_ylabel("Im μ [1]")
+    verdict = "stable" if result.stable else "unstable"
+    ax_c.set_title(f"(c) Floquet multipliers: {verdict}, max |μ| = "
+                   f"{result.max_multiplier_modulus:.4f}", fontsize=9.5)
+    ax_c.legend(fontsize=8, loc="lower left")
+    fig.suptitle(f"Periodic unbalance response, ω = {result.speed:g} rad/s, "
+                 f"{case.control.label}: {case.name}", fontsize=10)
     return fig

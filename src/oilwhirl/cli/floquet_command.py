@@ -12,6 +12,7 @@ from .common import (
     add_speed,
     case_from_args,
     emit_json,
+    plot_target,
 )
 
 
@@ -21,7 +22,7 @@ def register(sub: Any) -> None:
                        "multipliers (shooting)")
     add_speed(p)
     add_case_options(p)
-    add_output_options(p)
+    add_output_options(p, plot=True)
     p.set_defaults(handler=_cmd_floquet)
 
 
@@ -29,7 +30,12 @@ def _cmd_floquet(args: argparse.Namespace) -> int:
     from ..floquet import floquet  # noqa: PLC0415
 
     case = case_from_args(args)
+    target = plot_target(args.plot)
     result = floquet(case, args.speed)
+    if target is not None:
+        from ..plotting import plot_floquet, save_figure  # noqa: PLC0415
+
+        save_figure(plot_floquet(result), target)
     if args.json:
         emit_json(result.as_dict())
         return EXIT_OK
@@ -42,4 +48,6 @@ def _cmd_floquet(args: argparse.Namespace) -> int:
           f"on the orbit {result.max_eccentricity_ratio:.5f}")
     print(f"  shooting residual {result.shooting_residual:.1e} (scaled), multiplier check "
           f"{result.multiplier_check:.1e}, {result.newton_iterations} Newton iterations")
+    if target is not None:
+        print(f"  figure: {target}")
     return EXIT_OK
