@@ -427,13 +427,18 @@ def _variational_gap(y, p):
 
 
 @functools.cache
-def rotor_variational_system() -> System:
+def rotor_variational_system(with_jacobian: bool = True) -> System:
     """The rotor with its variational equations (25 states: x, Phi, dx/d omega0, the
-    integral of tr J) as a :class:`~oilwhirl.systems.System`."""
+    integral of tr J) as a :class:`~oilwhirl.systems.System`.
+
+    Its Jacobian, which only Rodas4 needs, takes most of the compiling (about 10 s on
+    first use): ``with_jacobian=False`` leaves it out, for DP5.
+    """
+    jacobian = (njit(JACOBIAN_SIGNATURE, cache=True, error_model="numpy")(
+        _variational_jacobian) if with_jacobian else None)
     return System(name="rotor-variational", size=N_VARIATIONAL,
                   rhs=njit(RHS_SIGNATURE, cache=True, error_model="numpy")(_variational_rhs),
-                  jacobian=njit(JACOBIAN_SIGNATURE, cache=True,
-                                error_model="numpy")(_variational_jacobian),
+                  jacobian=jacobian,
                   gap=njit(GAP_SIGNATURE, cache=True,
                            error_model="numpy")(_variational_gap),
                   second_order=False)

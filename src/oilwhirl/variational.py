@@ -120,7 +120,8 @@ def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: 
     stats = np.zeros(N_STATS, dtype=np.int64)
     compile_kernels()
     status, t, y, h, _i, _j = integrate_chunk(
-        rotor_variational_system(), method, p, 0.0, y0, float(t_end), h0=0.0,
+        rotor_variational_system(with_jacobian=method == "rodas4"), method, p, 0.0, y0,
+        float(t_end), h0=0.0,
         hmax=math.inf, rtol=rtol, atol=atol_vec, error_weights=weights, error_atol=eatol,
         t_out=np.zeros(0), y_out=np.zeros((0, N_VARIATIONAL)),
         yp_out=np.zeros((0, N_VARIATIONAL)), i_out=0, step_t=np.zeros(0),
