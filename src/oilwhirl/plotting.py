@@ -263,6 +263,32 @@ def _window_mask(sim: Simulation, a: float, b: float) -> np.ndarray:
     return (sim.t >= a) & ((sim.t < b) | ((b >= sim.t_end) & (sim.t == sim.t_end)))
 
 
+def _clearance_axes(ax: Any, c_um: float, *, label: str | None = None) -> None:
+    """The clearance circle (dashed), the shell centre (+), equal axes in µm."""
+    phi = np.linspace(0, 2 * np.pi, 361)
+    ax.plot(c_um * np.cos(phi), c_um * np.sin(phi), color="0.55", ls="--", lw=0.9,
+            label=label)
+    ax.plot(0, 0, "+", color="k", ms=10)
+    ax.set_aspect("equal")
+    lim = 1.08 * c_um
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_xlabel("journal centre $y_J$ [µm]")
+    ax.set_ylabel("journal centre $z_J$ [µm]")
+
+
+def _enlarged_orbit(ax: Any, q: np.ndarray, color: str, lw: float, title: str) -> None:
+    """An orbit about its mean position, in nm or µm as its size needs."""
+    centre = q.mean(axis=0)
+    scale, unit = _length_scale(float(np.ptp(q, axis=0).max()))
+    rel = (q - centre) * scale
+    ax.plot(rel[:, 0], rel[:, 1], color=color, lw=lw)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel(f"$y_J - {centre[0] * 1e6:.4g}$ µm [{unit}]")
+    ax.set_ylabel(f"$z_J - ({centre[1] * 1e6:.4g}$ µm) [{unit}]")
+    ax.set_title(title, fontsize=9.5)
+
+
 _ORBIT_STYLES = [("#c0392b", 2.0), ("#1f4e9c", 0.9), ("#27864a", 0.9), ("#8e44ad", 0.9)]
 
 
@@ -287,31 +313,15 @@ def plot_orbits(sim: Simulation, *, windows: Sequence[tuple[float, float]]) -> F
     axes = list(np.atleast_1d(fig.subplots(1, 1 + len(small))))
     ax = axes[0]
     c_um = c * 1e6
-    phi = np.linspace(0, 2 * np.pi, 361)
-    ax.plot(c_um * np.cos(phi), c_um * np.sin(phi), color="0.55", ls="--", lw=0.9,
-            label=f"clearance circle (c = {c_um:g} µm)")
+    _clearance_axes(ax, c_um, label=f"clearance circle (c = {c_um:g} µm)")
     for k, (q, col, lw, label) in enumerate(orbits):
         ax.plot(q[:, 0] * 1e6, q[:, 1] * 1e6, color=col, lw=lw, label=label, zorder=3 - k)
         if q.size and np.ptp(q, axis=0).max() < 0.02 * c:
             ax.plot(*(q.mean(axis=0) * 1e6), "o", color=col, ms=4, zorder=4)
-    ax.plot(0, 0, "+", color="k", ms=10)
-    ax.set_aspect("equal")
-    lim = 1.08 * c_um
-    ax.set_xlim(-lim, lim)
-    ax.set_ylim(-lim, lim)
-    ax.set_xlabel("journal centre $y_J$ [µm]")
-    ax.set_ylabel("journal centre $z_J$ [µm]")
     ax.set_title("(a) in the clearance circle (+: shell centre)", fontsize=9.5)
     for letter, axk, (q, col, lw, label) in zip("bcdefg", axes[1:], small, strict=False):
-        centre = q.mean(axis=0)
-        span = float(np.ptp(q, axis=0).max())
-        scale, unit = _length_scale(span)
-        rel = (q - centre) * scale
-        axk.plot(rel[:, 0], rel[:, 1], color=col, lw=max(lw, 1.2))
-        axk.set_aspect("equal", adjustable="datalim")
-        axk.set_xlabel(f"$y_J - {centre[0] * 1e6:.4g}$ µm [{unit}]")
-        axk.set_ylabel(f"$z_J - ({centre[1] * 1e6:.4g}$ µm) [{unit}]")
-        axk.set_title(f"({letter}) enlarged: {label.split(',')[0]}", fontsize=9.5)
+        _enlarged_orbit(axk, q, col, max(lw, 1.2),
+                        f"({letter}) enlarged: {label.split(',')[0]}")
     fig.legend(loc="outside lower center", ncols=min(3, len(orbits) + 1), fontsize=8,
                handles=ax.get_legend_handles_labels()[0])
     fig.suptitle(f"Orbits of the journal centre, {_speed_tag(sim)}", fontsize=10)
@@ -459,24 +469,11 @@ def plot_floquet(result: Any) -> Figure:
     q = result.orbit_position
     phi = np.linspace(0, 2 * np.pi, 361)
     col = "#1f4e9c" if result.stable else "#c0392b"
-    ax_a.plot(c_um * np.cos(phi), c_um * np.sin(phi), color="0.55", ls="--", lw=0.9)
+    _clearance_axes(ax_a, c_um)
     ax_a.plot(q[:, 0] * 1e6, q[:, 1] * 1e6, color=col, lw=1.4)
-    ax_a.plot(0, 0, "+", color="k", ms=9)
-    ax_a.set_aspect("equal")
-    lim = 1.08 * c_um
-    ax_a.set_xlim(-lim, lim)
-    ax_a.set_ylim(-lim, lim)
-    ax_a.set_xlabel("journal centre $y_J$ [µm]")
-    ax_a.set_ylabel("journal centre $z_J$ [µm]")
     ax_a.set_title(f"(a) orbit in the clearance circle (c = {c_um:g} µm)", fontsize=9.5)
-    centre = q.mean(axis=0)
-    scale, unit = _length_scale(float(np.ptp(q, axis=0).max()))
-    ax_b.plot((q[:, 0] - centre[0]) * scale, (q[:, 1] - centre[1]) * scale, color=col, lw=1.4)
-    ax_b.set_aspect("equal", adjustable="datalim")
-    ax_b.set_xlabel(f"$y_J - {centre[0] * 1e6:.4g}$ µm [{unit}]")
-    ax_b.set_ylabel(f"$z_J - ({centre[1] * 1e6:.4g}$ µm) [{unit}]")
-    ax_b.set_title(f"(b) enlarged; max e/c = {result.max_eccentricity_ratio:.4f}",
-                   fontsize=9.5)
+    _enlarged_orbit(ax_b, q, col, 1.4,
+                    f"(b) enlarged; max e/c = {result.max_eccentricity_ratio:.4f}")
     ax_c.plot(np.cos(phi), np.sin(phi), color="0.4", lw=1.0, label="unit circle")
     mu = result.multipliers
     ax_c.plot(mu.real, mu.imag, "o", color=col, ms=7, label="multipliers")
