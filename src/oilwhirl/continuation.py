@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from .arclength import correct, locate_zero, tangent
 from .dynamics import rotor_parameters, rotor_system
 from .errors import EquilibriumError, InputError, SimulationError
 from .linear import unbalance_response_state
@@ -164,29 +165,6 @@ class _Problem:
         return residual, jac, v
 
 
-def _tangent(jac: np.ndarray, previous: np.ndarray | None, direction: float) -> np.ndarray:
-    _u, _s, vt = np.linalg.svd(jac)
-    t = vt[-1]
-    if previous is not None:
-        return t if t @ previous >= 0 else -t
-    return t if t[4] * direction >= 0 else -t
-
-
-def _correct(problem: _Problem, predicted: np.ndarray, tangent: np.ndarray, tol: float,
-             max_iterations: int) -> tuple[np.ndarray, np.ndarray, Variational, int, float]:
-    u = predicted.copy()
-    for iteration in range(1, max_iterations + 1):
-        r, jac, v = problem.evaluate(u)
-        res = float(np.abs(r).max())
-        if res < tol:
-            return u, jac, v, iteration, res
-        system = np.vstack([jac, tangent])
-        rhs = -np.r_[r, tangent @ (u - predicted)]
-        u = u + np.linalg.solve(system, rhs)
-    raise EquilibriumError(f"the corrector did not converge in {max_iterations} iterations "
-                           f"(scaled residual {res:.3g})")
-
-
 def _sorted(mu: np.ndarray) -> np.ndarray:
     return mu[np.argsort(-np.abs(mu), kind="stable")]
 
@@ -250,8 +228,8 @@ def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
     # The first point: Newton at fixed speed (the tangent's speed row held).
     fixed = np.zeros(5)
     fixed[4] = 1.0
-    u, jac, v, _n, res = _correct(problem, u, fixed, tol, 30)
-    tangent = _tangent(jac, None, direction)
+    u, jac, v, _n, res = correct(problem.evaluate, u, fixed, tol, 30)
+    along = tangent(jac, None, direction)
     speeds, states, mus, residuals = [], [], [], []
     bifurcations: list[Bifurcation] = []
 
@@ -270,8 +248,8 @@ def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
     total = abs(speed_end - speed_start)
     while len(speeds) < max_points:
         try:
-            u_new, jac_new, v_new, iterations, res = _correct(problem, u + h * tangent,
-                                                              tangent, tol, 8)
+            u_new, jac_new, v_new, iterations, res = correct(problem.evaluate, u + h * along,
+                                                             along, tol, 8)
         except (EquilibriumError, SimulationError, np.linalg.LinAlgError) as exc:
             if h > 1e-5:
                 h *= 0.5
@@ -283,10 +261,10 @@ def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
         n_prev, n_new = _unstable_count(mu_prev), _unstable_count(mu_new)
         k = min(n_prev, n_new)
         while k < max(n_prev, n_new):  # each multiplier that crossed in this step
-            found = _locate(problem, u, tangent, h, mu_prev, mu_new, k, tol, speed_tol)
+            found = _locate(problem, u, along, h, mu_prev, mu_new, k, tol, speed_tol)
             bifurcations.append(found)
             k += 2 if found.kind == "neimark_sacker" else 1
-        tangent = _tangent(jac_new, tangent, direction)
+        along = tangent(jac_new, along, direction)
         u = u_new
         mu_prev = record(u, v_new, res)
         if progress is not None:
@@ -325,30 +303,19 @@ def _orbit_sizes(case: Case, speeds: list[float], states: list[np.ndarray], rtol
     return np.array(ecc), np.array(amp)
 
 
-def _locate(problem: _Problem, u: np.ndarray, tangent: np.ndarray, h: float,
+def _locate(problem: _Problem, u: np.ndarray, along: np.ndarray, h: float,
             mu_a: np.ndarray, mu_b: np.ndarray, k: int, tol: float, speed_tol: float
             ) -> Bifurcation:
-    """Regula falsi on |mu_k| - 1 along the arclength in (0, h), every trial point
-    corrected onto the branch. With the multipliers sorted by modulus and n of them
-    outside the unit circle on the stable side, the ones that cross are numbers k = n,
-    n + 1, ... (0-based): the k-th modulus is continuous along the branch, whatever the
-    others do."""
-    s0, g0 = 0.0, abs(mu_a[k]) - 1.0
-    s1, g1 = h, abs(mu_b[k]) - 1.0
-    u_best, mu_best = u + h * tangent, complex(mu_b[k])
-    for _ in range(40):
-        s = s1 - g1 * (s1 - s0) / (g1 - g0) if g1 != g0 else 0.5 * (s0 + s1)
-        if not min(s0, s1) < s < max(s0, s1):
-            s = 0.5 * (s0 + s1)
-        u_best, _jac, v_s, _it, _res = _correct(problem, u + s * tangent, tangent, tol, 12)
-        mu_best = complex(_sorted(np.linalg.eigvals(v_s.phi))[k])
-        g = abs(mu_best) - 1.0
-        if (g < 0) == (g0 < 0):
-            s0, g0 = s, g
-        else:
-            s1, g1 = s, g
-        if abs(s1 - s0) * problem.w_ref * abs(tangent[4]) < speed_tol or abs(g) < 1e-10:
-            break
+    """Where ``|mu_k| = 1`` between ``u`` and ``u + h along``. With the multipliers sorted
+    by modulus and n of them outside the unit circle on the stable side, the ones that
+    cross are numbers k = n, n + 1, ... (0-based): the k-th modulus is continuous along
+    the branch, whatever the others do."""
+    def g(_u: np.ndarray, _jac: np.ndarray, v: Variational) -> float:
+        return float(abs(_sorted(np.linalg.eigvals(v.phi))[k]) - 1.0)
+
+    u_best, _jac, v = locate_zero(problem.evaluate, u, along, h, g, abs(mu_a[k]) - 1.0,
+                                  abs(mu_b[k]) - 1.0, tol, speed_tol / problem.w_ref)
+    mu_best = complex(_sorted(np.linalg.eigvals(v.phi))[k])
     x, w = problem.state(u_best)
     return Bifurcation(kind=_kind(mu_best), speed=w, multiplier=mu_best, initial_state=x,
                        gains_stability=_unstable_count(mu_b) < _unstable_count(mu_a))

@@ -25,13 +25,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import EquilibriumError, InputError, SimulationError
+from .errors import EquilibriumError, InputError
 from .linear import unbalance_response_state
 from .model import Case, Controller
 from .options import DEFAULT_ATOL, DEFAULT_RTOL
 from .results import ComparableResult
 from .transient import simulate
-from .variational import Variational, integrate_variational
+from .variational import Variational, monodromy
 
 __all__ = ["FloquetResult", "floquet"]
 
@@ -99,25 +99,6 @@ class FloquetResult(ComparableResult):
         }
 
 
-_DP5_STEPS_PER_PERIOD = 20_000
-"""Above this many dp5 steps in one period the orbit is stiff: "auto" takes rodas4."""
-
-
-def _monodromy(case: Case, speed: float, x0: np.ndarray, period: float, method: str,
-               rtol: float, atol: float) -> Variational:
-    if method != "auto":
-        return integrate_variational(case, speed, x0, period, method=method, rtol=rtol,
-                                     atol=atol)
-    try:
-        return integrate_variational(case, speed, x0, period, method="dp5", rtol=rtol,
-                                     atol=atol, max_steps=_DP5_STEPS_PER_PERIOD)
-    except SimulationError as exc:
-        if "step limit" not in str(exc):
-            raise
-        return integrate_variational(case, speed, x0, period, method="rodas4", rtol=rtol,
-                                     atol=atol)
-
-
 def floquet(case: Case, speed: float, *, control: Controller | None = None,
             initial: np.ndarray | None = None, method: str = "auto",
             rtol: float = DEFAULT_RTOL * 1e-2, atol: float = DEFAULT_ATOL * 1e-2,
@@ -160,7 +141,7 @@ def floquet(case: Case, speed: float, *, control: Controller | None = None,
     iteration = 0
     while iteration < max_iterations:
         iteration += 1
-        v = _monodromy(case, speed, x0, period, method, rtol, atol)
+        v = monodromy(case, speed, x0, period, method, rtol, atol)
         r = v.state - x0
         residual = float(np.abs(r / scale).max())
         if residual < tol:

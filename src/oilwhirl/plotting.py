@@ -27,7 +27,6 @@ from .transient import Simulation
 
 __all__ = [
     "figure_title",
-    "plot_branch",
     "plot_eigenvalues",
     "plot_equilibrium_locus",
     "plot_floquet",
@@ -496,50 +495,4 @@ def plot_floquet(result: Any) -> Figure:
     ax_c.legend(fontsize=8, loc="lower left")
     fig.suptitle(f"Periodic unbalance response, ω = {result.speed:g} rad/s, "
                  f"{case.control.label}: {case.title}", fontsize=10)
-    return fig
-
-
-@_styled
-def plot_branch(branch: Any, threshold: float | None = None) -> Figure:
-    """A branch of periodic responses: (a) the orbit's amplitude against speed, stable
-    solid and unstable dashed, with the bifurcations and the equilibrium's linear
-    threshold marked; (b) the moduli of the Floquet multipliers against 1."""
-    fig = _figure(7.5, 6.8)
-    ax_a, ax_m = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
-    c = branch.case.bearing.radial_clearance
-    amp = branch.amplitudes / c
-    for k in range(branch.speeds.size - 1):
-        style = "-" if branch.stable[k] and branch.stable[k + 1] else "--"
-        ax_a.plot(branch.speeds[k:k + 2], amp[k:k + 2], style, color=_COLORS[0], lw=1.6)
-    ax_a.plot([], [], "-", color=_COLORS[0], label="stable periodic response")
-    ax_a.plot([], [], "--", color=_COLORS[0], label="unstable")
-    names = {"period_doubling": "period doubling", "fold": "fold",
-             "neimark_sacker": "Neimark–Sacker"}
-    for i, b in enumerate(branch.bifurcations):
-        y = float(np.interp(b.speed, branch.speeds, amp)) if np.all(
-            np.diff(branch.speeds) > 0) else float(amp[np.argmin(abs(branch.speeds - b.speed))])
-        for ax, value in ((ax_a, y), (ax_m, abs(b.multiplier))):
-            ax.plot([b.speed], [value], "s", ms=7, mfc="none", mec="k", mew=1.4)
-        ax_a.annotate(f"{names[b.kind]}\n{b.speed:.2f} rad/s", (b.speed, y),
-                      xytext=(10, -34) if i % 2 == 0 else (10, 16), textcoords="offset points",
-                      fontsize=8, arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6})
-    if threshold is not None:
-        for ax in (ax_a, ax_m):
-            ax.axvline(threshold, color=_COLORS[1], lw=1.0, ls=":")
-        ax_a.plot([], [], ":", color=_COLORS[1],
-                  label=f"linear threshold of the equilibrium, {threshold:.0f} rad/s")
-    ax_a.set_ylabel("orbit half peak-to-peak / c [-]")
-    ax_a.legend(fontsize=8, loc="upper left")
-    ax_a.set_title("(a) amplitude of the periodic unbalance response", fontsize=10)
-    mods = np.abs(branch.multipliers)
-    for k in range(min(2, mods.shape[1])):
-        ax_m.plot(branch.speeds, mods[:, k], "-o", ms=2.5, lw=1.2, color=_COLORS[k + 2],
-                  label=f"|multiplier {k + 1}|")
-    ax_m.axhline(1.0, color="0.3", lw=0.9, ls="--", label="|μ| = 1")
-    ax_m.set_xlabel("rotor speed [rad/s]")
-    ax_m.set_ylabel("|Floquet multiplier| [-]")
-    ax_m.set_title("(b) its largest Floquet multipliers", fontsize=10)
-    ax_m.legend(fontsize=8, loc="upper left")
-    fig.suptitle(f"Periodic unbalance response continued in speed: "
-                 f"{branch.case.control.label}, {branch.case.title}", fontsize=11)
     return fig

@@ -50,7 +50,7 @@ from .model import Case, Controller
 from .options import DEFAULT_ATOL, DEFAULT_RTOL, check_tolerance
 from .results import ComparableResult
 
-__all__ = ["Variational", "integrate_variational"]
+__all__ = ["Variational", "integrate_variational", "monodromy"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -140,3 +140,24 @@ def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: 
         trace_integral=tau,
         liouville_error=abs(det - math.exp(tau)) / (math.exp(tau) + resolvable),
         steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]), method=method)
+
+
+_DP5_STEPS_PER_PERIOD = 20_000
+"""Above this many dp5 steps in one period the orbit is stiff: "auto" takes rodas4."""
+
+
+def monodromy(case: Case, speed: float, x0: np.ndarray, period: float, method: str,
+              rtol: float, atol: float) -> Variational:
+    """The variational equations over one period; "auto" tries dp5 and falls back on
+    rodas4 when dp5 runs out of steps on a stiff orbit."""
+    if method != "auto":
+        return integrate_variational(case, speed, x0, period, method=method, rtol=rtol,
+                                     atol=atol)
+    try:
+        return integrate_variational(case, speed, x0, period, method="dp5", rtol=rtol,
+                                     atol=atol, max_steps=_DP5_STEPS_PER_PERIOD)
+    except SimulationError as exc:
+        if "step limit" not in str(exc):
+            raise
+        return integrate_variational(case, speed, x0, period, method="rodas4", rtol=rtol,
+                                     atol=atol)

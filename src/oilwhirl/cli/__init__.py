@@ -18,6 +18,7 @@ from ..errors import ContactError, EquilibriumError, InputError, OilwhirlError
 from . import (
     continue_command,
     floquet_command,
+    hopf_command,
     paper_command,
     runup_command,
     simulate,
@@ -38,7 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                 parser_class=Parser)
     for module in (statics, sweeps, paper_command, simulate, runup_command, floquet_command,
-                   continue_command):
+                   continue_command, hopf_command):
         module.register(sub)
     return parser
 

@@ -270,8 +270,9 @@ class Progress:
         bar = "#" * int(30 * frac)
         eta = (now - self.start) * (1.0 - frac) / frac if frac > 0 else math.inf
         eta_text = f"{eta:6.0f} s left" if math.isfinite(eta) else ""
+        digits = ".0f" if total >= 100 else ".3f"
         count = (f"t = {done:7.3f} / {total:g} s" if self.unit == "s"
-                 else f"{done:.0f} / {total:.0f} {self.unit}")
+                 else f"{done:{digits}} / {total:{digits}} {self.unit}")
         sys.stderr.write(f"\r  {self.what} [{bar:<30}] {100 * frac:5.1f}%  {count}  "
                          f"{eta_text}")
         sys.stderr.flush()

@@ -1,5 +1,6 @@
-"""``oilwhirl continue``: the periodic unbalance response followed in speed, with the
-speeds where it loses or regains stability."""
+"""``oilwhirl continue``: a branch of periodic orbits followed in speed: the unbalance
+response (``--orbit forced``) with the speeds where it loses or regains stability, or the
+balanced rotor's whirl limit cycle from its Hopf point (``--orbit whirl``) with its folds."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from .common import (
     add_case_options,
     add_output_options,
     case_from_args,
+    contact_ratio,
     emit_json,
     plot_target,
     positive,
@@ -24,14 +26,21 @@ SPEED_TOLERANCE = positive("angular_speed", "speed tolerance")
 
 def register(sub: Any) -> None:
     """Add ``continue`` to the ``oilwhirl`` parser."""
-    p = sub.add_parser("continue", help="follow the periodic unbalance response in speed "
-                       "(pseudo-arclength) and locate period doubling, fold and "
-                       "Neimark-Sacker points")
+    p = sub.add_parser("continue", help="follow the periodic unbalance response (or the "
+                       "whirl limit cycle) in speed by pseudo-arclength and locate period "
+                       "doubling, fold, Neimark-Sacker and Hopf points")
     p.add_argument("--speed-min", type=SPEED, required=True, metavar="A",
                    help="where the branch starts (rad/s, or with a unit)")
     p.add_argument("--speed-max", type=SPEED, required=True, metavar="B",
                    help="where it ends")
-    p.add_argument("--down", action="store_true", help="start at B and go down to A")
+    p.add_argument("--orbit", choices=("forced", "whirl"), default="forced",
+                   help="forced: the periodic unbalance response, from A to B (default); "
+                   "whirl: the balanced rotor's limit cycle, from its Hopf point (which must "
+                   "lie in A-B) until it leaves A-B or nears the shell")
+    p.add_argument("--down", action="store_true", help="start at B and go down to A "
+                   "(forced orbit)")
+    p.add_argument("--max-eccentricity", type=contact_ratio, default=0.98, metavar="E",
+                   help="whirl orbit: stop when the film's e/c exceeds this (default 0.98)")
     p.add_argument("--speed-tol", type=SPEED_TOLERANCE, default=1e-3, metavar="DW",
                    help="rad/s to which bifurcations are located (default 0.001)")
     add_case_options(p)
@@ -48,6 +57,11 @@ def _cmd_continue(args: argparse.Namespace) -> int:
         raise InputError(f"--speed-max ({args.speed_max:g} rad/s) must be above --speed-min "
                          f"({args.speed_min:g} rad/s); --down goes from the maximum down")
     target = plot_target(args.plot)
+    if args.orbit == "whirl":
+        if args.down:
+            raise InputError("--down applies to --orbit forced; the whirl branch starts at "
+                             "its Hopf point and goes where the cycle goes")
+        return _continue_whirl(args, case, target)
     start, end = ((args.speed_max, args.speed_min) if args.down
                   else (args.speed_min, args.speed_max))
     progress = Progress(sys.stderr.isatty() and not args.json, what="continuing",
@@ -60,7 +74,8 @@ def _cmd_continue(args: argparse.Namespace) -> int:
     if target is not None:
         import numpy as np  # noqa: PLC0415
 
-        from ..plotting import plot_branch, save_figure  # noqa: PLC0415
+        from ..plotting import save_figure  # noqa: PLC0415
+        from ..plotting_bifurcations import plot_branch  # noqa: PLC0415
         from ..stability import stability_vs_speed  # noqa: PLC0415
 
         lo, hi = min(start, end), max(start, end)
@@ -83,6 +98,53 @@ def _cmd_continue(args: argparse.Namespace) -> int:
         if not branch.bifurcations:
             stable = "stable" if branch.stable.all() else "unstable"
             print(f"  no bifurcation: the response is {stable} all along")
+        if target is not None:
+            print(f"  figure: {target}")
+    return run_exit_status("continue", branch.status, branch.message, report["figures"])
+
+
+def _continue_whirl(args: argparse.Namespace, case: Any, target: Any) -> int:
+    from ..hopf import hopf_point  # noqa: PLC0415
+    from ..whirl import continue_whirl  # noqa: PLC0415
+
+    hp = hopf_point(case, speed_min=args.speed_min, speed_max=args.speed_max)
+    progress = Progress(sys.stderr.isatty() and not args.json, what="following the cycle",
+                        unit="e/c")
+    try:
+        branch = continue_whirl(case, hopf=hp, speed_min=args.speed_min,
+                                speed_max=args.speed_max, speed_tol=args.speed_tol,
+                                max_eccentricity_ratio=args.max_eccentricity,
+                                progress=progress)
+    finally:
+        progress.close()
+    if target is not None:
+        from ..plotting import save_figure  # noqa: PLC0415
+        from ..plotting_bifurcations import plot_whirl_branch  # noqa: PLC0415
+
+        save_figure(plot_whirl_branch(branch), target)
+    report = branch.as_dict()
+    report["figures"] = [str(target)] if target is not None else []
+    if args.json:
+        emit_json(report)
+    else:
+        c = case.bearing.radial_clearance
+        print(f"{case.title}, {case.control.label}, without unbalance: whirl limit cycle "
+              f"from the {hp.hopf_type} Hopf point at {hp.hopf_speed:.4f} rad/s (first "
+              f"Lyapunov coefficient {hp.first_lyapunov_coefficient:+.4g}), "
+              f"{branch.speeds.size} points: {branch.status} ({branch.message})")
+        for b in branch.bifurcations[1:]:
+            turn = {"minimum": ": no cycle of the branch below this speed",
+                    "maximum": ": the cycle ends above this speed"}.get(b.speed_turn or "", "")
+            print(f"  {b.kind.replace('_', ' ')} of the cycle at {b.speed:.4f} rad/s, "
+                  f"amplitude {b.amplitude / c:.4f} c{turn}")
+        if branch.fold_speed is None:
+            print("  no fold of cycles on the branch")
+        stable = branch.stable[1:]
+        state = ("stable" if stable.all() else "unstable" if not stable.any()
+                 else "stable in parts")
+        print(f"  the cycle is {state}; at the last point {branch.speeds[-1]:.4g} rad/s, "
+              f"e/c {branch.max_eccentricity_ratios[-1]:.4f}, amplitude "
+              f"{branch.amplitudes[-1] / c:.4f} c")
         if target is not None:
             print(f"  figure: {target}")
     return run_exit_status("continue", branch.status, branch.message, report["figures"])

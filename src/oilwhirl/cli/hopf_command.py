@@ -1,0 +1,48 @@
+"""``oilwhirl hopf``: where the balanced rotor's equilibrium loses stability, and whether
+the whirl born there is subcritical or supercritical."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from .common import EXIT_OK, SPEED, add_case_options, add_output_options, case_from_args, emit_json
+
+
+def register(sub: Any) -> None:
+    """Add the subcommand to the ``oilwhirl`` parser."""
+    p = sub.add_parser("hopf", help="Hopf point of the balanced rotor: speed, whirl ratio and "
+                       "first Lyapunov coefficient (subcritical or supercritical)")
+    p.add_argument("--speed-min", type=SPEED, default=10.0, metavar="A",
+                   help="lowest speed searched (default 10 rad/s)")
+    p.add_argument("--speed-max", type=SPEED, default=1e5, metavar="B",
+                   help="highest speed searched (default 1e5 rad/s)")
+    add_case_options(p)
+    add_output_options(p)
+    p.set_defaults(handler=_cmd_hopf)
+
+
+def _cmd_hopf(args: argparse.Namespace) -> int:
+    from ..errors import InputError  # noqa: PLC0415
+    from ..hopf import hopf_point  # noqa: PLC0415
+
+    case = case_from_args(args)
+    if not args.speed_max > args.speed_min:
+        raise InputError(f"--speed-max ({args.speed_max:g} rad/s) must be above --speed-min "
+                         f"({args.speed_min:g} rad/s)")
+    hp = hopf_point(case, speed_min=args.speed_min, speed_max=args.speed_max)
+    if args.json:
+        emit_json(hp.as_dict())
+        return EXIT_OK
+    print(f"{case.title}, {case.control.label}, without unbalance: Hopf point at "
+          f"{hp.hopf_speed:.6f} rad/s")
+    print(f"  whirl frequency {hp.whirl_frequency:.4f} rad/s, whirl ratio {hp.whirl_ratio:.5f}")
+    print(f"  first Lyapunov coefficient {hp.first_lyapunov_coefficient:+.6g} "
+          f"(+- {hp.lyapunov_accuracy:.1g}): {hp.hopf_type}")
+    if hp.hopf_type == "subcritical":
+        print("  an unstable whirl cycle exists below this speed: a large enough "
+              "disturbance starts whirl there (oilwhirl continue --orbit whirl)")
+    else:
+        print("  a small stable whirl grows from this speed on (oilwhirl continue "
+              "--orbit whirl follows it)")
+    return EXIT_OK

@@ -1,0 +1,127 @@
+"""Bifurcation diagrams: branches of periodic orbits against speed and stability
+boundaries in parameter planes (:mod:`oilwhirl.continuation`, :mod:`oilwhirl.whirl`,
+:mod:`oilwhirl.boundary`); drawing only."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .plotting import _COLORS, _figure, _styled
+
+__all__ = ["plot_branch", "plot_whirl_branch"]
+
+_NAMES = {"period_doubling": "period doubling", "fold": "fold",
+          "neimark_sacker": "Neimark–Sacker", "hopf": "Hopf"}
+
+
+def _stability_line(ax: Any, x: np.ndarray, y: np.ndarray, stable: np.ndarray, color: str,
+                    label: str) -> None:
+    """One line per run of points of equal stability: solid stable, dashed unstable (a run
+    is drawn to the first point of the next so that the line is unbroken)."""
+    seen: set[bool] = set()
+    start = 0
+    for end in range(1, x.size + 1):
+        if end < x.size and stable[end] == stable[start]:
+            continue
+        kind = bool(stable[start])
+        stop = min(end + 1, x.size)
+        ax.plot(x[start:stop], y[start:stop], "-" if kind else "--", color=color, lw=1.6,
+                label=None if kind in seen else f"{'stable' if kind else 'unstable'} {label}")
+        seen.add(kind)
+        start = end
+
+
+def _nearest(x: np.ndarray, y: np.ndarray, at: float) -> float:
+    if np.all(np.diff(x) > 0):
+        return float(np.interp(at, x, y))
+    return float(y[np.argmin(abs(x - at))])
+
+
+@_styled
+def plot_branch(branch: Any, threshold: float | None = None) -> Figure:
+    """A branch of periodic responses: (a) the orbit's amplitude against speed, stable
+    solid and unstable dashed, with the bifurcations and the equilibrium's linear
+    threshold marked; (b) the moduli of the Floquet multipliers against 1."""
+    fig = _figure(7.5, 6.8)
+    ax_a, ax_m = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
+    c = branch.case.bearing.radial_clearance
+    amp = branch.amplitudes / c
+    _stability_line(ax_a, branch.speeds, amp, branch.stable, _COLORS[0], "periodic response")
+    for i, b in enumerate(branch.bifurcations):
+        y = _nearest(branch.speeds, amp, b.speed)
+        for ax, value in ((ax_a, y), (ax_m, abs(b.multiplier))):
+            ax.plot([b.speed], [value], "s", ms=7, mfc="none", mec="k", mew=1.4)
+        ax_a.annotate(f"{_NAMES[b.kind]}\n{b.speed:.2f} rad/s", (b.speed, y),
+                      xytext=(10, -34) if i % 2 == 0 else (10, 16), textcoords="offset points",
+                      fontsize=8, arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6})
+    if threshold is not None:
+        for ax in (ax_a, ax_m):
+            ax.axvline(threshold, color=_COLORS[1], lw=1.0, ls=":")
+        ax_a.plot([], [], ":", color=_COLORS[1],
+                  label=f"linear threshold of the equilibrium, {threshold:.0f} rad/s")
+    ax_a.set_ylabel("orbit half peak-to-peak / c [-]")
+    ax_a.legend(fontsize=8, loc="upper left")
+    ax_a.set_title("(a) amplitude of the periodic unbalance response", fontsize=10)
+    mods = np.abs(branch.multipliers)
+    for k in range(min(2, mods.shape[1])):
+        ax_m.plot(branch.speeds, mods[:, k], "-o", ms=2.5, lw=1.2, color=_COLORS[k + 2],
+                  label=f"|multiplier {k + 1}|")
+    ax_m.axhline(1.0, color="0.3", lw=0.9, ls="--", label="|μ| = 1")
+    ax_m.set_xlabel("rotor speed [rad/s]")
+    ax_m.set_ylabel("|Floquet multiplier| [-]")
+    ax_m.set_title("(b) its largest Floquet multipliers", fontsize=10)
+    ax_m.legend(fontsize=8, loc="upper left")
+    fig.suptitle(f"Periodic unbalance response continued in speed: "
+                 f"{branch.case.control.label}, {branch.case.title}", fontsize=11)
+    return fig
+
+
+@_styled
+def plot_whirl_branch(branch: Any) -> Figure:
+    """The balanced rotor's whirl limit cycles: (a) amplitude against speed, stable solid
+    and unstable dashed, the Hopf point and folds marked, and the basin radius of the
+    equilibrium where the cycle is unstable; (b) the largest non-trivial multiplier."""
+    fig = _figure(7.5, 6.8)
+    ax_a, ax_m = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
+    hp = branch.hopf
+    c = hp.case.bearing.radial_clearance
+    amp = branch.amplitudes / c
+    # The Hopf point is neutral: draw it in the style of the cycles next to it.
+    stable = np.r_[branch.stable[1:2], branch.stable[1:]]
+    _stability_line(ax_a, branch.speeds, amp, stable, _COLORS[0], "whirl cycle")
+    unstable = ~branch.stable
+    if unstable[1:].any():
+        basin = np.where(unstable, branch.basin_radius / c, np.nan)
+        ax_a.plot(branch.speeds, basin, ":", color=_COLORS[2], lw=1.4,
+                  label="basin radius of the equilibrium (unstable cycle)")
+    ax_a.axvline(hp.hopf_speed, color=_COLORS[1], lw=1.0, ls=":",
+                 label=f"linear threshold, {hp.hopf_speed:.1f} rad/s")
+    for i, b in enumerate(branch.bifurcations):
+        y = b.amplitude / c
+        ax_a.plot([b.speed], [y], "s", ms=7, mfc="none", mec="k", mew=1.4)
+        text = f"{_NAMES[b.kind]}\n{b.speed:.2f} rad/s"
+        if b.kind == "hopf":
+            text = f"{hp.hopf_type} Hopf\n{b.speed:.2f} rad/s"
+        ax_a.annotate(text, (b.speed, y), xytext=(-70, 20) if i % 2 == 0 else (10, 16),
+                      textcoords="offset points", fontsize=8,
+                      arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6})
+    ax_a.set_ylabel("cycle half peak-to-peak / c [-]")
+    ax_a.set_ylim(bottom=0)
+    ax_a.legend(fontsize=8, loc="upper right")
+    ax_a.set_title(f"(a) whirl limit cycle of the balanced rotor "
+                   f"(l1 = {hp.first_lyapunov_coefficient:.3g})", fontsize=10)
+    mods = np.abs(branch.multipliers)[:, 0]
+    ax_m.plot(branch.speeds[1:], mods[1:], "-o", ms=2.5, lw=1.2, color=_COLORS[3],
+                  label="largest non-trivial |multiplier|")
+    ax_m.axhline(1.0, color="0.3", lw=0.9, ls="--", label="|μ| = 1")
+    ax_m.axvline(hp.hopf_speed, color=_COLORS[1], lw=1.0, ls=":")
+    ax_m.set_xlabel("rotor speed [rad/s]")
+    ax_m.set_ylabel("|Floquet multiplier| [-]")
+    ax_m.set_title("(b) stability of the cycle", fontsize=10)
+    ax_m.legend(fontsize=8, loc="upper right")
+    fig.suptitle(f"Whirl limit cycle from the Hopf point: {hp.case.control.label}, "
+                 f"{hp.case.title}", fontsize=11)
+    return fig
