@@ -1,10 +1,12 @@
-"""Continuation of the periodic unbalance response in speed (issue 10, item 2, first
-part): the branch against single shooting at fixed speeds, and its period doublings
-against Brent's method on the multipliers of independent fixed-speed shootings."""
+"""Continuation of the periodic unbalance response in speed (issue 10, item 2): the
+branch against single shooting at fixed speeds, its period doublings against Brent's
+method on the multipliers of independent fixed-speed shootings, and the period-2 branch
+switched onto at a period doubling against direct integration."""
 
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 
@@ -13,8 +15,9 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.optimize import brentq
 
-from oilwhirl import Controller, InputError, paper_case
-from oilwhirl.continuation import continue_periodic
+from oilwhirl import Controller, InputError, paper_case, simulate
+from oilwhirl.continuation import continue_periodic, switch_at_period_doubling
+from oilwhirl.errors import EquilibriumError
 from oilwhirl.floquet import floquet
 
 CASE = paper_case()
@@ -84,7 +87,7 @@ def test_bad_input() -> None:
 def test_command_json_and_bad_range(tmp_path) -> None:  # type: ignore[no-untyped-def]
     run = [sys.executable, "-m", "oilwhirl", "continue"]
     out = subprocess.run([*run, "--speed-min", "600", "--speed-max", "800", "--json",
-                          "--plot", str(tmp_path / "b.png")],
+                          "--switch", "--plot", str(tmp_path / "b.png")],
                          capture_output=True, text=True, check=False, timeout=300)
     assert out.returncode == 0, out.stderr
     report = json.loads(out.stdout)
@@ -95,6 +98,10 @@ def test_command_json_and_bad_range(tmp_path) -> None:  # type: ignore[no-untype
     for key in ("max_multiplier_modulus", "stable", "max_eccentricity_ratio", "multipliers"):
         assert len(report[key]) == n, key
     assert 0.05 < min(report["max_eccentricity_ratio"]) < 0.2  # the forced orbit, e/c ~ 0.1
+    doubled = report["period_doubled_branches"]
+    assert [d["period_multiple"] for d in doubled] == [2, 2]
+    assert doubled[0]["speeds"][0] == report["bifurcations"][0]["speed"]
+    assert not any(doubled[0]["stable"][1:])
     assert (tmp_path / "b.png").stat().st_size > 10_000
     bad = subprocess.run([*run, "--speed-min", "800", "--speed-max", "600"],
                          capture_output=True, text=True, check=False, timeout=300)
@@ -115,3 +122,55 @@ def test_bifurcation_speeds_do_not_move_with_the_tolerances() -> None:
     for a, b in zip(default.bifurcations, tight.bifurcations, strict=True):
         assert a.kind == b.kind
         assert a.speed == pytest.approx(b.speed, abs=1e-6)
+
+
+def test_period_two_branch_is_subcritical_and_bounds_the_basin() -> None:
+    """Switching at the uncontrolled period doubling (687.30 rad/s) gives a true period-2
+    orbit (x(2T) = x(0) to the shooting tolerance, x(T) far from x(0)) that exists below
+    the doubling and is unstable: a subcritical period doubling. Direct integration
+    (simulate, not the shooting) agrees: at 646.6 rad/s, started half-way between the
+    stable period-1 orbit and the period-2 one the journal returns to the period-1 orbit;
+    started 1.5 times as far it leaves for a whip near the shell; and just above the
+    doubling (700 rad/s) a small disturbance of the period-1 orbit also ends in whip, not
+    in a small half-frequency orbit."""
+    case = CASE
+    c = case.bearing.radial_clearance
+    branch = continue_periodic(case, 500.0, 720.0)
+    pd = branch.bifurcations[0]
+    two = switch_at_period_doubling(branch, pd, speed_min=600.0)
+    assert two.period_multiple == 2
+    assert two.speeds[0] == pd.speed
+    assert np.all(two.speeds[1:] < pd.speed)
+    assert not two.stable[1:].any()
+    assert two.residuals.max() < 1e-9
+    k = int(np.argmin(abs(two.speeds - 650.0)))
+    w, x2 = float(two.speeds[k]), two.states[k]
+    period = 2 * math.pi / w
+    half = simulate(case, w, t_end=period, initial=x2, rtol=1e-10, atol=1e-12)
+    assert np.abs(half.journal_position[-1] - x2[:2]).max() > 0.05 * c
+    x1 = floquet(case, w).initial_state
+    ends = {}
+    for factor in (0.5, 1.5):
+        sim = simulate(case, w, t_end=200 * period, initial=x1 + factor * (x2 - x1),
+                       samples_per_period=32)
+        tail = sim.journal_position[sim.t > sim.t[-1] - 4 * period]
+        ends[factor] = 0.5 * float(np.ptp(tail, axis=0).max()) / c
+    period_one = 0.5 * float(np.ptp(floquet(case, w).orbit_position, axis=0).max()) / c
+    assert ends[0.5] == pytest.approx(period_one, rel=0.02)
+    assert ends[1.5] > 0.8
+    w = 700.0
+    period = 2 * math.pi / w
+    sim = simulate(case, w, t_end=800 * period, initial=floquet(case, w).initial_state
+                   + np.array([1e-7, 0.0, 0.0, 0.0]), samples_per_period=32)
+    tail = sim.journal_position[sim.t > sim.t[-1] - 4 * period]
+    assert 0.5 * float(np.ptp(tail, axis=0).max()) / c > 0.8
+
+
+def test_switching_refuses_a_degenerate_doubling() -> None:
+    """Under the paper's PD law two multipliers cross -1 at the same speed (771.13
+    rad/s): the switch says so instead of returning an arbitrary orbit of the family."""
+    branch = continue_periodic(CASE, 740.0, 800.0, control=PD)
+    with pytest.raises(EquilibriumError, match="multipliers cross -1 together"):
+        switch_at_period_doubling(branch, branch.bifurcations[0])
+    with pytest.raises(InputError, match="must contain"):
+        switch_at_period_doubling(branch, branch.bifurcations[0], speed_min=780.0)

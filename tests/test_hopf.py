@@ -3,7 +3,10 @@ cycle born there (oilwhirl.hopf, oilwhirl.whirl)."""
 
 from __future__ import annotations
 
+import json
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -171,3 +174,41 @@ def test_subcritical_cycle_bounds_the_basin_below_the_threshold() -> None:
     start = float(np.hypot(*(x_cycle[:2] - x_eq[:2])) / c)
     assert outcome[0.5] < 0.2 * start
     assert outcome[1.5] > 3.0 * start
+
+
+def test_commands_hopf_and_whirl_branch(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Real processes: ``oilwhirl hopf --json`` and ``oilwhirl continue --orbit whirl``
+    carry the issue's keys; a range without a Hopf point is a failed computation, not a
+    usage error: one line saying so, exit 3."""
+    run = [sys.executable, "-m", "oilwhirl"]
+    out = subprocess.run([*run, "hopf", "--json"], capture_output=True, text=True,
+                         check=False, timeout=300)
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout)
+    assert report["hopf_type"] == "subcritical"
+    assert report["hopf_speed"] == pytest.approx(1359.3467, abs=1e-3)
+    assert report["whirl_ratio"] == pytest.approx(0.50025, abs=1e-5)
+    assert report["first_lyapunov_coefficient"] > 0
+    heavy = tmp_path / "heavy.toml"
+    heavy.write_text('name = "heavy"\n[rotor]\nmass = "30 kg"\n')
+    out = subprocess.run([*run, "continue", "--orbit", "whirl", "--case", str(heavy),
+                          "--speed-min", "1000", "--speed-max", "2000",
+                          "--max-eccentricity", "0.7", "--json", "--plot",
+                          str(tmp_path / "w.png")],
+                         capture_output=True, text=True, check=False, timeout=300)
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout)
+    assert report["hopf_type"] == "supercritical"
+    assert report["fold_speed"] == pytest.approx(1333.855, abs=0.01)
+    assert [b["type"] for b in report["bifurcations"]] == ["hopf", "fold"]
+    assert report["bifurcations"][1]["speed_turn"] == "maximum"
+    for key in ("speeds", "max_multiplier_modulus", "stable", "max_eccentricity_ratio",
+                "basin_radius", "whirl_ratios"):
+        assert len(report[key]) == len(report["speeds"]), key
+    assert (tmp_path / "w.png").stat().st_size > 10_000
+    bad = subprocess.run([*run, "continue", "--orbit", "whirl", "--speed-min", "100",
+                          "--speed-max", "1000"], capture_output=True, text=True,
+                         check=False, timeout=300)
+    assert bad.returncode == 3, bad.stderr
+    assert bad.stderr.count("\n") == 1
+    assert "stays stable up to 1000" in bad.stderr

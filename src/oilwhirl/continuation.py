@@ -42,7 +42,7 @@ from .results import ComparableResult
 from .transient import simulate
 from .variational import Variational, integrate_variational
 
-__all__ = ["Bifurcation", "Branch", "continue_periodic"]
+__all__ = ["Bifurcation", "Branch", "continue_periodic", "switch_at_period_doubling"]
 
 _KINDS = {"period_doubling": "a multiplier through -1",
           "fold": "a multiplier through +1",
@@ -102,6 +102,10 @@ class Branch(ComparableResult):
     bifurcations : tuple of Bifurcation
     status : {"ok", "contact", "no_convergence"}
     message : str
+    period_multiple : int
+        The orbit repeats after this many forcing periods (2 on a branch switched onto at
+        a period doubling: the half-frequency response); its multipliers are those of
+        that many periods.
     """
 
     case: Case
@@ -115,11 +119,12 @@ class Branch(ComparableResult):
     bifurcations: tuple[Bifurcation, ...]
     status: str
     message: str
+    period_multiple: int = 1
 
     def as_dict(self) -> dict[str, Any]:
         """What ``oilwhirl continue --json`` prints (SI units)."""
         return {
-            "control": self.case.control.as_dict(),
+            "control": self.case.control.as_dict(), "period_multiple": self.period_multiple,
             "status": self.status, "complete": self.status == "ok", "message": self.message,
             "speeds": self.speeds.tolist(),
             "max_multiplier_modulus": np.abs(self.multipliers).max(axis=1).tolist(),
@@ -136,10 +141,12 @@ class Branch(ComparableResult):
 class _Problem:
     """F and its Jacobian in scaled unknowns u = (x0 / S, w / w_ref)."""
 
-    def __init__(self, case: Case, w_ref: float, rtol: float, atol: float) -> None:
+    def __init__(self, case: Case, w_ref: float, rtol: float, atol: float,
+                 periods: int = 1) -> None:
         law = case.control
         c = case.bearing.radial_clearance
         self.case, self.w_ref, self.rtol, self.atol = case, w_ref, rtol, atol
+        self.periods = periods
         self.scale = (np.array([c, c, c * w_ref, c * w_ref])
                       / math.hypot(1.0 + law.kp, law.kd * w_ref))
         self.system = rotor_system()
@@ -151,9 +158,9 @@ class _Problem:
         x0, w = self.state(u)
         if not w > 0:
             raise SimulationError(f"the branch reached a non-positive speed ({w:g} rad/s)")
-        period = 2 * math.pi / w
+        period = self.periods * 2 * math.pi / w
         v = integrate_variational(self.case, w, x0, period, method="dp5", rtol=self.rtol,
-                                  atol=self.atol, max_steps=200_000)
+                                  atol=self.atol, max_steps=200_000 * self.periods)
         f_end = np.empty(4)
         self.system.rhs(period, v.state, rotor_parameters(self.case, w, self.case.control),
                         f_end)
@@ -229,8 +236,88 @@ def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
     fixed = np.zeros(5)
     fixed[4] = 1.0
     u, jac, v, _n, res = correct(problem.evaluate, u, fixed, tol, 30)
-    along = tangent(jac, None, direction)
-    speeds, states, mus, residuals = [], [], [], []
+    lo, hi = sorted((float(speed_start), float(speed_end)))
+    return _follow(problem, u, v, res, tangent(jac, None, direction), lo, hi, step=step,
+                   max_step=max_step, tol=tol, speed_tol=speed_tol, max_points=max_points,
+                   progress=progress)
+
+
+def switch_at_period_doubling(branch: Branch, bifurcation: Bifurcation, *,
+                              speed_min: float | None = None,
+                              speed_max: float | None = None, step: float = 0.02,
+                              max_step: float = 0.1, tol: float = 1e-9,
+                              speed_tol: float = 1e-3, max_points: int = 2000,
+                              rtol: float = DEFAULT_RTOL * 1e-2,
+                              atol: float = DEFAULT_ATOL * 1e-2,
+                              progress: Callable[[float, float], None] | None = None
+                              ) -> Branch:
+    """Follow the period-2 orbit born at a period doubling of ``branch``.
+
+    At the period doubling the monodromy matrix ``Phi`` of one forcing period has the
+    multiplier -1 with eigenvector ``e``, so ``Phi^2`` has +1 there: the two-period map
+    has a pitchfork, its old branch (the period-1 orbit) and a new one leaving along
+    ``e``. The new branch starts from the bifurcation with the predictor along ``e``
+    made orthogonal to the old branch's tangent (so that the corrector's hyperplane does
+    not cut the old branch nearby) and is followed like any other, its multipliers
+    those of two periods. It stops where it leaves ``[speed_min, speed_max]`` (default:
+    the speed range of ``branch``).
+    """
+    if bifurcation.kind != "period_doubling":
+        raise InputError(f"branch switching needs a period doubling, not a "
+                         f"{bifurcation.kind.replace('_', ' ')}")
+    case = branch.case
+    w_pd = bifurcation.speed
+    lo = float(branch.speeds.min()) if speed_min is None else float(speed_min)
+    hi = float(branch.speeds.max()) if speed_max is None else float(speed_max)
+    if not lo < w_pd < hi:
+        raise InputError(f"the speed range {lo:g}-{hi:g} rad/s must contain the period "
+                         f"doubling at {w_pd:.6g} rad/s")
+    one = _Problem(case, w_pd, rtol, atol)
+    u_pd = np.r_[bifurcation.initial_state / one.scale, 1.0]
+    _r, jac1, v1 = one.evaluate(u_pd)
+    old_tangent = tangent(jac1, None, 1.0)
+    mu, vecs = np.linalg.eig(v1.phi)
+    near = np.flatnonzero(np.abs(mu + 1.0) < 1e-2)
+    if near.size > 1:
+        raise EquilibriumError(
+            f"{near.size} multipliers cross -1 together at {w_pd:.6g} rad/s (a degenerate "
+            f"period doubling, as of a rotor whose film behaves isotropically): the period-2 "
+            f"orbits form a family, not one branch to switch onto")
+    k = int(np.argmin(np.abs(mu + 1.0)))
+    e = np.r_[np.real(vecs[:, k]) / one.scale, 0.0]
+    e -= (e @ old_tangent) * old_tangent
+    e /= np.linalg.norm(e)
+    two = _Problem(case, w_pd, rtol, atol, periods=2)
+    h = step
+    while True:
+        try:
+            u, jac, v, _n, res = correct(two.evaluate, u_pd + h * e, e, tol, 12)
+            break
+        except (EquilibriumError, SimulationError, np.linalg.LinAlgError) as exc:
+            if h < 1e-4:
+                raise EquilibriumError(f"no period-2 orbit found next to the period "
+                                       f"doubling at {w_pd:.6g} rad/s: {exc}") from exc
+            h *= 0.5
+    along = tangent(jac, e, 1.0)
+    return _follow(two, u, v, res, along, lo, hi, step=step, max_step=max_step, tol=tol,
+                   speed_tol=speed_tol, max_points=max_points, progress=progress,
+                   first=(bifurcation.initial_state, w_pd))
+
+
+def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
+            along: np.ndarray, lo: float, hi: float, *, step: float, max_step: float,
+            tol: float, speed_tol: float, max_points: int,
+            progress: Callable[[float, float], None] | None,
+            first: tuple[np.ndarray, float] | None = None) -> Branch:
+    """The predictor-corrector loop from the corrected point ``u`` along ``along`` until
+    the branch leaves [lo, hi] (or, for a branch that starts at one end, turns back
+    past it). ``first`` is a point recorded before ``u`` (the period doubling a switched
+    branch starts from)."""
+    case = problem.case
+    speeds: list[float] = []
+    states: list[np.ndarray] = []
+    mus: list[np.ndarray] = []
+    residuals: list[float] = []
     bifurcations: list[Bifurcation] = []
 
     def record(u_: np.ndarray, v_: Variational, res_: float) -> np.ndarray:
@@ -242,10 +329,16 @@ def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
         residuals.append(res_)
         return mu
 
+    if first is not None:
+        x_first, w_first = first
+        v_first = integrate_variational(case, w_first, x_first, problem.periods * 2 * math.pi
+                                        / w_first, rtol=problem.rtol, atol=problem.atol)
+        record(np.r_[x_first / problem.scale, w_first / problem.w_ref], v_first, 0.0)
     mu_prev = record(u, v, res)
     status, message = "ok", ""
     h = step
-    total = abs(speed_end - speed_start)
+    w_start = speeds[0]
+    total = hi - lo
     while len(speeds) < max_points:
         try:
             u_new, jac_new, v_new, iterations, res = correct(problem.evaluate, u + h * along,
@@ -264,40 +357,40 @@ def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
             found = _locate(problem, u, along, h, mu_prev, mu_new, k, tol, speed_tol)
             bifurcations.append(found)
             k += 2 if found.kind == "neimark_sacker" else 1
-        along = tangent(jac_new, along, direction)
+        along = tangent(jac_new, along, 1.0)
         u = u_new
         mu_prev = record(u, v_new, res)
-        if progress is not None:
-            progress(min(abs(speeds[-1] - speed_start), total), total)
         w = speeds[-1]
-        if (w - speed_end) * direction >= 0:
-            message = f"reached {speed_end:g} rad/s"
-            break
-        if (w - speed_start) * direction < 0:
-            message = f"the branch turned back past the start ({w:.6g} rad/s)"
+        if progress is not None:
+            progress(min(abs(w - w_start), total), total)
+        if w >= hi or w <= lo:
+            reached = hi if w >= hi else lo
+            message = (f"reached {reached:g} rad/s" if reached != w_start
+                       else f"the branch turned back past the start ({w:.6g} rad/s)")
             break
         h = min(max_step, h * 1.5) if iterations <= 3 else (h * 0.7 if iterations > 5
                                                              else h)
     else:
         status = "no_convergence"
         message = f"stopped after {max_points} points at {speeds[-1]:.6g} rad/s"
-    ecc, amp = _orbit_sizes(case, speeds, states, rtol, atol)
+    ecc, amp = _orbit_sizes(case, speeds, states, problem.rtol, problem.atol,
+                            problem.periods)
     return Branch(case=case, speeds=np.array(speeds), states=np.array(states),
                   multipliers=np.array(mus), stable=np.array([np.abs(m).max() < 1.0
                                                               for m in mus]),
                   residuals=np.array(residuals), max_eccentricity_ratios=ecc,
                   amplitudes=amp, bifurcations=tuple(bifurcations), status=status,
-                  message=message)
+                  message=message, period_multiple=problem.periods)
 
 
 def _orbit_sizes(case: Case, speeds: list[float], states: list[np.ndarray], rtol: float,
-                 atol: float) -> tuple[np.ndarray, np.ndarray]:
+                 atol: float, periods: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """Max film eccentricity ratio and half peak-to-peak (larger axis) of each orbit,
-    from one period integrated with dense output (128 samples)."""
+    from its periods integrated with dense output (128 samples each)."""
     ecc, amp = [], []
     for w, x in zip(speeds, states, strict=True):
-        orbit = simulate(case, w, t_end=2 * math.pi / w, initial=x, rtol=rtol, atol=atol,
-                         samples_per_period=128)
+        orbit = simulate(case, w, t_end=periods * 2 * math.pi / w, initial=x, rtol=rtol,
+                         atol=atol, samples_per_period=128)
         ecc.append(float(orbit.eccentricity_ratio.max()))
         amp.append(float(0.5 * np.ptp(orbit.journal_position, axis=0).max()))
     return np.array(ecc), np.array(amp)

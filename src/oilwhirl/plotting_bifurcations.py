@@ -4,6 +4,7 @@ boundaries in parameter planes (:mod:`oilwhirl.continuation`, :mod:`oilwhirl.whi
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -28,8 +29,9 @@ def _stability_line(ax: Any, x: np.ndarray, y: np.ndarray, stable: np.ndarray, c
             continue
         kind = bool(stable[start])
         stop = min(end + 1, x.size)
+        name = None if kind in seen or not label else f"{'stable' if kind else 'unstable'} {label}"
         ax.plot(x[start:stop], y[start:stop], "-" if kind else "--", color=color, lw=1.6,
-                label=None if kind in seen else f"{'stable' if kind else 'unstable'} {label}")
+                label=name)
         seen.add(kind)
         start = end
 
@@ -41,15 +43,21 @@ def _nearest(x: np.ndarray, y: np.ndarray, at: float) -> float:
 
 
 @_styled
-def plot_branch(branch: Any, threshold: float | None = None) -> Figure:
+def plot_branch(branch: Any, threshold: float | None = None,
+                switched: Sequence[Any] = ()) -> Figure:
     """A branch of periodic responses: (a) the orbit's amplitude against speed, stable
-    solid and unstable dashed, with the bifurcations and the equilibrium's linear
-    threshold marked; (b) the moduli of the Floquet multipliers against 1."""
+    solid and unstable dashed, with the bifurcations, the period-2 branches ``switched``
+    onto at period doublings and the equilibrium's linear threshold marked; (b) the
+    moduli of the Floquet multipliers against 1."""
     fig = _figure(7.5, 6.8)
     ax_a, ax_m = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     c = branch.case.bearing.radial_clearance
     amp = branch.amplitudes / c
     _stability_line(ax_a, branch.speeds, amp, branch.stable, _COLORS[0], "periodic response")
+    for i, s in enumerate(switched):
+        stable = np.r_[s.stable[1:2], s.stable[1:]]  # the switch point itself is neutral
+        _stability_line(ax_a, s.speeds, s.amplitudes / c, stable, _COLORS[4],
+                        "period-2 orbit" if i == 0 else "")
     for i, b in enumerate(branch.bifurcations):
         y = _nearest(branch.speeds, amp, b.speed)
         for ax, value in ((ax_a, y), (ax_m, abs(b.multiplier))):

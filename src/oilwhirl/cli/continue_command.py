@@ -39,6 +39,9 @@ def register(sub: Any) -> None:
                    "lie in A-B) until it leaves A-B or nears the shell")
     p.add_argument("--down", action="store_true", help="start at B and go down to A "
                    "(forced orbit)")
+    p.add_argument("--switch", action="store_true",
+                   help="forced orbit: at each period doubling also follow the period-2 "
+                   "orbit born there (the half-frequency response), over A-B")
     p.add_argument("--max-eccentricity", type=contact_ratio, default=0.98, metavar="E",
                    help="whirl orbit: stop when the film's e/c exceeds this (default 0.98)")
     p.add_argument("--speed-tol", type=SPEED_TOLERANCE, default=1e-3, metavar="DW",
@@ -49,8 +52,8 @@ def register(sub: Any) -> None:
 
 
 def _cmd_continue(args: argparse.Namespace) -> int:
-    from ..continuation import continue_periodic  # noqa: PLC0415
-    from ..errors import InputError  # noqa: PLC0415
+    from ..continuation import continue_periodic, switch_at_period_doubling  # noqa: PLC0415
+    from ..errors import EquilibriumError, InputError  # noqa: PLC0415
 
     case = case_from_args(args)
     if not args.speed_max > args.speed_min:
@@ -66,9 +69,22 @@ def _cmd_continue(args: argparse.Namespace) -> int:
                   else (args.speed_min, args.speed_max))
     progress = Progress(sys.stderr.isatty() and not args.json, what="continuing",
                         unit="rad/s")
+    switched: list[Any] = []
+    failed: list[dict[str, Any]] = []
     try:
         branch = continue_periodic(case, start, end, speed_tol=args.speed_tol,
                                    progress=progress)
+        if args.switch:
+            for b in branch.bifurcations:
+                if b.kind != "period_doubling":
+                    continue
+                try:
+                    switched.append(switch_at_period_doubling(
+                        branch, b, speed_min=args.speed_min, speed_max=args.speed_max,
+                        speed_tol=args.speed_tol))
+                except EquilibriumError as exc:
+                    failed.append({"from_speed": b.speed, "status": "no_convergence",
+                                   "message": str(exc)})
     finally:
         progress.close()
     if target is not None:
@@ -81,8 +97,10 @@ def _cmd_continue(args: argparse.Namespace) -> int:
         lo, hi = min(start, end), max(start, end)
         threshold = stability_vs_speed(case, np.linspace(lo, max(hi, 2 * hi), 400)
                                        ).threshold_speed
-        save_figure(plot_branch(branch, threshold), target)
+        save_figure(plot_branch(branch, threshold, switched), target)
     report = branch.as_dict()
+    if args.switch:
+        report["period_doubled_branches"] = [s.as_dict() for s in switched] + failed
     report["figures"] = [str(target)] if target is not None else []
     if args.json:
         emit_json(report)
@@ -98,9 +116,35 @@ def _cmd_continue(args: argparse.Namespace) -> int:
         if not branch.bifurcations:
             stable = "stable" if branch.stable.all() else "unstable"
             print(f"  no bifurcation: the response is {stable} all along")
+        for s in switched:
+            _print_switched(s, case.bearing.radial_clearance)
+        for f in failed:
+            print(f"  no period-2 branch from {f['from_speed']:.4f} rad/s: {f['message']}")
         if target is not None:
             print(f"  figure: {target}")
-    return run_exit_status("continue", branch.status, branch.message, report["figures"])
+    worst = next((s for s in switched if s.status != "ok"), branch)
+    status, message = worst.status, worst.message
+    if failed and status == "ok":
+        status, message = failed[0]["status"], failed[0]["message"]
+    return run_exit_status("continue", status, message, report["figures"])
+
+
+def _print_switched(s: Any, c: float) -> None:
+    w0, w1 = s.speeds[0], s.speeds[-1]
+    side = "above" if w1 > w0 else "below"
+    stable = s.stable[1:]
+    state = ("stable" if stable.all() else "unstable" if not stable.any()
+             else "stable in parts")
+    kind = ("supercritical: the half-frequency response grows gently from it" if
+            side == "above" and stable[:3].all() else
+            "subcritical: the period-2 orbit bends back, unstable, so the response jumps "
+            "to a distant orbit" if side == "below" and not stable[:3].any() else
+            "neither plainly sub- nor supercritical")
+    print(f"  period-2 orbit from {w0:.4f} rad/s: it exists {side} it, {state}; {kind}")
+    print(f"    {s.speeds.size} points to {w1:.4g} rad/s ({s.status}: {s.message}), "
+          f"amplitude there {s.amplitudes[-1] / c:.4f} c, e/c {s.max_eccentricity_ratios[-1]:.4f}")
+    for b in s.bifurcations:
+        print(f"    {b.kind.replace('_', ' ')} of the period-2 orbit at {b.speed:.4f} rad/s")
 
 
 def _continue_whirl(args: argparse.Namespace, case: Any, target: Any) -> int:
