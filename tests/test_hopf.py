@@ -131,11 +131,13 @@ def test_heavy_rotor_cycle_folds_and_transient_lands_on_it() -> None:
     hp = hopf_point(HEAVY)
     branch = continue_whirl(HEAVY, hopf=hp, max_eccentricity_ratio=0.8)
     folds = [b for b in branch.bifurcations if b.kind == "fold"]
-    assert len(folds) == 1 and folds[0].speed_turn == "maximum"
+    assert len(folds) == 1
+    assert folds[0].speed_turn == "maximum"
     assert branch.fold_speed == folds[0].speed
     assert hp.hopf_speed < folds[0].speed < 1.1 * hp.hopf_speed
     k = int(np.argmax(branch.speeds))
-    assert branch.stable[1:k].all() and not branch.stable[k + 1:].any()
+    assert branch.stable[1:k].all()
+    assert not branch.stable[k + 1:].any()
     speed = hp.hopf_speed + 0.5 * (folds[0].speed - hp.hopf_speed)
     on_stable = slice(1, k + 1)
     expected = float(np.interp(speed, branch.speeds[on_stable], branch.amplitudes[on_stable]))
