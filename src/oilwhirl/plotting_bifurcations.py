@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 
 from .plotting import _COLORS, _figure, _styled
 
-__all__ = ["plot_branch", "plot_whirl_branch"]
+__all__ = ["plot_boundary", "plot_branch", "plot_whirl_branch"]
 
 _NAMES = {"period_doubling": "period doubling", "fold": "fold",
           "neimark_sacker": "Neimark–Sacker", "hopf": "Hopf"}
@@ -132,4 +132,87 @@ def plot_whirl_branch(branch: Any) -> Figure:
     ax_m.legend(fontsize=8, loc="upper right")
     fig.suptitle(f"Whirl limit cycle from the Hopf point: {hp.case.control.label}, "
                  f"{hp.case.title}", fontsize=11)
+    return fig
+
+
+def _axis_label(path: str, unit: str) -> tuple[str, float, str]:
+    """Label, scale and unit to show an axis in (micrometres for lengths)."""
+    if path == "speed":
+        return "rotor speed", 1.0, "rad/s"
+    if unit == "m":
+        return path, 1e6, "µm"
+    return path, 1.0, unit or "-"
+
+
+def _stable_side(curve: Any, x_range: tuple[float, float], y_range: tuple[float, float]
+                 ) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray]]:
+    """The region between a curve and the plane's edge on its stable side, where the
+    curve is a graph over y (or else over x) with one stable side all along. Where the
+    curve ends on the opposite edge, the strip beyond its end is stable throughout."""
+    x, y = curve.points[:, 0], curve.points[:, 1]
+    if x.size < 2:
+        return []
+    for axis, t, v, side, (lo, hi), (t_lo, t_hi) in (
+            ("y", y, x, curve.stable_below_x, x_range, y_range),
+            ("x", x, y, curve.stable_below_y, y_range, x_range)):
+        order = np.argsort(t)
+        t, v = t[order], v[order]
+        if not (np.all(np.diff(t) > 0) and (side.all() or not side.any())):
+            continue
+        edge, far = (lo, hi) if side.all() else (hi, lo)
+        out = [(axis, t, np.full(t.size, edge), v)]
+        tol = 1e-6 * (hi - lo)
+        for end, beyond in ((0, (t_lo, t[0])), (-1, (t[-1], t_hi))):
+            if abs(v[end] - far) < tol and beyond[1] > beyond[0]:
+                strip = np.array(beyond)
+                out.append((axis, strip, np.full(2, lo), np.full(2, hi)))
+        return out
+    return []
+
+
+@_styled
+def plot_boundary(boundary: Any, x_unit: str, y_unit: str) -> Figure:
+    """The traced bifurcation curves in a parameter plane, the region where every curve
+    says stable (G < 0 towards smaller x) shaded."""
+    fig = _figure(7.2, 5.4)
+    ax = fig.subplots()
+    (x0, x1), (y0, y1) = boundary.x_range, boundary.y_range
+    xl, xs, xu = _axis_label(boundary.x, x_unit)
+    yl, ys, yu = _axis_label(boundary.y, y_unit)
+    colors = {"period_doubling": _COLORS[0], "fold": _COLORS[2],
+              "neimark_sacker": _COLORS[3], "hopf": _COLORS[1]}
+    seen: set[str] = set()
+    fills: list[tuple[str, np.ndarray, np.ndarray, np.ndarray]] = []
+    for curve in boundary.curves:
+        x, y = curve.points[:, 0], curve.points[:, 1]
+        label = None if curve.kind in seen else (
+            "Hopf (balanced rotor's linear threshold)" if curve.kind == "hopf"
+            else f"{_NAMES[curve.kind]} of the unbalance response")
+        seen.add(curve.kind)
+        ax.plot(x * xs, y * ys, ":" if curve.kind == "hopf" else "-",
+                color=colors[curve.kind], lw=1.8, label=label)
+        fills.extend(_stable_side(curve, (x0, x1), (y0, y1)))
+    for k, (axis, t, a, b) in enumerate(fills):
+        label = "stable: no self-excited vibration" if k == 0 else None
+        if axis == "y":
+            ax.fill_betweenx(t * ys, a * xs, b * xs, color=_COLORS[2], alpha=0.12, lw=0,
+                             label=label)
+        else:
+            ax.fill_between(t * xs, a * ys, b * ys, color=_COLORS[2], alpha=0.12, lw=0,
+                            label=label)
+    if not fills and boundary.curves:
+        ax.text(0.02, 0.02, "curves not single-valued: stable side not shaded",
+                transform=ax.transAxes, fontsize=8, color="0.3")
+    ax.set_xlim(x0 * xs, x1 * xs)
+    ax.set_ylim(y0 * ys, y1 * ys)
+    if boundary.log_x:
+        ax.set_xscale("log")
+    if boundary.log_y:
+        ax.set_yscale("log")
+    ax.set_xlabel(f"{xl} [{xu}]")
+    ax.set_ylabel(f"{yl} [{yu}]")
+    ax.legend(fontsize=8, loc="best")
+    where = "" if boundary.speed is None else f" at {boundary.speed:g} rad/s"
+    fig.suptitle(f"Stability boundaries{where}: {boundary.case.control.label}, "
+                 f"{boundary.case.title}", fontsize=11)
     return fig

@@ -16,6 +16,7 @@ from collections.abc import Sequence
 from .. import __version__
 from ..errors import ContactError, EquilibriumError, InputError, OilwhirlError
 from . import (
+    boundary_command,
     continue_command,
     floquet_command,
     hopf_command,
@@ -39,7 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                 parser_class=Parser)
     for module in (statics, sweeps, paper_command, simulate, runup_command, floquet_command,
-                   continue_command, hopf_command):
+                   continue_command, hopf_command, boundary_command):
         module.register(sub)
     return parser
 

@@ -1,0 +1,99 @@
+"""Stability boundaries traced in parameter planes (oilwhirl.boundary, issue 10 item 4):
+each traced point against independent fixed-point computations on both sides of it."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from oilwhirl import Controller, paper_case
+from oilwhirl.boundary import stability_boundary
+from oilwhirl.floquet import floquet
+from oilwhirl.hopf import hopf_point
+from oilwhirl.linear import linearize
+
+CASE = paper_case()
+
+
+@pytest.fixture(scope="module")
+def speed_unbalance() -> object:
+    return stability_boundary(CASE, "speed", "rotor.unbalance_eccentricity", (300.0, 2500.0),
+                              (0.5e-6, 30e-6))
+
+
+def test_forced_boundary_points_separate_stable_from_unstable(speed_unbalance) -> None:  # type: ignore[no-untyped-def]
+    """Every fifth traced point of the uncontrolled period-doubling curve: the forced
+    response (oilwhirl.floquet, shot afresh) is stable 0.2 % below its speed and
+    unstable 0.2 % above; the curve passes the paper's unbalance (16.5 um) at the
+    continuation's 687.30 rad/s (to 0.5 rad/s: interpolation between traced points)."""
+    curves = [c for c in speed_unbalance.curves if c.kind == "period_doubling"]
+    assert len(curves) == 1
+    points = curves[0].points
+    for w, e in points[::5]:
+        case = CASE.replace_path("rotor.unbalance_eccentricity", float(e))
+        assert floquet(case, 0.998 * w).stable
+        assert not floquet(case, 1.002 * w).stable
+    order = np.argsort(points[:, 1])
+    at_paper = float(np.interp(16.5e-6, points[order, 1], points[order, 0]))
+    assert at_paper == pytest.approx(687.30, abs=0.5)
+    # Less unbalance, later loss: the curve rises towards the Hopf speed as e -> 0.
+    assert np.all(np.diff(points[order, 0]) < 0)
+    assert points[order[0], 0] < hopf_point(CASE).hopf_speed
+
+
+def test_hopf_line_does_not_depend_on_the_unbalance(speed_unbalance) -> None:  # type: ignore[no-untyped-def]
+    """The balanced rotor's Hopf curve in (speed, e) is the vertical line at the linear
+    threshold (the unbalance is set to zero for it): to 1e-6 relative."""
+    hopf = [c for c in speed_unbalance.curves if c.kind == "hopf"]
+    assert len(hopf) == 1
+    assert hopf[0].points[:, 1].min() == pytest.approx(0.5e-6)
+    assert hopf[0].points[:, 1].max() == pytest.approx(30e-6)
+    assert_speed = hopf_point(CASE).hopf_speed
+    assert np.abs(hopf[0].points[:, 0] / assert_speed - 1).max() < 1e-6
+
+
+def test_hopf_boundary_in_the_gain_plane() -> None:
+    """(kp, kd) at 3000 rad/s under PD: every traced point of the Hopf curve has the
+    largest real part of the linearised eigenvalues (eqs. 16-21) changing sign across
+    it in kp."""
+    case = CASE.with_control(Controller.pd(1.0, 1e-4))
+    result = stability_boundary(case, "control.kp", "control.kd", (0.0, 10.0), (1e-5, 1e-2),
+                                kinds=("hopf",), speed=3000.0, log_y=True)
+    assert result.curves
+    for curve in result.curves:
+        for (kp, kd), below in zip(curve.points[::4], curve.stable_below_x[::4], strict=True):
+            sides = []
+            for factor in (0.99, 1.01):
+                c = CASE.with_control(Controller.pd(max(kp * factor, 0.0), float(kd)))
+                c = c.replace_path("rotor.unbalance_eccentricity", 0.0)
+                sides.append(linearize(c, 3000.0).eigenvalues[0].real)
+            assert sides[0] * sides[1] < 0
+            assert (sides[0] < 0) == bool(below)
+
+
+def test_command_json_and_bad_parameter(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    run = [sys.executable, "-m", "oilwhirl", "boundary"]
+    out = subprocess.run([*run, "--y", "rotor.unbalance_eccentricity", "--y-range",
+                          "5 um:20 um", "--x-range", "400:1500", "--curves", "forced",
+                          "--step", "0.1", "--json", "--plot", str(tmp_path / "b.png")],
+                         capture_output=True, text=True, check=False, timeout=300)
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout)
+    assert [c["type"] for c in report["curves"]] == ["period_doubling"]
+    assert all(len(p) == 2 for p in report["curves"][0]["points"])
+    assert (tmp_path / "b.png").stat().st_size > 10_000
+    for args, words in (
+            (["--y", "rotor.unbalance", "--y-range", "1:2"], "unknown case parameter"),
+            (["--y", "rotor.unbalance_eccentricity", "--y-range", "1 s:2 s"], "length"),
+            (["--y", "rotor.unbalance_eccentricity", "--y-range", "5 um"], "expected A:B"),
+            (["--x", "control.kp", "--y", "control.kd", "--y-range", "0:1",
+              "--x-range", "0:5"], "needs a fixed speed")):
+        bad = subprocess.run([*run, *args], capture_output=True, text=True, check=False,
+                             timeout=300)
+        assert bad.returncode == 2, (args, bad.stderr)
+        assert bad.stderr.count("\n") == 1, bad.stderr
+        assert words in bad.stderr, bad.stderr
