@@ -66,6 +66,8 @@ def test_hopf_boundary_in_the_gain_plane() -> None:
     assert result.curves
     for curve in result.curves:
         for (kp, kd), below in zip(curve.points[::4], curve.stable_below_x[::4], strict=True):
+            if kp < 1e-3:  # on the plane's edge kp = 0, where there is no smaller kp
+                continue
             sides = []
             for factor in (0.99, 1.01):
                 c = CASE.with_control(Controller.pd(max(kp * factor, 0.0), float(kd)))

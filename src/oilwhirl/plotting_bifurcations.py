@@ -152,11 +152,11 @@ def _stable_side(curve: Any, x_range: tuple[float, float], y_range: tuple[float,
     x, y = curve.points[:, 0], curve.points[:, 1]
     if x.size < 2:
         return []
-    for axis, t, v, side, (lo, hi), (t_lo, t_hi) in (
+    for axis, along, across, side, (lo, hi), (t_lo, t_hi) in (
             ("y", y, x, curve.stable_below_x, x_range, y_range),
             ("x", x, y, curve.stable_below_y, y_range, x_range)):
-        order = np.argsort(t)
-        t, v = t[order], v[order]
+        order = np.argsort(along)
+        t, v = along[order], across[order]
         if not (np.all(np.diff(t) > 0) and (side.all() or not side.any())):
             continue
         edge, far = (lo, hi) if side.all() else (hi, lo)
