@@ -170,12 +170,30 @@ def _stable_side(curve: Any, x_range: tuple[float, float], y_range: tuple[float,
     return []
 
 
-@_styled
-def plot_boundary(boundary: Any, x_unit: str, y_unit: str) -> Figure:
-    """The traced bifurcation curves in a parameter plane, the region where every curve
-    says stable (G < 0 towards smaller x) shaded."""
-    fig = _figure(7.2, 5.4)
-    ax = fig.subplots()
+def _stable_mask(fills: list[tuple[str, np.ndarray, np.ndarray, np.ndarray]],
+                 owners: list[int], gx: np.ndarray, gy: np.ndarray) -> np.ndarray:
+    """Where every curve's stable side covers the point (the intersection over curves of
+    the union of each curve's pieces), on the grid gx x gy."""
+    xx, yy = np.meshgrid(gx, gy)
+    stable = np.ones(xx.shape, dtype=bool)
+    for owner in sorted(set(owners)):
+        side = np.zeros(xx.shape, dtype=bool)
+        for (axis, t, a, b), k in zip(fills, owners, strict=True):
+            if k != owner:
+                continue
+            along, across = (yy, xx) if axis == "y" else (xx, yy)
+            inside = (along >= t[0]) & (along <= t[-1])
+            lo = np.interp(along, t, np.minimum(a, b))
+            hi = np.interp(along, t, np.maximum(a, b))
+            side |= inside & (across >= lo) & (across <= hi)
+        stable &= side
+    return stable
+
+
+def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
+                  legend: bool = True) -> None:
+    """The traced curves of one plane into ``ax``, the region that every curve's stable
+    side covers shaded."""
     (x0, x1), (y0, y1) = boundary.x_range, boundary.y_range
     xl, xs, xu = _axis_label(boundary.x, x_unit)
     yl, ys, yu = _axis_label(boundary.y, y_unit)
@@ -183,7 +201,9 @@ def plot_boundary(boundary: Any, x_unit: str, y_unit: str) -> Figure:
               "neimark_sacker": _COLORS[3], "hopf": _COLORS[1]}
     seen: set[str] = set()
     fills: list[tuple[str, np.ndarray, np.ndarray, np.ndarray]] = []
-    for curve in boundary.curves:
+    owners: list[int] = []
+    usable = True
+    for k, curve in enumerate(boundary.curves):
         x, y = curve.points[:, 0], curve.points[:, 1]
         label = None if curve.kind in seen else (
             "Hopf (balanced rotor's linear threshold)" if curve.kind == "hopf"
@@ -191,17 +211,20 @@ def plot_boundary(boundary: Any, x_unit: str, y_unit: str) -> Figure:
         seen.add(curve.kind)
         ax.plot(x * xs, y * ys, ":" if curve.kind == "hopf" else "-",
                 color=colors[curve.kind], lw=1.8, label=label)
-        fills.extend(_stable_side(curve, (x0, x1), (y0, y1)))
-    for k, (axis, t, a, b) in enumerate(fills):
-        label = "stable: no self-excited vibration" if k == 0 else None
-        if axis == "y":
-            ax.fill_betweenx(t * ys, a * xs, b * xs, color=_COLORS[2], alpha=0.12, lw=0,
-                             label=label)
-        else:
-            ax.fill_between(t * xs, a * ys, b * ys, color=_COLORS[2], alpha=0.12, lw=0,
-                            label=label)
-    if not fills and boundary.curves:
-        ax.text(0.02, 0.02, "curves not single-valued: stable side not shaded",
+        pieces = _stable_side(curve, (x0, x1), (y0, y1))
+        usable &= bool(pieces)
+        fills.extend(pieces)
+        owners.extend([k] * len(pieces))
+    if fills and usable:
+        gx = np.geomspace(x0, x1, 400) if boundary.log_x else np.linspace(x0, x1, 400)
+        gy = np.geomspace(y0, y1, 400) if boundary.log_y else np.linspace(y0, y1, 400)
+        mask = _stable_mask(fills, owners, gx, gy)
+        ax.contourf(gx * xs, gy * ys, mask.astype(float), levels=[0.5, 1.5],
+                    colors=[_COLORS[2]], alpha=0.15)
+        ax.fill_between([], [], color=_COLORS[2], alpha=0.15,
+                        label="stable: no self-excited vibration")
+    elif boundary.curves:
+        ax.text(0.02, 0.02, "a curve is not single-valued: stable side not shaded",
                 transform=ax.transAxes, fontsize=8, color="0.3")
     ax.set_xlim(x0 * xs, x1 * xs)
     ax.set_ylim(y0 * ys, y1 * ys)
@@ -211,7 +234,16 @@ def plot_boundary(boundary: Any, x_unit: str, y_unit: str) -> Figure:
         ax.set_yscale("log")
     ax.set_xlabel(f"{xl} [{xu}]")
     ax.set_ylabel(f"{yl} [{yu}]")
-    ax.legend(fontsize=8, loc="best")
+    if legend:
+        ax.legend(fontsize=8, loc="upper right")
+
+
+@_styled
+def plot_boundary(boundary: Any, x_unit: str, y_unit: str) -> Figure:
+    """The traced bifurcation curves in a parameter plane, the region on every curve's
+    stable side shaded."""
+    fig = _figure(7.2, 5.4)
+    draw_boundary(fig.subplots(), boundary, x_unit, y_unit)
     where = "" if boundary.speed is None else f" at {boundary.speed:g} rad/s"
     fig.suptitle(f"Stability boundaries{where}: {boundary.case.control.label}, "
                  f"{boundary.case.title}", fontsize=11)
