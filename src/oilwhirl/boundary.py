@@ -273,6 +273,20 @@ def _trace_rows(plane: _Plane, x0: float, y_edge: float, direction: float, step:
                 g_lo, g_hi = g_at(lo), g_at(hi)
             if (g_lo < 0) == (g_hi < 0):
                 message = f"the curve ends near y = {plane.to_value(1, y):.6g}"
+                if points:  # it left through a side: find where on that edge
+                    edge = 1.0 if x > 0.5 else 0.0
+                    y_prev = float(points[-1][1])
+
+                    def g_edge(t: float, e: float = edge) -> float:
+                        return plane.g(np.array([e, t]))[0]
+
+                    if (g_edge(y_prev) < 0) != (g_edge(y) < 0):
+                        y_out = float(brentq(g_edge, min(y_prev, y), max(y_prev, y),
+                                             xtol=1e-9))
+                        points.append(np.array([edge, y_out]))
+                        crit.append(plane.g(np.array([edge, y_out]))[1])
+                        below.append(below[-1])
+                        message = "the curve reached the edge of the plane"
                 break
             x = float(brentq(g_at, lo, hi, xtol=1e-9))
             _value, critical = plane.g(np.array([x, y]))

@@ -42,7 +42,8 @@ from .results import ComparableResult
 from .transient import simulate
 from .variational import Variational, integrate_variational
 
-__all__ = ["Bifurcation", "Branch", "continue_periodic", "switch_at_period_doubling"]
+__all__ = ["Bifurcation", "Branch", "continue_periodic", "switch_at_period_doubling",
+           "switch_at_period_doublings"]
 
 _KINDS = {"period_doubling": "a multiplier through -1",
           "fold": "a multiplier through +1",
@@ -260,7 +261,8 @@ def switch_at_period_doubling(branch: Branch, bifurcation: Bifurcation, *,
     made orthogonal to the old branch's tangent (so that the corrector's hyperplane does
     not cut the old branch nearby) and is followed like any other, its multipliers
     those of two periods. It stops where it leaves ``[speed_min, speed_max]`` (default:
-    the speed range of ``branch``).
+    the speed range of ``branch``) or where it rejoins ``branch`` at another of its
+    period doublings (the two doublings are then the ends of one period-2 branch).
     """
     if bifurcation.kind != "period_doubling":
         raise InputError(f"branch switching needs a period doubling, not a "
@@ -299,20 +301,37 @@ def switch_at_period_doubling(branch: Branch, bifurcation: Bifurcation, *,
                                        f"doubling at {w_pd:.6g} rad/s: {exc}") from exc
             h *= 0.5
     along = tangent(jac, e, 1.0)
+    others = tuple(b for b in branch.bifurcations
+                   if b.kind == "period_doubling" and b is not bifurcation)
     return _follow(two, u, v, res, along, lo, hi, step=step, max_step=max_step, tol=tol,
                    speed_tol=speed_tol, max_points=max_points, progress=progress,
-                   first=(bifurcation.initial_state, w_pd))
+                   first=(bifurcation.initial_state, w_pd), ends=others)
+
+
+def switch_at_period_doublings(branch: Branch, **options: Any) -> list[Branch]:
+    """:func:`switch_at_period_doubling` at each period doubling of ``branch``, except one
+    where an earlier period-2 branch already ended (the two doublings are the ends of one
+    branch, followed once). Options as for that function."""
+    out: list[Branch] = []
+    for b in branch.bifurcations:
+        if b.kind != "period_doubling" or any(s.speeds[-1] == b.speed for s in out):
+            continue
+        out.append(switch_at_period_doubling(branch, b, **options))
+    return out
 
 
 def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
             along: np.ndarray, lo: float, hi: float, *, step: float, max_step: float,
             tol: float, speed_tol: float, max_points: int,
             progress: Callable[[float, float], None] | None,
-            first: tuple[np.ndarray, float] | None = None) -> Branch:
+            first: tuple[np.ndarray, float] | None = None,
+            ends: tuple[Bifurcation, ...] = ()) -> Branch:
     """The predictor-corrector loop from the corrected point ``u`` along ``along`` until
     the branch leaves [lo, hi] (or, for a branch that starts at one end, turns back
     past it). ``first`` is a point recorded before ``u`` (the period doubling a switched
-    branch starts from)."""
+    branch starts from); the branch also ends when it reaches one of ``ends`` (another
+    period doubling of the parent branch, where a period-2 branch rejoins it)."""
+    targets = [np.r_[b.initial_state / problem.scale, b.speed / problem.w_ref] for b in ends]
     case = problem.case
     speeds: list[float] = []
     states: list[np.ndarray] = []
@@ -353,10 +372,22 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
         mu_new = _sorted(np.linalg.eigvals(v_new.phi))
         n_prev, n_new = _unstable_count(mu_prev), _unstable_count(mu_new)
         k = min(n_prev, n_new)
-        while k < max(n_prev, n_new):  # each multiplier that crossed in this step
-            found = _locate(problem, u, along, h, mu_prev, mu_new, k, tol, speed_tol)
-            bifurcations.append(found)
-            k += 2 if found.kind == "neimark_sacker" else 1
+        crossed: list[Bifurcation] = []
+        try:
+            while k < max(n_prev, n_new):  # each multiplier that crossed in this step
+                found = _locate(problem, u, along, h, mu_prev, mu_new, k, tol, speed_tol)
+                crossed.append(found)
+                k += 2 if found.kind == "neimark_sacker" else 1
+        except (EquilibriumError, SimulationError, np.linalg.LinAlgError) as exc:
+            # A trial point inside a long step off a curved branch: take a shorter step.
+            if h > 1e-5:
+                h *= 0.5
+                continue
+            status = "no_convergence"
+            message = (f"the bifurcation after {speeds[-1]:.6g} rad/s could not be located: "
+                       f"{exc}")
+            break
+        bifurcations.extend(crossed)
         along = tangent(jac_new, along, 1.0)
         u = u_new
         mu_prev = record(u, v_new, res)
@@ -367,6 +398,16 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
             reached = hi if w >= hi else lo
             message = (f"reached {reached:g} rad/s" if reached != w_start
                        else f"the branch turned back past the start ({w:.6g} rad/s)")
+            break
+        near = [k for k, t in enumerate(targets) if np.linalg.norm(u - t) < 1.5 * h]
+        if near:
+            end = ends[near[0]]
+            v_end = integrate_variational(case, end.speed, end.initial_state,
+                                          problem.periods * 2 * math.pi / end.speed,
+                                          rtol=problem.rtol, atol=problem.atol)
+            record(targets[near[0]], v_end, 0.0)
+            message = (f"rejoined the period-1 response at its period doubling at "
+                       f"{end.speed:.6g} rad/s")
             break
         h = min(max_step, h * 1.5) if iterations <= 3 else (h * 0.7 if iterations > 5
                                                              else h)

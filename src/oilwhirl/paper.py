@@ -29,6 +29,7 @@ from .figures import simulation_figures
 from .floquet import floquet
 from .model import Controller, paper_case
 from .options import DEFAULT_ATOL, DEFAULT_RTOL
+from .paper_bifurcations import BIFURCATION_FIGURES, bifurcation_blocks, bifurcation_numbers
 from .paper_values import PAPER_VALUES
 from .paths import check_writable_dir
 from .plotting import (
@@ -67,6 +68,7 @@ FIGURES = {
     "runup_amplitude.png": "beyond the paper: run-up and run-down, amplitude vs speed",
     "runup_bifurcation.png": "beyond the paper: run-up and run-down, Poincare samples",
     "runup_pd_amplitude.png": "beyond the paper: run-up and run-down under the PD law",
+    **BIFURCATION_FIGURES,
 }
 
 KP, KD = 5.0, 1.0  # the paper's transient gains (Section 5)
@@ -221,6 +223,9 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     numbers["floquet"] = _floquet_numbers(case)
     say(f"the unbalance response loses stability at "
         f"{numbers['floquet']['period_doubling_speed']:.1f} rad/s (Floquet)")
+
+    # --- beyond the paper: continuation, Hopf point, whirl cycle, stability maps -----
+    numbers["bifurcations"] = bifurcation_numbers(case, quick, fig, say)
 
     # --- beyond the paper: run-up and run-down through the transients' range --------
     ramps = _runups(case, st)
@@ -621,23 +626,7 @@ def _report_blocks(summary: dict[str, Any], comparison: list[dict[str, Any]],
         Figure("fig16_pd_stability.png", "Fig. 16: largest real part with the P controller "
                                          "(a, kp = 0, 1, 2, 5) and the PD controller "
                                          "(b, kd = 1 s, kp = 0, 1, 2, 5)."),
-        Heading("Beyond the paper: where self-excited vibration really starts"),
-        Paragraph("The paper's objective is the speed range free of self-excited vibration. "
-                  "Its answer, the stability of the equilibrium (1359 rad/s), is contradicted "
-                  "by its own transient at 733 rad/s. The unbalance (16.5 um against a "
-                  "40.5 um clearance) forces a periodic response whose stability is decided "
-                  "by its Floquet multipliers (shooting on the period map with the monodromy "
-                  "matrix of the variational equations, `oilwhirl floquet`). The largest "
-                  "multiplier leaves the unit circle through -1 at "
-                  f"{numbers['floquet']['period_doubling_speed']:.1f} rad/s, "
-                  f"{numbers['floquet']['period_doubling_speed'] / stab['threshold_speed']:.2f}"
-                  " of the linear threshold: a period doubling, the half-frequency vibration "
-                  "of Figs. 9-10 (multiplier "
-                  f"{numbers['floquet']['largest_multiplier']['733'][0]:.3f} at 733 rad/s, "
-                  f"{numbers['floquet']['largest_multiplier']['314'][0]:.3f} at 314 rad/s). "
-                  "Under the paper's PD law the response at 733 rad/s is stable (largest "
-                  f"|multiplier| {numbers['floquet']['max_multiplier_modulus_733_pd']:.3f}). "
-                  "Continuation in speed and the stability maps are future work."),
+        *bifurcation_blocks(numbers["bifurcations"]),
         *_runup_blocks(numbers, stab["threshold_speed"], st),
         Heading("Reproduce"),
         Paragraph("`oilwhirl paper --out DIR` (add `--quick` for the smoke version). Every "

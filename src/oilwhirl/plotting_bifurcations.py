@@ -58,6 +58,12 @@ def plot_branch(branch: Any, threshold: float | None = None,
         stable = np.r_[s.stable[1:2], s.stable[1:]]  # the switch point itself is neutral
         _stability_line(ax_a, s.speeds, s.amplitudes / c, stable, _COLORS[4],
                         "period-2 orbit" if i == 0 else "")
+        for b in s.bifurcations:
+            y = float(s.amplitudes[np.argmin(abs(s.speeds - b.speed))] / c)
+            ax_a.plot([b.speed], [y], "D", ms=6, mfc="none", mec=_COLORS[4], mew=1.4)
+            ax_a.annotate(f"{_NAMES[b.kind]} of the period-2 orbit\n{b.speed:.2f} rad/s",
+                          (b.speed, y), xytext=(12, -24), textcoords="offset points",
+                          fontsize=8)
     for i, b in enumerate(branch.bifurcations):
         y = _nearest(branch.speeds, amp, b.speed)
         for ax, value in ((ax_a, y), (ax_m, abs(b.multiplier))):
@@ -71,7 +77,7 @@ def plot_branch(branch: Any, threshold: float | None = None,
         ax_a.plot([], [], ":", color=_COLORS[1],
                   label=f"linear threshold of the equilibrium, {threshold:.0f} rad/s")
     ax_a.set_ylabel("orbit half peak-to-peak / c [-]")
-    ax_a.legend(fontsize=8, loc="upper left")
+    ax_a.legend(fontsize=8, loc="upper right" if switched else "upper left")
     ax_a.set_title("(a) amplitude of the periodic unbalance response", fontsize=10)
     mods = np.abs(branch.multipliers)
     for k in range(min(2, mods.shape[1])):

@@ -8,6 +8,8 @@ import argparse
 import sys
 from typing import Any
 
+import numpy as np
+
 from .common import (
     SPEED,
     Progress,
@@ -76,8 +78,9 @@ def _cmd_continue(args: argparse.Namespace) -> int:
                                    progress=progress)
         if args.switch:
             for b in branch.bifurcations:
-                if b.kind != "period_doubling":
-                    continue
+                if b.kind != "period_doubling" or any(s.speeds[-1] == b.speed
+                                                      for s in switched):
+                    continue  # a period-2 branch already ended here
                 try:
                     switched.append(switch_at_period_doubling(
                         branch, b, speed_min=args.speed_min, speed_max=args.speed_max,
@@ -88,8 +91,6 @@ def _cmd_continue(args: argparse.Namespace) -> int:
     finally:
         progress.close()
     if target is not None:
-        import numpy as np  # noqa: PLC0415
-
         from ..plotting import save_figure  # noqa: PLC0415
         from ..plotting_bifurcations import plot_branch  # noqa: PLC0415
         from ..stability import stability_vs_speed  # noqa: PLC0415
@@ -130,19 +131,21 @@ def _cmd_continue(args: argparse.Namespace) -> int:
 
 
 def _print_switched(s: Any, c: float) -> None:
-    w0, w1 = s.speeds[0], s.speeds[-1]
-    side = "above" if w1 > w0 else "below"
+    w0 = s.speeds[0]
+    side = "above" if s.speeds[1] > w0 else "below"
     stable = s.stable[1:]
     state = ("stable" if stable.all() else "unstable" if not stable.any()
              else "stable in parts")
     kind = ("supercritical: the half-frequency response grows gently from it" if
             side == "above" and stable[:3].all() else
-            "subcritical: the period-2 orbit bends back, unstable, so the response jumps "
-            "to a distant orbit" if side == "below" and not stable[:3].any() else
+            "subcritical: the period-2 orbit leaves it backwards, unstable, so the response "
+            "jumps to a distant orbit" if side == "below" and not stable[:3].any() else
             "neither plainly sub- nor supercritical")
-    print(f"  period-2 orbit from {w0:.4f} rad/s: it exists {side} it, {state}; {kind}")
-    print(f"    {s.speeds.size} points to {w1:.4g} rad/s ({s.status}: {s.message}), "
-          f"amplitude there {s.amplitudes[-1] / c:.4f} c, e/c {s.max_eccentricity_ratios[-1]:.4f}")
+    print(f"  period-2 orbit from {w0:.4f} rad/s: it leaves {side} it, {state}; {kind}")
+    k = int(np.argmax(s.amplitudes))
+    print(f"    {s.speeds.size} points, {s.speeds.min():.4g}-{s.speeds.max():.4g} rad/s, "
+          f"largest {s.amplitudes[k] / c:.4f} c at {s.speeds[k]:.4g} rad/s; {s.status}: "
+          f"{s.message}")
     for b in s.bifurcations:
         print(f"    {b.kind.replace('_', ' ')} of the period-2 orbit at {b.speed:.4f} rad/s")
 
