@@ -16,7 +16,6 @@ driver, which predates numpy 2.
 
 from __future__ import annotations
 
-import math
 import os
 import re
 import shutil
@@ -191,12 +190,11 @@ def cross_check(mass: float) -> dict[str, Any]:
     # The cycles that AUTO computed below oilwhirl's last point (e/c 0.8): where the
     # branch went, for the record.
     result_lowest = min(par for _typ, _lab, par, _ in pts) * OMEGA_REF
-    result = {"mass": mass, "hopf_auto": w_hb * OMEGA_REF, "hopf_oilwhirl": hp.hopf_speed,
+    return {"mass": mass, "hopf_auto": w_hb * OMEGA_REF, "hopf_oilwhirl": hp.hopf_speed,
               "fold_auto": lp[0] if lp else None, "fold_oilwhirl": ours.fold_speed,
               "lowest_speed_auto": result_lowest,
               "periods": _periods(pts, ours) if mass < 1 else {},
               "lowest_speed_oilwhirl": float(ours.speeds.min())}
-    return result
 
 
 def main() -> int:
