@@ -239,6 +239,7 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
                    step: float = 0.02, max_step: float = 0.15,
                    max_eccentricity_ratio: float = 0.98, tol: float = 1e-9,
                    speed_tol: float = 1e-3, max_points: int = 400, method: str = "auto",
+                   stop_at_fold: bool = False,
                    rtol: float = DEFAULT_RTOL * 1e-2, atol: float = DEFAULT_ATOL * 1e-2,
                    progress: Callable[[float, float], None] | None = None) -> WhirlBranch:
     """Follow the balanced rotor's whirl limit cycle from its Hopf point.
@@ -261,6 +262,8 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
         grows without bound at the shell, so a branch may creep towards it).
     tol, speed_tol
         Scaled residual of every point; rad/s to which folds and bifurcations are located.
+    stop_at_fold : bool
+        End the branch at its first fold of cycles.
 
     Returns
     -------
@@ -365,6 +368,9 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
             break
         if not lo <= w <= hi:
             message = f"the branch left {lo:.6g}-{hi:.6g} rad/s at {w:.6g} rad/s"
+            break
+        if stop_at_fold and any(b.kind == "fold" for b in bifurcations):
+            message = f"stopped after the fold of cycles, at {w:.6g} rad/s"
             break
         h = min(max_step, h * 1.5) if iterations <= 3 else (h * 0.6 if iterations > 5
                                                              else h)
