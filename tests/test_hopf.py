@@ -116,8 +116,13 @@ def test_branch_leaves_the_hopf_point_as_l1_says(case, hopf_type) -> None:  # ty
         assert np.all(branch.speeds[first] > hp.hopf_speed)
         assert branch.stable[first].all()
     # An autonomous orbit has one multiplier 1 (the phase shift), away from the Hopf
-    # point where the others come close to 1 too; Liouville's check holds.
+    # point where the others come close to 1 too.
+    # A fold of cycles has a second multiplier at 1, which makes the two inseparable
+    # (to sqrt(eps)): fold points are left out.
     far = branch.amplitudes > 0.05 * case.bearing.radial_clearance
+    for b in branch.bifurcations:
+        if b.kind == "fold":
+            far &= branch.speeds != b.speed
     assert far.any()
     assert branch.trivial_multiplier_error[far].max() < 1e-8
     assert branch.residuals.max() < 1e-9
@@ -135,7 +140,8 @@ def test_heavy_rotor_cycle_folds_and_transient_lands_on_it() -> None:
     assert folds[0].speed_turn == "maximum"
     assert branch.fold_speed == folds[0].speed
     assert hp.hopf_speed < folds[0].speed < 1.1 * hp.hopf_speed
-    k = int(np.argmax(branch.speeds))
+    k = int(np.argmax(branch.speeds))  # the fold itself, recorded on the branch
+    assert branch.speeds[k] == folds[0].speed
     assert branch.stable[1:k].all()
     assert not branch.stable[k + 1:].any()
     speed = hp.hopf_speed + 0.5 * (folds[0].speed - hp.hopf_speed)

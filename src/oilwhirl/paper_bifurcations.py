@@ -5,6 +5,7 @@ rotor's Hopf point and whirl cycle, stability boundaries), its figures and its t
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -106,10 +107,11 @@ def bifurcation_numbers(case: Case, quick: bool,
         laws[name] = entry
     out["laws"] = laws
     # --- the whirl cycle of the balanced rotor -----------------------------------------
-    whirl = continue_whirl(case, hopf=hp_free, max_eccentricity_ratio=0.6 if quick else 0.95)
+    whirl = continue_whirl(case, hopf=hp_free, max_eccentricity_ratio=0.6 if quick else 0.9)
     figure("whirl_cycle.png", plot_whirl_branch(whirl))
     out["whirl"] = _whirl_numbers(whirl, c)
-    heavy_case = case.replace_path("rotor.mass", "30 kg")
+    heavy_case = replace(case.replace_path("rotor.mass", "30 kg"),
+                         name="30 kg rotor on the paper's bearings")
     heavy = continue_whirl(heavy_case, max_eccentricity_ratio=0.8)
     figure("whirl_cycle_heavy.png", plot_whirl_branch(heavy))
     out["whirl_heavy"] = _whirl_numbers(heavy, c) | {"mass": 30.0}

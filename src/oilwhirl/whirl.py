@@ -236,7 +236,7 @@ def _kind(z: complex) -> str:
 def continue_whirl(case: Case, *, control: Controller | None = None,
                    hopf: HopfPoint | None = None, speed_min: float | None = None,
                    speed_max: float | None = None, start_amplitude: float = 0.01,
-                   step: float = 0.02, max_step: float = 0.15,
+                   step: float = 0.02, max_step: float = 0.1,
                    max_eccentricity_ratio: float = 0.98, tol: float = 1e-9,
                    speed_tol: float = 1e-3, max_points: int = 400, method: str = "auto",
                    stop_at_fold: bool = False,
@@ -345,9 +345,12 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
                        f"{eccentricity:.4f}: {exc}")
             break
         along_new = tangent(jac_new, along, 1.0)
+        fold_point: tuple[np.ndarray, _Point] | None = None
         if along_new[5] * along[5] < 0:
-            bifurcations.append(_locate_fold(problem, u, along, h, along[5], along_new[5],
-                                             tol))
+            fold, u_fold, p_fold = _locate_fold(problem, u, along, h, along[5], along_new[5],
+                                                tol)
+            bifurcations.append(fold)
+            fold_point = (u_fold, p_fold)
         n_prev, n_new = _unstable(point.multipliers), _unstable(p_new.multipliers)
         j = min(n_prev, n_new)
         while j < max(n_prev, n_new):
@@ -357,6 +360,10 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
                 bifurcations.append(found)
             j += 2 if found.kind == "neimark_sacker" else 1
         u, along, point, eccentricity = u_new, along_new, p_new, ecc_new
+        if fold_point is not None:  # the fold itself is a point of the branch
+            x_f = problem.unpack(fold_point[0])[0]
+            res_f = float(np.abs((fold_point[1].v.state - x_f) / problem.scale).max())
+            record(fold_point[0], fold_point[1], res_f)
         record(u, point, res)
         problem.set_phase(u)
         w = speeds[-1]
@@ -427,7 +434,8 @@ def _orbit_sizes(problem: _CycleProblem, w: float, period: float, x0: np.ndarray
 
 
 def _locate_fold(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h: float,
-                 g0: float, g1: float, tol: float) -> WhirlBifurcation:
+                 g0: float, g1: float, tol: float
+                 ) -> tuple[WhirlBifurcation, np.ndarray, _Point]:
     """Where the speed component of the tangent vanishes between u and u + h along: the
     speed is extreme there, so the bracket is narrowed in the arclength, not the speed."""
     def g(_u: np.ndarray, jac: np.ndarray, _p: _Point) -> float:
@@ -438,9 +446,10 @@ def _locate_fold(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h: fl
     x0, period, w = problem.unpack(u_f)
     mu = p_f.multipliers
     k = int(np.argmin(np.abs(mu - 1.0)))
-    return WhirlBifurcation("fold", w, complex(mu[k]),
+    fold = WhirlBifurcation("fold", w, complex(mu[k]),
                             _orbit_sizes(problem, w, period, x0)[0],
                             "minimum" if g0 < 0 < g1 else "maximum")
+    return fold, u_f, p_f
 
 
 def _locate_crossing(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h: float,
