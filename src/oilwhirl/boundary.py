@@ -11,7 +11,12 @@ their logarithms), with the gradient of ``G`` by central differences:
   each solve started from the last orbit); each point is typed by the multiplier on the
   unit circle there: period doubling (-1), fold (+1) or Neimark-Sacker (a complex pair);
 - ``hopf``: the balanced rotor's linear threshold, ``G = max Re lambda / omega`` of the
-  linearised system (eqs. 16-21).
+  linearised system (eqs. 16-21);
+- ``cycle_fold``: the fold of the balanced rotor's whirl cycles
+  (:func:`oilwhirl.whirl.continue_whirl` from the Hopf point to its first fold), speed
+  against y, one whirl branch per row of y: where the small stable whirl of a
+  supercritical Hopf point ends, or below which no whirl of a subcritical one exists.
+  It bounds no stable region of its own, so it is drawn but not shaded.
 
 Curves start where they cross the bottom or top edge of the y-range (found on a grid
 of x and refined by Brent's method) and end where they leave the plane. The stable
@@ -39,10 +44,11 @@ from .floquet import floquet
 from .linear import linearize
 from .model import Case, parameter
 from .results import ComparableResult
+from .whirl import continue_whirl
 
 __all__ = ["BOUNDARY_KINDS", "BoundaryCurve", "StabilityBoundary", "stability_boundary"]
 
-BOUNDARY_KINDS = ("forced", "hopf")
+BOUNDARY_KINDS = ("forced", "hopf", "cycle_fold")
 _FAILURES = (EquilibriumError, SimulationError, np.linalg.LinAlgError)
 
 
@@ -357,6 +363,8 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
         if kind not in BOUNDARY_KINDS:
             raise InputError(f"unknown boundary {kind!r}; expected one of "
                              f"{', '.join(BOUNDARY_KINDS)}")
+    if "cycle_fold" in kinds and x != "speed":
+        raise InputError("the cycle_fold curve needs the speed as the x axis (--x speed)")
     # Validate the corners: a value out of a parameter's domain is an input error here,
     # before anything is traced.
     probe = _Plane(case, x, y, x_range, y_range, speed, "hopf", log_x, log_y)
@@ -366,6 +374,11 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
     messages: list[str] = []
     done = 0
     for kind in kinds:
+        if kind == "cycle_fold":
+            found, why = _cycle_folds(case, x, y, x_range, y_range, log_y, step)
+            curves.extend(found)
+            messages.append(f"cycle_fold: {why}")
+            continue
         plane = _Plane(case, x, y, x_range, y_range, speed, kind, log_x, log_y)
         traced: list[np.ndarray] = []
         starts = [(s, 0.0, 1.0) for s in _edge_roots(plane, 0.0, edge_points)]
@@ -403,6 +416,36 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
                              y_range=(float(y_range[0]), float(y_range[1])), speed=speed,
                              curves=tuple(curves), messages=tuple(messages),
                              log_x=log_x, log_y=log_y)
+
+
+def _cycle_folds(case: Case, x: str, y: str, x_range: tuple[float, float],
+                 y_range: tuple[float, float], log_y: bool, step: float
+                 ) -> tuple[list[BoundaryCurve], str]:
+    """The first fold of the whirl cycles on rows of y, runs of rows with a fold in the
+    speed range joined into curves."""
+    plane = _Plane(case, x, y, x_range, y_range, None, "hopf", False, log_y)
+    rows = np.linspace(0.0, 1.0, max(3, round(1.0 / step) + 1))
+    runs: list[list[tuple[float, float]]] = [[]]
+    missing = 0
+    for s in rows:
+        value = plane.to_value(1, float(s))
+        row = case.replace_path(y, value)
+        try:
+            branch = continue_whirl(row, speed_min=x_range[0], speed_max=x_range[1],
+                                    stop_at_fold=True, max_eccentricity_ratio=0.95)
+            fold = branch.fold_speed
+        except _FAILURES:
+            fold = None
+        if fold is None or not x_range[0] <= fold <= x_range[1]:
+            missing += 1
+            if runs[-1]:
+                runs.append([])
+            continue
+        runs[-1].append((fold, value))
+    curves = [BoundaryCurve("cycle_fold", np.array(run), np.zeros(len(run), dtype=bool),
+                            np.zeros(len(run), dtype=bool)) for run in runs if len(run) > 1]
+    return curves, (f"{rows.size - missing} of {rows.size} rows of y have a fold of cycles "
+                    f"in {x_range[0]:g}-{x_range[1]:g} rad/s")
 
 
 def _split_by_type(plane: _Plane, kind: str, arr: np.ndarray, crit: list[complex],

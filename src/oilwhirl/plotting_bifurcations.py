@@ -204,7 +204,7 @@ def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
     xl, xs, xu = _axis_label(boundary.x, x_unit)
     yl, ys, yu = _axis_label(boundary.y, y_unit)
     colors = {"period_doubling": _COLORS[0], "fold": _COLORS[2],
-              "neimark_sacker": _COLORS[3], "hopf": _COLORS[1]}
+              "neimark_sacker": _COLORS[3], "hopf": _COLORS[1], "cycle_fold": _COLORS[4]}
     seen: set[str] = set()
     fills: list[tuple[str, np.ndarray, np.ndarray, np.ndarray]] = []
     owners: list[int] = []
@@ -213,10 +213,13 @@ def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
         x, y = curve.points[:, 0], curve.points[:, 1]
         label = None if curve.kind in seen else (
             "Hopf (balanced rotor's linear threshold)" if curve.kind == "hopf"
+            else "fold of the balanced rotor's whirl cycles" if curve.kind == "cycle_fold"
             else f"{_NAMES[curve.kind]} of the unbalance response")
         seen.add(curve.kind)
-        ax.plot(x * xs, y * ys, ":" if curve.kind == "hopf" else "-",
+        ax.plot(x * xs, y * ys, {"hopf": ":", "cycle_fold": "-."}.get(curve.kind, "-"),
                 color=colors[curve.kind], lw=1.8, label=label)
+        if curve.kind == "cycle_fold":
+            continue  # no stable side of its own
         pieces = _stable_side(curve, (x0, x1), (y0, y1))
         usable &= bool(pieces)
         fills.extend(pieces)

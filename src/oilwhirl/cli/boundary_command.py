@@ -41,8 +41,9 @@ def register(sub: Any) -> None:
     p.add_argument("--log-x", action="store_true", help="trace in log x")
     p.add_argument("--log-y", action="store_true", help="trace in log y")
     p.add_argument("--curves", default="forced,hopf", metavar="LIST",
-                   help="which boundaries: forced (the unbalance response's), hopf (the "
-                   "balanced rotor's); default both")
+                   help="which boundaries, comma-separated: forced (the unbalance "
+                   "response's), hopf (the balanced rotor's), cycle_fold (the fold of its "
+                   "whirl cycles, speed on x); default forced,hopf")
     p.add_argument("--step", type=STEP, default=0.04, metavar="S",
                    help="arclength step as a fraction of the plane (default 0.04)")
     add_case_options(p)
