@@ -7,9 +7,10 @@ import json
 from dataclasses import replace
 
 import numpy as np
+import pytest
 from numpy.testing import assert_allclose
 
-from oilwhirl import Controller, linearize, paper_case, simulate
+from oilwhirl import Controller, InputError, linearize, paper_case, simulate
 from oilwhirl.cli import main
 from oilwhirl.floquet import floquet
 
@@ -101,3 +102,24 @@ def test_cli_floquet_plot(capsys, tmp_path) -> None:  # type: ignore[no-untyped-
     assert "stable" in out
     assert err == ""
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_multiple_shooting_gives_the_same_orbit_and_bifurcation() -> None:
+    """Multiple shooting (2, 4 and 8 arcs, each started on the linearised response at its
+    phase) finds the orbit and multipliers of single shooting (to 1e-8: the arcs'
+    integration errors compound differently), and the period doubling located by Brent
+    on either moves by less than 1e-5 rad/s between 1 and 4 arcs."""
+    from scipy.optimize import brentq  # noqa: PLC0415
+
+    one = floquet(CASE, 733.0)
+    c = CASE.bearing.radial_clearance
+    for n in (2, 4, 8):
+        many = floquet(CASE, 733.0, segments=n)
+        assert np.abs(many.initial_state[:2] - one.initial_state[:2]).max() < 1e-8 * c
+        np.testing.assert_allclose(many.multipliers, one.multipliers, atol=1e-8)
+        assert many.shooting_residual < 1e-9
+    w = [brentq(lambda s, n=n: floquet(CASE, s, segments=n).multipliers[0].real + 1.0,
+                680.0, 700.0, xtol=1e-7) for n in (1, 4)]
+    assert abs(w[0] - w[1]) < 1e-5
+    with pytest.raises(InputError, match="segments"):
+        floquet(CASE, 733.0, segments=0)

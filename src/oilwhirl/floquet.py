@@ -107,7 +107,8 @@ tolerances."""
 def floquet(case: Case, speed: float, *, control: Controller | None = None,
             initial: np.ndarray | None = None, method: str = "auto",
             rtol: float = DEFAULT_RTOL * 1e-2, atol: float = DEFAULT_ATOL * 1e-2,
-            tol: float = 1e-9, max_iterations: int = 30) -> FloquetResult:
+            tol: float = 1e-9, max_iterations: int = 30, segments: int = 1
+            ) -> FloquetResult:
     """Find the periodic unbalance response at ``speed`` and its Floquet multipliers.
 
     Parameters
@@ -125,6 +126,13 @@ def floquet(case: Case, speed: float, *, control: Controller | None = None,
         Their tolerances (tighter than a transient's: the multipliers need Phi).
     tol : float
         Newton stops when the scaled shooting residual is below this.
+    segments : int
+        1 for single shooting; more for multiple shooting over that many equal arcs of
+        the period (each arc's start an unknown, continuity of the arcs the equations,
+        started on the linearised response at each arc's phase), which keeps the Newton
+        matrix well conditioned when one arc over the whole period is not, for strongly
+        unstable orbits near the shell. The monodromy matrix is the product of the
+        arcs'.
 
     Raises
     ------
@@ -135,11 +143,16 @@ def floquet(case: Case, speed: float, *, control: Controller | None = None,
     """
     if not (isinstance(max_iterations, int) and max_iterations >= 1):
         raise InputError("max_iterations must be a positive integer")
+    if not (isinstance(segments, int) and 1 <= segments <= 64):
+        raise InputError(f"segments must be an integer from 1 to 64, got {segments!r}")
     law = case.control if control is None else control
     case = case.with_control(law)
     period = 2.0 * math.pi / speed
     c = case.bearing.radial_clearance
     scale = np.array([c, c, c * speed, c * speed]) / math.hypot(1.0 + law.kp, law.kd * speed)
+    if segments > 1:
+        return _multiple_shooting(case, speed, initial, segments, method, rtol, atol, tol,
+                                  max_iterations, scale)
     x0 = unbalance_response_state(case, speed) if initial is None else np.asarray(initial, float)
     v: Variational | None = None
     residual = math.inf
@@ -168,18 +181,68 @@ def floquet(case: Case, speed: float, *, control: Controller | None = None,
             f"{max_iterations} Newton iterations (scaled residual {residual:.3g})",
             partial=x0)
     assert v is not None
+    return _result(case, speed, x0, v.phi, residual, v.liouville_error, iteration,
+                   v.method, rtol, atol)
+
+
+def _result(case: Case, speed: float, x0: np.ndarray, phi: np.ndarray, residual: float,
+            liouville: float, iterations: int, method: str, rtol: float, atol: float
+            ) -> FloquetResult:
+    period = 2.0 * math.pi / speed
     # The orbit's samples: the integrator that just converged on it (dp5 unless the
     # orbit was stiff) is the fastest here too.
     orbit = simulate(case, speed, t_end=period, initial=x0, rtol=rtol, atol=atol,
-                     samples_per_period=256, method=v.method)
-    mu = np.linalg.eigvals(v.phi)
+                     samples_per_period=256, method=method)
+    mu = np.linalg.eigvals(phi)
     mu = mu[np.argsort(-np.abs(mu), kind="stable")]
     return FloquetResult(
         case=case, speed=float(speed), period=period, initial_state=x0.copy(),
-        multipliers=mu, monodromy=v.phi, max_multiplier_modulus=float(np.abs(mu).max()),
+        multipliers=mu, monodromy=phi, max_multiplier_modulus=float(np.abs(mu).max()),
         stable=bool(np.abs(mu).max() < 1.0),
         max_eccentricity_ratio=float(orbit.eccentricity_ratio.max()),
         max_journal_displacement=float(np.hypot(*orbit.journal_position.T).max()),
-        shooting_residual=residual,
-        multiplier_check=v.liouville_error, newton_iterations=iteration,
-        orbit_position=orbit.journal_position.copy())
+        shooting_residual=residual, multiplier_check=liouville,
+        newton_iterations=iterations, orbit_position=orbit.journal_position.copy())
+
+
+def _multiple_shooting(case: Case, speed: float, initial: np.ndarray | None, n: int,
+                       method: str, rtol: float, atol: float, tol: float,
+                       max_iterations: int, scale: np.ndarray) -> FloquetResult:
+    """Newton on the n arcs' continuity ``x(t_k+1; x_k) - x_k+1 = 0`` (cyclic), the
+    4n x 4n matrix of blocks Phi_k and -I solved densely (n <= 64)."""
+    period = 2.0 * math.pi / speed
+    arc = period / n
+    phases = speed * arc * np.arange(n)
+    xs = np.array([unbalance_response_state(case, speed, phase=float(ph)) for ph in phases])
+    if initial is not None:
+        xs[0] = np.asarray(initial, float)
+    residual = math.inf
+    arcs: list[Variational] = []
+    iterations = 0
+    while iterations < max_iterations:
+        iterations += 1
+        arcs = [monodromy(case, speed, xs[k], arc, method, rtol, atol, phase=float(phases[k]))
+                for k in range(n)]
+        r = np.array([(arcs[k].state - xs[(k + 1) % n]) / scale for k in range(n)])
+        residual = float(np.abs(r).max())
+        if residual < tol:
+            break
+        jac = np.zeros((4 * n, 4 * n))
+        for k in range(n):
+            rows = slice(4 * k, 4 * k + 4)
+            jac[rows, 4 * k:4 * k + 4] = arcs[k].phi * scale[None, :] / scale[:, None]
+            nxt = (k + 1) % n
+            jac[rows, 4 * nxt:4 * nxt + 4] -= np.eye(4)
+        step = np.linalg.solve(jac, -r.ravel()).reshape(n, 4)
+        xs = xs + step * scale
+    if residual >= tol:
+        raise EquilibriumError(
+            f"multiple shooting ({n} arcs) for the periodic response at {speed:g} rad/s "
+            f"did not converge in {max_iterations} Newton iterations (scaled residual "
+            f"{residual:.3g})", partial=xs[0])
+    phi = np.eye(4)
+    for v in arcs:
+        phi = v.phi @ phi
+    liouville = max(v.liouville_error for v in arcs)
+    return _result(case, speed, xs[0], phi, residual, liouville, iterations,
+                   arcs[-1].method, rtol, atol)

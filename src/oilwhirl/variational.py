@@ -92,9 +92,10 @@ class Variational(ComparableResult):
 def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: float, *,
                           control: Controller | None = None, method: str = "dp5",
                           rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
-                          max_steps: int = 10_000_000) -> Variational:
+                          max_steps: int = 10_000_000, phase: float = 0.0) -> Variational:
     """Integrate the rotor from ``initial`` over ``[0, t_end]`` with its variational
-    equations.
+    equations, the unbalance at angle ``phase`` (rad) at the start (an arc that starts
+    later in the period, for multiple shooting).
 
     Raises
     ------
@@ -109,7 +110,7 @@ def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: 
     atol = check_tolerance("atol", atol)
     law = case.control if control is None else control
     x0 = np.asarray(initial, dtype=float).reshape(4)
-    p = rotor_parameters(case, speed, law)
+    p = rotor_parameters(case, speed, law, phase=phase)
     atol_x, w_x, eatol = rotor_error_control(case, speed, law, atol)
     scale = atol_x / atol  # per-component size of the state, so Phi_ij ~ scale_i/scale_j
     atol_vec = np.concatenate([atol_x, (atol * scale[:, None] / scale[None, :]).ravel(),
@@ -147,17 +148,19 @@ _DP5_STEPS_PER_PERIOD = 20_000
 
 
 def monodromy(case: Case, speed: float, x0: np.ndarray, period: float, method: str,
-              rtol: float, atol: float) -> Variational:
-    """The variational equations over one period; "auto" tries dp5 and falls back on
-    rodas4 when dp5 runs out of steps on a stiff orbit."""
+              rtol: float, atol: float, phase: float = 0.0) -> Variational:
+    """The variational equations over one period (or one arc of it, starting at the
+    unbalance angle ``phase``); "auto" tries dp5 and falls back on rodas4 when dp5 runs
+    out of steps on a stiff orbit."""
     if method != "auto":
         return integrate_variational(case, speed, x0, period, method=method, rtol=rtol,
-                                     atol=atol)
+                                     atol=atol, phase=phase)
     try:
         return integrate_variational(case, speed, x0, period, method="dp5", rtol=rtol,
-                                     atol=atol, max_steps=_DP5_STEPS_PER_PERIOD)
+                                     atol=atol, max_steps=_DP5_STEPS_PER_PERIOD,
+                                     phase=phase)
     except SimulationError as exc:
         if "step limit" not in str(exc):
             raise
         return integrate_variational(case, speed, x0, period, method="rodas4", rtol=rtol,
-                                     atol=atol)
+                                     atol=atol, phase=phase)

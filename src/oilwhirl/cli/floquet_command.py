@@ -11,6 +11,7 @@ from .common import (
     add_output_options,
     add_speed,
     case_from_args,
+    count,
     emit_json,
     plot_target,
 )
@@ -21,6 +22,9 @@ def register(sub: Any) -> None:
     p = sub.add_parser("floquet", help="periodic unbalance response and its Floquet "
                        "multipliers (shooting)")
     add_speed(p)
+    p.add_argument("--segments", type=count(1), default=1, metavar="N",
+                   help="multiple shooting over N arcs of the period (default 1: single "
+                   "shooting); for strongly unstable orbits near the shell")
     add_case_options(p)
     add_output_options(p, plot=True)
     p.set_defaults(handler=_cmd_floquet)
@@ -31,7 +35,11 @@ def _cmd_floquet(args: argparse.Namespace) -> int:
 
     case = case_from_args(args)
     target = plot_target(args.plot)
-    result = floquet(case, args.speed)
+    if args.segments > 64:
+        from ..errors import InputError  # noqa: PLC0415
+
+        raise InputError(f"--segments must be at most 64, got {args.segments}")
+    result = floquet(case, args.speed, segments=args.segments)
     if target is not None:
         from ..plotting import plot_floquet, save_figure  # noqa: PLC0415
 
