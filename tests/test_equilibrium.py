@@ -16,6 +16,8 @@ from oilwhirl import (
     equilibrium_locus,
     film_force,
     find_equilibrium,
+    linearize,
+    paper_case,
 )
 
 
@@ -119,3 +121,23 @@ def test_zero_gravity_sits_at_the_centre(paper) -> None:
     eq = find_equilibrium(replace(paper, gravity=0.0), 300.0)
     assert eq.eccentricity_ratio == 0.0
     assert eq.attitude_angle_deg is None
+
+
+@pytest.mark.parametrize("case", [paper_case(),
+                                  paper_case().with_control(Controller.pd(5.0, 1.0)),
+                                  paper_case().replace_path("bearing.model", "long")])
+def test_batched_equilibria_and_state_matrices_match_the_single_ones(case) -> None:  # type: ignore[no-untyped-def]
+    """The compiled batch (each Newton started from the previous speed's solution) gives
+    find_equilibrium's relative positions and linearize's state matrices over a sweep,
+    to 1e-13 of the clearance and of the largest entry, in any speed order."""
+    from oilwhirl.equilibrium import equilibria_over_speeds  # noqa: PLC0415
+    from oilwhirl.linear import state_matrices_over_speeds  # noqa: PLC0415
+
+    speeds = np.r_[np.geomspace(10.0, 10_000.0, 40), [733.0, 50.0, 5000.0]]
+    c = case.bearing.radial_clearance
+    d = equilibria_over_speeds(case, speeds)
+    a = state_matrices_over_speeds(case, speeds)
+    for k, w in enumerate(speeds):
+        assert np.abs(d[k] - find_equilibrium(case, float(w)).relative_position).max() < 1e-13 * c
+        ref = linearize(case, float(w)).state_matrix
+        assert np.abs(a[k] - ref).max() < 1e-13 * np.abs(ref).max()

@@ -25,15 +25,17 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from scipy.optimize import brentq
 
 from .errors import EquilibriumError, InputError
-from .film import film_scale, shell_force_jacobian
+from .film import film_scale, shell_force_jacobian, shell_force_jacobian_entries
 from .films import film_coefficients
 from .model import Case
 from .results import ComparableResult
 
-__all__ = ["Equilibrium", "EquilibriumLocus", "equilibrium_locus", "find_equilibrium"]
+__all__ = ["Equilibrium", "EquilibriumLocus", "equilibria_over_speeds", "equilibrium_locus",
+           "find_equilibrium"]
 
 _EPS_MAX = 1.0 - 1e-12
 
@@ -263,3 +265,81 @@ def equilibrium_locus(case: Case, speeds: np.ndarray) -> EquilibriumLocus:
                                       else e.attitude_angle_deg for e in eqs]),
     )
 
+
+@njit(cache=True, error_model="numpy")
+def _start_kernel(ly, lz, speed, k0, c, model):
+    """The closed-form start (see the module docstring), by bisection in log eps."""
+    w = math.sqrt(ly * ly + lz * lz)
+    target = w / (k0 * speed)
+    lo, hi = -345.0, math.log(_EPS_MAX)  # eps from 1e-150 to 1 - 1e-12
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        alpha, beta = film_coefficients(model, math.exp(mid))[:2]
+        if math.sqrt(alpha * alpha + beta * beta) < target:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-15:
+            break
+    eps = math.exp(0.5 * (lo + hi))
+    alpha, beta = film_coefficients(model, eps)[:2]
+    gamma = math.atan2(lz, ly) - math.atan2(beta, alpha)
+    return eps * c * math.cos(gamma), eps * c * math.sin(gamma)
+
+
+@njit(cache=True, error_model="numpy")
+def _equilibria_kernel(speeds, ly, lz, k0, c, model, rtol, out):
+    """Newton for each speed from the previous speed's solution (or the closed-form start
+    for the first, or after a failure); ``out[i] = (d_y, d_z, iterations)``, -1
+    iterations where Newton failed (the caller redoes that speed on its own)."""
+    w = math.sqrt(ly * ly + lz * lz)
+    have = False
+    dy, dz = 0.0, 0.0
+    for i in range(speeds.size):
+        speed = speeds[i]
+        if w == 0.0:
+            out[i, 0], out[i, 1], out[i, 2] = 0.0, 0.0, 0.0
+            continue
+        if not have:
+            dy, dz = _start_kernel(ly, lz, speed, k0, c, model)
+        done = -1
+        for it in range(50):
+            fy, fz, k00, k01, k10, k11, _b0, _b1, _b2 = shell_force_jacobian_entries(
+                dy, dz, 0.0, 0.0, speed, k0, c, model)
+            ry, rz = fy - ly, fz - lz
+            if math.sqrt(ry * ry + rz * rz) <= rtol * w:
+                done = it
+                break
+            det = k00 * k11 - k01 * k10
+            sy = (k11 * ry - k01 * rz) / det
+            sz = (-k10 * ry + k00 * rz) / det
+            lam = 1.0
+            while (dy - lam * sy) ** 2 + (dz - lam * sz) ** 2 >= (_EPS_MAX * c) ** 2 \
+                    and lam > 1e-12:
+                lam *= 0.5
+            dy -= lam * sy
+            dz -= lam * sz
+        out[i, 0], out[i, 1], out[i, 2] = dy, dz, float(done)
+        have = done >= 0
+
+
+def equilibria_over_speeds(case: Case, speeds: np.ndarray, *, rtol: float = 1e-13
+                           ) -> np.ndarray:
+    """Relative positions ``d`` (m, shape (n, 2)) of the equilibria at many speeds at
+    once: one compiled Newton per speed, each started from the last speed's solution.
+
+    A speed where that fails is solved alone by :func:`find_equilibrium` (which raises
+    EquilibriumError if there is no equilibrium there). Same solutions as
+    :func:`find_equilibrium` to its tolerance; for sweeps (about 3 us a speed).
+    """
+    speeds = np.ascontiguousarray(speeds, dtype=float)
+    if speeds.ndim != 1 or not np.all(np.isfinite(speeds)) or np.any(speeds <= 0):
+        raise InputError("speeds must be a 1-D array of positive finite speeds in rad/s")
+    k0, c, model = film_scale(case.bearing)
+    ly, lz = case.static_load_per_bearing
+    out = np.empty((speeds.size, 3))
+    _equilibria_kernel(speeds, float(ly), float(lz), k0, c, model, rtol, out)
+    d = out[:, :2].copy()
+    for i in np.flatnonzero(out[:, 2] < 0):
+        d[i] = find_equilibrium(case, float(speeds[i])).relative_position
+    return d

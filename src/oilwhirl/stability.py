@@ -20,11 +20,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from scipy.optimize import brentq
 
-from .equilibrium import find_equilibrium
 from .errors import InputError
-from .linear import _coefficients, eigenvalues_of, state_matrix
+from .linear import eigenvalues_of, state_matrices_over_speeds
 from .model import Case
 from .resources import available_memory, format_bytes
 from .results import ComparableResult
@@ -115,20 +115,22 @@ def speed_grid(speed_min: float, speed_max: float, points: int) -> np.ndarray:
     return np.linspace(speed_min, speed_max, points)
 
 
+_CHUNK = 5000  # speeds per batch between progress reports
+
+
 def _state_matrices(case: Case, speeds: np.ndarray,
                     progress: Callable[[float, float], None] | None = None) -> np.ndarray:
     mats = np.empty((speeds.size, 4, 4))
-    for i, w in enumerate(speeds):
-        eq = find_equilibrium(case, float(w))
-        k, c, ma, _kf, _cf = _coefficients(case, eq)
-        mats[i] = state_matrix(case.rotor.mass, k, c, ma)
-        if progress is not None and i % 1000 == 999:
-            progress(i + 1, speeds.size)
+    for start in range(0, speeds.size, _CHUNK):
+        stop = min(start + _CHUNK, speeds.size)
+        mats[start:stop] = state_matrices_over_speeds(case, speeds[start:stop])
+        if progress is not None and stop < speeds.size:
+            progress(stop, speeds.size)
     return mats
 
 
 def _eigenvalues_at(case: Case, speed: float) -> np.ndarray:
-    return eigenvalues_of(_state_matrices(case, np.array([speed]))[0])
+    return eigenvalues_of(state_matrices_over_speeds(case, np.array([speed]))[0])
 
 
 def _max_real(case: Case, speed: float) -> float:
@@ -147,14 +149,26 @@ def _discriminant_sign_function(case: Case, speed: float) -> float:
     return float(prod.real)
 
 
+@njit(cache=True)
+def _track_kernel(lam, permutations, out):
+    out[0] = lam[0]
+    for i in range(1, lam.shape[0]):
+        best, best_cost = 0, np.inf
+        for k in range(permutations.shape[0]):
+            cost = 0.0
+            for j in range(4):
+                cost += abs(lam[i, permutations[k, j]] - out[i - 1, j])
+            if cost < best_cost:
+                best, best_cost = k, cost
+        for j in range(4):
+            out[i, j] = lam[i, permutations[best, j]]
+
+
 def _track(lam: np.ndarray) -> np.ndarray:
     """Reorder each row so that column k follows one branch (nearest continuation)."""
-    out = lam.copy()
-    for i in range(1, lam.shape[0]):
-        prev = out[i - 1]
-        cand = lam[i][_PERMUTATIONS]
-        cost = np.abs(cand - prev).sum(axis=1)
-        out[i] = cand[np.argmin(cost)]
+    out = np.empty_like(lam)
+    if lam.shape[0]:
+        _track_kernel(np.ascontiguousarray(lam), _PERMUTATIONS, out)
     return out
 
 
