@@ -24,6 +24,7 @@ from . import (
     runup_command,
     simulate,
     statics,
+    sweep_command,
     sweeps,
 )
 from .common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_USAGE, Parser
@@ -40,7 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                 parser_class=Parser)
     for module in (statics, sweeps, paper_command, simulate, runup_command, floquet_command,
-                   continue_command, hopf_command, boundary_command):
+                   continue_command, hopf_command, boundary_command, sweep_command):
         module.register(sub)
     return parser
 

@@ -1,0 +1,124 @@
+"""``oilwhirl sweep``: a parameter study on all local cores or a Dask cluster, resumable,
+written as an xarray Dataset (NetCDF); ``oilwhirl plot``: its maps and lines."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from .common import EXIT_OK, Progress, count, emit_json
+
+
+def register(sub: Any) -> None:
+    """Add ``sweep`` and ``plot`` to the ``oilwhirl`` parser."""
+    p = sub.add_parser("sweep", help="run a parameter study (TOML) over a grid of any case "
+                       "parameters, on local processes or a Dask cluster; resumable")
+    p.add_argument("study", metavar="STUDY.toml", help="the study file")
+    p.add_argument("--out", required=True, metavar="RESULTS.nc",
+                   help="results (NetCDF); finished points are kept beside it in "
+                   "RESULTS.nc.points.jsonl, and the same command resumes from them")
+    p.add_argument("--workers", type=count(1), metavar="N",
+                   help="local worker processes (default: all cores; 1 runs in this "
+                   "process)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="run on this Dask scheduler's workers instead")
+    p.add_argument("--csv", metavar="FILE.csv", help="also write the points as CSV")
+    p.add_argument("--plot", metavar="PREFIX", help="write the result maps to PREFIX_*.png")
+    p.add_argument("--json", action="store_true", help="print a JSON summary")
+    p.set_defaults(handler=_cmd_sweep)
+    q = sub.add_parser("plot", help="maps and lines of a sweep's results file")
+    q.add_argument("results", metavar="RESULTS.nc")
+    q.add_argument("--prefix", metavar="PREFIX",
+                   help="figure names PREFIX_<result>.png (default: beside the results)")
+    q.set_defaults(handler=_cmd_plot)
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from ..errors import InputError  # noqa: PLC0415
+    from ..paths import check_writable_dir  # noqa: PLC0415
+    from ..study import load_study  # noqa: PLC0415
+    from ..sweep import store_path, sweep  # noqa: PLC0415
+
+    study = load_study(args.study)
+    out = Path(args.out)
+    if out.suffix.lower() != ".nc":
+        raise InputError(f"--out {args.out!r}: expected a file name ending in .nc")
+    check_writable_dir(out.parent, args.out)
+    for value in (args.csv, args.plot):
+        if value is not None:
+            check_writable_dir(Path(value).parent, value)
+    if args.workers is not None and args.scheduler is not None:
+        raise InputError("--workers and --scheduler exclude each other (the cluster has its "
+                         "own workers)")
+    resumed = store_path(out).exists()
+    progress = Progress(sys.stderr.isatty() and not args.json, what="sweeping",
+                        unit="points")
+    try:
+        ds = sweep(study, out, workers=args.workers, scheduler=args.scheduler,
+                   progress=progress)
+    except KeyboardInterrupt:
+        progress.close()
+        print(f"oilwhirl sweep: interrupted; the finished points are kept in "
+              f"{store_path(out)}: run the same command again to finish", file=sys.stderr)
+        return 130
+    progress.close()
+    figures: list[str] = []
+    if args.csv:
+        from ..sweep import write_csv  # noqa: PLC0415
+
+        write_csv(study, ds, Path(args.csv))
+    if args.plot:
+        figures = _plot(ds, args.plot)
+    status = ds["status"].values.ravel()
+    failed = int((status != "ok").sum())
+    summary = {"out": str(out), "store": str(store_path(out)), "points": study.size,
+               "failed": failed, "resumed": resumed, "analysis": study.analysis,
+               "dims": {d.name: d.values.size for d in study.dims},
+               "csv": args.csv, "figures": figures}
+    if args.json:
+        emit_json(summary)
+    else:
+        shape = " x ".join(f"{d.values.size} {d.name}" for d in study.dims) or "1 point"
+        print(f"{study.analysis} sweep over {shape}: {study.size} points"
+              + (" (resumed)" if resumed else "") + f", {failed} failed; results in {out}")
+        for kind in sorted(set(status) - {"ok"}):
+            first = ds["message"].values.ravel()[list(status).index(kind)]
+            print(f"  {int((status == kind).sum())} {kind}, e.g.: {first}")
+        for f in figures:
+            print(f"  figure: {f}")
+    return EXIT_OK
+
+
+def _plot(ds: Any, prefix: str) -> list[str]:
+    from ..plotting import save_figure  # noqa: PLC0415
+    from ..plotting_sweep import sweep_figures  # noqa: PLC0415
+
+    written = []
+    for name, fig in sweep_figures(ds).items():
+        path = Path(f"{prefix}_{name}.png")
+        save_figure(fig, path)
+        written.append(str(path))
+    return written
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from ..errors import InputError  # noqa: PLC0415
+
+    path = Path(args.results)
+    if not path.exists():
+        raise InputError(f"results file {args.results!r} does not exist")
+    import xarray as xr  # noqa: PLC0415
+
+    try:
+        ds = xr.load_dataset(path, engine="scipy")
+    except (OSError, ValueError, TypeError) as exc:
+        raise InputError(f"{args.results!r} is not a results file of oilwhirl sweep: "
+                         f"{exc}") from None
+    if "status" not in ds:
+        raise InputError(f"{args.results!r} is not a results file of oilwhirl sweep")
+    prefix = args.prefix or str(path.with_suffix(""))
+    for f in _plot(ds, prefix):
+        print(f"figure: {f}")
+    return EXIT_OK
