@@ -59,7 +59,7 @@ STORE_SUFFIX = ".points.jsonl"
 _STORE_FORMAT = "oilwhirl-sweep-store"
 
 
-class _PointFailure(SimulationError):
+class _StoppedEarlyError(SimulationError):
     """A run that stopped early, with the status it stopped with."""
 
     def __init__(self, status: str, message: str) -> None:
@@ -101,7 +101,7 @@ def _analyse(study: Study, case: Any, speed: float | None) -> dict[str, float | 
                        switch_off_at=switch if switch >= 0 else None,
                        contact_ratio=opts["contact_ratio"])
         if not sim.complete:
-            raise _PointFailure(sim.status, sim.message)
+            raise _StoppedEarlyError(sim.status, sim.message)
         w = summarize(sim).windows[-1]
         return {"max_eccentricity_ratio": _number(w.max_eccentricity_ratio),
                 "frequency_ratio": _number(w.frequency_ratio),
@@ -112,7 +112,7 @@ def _analyse(study: Study, case: Any, speed: float | None) -> dict[str, float | 
     ru = run_up(case, opts["speed_min"], opts["speed_max"], opts["rate"], bins=opts["bins"],
                 contact_ratio=opts["contact_ratio"])
     if ru.status != "ok" or ru.up is None:
-        raise _PointFailure(ru.status, ru.message)
+        raise _StoppedEarlyError(ru.status, ru.message)
     up = ru.up
     return {"onset_speed": _number(up.crossing_speed),
             "max_eccentricity_ratio": _number(np.nanmax(up.max_eccentricity_ratio)),
@@ -120,7 +120,7 @@ def _analyse(study: Study, case: Any, speed: float | None) -> dict[str, float | 
 
 
 def _status(exc: Exception) -> str:
-    if isinstance(exc, _PointFailure):
+    if isinstance(exc, _StoppedEarlyError):
         return exc.status
     text = str(exc)
     if isinstance(exc, ContactError) or "shell" in text or "touch" in text:
