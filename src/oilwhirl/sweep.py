@@ -6,7 +6,9 @@ workers, so that the pool balances them as they finish (their cost varies many-f
 a Floquet shooting near the shell takes a hundred times one far from it). The first
 point runs in this process before any worker starts: it compiles (or loads) the numba
 kernels once and writes numba's on-disk cache, so the workers only read it and never
-race to write it; each worker then loads them once, in its initializer, not per point.
+race to write it; local workers are forked from this process on Linux and so inherit
+the loaded kernels (elsewhere, and on a cluster, each worker loads them once, in its
+initializer or before its first task, not per point).
 ``workers = 1`` runs in this process; a ``scheduler`` address sends the batches to an
 existing ``dask.distributed`` cluster instead, with the same results point by point.
 
@@ -23,6 +25,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from multiprocessing import get_context
@@ -285,7 +288,10 @@ def run_sweep(study: Study, store: ResultStore, *, workers: int | None = None,
         finally:
             client.close()
         return
-    with ProcessPoolExecutor(max_workers=n_workers, mp_context=get_context("spawn"),
+    # Forked workers inherit the kernels this process has just loaded (no import or cache
+    # read per worker); elsewhere they are spawned and load them in the initializer.
+    context = get_context("fork" if sys.platform == "linux" else "spawn")
+    with ProcessPoolExecutor(max_workers=n_workers, mp_context=context,
                              initializer=warm_up, initargs=(study,)) as pool:
         pending: set[Future[list[dict[str, Any]]]] = set()
         queue = list(batches)
