@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 from oilwhirl.study import study_from_dict
-from oilwhirl.sweep import _batches, sweep
+from oilwhirl.sweeping import _batches, sweep
 
 QUICK = "--quick" in sys.argv
 

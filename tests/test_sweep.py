@@ -22,7 +22,7 @@ from oilwhirl import InputError, paper_case, stability_vs_speed
 from oilwhirl.floquet import floquet
 from oilwhirl.stability import speed_grid
 from oilwhirl.study import load_study, study_from_dict
-from oilwhirl.sweep import STORE_SUFFIX, sweep
+from oilwhirl.sweeping import STORE_SUFFIX, sweep
 
 OILWHIRL = [sys.executable, "-m", "oilwhirl"]
 

@@ -34,6 +34,9 @@ from .transient import Simulation, simulate
 
 __version__ = _version("oilwhirl")
 
+from .study import Study, load_study
+from .sweeping import sweep
+
 __all__ = [
     "Bearing",
     "Case",
@@ -51,6 +54,7 @@ __all__ = [
     "Simulation",
     "SimulationError",
     "StabilityAnalysis",
+    "Study",
     "WindowSummary",
     "__version__",
     "eccentricity_ratio",
@@ -60,10 +64,12 @@ __all__ = [
     "film_force_split",
     "find_equilibrium",
     "linearize",
+    "load_study",
     "paper_case",
     "simulate",
     "sommerfeld_number",
     "speed_grid",
     "stability_vs_speed",
     "summarize",
+    "sweep",
 ]

@@ -1,4 +1,4 @@
-"""Figures of a sweep's Dataset (:mod:`oilwhirl.sweep`); drawing only.
+"""Figures of a sweep's Dataset (:mod:`oilwhirl.sweeping`); drawing only.
 
 One figure per numeric result: a line against the swept parameter for one dimension; a
 map over the first two dimensions otherwise, faceted over (up to four values of) the

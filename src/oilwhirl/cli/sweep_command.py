@@ -39,7 +39,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     from ..errors import InputError  # noqa: PLC0415
     from ..paths import check_writable_dir  # noqa: PLC0415
     from ..study import load_study  # noqa: PLC0415
-    from ..sweep import store_path, sweep  # noqa: PLC0415
+    from ..sweeping import store_path, sweep  # noqa: PLC0415
 
     study = load_study(args.study)
     out = Path(args.out)
@@ -66,7 +66,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     progress.close()
     figures: list[str] = []
     if args.csv:
-        from ..sweep import write_csv  # noqa: PLC0415
+        from ..sweeping import write_csv  # noqa: PLC0415
 
         write_csv(study, ds, Path(args.csv))
     if args.plot:
