@@ -219,3 +219,35 @@ def test_dask_cluster_on_loopback_gives_the_local_results(tmp_path) -> None:  # 
     assert gone.stderr.count("\n") == 1
     assert "cannot reach the Dask scheduler" in gone.stderr
     assert time.monotonic() - start < 30
+
+
+def test_ctrl_c_to_the_process_group_keeps_the_finished_points(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """SIGINT to the whole process group, as a terminal's Ctrl-C sends it to the command
+    and its two worker processes: exit 130 within seconds, one line naming the store and
+    no traceback; the same command then finishes from the store (1200 points, several
+    seconds' work, so that the signal comes mid-way)."""
+    study = _write(tmp_path / "s.toml", 'analysis = "floquet"\n[grid]\n'
+                   '"speed" = { start = 400, stop = 900, num = 40 }\n'
+                   '"rotor.unbalance_eccentricity" = { start = "4 um", stop = "24 um", '
+                   "num = 30 }\n")
+    out = tmp_path / "r.nc"
+    store = Path(str(out) + STORE_SUFFIX)
+    run = [*OILWHIRL, "sweep", str(study), "--out", str(out), "--workers", "2"]
+    proc = subprocess.Popen(run, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            start_new_session=True)
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and not (
+            store.exists() and store.read_bytes().count(b"\n") >= 11):
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGINT)
+    start = time.monotonic()
+    _stdout, stderr = proc.communicate(timeout=60)
+    assert time.monotonic() - start < 20
+    assert proc.returncode == 130, stderr
+    text = stderr.decode()
+    assert "Traceback" not in text
+    assert text.count("\n") == 1
+    assert "run the same command again" in text
+    again = subprocess.run(run, capture_output=True, text=True, check=False, timeout=600)
+    assert again.returncode == 0, again.stderr
+    assert "(resumed)" in again.stdout
