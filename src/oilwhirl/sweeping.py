@@ -26,6 +26,7 @@ import json
 import math
 import os
 import sys
+import threading
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from multiprocessing import get_context
@@ -289,8 +290,11 @@ def run_sweep(study: Study, store: ResultStore, *, workers: int | None = None,
             client.close()
         return
     # Forked workers inherit the kernels this process has just loaded (no import or cache
-    # read per worker); elsewhere they are spawned and load them in the initializer.
-    context = get_context("fork" if sys.platform == "linux" else "spawn")
+    # read per worker). Forking is safe only from a single-threaded process (a notebook
+    # or a threaded caller is not): otherwise, and off Linux, workers are spawned and load
+    # the kernels in the initializer.
+    single = threading.active_count() == 1
+    context = get_context("fork" if sys.platform == "linux" and single else "spawn")
     with ProcessPoolExecutor(max_workers=n_workers, mp_context=context,
                              initializer=warm_up, initargs=(study,)) as pool:
         pending: set[Future[list[dict[str, Any]]]] = set()
