@@ -43,6 +43,7 @@ from .errors import EquilibriumError, InputError, SimulationError
 from .floquet import floquet
 from .linear import linearize
 from .model import Case, parameter
+from .multipliers import crossing_kind
 from .results import ComparableResult
 from .whirl import continue_whirl
 
@@ -185,11 +186,7 @@ class _Plane:
 
 
 def _kind_of(kind: str, z: complex) -> str:
-    if kind == "hopf":
-        return "hopf"
-    if abs(z.imag) > 1e-3 * abs(z):
-        return "neimark_sacker"
-    return "period_doubling" if z.real < 0 else "fold"
+    return "hopf" if kind == "hopf" else crossing_kind(z)
 
 
 def _edge_roots(plane: _Plane, y_edge: float, points: int) -> list[float]:

@@ -37,6 +37,7 @@ from .dynamics import rotor_parameters, rotor_system
 from .errors import EquilibriumError, InputError, SimulationError
 from .linear import unbalance_response_state
 from .model import Case, Controller
+from .multipliers import by_modulus, crossing_kind, outside_unit_circle
 from .options import DEFAULT_ATOL, DEFAULT_RTOL
 from .results import ComparableResult
 from .transient import simulate
@@ -171,23 +172,6 @@ class _Problem:
         jac[:, :4] = (v.phi - np.eye(4)) * self.scale[None, :] / self.scale[:, None]
         jac[:, 4] = dfdw * self.w_ref / self.scale
         return residual, jac, v
-
-
-def _sorted(mu: np.ndarray) -> np.ndarray:
-    return mu[np.argsort(-np.abs(mu), kind="stable")]
-
-
-def _unstable_count(mu: np.ndarray) -> int:
-    return int(np.count_nonzero(np.abs(mu) > 1.0))
-
-
-def _kind(z: complex) -> str:
-    # Nearly double real multipliers (two crossing -1 together, as under the PD law)
-    # come out of the eigenvalue solver with imaginary parts ~ sqrt(eps): 1e-3 relative
-    # tells them from a complex pair.
-    if abs(z.imag) > 1e-3 * abs(z):
-        return "neimark_sacker"
-    return "period_doubling" if z.real < 0 else "fold"
 
 
 def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
@@ -341,7 +325,7 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
 
     def record(u_: np.ndarray, v_: Variational, res_: float) -> np.ndarray:
         x, w = problem.state(u_)
-        mu = _sorted(np.linalg.eigvals(v_.phi))
+        mu = by_modulus(np.linalg.eigvals(v_.phi))
         speeds.append(w)
         states.append(x)
         mus.append(mu)
@@ -369,8 +353,8 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
             status = "contact" if "shell" in str(exc) else "no_convergence"
             message = f"the branch stops at {speeds[-1]:.6g} rad/s: {exc}"
             break
-        mu_new = _sorted(np.linalg.eigvals(v_new.phi))
-        n_prev, n_new = _unstable_count(mu_prev), _unstable_count(mu_new)
+        mu_new = by_modulus(np.linalg.eigvals(v_new.phi))
+        n_prev, n_new = outside_unit_circle(mu_prev), outside_unit_circle(mu_new)
         k = min(n_prev, n_new)
         crossed: list[Bifurcation] = []
         try:
@@ -445,11 +429,11 @@ def _locate(problem: _Problem, u: np.ndarray, along: np.ndarray, h: float,
     cross are numbers k = n, n + 1, ... (0-based): the k-th modulus is continuous along
     the branch, whatever the others do."""
     def g(_u: np.ndarray, _jac: np.ndarray, v: Variational) -> float:
-        return float(abs(_sorted(np.linalg.eigvals(v.phi))[k]) - 1.0)
+        return float(abs(by_modulus(np.linalg.eigvals(v.phi))[k]) - 1.0)
 
     u_best, _jac, v = locate_zero(problem.evaluate, u, along, h, g, abs(mu_a[k]) - 1.0,
                                   abs(mu_b[k]) - 1.0, tol, speed_tol / problem.w_ref)
-    mu_best = complex(_sorted(np.linalg.eigvals(v.phi))[k])
+    mu_best = complex(by_modulus(np.linalg.eigvals(v.phi))[k])
     x, w = problem.state(u_best)
-    return Bifurcation(kind=_kind(mu_best), speed=w, multiplier=mu_best, initial_state=x,
-                       gains_stability=_unstable_count(mu_b) < _unstable_count(mu_a))
+    return Bifurcation(kind=crossing_kind(mu_best), speed=w, multiplier=mu_best, initial_state=x,
+                       gains_stability=outside_unit_circle(mu_b) < outside_unit_circle(mu_a))

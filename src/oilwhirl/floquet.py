@@ -28,6 +28,7 @@ import numpy as np
 from .errors import EquilibriumError, InputError
 from .linear import unbalance_response_state
 from .model import Case, Controller
+from .multipliers import by_modulus
 from .options import DEFAULT_ATOL, DEFAULT_RTOL
 from .results import ComparableResult
 from .transient import simulate
@@ -193,8 +194,7 @@ def _result(case: Case, speed: float, x0: np.ndarray, phi: np.ndarray, residual:
     # orbit was stiff) is the fastest here too.
     orbit = simulate(case, speed, t_end=period, initial=x0, rtol=rtol, atol=atol,
                      samples_per_period=256, method=method)
-    mu = np.linalg.eigvals(phi)
-    mu = mu[np.argsort(-np.abs(mu), kind="stable")]
+    mu = by_modulus(np.linalg.eigvals(phi))
     return FloquetResult(
         case=case, speed=float(speed), period=period, initial_state=x0.copy(),
         multipliers=mu, monodromy=phi, max_multiplier_modulus=float(np.abs(mu).max()),

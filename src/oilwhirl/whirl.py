@@ -43,6 +43,7 @@ from .equilibrium import find_equilibrium
 from .errors import EquilibriumError, InputError, SimulationError
 from .hopf import HopfPoint, hopf_point, state_scale
 from .model import Case, Controller
+from .multipliers import by_modulus, crossing_kind, outside_unit_circle
 from .options import DEFAULT_ATOL, DEFAULT_RTOL
 from .results import ComparableResult
 from .transient import simulate
@@ -219,18 +220,7 @@ class _CycleProblem:
         mu = np.linalg.eigvals(v.phi)
         k = int(np.argmin(np.abs(mu - 1.0)))
         rest = np.delete(mu, k)
-        rest = rest[np.argsort(-np.abs(rest), kind="stable")]
-        return r, jac, _Point(v, rest, float(abs(mu[k] - 1.0)))
-
-
-def _unstable(mu: np.ndarray) -> int:
-    return int(np.count_nonzero(np.abs(mu) > 1.0))
-
-
-def _kind(z: complex) -> str:
-    if abs(z.imag) > 1e-3 * abs(z):
-        return "neimark_sacker"
-    return "period_doubling" if z.real < 0 else "fold"
+        return r, jac, _Point(v, by_modulus(rest), float(abs(mu[k] - 1.0)))
 
 
 def continue_whirl(case: Case, *, control: Controller | None = None,
@@ -310,12 +300,20 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
     mu_hopf = np.exp(np.linalg.eigvals(_jacobian_at_equilibrium(problem, hp))
                      * problem.t_ref)
     k = int(np.argmin(np.abs(mu_hopf - 1.0)))
-    mus = [_by_modulus(np.delete(mu_hopf, k))]
+    mus = [by_modulus(np.delete(mu_hopf, k))]
     trivial, residuals = [float(abs(mu_hopf[k] - 1.0))], [0.0]
     bifurcations = [WhirlBifurcation("hopf", w_h, complex(mu_hopf[k]), 0.0)]
+    c = case.bearing.radial_clearance
+    sizes = [(0.0, float(np.hypot(*hp.equilibrium_state[:2]) / c), 0.0)]
 
-    def record(u_: np.ndarray, p_: _Point, res_: float) -> None:
+    def measure(u_: np.ndarray) -> tuple[float, float, float]:
         x0, period, w = problem.unpack(u_)
+        return _orbit_sizes(problem, w, period, x0)
+
+    def record(u_: np.ndarray, p_: _Point, res_: float,
+               size: tuple[float, float, float]) -> None:
+        x0, period, w = problem.unpack(u_)
+        sizes.append(size)
         speeds.append(w)
         periods.append(period)
         states.append(x0)
@@ -323,11 +321,11 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
         trivial.append(p_.trivial_error)
         residuals.append(res_)
 
-    record(u, point, res)
+    record(u, point, res, measure(u))
     problem.set_phase(u)
     status, message = "ok", ""
     h = step
-    eccentricity = _orbit_eccentricity(problem, u)
+    eccentricity = sizes[-1][1]
     while True:
         if len(speeds) >= max_points:
             status, message = "no_convergence", f"stopped after {max_points} points"
@@ -335,7 +333,7 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
         try:
             u_new, jac_new, p_new, iterations, res = correct(problem.evaluate, u + h * along,
                                                              along, tol, 8)
-            ecc_new = _orbit_eccentricity(problem, u_new)
+            size_new = measure(u_new)
         except (EquilibriumError, SimulationError, np.linalg.LinAlgError) as exc:
             if h > 1e-4:
                 h *= 0.5
@@ -345,13 +343,14 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
                        f"{eccentricity:.4f}: {exc}")
             break
         along_new = tangent(jac_new, along, 1.0)
-        fold_point: tuple[np.ndarray, _Point] | None = None
+        fold_point: tuple[np.ndarray, _Point, tuple[float, float, float]] | None = None
         if along_new[5] * along[5] < 0:
-            fold, u_fold, p_fold = _locate_fold(problem, u, along, h, along[5], along_new[5],
-                                                tol)
+            fold, u_fold, p_fold, size_fold = _locate_fold(problem, u, along, h, along[5],
+                                                           along_new[5], tol)
             bifurcations.append(fold)
-            fold_point = (u_fold, p_fold)
-        n_prev, n_new = _unstable(point.multipliers), _unstable(p_new.multipliers)
+            fold_point = (u_fold, p_fold, size_fold)
+        n_prev = outside_unit_circle(point.multipliers)
+        n_new = outside_unit_circle(p_new.multipliers)
         j = min(n_prev, n_new)
         while j < max(n_prev, n_new):
             found = _locate_crossing(problem, u, along, h, point.multipliers,
@@ -359,12 +358,12 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
             if found.kind != "fold":  # folds are located by the tangent above
                 bifurcations.append(found)
             j += 2 if found.kind == "neimark_sacker" else 1
-        u, along, point, eccentricity = u_new, along_new, p_new, ecc_new
+        u, along, point, eccentricity = u_new, along_new, p_new, size_new[1]
         if fold_point is not None:  # the fold itself is a point of the branch
             x_f = problem.unpack(fold_point[0])[0]
             res_f = float(np.abs((fold_point[1].v.state - x_f) / problem.scale).max())
-            record(fold_point[0], fold_point[1], res_f)
-        record(u, point, res)
+            record(*fold_point[:2], res_f, fold_point[2])
+        record(u, point, res, size_new)
         problem.set_phase(u)
         w = speeds[-1]
         if progress is not None:
@@ -381,10 +380,6 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
             break
         h = min(max_step, h * 1.5) if iterations <= 3 else (h * 0.6 if iterations > 5
                                                              else h)
-    c = case.bearing.radial_clearance
-    sizes = [(0.0, float(np.hypot(*hp.equilibrium_state[:2]) / c), 0.0)]
-    sizes += [_orbit_sizes(problem, w, period, x) for w, period, x
-              in zip(speeds[1:], periods[1:], states[1:], strict=True)]
     folds = [b.speed for b in bifurcations if b.kind == "fold"]
     mu_arr = np.array(mus)
     return WhirlBranch(
@@ -397,10 +392,6 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
         basin_radius=np.array([s[2] for s in sizes]), residuals=np.array(residuals),
         bifurcations=tuple(bifurcations), fold_speed=min(folds) if folds else None,
         status=status, message=message)
-
-
-def _by_modulus(mu: np.ndarray) -> np.ndarray:
-    return mu[np.argsort(-np.abs(mu), kind="stable")]
 
 
 def _jacobian_at_equilibrium(problem: _CycleProblem, hp: HopfPoint) -> np.ndarray:
@@ -418,11 +409,6 @@ def _orbit(problem: _CycleProblem, w: float, period: float, x0: np.ndarray,
                                                                        / (2 * math.pi))))
 
 
-def _orbit_eccentricity(problem: _CycleProblem, u: np.ndarray) -> float:
-    x0, period, w = problem.unpack(u)
-    return float(_orbit(problem, w, period, x0, 64).eccentricity_ratio.max())
-
-
 def _orbit_sizes(problem: _CycleProblem, w: float, period: float, x0: np.ndarray
                  ) -> tuple[float, float, float]:
     """Amplitude (half p-p, larger axis), max e/c and basin radius of one orbit."""
@@ -435,7 +421,7 @@ def _orbit_sizes(problem: _CycleProblem, w: float, period: float, x0: np.ndarray
 
 def _locate_fold(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h: float,
                  g0: float, g1: float, tol: float
-                 ) -> tuple[WhirlBifurcation, np.ndarray, _Point]:
+                 ) -> tuple[WhirlBifurcation, np.ndarray, _Point, tuple[float, float, float]]:
     """Where the speed component of the tangent vanishes between u and u + h along: the
     speed is extreme there, so the bracket is narrowed in the arclength, not the speed."""
     def g(_u: np.ndarray, jac: np.ndarray, _p: _Point) -> float:
@@ -446,10 +432,10 @@ def _locate_fold(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h: fl
     x0, period, w = problem.unpack(u_f)
     mu = p_f.multipliers
     k = int(np.argmin(np.abs(mu - 1.0)))
-    fold = WhirlBifurcation("fold", w, complex(mu[k]),
-                            _orbit_sizes(problem, w, period, x0)[0],
+    size = _orbit_sizes(problem, w, period, x0)
+    fold = WhirlBifurcation("fold", w, complex(mu[k]), size[0],
                             "minimum" if g0 < 0 < g1 else "maximum")
-    return fold, u_f, p_f
+    return fold, u_f, p_f, size
 
 
 def _locate_crossing(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h: float,
@@ -462,4 +448,4 @@ def _locate_crossing(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h
                                  abs(mu_b[k]) - 1.0, tol, speed_tol / problem.w_ref)
     x0, period, w = problem.unpack(u_b)
     z = complex(p_b.multipliers[k])
-    return WhirlBifurcation(_kind(z), w, z, _orbit_sizes(problem, w, period, x0)[0])
+    return WhirlBifurcation(crossing_kind(z), w, z, _orbit_sizes(problem, w, period, x0)[0])
