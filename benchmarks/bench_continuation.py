@@ -27,9 +27,9 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).parent))
 import bench_transient
 from oilwhirl import paper_case
-from oilwhirl.continuation import continue_periodic
-from oilwhirl.floquet import floquet
-from oilwhirl.whirl import continue_whirl
+from oilwhirl.analyses.continuation import continue_periodic
+from oilwhirl.analyses.floquet import floquet
+from oilwhirl.analyses.whirl import continue_whirl
 
 CASE = paper_case()
 HEAVY = paper_case().replace_path("rotor.mass", "30 kg").replace_path(

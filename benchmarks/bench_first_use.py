@@ -36,7 +36,7 @@ class Timer(event.Listener):
             stack[-1][1] += d
 event.register("numba:compile", Timer())
 start = time.perf_counter()
-from oilwhirl.paper import reproduce_paper
+from oilwhirl.report.paper import reproduce_paper
 out = tempfile.mkdtemp()
 reproduce_paper(out + "/paper", quick=True)
 shutil.rmtree(out)

@@ -2,7 +2,7 @@
 Run: python benchmarks/bench_floquet.py
 
 oilwhirl: Newton on the period map with the monodromy matrix of the compiled variational
-equations (``oilwhirl.floquet``). Baseline, in the same run: what a user writes first,
+equations (``oilwhirl.analyses.floquet``). Baseline, in the same run: what a user writes first,
 scipy's ``solve_ivp`` with a numpy right-hand side (the one of ``bench_transient.py``)
 integrating the period from x0 and from four perturbed states for a finite-difference
 monodromy matrix, the same Newton iteration and start. Both at the paper's rotor, 314
@@ -23,8 +23,8 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).parent))
 import bench_transient
 from oilwhirl import paper_case
-from oilwhirl.floquet import floquet
-from oilwhirl.linear import unbalance_response_state
+from oilwhirl.analyses.floquet import floquet
+from oilwhirl.analyses.linear import unbalance_response_state
 
 CASE = paper_case()
 C = CASE.bearing.radial_clearance

@@ -15,7 +15,7 @@ import statistics
 import time
 
 from oilwhirl import Controller, paper_case, simulate
-from oilwhirl.runup import run_up
+from oilwhirl.analyses.runup import run_up
 
 CASE = paper_case()
 PD = Controller.pd(5.0, 1.0)

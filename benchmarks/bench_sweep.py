@@ -22,8 +22,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from oilwhirl.study import study_from_dict
-from oilwhirl.sweeping import _batches, sweep
+from oilwhirl.model.study import study_from_dict
+from oilwhirl.sweeps.execution import _batches, sweep
 
 QUICK = "--quick" in sys.argv
 

@@ -36,7 +36,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from oilwhirl import Controller, paper_case, simulate, summarize
-from oilwhirl.options import DEFAULT_ATOL, DEFAULT_RTOL
+from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
 
 CASE = paper_case()
 W = 733.0
@@ -50,7 +50,7 @@ KEYS = ("max_eccentricity_ratio", "min_film_gap_ratio", "max_journal_displacemen
 PAPER_CASE_SNIPPET = """
 import statistics, sys, time
 from oilwhirl import Controller, paper_case
-from oilwhirl.transient import simulate
+from oilwhirl.analyses.transient import simulate
 case, pd = paper_case(), Controller.pd(5.0, 1.0)
 simulate(case, 733.0, t_end=0.5, control=pd, switch_off_at=0.2)
 walls = []
@@ -224,7 +224,7 @@ def against_rk45() -> None:
 
 
 def method_choice() -> None:
-    from oilwhirl.transient import auto_method  # noqa: PLC0415
+    from oilwhirl.analyses.transient import auto_method  # noqa: PLC0415
 
     print("5. dp5 against rodas4 over 0-1 s, default tolerances (what auto picks is marked)")
     print(f"   {'speed':>6} {'law':<22} {'dp5 steps':>10} {'dp5 [s]':>8} {'rodas4 steps':>12}"

@@ -1,4 +1,4 @@
-"""Stability boundaries traced in parameter planes (oilwhirl.boundary, issue 10 item 4):
+"""Stability boundaries traced in parameter planes (oilwhirl.analyses.boundary, issue 10 item 4):
 each traced point against independent fixed-point computations on both sides of it."""
 
 from __future__ import annotations
@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from oilwhirl import Controller, paper_case
-from oilwhirl.boundary import stability_boundary
-from oilwhirl.floquet import floquet
-from oilwhirl.hopf import hopf_point
-from oilwhirl.linear import linearize
+from oilwhirl.analyses.boundary import stability_boundary
+from oilwhirl.analyses.floquet import floquet
+from oilwhirl.analyses.hopf import hopf_point
+from oilwhirl.analyses.linear import linearize
 
 CASE = paper_case()
 
@@ -27,7 +27,7 @@ def speed_unbalance() -> object:
 
 def test_forced_boundary_points_separate_stable_from_unstable(speed_unbalance) -> None:  # type: ignore[no-untyped-def]
     """Every fifth traced point of the uncontrolled period-doubling curve: the forced
-    response (oilwhirl.floquet, shot afresh) is stable 0.2 % below its speed and
+    response (oilwhirl.analyses.floquet, shot afresh) is stable 0.2 % below its speed and
     unstable 0.2 % above; the curve passes the paper's unbalance (16.5 um) at the
     continuation's 687.30 rad/s (to 0.5 rad/s: interpolation between traced points)."""
     curves = [c for c in speed_unbalance.curves if c.kind == "period_doubling"]

@@ -7,8 +7,8 @@ import math
 import pytest
 
 from oilwhirl import Bearing, Controller, InputError, Rotor, paper_case
-from oilwhirl.casefile import case_from_dict, case_to_toml, load_case
-from oilwhirl.units import parse_quantity
+from oilwhirl.model.casefile import case_from_dict, case_to_toml, load_case
+from oilwhirl.model.units import parse_quantity
 
 
 @pytest.mark.parametrize(("text", "kind", "value"), [

@@ -16,9 +16,9 @@ from numpy.testing import assert_allclose
 from scipy.optimize import brentq
 
 from oilwhirl import Controller, InputError, paper_case, simulate
-from oilwhirl.continuation import continue_periodic, switch_at_period_doubling
-from oilwhirl.errors import EquilibriumError
-from oilwhirl.floquet import floquet
+from oilwhirl.analyses.continuation import continue_periodic, switch_at_period_doubling
+from oilwhirl.analyses.floquet import floquet
+from oilwhirl.errors import ConvergenceError
 
 CASE = paper_case()
 PD = Controller.pd(5.0, 1.0)
@@ -170,7 +170,7 @@ def test_switching_refuses_a_degenerate_doubling() -> None:
     """Under the paper's PD law two multipliers cross -1 at the same speed (771.13
     rad/s): the switch says so instead of returning an arbitrary orbit of the family."""
     branch = continue_periodic(CASE, 740.0, 800.0, control=PD)
-    with pytest.raises(EquilibriumError, match="multipliers cross -1 together"):
+    with pytest.raises(ConvergenceError, match="multipliers cross -1 together"):
         switch_at_period_doubling(branch, branch.bifurcations[0])
     with pytest.raises(InputError, match="must contain"):
         switch_at_period_doubling(branch, branch.bifurcations[0], speed_min=780.0)

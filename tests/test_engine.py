@@ -11,7 +11,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from oilwhirl import Controller, find_equilibrium, paper_case
-from oilwhirl.dynamics import (
+from oilwhirl.systems.rigid import (
     P_ALPHA,
     P_OMEGA,
     rotor_parameters,

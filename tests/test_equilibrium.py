@@ -130,8 +130,8 @@ def test_batched_equilibria_and_state_matrices_match_the_single_ones(case) -> No
     """The compiled batch (each Newton started from the previous speed's solution) gives
     find_equilibrium's relative positions and linearize's state matrices over a sweep,
     to 1e-13 of the clearance and of the largest entry, in any speed order."""
-    from oilwhirl.equilibrium import equilibria_over_speeds  # noqa: PLC0415
-    from oilwhirl.linear import state_matrices_over_speeds  # noqa: PLC0415
+    from oilwhirl.analyses.equilibrium import equilibria_over_speeds  # noqa: PLC0415
+    from oilwhirl.analyses.linear import state_matrices_over_speeds  # noqa: PLC0415
 
     speeds = np.r_[np.geomspace(10.0, 10_000.0, 40), [733.0, 50.0, 5000.0]]
     c = case.bearing.radial_clearance

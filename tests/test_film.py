@@ -20,7 +20,7 @@ from oilwhirl import (
     film_force_split,
     linearize,
 )
-from oilwhirl.film import film_scale, shell_force_jacobian
+from oilwhirl.films.force import film_scale, shell_force_jacobian
 
 BEARING = Bearing()
 C = BEARING.radial_clearance

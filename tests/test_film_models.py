@@ -26,9 +26,9 @@ from oilwhirl import (
     simulate,
     stability_vs_speed,
 )
-from oilwhirl.dynamics import rotor_parameters, rotor_system
 from oilwhirl.films import FILM_MODELS
 from oilwhirl.films import film_coefficients as model_coefficients
+from oilwhirl.systems.rigid import rotor_parameters, rotor_system
 
 LONG = Case(rotor=Rotor(mass=100.0, unbalance_eccentricity=20e-6),
             bearing=Bearing(journal_diameter=50e-3, length=120e-3, radial_clearance=100e-6,

@@ -11,8 +11,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 from oilwhirl import Controller, InputError, linearize, paper_case, simulate
+from oilwhirl.analyses.floquet import floquet
 from oilwhirl.cli import main
-from oilwhirl.floquet import floquet
 
 CASE = paper_case()
 C = CASE.bearing.radial_clearance

@@ -1,5 +1,5 @@
 """The balanced rotor's Hopf point, its first Lyapunov coefficient and the whirl limit
-cycle born there (oilwhirl.hopf, oilwhirl.whirl)."""
+cycle born there (oilwhirl.analyses.hopf, oilwhirl.analyses.whirl)."""
 
 from __future__ import annotations
 
@@ -12,10 +12,15 @@ import numpy as np
 import pytest
 
 from oilwhirl import paper_case, simulate, stability_vs_speed
-from oilwhirl.equilibrium import find_equilibrium
-from oilwhirl.hopf import balanced, critical_eigenpair, first_lyapunov_coefficient, hopf_point
-from oilwhirl.model import Controller
-from oilwhirl.whirl import continue_whirl
+from oilwhirl.analyses.equilibrium import find_equilibrium
+from oilwhirl.analyses.hopf import (
+    balanced,
+    critical_eigenpair,
+    first_lyapunov_coefficient,
+    hopf_point,
+)
+from oilwhirl.analyses.whirl import continue_whirl
+from oilwhirl.model.case import Controller
 
 PAPER = paper_case()
 # The same bearings under a 30 kg rotor: at its threshold the journal sits at e/c 0.54,

@@ -12,8 +12,7 @@ from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
 from oilwhirl import Controller, film_force, find_equilibrium, paper_case
-from oilwhirl.dynamics import rotor_parameters, rotor_system
-from oilwhirl.integrators import (
+from oilwhirl.solvers.integrators import (
     CONTACT,
     DONE,
     N_STATS,
@@ -24,7 +23,8 @@ from oilwhirl.integrators import (
     S_REJECTED,
     integrate_chunk,
 )
-from oilwhirl.systems import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
+from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
+from oilwhirl.systems.rigid import rotor_parameters, rotor_system
 
 METHODS = ["dp5", "rodas4"]
 
@@ -245,7 +245,7 @@ def test_trial_stages_on_the_shell_are_rejected_not_nan() -> None:
 def test_second_order_solve_of_rodas4_equals_a_dense_solve() -> None:
     """The Schur-complement solve of W = a I - J for J = [[0, I], [J1, J2]] (used for the
     rotor's (q, v) state) against numpy's dense solve, on random blocks."""
-    from oilwhirl.integrators import _schur_factor, _schur_solve  # noqa: PLC0415
+    from oilwhirl.solvers.integrators import _schur_factor, _schur_solve  # noqa: PLC0415
 
     rng = np.random.default_rng(7)
     for _ in range(50):

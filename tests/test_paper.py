@@ -8,7 +8,7 @@ import pytest
 
 from oilwhirl import find_equilibrium, paper_case
 from oilwhirl.cli import main
-from oilwhirl.paper import FIGURES, MARKER
+from oilwhirl.report.paper import FIGURES, MARKER
 
 
 def _run(capsys, *argv: str):  # type: ignore[no-untyped-def]

@@ -20,8 +20,8 @@ from oilwhirl import (
     simulate,
     stability_vs_speed,
 )
-from oilwhirl.casefile import SCHEMA, case_from_dict, case_to_toml
-from oilwhirl.model import PARAMETERS, parameter
+from oilwhirl.model.case import PARAMETERS, parameter
+from oilwhirl.model.casefile import SCHEMA, case_from_dict, case_to_toml
 
 
 def test_every_numeric_field_is_described_once() -> None:

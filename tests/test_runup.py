@@ -14,8 +14,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 from oilwhirl import Controller, InputError, paper_case, simulate
-from oilwhirl.floquet import floquet
-from oilwhirl.runup import MIN_BIN_REVOLUTIONS, _crossing, run_up
+from oilwhirl.analyses.floquet import floquet
+from oilwhirl.analyses.runup import MIN_BIN_REVOLUTIONS, _crossing, run_up
 
 CASE = paper_case()
 C = CASE.bearing.radial_clearance

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from oilwhirl import Controller, InputError, linearize, paper_case, speed_grid, stability_vs_speed
-from oilwhirl.paper_values import PAPER_VALUES
+from oilwhirl.report.paper_values import PAPER_VALUES
 
 GRID = np.linspace(100.0, 3000.0, 146)
 

@@ -19,10 +19,10 @@ import pytest
 import xarray as xr
 
 from oilwhirl import InputError, paper_case, stability_vs_speed
-from oilwhirl.floquet import floquet
-from oilwhirl.stability import speed_grid
-from oilwhirl.study import load_study, study_from_dict
-from oilwhirl.sweeping import STORE_SUFFIX, sweep
+from oilwhirl.analyses.floquet import floquet
+from oilwhirl.analyses.stability import speed_grid
+from oilwhirl.model.study import load_study, study_from_dict
+from oilwhirl.sweeps.execution import STORE_SUFFIX, sweep
 
 OILWHIRL = [sys.executable, "-m", "oilwhirl"]
 

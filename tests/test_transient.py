@@ -11,10 +11,16 @@ import pytest
 from numpy.testing import assert_allclose
 
 from oilwhirl import Controller, InputError, find_equilibrium, paper_case
-from oilwhirl.analysis import Spectrum, amplitude_spectrum, default_windows, spectrum, summarize
+from oilwhirl.analyses.transient import simulate
+from oilwhirl.analyses.windows import (
+    Spectrum,
+    amplitude_spectrum,
+    default_windows,
+    spectrum,
+    summarize,
+)
 from oilwhirl.cli import main
-from oilwhirl.paper_values import PAPER_VALUES
-from oilwhirl.transient import simulate
+from oilwhirl.report.paper_values import PAPER_VALUES
 
 PD = Controller.pd(5.0, 1.0)
 

@@ -24,6 +24,7 @@ import pytest
 import oilwhirl
 from oilwhirl import Controller, InputError, paper_case, simulate, summarize
 from oilwhirl.cli import main
+from oilwhirl.model.options import DEFAULT_RTOL
 
 OILWHIRL = [sys.executable, "-m", "oilwhirl"]
 NOBODY = 65534
@@ -58,7 +59,7 @@ def relative_changes(speed: float, control: Controller, t_end: float, switch_off
     """Every window number at the default tolerances against both divided by 100."""
     runs = [simulate(paper_case(), speed, t_end=t_end, control=control,
                      switch_off_at=switch_off, rtol=r, atol=r)
-            for r in (oilwhirl.transient.DEFAULT_RTOL, oilwhirl.transient.DEFAULT_RTOL / 100)]
+            for r in (DEFAULT_RTOL, DEFAULT_RTOL / 100)]
     windows = [(0.5 * switch_off, switch_off), (t_end - 0.5 * switch_off, t_end)]
     a, b = (summarize(s, windows) for s in runs)
     out = {}
@@ -390,8 +391,8 @@ def test_real_pair_merge_is_the_film_modes_not_the_controller_pole(capsys) -> No
 # --- 6. figures of a user's case ---------------------------------------------------------
 
 def test_a_users_figures_name_the_case_not_a_paper_figure(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    from oilwhirl.plotting import plot_eigenvalues, plot_max_real_part  # noqa: PLC0415
-    from oilwhirl.stability import stability_vs_speed  # noqa: PLC0415
+    from oilwhirl.analyses.stability import stability_vs_speed  # noqa: PLC0415
+    from oilwhirl.report.plotting import plot_eigenvalues, plot_max_real_part  # noqa: PLC0415
 
     case = paper_case()
     mine = type(case)(name="my pump", rotor=case.rotor, bearing=case.bearing)

@@ -12,7 +12,7 @@ import scipy.linalg
 from numpy.testing import assert_allclose
 
 from oilwhirl import Controller, SimulationError, find_equilibrium, linearize, paper_case, simulate
-from oilwhirl.variational import integrate_variational
+from oilwhirl.solvers.variational import integrate_variational
 
 CASE = paper_case()
 C = CASE.bearing.radial_clearance

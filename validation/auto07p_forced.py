@@ -25,8 +25,8 @@ sys.path.insert(0, str(Path(__file__).parent))
 from auto07p_whirl import AUTO_DIR, FORTRAN, OMEGA_REF, _points, _run
 
 from oilwhirl import paper_case
-from oilwhirl.continuation import continue_periodic, switch_at_period_doublings
-from oilwhirl.linear import linearize
+from oilwhirl.analyses.continuation import continue_periodic, switch_at_period_doublings
+from oilwhirl.analyses.linear import linearize
 
 START = 300.0
 

@@ -28,9 +28,9 @@ from typing import Any
 import numpy as np
 
 from oilwhirl import paper_case
-from oilwhirl.equilibrium import find_equilibrium
-from oilwhirl.hopf import hopf_point
-from oilwhirl.whirl import continue_whirl
+from oilwhirl.analyses.equilibrium import find_equilibrium
+from oilwhirl.analyses.hopf import hopf_point
+from oilwhirl.analyses.whirl import continue_whirl
 
 AUTO_DIR = Path(os.environ.get("AUTO_DIR", "/usr/lib/auto-07p"))
 OMEGA_REF = 1000.0  # rad/s: AUTO's time is OMEGA_REF t, its parameter PAR(1) = w / OMEGA_REF

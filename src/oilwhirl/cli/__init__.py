@@ -13,9 +13,8 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from .. import __version__
-from ..errors import ContactError, EquilibriumError, InputError, OilwhirlError
-from . import (
+from oilwhirl import __version__
+from oilwhirl.cli import (
     boundary_command,
     continue_command,
     floquet_command,
@@ -27,7 +26,8 @@ from . import (
     sweep_command,
     sweeps,
 )
-from .common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_USAGE, Parser
+from oilwhirl.cli.common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_USAGE, Parser
+from oilwhirl.errors import InputError, OilwhirlError
 
 __all__ = ["build_parser", "main"]
 
@@ -84,9 +84,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as exc:
         print(f"oilwhirl {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    except (EquilibriumError, ContactError) as exc:
-        print(f"oilwhirl {args.command}: failed: {exc}", file=sys.stderr)
-        return EXIT_FAILED
     except OilwhirlError as exc:
         print(f"oilwhirl {args.command}: failed: {exc}", file=sys.stderr)
         return EXIT_FAILED

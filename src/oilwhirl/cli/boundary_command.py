@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from .common import (
+from oilwhirl.cli.common import (
     EXIT_OK,
     SPEED,
     Progress,
@@ -17,6 +17,7 @@ from .common import (
     plot_target,
     positive,
 )
+from oilwhirl.model.options import BOUNDARY_STEP
 
 STEP = positive("dimensionless", "step")
 
@@ -44,17 +45,17 @@ def register(sub: Any) -> None:
                    help="which boundaries, comma-separated: forced (the unbalance "
                    "response's), hopf (the balanced rotor's), cycle_fold (the fold of its "
                    "whirl cycles, speed on x); default forced,hopf")
-    p.add_argument("--step", type=STEP, default=0.04, metavar="S",
-                   help="arclength step as a fraction of the plane (default 0.04)")
+    p.add_argument("--step", type=STEP, default=BOUNDARY_STEP, metavar="S",
+                   help=f"arclength step as a fraction of the plane (default {BOUNDARY_STEP:g})")
     add_case_options(p)
     add_output_options(p, plot=True)
     p.set_defaults(handler=_cmd_boundary)
 
 
 def _range(text: str | None, path: str, option: str) -> tuple[float, float]:
-    from ..errors import InputError  # noqa: PLC0415
-    from ..model import parameter  # noqa: PLC0415
-    from ..units import parse_quantity  # noqa: PLC0415
+    from oilwhirl.errors import InputError  # noqa: PLC0415
+    from oilwhirl.model.case import parameter  # noqa: PLC0415
+    from oilwhirl.model.units import parse_quantity  # noqa: PLC0415
 
     if text is None:
         if path == "speed":
@@ -71,8 +72,8 @@ def _range(text: str | None, path: str, option: str) -> tuple[float, float]:
 
 
 def _cmd_boundary(args: argparse.Namespace) -> int:
-    from ..boundary import axis_unit, stability_boundary  # noqa: PLC0415
-    from ..errors import InputError  # noqa: PLC0415
+    from oilwhirl.analyses.boundary import axis_unit, stability_boundary  # noqa: PLC0415
+    from oilwhirl.errors import InputError  # noqa: PLC0415
 
     case = case_from_args(args)
     kinds = tuple(k.strip() for k in args.curves.split(",") if k.strip())
@@ -90,8 +91,8 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
     finally:
         progress.close()
     if target is not None:
-        from ..plotting import save_figure  # noqa: PLC0415
-        from ..plotting_bifurcations import plot_boundary  # noqa: PLC0415
+        from oilwhirl.report.plot_bifurcations import plot_boundary  # noqa: PLC0415
+        from oilwhirl.report.plotting import save_figure  # noqa: PLC0415
 
         save_figure(plot_boundary(result, axis_unit(args.x), axis_unit(args.y)), target)
     report = result.as_dict()

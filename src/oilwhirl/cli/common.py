@@ -16,13 +16,13 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from ..casefile import load_case
-from ..errors import InputError
-from ..films import FILM_MODEL_DOCS, FILM_MODELS
-from ..model import CONTROL_LAWS, Case, Controller, paper_case
-from ..options import check_tolerance
-from ..paths import check_writable_dir
-from ..units import parse_quantity
+from oilwhirl.errors import InputError
+from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODELS
+from oilwhirl.model.case import CONTROL_LAWS, Case, Controller, paper_case
+from oilwhirl.model.casefile import load_case
+from oilwhirl.model.options import check_tolerance
+from oilwhirl.model.units import parse_quantity
+from oilwhirl.results.paths import check_writable_dir
 
 EXIT_OK = 0
 EXIT_USAGE = 2
@@ -286,7 +286,7 @@ class Progress:
 
 def write_figures(figures: dict[str, Any], prefix: Path) -> list[str]:
     """Save ``{suffix: Figure}`` as ``PREFIX_suffix.png``; the paths written."""
-    from ..plotting import save_figure  # noqa: PLC0415 - matplotlib only when plotting
+    from oilwhirl.report.plotting import save_figure  # noqa: PLC0415 - matplotlib only when plotting
 
     written = []
     for name, fig in figures.items():

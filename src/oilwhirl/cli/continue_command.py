@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from .common import (
+from oilwhirl.cli.common import (
     SPEED,
     Progress,
     add_case_options,
@@ -22,6 +22,7 @@ from .common import (
     positive,
     run_exit_status,
 )
+from oilwhirl.model.options import MAX_ECCENTRICITY_RATIO, SPEED_TOL
 
 SPEED_TOLERANCE = positive("angular_speed", "speed tolerance")
 
@@ -44,18 +45,27 @@ def register(sub: Any) -> None:
     p.add_argument("--switch", action="store_true",
                    help="forced orbit: at each period doubling also follow the period-2 "
                    "orbit born there (the half-frequency response), over A-B")
-    p.add_argument("--max-eccentricity", type=contact_ratio, default=0.98, metavar="E",
-                   help="whirl orbit: stop when the film's e/c exceeds this (default 0.98)")
-    p.add_argument("--speed-tol", type=SPEED_TOLERANCE, default=1e-3, metavar="DW",
-                   help="rad/s to which bifurcations are located (default 0.001)")
+    p.add_argument("--max-eccentricity", type=contact_ratio, default=MAX_ECCENTRICITY_RATIO,
+                   metavar="E", help="whirl orbit: stop when the film's e/c exceeds this "
+                   f"(default {MAX_ECCENTRICITY_RATIO:g})")
+    p.add_argument("--speed-tol", type=SPEED_TOLERANCE, default=SPEED_TOL, metavar="DW",
+                   help=f"rad/s to which bifurcations are located (default {SPEED_TOL:g})")
     add_case_options(p)
     add_output_options(p, plot=True)
     p.set_defaults(handler=_cmd_continue)
 
 
 def _cmd_continue(args: argparse.Namespace) -> int:
-    from ..continuation import continue_periodic, switch_at_period_doubling  # noqa: PLC0415
-    from ..errors import EquilibriumError, InputError  # noqa: PLC0415
+    from oilwhirl.analyses.continuation import (  # noqa: PLC0415
+        continue_periodic,
+        switch_at_period_doubling,
+    )
+    from oilwhirl.errors import (  # noqa: PLC0415
+        ConvergenceError,
+        InputError,
+        SimulationError,
+        status_of,
+    )
 
     case = case_from_args(args)
     if not args.speed_max > args.speed_min:
@@ -85,15 +95,15 @@ def _cmd_continue(args: argparse.Namespace) -> int:
                     switched.append(switch_at_period_doubling(
                         branch, b, speed_min=args.speed_min, speed_max=args.speed_max,
                         speed_tol=args.speed_tol))
-                except EquilibriumError as exc:
-                    failed.append({"from_speed": b.speed, "status": "no_convergence",
+                except (ConvergenceError, SimulationError) as exc:
+                    failed.append({"from_speed": b.speed, "status": status_of(exc),
                                    "message": str(exc)})
     finally:
         progress.close()
     if target is not None:
-        from ..plotting import save_figure  # noqa: PLC0415
-        from ..plotting_bifurcations import plot_branch  # noqa: PLC0415
-        from ..stability import stability_vs_speed  # noqa: PLC0415
+        from oilwhirl.analyses.stability import stability_vs_speed  # noqa: PLC0415
+        from oilwhirl.report.plot_bifurcations import plot_branch  # noqa: PLC0415
+        from oilwhirl.report.plotting import save_figure  # noqa: PLC0415
 
         lo, hi = min(start, end), max(start, end)
         threshold = stability_vs_speed(case, np.linspace(lo, max(hi, 2 * hi), 400)
@@ -151,8 +161,8 @@ def _print_switched(s: Any, c: float) -> None:
 
 
 def _continue_whirl(args: argparse.Namespace, case: Any, target: Any) -> int:
-    from ..hopf import hopf_point  # noqa: PLC0415
-    from ..whirl import continue_whirl  # noqa: PLC0415
+    from oilwhirl.analyses.hopf import hopf_point  # noqa: PLC0415
+    from oilwhirl.analyses.whirl import continue_whirl  # noqa: PLC0415
 
     hp = hopf_point(case, speed_min=args.speed_min, speed_max=args.speed_max)
     progress = Progress(sys.stderr.isatty() and not args.json, what="following the cycle",
@@ -165,8 +175,8 @@ def _continue_whirl(args: argparse.Namespace, case: Any, target: Any) -> int:
     finally:
         progress.close()
     if target is not None:
-        from ..plotting import save_figure  # noqa: PLC0415
-        from ..plotting_bifurcations import plot_whirl_branch  # noqa: PLC0415
+        from oilwhirl.report.plot_bifurcations import plot_whirl_branch  # noqa: PLC0415
+        from oilwhirl.report.plotting import save_figure  # noqa: PLC0415
 
         save_figure(plot_whirl_branch(branch), target)
     report = branch.as_dict()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from .common import (
+from oilwhirl.cli.common import (
     EXIT_OK,
     add_case_options,
     add_output_options,
@@ -31,17 +31,17 @@ def register(sub: Any) -> None:
 
 
 def _cmd_floquet(args: argparse.Namespace) -> int:
-    from ..floquet import floquet  # noqa: PLC0415
+    from oilwhirl.analyses.floquet import floquet  # noqa: PLC0415
 
     case = case_from_args(args)
     target = plot_target(args.plot)
     if args.segments > 64:
-        from ..errors import InputError  # noqa: PLC0415
+        from oilwhirl.errors import InputError  # noqa: PLC0415
 
         raise InputError(f"--segments must be at most 64, got {args.segments}")
     result = floquet(case, args.speed, segments=args.segments)
     if target is not None:
-        from ..plotting import plot_floquet, save_figure  # noqa: PLC0415
+        from oilwhirl.report.plotting import plot_floquet, save_figure  # noqa: PLC0415
 
         save_figure(plot_floquet(result), target)
     if args.json:

@@ -6,25 +6,33 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from .common import EXIT_OK, SPEED, add_case_options, add_output_options, case_from_args, emit_json
+from oilwhirl.cli.common import (
+    EXIT_OK,
+    SPEED,
+    add_case_options,
+    add_output_options,
+    case_from_args,
+    emit_json,
+)
+from oilwhirl.model.options import HOPF_SPEED_RANGE
 
 
 def register(sub: Any) -> None:
     """Add the subcommand to the ``oilwhirl`` parser."""
     p = sub.add_parser("hopf", help="Hopf point of the balanced rotor: speed, whirl ratio and "
                        "first Lyapunov coefficient (subcritical or supercritical)")
-    p.add_argument("--speed-min", type=SPEED, default=10.0, metavar="A",
-                   help="lowest speed searched (default 10 rad/s)")
-    p.add_argument("--speed-max", type=SPEED, default=1e5, metavar="B",
-                   help="highest speed searched (default 1e5 rad/s)")
+    p.add_argument("--speed-min", type=SPEED, default=HOPF_SPEED_RANGE[0], metavar="A",
+                   help=f"lowest speed searched (default {HOPF_SPEED_RANGE[0]:g} rad/s)")
+    p.add_argument("--speed-max", type=SPEED, default=HOPF_SPEED_RANGE[1], metavar="B",
+                   help=f"highest speed searched (default {HOPF_SPEED_RANGE[1]:g} rad/s)")
     add_case_options(p)
     add_output_options(p)
     p.set_defaults(handler=_cmd_hopf)
 
 
 def _cmd_hopf(args: argparse.Namespace) -> int:
-    from ..errors import InputError  # noqa: PLC0415
-    from ..hopf import hopf_point  # noqa: PLC0415
+    from oilwhirl.analyses.hopf import hopf_point  # noqa: PLC0415
+    from oilwhirl.errors import InputError  # noqa: PLC0415
 
     case = case_from_args(args)
     if not args.speed_max > args.speed_min:

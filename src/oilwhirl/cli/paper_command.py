@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from .common import (
+from oilwhirl.cli.common import (
     EXIT_OK,
 )
 
@@ -24,7 +24,7 @@ def register(sub: Any) -> None:
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
-    from ..paper import reproduce_paper  # noqa: PLC0415
+    from oilwhirl.report.paper import reproduce_paper  # noqa: PLC0415
 
     def show(msg: str) -> None:
         print(msg, file=sys.stderr, flush=True)

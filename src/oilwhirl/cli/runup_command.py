@@ -7,8 +7,7 @@ import math
 import sys
 from typing import Any
 
-from ..errors import InputError
-from .common import (
+from oilwhirl.cli.common import (
     SPEED,
     Progress,
     add_case_options,
@@ -22,20 +21,21 @@ from .common import (
     run_exit_status,
     write_figures,
 )
-from .simulate import (
+from oilwhirl.cli.simulate import (
     add_file_options,
     add_schedule_options,
     add_solver_options,
     check_switch_times,
     schedule_from_args,
 )
+from oilwhirl.errors import InputError
 
 RATE = positive("angular_acceleration", "rate")
 
 
 def register(sub: Any) -> None:
     """Add ``runup`` to the ``oilwhirl`` parser."""
-    from ..runup import DEFAULT_BINS, DEFAULT_ONSET_THRESHOLD  # noqa: PLC0415
+    from oilwhirl.analyses.runup import DEFAULT_BINS, DEFAULT_ONSET_THRESHOLD  # noqa: PLC0415
 
     p = sub.add_parser("runup", help="run-up / run-down through a speed ramp: waterfall, "
                        "hysteresis, bifurcation diagram")
@@ -81,7 +81,7 @@ def _check(args: argparse.Namespace) -> None:
 
 
 def _write(ru: Any, out: Any, report: dict[str, Any]) -> list[str]:
-    from ..results_io import write_simulation  # noqa: PLC0415
+    from oilwhirl.results.files import write_simulation  # noqa: PLC0415
 
     written: list[str] = []
     for ramp in ru.ramps:
@@ -124,8 +124,8 @@ def _print(ru: Any, written: list[str]) -> None:
 
 
 def _cmd_runup(args: argparse.Namespace) -> int:
-    from ..results_io import check_output_path  # noqa: PLC0415
-    from ..runup import run_up  # noqa: PLC0415
+    from oilwhirl.analyses.runup import run_up  # noqa: PLC0415
+    from oilwhirl.results.files import check_output_path  # noqa: PLC0415
 
     case = case_from_args(args)
     _check(args)
@@ -148,7 +148,7 @@ def _cmd_runup(args: argparse.Namespace) -> int:
     report = ru.as_dict()
     report["out"] = _write(ru, out, report) if out is not None else []
     if prefix is not None:
-        from ..plotting_runup import runup_figures  # noqa: PLC0415
+        from oilwhirl.report.plot_runup import runup_figures  # noqa: PLC0415
 
         report["figures"] = write_figures(runup_figures(ru), prefix)
     else:

@@ -8,10 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..errors import InputError
-from ..model import Case, Controller
-from ..options import DEFAULT_ATOL, DEFAULT_RTOL, TOLERANCE_RANGE
-from .common import (
+from oilwhirl.cli.common import (
     POSITIVE_TIME,
     TIME_VALUE,
     Progress,
@@ -27,6 +24,15 @@ from .common import (
     tolerance,
     window,
     write_figures,
+)
+from oilwhirl.errors import InputError
+from oilwhirl.model.case import Case, Controller
+from oilwhirl.model.options import (
+    DEFAULT_ATOL,
+    DEFAULT_MAX_STEPS,
+    DEFAULT_RTOL,
+    DEFAULT_SAMPLES_PER_PERIOD,
+    TOLERANCE_RANGE,
 )
 
 
@@ -77,14 +83,16 @@ def add_solver_options(p: argparse.ArgumentParser) -> None:
                    help="absolute tolerance in clearances of the film's relative "
                    "displacement; the journal's own state is held tighter by the "
                    f"controller's gain (default {DEFAULT_ATOL:g})")
-    p.add_argument("--max-steps", type=count(1), default=50_000_000, metavar="N",
-                   help="step budget per phase, accepted and rejected (default 50000000)")
+    p.add_argument("--max-steps", type=count(1), default=DEFAULT_MAX_STEPS, metavar="N",
+                   help="step budget per phase, accepted and rejected "
+                   f"(default {DEFAULT_MAX_STEPS})")
     p.add_argument("--contact-ratio", type=contact_ratio, metavar="E",
                    help="stop on contact when the film's eccentricity ratio reaches E, in "
                    "(0, 1] (default 1 - 1e-9: the journal on the shell; lower it to stop at "
                    "a minimum film thickness)")
-    p.add_argument("--samples-per-period", type=count(4), default=64, metavar="N",
-                   help="output samples per revolution (default 64)")
+    p.add_argument("--samples-per-period", type=count(4), default=DEFAULT_SAMPLES_PER_PERIOD,
+                   metavar="N",
+                   help=f"output samples per revolution (default {DEFAULT_SAMPLES_PER_PERIOD})")
 
 
 def add_file_options(p: argparse.ArgumentParser) -> None:
@@ -105,7 +113,7 @@ def check_switch_times(args: argparse.Namespace, t_end: float, end_name: str) ->
 
 
 def _check_simulate_args(args: argparse.Namespace) -> None:
-    from ..analysis import MIN_SPECTRUM_REVOLUTIONS  # noqa: PLC0415
+    from oilwhirl.analyses.windows import MIN_SPECTRUM_REVOLUTIONS  # noqa: PLC0415
 
     check_switch_times(args, args.t_end, "--t-end")
     revolution = 2 * math.pi / args.speed
@@ -144,7 +152,7 @@ def _simulation_report(sim: Any, summary: Any, summary_dict: dict[str, Any]
 
 def _simulation_figures(sim: Any, windows: list[tuple[float, float]], prefix: Path,
                         details: list[float] | None) -> list[str]:
-    from ..figures import simulation_figures  # noqa: PLC0415
+    from oilwhirl.report.figures import simulation_figures  # noqa: PLC0415
 
     return write_figures(simulation_figures(sim, windows, details=details), prefix)
 
@@ -201,9 +209,9 @@ def schedule_from_args(args: argparse.Namespace, case: Case
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from ..analysis import default_windows, summarize  # noqa: PLC0415
-    from ..results_io import check_output_path, write_simulation  # noqa: PLC0415
-    from ..transient import simulate  # noqa: PLC0415
+    from oilwhirl.analyses.transient import simulate  # noqa: PLC0415
+    from oilwhirl.analyses.windows import default_windows, summarize  # noqa: PLC0415
+    from oilwhirl.results.files import check_output_path, write_simulation  # noqa: PLC0415
 
     case = case_from_args(args)
     _check_simulate_args(args)

@@ -9,12 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from ..atomic import write_atomic
-from ..casefile import case_to_toml
-from ..errors import InputError
-from ..model import paper_case
-from ..paths import check_writable_dir
-from .common import (
+from oilwhirl.cli.common import (
     EXIT_OK,
     add_case_options,
     add_output_options,
@@ -23,6 +18,11 @@ from .common import (
     emit_json,
     fmt_vec,
 )
+from oilwhirl.errors import InputError
+from oilwhirl.model.case import paper_case
+from oilwhirl.model.casefile import case_to_toml
+from oilwhirl.results.atomic import write_atomic
+from oilwhirl.results.paths import check_writable_dir
 
 
 def register(sub: Any) -> None:
@@ -59,7 +59,7 @@ def _cmd_init(args: argparse.Namespace) -> int:
 
 
 def _cmd_equilibrium(args: argparse.Namespace) -> int:
-    from ..equilibrium import find_equilibrium  # noqa: PLC0415
+    from oilwhirl.analyses.equilibrium import find_equilibrium  # noqa: PLC0415
 
     case = case_from_args(args)
     eq = find_equilibrium(case, args.speed)
@@ -83,7 +83,7 @@ def _matrix_lines(name: str, m: np.ndarray, unit: str) -> list[str]:
 
 
 def _cmd_linearize(args: argparse.Namespace) -> int:
-    from ..linear import linearize  # noqa: PLC0415
+    from oilwhirl.analyses.linear import linearize  # noqa: PLC0415
 
     case = case_from_args(args)
     lm = linearize(case, args.speed)

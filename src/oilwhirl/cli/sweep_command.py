@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from .common import EXIT_OK, Progress, count, emit_json
+from oilwhirl.cli.common import EXIT_OK, Progress, count, emit_json
 
 
 def register(sub: Any) -> None:
@@ -36,10 +36,10 @@ def register(sub: Any) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from ..errors import InputError  # noqa: PLC0415
-    from ..paths import check_writable_dir  # noqa: PLC0415
-    from ..study import load_study  # noqa: PLC0415
-    from ..sweeping import store_path, sweep  # noqa: PLC0415
+    from oilwhirl.errors import InputError  # noqa: PLC0415
+    from oilwhirl.model.study import load_study  # noqa: PLC0415
+    from oilwhirl.results.paths import check_writable_dir  # noqa: PLC0415
+    from oilwhirl.sweeps.execution import store_path, sweep  # noqa: PLC0415
 
     study = load_study(args.study)
     out = Path(args.out)
@@ -66,7 +66,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     progress.close()
     figures: list[str] = []
     if args.csv:
-        from ..sweeping import write_csv  # noqa: PLC0415
+        from oilwhirl.sweeps.execution import write_csv  # noqa: PLC0415
 
         write_csv(study, ds, Path(args.csv))
     if args.plot:
@@ -92,8 +92,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _plot(ds: Any, prefix: str) -> list[str]:
-    from ..plotting import save_figure  # noqa: PLC0415
-    from ..plotting_sweep import sweep_figures  # noqa: PLC0415
+    from oilwhirl.report.plot_sweep import sweep_figures  # noqa: PLC0415
+    from oilwhirl.report.plotting import save_figure  # noqa: PLC0415
 
     written = []
     for name, fig in sweep_figures(ds).items():
@@ -104,7 +104,7 @@ def _plot(ds: Any, prefix: str) -> list[str]:
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
-    from ..errors import InputError  # noqa: PLC0415
+    from oilwhirl.errors import InputError  # noqa: PLC0415
 
     path = Path(args.results)
     if not path.exists():

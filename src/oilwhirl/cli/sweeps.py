@@ -8,9 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InputError
-from ..model import Controller
-from .common import (
+from oilwhirl.cli.common import (
     EXIT_OK,
     GAIN,
     TIME,
@@ -22,6 +20,8 @@ from .common import (
     emit_json,
     plot_target,
 )
+from oilwhirl.errors import InputError
+from oilwhirl.model.case import Controller
 
 
 def register(sub: Any) -> None:
@@ -54,7 +54,7 @@ def register(sub: Any) -> None:
 
 
 def _cmd_stability(args: argparse.Namespace) -> int:
-    from ..stability import speed_grid, stability_vs_speed  # noqa: PLC0415
+    from oilwhirl.analyses.stability import speed_grid, stability_vs_speed  # noqa: PLC0415
 
     case = case_from_args(args)
     target = plot_target(args.plot)
@@ -65,7 +65,7 @@ def _cmd_stability(args: argparse.Namespace) -> int:
     finally:
         progress.close()
     if target is not None:
-        from ..plotting import plot_eigenvalues, save_figure  # noqa: PLC0415
+        from oilwhirl.report.plotting import plot_eigenvalues, save_figure  # noqa: PLC0415
 
         save_figure(plot_eigenvalues(sa), target)
     if args.json:
@@ -87,8 +87,8 @@ def _cmd_stability(args: argparse.Namespace) -> int:
 
 
 def _cmd_locus(args: argparse.Namespace) -> int:
-    from ..equilibrium import equilibrium_locus  # noqa: PLC0415
-    from ..stability import speed_grid  # noqa: PLC0415
+    from oilwhirl.analyses.equilibrium import equilibrium_locus  # noqa: PLC0415
+    from oilwhirl.analyses.stability import speed_grid  # noqa: PLC0415
 
     base = case_from_args(args)
     target = plot_target(args.plot)
@@ -97,7 +97,7 @@ def _cmd_locus(args: argparse.Namespace) -> int:
     loci = [equilibrium_locus(base.with_control(Controller.proportional(kp)), speeds)
             for kp in args.kp_values]
     if target is not None:
-        from ..plotting import plot_equilibrium_locus, save_figure  # noqa: PLC0415
+        from oilwhirl.report.plotting import plot_equilibrium_locus, save_figure  # noqa: PLC0415
 
         save_figure(plot_equilibrium_locus(loci), target)
     if args.json:
@@ -119,7 +119,7 @@ def _cmd_locus(args: argparse.Namespace) -> int:
 
 
 def _cmd_gain_sweep(args: argparse.Namespace) -> int:
-    from ..stability import speed_grid, stability_vs_speed  # noqa: PLC0415
+    from oilwhirl.analyses.stability import speed_grid, stability_vs_speed  # noqa: PLC0415
 
     base = case_from_args(args)
     target = plot_target(args.plot)
@@ -134,7 +134,7 @@ def _cmd_gain_sweep(args: argparse.Namespace) -> int:
                        for kd in (args.kd_values or [1.0])]
     family = [stability_vs_speed(base.with_control(c), grid) for c in controllers]
     if target is not None:
-        from ..plotting import plot_max_real_part, save_figure  # noqa: PLC0415
+        from oilwhirl.report.plotting import plot_max_real_part, save_figure  # noqa: PLC0415
 
         title = "(a) P controller" if args.law == "p" else "(b) PD controller"
         save_figure(plot_max_real_part([family], titles=[title]), target)

@@ -10,7 +10,7 @@ and the frame ``n = d/|d|``, ``t = J n`` only::
 A model supplies ``prefactor(eta, R, L, c) = K``, ``force_coefficients(eps)`` (the five
 functions, for the right-hand sides) and ``coefficients(eps)`` (with their
 eps-derivatives and the ratios that stay finite at the centre, for the Jacobians);
-:mod:`oilwhirl.film` assembles forces and analytic Jacobians from them for every solver.
+:mod:`oilwhirl.films.force` assembles forces and analytic Jacobians from them for every solver.
 
 Adding a model is one new module with those two compiled functions and its registration
 here: a name in :data:`FILM_MODELS` and a branch in each dispatcher below (numba needs
@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from . import long, short
+from oilwhirl.films import long, short
 
 __all__ = ["FILM_MODELS", "FILM_MODEL_DOCS", "film_coefficients", "film_force_coefficients",
            "film_prefactor", "model_index"]

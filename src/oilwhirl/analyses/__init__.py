@@ -1,0 +1,1 @@
+"""Analyses: verbs that take a case and return a result."""

@@ -1,0 +1,463 @@
+"""Stability boundaries in parameter planes: the curves of bifurcation points, traced.
+
+In a plane of two parameters ``(x, y)`` (the speed or any case parameter, e.g.
+``rotor.unbalance_eccentricity``, ``control.kp``) a bifurcation condition is one scalar
+equation ``G(x, y) = 0``, whose zero set is a curve, followed by pseudo-arclength
+continuation (:mod:`oilwhirl.solvers.arclength`) in ``(x, y)`` scaled to their ranges (or
+their logarithms), with the gradient of ``G`` by central differences:
+
+- ``forced``: the periodic unbalance response's stability boundary,
+  ``G = ln max |mu|`` of its Floquet multipliers (:func:`oilwhirl.analyses.floquet.floquet`,
+  each solve started from the last orbit); each point is typed by the multiplier on the
+  unit circle there: period doubling (-1), fold (+1) or Neimark-Sacker (a complex pair);
+- ``hopf``: the balanced rotor's linear threshold, ``G = max Re lambda / omega`` of the
+  linearised system (eqs. 16-21);
+- ``cycle_fold``: the fold of the balanced rotor's whirl cycles
+  (:func:`oilwhirl.analyses.whirl.continue_whirl` from the Hopf point to its first fold), speed
+  against y, one whirl branch per row of y: where the small stable whirl of a
+  supercritical Hopf point ends, or below which no whirl of a subcritical one exists.
+  It bounds no stable region of its own, so it is drawn but not shaded.
+
+Curves start where they cross the bottom or top edge of the y-range (found on a grid
+of x and refined by Brent's method) and end where they leave the plane. The stable
+side is where ``G < 0``.
+
+References
+----------
+.. [1] Yu. A. Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., Springer
+   2004, Ch. 10.3 (continuation of codimension-one bifurcation curves).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.optimize import brentq
+
+from oilwhirl.analyses.floquet import floquet
+from oilwhirl.analyses.linear import linearize
+from oilwhirl.analyses.whirl import continue_whirl
+from oilwhirl.errors import ConvergenceError, InputError, SimulationError
+from oilwhirl.model.case import Case, parameter
+from oilwhirl.model.options import BOUNDARY_STEP
+from oilwhirl.results.base import ComparableResult
+from oilwhirl.solvers.arclength import correct, tangent
+from oilwhirl.solvers.multipliers import crossing_kind
+
+__all__ = ["BOUNDARY_KINDS", "BoundaryCurve", "StabilityBoundary", "stability_boundary"]
+
+BOUNDARY_KINDS = ("forced", "hopf", "cycle_fold")
+_FAILURES = (ConvergenceError, SimulationError, np.linalg.LinAlgError)
+
+
+@dataclass(frozen=True)
+class BoundaryCurve:
+    """One traced curve of one bifurcation type.
+
+    kind : {"period_doubling", "fold", "neimark_sacker", "hopf"}
+    points : ndarray, shape (n, 2)
+        (x, y) in SI units, in the order traced.
+    stable_below_x, stable_below_y : ndarray of bool, shape (n,)
+        True where the stable side (G < 0) lies towards smaller x (smaller y).
+    """
+
+    kind: str
+    points: np.ndarray
+    stable_below_x: np.ndarray
+    stable_below_y: np.ndarray
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"type": self.kind, "points": self.points.tolist(),
+                "stable_below_x": self.stable_below_x.tolist(),
+                "stable_below_y": self.stable_below_y.tolist()}
+
+
+@dataclass(frozen=True, eq=False)
+class StabilityBoundary(ComparableResult):
+    """The traced boundaries in one parameter plane.
+
+    Attributes
+    ----------
+    case : Case
+    x, y : str
+        The axes: ``"speed"`` or dotted case paths.
+    x_range, y_range : tuple of float
+        SI units.
+    speed : float or None
+        The fixed speed when neither axis is the speed, rad/s.
+    curves : tuple of BoundaryCurve
+    messages : tuple of str
+        Why each traced curve ended.
+    log_x, log_y : bool
+        Whether the axes were traced in their logarithms.
+    """
+
+    case: Case
+    x: str
+    y: str
+    x_range: tuple[float, float]
+    y_range: tuple[float, float]
+    speed: float | None
+    curves: tuple[BoundaryCurve, ...]
+    messages: tuple[str, ...]
+    log_x: bool = False
+    log_y: bool = False
+
+    def as_dict(self) -> dict[str, Any]:
+        """What ``oilwhirl boundary --json`` prints (SI units)."""
+        return {"x": self.x, "y": self.y, "x_range": list(self.x_range),
+                "y_range": list(self.y_range), "speed": self.speed,
+                "control": self.case.control.as_dict(),
+                "curves": [c.as_dict() for c in self.curves],
+                "messages": list(self.messages)}
+
+
+def axis_unit(path: str) -> str:
+    """The SI unit of an axis ("rad/s" for the speed)."""
+    return "rad/s" if path == "speed" else parameter(path).unit
+
+
+class _Plane:
+    """Maps scaled unknowns u = (X, Y) to a case and a speed, and G with its gradient."""
+
+    def __init__(self, case: Case, x: str, y: str, x_range: tuple[float, float],
+                 y_range: tuple[float, float], speed: float | None, kind: str,
+                 log_x: bool, log_y: bool) -> None:
+        self.case, self.x, self.y, self.kind, self.speed = case, x, y, kind, speed
+        self.maps = [(x, x_range, log_x), (y, y_range, log_y)]
+        self.initial: np.ndarray | None = None  # the last forced orbit, to start from
+
+    def to_value(self, i: int, s: float) -> float:
+        _path, (lo, hi), log = self.maps[i]
+        if -1e-9 < s < 0.0 or 1.0 < s < 1.0 + 1e-9:  # on the edge, up to rounding
+            s = min(max(s, 0.0), 1.0)
+        if log:
+            return float(math.exp(math.log(lo) + s * (math.log(hi) - math.log(lo))))
+        return float(lo + s * (hi - lo))
+
+    def to_scaled(self, i: int, value: float) -> float:
+        _path, (lo, hi), log = self.maps[i]
+        if log:
+            return (math.log(value) - math.log(lo)) / (math.log(hi) - math.log(lo))
+        return (value - lo) / (hi - lo)
+
+    def setup(self, u: np.ndarray) -> tuple[Case, float]:
+        case, speed = self.case, self.speed
+        for i in (0, 1):
+            path = self.maps[i][0]
+            value = self.to_value(i, float(u[i]))
+            if path == "speed":
+                speed = value
+            else:
+                case = case.replace_path(path, value)
+        assert speed is not None
+        return case, speed
+
+    def g(self, u: np.ndarray) -> tuple[float, Any]:
+        try:
+            case, speed = self.setup(u)
+        except InputError as exc:  # the curve ran out of the parameter's domain
+            raise ConvergenceError(f"the curve left the parameter's domain: {exc}") from exc
+        if self.kind == "hopf":
+            lam = linearize(case.replace_path("rotor.unbalance_eccentricity", 0.0),
+                            speed).eigenvalues[0]
+            return float(lam.real / speed), complex(lam)
+        result = floquet(case, speed, initial=self.initial)
+        self.initial = result.initial_state
+        return float(math.log(result.max_multiplier_modulus)), complex(result.multipliers[0])
+
+    def evaluate(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, Any]:
+        value, critical = self.g(u)
+        start = self.initial
+        grad = np.empty((1, 2))
+        h = 1e-4
+        for i in (0, 1):
+            # Central differences, one-sided at the plane's edges (a parameter such as
+            # kp = 0 may have no values beyond them).
+            a, b = max(u[i] - h, 0.0), min(u[i] + h, 1.0)
+            lo, hi = u.copy(), u.copy()
+            lo[i], hi[i] = a, b
+            grad[0, i] = (self.g(hi)[0] - self.g(lo)[0]) / (b - a)
+            self.initial = start
+        return np.array([value]), grad, critical
+
+
+def _kind_of(kind: str, z: complex) -> str:
+    return "hopf" if kind == "hopf" else crossing_kind(z)
+
+
+def _edge_roots(plane: _Plane, y_edge: float, points: int) -> list[float]:
+    """Scaled x where G changes sign along the edge y = y_edge."""
+    xs = np.linspace(0.0, 1.0, points)
+    values: list[float | None] = []
+    for x in xs:
+        try:
+            values.append(plane.g(np.array([x, y_edge]))[0])
+        except _FAILURES:
+            values.append(None)
+    roots = []
+    for k in range(points - 1):
+        a, b = values[k], values[k + 1]
+        if a is None or b is None or (a < 0) == (b < 0):
+            continue
+        plane.initial = None
+        roots.append(float(brentq(lambda s: plane.g(np.array([s, y_edge]))[0], xs[k],
+                                  xs[k + 1], xtol=1e-9)))
+    return roots
+
+
+def _trace(plane: _Plane, u: np.ndarray, direction: float, step: float, tol: float,
+           max_points: int
+           ) -> tuple[list[np.ndarray], list[complex], list[tuple[bool, bool]], str]:
+    """Follow G = 0 from u into the plane (y moving in ``direction`` first)."""
+    along_y = np.array([0.0, 1.0])
+    u, jac, critical, _n, _res = correct(plane.evaluate, u, along_y, tol, 12)
+    t = tangent(jac, None, 1.0)
+    if t[1] * direction < 0:
+        t = -t
+    points, crit, below = [u.copy()], [critical], [(bool(jac[0, 0] > 0),
+                                                    bool(jac[0, 1] > 0))]
+    h = step
+    message = f"stopped after {max_points} points"
+    while len(points) < max_points:
+        # Land the last step on the plane's edge instead of beyond it.
+        exits = [(edge - u[i]) / t[i] for i in (0, 1) for edge in (0.0, 1.0)
+                 if t[i] != 0 and (edge - u[i]) / t[i] > 1e-12]
+        h = min(h, min(exits, default=h))
+        try:
+            u_new, jac_new, c_new, iterations, _res = correct(plane.evaluate, u + h * t, t,
+                                                             tol, 8)
+        except _FAILURES as exc:
+            if h > step / 64:
+                h *= 0.5
+                continue
+            x, y = plane.to_value(0, u[0]), plane.to_value(1, u[1])
+            message = f"the curve stops at ({x:.6g}, {y:.6g}): {exc}"
+            break
+        t = tangent(jac_new, t, 1.0)
+        u = u_new
+        points.append(u.copy())
+        crit.append(c_new)
+        below.append((bool(jac_new[0, 0] > 0), bool(jac_new[0, 1] > 0)))
+        if not (1e-6 < u[0] < 1 - 1e-6 and 1e-6 < u[1] < 1 - 1e-6):
+            message = "the curve reached the edge of the plane"
+            break
+        h = min(2 * step, h * 1.3) if iterations <= 3 else (0.6 * h if iterations > 5
+                                                             else h)
+    return points, crit, below, message
+
+
+def _trace_rows(plane: _Plane, x0: float, y_edge: float, direction: float, step: float
+                ) -> tuple[list[np.ndarray], list[complex], list[tuple[bool, bool]], str]:
+    """Natural-parameter continuation in y with Brent's method in x: where G is not
+    smooth enough for Newton (two multipliers meeting on the unit circle and splitting
+    into a complex pair, as under a PD law), but still changes sign across the curve,
+    which must then be a graph x(y)."""
+    points: list[np.ndarray] = []
+    crit: list[complex] = []
+    below: list[tuple[bool, bool]] = []
+    x = x0
+    y = y_edge
+    message = "the curve reached the edge of the plane"
+    while 0.0 <= y <= 1.0:
+        def g_at(s: float, y_: float = y) -> float:
+            return plane.g(np.array([s, y_]))[0]
+
+        try:
+            width = 0.5 * step
+            lo, hi = max(0.0, x - width), min(1.0, x + width)
+            g_lo, g_hi = g_at(lo), g_at(hi)
+            while (g_lo < 0) == (g_hi < 0) and (lo > 0.0 or hi < 1.0):
+                width *= 2
+                lo, hi = max(0.0, x - width), min(1.0, x + width)
+                g_lo, g_hi = g_at(lo), g_at(hi)
+            if (g_lo < 0) == (g_hi < 0):
+                message = f"the curve ends near y = {plane.to_value(1, y):.6g}"
+                if points:  # it left through a side: find where on that edge
+                    edge = 1.0 if x > 0.5 else 0.0
+                    y_prev = float(points[-1][1])
+
+                    def g_edge(t: float, e: float = edge) -> float:
+                        return plane.g(np.array([e, t]))[0]
+
+                    if (g_edge(y_prev) < 0) != (g_edge(y) < 0):
+                        y_out = float(brentq(g_edge, min(y_prev, y), max(y_prev, y),
+                                             xtol=1e-9))
+                        points.append(np.array([edge, y_out]))
+                        crit.append(plane.g(np.array([edge, y_out]))[1])
+                        below.append(below[-1])
+                        message = "the curve reached the edge of the plane"
+                break
+            x = float(brentq(g_at, lo, hi, xtol=1e-9))
+            _value, critical = plane.g(np.array([x, y]))
+        except _FAILURES as exc:
+            message = f"the curve stops at y = {plane.to_value(1, y):.6g}: {exc}"
+            break
+        points.append(np.array([x, y]))
+        crit.append(critical)
+        # Rows give the side in x; in y the side follows from G one step further on.
+        ahead = min(1.0, max(0.0, y + direction * 1e-3))
+        g_ahead = plane.g(np.array([x, ahead]))[0] if ahead != y else 0.0
+        below.append((bool(g_hi > 0), bool((g_ahead > 0) == (ahead > y))))
+        if y in (0.0, 1.0) and len(points) > 1:
+            break
+        y = min(1.0, max(0.0, y + direction * step))
+    return points, crit, below, message
+
+
+def _near_traced(u: np.ndarray, traced: list[np.ndarray], gap: float) -> bool:
+    return any(np.min(np.hypot(*(pts - u).T)) < gap for pts in traced)
+
+
+def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
+                       y_range: tuple[float, float], *, kinds: tuple[str, ...] = (
+                           "forced", "hopf"), speed: float | None = None,
+                       log_x: bool = False, log_y: bool = False, step: float = BOUNDARY_STEP,
+                       edge_points: int = 24, tol: float = 1e-9, max_points: int = 200,
+                       progress: Callable[[float, float], None] | None = None
+                       ) -> StabilityBoundary:
+    """Trace the bifurcation curves of ``kinds`` in the plane (``x``, ``y``).
+
+    Parameters
+    ----------
+    case : Case
+    x, y : str
+        ``"speed"`` or a dotted case path (``"rotor.unbalance_eccentricity"``,
+        ``"control.kp"``, ...); not the same twice.
+    x_range, y_range : (float, float)
+        SI units, increasing.
+    kinds : tuple of {"forced", "hopf"}
+    speed : float, optional
+        rad/s, needed when neither axis is the speed.
+    log_x, log_y : bool
+        Continue in the logarithm of the axis (positive ranges).
+    step : float
+        Arclength step as a fraction of the plane's (scaled) side.
+    edge_points : int
+        Grid along the bottom and top edges where the curves are looked for.
+    tol : float
+        Residual of G at every point.
+    """
+    for path in (x, y):
+        if path != "speed":
+            spec = parameter(path)
+            if spec.kind == "choice":
+                raise InputError(f"{path} is a choice, not a number to draw a boundary in")
+    if x == y:
+        raise InputError(f"the two axes must differ (both are {x!r})")
+    if "speed" not in (x, y) and not (speed is not None and speed > 0):
+        raise InputError("a plane without the speed needs a fixed speed (--speed)")
+    for name, (lo, hi), log in (("x", x_range, log_x), ("y", y_range, log_y)):
+        if not (math.isfinite(lo) and math.isfinite(hi) and hi > lo):
+            raise InputError(f"the {name} range must be increasing, got {lo:g}:{hi:g}")
+        if log and lo <= 0:
+            raise InputError(f"a logarithmic {name} axis needs a positive range, got "
+                             f"{lo:g}:{hi:g}")
+    for kind in kinds:
+        if kind not in BOUNDARY_KINDS:
+            raise InputError(f"unknown boundary {kind!r}; expected one of "
+                             f"{', '.join(BOUNDARY_KINDS)}")
+    if "cycle_fold" in kinds and x != "speed":
+        raise InputError("the cycle_fold curve needs the speed as the x axis (--x speed)")
+    # Validate the corners: a value out of a parameter's domain is an input error here,
+    # before anything is traced.
+    probe = _Plane(case, x, y, x_range, y_range, speed, "hopf", log_x, log_y)
+    for corner in ((0.0, 0.0), (1.0, 1.0)):
+        probe.setup(np.array(corner))
+    curves: list[BoundaryCurve] = []
+    messages: list[str] = []
+    done = 0
+    for kind in kinds:
+        if kind == "cycle_fold":
+            found, why = _cycle_folds(case, x, y, x_range, y_range, log_y, step)
+            curves.extend(found)
+            messages.append(f"cycle_fold: {why}")
+            continue
+        plane = _Plane(case, x, y, x_range, y_range, speed, kind, log_x, log_y)
+        traced: list[np.ndarray] = []
+        starts = [(s, 0.0, 1.0) for s in _edge_roots(plane, 0.0, edge_points)]
+        starts += [(s, 1.0, -1.0) for s in _edge_roots(plane, 1.0, edge_points)]
+        for s, y_edge, direction in starts:
+            u0 = np.array([s, y_edge])
+            if _near_traced(u0, traced, 0.5 * step):
+                continue
+            plane.initial = None
+            try:
+                pts, crit, below, message = _trace(plane, u0, direction, step, tol,
+                                                   max_points)
+            except _FAILURES as exc:
+                pts, crit, below, message = [], [], [], str(exc)
+            if len(pts) < 3 or not message.startswith("the curve reached"):
+                # Newton on G failed early: G is not smooth here; fall back on rows.
+                why = message
+                rows = _trace_rows(plane, s, y_edge, direction, step)
+                if len(rows[0]) > len(pts):
+                    pts, crit, below, message = rows
+                    message += f" (traced row by row in y: arclength failed: {why})"
+            if len(pts) < 2:
+                messages.append(f"{kind}: no curve from ({plane.to_value(0, s):.6g}, "
+                                f"{plane.to_value(1, y_edge):.6g}): {message}")
+                continue
+            arr = np.array(pts)
+            traced.append(arr)
+            messages.append(f"{kind}: {message}")
+            curves.extend(_split_by_type(plane, kind, arr, crit, below))
+            done += 1
+            if progress is not None:
+                progress(done, len(starts) * len(kinds))
+    return StabilityBoundary(case=case, x=x, y=y,
+                             x_range=(float(x_range[0]), float(x_range[1])),
+                             y_range=(float(y_range[0]), float(y_range[1])), speed=speed,
+                             curves=tuple(curves), messages=tuple(messages),
+                             log_x=log_x, log_y=log_y)
+
+
+def _cycle_folds(case: Case, x: str, y: str, x_range: tuple[float, float],
+                 y_range: tuple[float, float], log_y: bool, step: float
+                 ) -> tuple[list[BoundaryCurve], str]:
+    """The first fold of the whirl cycles on rows of y, runs of rows with a fold in the
+    speed range joined into curves."""
+    plane = _Plane(case, x, y, x_range, y_range, None, "hopf", False, log_y)
+    rows = np.linspace(0.0, 1.0, max(3, round(1.0 / step) + 1))
+    runs: list[list[tuple[float, float]]] = [[]]
+    missing = 0
+    for s in rows:
+        value = plane.to_value(1, float(s))
+        row = case.replace_path(y, value)
+        try:
+            branch = continue_whirl(row, speed_min=x_range[0], speed_max=x_range[1],
+                                    stop_at_fold=True, max_eccentricity_ratio=0.95)
+            fold = branch.fold_speed
+        except _FAILURES:
+            fold = None
+        if fold is None or not x_range[0] <= fold <= x_range[1]:
+            missing += 1
+            if runs[-1]:
+                runs.append([])
+            continue
+        runs[-1].append((fold, value))
+    curves = [BoundaryCurve("cycle_fold", np.array(run), np.zeros(len(run), dtype=bool),
+                            np.zeros(len(run), dtype=bool)) for run in runs if len(run) > 1]
+    return curves, (f"{rows.size - missing} of {rows.size} rows of y have a fold of cycles "
+                    f"in {x_range[0]:g}-{x_range[1]:g} rad/s")
+
+
+def _split_by_type(plane: _Plane, kind: str, arr: np.ndarray, crit: list[complex],
+                   below: list[tuple[bool, bool]]) -> list[BoundaryCurve]:
+    """One BoundaryCurve per run of points of the same bifurcation type (a curve may
+    change from period doubling to Neimark-Sacker where the critical multiplier does)."""
+    types = [_kind_of(kind, z) for z in crit]
+    values = np.array([[plane.to_value(0, a), plane.to_value(1, b)] for a, b in arr])
+    out, start = [], 0
+    for k in range(1, len(types) + 1):
+        if k < len(types) and types[k] == types[start]:
+            continue
+        stop = min(k + 1, len(types))
+        sides = np.array(below[start:stop], dtype=bool).reshape(-1, 2)
+        out.append(BoundaryCurve(types[start], values[start:stop], sides[:, 0], sides[:, 1]))
+        start = k
+    return out

@@ -1,0 +1,437 @@
+"""Continuation in speed of the periodic unbalance response, with its bifurcations.
+
+The response is a zero of ``F(x0, w) = x(2 pi / w; x0, w) - x0``, four equations in five
+unknowns. Pseudo-arclength continuation (Keller) follows the curve of zeros through
+folds: from a point and the unit tangent ``t`` (the null vector of ``[dF/dx0, dF/dw]``),
+a predictor ``u + h t`` and a Newton corrector on ``F = 0`` with ``t . (u - u_pred) = 0``.
+The Jacobian comes from the variational equations in one integration per iterate:
+``dF/dx0 = Phi - I`` and ``dF/dw = s(T) + f(x(T)) dT/dw`` with ``s = dx/dw`` at fixed time
+and ``dT/dw = -T/w`` (the period moves with the speed). Unknowns are scaled by the
+clearance (``c omega_0`` for velocities, the start speed for the speed).
+
+Along the branch the multipliers (eigenvalues of ``Phi``) are monitored. Where the count
+outside the unit circle changes, the multiplier that crossed says what happened: through
+-1 a period doubling, through +1 a fold, as a complex pair a Neimark-Sacker bifurcation.
+The crossing is located to ``speed_tol`` by the secant method on ``|mu| - 1`` along the
+arclength, each trial point corrected onto the branch.
+
+References
+----------
+.. [1] H. B. Keller, "Numerical solution of bifurcation and nonlinear eigenvalue
+   problems", in *Applications of Bifurcation Theory*, Academic Press 1977.
+.. [2] R. Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer
+   2010, Ch. 4 (continuation) and Ch. 7 (periodic solutions, multipliers).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from oilwhirl.analyses.linear import unbalance_response_state
+from oilwhirl.analyses.transient import simulate
+from oilwhirl.errors import ConvergenceError, InputError, SimulationError, status_of
+from oilwhirl.model.case import Case, Controller
+from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, SPEED_TOL
+from oilwhirl.results.base import ComparableResult
+from oilwhirl.solvers.arclength import correct, locate_zero, tangent
+from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
+from oilwhirl.solvers.variational import Variational, integrate_variational
+from oilwhirl.systems.rigid import rotor_parameters, rotor_system, state_scale
+
+__all__ = ["Bifurcation", "Branch", "continue_periodic", "switch_at_period_doubling",
+           "switch_at_period_doublings"]
+
+_KINDS = {"period_doubling": "a multiplier through -1",
+          "fold": "a multiplier through +1",
+          "neimark_sacker": "a complex pair through the unit circle"}
+
+
+@dataclass(frozen=True)
+class Bifurcation:
+    """A loss or gain of stability on the branch.
+
+    Attributes
+    ----------
+    kind : {"period_doubling", "fold", "neimark_sacker"}
+    speed : float
+        rad/s, located to the branch's ``speed_tol``.
+    multiplier : complex
+        The multiplier that crossed, at the located point (modulus ~1).
+    initial_state : ndarray, shape (4,)
+        The periodic response there.
+    gains_stability : bool
+        True if the response is stable beyond the point in the direction of the branch.
+    """
+
+    kind: str
+    speed: float
+    multiplier: complex
+    initial_state: np.ndarray
+    gains_stability: bool
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"type": self.kind, "speed": self.speed,
+                "multiplier": [self.multiplier.real, self.multiplier.imag],
+                "initial_state": self.initial_state.tolist(),
+                "gains_stability": self.gains_stability}
+
+
+@dataclass(frozen=True, eq=False)
+class Branch(ComparableResult):
+    """A branch of periodic unbalance responses against speed.
+
+    Attributes
+    ----------
+    case : Case
+    speeds : ndarray, shape (n,)
+        rad/s, in the order of the branch (not monotonic past a fold).
+    states : ndarray, shape (n, 4)
+        The response's state at t = 0 (a multiple of the period).
+    multipliers : ndarray of complex, shape (n, 4)
+        Largest modulus first.
+    stable : ndarray of bool, shape (n,)
+    residuals : ndarray, shape (n,)
+        Scaled shooting residual of each point.
+    max_eccentricity_ratios : ndarray, shape (n,)
+        Largest |d|/c of the film over each point's orbit.
+    amplitudes : ndarray, shape (n,)
+        Half the peak-to-peak of the journal's larger axis over each orbit, m.
+    bifurcations : tuple of Bifurcation
+    status : {"ok", "contact", "no_convergence"}
+    message : str
+    period_multiple : int
+        The orbit repeats after this many forcing periods (2 on a branch switched onto at
+        a period doubling: the half-frequency response); its multipliers are those of
+        that many periods.
+    """
+
+    case: Case
+    speeds: np.ndarray
+    states: np.ndarray
+    multipliers: np.ndarray
+    stable: np.ndarray
+    residuals: np.ndarray
+    max_eccentricity_ratios: np.ndarray
+    amplitudes: np.ndarray
+    bifurcations: tuple[Bifurcation, ...]
+    status: str
+    message: str
+    period_multiple: int = 1
+
+    def as_dict(self) -> dict[str, Any]:
+        """What ``oilwhirl continue --json`` prints (SI units)."""
+        return {
+            "control": self.case.control.as_dict(), "period_multiple": self.period_multiple,
+            "status": self.status, "complete": self.status == "ok", "message": self.message,
+            "speeds": self.speeds.tolist(),
+            "max_multiplier_modulus": np.abs(self.multipliers).max(axis=1).tolist(),
+            "multipliers": [[[float(z.real), float(z.imag)] for z in row]
+                            for row in self.multipliers],
+            "stable": self.stable.tolist(),
+            "max_eccentricity_ratio": self.max_eccentricity_ratios.tolist(),
+            "amplitude": self.amplitudes.tolist(),
+            "shooting_residuals": self.residuals.tolist(),
+            "bifurcations": [b.as_dict() for b in self.bifurcations],
+        }
+
+
+class _Problem:
+    """F and its Jacobian in scaled unknowns u = (x0 / S, w / w_ref)."""
+
+    def __init__(self, case: Case, w_ref: float, rtol: float, atol: float,
+                 periods: int = 1) -> None:
+        law = case.control
+        self.case, self.w_ref, self.rtol, self.atol = case, w_ref, rtol, atol
+        self.periods = periods
+        self.scale = state_scale(case, w_ref, law)
+        self.system = rotor_system()
+
+    def state(self, u: np.ndarray) -> tuple[np.ndarray, float]:
+        return u[:4] * self.scale, float(u[4] * self.w_ref)
+
+    def evaluate(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, Variational]:
+        x0, w = self.state(u)
+        if not w > 0:
+            raise ConvergenceError(f"the branch reached a non-positive speed ({w:g} rad/s)")
+        period = self.periods * 2 * math.pi / w
+        v = integrate_variational(self.case, w, x0, period, method="dp5", rtol=self.rtol,
+                                  atol=self.atol, max_steps=200_000 * self.periods)
+        f_end = np.empty(4)
+        self.system.rhs(period, v.state, rotor_parameters(self.case, w, self.case.control),
+                        f_end)
+        dfdw = v.d_state_d_speed + f_end * (-period / w)
+        residual = (v.state - x0) / self.scale
+        jac = np.empty((4, 5))
+        jac[:, :4] = (v.phi - np.eye(4)) * self.scale[None, :] / self.scale[:, None]
+        jac[:, 4] = dfdw * self.w_ref / self.scale
+        return residual, jac, v
+
+
+def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
+                      control: Controller | None = None, step: float = 0.02,
+                      max_step: float = 0.1, tol: float = 1e-9, speed_tol: float = SPEED_TOL,
+                      max_points: int = 2000, rtol: float = DEFAULT_RTOL * 1e-2,
+                      atol: float = DEFAULT_ATOL * 1e-2,
+                      progress: Callable[[float, float], None] | None = None) -> Branch:
+    """Follow the periodic unbalance response from ``speed_start`` towards ``speed_end``.
+
+    Parameters
+    ----------
+    case : Case
+    speed_start, speed_end : float
+        rad/s; the branch starts at the first (by shooting from the linearised response)
+        and stops where it passes the second (or turns back beyond the start).
+    control : Controller, optional
+        Overrides the case's law.
+    step, max_step : float
+        First and largest arclength step, in the scaled unknowns (the speed is scaled by
+        ``speed_start``, so 0.02 is about 2 % of it along a flat branch).
+    tol : float
+        Scaled shooting residual of every corrected point.
+    speed_tol : float
+        rad/s to which a bifurcation's speed is located.
+
+    Returns
+    -------
+    Branch
+        ``status`` "contact" or "no_convergence" when the branch could not go on (the
+        points up to there are kept).
+    """
+    for name, value in (("speed_start", speed_start), ("speed_end", speed_end)):
+        if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+            raise InputError(f"{name} must be a positive speed in rad/s, got {value!r}")
+    if speed_start == speed_end:
+        raise InputError("speed_start and speed_end must differ")
+    if not (0 < step <= max_step):
+        raise InputError("need 0 < step <= max_step")
+    law = case.control if control is None else control
+    case = case.with_control(law)
+    direction = 1.0 if speed_end > speed_start else -1.0
+    problem = _Problem(case, float(speed_start), rtol, atol)
+    x0 = unbalance_response_state(case, speed_start)
+    u = np.r_[x0 / problem.scale, 1.0]
+    # The first point: Newton at fixed speed (the tangent's speed row held).
+    fixed = np.zeros(5)
+    fixed[4] = 1.0
+    u, jac, v, _n, res = correct(problem.evaluate, u, fixed, tol, 30)
+    lo, hi = sorted((float(speed_start), float(speed_end)))
+    return _follow(problem, u, v, res, tangent(jac, None, direction), lo, hi, step=step,
+                   max_step=max_step, tol=tol, speed_tol=speed_tol, max_points=max_points,
+                   progress=progress)
+
+
+def switch_at_period_doubling(branch: Branch, bifurcation: Bifurcation, *,
+                              speed_min: float | None = None,
+                              speed_max: float | None = None, step: float = 0.02,
+                              max_step: float = 0.1, tol: float = 1e-9,
+                              speed_tol: float = SPEED_TOL, max_points: int = 2000,
+                              rtol: float = DEFAULT_RTOL * 1e-2,
+                              atol: float = DEFAULT_ATOL * 1e-2,
+                              progress: Callable[[float, float], None] | None = None
+                              ) -> Branch:
+    """Follow the period-2 orbit born at a period doubling of ``branch``.
+
+    At the period doubling the monodromy matrix ``Phi`` of one forcing period has the
+    multiplier -1 with eigenvector ``e``, so ``Phi^2`` has +1 there: the two-period map
+    has a pitchfork, its old branch (the period-1 orbit) and a new one leaving along
+    ``e``. The new branch starts from the bifurcation with the predictor along ``e``
+    made orthogonal to the old branch's tangent (so that the corrector's hyperplane does
+    not cut the old branch nearby) and is followed like any other, its multipliers
+    those of two periods. It stops where it leaves ``[speed_min, speed_max]`` (default:
+    the speed range of ``branch``) or where it rejoins ``branch`` at another of its
+    period doublings (the two doublings are then the ends of one period-2 branch).
+    """
+    if bifurcation.kind != "period_doubling":
+        raise InputError(f"branch switching needs a period doubling, not a "
+                         f"{bifurcation.kind.replace('_', ' ')}")
+    case = branch.case
+    w_pd = bifurcation.speed
+    lo = float(branch.speeds.min()) if speed_min is None else float(speed_min)
+    hi = float(branch.speeds.max()) if speed_max is None else float(speed_max)
+    if not lo < w_pd < hi:
+        raise InputError(f"the speed range {lo:g}-{hi:g} rad/s must contain the period "
+                         f"doubling at {w_pd:.6g} rad/s")
+    one = _Problem(case, w_pd, rtol, atol)
+    u_pd = np.r_[bifurcation.initial_state / one.scale, 1.0]
+    _r, jac1, v1 = one.evaluate(u_pd)
+    old_tangent = tangent(jac1, None, 1.0)
+    mu, vecs = np.linalg.eig(v1.phi)
+    near = np.flatnonzero(np.abs(mu + 1.0) < 1e-2)
+    if near.size > 1:
+        raise ConvergenceError(
+            f"{near.size} multipliers cross -1 together at {w_pd:.6g} rad/s (a degenerate "
+            f"period doubling, as of a rotor whose film behaves isotropically): the period-2 "
+            f"orbits form a family, not one branch to switch onto")
+    k = int(np.argmin(np.abs(mu + 1.0)))
+    e = np.r_[np.real(vecs[:, k]) / one.scale, 0.0]
+    e -= (e @ old_tangent) * old_tangent
+    e /= np.linalg.norm(e)
+    two = _Problem(case, w_pd, rtol, atol, periods=2)
+    h = step
+    while True:
+        try:
+            u, jac, v, _n, res = correct(two.evaluate, u_pd + h * e, e, tol, 12)
+            break
+        except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
+            if h < 1e-4:
+                raise ConvergenceError(f"no period-2 orbit found next to the period "
+                                       f"doubling at {w_pd:.6g} rad/s: {exc}") from exc
+            h *= 0.5
+    along = tangent(jac, e, 1.0)
+    others = tuple(b for b in branch.bifurcations
+                   if b.kind == "period_doubling" and b is not bifurcation)
+    return _follow(two, u, v, res, along, lo, hi, step=step, max_step=max_step, tol=tol,
+                   speed_tol=speed_tol, max_points=max_points, progress=progress,
+                   first=(bifurcation.initial_state, w_pd), ends=others)
+
+
+def switch_at_period_doublings(branch: Branch, **options: Any) -> list[Branch]:
+    """:func:`switch_at_period_doubling` at each period doubling of ``branch``, except one
+    where an earlier period-2 branch already ended (the two doublings are the ends of one
+    branch, followed once). Options as for that function."""
+    out: list[Branch] = []
+    for b in branch.bifurcations:
+        if b.kind != "period_doubling" or any(s.speeds[-1] == b.speed for s in out):
+            continue
+        out.append(switch_at_period_doubling(branch, b, **options))
+    return out
+
+
+def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
+            along: np.ndarray, lo: float, hi: float, *, step: float, max_step: float,
+            tol: float, speed_tol: float, max_points: int,
+            progress: Callable[[float, float], None] | None,
+            first: tuple[np.ndarray, float] | None = None,
+            ends: tuple[Bifurcation, ...] = ()) -> Branch:
+    """The predictor-corrector loop from the corrected point ``u`` along ``along`` until
+    the branch leaves [lo, hi] (or, for a branch that starts at one end, turns back
+    past it). ``first`` is a point recorded before ``u`` (the period doubling a switched
+    branch starts from); the branch also ends when it reaches one of ``ends`` (another
+    period doubling of the parent branch, where a period-2 branch rejoins it)."""
+    targets = [np.r_[b.initial_state / problem.scale, b.speed / problem.w_ref] for b in ends]
+    case = problem.case
+    speeds: list[float] = []
+    states: list[np.ndarray] = []
+    mus: list[np.ndarray] = []
+    residuals: list[float] = []
+    bifurcations: list[Bifurcation] = []
+
+    def record(u_: np.ndarray, v_: Variational, res_: float) -> np.ndarray:
+        x, w = problem.state(u_)
+        mu = by_modulus(np.linalg.eigvals(v_.phi))
+        speeds.append(w)
+        states.append(x)
+        mus.append(mu)
+        residuals.append(res_)
+        return mu
+
+    if first is not None:
+        x_first, w_first = first
+        v_first = integrate_variational(case, w_first, x_first, problem.periods * 2 * math.pi
+                                        / w_first, rtol=problem.rtol, atol=problem.atol)
+        record(np.r_[x_first / problem.scale, w_first / problem.w_ref], v_first, 0.0)
+    mu_prev = record(u, v, res)
+    status, message = "ok", ""
+    h = step
+    w_start = speeds[0]
+    total = hi - lo
+    while len(speeds) < max_points:
+        try:
+            u_new, jac_new, v_new, iterations, res = correct(problem.evaluate, u + h * along,
+                                                             along, tol, 8)
+        except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
+            if h > 1e-5:
+                h *= 0.5
+                continue
+            status = status_of(exc)
+            message = f"the branch stops at {speeds[-1]:.6g} rad/s: {exc}"
+            break
+        mu_new = by_modulus(np.linalg.eigvals(v_new.phi))
+        n_prev, n_new = outside_unit_circle(mu_prev), outside_unit_circle(mu_new)
+        k = min(n_prev, n_new)
+        crossed: list[Bifurcation] = []
+        try:
+            while k < max(n_prev, n_new):  # each multiplier that crossed in this step
+                found = _locate(problem, u, along, h, mu_prev, mu_new, k, tol, speed_tol)
+                crossed.append(found)
+                k += 2 if found.kind == "neimark_sacker" else 1
+        except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
+            # A trial point inside a long step off a curved branch: take a shorter step.
+            if h > 1e-5:
+                h *= 0.5
+                continue
+            status = status_of(exc)
+            message = (f"the bifurcation after {speeds[-1]:.6g} rad/s could not be located: "
+                       f"{exc}")
+            break
+        bifurcations.extend(crossed)
+        along = tangent(jac_new, along, 1.0)
+        u = u_new
+        mu_prev = record(u, v_new, res)
+        w = speeds[-1]
+        if progress is not None:
+            progress(min(abs(w - w_start), total), total)
+        if w >= hi or w <= lo:
+            reached = hi if w >= hi else lo
+            message = (f"reached {reached:g} rad/s" if reached != w_start
+                       else f"the branch turned back past the start ({w:.6g} rad/s)")
+            break
+        near = [k for k, t in enumerate(targets) if np.linalg.norm(u - t) < 1.5 * h]
+        if near:
+            end = ends[near[0]]
+            v_end = integrate_variational(case, end.speed, end.initial_state,
+                                          problem.periods * 2 * math.pi / end.speed,
+                                          rtol=problem.rtol, atol=problem.atol)
+            record(targets[near[0]], v_end, 0.0)
+            message = (f"rejoined the period-1 response at its period doubling at "
+                       f"{end.speed:.6g} rad/s")
+            break
+        h = min(max_step, h * 1.5) if iterations <= 3 else (h * 0.7 if iterations > 5
+                                                             else h)
+    else:
+        status = "no_convergence"
+        message = f"stopped after {max_points} points at {speeds[-1]:.6g} rad/s"
+    ecc, amp = _orbit_sizes(case, speeds, states, problem.rtol, problem.atol,
+                            problem.periods)
+    return Branch(case=case, speeds=np.array(speeds), states=np.array(states),
+                  multipliers=np.array(mus), stable=np.array([np.abs(m).max() < 1.0
+                                                              for m in mus]),
+                  residuals=np.array(residuals), max_eccentricity_ratios=ecc,
+                  amplitudes=amp, bifurcations=tuple(bifurcations), status=status,
+                  message=message, period_multiple=problem.periods)
+
+
+def _orbit_sizes(case: Case, speeds: list[float], states: list[np.ndarray], rtol: float,
+                 atol: float, periods: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """Max film eccentricity ratio and half peak-to-peak (larger axis) of each orbit,
+    from its periods integrated with dense output (128 samples each)."""
+    ecc, amp = [], []
+    for w, x in zip(speeds, states, strict=True):
+        orbit = simulate(case, w, t_end=periods * 2 * math.pi / w, initial=x, rtol=rtol,
+                         atol=atol, samples_per_period=128)
+        ecc.append(float(orbit.eccentricity_ratio.max()))
+        amp.append(float(0.5 * np.ptp(orbit.journal_position, axis=0).max()))
+    return np.array(ecc), np.array(amp)
+
+
+def _locate(problem: _Problem, u: np.ndarray, along: np.ndarray, h: float,
+            mu_a: np.ndarray, mu_b: np.ndarray, k: int, tol: float, speed_tol: float
+            ) -> Bifurcation:
+    """Where ``|mu_k| = 1`` between ``u`` and ``u + h along``. With the multipliers sorted
+    by modulus and n of them outside the unit circle on the stable side, the ones that
+    cross are numbers k = n, n + 1, ... (0-based): the k-th modulus is continuous along
+    the branch, whatever the others do."""
+    def g(_u: np.ndarray, _jac: np.ndarray, v: Variational) -> float:
+        return float(abs(by_modulus(np.linalg.eigvals(v.phi))[k]) - 1.0)
+
+    u_best, _jac, v = locate_zero(problem.evaluate, u, along, h, g, abs(mu_a[k]) - 1.0,
+                                  abs(mu_b[k]) - 1.0, tol, speed_tol / problem.w_ref)
+    mu_best = complex(by_modulus(np.linalg.eigvals(v.phi))[k])
+    x, w = problem.state(u_best)
+    return Bifurcation(kind=crossing_kind(mu_best), speed=w, multiplier=mu_best, initial_state=x,
+                       gains_stability=outside_unit_circle(mu_b) < outside_unit_circle(mu_a))

@@ -1,0 +1,346 @@
+"""Static equilibrium of the journal, eqs. (14)–(15), by Newton–Raphson.
+
+For a rotor loaded by its weight only (velocities and accelerations zero), the shells'
+law enters only through the relative position ``d = (1 + kp) q_J`` (eq. 15), so the
+film equation ``f_shell(d, 0) = W`` is solved for ``d`` once and the journal and shell
+positions follow: ``q_J = d / (1 + kp)``, ``q_B = -kp q_J``.
+
+The start is closed-form for every film model: a plain bearing's static force is
+``K w (alpha(eps) n + beta(eps) t)`` (:mod:`oilwhirl.films`), so ``|A(d)|`` depends on
+``eps`` alone and the attitude angle is ``atan2(-beta, alpha)`` (for the short bearing
+``tan(phi) = pi sqrt(1 - eps^2) / (4 eps)``). A 1-D bracketed root in ``eps`` gives the
+start, and Newton–Raphson with the analytic Jacobian of eq. (14) polishes it to machine
+precision in the 2-D problem the paper solves. No hand-picked initial guess is needed
+at any speed.
+
+References
+----------
+.. [1] Seed paper, Section 4, eqs. (14)–(15).
+.. [2] M. I. Friswell et al., *Dynamics of Rotating Machines*, CUP 2010, Section 5.5.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from scipy.optimize import brentq
+
+from oilwhirl.errors import EquilibriumError, InputError
+from oilwhirl.films import film_coefficients
+from oilwhirl.films.force import film_scale, shell_force_jacobian, shell_force_jacobian_entries
+from oilwhirl.model.case import Case
+from oilwhirl.results.base import ComparableResult
+from oilwhirl.results.status import Status
+
+__all__ = ["Equilibrium", "EquilibriumLocus", "equilibria_over_speeds", "equilibrium_locus",
+           "find_equilibrium"]
+
+_EPS_MAX = 1.0 - 1e-12
+
+
+def _load_function(model: float, eps: float) -> float:
+    """|A(d)| / (K omega) as a function of eps, e.g. eps sqrt(16 eps^2 + pi^2 s) / (4 s^2)
+    for the short bearing."""
+    alpha, beta = film_coefficients(model, eps)[:2]
+    return math.hypot(alpha, beta)
+
+
+def _closed_form_start(load: np.ndarray, speed: float, k0: float, c: float,
+                       model: float) -> np.ndarray:
+    w = float(np.hypot(*load))
+    if w == 0.0:
+        return np.zeros(2)
+    target = w / (k0 * speed)
+    if _load_function(model, _EPS_MAX) < target:
+        raise EquilibriumError(
+            f"no equilibrium at {speed:g} rad/s: the film cannot carry {w:.6g} N without "
+            f"the journal touching the shell (eccentricity ratio would exceed {_EPS_MAX})",
+            status=Status.CONTACT)
+    eps = brentq(lambda x: math.log(_load_function(model, x) / target), 1e-150, _EPS_MAX,
+                 xtol=1e-16, rtol=4 * np.finfo(float).eps) if target > 1e-150 else 0.0
+    # The film force at zero velocity points at attitude angle phi behind the line of
+    # centres: f = |f| (cos(-phi') n + ...); rotate the load direction back by it.
+    alpha, beta = film_coefficients(model, eps)[:2]
+    angle_f_from_n = math.atan2(beta, alpha)
+    gamma = math.atan2(load[1], load[0]) - angle_f_from_n
+    return eps * c * np.array([math.cos(gamma), math.sin(gamma)])
+
+
+@dataclass(frozen=True, eq=False)
+class Equilibrium(ComparableResult):
+    """Static equilibrium of one case at one speed.
+
+    Attributes
+    ----------
+    case : Case
+    speed : float
+        rad/s.
+    journal_position : ndarray, shape (2,)
+        q_JEQ (y, z), m.
+    shell_position : ndarray, shape (2,)
+        q_BEQ = -kp q_JEQ (y, z), m.
+    relative_position : ndarray, shape (2,)
+        d = q_J - q_B, m: what the film sees.
+    eccentricity_ratio : float
+        |d| / c.
+    attitude_angle_deg : float or None
+        Angle from the static load to the line of centres, in the sense of rotation, deg;
+        None when there is no static load.
+    iterations : int
+        Newton–Raphson iterations after the closed-form start.
+    residual : float
+        Norm of the force balance 2 f_B + f_G at the solution, N.
+    """
+
+    case: Case
+    speed: float
+    journal_position: np.ndarray
+    shell_position: np.ndarray
+    relative_position: np.ndarray
+    eccentricity_ratio: float
+    attitude_angle_deg: float | None
+    iterations: int
+    residual: float
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready summary in SI units (the ``oilwhirl equilibrium --json`` keys)."""
+        return {
+            "speed": self.speed,
+            "journal_position": self.journal_position.tolist(),
+            "shell_position": self.shell_position.tolist(),
+            "relative_position": self.relative_position.tolist(),
+            "eccentricity_ratio": self.eccentricity_ratio,
+            "attitude_angle_deg": self.attitude_angle_deg,
+            "newton_iterations": self.iterations,
+            "residual_N": self.residual,
+            "control": self.case.control.as_dict(),
+        }
+
+
+def _check_speed(speed: float) -> float:
+    if not (isinstance(speed, int | float | np.floating) and math.isfinite(speed)
+            and speed > 0):
+        raise InputError(f"speed must be a positive finite angular speed in rad/s, "
+                         f"got {speed!r}")
+    return float(speed)
+
+
+def find_equilibrium(case: Case, speed: float, *, initial: np.ndarray | None = None,
+                     rtol: float = 1e-13, max_iterations: int = 50) -> Equilibrium:
+    """Static equilibrium of eq. (14) (fixed shells) or eq. (15) (P or PD law).
+
+    Parameters
+    ----------
+    case : Case
+    speed : float
+        Rotor angular speed, rad/s (> 0: a film needs rotation).
+    initial : array_like, shape (2,), optional
+        Start Newton from this relative position ``d`` (m) instead of the closed form.
+    rtol : float
+        Newton stops when the force residual is below ``rtol`` times the load.
+    max_iterations : int
+
+    Returns
+    -------
+    Equilibrium
+
+    Raises
+    ------
+    EquilibriumError
+        If the load cannot be carried below eps = 1 - 1e-12 or Newton does not converge.
+
+    Examples
+    --------
+    >>> from oilwhirl import find_equilibrium, paper_case
+    >>> eq = find_equilibrium(paper_case(), 314.0)
+    >>> round(eq.eccentricity_ratio, 4)
+    0.1213
+    """
+    speed = _check_speed(speed)
+    b = case.bearing
+    k0, c, model = film_scale(b)
+    # Eq. (14): 2 f_B,journal + f_G = 0 with f_B,journal = -f_shell, so f_shell = W.
+    load = np.asarray(case.static_load_per_bearing)
+    w = float(np.hypot(*load))
+    if initial is None:
+        d = _closed_form_start(load, speed, k0, c, model)
+    else:
+        d = np.array(initial, dtype=float).reshape(2)
+        if not np.hypot(*d) < _EPS_MAX * c:
+            raise InputError("initial relative position must lie inside the clearance")
+    iterations = 0
+    residual = math.inf
+    for iterations in range(max_iterations + 1):  # noqa: B007
+        fy, fz, kd, _bm = shell_force_jacobian(d[0], d[1], 0.0, 0.0, speed, k0, c,
+                                                model)
+        r = np.array([fy, fz]) - load
+        residual = 2.0 * float(np.hypot(*r))
+        if residual <= rtol * max(w, 1e-300) * 2.0 or w == 0.0:
+            break
+        step = np.linalg.solve(kd, r)
+        if np.hypot(*step) <= 8 * np.finfo(float).eps * np.hypot(*d):
+            break  # converged to round-off (ill-conditioned as eps -> 1)
+        # Damped step: never let a Newton iterate leave the clearance circle.
+        lam = 1.0
+        while np.hypot(*(d - lam * step)) >= _EPS_MAX * c and lam > 1e-12:
+            lam *= 0.5
+        d = d - lam * step
+    else:
+        raise EquilibriumError(
+            f"Newton-Raphson did not converge at {speed:g} rad/s in {max_iterations} "
+            f"iterations (force residual {residual:.3g} N)", partial=d, residual=residual)
+    kp = case.control.kp
+    q_j = d / (1.0 + kp)
+    q_b = -kp * q_j + 0.0  # + 0.0 turns -0.0 into 0.0
+    eps = float(np.hypot(*d) / c)
+    if w > 0.0:
+        ang = math.atan2(d[1], d[0]) - math.atan2(load[1], load[0])
+        attitude: float | None = math.degrees((ang + math.pi) % (2 * math.pi) - math.pi)
+    else:
+        attitude = None
+    return Equilibrium(case=case, speed=speed, journal_position=q_j, shell_position=q_b,
+                       relative_position=d, eccentricity_ratio=eps,
+                       attitude_angle_deg=attitude, iterations=iterations,
+                       residual=residual)
+
+
+@dataclass(frozen=True, eq=False)
+class EquilibriumLocus(ComparableResult):
+    """Equilibria of one case over a range of speeds (Fig. 4).
+
+    Attributes
+    ----------
+    case : Case
+    speeds : ndarray, shape (n,)
+        rad/s.
+    journal_positions : ndarray, shape (n, 2)
+        m.
+    shell_positions : ndarray, shape (n, 2)
+        m.
+    eccentricity_ratios : ndarray, shape (n,)
+    attitude_angles_deg : ndarray, shape (n,)
+    """
+
+    case: Case
+    speeds: np.ndarray
+    journal_positions: np.ndarray
+    shell_positions: np.ndarray
+    eccentricity_ratios: np.ndarray
+    attitude_angles_deg: np.ndarray
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready, SI units."""
+        return {
+            "control": self.case.control.as_dict(),
+            "speeds": self.speeds.tolist(),
+            "journal_positions": self.journal_positions.tolist(),
+            "shell_positions": self.shell_positions.tolist(),
+            "eccentricity_ratios": self.eccentricity_ratios.tolist(),
+            "attitude_angles_deg": self.attitude_angles_deg.tolist(),
+        }
+
+
+def equilibrium_locus(case: Case, speeds: np.ndarray) -> EquilibriumLocus:
+    """Equilibrium of ``case`` at every speed in ``speeds`` (rad/s), Fig. 4.
+
+    Raises
+    ------
+    EquilibriumError
+        At the first speed where no equilibrium is found.
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    if speeds.ndim != 1 or speeds.size == 0:
+        raise InputError("speeds must be a non-empty 1-D array of angular speeds in rad/s")
+    eqs = [find_equilibrium(case, float(w)) for w in speeds]
+    nan = float("nan")
+    return EquilibriumLocus(
+        case=case,
+        speeds=speeds,
+        journal_positions=np.array([e.journal_position for e in eqs]),
+        shell_positions=np.array([e.shell_position for e in eqs]),
+        eccentricity_ratios=np.array([e.eccentricity_ratio for e in eqs]),
+        attitude_angles_deg=np.array([nan if e.attitude_angle_deg is None
+                                      else e.attitude_angle_deg for e in eqs]),
+    )
+
+
+@njit(cache=True, error_model="numpy")
+def _start_kernel(ly, lz, speed, k0, c, model):
+    """The closed-form start (see the module docstring), by bisection in log eps."""
+    w = math.sqrt(ly * ly + lz * lz)
+    target = w / (k0 * speed)
+    lo, hi = -345.0, math.log(_EPS_MAX)  # eps from 1e-150 to 1 - 1e-12
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        alpha, beta = film_coefficients(model, math.exp(mid))[:2]
+        if math.sqrt(alpha * alpha + beta * beta) < target:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-15:
+            break
+    eps = math.exp(0.5 * (lo + hi))
+    alpha, beta = film_coefficients(model, eps)[:2]
+    gamma = math.atan2(lz, ly) - math.atan2(beta, alpha)
+    return eps * c * math.cos(gamma), eps * c * math.sin(gamma)
+
+
+@njit(cache=True, error_model="numpy")
+def _equilibria_kernel(speeds, ly, lz, k0, c, model, rtol, out):
+    """Newton for each speed from the previous speed's solution (or the closed-form start
+    for the first, or after a failure); ``out[i] = (d_y, d_z, iterations)``, -1
+    iterations where Newton failed (the caller redoes that speed on its own)."""
+    w = math.sqrt(ly * ly + lz * lz)
+    have = False
+    dy, dz = 0.0, 0.0
+    for i in range(speeds.size):
+        speed = speeds[i]
+        if w == 0.0:
+            out[i, 0], out[i, 1], out[i, 2] = 0.0, 0.0, 0.0
+            continue
+        if not have:
+            dy, dz = _start_kernel(ly, lz, speed, k0, c, model)
+        done = -1
+        for it in range(50):
+            fy, fz, k00, k01, k10, k11, _b0, _b1, _b2 = shell_force_jacobian_entries(
+                dy, dz, 0.0, 0.0, speed, k0, c, model)
+            ry, rz = fy - ly, fz - lz
+            if math.sqrt(ry * ry + rz * rz) <= rtol * w:
+                done = it
+                break
+            det = k00 * k11 - k01 * k10
+            sy = (k11 * ry - k01 * rz) / det
+            sz = (-k10 * ry + k00 * rz) / det
+            lam = 1.0
+            while (dy - lam * sy) ** 2 + (dz - lam * sz) ** 2 >= (_EPS_MAX * c) ** 2 \
+                    and lam > 1e-12:
+                lam *= 0.5
+            dy -= lam * sy
+            dz -= lam * sz
+        out[i, 0], out[i, 1], out[i, 2] = dy, dz, float(done)
+        have = done >= 0
+
+
+def equilibria_over_speeds(case: Case, speeds: np.ndarray, *, rtol: float = 1e-13
+                           ) -> np.ndarray:
+    """Relative positions ``d`` (m, shape (n, 2)) of the equilibria at many speeds at
+    once: one compiled Newton per speed, each started from the last speed's solution.
+
+    A speed where that fails is solved alone by :func:`find_equilibrium` (which raises
+    EquilibriumError if there is no equilibrium there). Same solutions as
+    :func:`find_equilibrium` to its tolerance; for sweeps (about 3 us a speed).
+    """
+    speeds = np.ascontiguousarray(speeds, dtype=float)
+    if speeds.ndim != 1 or not np.all(np.isfinite(speeds)) or np.any(speeds <= 0):
+        raise InputError("speeds must be a 1-D array of positive finite speeds in rad/s")
+    k0, c, model = film_scale(case.bearing)
+    ly, lz = case.static_load_per_bearing
+    out = np.empty((speeds.size, 3))
+    _equilibria_kernel(speeds, float(ly), float(lz), k0, c, model, rtol, out)
+    d = out[:, :2].copy()
+    for i in np.flatnonzero(out[:, 2] < 0):
+        d[i] = find_equilibrium(case, float(speeds[i])).relative_position
+    return d

@@ -1,0 +1,249 @@
+"""The periodic unbalance response and its Floquet multipliers, by single shooting.
+
+The unbalance forces the rotor with period ``T = 2 pi / omega``. A periodic response is a
+fixed point of the period map ``x0 -> x(T; x0)``; Newton's method on
+``x(T; x0) - x0 = 0`` uses the monodromy matrix ``Phi(T) = dx(T)/dx0`` of the
+variational equations (:mod:`oilwhirl.solvers.variational`) as its Jacobian (``Phi - I``), and
+the eigenvalues of ``Phi`` at the solution are the Floquet multipliers: the response is
+stable while all lie inside the unit circle. A multiplier leaving through -1 is a period
+doubling (the half-frequency response of the paper's Figs. 9-10).
+
+Newton starts from the steady harmonic response of the linearised rotor (eqs. 16-21)
+about the equilibrium. Every result reports its own accuracy: the shooting residual
+and Liouville's check of the monodromy matrix.
+
+References
+----------
+.. [1] R. Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer 2010,
+   Ch. 7 (periodic solutions, shooting, monodromy matrix).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from oilwhirl.analyses.linear import unbalance_response_state
+from oilwhirl.analyses.transient import simulate
+from oilwhirl.errors import ConvergenceError, InputError
+from oilwhirl.model.case import Case, Controller
+from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
+from oilwhirl.results.base import ComparableResult
+from oilwhirl.solvers.multipliers import by_modulus
+from oilwhirl.solvers.variational import Variational, monodromy
+from oilwhirl.systems.rigid import state_scale
+
+__all__ = ["FloquetResult", "floquet"]
+
+
+@dataclass(frozen=True, eq=False)
+class FloquetResult(ComparableResult):
+    """A periodic unbalance response and its stability (SI units).
+
+    Attributes
+    ----------
+    case : Case
+    speed : float
+        rad/s.
+    period : float
+        2 pi / omega, s.
+    initial_state : ndarray, shape (4,)
+        (q_y, q_z, v_y, v_z) on the orbit at t = 0 (a multiple of the period).
+    multipliers : ndarray, shape (4,)
+        Eigenvalues of the monodromy matrix, largest modulus first.
+    monodromy : ndarray, shape (4, 4)
+    max_multiplier_modulus : float
+    stable : bool
+        All multipliers inside the unit circle.
+    max_eccentricity_ratio : float
+        Largest |d|/c of the film over the orbit.
+    max_journal_displacement : float
+        Largest |q_J| over the orbit, m.
+    shooting_residual : float
+        |x(T) - x(0)| scaled by the clearance (positions) and c omega (velocities).
+    multiplier_check : float
+        Liouville's check of the monodromy matrix
+        (:class:`~oilwhirl.solvers.variational.Variational`).
+    newton_iterations : int
+    orbit_position : ndarray, shape (n, 2)
+        The journal's position over one period (256 samples), m.
+    """
+
+    case: Case
+    speed: float
+    period: float
+    initial_state: np.ndarray
+    multipliers: np.ndarray
+    monodromy: np.ndarray
+    max_multiplier_modulus: float
+    stable: bool
+    max_eccentricity_ratio: float
+    max_journal_displacement: float
+    shooting_residual: float
+    multiplier_check: float
+    newton_iterations: int
+    orbit_position: np.ndarray
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready (the ``oilwhirl floquet --json`` keys)."""
+        return {
+            "speed": self.speed, "period": self.period,
+            "control": self.case.control.as_dict(),
+            "multipliers": [[float(z.real), float(z.imag)] for z in self.multipliers],
+            "max_multiplier_modulus": self.max_multiplier_modulus, "stable": self.stable,
+            "max_eccentricity_ratio": self.max_eccentricity_ratio,
+            "max_journal_displacement": self.max_journal_displacement,
+            "initial_state": self.initial_state.tolist(),
+            "shooting_residual": self.shooting_residual,
+            "multiplier_check": self.multiplier_check,
+            "newton_iterations": self.newton_iterations,
+        }
+
+
+_LOOSE_UNTIL = 0.1
+"""Scaled shooting residual below which the Newton iterates are integrated at the full
+tolerances."""
+
+
+def floquet(case: Case, speed: float, *, control: Controller | None = None,
+            initial: np.ndarray | None = None, method: str = "auto",
+            rtol: float = DEFAULT_RTOL * 1e-2, atol: float = DEFAULT_ATOL * 1e-2,
+            tol: float = 1e-9, max_iterations: int = 30, segments: int = 1
+            ) -> FloquetResult:
+    """Find the periodic unbalance response at ``speed`` and its Floquet multipliers.
+
+    Parameters
+    ----------
+    case, speed
+        The rotor and omega (rad/s); ``control`` overrides the case's law.
+    initial : array_like, shape (4,), optional
+        A state near the orbit at t = 0 (default: the linearised steady response).
+    method : {"auto", "dp5", "rodas4"}
+        Integrator of the variational equations. "auto" takes dp5, 5-8 times faster on
+        the paper's forced responses (e/c about 0.1, measured: the same multipliers to 6
+        digits), and switches to rodas4 when dp5 runs out of steps on a stiff orbit near
+        the shell.
+    rtol, atol
+        Their tolerances (tighter than a transient's: the multipliers need Phi).
+    tol : float
+        Newton stops when the scaled shooting residual is below this.
+    segments : int
+        1 for single shooting; more for multiple shooting over that many equal arcs of
+        the period (each arc's start an unknown, continuity of the arcs the equations,
+        started on the linearised response at each arc's phase), which keeps the Newton
+        matrix well conditioned when one arc over the whole period is not, for strongly
+        unstable orbits near the shell. The monodromy matrix is the product of the
+        arcs'.
+
+    Raises
+    ------
+    ConvergenceError
+        Newton does not converge (the result of the last iterate is in ``partial``).
+    SimulationError
+        The orbit meets the shell.
+    """
+    if not (isinstance(max_iterations, int) and max_iterations >= 1):
+        raise InputError("max_iterations must be a positive integer")
+    if not (isinstance(segments, int) and 1 <= segments <= 64):
+        raise InputError(f"segments must be an integer from 1 to 64, got {segments!r}")
+    law = case.control if control is None else control
+    case = case.with_control(law)
+    period = 2.0 * math.pi / speed
+    scale = state_scale(case, speed, law)
+    if segments > 1:
+        return _multiple_shooting(case, speed, initial, segments, method, rtol, atol, tol,
+                                  max_iterations, scale)
+    x0 = unbalance_response_state(case, speed) if initial is None else np.asarray(initial, float)
+    v: Variational | None = None
+    residual = math.inf
+    iteration = 0
+    # Far from the orbit a Newton step needs no 1e-9 integration: the first iterate, and
+    # any after it while the residual stays above _LOOSE_UNTIL, is integrated at 100
+    # times the tolerances (less than half the steps of dp5); only an iterate integrated
+    # at the full ones may end the iteration. Measured on the paper's rotor: 3 Newton
+    # iterations and about 20 % less time than three at full accuracy.
+    loose = True
+    while iteration < max_iterations:
+        iteration += 1
+        factor = 100.0 if loose else 1.0
+        v = monodromy(case, speed, x0, period, method, rtol * factor, atol * factor)
+        r = v.state - x0
+        residual = float(np.abs(r / scale).max())
+        if residual < tol and not loose:
+            break
+        loose = loose and residual > _LOOSE_UNTIL
+        if residual < tol:
+            continue  # converged on the loose integration: confirm at full accuracy
+        x0 = x0 + np.linalg.solve(v.phi - np.eye(4), -r)
+    if residual >= tol:
+        raise ConvergenceError(
+            f"shooting for the periodic response at {speed:g} rad/s did not converge in "
+            f"{max_iterations} Newton iterations (scaled residual {residual:.3g})",
+            partial=x0, residual=residual)
+    assert v is not None
+    return _result(case, speed, x0, v.phi, residual, v.liouville_error, iteration,
+                   v.method, rtol, atol)
+
+
+def _result(case: Case, speed: float, x0: np.ndarray, phi: np.ndarray, residual: float,
+            liouville: float, iterations: int, method: str, rtol: float, atol: float
+            ) -> FloquetResult:
+    period = 2.0 * math.pi / speed
+    # The orbit's samples: the integrator that just converged on it (dp5 unless the
+    # orbit was stiff) is the fastest here too.
+    orbit = simulate(case, speed, t_end=period, initial=x0, rtol=rtol, atol=atol,
+                     samples_per_period=256, method=method)
+    mu = by_modulus(np.linalg.eigvals(phi))
+    return FloquetResult(
+        case=case, speed=float(speed), period=period, initial_state=x0.copy(),
+        multipliers=mu, monodromy=phi, max_multiplier_modulus=float(np.abs(mu).max()),
+        stable=bool(np.abs(mu).max() < 1.0),
+        max_eccentricity_ratio=float(orbit.eccentricity_ratio.max()),
+        max_journal_displacement=float(np.hypot(*orbit.journal_position.T).max()),
+        shooting_residual=residual, multiplier_check=liouville,
+        newton_iterations=iterations, orbit_position=orbit.journal_position.copy())
+
+
+def _multiple_shooting(case: Case, speed: float, initial: np.ndarray | None, n: int,
+                       method: str, rtol: float, atol: float, tol: float,
+                       max_iterations: int, scale: np.ndarray) -> FloquetResult:
+    """Newton on the n arcs' continuity ``x(t_k+1; x_k) - x_k+1 = 0`` (cyclic), the
+    4n x 4n matrix of blocks Phi_k and -I solved densely (n <= 64)."""
+    period = 2.0 * math.pi / speed
+    arc = period / n
+    phases = speed * arc * np.arange(n)
+    xs = np.array([unbalance_response_state(case, speed, phase=float(ph)) for ph in phases])
+    if initial is not None:
+        xs[0] = np.asarray(initial, float)
+    residual = math.inf
+    arcs: list[Variational] = []
+    iterations = 0
+    while iterations < max_iterations:
+        iterations += 1
+        arcs = [monodromy(case, speed, xs[k], arc, method, rtol, atol, phase=float(phases[k]))
+                for k in range(n)]
+        r = np.array([(arcs[k].state - xs[(k + 1) % n]) / scale for k in range(n)])
+        residual = float(np.abs(r).max())
+        if residual < tol:
+            break
+        jac = np.zeros((4 * n, 4 * n))
+        for k in range(n):
+            rows = slice(4 * k, 4 * k + 4)
+            jac[rows, 4 * k:4 * k + 4] = arcs[k].phi * scale[None, :] / scale[:, None]
+            nxt = (k + 1) % n
+            jac[rows, 4 * nxt:4 * nxt + 4] -= np.eye(4)
+        step = np.linalg.solve(jac, -r.ravel()).reshape(n, 4)
+        xs = xs + step * scale
+    if residual >= tol:
+        raise ConvergenceError(
+            f"multiple shooting ({n} arcs) for the periodic response at {speed:g} rad/s "
+            f"did not converge in {max_iterations} Newton iterations (scaled residual "
+            f"{residual:.3g})", partial=xs[0], residual=residual)
+    phi = np.eye(4)
+    for v in arcs:
+        phi = v.phi @ phi
+    liouville = max(v.liouville_error for v in arcs)
+    return _result(case, speed, xs[0], phi, residual, liouville, iterations,
+                   arcs[-1].method, rtol, atol)

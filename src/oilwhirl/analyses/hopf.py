@@ -1,0 +1,292 @@
+"""The balanced rotor's Hopf point and its type: the first Lyapunov coefficient.
+
+Without unbalance the rotor is autonomous, and its equilibrium loses stability where a
+complex pair of eigenvalues of the linearised system (eqs. 16-21) crosses the imaginary
+axis: a Hopf bifurcation at the linear threshold, whirling at ``omega_0``. Whether the
+whirl limit cycle born there is stable and grows gently with speed (supercritical) or is
+unstable, exists below the threshold and bounds the equilibrium's basin (subcritical) is
+told by the sign of the first Lyapunov coefficient ``l1`` of the normal form [1]_::
+
+    l1 = Re[ <p, C(q, q, conj q)> - 2 <p, B(q, A^-1 B(q, conj q))>
+             + <p, B(conj q, (2 i omega_0 - A)^-1 B(q, q))> ] / (2 omega_0)
+
+with ``A q = i omega_0 q``, ``A^T p = -i omega_0 p``, ``<p, q> = conj(p) . q = 1``, and
+``B``, ``C`` the second and third derivatives of the right-hand side at the equilibrium.
+Both are taken from the rotor's analytic Jacobian (:mod:`oilwhirl.systems.rigid`): ``B(u, v)``
+is the derivative of ``J u`` along ``v`` and ``C`` the second one, by central differences
+of ``J`` with a step small against the equilibrium's eccentricity ratio, extrapolated
+from ``h`` and ``h/2`` (``lyapunov_accuracy`` is what the extrapolation changed).
+
+The state is scaled by ``(c, c, c omega_H, c omega_H)`` and ``|q| = 1`` in that scaling,
+which makes ``l1`` dimensionless: near the threshold a cycle whose scaled state is
+``2 Re(z q e^{i omega_0 t})`` exists where ``|z|^2 = -Re lambda(omega) / (omega_0 l1)``.
+
+References
+----------
+.. [1] Yu. A. Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., Springer
+   2004, Section 3.5, eq. (3.20).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.optimize import brentq
+
+from oilwhirl.analyses.equilibrium import find_equilibrium
+from oilwhirl.analyses.linear import linearize
+from oilwhirl.errors import EquilibriumError, InputError, NotFoundError
+from oilwhirl.model.case import Case, Controller
+from oilwhirl.model.options import HOPF_SPEED_RANGE
+from oilwhirl.results.base import ComparableResult
+from oilwhirl.systems.rigid import rotor_parameters, rotor_system, state_scale
+
+__all__ = ["HopfPoint", "balanced", "critical_eigenpair", "find_hopf",
+           "first_lyapunov_coefficient", "hopf_point"]
+
+
+@dataclass(frozen=True, eq=False)
+class HopfPoint(ComparableResult):
+    """Where the balanced rotor's equilibrium loses stability, and how (SI units).
+
+    Attributes
+    ----------
+    case : Case
+        The balanced case (unbalance eccentricity zero).
+    hopf_speed : float
+        rad/s: the linear threshold, located to ``1e-10`` relative.
+    whirl_frequency : float
+        omega_0, the imaginary part of the critical pair there, rad/s.
+    whirl_ratio : float
+        omega_0 / hopf_speed.
+    equilibrium_state : ndarray, shape (4,)
+        (q_y, q_z, 0, 0) at the Hopf point.
+    eigenvector : ndarray of complex, shape (4,)
+        q, scaled state, ``|q| = 1``, phase such that ``Re q . Im q = 0`` and
+        ``|Re q| >= |Im q|``.
+    adjoint : ndarray of complex, shape (4,)
+        p with ``<p, q> = 1``.
+    first_lyapunov_coefficient : float
+        l1, dimensionless (see the module docstring).
+    lyapunov_accuracy : float
+        How much Richardson's extrapolation moved l1 from its value at the smaller
+        difference step: an estimate of the error of that value.
+    growth_rate_derivative : float
+        d Re lambda / d omega at the Hopf point (1/s per rad/s); > 0 when the pair
+        crosses into the right half-plane with speed.
+    hopf_type : {"subcritical", "supercritical"}
+    """
+
+    case: Case
+    hopf_speed: float
+    whirl_frequency: float
+    whirl_ratio: float
+    equilibrium_state: np.ndarray
+    eigenvector: np.ndarray
+    adjoint: np.ndarray
+    first_lyapunov_coefficient: float
+    lyapunov_accuracy: float
+    growth_rate_derivative: float
+    hopf_type: str
+
+    @property
+    def scale(self) -> np.ndarray:
+        """The state scaling (c, c, c omega_H, c omega_H)."""
+        return state_scale(self.case, self.hopf_speed)
+
+    def cycle_speed_offset(self, amplitude: float) -> float:
+        """omega - omega_H (rad/s) of the normal form's cycle whose scaled state has
+        amplitude ``2 |z|`` = ``amplitude``: ``-omega_0 l1 |z|^2 / (d Re lambda/d omega)``."""
+        z2 = (0.5 * amplitude) ** 2
+        return -(self.whirl_frequency * self.first_lyapunov_coefficient * z2
+                 / self.growth_rate_derivative)
+
+    def as_dict(self) -> dict[str, object]:
+        """The ``oilwhirl hopf --json`` keys."""
+        return {
+            "control": self.case.control.as_dict(),
+            "hopf_speed": self.hopf_speed, "whirl_frequency": self.whirl_frequency,
+            "whirl_ratio": self.whirl_ratio,
+            "first_lyapunov_coefficient": self.first_lyapunov_coefficient,
+            "lyapunov_accuracy": self.lyapunov_accuracy,
+            "hopf_type": self.hopf_type,
+            "growth_rate_derivative": self.growth_rate_derivative,
+            "equilibrium_position": self.equilibrium_state[:2].tolist(),
+        }
+
+
+def balanced(case: Case) -> Case:
+    """The same rotor without unbalance."""
+    return case.replace_path("rotor.unbalance_eccentricity", 0.0)
+
+
+def _max_real(case: Case, speed: float) -> float:
+    return float(linearize(case, speed).eigenvalues[0].real)
+
+
+def find_hopf(case: Case, speed_min: float = 10.0, speed_max: float = 1e5, *,
+              points: int = 200) -> float:
+    """The lowest speed in ``[speed_min, speed_max]`` where the equilibrium of ``case``
+    loses stability, to 1e-10 relative (rad/s). Raises NotFoundError if none.
+
+    A geometric grid brackets the first sign change of the largest real part of the
+    linearised eigenvalues; Brent's method refines it.
+    """
+    grid = np.geomspace(speed_min, speed_max, points)
+    previous = _max_real(case, float(grid[0]))
+    if previous >= 0:
+        raise NotFoundError(f"the equilibrium is already unstable at {speed_min:g} rad/s")
+    for lo, hi in itertools.pairwise(grid):
+        try:
+            current = _max_real(case, float(hi))
+        except EquilibriumError as exc:
+            raise NotFoundError(f"no Hopf point below {hi:.6g} rad/s: {exc}") from exc
+        if current >= 0:
+            return float(brentq(lambda w: _max_real(case, w), lo, hi, xtol=1e-12 * hi,
+                                rtol=1e-14))
+        previous = current
+    raise NotFoundError(f"the equilibrium stays stable up to {speed_max:g} rad/s "
+                           f"(largest real part {previous:.3g} 1/s)")
+
+
+class _ScaledField:
+    """The rotor's right-hand side and analytic Jacobian in scaled state xi = x / S."""
+
+    def __init__(self, case: Case, speed: float) -> None:
+        self.system = rotor_system()
+        self.p = rotor_parameters(case, speed, case.control)
+        self.scale = state_scale(case, speed)
+        self._jac = np.empty((4, 4))
+        self._dfdt = np.empty(4)
+
+    def jacobian(self, xi: np.ndarray) -> np.ndarray:
+        self.system.jacobian(0.0, np.ascontiguousarray(xi * self.scale), self.p, self._jac,
+                             self._dfdt)
+        return self._jac * self.scale[None, :] / self.scale[:, None]
+
+    def rhs(self, xi: np.ndarray) -> np.ndarray:
+        out = np.empty(4)
+        self.system.rhs(0.0, np.ascontiguousarray(xi * self.scale), self.p, out)
+        return out / self.scale
+
+
+def _split(v: np.ndarray) -> list[tuple[complex, np.ndarray]]:
+    """v = sum of weight * real direction."""
+    return [(1.0, v.real), (1j, v.imag)]
+
+
+def _multilinear_b(field: Any, x: np.ndarray, u: np.ndarray, v: np.ndarray,
+                   h: float) -> np.ndarray:
+    """B(u, v): the derivative of J(x) u along v (complex u, v)."""
+    out = np.zeros(x.size, complex)
+    for weight, d in _split(v):
+        if not d.any():
+            continue
+        out += weight * ((field.jacobian(x + h * d) - field.jacobian(x - h * d)) @ u) / (2 * h)
+    return out
+
+
+def _multilinear_c(field: Any, x: np.ndarray, u: np.ndarray, v: np.ndarray,
+                   w: np.ndarray, h: float) -> np.ndarray:
+    """C(u, v, w): the second derivative of J(x) u along v and w."""
+    out = np.zeros(x.size, complex)
+    for wv, dv in _split(v):
+        for ww, dw in _split(w):
+            if not (dv.any() and dw.any()):
+                continue
+            mixed = (field.jacobian(x + h * dv + h * dw) - field.jacobian(x + h * dv - h * dw)
+                     - field.jacobian(x - h * dv + h * dw)
+                     + field.jacobian(x - h * dv - h * dw)) / (4 * h * h)
+            out += wv * ww * (mixed @ u)
+    return out
+
+
+def first_lyapunov_coefficient(field: Any, x: np.ndarray, a: np.ndarray, q: np.ndarray,
+                               p: np.ndarray, omega0: float, h: float) -> float:
+    """Kuznetsov's l1 (eq. 3.20 of [1]) of any vector field with a ``jacobian(x)`` method,
+    at ``x`` where ``a`` = J(x) has the eigenvalue ``i omega0`` with eigenvector ``q`` and
+    adjoint ``p``, ``conj(p) . q = 1``; derivatives by differences of step ``h``."""
+    qb = q.conj()
+    b_qqb = _multilinear_b(field, x, q, qb, h)
+    b_qq = _multilinear_b(field, x, q, q, h)
+    c_qqqb = _multilinear_c(field, x, q, q, qb, h)
+    term2 = _multilinear_b(field, x, q, np.linalg.solve(a, b_qqb), h)
+    term3 = _multilinear_b(field, x, qb,
+                           np.linalg.solve(2j * omega0 * np.eye(x.size) - a, b_qq), h)
+    value = p.conj() @ c_qqqb - 2 * (p.conj() @ term2) + p.conj() @ term3
+    return float(value.real / (2.0 * omega0))
+
+
+def critical_eigenpair(a: np.ndarray) -> tuple[complex, np.ndarray, np.ndarray]:
+    """The eigenvalue of largest real part with Im > 0, its eigenvector q (|q| = 1, phase
+    such that Re q . Im q = 0, |Re q| >= |Im q|) and the adjoint p, conj(p) . q = 1."""
+    lam, vecs = np.linalg.eig(a)
+    k = int(np.argmax(np.where(lam.imag > 0, lam.real, -np.inf)))
+    q = vecs[:, k] / np.linalg.norm(vecs[:, k])
+    # Rotate the phase so that Re q and Im q are orthogonal, Re q the longer.
+    theta = 0.5 * math.atan2(-2 * float(q.real @ q.imag),
+                             float(q.real @ q.real - q.imag @ q.imag))
+    q = q * np.exp(1j * theta)
+    if np.linalg.norm(q.real) < np.linalg.norm(q.imag):
+        q = q * 1j
+    lam_t, wvecs = np.linalg.eig(a.T)
+    j = int(np.argmin(np.abs(lam_t - lam[k].conj())))
+    p = wvecs[:, j]
+    p = p / (p.conj() @ q).conj()
+    return complex(lam[k]), q, p
+
+
+def hopf_point(case: Case, *, control: Controller | None = None,
+               speed: float | None = None, speed_min: float = HOPF_SPEED_RANGE[0],
+               speed_max: float = HOPF_SPEED_RANGE[1], step: float = 5e-3) -> HopfPoint:
+    """The Hopf point of the balanced rotor (the case's unbalance set to zero) and its type.
+
+    Parameters
+    ----------
+    case : Case
+    control : Controller, optional
+        Overrides the case's law.
+    speed : float, optional
+        A Hopf speed already located (rad/s); by default :func:`find_hopf` over
+        ``[speed_min, speed_max]``.
+    step : float
+        Difference step of the second and third derivatives, relative to the
+        equilibrium's eccentricity ratio (the scale on which the film force is
+        nonlinear; the paper's rotor sits at e/c = 0.029 at its threshold). The result
+        is Richardson-extrapolated from ``step`` and ``step / 2``.
+
+    Raises
+    ------
+    NotFoundError
+        No loss of stability in the range.
+    EquilibriumError
+        The equilibrium is not found.
+    """
+    law = case.control if control is None else control
+    case = balanced(case.with_control(law))
+    if not (0 < step < 0.1):
+        raise InputError(f"step must be in (0, 0.1), got {step!r}")
+    w_h = find_hopf(case, speed_min, speed_max) if speed is None else float(speed)
+    eq = find_equilibrium(case, w_h)
+    x_eq = np.r_[eq.journal_position, 0.0, 0.0]
+    field = _ScaledField(case, w_h)
+    xi = x_eq / field.scale
+    a = field.jacobian(xi)
+    lam, q, p = critical_eigenpair(a)
+    omega0 = abs(lam.imag)
+    h = step * max(eq.eccentricity_ratio, 1e-3)
+    l1_h = first_lyapunov_coefficient(field, xi, a, q, p, omega0, h)
+    l1_half = first_lyapunov_coefficient(field, xi, a, q, p, omega0, 0.5 * h)
+    l1 = (4.0 * l1_half - l1_h) / 3.0
+    dw = 1e-5 * w_h
+    slope = (_max_real(case, w_h + dw) - _max_real(case, w_h - dw)) / (2 * dw)
+    return HopfPoint(
+        case=case, hopf_speed=w_h, whirl_frequency=omega0, whirl_ratio=omega0 / w_h,
+        equilibrium_state=x_eq, eigenvector=q, adjoint=p,
+        first_lyapunov_coefficient=l1, lyapunov_accuracy=abs(l1 - l1_half),
+        growth_rate_derivative=slope,
+        hopf_type="subcritical" if l1 > 0 else "supercritical")

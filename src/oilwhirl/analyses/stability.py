@@ -1,0 +1,244 @@
+"""Stability of the static equilibrium vs speed (Section 5, Figs. 15–16).
+
+The equilibrium is stable while every root of eq. (21) has a negative real part. The
+threshold (onset speed of oil whirl in the linear sense) is where the largest real part
+crosses zero; it is found by Brent's method between grid speeds, not read off the grid.
+The speed where the two real eigenvalues merge into a complex pair is where the
+discriminant of the characteristic quartic changes sign (negative while two roots are real
+and two complex, positive when all four are complex), also refined by Brent's method.
+
+References
+----------
+.. [1] Seed paper, eq. (21) and Section 5 (1108 and 1359 rad/s, Figs. 15–16).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from scipy.optimize import brentq
+
+from oilwhirl.analyses.linear import eigenvalues_of, state_matrices_over_speeds
+from oilwhirl.errors import InputError
+from oilwhirl.model.case import Case
+from oilwhirl.resources import available_memory, format_bytes
+from oilwhirl.results.base import ComparableResult
+
+__all__ = ["StabilityAnalysis", "speed_grid", "stability_vs_speed"]
+
+_PERMUTATIONS = np.array(list(itertools.permutations(range(4))))
+BYTES_PER_SPEED = 1200
+"""Memory one speed of a sweep takes: state matrix, eigenvalues (raw and tracked) and
+their JSON form; used to refuse grids that cannot fit."""
+REAL_TOLERANCE = 1e-6
+"""An eigenvalue with |Im| <= this times its modulus is real (see the merge search)."""
+
+
+@dataclass(frozen=True, eq=False)
+class StabilityAnalysis(ComparableResult):
+    """Eigenvalues of the linearised system over a speed range and the speeds that matter.
+
+    Attributes
+    ----------
+    case : Case
+    speeds : ndarray, shape (n,)
+        rad/s.
+    eigenvalues : ndarray, shape (n, 4)
+        1/s; column k follows one eigenvalue branch continuously from speed to speed.
+    max_real_part : ndarray, shape (n,)
+        Largest real part at each speed, 1/s.
+    threshold_speed : float or None
+        Lowest speed in the range where the largest real part crosses zero upwards, rad/s
+        (to ``xtol``); None if there is none.
+    real_pair_merge_speed : float or None
+        Lowest speed where two real eigenvalues merge into a complex pair, rad/s.
+    whirl_ratio_at_threshold : float or None
+        |Im(lambda)| / omega of the critical eigenvalue at the threshold.
+    stable_at_start : bool
+        Whether the equilibrium is stable at the lowest speed of the range.
+    crossings : tuple of (float, int)
+        Every zero crossing of the largest real part: (speed, +1 upwards / -1 downwards).
+    message : str
+        One sentence saying what was found.
+    """
+
+    case: Case
+    speeds: np.ndarray
+    eigenvalues: np.ndarray
+    max_real_part: np.ndarray
+    threshold_speed: float | None
+    real_pair_merge_speed: float | None
+    whirl_ratio_at_threshold: float | None
+    stable_at_start: bool
+    crossings: tuple[tuple[float, int], ...]
+    message: str
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready, SI units (the ``oilwhirl stability --json`` keys)."""
+        ctl = self.case.control
+        return {
+            "control": ctl.as_dict(),
+            "threshold_speed": self.threshold_speed,
+            "real_pair_merge_speed": self.real_pair_merge_speed,
+            "whirl_ratio_at_threshold": self.whirl_ratio_at_threshold,
+            "stable_at_start": self.stable_at_start,
+            "crossings": [{"speed": s, "direction": "unstable" if d > 0 else "stable"}
+                          for s, d in self.crossings],
+            "message": self.message,
+            "speeds": self.speeds.tolist(),
+            "max_real_part": self.max_real_part.tolist(),
+            "eigenvalues": [[[float(z.real), float(z.imag)] for z in row]
+                            for row in self.eigenvalues],
+        }
+
+
+def speed_grid(speed_min: float, speed_max: float, points: int) -> np.ndarray:
+    """Evenly spaced speeds, rad/s, with the checks a user-facing range needs."""
+    for name, v in (("speed-min", speed_min), ("speed-max", speed_max)):
+        if not (math.isfinite(v) and v > 0):
+            raise InputError(f"{name} must be a positive finite angular speed, got {v!r}")
+    if not speed_max > speed_min:
+        raise InputError(f"the speed range is empty: speed-max ({speed_max:g} rad/s) must "
+                         f"exceed speed-min ({speed_min:g} rad/s)")
+    if not (isinstance(points, int) and points >= 2):
+        raise InputError(f"points must be an integer >= 2, got {points!r}")
+    need, have = points * BYTES_PER_SPEED, available_memory()
+    if need > 0.8 * have:
+        raise InputError(f"{points} speeds need about {format_bytes(need)} of memory with "
+                         f"their eigenvalues, but {format_bytes(have)} is available; lower "
+                         "--points (the threshold is refined between grid speeds anyway)")
+    return np.linspace(speed_min, speed_max, points)
+
+
+_CHUNK = 5000  # speeds per batch between progress reports
+
+
+def _state_matrices(case: Case, speeds: np.ndarray,
+                    progress: Callable[[float, float], None] | None = None) -> np.ndarray:
+    mats = np.empty((speeds.size, 4, 4))
+    for start in range(0, speeds.size, _CHUNK):
+        stop = min(start + _CHUNK, speeds.size)
+        mats[start:stop] = state_matrices_over_speeds(case, speeds[start:stop])
+        if progress is not None and stop < speeds.size:
+            progress(stop, speeds.size)
+    return mats
+
+
+def _eigenvalues_at(case: Case, speed: float) -> np.ndarray:
+    return eigenvalues_of(state_matrices_over_speeds(case, np.array([speed]))[0])
+
+
+def _max_real(case: Case, speed: float) -> float:
+    return float(_eigenvalues_at(case, speed)[0].real)
+
+
+def _discriminant_sign_function(case: Case, speed: float) -> float:
+    """prod_{i<j} (l_i - l_j)^2, scaled: < 0 iff exactly two eigenvalues are real."""
+    lam = _eigenvalues_at(case, speed)
+    scale = np.max(np.abs(lam))
+    z = lam / scale
+    prod = 1.0 + 0.0j
+    for i in range(4):
+        for j in range(i + 1, 4):
+            prod *= (z[i] - z[j]) ** 2
+    return float(prod.real)
+
+
+@njit(cache=True)
+def _track_kernel(lam, permutations, out):
+    out[0] = lam[0]
+    for i in range(1, lam.shape[0]):
+        best, best_cost = 0, np.inf
+        for k in range(permutations.shape[0]):
+            cost = 0.0
+            for j in range(4):
+                cost += abs(lam[i, permutations[k, j]] - out[i - 1, j])
+            if cost < best_cost:
+                best, best_cost = k, cost
+        for j in range(4):
+            out[i, j] = lam[i, permutations[best, j]]
+
+
+def _track(lam: np.ndarray) -> np.ndarray:
+    """Reorder each row so that column k follows one branch (nearest continuation)."""
+    out = np.empty_like(lam)
+    if lam.shape[0]:
+        _track_kernel(np.ascontiguousarray(lam), _PERMUTATIONS, out)
+    return out
+
+
+def stability_vs_speed(case: Case, speeds: np.ndarray, *, xtol: float = 1e-6,
+                       progress: Callable[[float, float], None] | None = None
+                       ) -> StabilityAnalysis:
+    """Eigenvalues of eq. (21) over ``speeds`` and the stability threshold.
+
+    Parameters
+    ----------
+    case : Case
+        Includes the shell law (uncontrolled, P or PD).
+    speeds : array_like, shape (n,)
+        Increasing grid of angular speeds, rad/s. The grid only brackets events: the
+        threshold and merge speeds are refined to ``xtol`` between grid points.
+    xtol : float
+        Absolute tolerance of the refined speeds, rad/s.
+    progress : callable, optional
+        Called as ``progress(speeds_done, speeds_total)`` every 1000 speeds.
+
+    Returns
+    -------
+    StabilityAnalysis
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from oilwhirl import paper_case, stability_vs_speed
+    >>> sa = stability_vs_speed(paper_case(), np.linspace(100, 3000, 59))
+    >>> round(sa.threshold_speed), round(sa.real_pair_merge_speed)
+    (1359, 1108)
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    if speeds.ndim != 1 or speeds.size < 2 or np.any(np.diff(speeds) <= 0):
+        raise InputError("speeds must be an increasing 1-D grid of at least 2 speeds")
+    lam = eigenvalues_of(_state_matrices(case, speeds, progress))
+    max_re = lam[:, 0].real
+    # --- zero crossings of the largest real part
+    crossings: list[tuple[float, int]] = []
+    sign = np.sign(max_re)
+    for i in np.flatnonzero(sign[:-1] * sign[1:] < 0):
+        s = brentq(lambda w: _max_real(case, w), speeds[i], speeds[i + 1], xtol=xtol)
+        crossings.append((float(s), 1 if max_re[i] < 0 else -1))
+    stable_at_start = bool(max_re[0] < 0)
+    ups = [s for s, d in crossings if d > 0]
+    threshold = ups[0] if ups else None
+    whirl = None
+    if threshold is not None:
+        lam_t = _eigenvalues_at(case, threshold)
+        whirl = float(abs(lam_t[0].imag) / threshold)
+    # --- two real eigenvalues merging into a complex pair. Under PD the controller's pole
+    # -(1 + kp)/kd is (nearly) double at every speed, and rounding splits it into a
+    # "complex" pair with Im ~ 1e-8 |lambda|: that is no merge of the film modes, so an
+    # eigenvalue counts as real up to REAL_TOLERANCE.
+    n_real = np.sum(np.abs(lam.imag) <= REAL_TOLERANCE * np.abs(lam), axis=1)
+    merge = None
+    for i in np.flatnonzero((n_real[:-1] == 2) & (n_real[1:] == 0)):
+        merge = float(brentq(lambda w: _discriminant_sign_function(case, w),
+                             speeds[i], speeds[i + 1], xtol=xtol))
+        break
+    lo, hi = speeds[0], speeds[-1]
+    if threshold is not None:
+        msg = (f"the equilibrium loses stability at {threshold:.2f} rad/s "
+               f"(whirl frequency ratio {whirl:.3f})")
+    elif stable_at_start:
+        msg = f"the equilibrium is stable over the whole range {lo:g}-{hi:g} rad/s"
+    else:
+        msg = f"the equilibrium is unstable already at {lo:g} rad/s; no threshold in range"
+    return StabilityAnalysis(case=case, speeds=speeds, eigenvalues=_track(lam),
+                             max_real_part=max_re, threshold_speed=threshold,
+                             real_pair_merge_speed=merge, whirl_ratio_at_threshold=whirl,
+                             stable_at_start=stable_at_start, crossings=tuple(crossings),
+                             message=msg)

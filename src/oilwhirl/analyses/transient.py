@@ -1,0 +1,637 @@
+"""Nonlinear transient response (eq. 2 with eqs. 7–13), with a controller switch-off.
+
+The run is split into phases by a schedule of shell laws in time: by default the law
+given (``control``) from t = 0 to ``switch_off_at``, then fixed shells to ``t_end``; in
+general any ``schedule`` of (start time, law), e.g. a controller switched back on into a
+developed whirl. At the switch-off instant the journal's
+position and velocity are continuous, but the shells jump from ``-kp q - kd v`` to 0, so
+the relative displacement ``d`` and velocity ``u`` that the film sees jump too: the
+integrator stops exactly there and restarts from the same journal state with the new law.
+Samples at ``t >= switch_off_at`` belong to the phase after it.
+
+Each phase is integrated in chunks of simulated time by a compiled integrator
+(:mod:`oilwhirl.solvers.integrators`), so that progress can be reported and a failure keeps
+everything computed before it.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import numbers
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from oilwhirl.analyses.equilibrium import find_equilibrium
+from oilwhirl.errors import InputError
+from oilwhirl.interrupt import deferred_interrupt
+from oilwhirl.model.case import Case, Controller
+from oilwhirl.model.options import (
+    DEFAULT_ATOL,
+    DEFAULT_MAX_STEPS,
+    DEFAULT_RTOL,
+    DEFAULT_SAMPLES_PER_PERIOD,
+    check_tolerance,
+)
+from oilwhirl.resources import available_memory, format_bytes
+from oilwhirl.results.base import ComparableResult
+from oilwhirl.results.status import Status as ResultStatus
+from oilwhirl.solvers.integrators import (
+    CONTACT,
+    DONE,
+    MAX_STEPS,
+    N_STATS,
+    S_ACCEPTED,
+    S_CONTACT_REJECTS,
+    S_NFEV,
+    S_NJEV,
+    S_NLU,
+    S_REJECTED,
+    STEP_BUFFER_FULL,
+    Status,
+    compile_kernels,
+    integrate_chunk,
+)
+from oilwhirl.solvers.integrators import METHODS as INTEGRATORS
+from oilwhirl.systems.kinematics import relative_motion, shell_motion
+from oilwhirl.systems.rigid import (
+    rotor_derivatives,
+    rotor_error_control,
+    rotor_outputs,
+    rotor_parameters,
+    rotor_system,
+)
+
+__all__ = [
+    "DEFAULT_ATOL",
+    "DEFAULT_RTOL",
+    "METHODS",
+    "PhaseStats",
+    "Simulation",
+    "auto_method",
+    "check_tolerance",
+    "simulate",
+]
+
+METHODS = ("auto", *INTEGRATORS)
+CONTACT_RATIO = 1.0 - 1e-9
+"""The run stops when the accepted solution has |d|/c >= this (journal on the shell)."""
+
+
+@dataclass(frozen=True)
+class PhaseStats:
+    """Solver diagnostics of one phase (one shell law)."""
+
+    control: Controller
+    method: str
+    t_start: float
+    t_end: float
+    status: str
+    accepted_steps: int
+    rejected_steps: int
+    rhs_evaluations: int
+    jacobian_evaluations: int
+    lu_decompositions: int
+    contact_rejections: int
+    wall_time_s: float = field(compare=False)
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready."""
+        return {
+            "control": self.control.as_dict(),
+            "method": self.method, "t_start": self.t_start, "t_end": self.t_end,
+            "status": self.status, "steps": self.accepted_steps,
+            "rejected_steps": self.rejected_steps, "rhs_evaluations": self.rhs_evaluations,
+            "jacobian_evaluations": self.jacobian_evaluations,
+            "lu_decompositions": self.lu_decompositions,
+            "contact_rejections": self.contact_rejections, "wall_time_s": self.wall_time_s,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class Simulation(ComparableResult):
+    """A transient run: time histories on the output grid and solver diagnostics.
+
+    Arrays have one row per sample; vectors are (y, z) in SI units. Film forces are per
+    bearing (the rotor has two identical ones).
+
+    Attributes
+    ----------
+    case : Case
+    speed : float
+        rad/s, at t = 0 (the run's speed unless it is a ramp).
+    control : Controller
+        The controller of the run: the law in force before ``switch_off_at`` (for the
+        whole run if the schedule never changes it).
+    switch_off_at : float or None
+        First time the controller is switched off, s.
+    schedule : tuple of (float, Controller)
+        The law in force from each start time on (the first starts at 0); phase k of
+        the samples is interval k.
+    t : ndarray, shape (n,)
+        s.
+    journal_position, journal_velocity, journal_acceleration : ndarray, shape (n, 2)
+        m, m/s, m/s^2.
+    shell_position, shell_velocity : ndarray, shape (n, 2)
+        m, m/s (what the actuators must deliver).
+    relative_position : ndarray, shape (n, 2)
+        d = q_J - q_B, m.
+    film_force : ndarray, shape (n, 2)
+        Force of the oil film on one journal, N.
+    transmitted_force : ndarray, shape (n, 2)
+        Force one bearing passes to the stationary part, N: the film force on the shell
+        (= -film_force), carried to the casing by the massless shell and its actuator.
+    eccentricity_ratio : ndarray, shape (n,)
+        |d| / c.
+    phase : ndarray of int, shape (n,)
+        0 before the switch-off, 1 after.
+    status : str
+        "ok", "contact", "step_size_collapse", "step_limit" or "interrupted".
+    message : str
+    t_reached : float
+        Time the integration reached (= t_end unless it stopped early).
+    phases : tuple of PhaseStats
+        Solver counters and integration wall time per phase.
+    compile_time_s : float
+        Time this call spent compiling or loading the kernels (0 once they are loaded).
+    acceleration : float
+        d omega / dt, rad/s^2: the speed is ``speed + acceleration t`` (0: constant).
+    initial_phase : float
+        Unbalance phase at t = 0, rad.
+    """
+
+    case: Case
+    speed: float
+    control: Controller
+    switch_off_at: float | None
+    t_end: float
+    schedule: tuple[tuple[float, Controller], ...]
+    t: np.ndarray
+    journal_position: np.ndarray
+    journal_velocity: np.ndarray
+    journal_acceleration: np.ndarray
+    shell_position: np.ndarray
+    shell_velocity: np.ndarray
+    relative_position: np.ndarray
+    film_force: np.ndarray
+    transmitted_force: np.ndarray
+    eccentricity_ratio: np.ndarray
+    phase: np.ndarray
+    status: str
+    message: str
+    t_reached: float
+    rtol: float
+    atol: float
+    phases: tuple[PhaseStats, ...] = field(default_factory=tuple)
+    compile_time_s: float = field(default=0.0, compare=False)
+    acceleration: float = 0.0
+    initial_phase: float = 0.0
+
+    @property
+    def speeds(self) -> np.ndarray:
+        """The rotor speed at each sample, rad/s."""
+        return self.speed + self.acceleration * self.t
+
+    @property
+    def unbalance_phase(self) -> np.ndarray:
+        """The unbalance's angle at each sample, rad: the integral of the speed."""
+        return self.initial_phase + (self.speed + 0.5 * self.acceleration * self.t) * self.t
+
+    @property
+    def complete(self) -> bool:
+        """True if the run reached ``t_end``."""
+        return self.status == "ok"
+
+    @property
+    def rotor_frequency_hz(self) -> float:
+        """omega / (2 pi)."""
+        return self.speed / (2 * math.pi)
+
+    @property
+    def wall_time_s(self) -> float:
+        """Integration wall time, all phases."""
+        return sum(ph.wall_time_s for ph in self.phases)
+
+    def totals(self) -> dict[str, int]:
+        """Steps, rejected steps, right-hand-side and Jacobian evaluations, all phases."""
+        return {
+            "steps": sum(ph.accepted_steps for ph in self.phases),
+            "rejected_steps": sum(ph.rejected_steps for ph in self.phases),
+            "rhs_evaluations": sum(ph.rhs_evaluations for ph in self.phases),
+            "jacobian_evaluations": sum(ph.jacobian_evaluations for ph in self.phases),
+        }
+
+
+AUTO_STIFFNESS_RATIO = 100.0
+"""``auto`` takes dp5 while the fastest film mode is slower than this many times omega."""
+
+
+def auto_method(control: Controller, speed: float) -> str:
+    """The integrator ``method="auto"`` uses for one shell law at one speed.
+
+    Without a derivative gain the film damping ``B`` acts on the rotor's own 0.78 kg and
+    grows without bound towards the shell: the equations are stiff, and the L-stable
+    Rodas4 takes 10 to 1000 times fewer steps than an explicit method (measured in
+    ``benchmarks/bench_transient.py``). A derivative gain adds the mass ``2 kd B``, which
+    caps the fastest film mode at ``(1 + kp) / kd`` whatever ``B`` is; while that is below
+    ``AUTO_STIFFNESS_RATIO`` times the speed, Dormand–Prince 5(4) (the paper's method) is
+    cheaper per step and takes about as few.
+    """
+    if control.kd > 0.0 and (1.0 + control.kp) / control.kd < AUTO_STIFFNESS_RATIO * speed:
+        return "dp5"
+    return "rodas4"
+
+
+CHUNK_STEPS = 100_000
+"""At most this many steps per compiled call, so that Ctrl-C and progress are prompt."""
+BYTES_PER_SAMPLE = 260
+"""Memory one output sample takes through the run and its analysis (state, derivative,
+film and shell outputs, masks), measured; used to refuse runs that cannot fit."""
+
+
+def _check_positive(name: str, value: float) -> float:
+    if not (isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+            and math.isfinite(value) and value > 0):
+        raise InputError(f"{name} must be a positive finite number, got {value!r}")
+    return float(value)
+
+
+def output_samples(t_end: float, speed: float, samples_per_period: int,
+                   output_dt: float | None) -> int:
+    """Number of samples on the uniform output grid of a run (0 to t_end inclusive)."""
+    dt = output_dt if output_dt is not None else 2 * math.pi / speed / samples_per_period
+    return max(1, round(t_end / dt)) + 1
+
+
+def check_memory(n_samples: int, lower: str = "lower t_end or samples_per_period "
+                 "(--t-end, --samples-per-period), or use a coarser output_dt") -> None:
+    """InputError unless ``n_samples`` output samples fit in memory; ``lower`` says
+    which options make the run smaller."""
+    need = n_samples * BYTES_PER_SAMPLE
+    have = available_memory()
+    if need > 0.8 * have:
+        raise InputError(
+            f"the output grid would hold {n_samples:.4g} samples, about "
+            f"{format_bytes(need)} in memory, but {format_bytes(have)} is available; "
+            f"{lower}")
+
+
+def _output_grid(t_end: float, speed: float, samples_per_period: int,
+                 output_dt: float | None) -> np.ndarray:
+    """Uniform grid from 0 to t_end inclusive; the step is nudged so that t_end is on it."""
+    return np.linspace(0.0, t_end, output_samples(t_end, speed, samples_per_period,
+                                                  output_dt))
+
+
+def _check_schedule(case: Case, t_end: float, control: Controller | None,
+                    switch_off_at: float | None,
+                    schedule: Sequence[tuple[float, Controller]] | None
+                    ) -> list[tuple[float, Controller]]:
+    """The schedule as [(start, law), ...], from either form, checked."""
+    if schedule is not None:
+        if control is not None or switch_off_at is not None:
+            raise InputError("give either schedule or control/switch_off_at, not both")
+        events = [(float(t), law) for t, law in schedule]
+        if not events or events[0][0] != 0.0:
+            raise InputError("a schedule starts at t = 0")
+        for (ta, _a), (tb, _b) in itertools.pairwise(events):
+            if not tb > ta:
+                raise InputError(f"schedule times must increase, got {ta:g} then {tb:g}")
+        for t, law in events:
+            if not isinstance(law, Controller):
+                raise InputError(f"schedule entry at {t:g} s: expected a Controller, got "
+                                 f"{law!r}")
+            if not (math.isfinite(t) and t < t_end):
+                raise InputError(f"schedule time {t:g} s must lie in [0, t_end = "
+                                 f"{t_end:g} s)")
+        return events
+    control = case.control if control is None else control
+    if switch_off_at is None:
+        return [(0.0, control)]
+    switch_off_at = float(switch_off_at)
+    if not (math.isfinite(switch_off_at) and 0.0 < switch_off_at < t_end):
+        raise InputError(f"switch-off time must lie in (0, t_end = {t_end:g} s), "
+                         f"got {switch_off_at!r}")
+    if control.law == "none":
+        raise InputError("switching off needs a controller: the law before switch-off "
+                         "is 'none'")
+    return [(0.0, control), (switch_off_at, Controller.none())]
+
+
+def _initial_state(case: Case, speed: float, control: Controller,
+                   initial: np.ndarray | None) -> np.ndarray:
+    if initial is None:
+        eq = find_equilibrium(case.with_control(control), speed)
+        return np.r_[eq.journal_position, 0.0, 0.0]
+    y0 = np.asarray(initial, dtype=float).reshape(4)
+    if not np.all(np.isfinite(y0)):
+        raise InputError("initial state must be 4 finite numbers (q_y, q_z, v_y, v_z)")
+    return y0
+
+
+def _stop_message(status: int, t: float, h: float, eps: float, max_steps: int,
+                  method: str) -> str:
+    if status == CONTACT:
+        return (f"journal touches the shell at t = {t:.9g} s (eccentricity ratio "
+                f"{eps:.10f}); results up to that time are kept")
+    if status == MAX_STEPS:
+        hint = ("; dp5 is limited by stability where the film is stiff: method 'auto' "
+                "(the default) or 'rodas4' is the method for this"
+                if method == "dp5" else "")
+        return (f"step limit of {max_steps} steps per phase reached at t = {t:.9g} s "
+                f"(raise it with --max-steps / max_steps){hint}")
+    return (f"step size collapsed to {h:.3g} s at t = {t:.9g} s (eccentricity ratio "
+            f"{eps:.6f})")
+
+
+@dataclass(frozen=True)
+class _PhaseRun:
+    """What integrating one interval of the schedule gave."""
+
+    t: np.ndarray
+    y_out: np.ndarray
+    yp_out: np.ndarray
+    y: np.ndarray
+    h: float
+    status: int
+    interrupted: bool
+    stats: PhaseStats
+
+
+def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float,
+               y: np.ndarray, grid: tuple[np.ndarray, np.ndarray, np.ndarray], *,
+               error_control: tuple[np.ndarray, np.ndarray, np.ndarray], method: str,
+               output: str, rtol: float, chunk: float, max_steps: int, contact: float,
+               sigint: Any, progress: Callable[[float, float], None] | None,
+               t_end: float) -> _PhaseRun:
+    """Integrate one interval in chunks (of simulated time and of steps), writing the
+    dense output into ``grid`` (or collecting every step), until ``tb``, a stop, or
+    Ctrl-C between chunks."""
+    atol_vec, err_w, err_atol = error_control
+    t_out, y_out, yp_out = grid
+    stats = np.zeros(N_STATS, dtype=np.int64)
+    i_out, h, t = 0, 0.0, ta
+    status = DONE
+    wall = time.perf_counter()
+    if output == "steps":
+        t_out = np.array([ta])  # the phase's first state, then every accepted step
+        y_out, yp_out = np.empty((1, 4)), np.empty((1, 4))
+        step_t, step_y = np.empty(65_536), np.empty((65_536, 4))
+    else:
+        step_t, step_y = np.zeros(0), np.zeros((0, 4))
+    step_parts: list[tuple[np.ndarray, np.ndarray]] = []
+    i_step = 0
+    interrupted = False
+    while True:
+        stop = min(tb, t + chunk)
+        if tb - stop <= 1e-12 * max(abs(tb), chunk):  # no sliver of rounding left over
+            stop = tb
+        left = max_steps - int(stats[S_ACCEPTED] + stats[S_REJECTED])
+        budget = min(left, CHUNK_STEPS)
+        status, t, y, h, i_out, i_step = integrate_chunk(
+            system, method, p, t, y, stop, h0=h, hmax=math.inf, rtol=rtol, atol=atol_vec,
+            error_weights=err_w, error_atol=err_atol, t_out=t_out, y_out=y_out,
+            yp_out=yp_out, i_out=i_out, step_t=step_t, step_y=step_y, i_step=i_step,
+            max_steps=budget, contact_ratio=contact, stats=stats)
+        if status == MAX_STEPS and budget < left:  # the chunk's budget, not the run's
+            status = DONE
+        interrupted = sigint.requested
+        if progress is not None and not interrupted:
+            try:
+                progress(t, t_end)
+            except KeyboardInterrupt:
+                interrupted = True
+        buffer_full = status == STEP_BUFFER_FULL
+        if output == "steps" and i_step > 0 and (
+                interrupted or status != DONE or stop >= tb or buffer_full):
+            step_parts.append((step_t[:i_step].copy(), step_y[:i_step].copy()))
+            i_step = 0
+        if buffer_full:
+            status = DONE
+        if interrupted or status != DONE or (stop >= tb and t >= tb):
+            break
+    if output == "steps":
+        t_out = np.concatenate([t_out[:i_out], *(st for st, _sy in step_parts)])
+        y_out = np.concatenate([y_out[:i_out], *(sy for _st, sy in step_parts)])
+        yp_out = np.empty_like(y_out)
+        rotor_derivatives(t_out, y_out, p, yp_out)
+        i_out = t_out.size
+    wall = time.perf_counter() - wall
+    name = ResultStatus.INTERRUPTED if interrupted else Status(status).label
+    phase_stats = PhaseStats(
+        control=law, method=method, t_start=ta, t_end=t, status=name,
+        accepted_steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]),
+        rhs_evaluations=int(stats[S_NFEV]), jacobian_evaluations=int(stats[S_NJEV]),
+        lu_decompositions=int(stats[S_NLU]), contact_rejections=int(stats[S_CONTACT_REJECTS]),
+        wall_time_s=wall)
+    return _PhaseRun(t=t_out[:i_out], y_out=y_out[:i_out], yp_out=yp_out[:i_out], y=y, h=h,
+                     status=status, interrupted=interrupted, stats=phase_stats)
+
+
+def _eccentricity(law: Controller, y: np.ndarray, c: float) -> float:
+    dy, dz, _uy, _uz = relative_motion(law.kp, law.kd, y[0], y[1], y[2], y[3], 0.0, 0.0)
+    return math.hypot(dy, dz) / c
+
+
+def _switch_on_contact(law: Controller, ta: float, y: np.ndarray, c: float) -> str:
+    qy, qz, _vy, _vz = shell_motion(law.kp, law.kd, y[0], y[1], y[2], y[3], 0.0, 0.0)
+    return (f"switching {law.label} on at t = {ta:.9g} s would move the shells by "
+            f"{math.hypot(qy, qz) * 1e6:.4g} um, further than the clearance allows: the "
+            f"journal would be on the shell (eccentricity ratio {_eccentricity(law, y, c):.4g});"
+            " results up to that time are kept")
+
+
+def _check_ramp(speed: float, t_end: float, acceleration: object, initial_phase: object
+                ) -> tuple[float, float]:
+    for name, value in (("acceleration", acceleration), ("initial_phase", initial_phase)):
+        if not (isinstance(value, numbers.Real) and math.isfinite(float(value))):
+            raise InputError(f"{name} must be a finite number, got {value!r}")
+    alpha = float(acceleration)  # type: ignore[arg-type]
+    if not speed + alpha * t_end > 0.0:
+        raise InputError(f"the speed ramp {speed:g} rad/s {alpha:+g} rad/s^2 x t reaches "
+                         f"{speed + alpha * t_end:g} rad/s by t_end = {t_end:g} s: the speed "
+                         "must stay positive (a film needs rotation)")
+    return alpha, float(initial_phase)  # type: ignore[arg-type]
+
+
+def simulate(case: Case, speed: float, *, t_end: float, control: Controller | None = None,
+             switch_off_at: float | None = None, initial: np.ndarray | None = None,
+             method: str = "auto", rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
+             samples_per_period: int = DEFAULT_SAMPLES_PER_PERIOD, output_dt: float | None = None,
+             output: str = "grid", chunk: float = 0.25, max_steps: int = DEFAULT_MAX_STEPS,
+             contact_ratio: float | None = None,
+             schedule: Sequence[tuple[float, Controller]] | None = None,
+             acceleration: float = 0.0, initial_phase: float = 0.0,
+             progress: Callable[[float, float], None] | None = None) -> Simulation:
+    """Integrate the nonlinear equations of motion of the rotor.
+
+    Parameters
+    ----------
+    case : Case
+    speed : float
+        Rotor angular speed omega at t = 0, rad/s.
+    t_end : float
+        End of the run, s.
+    acceleration : float
+        d omega / dt, rad/s^2: a linear speed ramp ``omega(t) = speed + acceleration t``
+        (a run-up, or a run-down when negative; :mod:`oilwhirl.analyses.runup`). The unbalance
+        phase is the integral of the speed and its force includes the angular-acceleration
+        term; the film sees the instantaneous speed. The speed must stay positive.
+    initial_phase : float
+        Unbalance phase at t = 0, rad (to continue a run without a jump in its force).
+    control : Controller, optional
+        Shell law from t = 0 (default: the case's).
+    switch_off_at : float, optional
+        Time in (0, t_end) when the controller is switched off (shells fixed after it).
+    schedule : sequence of (float, Controller), optional
+        The law in force from each start time on, instead of ``control`` and
+        ``switch_off_at``: the first entry starts at 0, the times increase and stay below
+        ``t_end``. ``[(0, pd), (10, Controller.none()), (20, pd)]`` switches a PD law off
+        at 10 s and on again at 20 s. Switching on where the shells would have to jump
+        further than the clearance allows ends the run with status "contact".
+    initial : array_like, shape (4,), optional
+        (q_y, q_z, v_y, v_z) at t = 0 in m and m/s. Default: the static equilibrium of the
+        law in force at t = 0, at rest.
+    method : {"auto", "dp5", "rodas4"}
+        "dp5" is the paper's Dormand–Prince 5(4); "rodas4" the L-stable Rosenbrock
+        method. "auto" chooses per phase (:func:`auto_method`): dp5 while a derivative
+        gain keeps the film modes slow, rodas4 otherwise.
+    rtol : float
+        Relative tolerance of the local error, in [1e-13, 1e-2].
+    atol : float
+        Absolute tolerance in clearances, in [1e-13, 1e-2]: the film's relative
+        displacement is held to ``atol c`` and the journal's state to that divided by
+        the controller's kinematic gain (:func:`~oilwhirl.systems.rigid.rotor_error_control`).
+    samples_per_period : int
+        Output samples per revolution on the uniform grid (ignored if ``output_dt``); for
+        a ramp, per revolution at the highest speed of the run.
+    output_dt : float, optional
+        Output sampling interval, s. Either way the grid is uniform from 0 to ``t_end``
+        inclusive, its step nudged (by less than half a step over the run) to fit.
+    output : {"grid", "steps"}
+        "grid": samples on the uniform grid (dense output; needed for spectra).
+        "steps": one sample at every accepted step (and at t = 0).
+    chunk : float
+        Simulated time integrated per compiled call at most, s (progress granularity);
+        a call also ends after ``CHUNK_STEPS`` steps.
+    max_steps : int
+        Step budget per phase: accepted plus rejected steps.
+    contact_ratio : float, optional
+        The run stops on contact when an accepted state has |d|/c at or above this
+        (default ``CONTACT_RATIO`` = 1 - 1e-9).
+    progress : callable, optional
+        Called as ``progress(t_reached, t_end)`` after each chunk.
+
+    Returns
+    -------
+    Simulation
+        ``status`` says whether the run finished; a run that ends on contact, or is
+        interrupted (Ctrl-C, handled between chunks), keeps every sample up to there.
+
+    Raises
+    ------
+    InputError
+        A bad parameter, or an output grid that cannot fit in memory.
+    """
+    speed = _check_positive("speed", speed)
+    t_end = _check_positive("t_end", t_end)
+    acceleration, initial_phase = _check_ramp(speed, t_end, acceleration, initial_phase)
+    top_speed = max(speed, speed + acceleration * t_end)
+    rtol = check_tolerance("rtol", rtol)
+    atol = check_tolerance("atol", atol)
+    if output not in ("grid", "steps"):
+        raise InputError(f"output must be 'grid' or 'steps', got {output!r}")
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if not (isinstance(samples_per_period, numbers.Integral) and samples_per_period >= 4):
+        raise InputError("samples_per_period must be an integer >= 4")
+    if not (isinstance(max_steps, numbers.Integral) and max_steps >= 1):
+        raise InputError(f"max_steps must be a positive integer, got {max_steps!r}")
+    if output_dt is not None:
+        output_dt = _check_positive("output_dt", output_dt)
+    chunk = _check_positive("chunk", chunk)
+    contact = CONTACT_RATIO if contact_ratio is None else float(contact_ratio)
+    if not 0.0 < contact <= 1.0:
+        raise InputError(f"contact_ratio must lie in (0, 1], got {contact_ratio!r}")
+    events = _check_schedule(case, t_end, control, switch_off_at, schedule)
+    control = next((law for _t, law in events if law.law != "none"), events[0][1])
+    switch_off_at = next((t for t, law in events[1:] if law.law == "none"), None)
+    n_grid = output_samples(t_end, top_speed, int(samples_per_period), output_dt)
+    if output == "grid":
+        check_memory(n_grid)
+    y0 = _initial_state(case, speed, events[0][1], initial)
+    t_grid = _output_grid(t_end, top_speed, int(samples_per_period), output_dt)
+    phases_spec = [(ta, tb, law) for (ta, law), (tb, _next) in
+                   zip(events, [*events[1:], (t_end, events[-1][1])], strict=True)]
+    compile_start = time.perf_counter()
+    system = rotor_system()
+    compile_kernels()
+    compile_time = time.perf_counter() - compile_start
+
+    t_parts: list[np.ndarray] = []
+    y_parts: list[np.ndarray] = []
+    yp_parts: list[np.ndarray] = []
+    phase_ids: list[np.ndarray] = []
+    out_params: list[np.ndarray] = []
+    stats_list: list[PhaseStats] = []
+    status_name, message = "ok", f"reached t = {t_end:g} s"
+    y = y0
+    t_reached = 0.0
+    c = case.bearing.radial_clearance
+    # Grid output: the phases fill consecutive rows of one set of arrays (no copies).
+    ys, yps = np.empty((t_grid.size, 4)), np.empty((t_grid.size, 4))
+    with deferred_interrupt() as sigint:
+        for k, (ta, tb, law) in enumerate(phases_spec):
+            last_phase = k == len(phases_spec) - 1
+            i0 = int(np.searchsorted(t_grid, ta, side="left"))
+            i1 = int(np.searchsorted(t_grid, tb, side="right" if last_phase else "left"))
+            p = rotor_parameters(case, speed, law, acceleration=acceleration,
+                                 phase=initial_phase)
+            run = _run_phase(
+                system, p, law, ta, tb, y, (t_grid[i0:i1], ys[i0:i1], yps[i0:i1]),
+                error_control=rotor_error_control(case, top_speed, law, atol),
+                method=method if method != "auto" else auto_method(law, top_speed),
+                output=output, rtol=rtol, chunk=chunk, max_steps=max_steps,
+                contact=contact, sigint=sigint, progress=progress, t_end=t_end)
+            y, t_reached = run.y, run.stats.t_end
+            stats_list.append(run.stats)
+            t_parts.append(run.t)
+            y_parts.append(run.y_out)
+            yp_parts.append(run.yp_out)
+            phase_ids.append(np.full(run.t.size, k, dtype=np.int64))
+            out_params.append(p)
+            if run.interrupted:
+                status_name = ResultStatus.INTERRUPTED
+                message = (f"interrupted at t = {t_reached:.9g} s; results up to that time "
+                           "are kept")
+                break
+            if run.status != DONE:
+                status_name = Status(run.status).label
+                message = _stop_message(run.status, t_reached, run.h,
+                                        _eccentricity(law, y, c), max_steps, run.stats.method)
+                if run.status == CONTACT and k > 0 and t_reached == ta and law.law != "none":
+                    message = _switch_on_contact(law, ta, y, c)
+                break
+    if output == "grid":  # the filled rows are a prefix of the preallocated arrays
+        n = sum(part.shape[0] for part in t_parts)
+        t_all, y_all, yp_all = t_grid[:n], ys[:n], yps[:n]
+    else:
+        t_all, y_all = np.concatenate(t_parts), np.concatenate(y_parts)
+        yp_all = np.concatenate(yp_parts)
+    phase = np.concatenate(phase_ids)
+    d, film, shell, shell_v, ecc = rotor_outputs(t_all, y_all, yp_all, np.array(out_params),
+                                                 phase)
+    return Simulation(
+        case=case, speed=speed, control=control, switch_off_at=switch_off_at, t_end=t_end,
+        schedule=tuple(events),
+        t=t_all, journal_position=y_all[:, :2], journal_velocity=y_all[:, 2:],
+        journal_acceleration=yp_all[:, 2:], shell_position=shell, shell_velocity=shell_v,
+        relative_position=d, film_force=film, transmitted_force=-film,
+        eccentricity_ratio=ecc, phase=phase, status=status_name, message=message,
+        t_reached=t_reached, rtol=rtol, atol=atol,
+        phases=tuple(stats_list), compile_time_s=compile_time, acceleration=acceleration,
+        initial_phase=initial_phase)

@@ -1,0 +1,452 @@
+"""The balanced rotor's whirl limit cycle, from its Hopf point, continued in speed.
+
+Without unbalance the rotor is autonomous and a whirl orbit is a periodic solution of
+unknown period ``T``. It is a zero of
+
+    F(x0, T, w) = x(T; x0, w) - x0,    g = f(x_ref) . (x0 - x_ref) = 0,
+
+four equations plus a phase condition (the orbit starts on the hyperplane through the
+previous point's start, normal to the flow there) in six unknowns, followed by
+pseudo-arclength continuation (:mod:`oilwhirl.solvers.arclength`) through folds. One integration
+of the variational equations per iterate gives ``dF/dx0 = Phi - I``, ``dF/dT = f(x(T))``
+and ``dF/dw = dx(T)/dw`` at fixed time. Unknowns are scaled by the clearance (``c
+omega_H`` for velocities), the Hopf period and the Hopf speed.
+
+The branch starts on the normal form's small cycle next to the Hopf point
+(:mod:`oilwhirl.analyses.hopf`), held at a given amplitude for its first correction, and grows
+from there. One multiplier of an autonomous orbit is 1 (the phase shift along the orbit);
+stability is read off the other three. A fold of cycles is where the speed turns back
+along the branch (located by regula falsi on the speed component of the tangent): below
+a subcritical Hopf point the unstable cycle bounds the basin of the equilibrium, and the
+fold's speed is the lowest at which a self-excited whirl can persist.
+
+References
+----------
+.. [1] R. Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer 2010,
+   Sections 7.3-7.6 (shooting for autonomous orbits, phase condition).
+.. [2] Yu. A. Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., Springer
+   2004, Ch. 10 (continuation of limit cycles).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from oilwhirl.analyses.equilibrium import find_equilibrium
+from oilwhirl.analyses.hopf import HopfPoint, hopf_point
+from oilwhirl.analyses.transient import simulate
+from oilwhirl.errors import ConvergenceError, InputError, SimulationError, status_of
+from oilwhirl.model.case import Case, Controller
+from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, MAX_ECCENTRICITY_RATIO, SPEED_TOL
+from oilwhirl.results.base import ComparableResult
+from oilwhirl.solvers.arclength import correct, locate_zero, tangent
+from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
+from oilwhirl.solvers.variational import Variational, monodromy
+from oilwhirl.systems.rigid import rotor_parameters, rotor_system, state_scale
+
+__all__ = ["WhirlBifurcation", "WhirlBranch", "continue_whirl"]
+
+
+@dataclass(frozen=True)
+class WhirlBifurcation:
+    """A special point of the whirl branch.
+
+    kind : {"hopf", "fold", "period_doubling", "neimark_sacker"}
+    speed : float
+        rad/s.
+    multiplier : complex
+        The non-trivial multiplier that crossed the unit circle (1 at a fold, 1 at Hopf).
+    amplitude : float
+        Half the journal's peak-to-peak, larger axis, m (0 at Hopf).
+    speed_turn : {"minimum", "maximum"} or None
+        At a fold, whether the branch's speed is least or greatest there: below a
+        minimum no cycle of the branch exists; above a maximum the cycle it carried is
+        gone and the rotor jumps elsewhere.
+    """
+
+    kind: str
+    speed: float
+    multiplier: complex
+    amplitude: float
+    speed_turn: str | None = None
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"type": self.kind, "speed": self.speed,
+                "multiplier": [self.multiplier.real, self.multiplier.imag],
+                "amplitude": self.amplitude, "speed_turn": self.speed_turn}
+
+
+@dataclass(frozen=True, eq=False)
+class WhirlBranch(ComparableResult):
+    """The balanced rotor's whirl limit cycles against speed (SI units).
+
+    Attributes
+    ----------
+    hopf : HopfPoint
+        Where the branch starts.
+    speeds : ndarray, shape (n,)
+        rad/s, in the order of the branch (the first point is the Hopf point itself).
+    periods : ndarray, shape (n,)
+        s.
+    states : ndarray, shape (n, 4)
+        The orbit's state at its start.
+    multipliers : ndarray of complex, shape (n, 3)
+        The non-trivial multipliers, largest modulus first.
+    trivial_multiplier_error : ndarray, shape (n,)
+        ``|mu - 1|`` of the multiplier that belongs to the phase shift.
+    stable : ndarray of bool, shape (n,)
+        All non-trivial multipliers inside the unit circle (False at the Hopf point, which
+        is neutral).
+    amplitudes : ndarray, shape (n,)
+        Half the peak-to-peak of the journal's larger axis, m.
+    max_eccentricity_ratios : ndarray, shape (n,)
+        Largest |d|/c of the film over each orbit.
+    basin_radius : ndarray, shape (n,)
+        The smallest distance of the orbit's journal position from the equilibrium's, m:
+        where the cycle is unstable it bounds the equilibrium's basin, and a displacement
+        of the journal about this large (at the right phase and velocity) starts whirl.
+    residuals : ndarray, shape (n,)
+    bifurcations : tuple of WhirlBifurcation
+    fold_speed : float or None
+        The lowest speed of a fold of cycles on the branch, rad/s. Where that fold is a
+        speed minimum of a branch leaving a subcritical Hopf point, no whirl cycle of the
+        branch exists below it: the lowest speed at which self-excited whirl can persist.
+    status : {"ok", "contact", "no_convergence"}
+    message : str
+    """
+
+    hopf: HopfPoint
+    speeds: np.ndarray
+    periods: np.ndarray
+    states: np.ndarray
+    multipliers: np.ndarray
+    trivial_multiplier_error: np.ndarray
+    stable: np.ndarray
+    amplitudes: np.ndarray
+    max_eccentricity_ratios: np.ndarray
+    basin_radius: np.ndarray
+    residuals: np.ndarray
+    bifurcations: tuple[WhirlBifurcation, ...]
+    fold_speed: float | None
+    status: str
+    message: str
+
+    @property
+    def whirl_ratios(self) -> np.ndarray:
+        """Whirl frequency over rotor speed, (2 pi / T) / omega."""
+        return 2 * math.pi / self.periods / self.speeds
+
+    def as_dict(self) -> dict[str, Any]:
+        """What ``oilwhirl continue --orbit whirl --json`` prints (SI units)."""
+        return {
+            "orbit": "whirl", "control": self.hopf.case.control.as_dict(),
+            "status": self.status, "complete": self.status == "ok", "message": self.message,
+            "hopf_speed": self.hopf.hopf_speed, "hopf_type": self.hopf.hopf_type,
+            "first_lyapunov_coefficient": self.hopf.first_lyapunov_coefficient,
+            "whirl_ratio_at_hopf": self.hopf.whirl_ratio,
+            "fold_speed": self.fold_speed,
+            "speeds": self.speeds.tolist(), "periods": self.periods.tolist(),
+            "whirl_ratios": self.whirl_ratios.tolist(),
+            "max_multiplier_modulus": np.abs(self.multipliers).max(axis=1).tolist(),
+            "multipliers": [[[float(z.real), float(z.imag)] for z in row]
+                            for row in self.multipliers],
+            "trivial_multiplier_error": self.trivial_multiplier_error.tolist(),
+            "stable": self.stable.tolist(),
+            "max_eccentricity_ratio": self.max_eccentricity_ratios.tolist(),
+            "amplitude": self.amplitudes.tolist(),
+            "basin_radius": self.basin_radius.tolist(),
+            "shooting_residuals": self.residuals.tolist(),
+            "bifurcations": [b.as_dict() for b in self.bifurcations],
+        }
+
+
+@dataclass
+class _Point:
+    v: Variational
+    multipliers: np.ndarray  # non-trivial, sorted
+    trivial_error: float
+
+
+class _CycleProblem:
+    """F and its Jacobian in scaled unknowns u = (x0 / S, T / T_H, w / w_H)."""
+
+    def __init__(self, hopf: HopfPoint, method: str, rtol: float, atol: float) -> None:
+        self.case = hopf.case
+        self.w_ref = hopf.hopf_speed
+        self.t_ref = 2 * math.pi / hopf.whirl_frequency
+        self.scale = state_scale(self.case, self.w_ref)
+        self.method, self.rtol, self.atol = method, rtol, atol
+        self.system = rotor_system()
+        self.phase_normal = np.zeros(4)
+        self.phase_origin = np.zeros(4)
+
+    def unpack(self, u: np.ndarray) -> tuple[np.ndarray, float, float]:
+        return u[:4] * self.scale, float(u[4] * self.t_ref), float(u[5] * self.w_ref)
+
+    def flow(self, x: np.ndarray, w: float) -> np.ndarray:
+        out = np.empty(4)
+        self.system.rhs(0.0, np.ascontiguousarray(x), rotor_parameters(self.case, w,
+                                                                        self.case.control),
+                        out)
+        return out
+
+    def set_phase(self, u: np.ndarray) -> None:
+        """The phase condition's hyperplane: through u's start, normal to its flow."""
+        x0, _t, w = self.unpack(u)
+        n = self.flow(x0, w) / self.scale
+        self.phase_normal = n / np.linalg.norm(n)
+        self.phase_origin = u[:4].copy()
+
+    def evaluate(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, _Point]:
+        x0, period, w = self.unpack(u)
+        if not (w > 0 and period > 0):
+            raise ConvergenceError(f"the branch reached a non-positive speed or period "
+                                  f"({w:g} rad/s, {period:g} s)")
+        v = monodromy(self.case, w, x0, period, self.method, self.rtol, self.atol)
+        if self.method == "auto" and v.method == "rodas4":
+            self.method = "rodas4"  # the branch has become stiff: no more dp5 attempts
+        f_end = self.flow(v.state, w)
+        r = np.r_[(v.state - x0) / self.scale, self.phase_normal @ (u[:4] - self.phase_origin)]
+        jac = np.zeros((5, 6))
+        jac[:4, :4] = (v.phi - np.eye(4)) * self.scale[None, :] / self.scale[:, None]
+        jac[:4, 4] = f_end * self.t_ref / self.scale
+        jac[:4, 5] = v.d_state_d_speed * self.w_ref / self.scale
+        jac[4, :4] = self.phase_normal
+        mu = np.linalg.eigvals(v.phi)
+        k = int(np.argmin(np.abs(mu - 1.0)))
+        rest = np.delete(mu, k)
+        return r, jac, _Point(v, by_modulus(rest), float(abs(mu[k] - 1.0)))
+
+
+def continue_whirl(case: Case, *, control: Controller | None = None,
+                   hopf: HopfPoint | None = None, speed_min: float | None = None,
+                   speed_max: float | None = None, start_amplitude: float = 0.01,
+                   step: float = 0.02, max_step: float = 0.1,
+                   max_eccentricity_ratio: float = MAX_ECCENTRICITY_RATIO,
+                   tol: float = 1e-9, speed_tol: float = SPEED_TOL, max_points: int = 400,
+                   method: str = "auto",
+                   stop_at_fold: bool = False,
+                   rtol: float = DEFAULT_RTOL * 1e-2, atol: float = DEFAULT_ATOL * 1e-2,
+                   progress: Callable[[float, float], None] | None = None) -> WhirlBranch:
+    """Follow the balanced rotor's whirl limit cycle from its Hopf point.
+
+    Parameters
+    ----------
+    case : Case
+        Its unbalance is set to zero; ``control`` overrides its law.
+    hopf : HopfPoint, optional
+        Already computed by :func:`oilwhirl.analyses.hopf.hopf_point`.
+    speed_min, speed_max : float, optional
+        The branch stops when it leaves this speed range (rad/s; default 0.05 and 3 times
+        the Hopf speed).
+    start_amplitude : float
+        Amplitude of the first cycle in clearances (the scaled state's).
+    step, max_step : float
+        First and largest arclength step in the scaled unknowns.
+    max_eccentricity_ratio : float
+        The branch stops when an orbit's film eccentricity exceeds this (the pi-film force
+        grows without bound at the shell, so a branch may creep towards it).
+    tol, speed_tol
+        Scaled residual of every point; rad/s to which folds and bifurcations are located.
+    stop_at_fold : bool
+        End the branch at its first fold of cycles.
+
+    Returns
+    -------
+    WhirlBranch
+    """
+    if not (0 < start_amplitude < 0.5):
+        raise InputError(f"start_amplitude must be in (0, 0.5) clearances, "
+                         f"got {start_amplitude!r}")
+    if not (0 < step <= max_step):
+        raise InputError("need 0 < step <= max_step")
+    if not (0 < max_eccentricity_ratio < 1):
+        raise InputError("max_eccentricity_ratio must be in (0, 1)")
+    law = case.control if control is None else control
+    hp = hopf if hopf is not None else hopf_point(case, control=law)
+    w_h = hp.hopf_speed
+    lo = 0.05 * w_h if speed_min is None else float(speed_min)
+    hi = 3.0 * w_h if speed_max is None else float(speed_max)
+    if not 0 < lo < w_h < hi:
+        raise InputError(f"the speed range {lo:g}-{hi:g} rad/s must contain the Hopf "
+                         f"speed {w_h:.6g} rad/s")
+    problem = _CycleProblem(hp, method, rtol, atol)
+    # The normal form's cycle of amplitude a: x = x_eq + a (Re q cos w0 t - Im q sin w0 t)
+    # in scaled state; it starts where the flow is along -Im q, held there by the
+    # amplitude (the projection on Re q) for its first correction.
+    q = hp.eigenvector
+    xi_eq = hp.equilibrium_state / problem.scale
+    a = start_amplitude
+    u = np.r_[xi_eq + a * q.real, 1.0, 1.0 + hp.cycle_speed_offset(a) / w_h]
+    problem.phase_normal = -q.imag / np.linalg.norm(q.imag)
+    problem.phase_origin = u[:4].copy()
+    hold = np.zeros(6)
+    hold[:4] = q.real / np.linalg.norm(q.real)
+    try:
+        u, jac, point, _n, res = correct(problem.evaluate, u, hold, tol, 30)
+    except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
+        raise ConvergenceError(f"no whirl cycle of amplitude {a:g} c found next to the "
+                               f"Hopf point at {w_h:.6g} rad/s: {exc}") from exc
+    # The branch grows away from the Hopf point: amplitude (along Re q) increasing.
+    along = tangent(jac, None, 1.0)
+    if along[:4] @ hold[:4] < 0:
+        along = -along
+
+    speeds, periods, states = [w_h], [problem.t_ref], [hp.equilibrium_state.copy()]
+    mu_hopf = np.exp(np.linalg.eigvals(_jacobian_at_equilibrium(problem, hp))
+                     * problem.t_ref)
+    k = int(np.argmin(np.abs(mu_hopf - 1.0)))
+    mus = [by_modulus(np.delete(mu_hopf, k))]
+    trivial, residuals = [float(abs(mu_hopf[k] - 1.0))], [0.0]
+    bifurcations = [WhirlBifurcation("hopf", w_h, complex(mu_hopf[k]), 0.0)]
+    c = case.bearing.radial_clearance
+    sizes = [(0.0, float(np.hypot(*hp.equilibrium_state[:2]) / c), 0.0)]
+
+    def measure(u_: np.ndarray) -> tuple[float, float, float]:
+        x0, period, w = problem.unpack(u_)
+        return _orbit_sizes(problem, w, period, x0)
+
+    def record(u_: np.ndarray, p_: _Point, res_: float,
+               size: tuple[float, float, float]) -> None:
+        x0, period, w = problem.unpack(u_)
+        sizes.append(size)
+        speeds.append(w)
+        periods.append(period)
+        states.append(x0)
+        mus.append(p_.multipliers)
+        trivial.append(p_.trivial_error)
+        residuals.append(res_)
+
+    record(u, point, res, measure(u))
+    problem.set_phase(u)
+    status, message = "ok", ""
+    h = step
+    eccentricity = sizes[-1][1]
+    while True:
+        if len(speeds) >= max_points:
+            status, message = "no_convergence", f"stopped after {max_points} points"
+            break
+        try:
+            u_new, jac_new, p_new, iterations, res = correct(problem.evaluate, u + h * along,
+                                                             along, tol, 8)
+            size_new = measure(u_new)
+        except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
+            if h > 1e-4:
+                h *= 0.5
+                continue
+            status = status_of(exc)
+            message = (f"the branch stops at {speeds[-1]:.6g} rad/s, e/c "
+                       f"{eccentricity:.4f}: {exc}")
+            break
+        along_new = tangent(jac_new, along, 1.0)
+        fold_point: tuple[np.ndarray, _Point, tuple[float, float, float]] | None = None
+        if along_new[5] * along[5] < 0:
+            fold, u_fold, p_fold, size_fold = _locate_fold(problem, u, along, h, along[5],
+                                                           along_new[5], tol)
+            bifurcations.append(fold)
+            fold_point = (u_fold, p_fold, size_fold)
+        n_prev = outside_unit_circle(point.multipliers)
+        n_new = outside_unit_circle(p_new.multipliers)
+        j = min(n_prev, n_new)
+        while j < max(n_prev, n_new):
+            found = _locate_crossing(problem, u, along, h, point.multipliers,
+                                     p_new.multipliers, j, tol, speed_tol)
+            if found.kind != "fold":  # folds are located by the tangent above
+                bifurcations.append(found)
+            j += 2 if found.kind == "neimark_sacker" else 1
+        u, along, point, eccentricity = u_new, along_new, p_new, size_new[1]
+        if fold_point is not None:  # the fold itself is a point of the branch
+            x_f = problem.unpack(fold_point[0])[0]
+            res_f = float(np.abs((fold_point[1].v.state - x_f) / problem.scale).max())
+            record(*fold_point[:2], res_f, fold_point[2])
+        record(u, point, res, size_new)
+        problem.set_phase(u)
+        w = speeds[-1]
+        if progress is not None:
+            progress(min(eccentricity, max_eccentricity_ratio), max_eccentricity_ratio)
+        if eccentricity > max_eccentricity_ratio:
+            message = (f"the orbit reached e/c {eccentricity:.4f} (limit "
+                       f"{max_eccentricity_ratio:g}) at {w:.6g} rad/s")
+            break
+        if not lo <= w <= hi:
+            message = f"the branch left {lo:.6g}-{hi:.6g} rad/s at {w:.6g} rad/s"
+            break
+        if stop_at_fold and any(b.kind == "fold" for b in bifurcations):
+            message = f"stopped after the fold of cycles, at {w:.6g} rad/s"
+            break
+        h = min(max_step, h * 1.5) if iterations <= 3 else (h * 0.6 if iterations > 5
+                                                             else h)
+    folds = [b.speed for b in bifurcations if b.kind == "fold"]
+    mu_arr = np.array(mus)
+    return WhirlBranch(
+        hopf=hp, speeds=np.array(speeds), periods=np.array(periods),
+        states=np.array(states), multipliers=mu_arr,
+        trivial_multiplier_error=np.array(trivial),
+        stable=np.r_[False, np.abs(mu_arr[1:]).max(axis=1) < 1.0],
+        amplitudes=np.array([s[0] for s in sizes]),
+        max_eccentricity_ratios=np.array([s[1] for s in sizes]),
+        basin_radius=np.array([s[2] for s in sizes]), residuals=np.array(residuals),
+        bifurcations=tuple(bifurcations), fold_speed=min(folds) if folds else None,
+        status=status, message=message)
+
+
+def _jacobian_at_equilibrium(problem: _CycleProblem, hp: HopfPoint) -> np.ndarray:
+    jac, dfdt = np.empty((4, 4)), np.empty(4)
+    problem.system.jacobian(0.0, np.ascontiguousarray(hp.equilibrium_state),
+                            rotor_parameters(problem.case, hp.hopf_speed,
+                                             problem.case.control), jac, dfdt)
+    return jac
+
+
+def _orbit(problem: _CycleProblem, w: float, period: float, x0: np.ndarray,
+           samples: int = 128) -> Any:
+    return simulate(problem.case, w, t_end=period, initial=x0, rtol=problem.rtol,
+                    atol=problem.atol, samples_per_period=max(2, round(samples * w * period
+                                                                       / (2 * math.pi))))
+
+
+def _orbit_sizes(problem: _CycleProblem, w: float, period: float, x0: np.ndarray
+                 ) -> tuple[float, float, float]:
+    """Amplitude (half p-p, larger axis), max e/c and basin radius of one orbit."""
+    eq = find_equilibrium(problem.case, w).journal_position
+    orbit = _orbit(problem, w, period, x0)
+    pos = orbit.journal_position
+    return (float(0.5 * np.ptp(pos, axis=0).max()), float(orbit.eccentricity_ratio.max()),
+            float(np.hypot(*(pos - eq).T).min()))
+
+
+def _locate_fold(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h: float,
+                 g0: float, g1: float, tol: float
+                 ) -> tuple[WhirlBifurcation, np.ndarray, _Point, tuple[float, float, float]]:
+    """Where the speed component of the tangent vanishes between u and u + h along: the
+    speed is extreme there, so the bracket is narrowed in the arclength, not the speed."""
+    def g(_u: np.ndarray, jac: np.ndarray, _p: _Point) -> float:
+        return float(tangent(jac, along, 1.0)[5])
+
+    u_f, _jac, p_f = locate_zero(problem.evaluate, u, along, h, g, g0, g1, tol, 0.0,
+                                 g_tol=1e-9)
+    x0, period, w = problem.unpack(u_f)
+    mu = p_f.multipliers
+    k = int(np.argmin(np.abs(mu - 1.0)))
+    size = _orbit_sizes(problem, w, period, x0)
+    fold = WhirlBifurcation("fold", w, complex(mu[k]), size[0],
+                            "minimum" if g0 < 0 < g1 else "maximum")
+    return fold, u_f, p_f, size
+
+
+def _locate_crossing(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h: float,
+                     mu_a: np.ndarray, mu_b: np.ndarray, k: int, tol: float,
+                     speed_tol: float) -> WhirlBifurcation:
+    def g(_u: np.ndarray, _jac: np.ndarray, p: _Point) -> float:
+        return float(abs(p.multipliers[k]) - 1.0)
+
+    u_b, _jac, p_b = locate_zero(problem.evaluate, u, along, h, g, abs(mu_a[k]) - 1.0,
+                                 abs(mu_b[k]) - 1.0, tol, speed_tol / problem.w_ref)
+    x0, period, w = problem.unpack(u_b)
+    z = complex(p_b.multipliers[k])
+    return WhirlBifurcation(crossing_kind(z), w, z, _orbit_sizes(problem, w, period, x0)[0])

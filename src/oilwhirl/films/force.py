@@ -1,0 +1,285 @@
+"""Film forces of one bearing, with both squeeze terms, for every film model.
+
+The film force is written once, here, as compiled scalar kernels that the Python API,
+the equilibrium and linear analyses and the transient integrators all call; the model's
+own closed forms (the paper's short bearing, eqs. (3)–(10), or the long bearing) come
+from :mod:`oilwhirl.films`.
+
+Sign convention (``docs/model.md``): eqs. (8)–(9) as printed give a radial force pointing
+from the shell centre towards the journal, i.e. the force the journal exerts on the
+shell, ``f_shell``; the force **on the journal** is ``-f_shell``. Only that sign puts the
+equilibrium to the +y side and slightly below the shell centre (Fig. 4), and eq. (21)
+is written for it.
+
+In the relative displacement ``d = q_J - q_B`` and relative velocity ``u = dq_J - dq_B``
+the force is affine in ``u``::
+
+    f_shell(d, u) = A(d) + B(d) u
+
+with the unit vectors ``n = d/|d|`` (line of centres) and ``t = J n`` (``J`` = rotation
+by +90 deg, the sense of rotation of the rotor)::
+
+    A = K w [alpha(eps) n + beta(eps) t]
+    B = K/c [a(eps) n n' + b(eps) (n t' + t n') + cc(eps) t t']
+
+For the short bearing ``K = eta R L (L/c)^2`` and, with ``s = 1 - eps^2``,
+``alpha = eps^2/s^2``, ``beta = -pi eps/(4 s^1.5)``, ``a = pi (1+2 eps^2)/(2 s^2.5)``,
+``b = -2 eps/s^2``, ``cc = pi/(2 s^1.5)``: ``B`` is symmetric and positive definite,
+and at the centre ``B = K pi/(2c) I``.
+
+References
+----------
+.. [1] Seed paper, eqs. (3)–(10).
+.. [2] E. Kramer, *Dynamics of Rotors and Foundations*, Springer, 1993 (short pi-film).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numba import njit
+
+from oilwhirl.errors import ContactError
+from oilwhirl.films import film_coefficients as model_coefficients
+from oilwhirl.films import film_force_coefficients, model_index
+
+if TYPE_CHECKING:
+    from oilwhirl.model.case import Bearing
+
+__all__ = [
+    "FilmForce",
+    "eccentricity_ratio",
+    "film_coefficients",
+    "film_force",
+    "film_force_split",
+    "film_scale",
+    "sommerfeld_number",
+]
+
+_TINY = 1e-300
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _frame(dy: float, dz: float, c: float) -> tuple[float, float, float, float]:
+    """(eps, e, n_y, n_z); an arbitrary direction when the journal is exactly centred."""
+    e = math.sqrt(dy * dy + dz * dz)  # not hypot: |d| < c, no overflow, and 3x faster
+    if e > _TINY:
+        inv = 1.0 / e
+        return e / c, e, dy * inv, dz * inv
+    return 0.0, 0.0, 1.0, 0.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def shell_force_split(dy, dz, omega, k0, c, model):
+    """A(d) and B(d) of ``f_shell = A + B u``: (ay, az, byy, byz, bzz); B is symmetric.
+
+    ``k0`` is the model's force scale K (:func:`oilwhirl.films.film_prefactor`) and
+    ``model`` its index in :data:`oilwhirl.films.FILM_MODELS`."""
+    eps, _e, ny, nz = _frame(dy, dz, c)
+    ty, tz = -nz, ny
+    alpha, beta, a, b, cc = film_force_coefficients(model, eps)
+    ay = k0 * omega * (alpha * ny + beta * ty)
+    az = k0 * omega * (alpha * nz + beta * tz)
+    g = k0 / c
+    byy = g * (a * ny * ny + 2.0 * b * ny * ty + cc * ty * ty)
+    byz = g * (a * ny * nz + b * (ny * tz + ty * nz) + cc * ty * tz)
+    bzz = g * (a * nz * nz + 2.0 * b * nz * tz + cc * tz * tz)
+    return ay, az, byy, byz, bzz
+
+
+@njit(cache=True, error_model="numpy")
+def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, model):
+    """f_shell and its analytic Jacobians as a flat tuple (no allocation, for hot loops).
+
+    Returns ``(fy, fz, k00, k01, k10, k11, b00, b01, b11)`` with
+    ``k_ij = d f_i / d d_j`` and ``b_ij = d f_i / d u_j`` (B is symmetric). An ordinary
+    call, compiled once for every caller: Jacobians are evaluated once a step.
+    """
+    eps, _e, ny, nz = _frame(dy, dz, c)
+    ty, tz = -nz, ny
+    # alpha/eps and beta/eps enter through dn/dd = t t'/e and dt/dd = -n t'/e.
+    (alpha, beta, dalpha, dbeta, alpha_e, beta_e,
+     a, b, cc, da, db, dcc, amc_e, b_e) = model_coefficients(model, eps)
+    un = ny * uy + nz * uz
+    ut = ty * uy + tz * uz
+    w = k0 * omega
+    g = k0 / c
+    P = a * un + b * ut
+    Q = b * un + cc * ut
+    fy = w * (alpha * ny + beta * ty) + g * (P * ny + Q * ty)
+    fz = w * (alpha * nz + beta * tz) + g * (P * nz + Q * tz)
+    # d f / d d = c_nn n n' + c_nt n t' + c_tn t n' + c_tt t t'  (all divided by c)
+    c_nn = (w * dalpha + g * (da * un + db * ut)) / c
+    c_tn = (w * dbeta + g * (db * un + dcc * ut)) / c
+    c_nt = (-w * beta_e + g * (amc_e * ut - 2.0 * b_e * un)) / c
+    c_tt = (w * alpha_e + g * (amc_e * un + 2.0 * b_e * ut)) / c
+    k00 = c_nn * ny * ny + c_nt * ny * ty + c_tn * ty * ny + c_tt * ty * ty
+    k01 = c_nn * ny * nz + c_nt * ny * tz + c_tn * ty * nz + c_tt * ty * tz
+    k10 = c_nn * nz * ny + c_nt * nz * ty + c_tn * tz * ny + c_tt * tz * ty
+    k11 = c_nn * nz * nz + c_nt * nz * tz + c_tn * tz * nz + c_tt * tz * tz
+    b00 = g * (a * ny * ny + 2.0 * b * ny * ty + cc * ty * ty)
+    b01 = g * (a * ny * nz + b * (ny * tz + ty * nz) + cc * ty * tz)
+    b11 = g * (a * nz * nz + 2.0 * b * nz * tz + cc * tz * tz)
+    return fy, fz, k00, k01, k10, k11, b00, b01, b11
+
+
+@njit(cache=True, error_model="numpy")
+def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, model):
+    """f_shell and its analytic Jacobians.
+
+    Returns ``(fy, fz, Kd, B)`` with ``Kd[i, j] = d f_i / d d_j`` (2x2 array) and
+    ``B[i, j] = d f_i / d u_j`` (2x2 array).
+    """
+    fy, fz, k00, k01, k10, k11, b00, b01, b11 = shell_force_jacobian_entries(
+        dy, dz, uy, uz, omega, k0, c, model)
+    kd = np.empty((2, 2))
+    kd[0, 0], kd[0, 1], kd[1, 0], kd[1, 1] = k00, k01, k10, k11
+    bm = np.empty((2, 2))
+    bm[0, 0], bm[0, 1], bm[1, 0], bm[1, 1] = b00, b01, b01, b11
+    return fy, fz, kd, bm
+
+
+# ----------------------------------------------------------------------------------------
+# Python API
+# ----------------------------------------------------------------------------------------
+
+
+def eccentricity_ratio(bearing: Bearing, relative_position: np.ndarray) -> float:
+    """eps = |q_J - q_B| / c (eq. 10), dimensionless."""
+    d = np.asarray(relative_position, dtype=float)
+    return float(math.hypot(d[0], d[1]) / bearing.radial_clearance)
+
+
+def sommerfeld_number(bearing: Bearing, speed: float, load: float) -> float:
+    """Sommerfeld number S = eta N L D / W (R/c)^2, with N = speed/(2 pi) in rev/s.
+
+    Parameters
+    ----------
+    bearing : Bearing
+    speed : float
+        Rotor angular speed, rad/s.
+    load : float
+        Static load carried by this bearing, N.
+    """
+    n = speed / (2 * math.pi)
+    b = bearing
+    return (b.viscosity * n * b.length * b.journal_diameter / load
+            * (b.journal_radius / b.radial_clearance) ** 2)
+
+
+def film_scale(bearing: Bearing) -> tuple[float, float, float]:
+    """``(K, c, model)``: the bearing's force scale (N s), clearance (m) and film-model
+    index, the three bearing arguments of the compiled film kernels. The index is a
+    float, as in the rotor's parameter vector, so that one compiled specialisation of
+    the film kernels serves both."""
+    return (bearing.film_coefficient, bearing.radial_clearance,
+            float(model_index(bearing.model)))
+
+
+def _require_film(bearing: Bearing, d: np.ndarray) -> None:
+    eps = eccentricity_ratio(bearing, d)
+    if not eps < 1.0:
+        raise ContactError(
+            f"journal touches the shell: eccentricity ratio {eps:.6g} >= 1 "
+            f"(the {bearing.model}-bearing film force is singular there)",
+            eccentricity_ratio=eps,
+        )
+
+
+class FilmForce:
+    """Film force of one bearing at a given relative state.
+
+    Attributes
+    ----------
+    on_journal : ndarray, shape (2,)
+        Force on the journal (y, z), N.
+    on_shell : ndarray, shape (2,)
+        Force transmitted to the shell, N (``= -on_journal``; eqs. 7–9 as printed).
+    position_part : ndarray, shape (2,)
+        ``A(d)``: the part of ``on_shell`` that depends on the relative position only, N.
+    velocity_matrix : ndarray, shape (2, 2)
+        ``B(d)``, N s/m: ``on_shell = position_part + velocity_matrix @ u``.
+    eccentricity_ratio : float
+    """
+
+    __slots__ = ("eccentricity_ratio", "on_journal", "on_shell", "position_part",
+                 "velocity_matrix")
+
+    def __init__(self, on_shell: np.ndarray, position_part: np.ndarray,
+                 velocity_matrix: np.ndarray, eps: float) -> None:
+        self.on_shell = on_shell
+        self.on_journal = -on_shell
+        self.position_part = position_part
+        self.velocity_matrix = velocity_matrix
+        self.eccentricity_ratio = eps
+
+    def __repr__(self) -> str:
+        return (f"FilmForce(on_journal={self.on_journal!r}, "
+                f"eccentricity_ratio={self.eccentricity_ratio:.6g})")
+
+
+def film_force_split(bearing: Bearing, speed: float,
+                     relative_position: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``A(d)`` (N) and ``B(d)`` (N s/m) with ``f_shell = A + B u``.
+
+    Raises
+    ------
+    ContactError
+        If ``|d| >= c``.
+    """
+    d = np.asarray(relative_position, dtype=float)
+    _require_film(bearing, d)
+    ay, az, byy, byz, bzz = shell_force_split(d[0], d[1], float(speed),
+                                              *film_scale(bearing))
+    return np.array([ay, az]), np.array([[byy, byz], [byz, bzz]])
+
+
+def film_force(bearing: Bearing, speed: float, relative_position: np.ndarray,
+               relative_velocity: np.ndarray = (0.0, 0.0)) -> FilmForce:  # type: ignore[assignment]
+    """Film force at relative position ``d`` and velocity ``u`` (the bearing's model).
+
+    Parameters
+    ----------
+    bearing : Bearing
+    speed : float
+        Rotor angular speed omega, rad/s.
+    relative_position : array_like, shape (2,)
+        ``d = q_J - q_B`` (y, z), m.
+    relative_velocity : array_like, shape (2,)
+        ``u = dq_J - dq_B`` (y, z), m/s.
+
+    Returns
+    -------
+    FilmForce
+
+    References
+    ----------
+    Seed paper, eqs. (4)–(10), for the short bearing; :mod:`oilwhirl.films.long`.
+
+    Examples
+    --------
+    >>> from oilwhirl import Bearing, film_force
+    >>> f = film_force(Bearing(), 314.0, [0.1199 * 40.5e-6, -0.0187 * 40.5e-6])
+    >>> round(float(f.on_journal[1]), 2)  # carries half the 0.78 kg rotor's weight
+    3.83
+    """
+    a, b = film_force_split(bearing, speed, relative_position)
+    u = np.asarray(relative_velocity, dtype=float)
+    return FilmForce(a + b @ u, a, b, eccentricity_ratio(bearing, relative_position))
+
+
+def film_coefficients(bearing: Bearing, speed: float,
+                      relative_position: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The film's own stiffness and damping at relative position ``d`` (zero velocity).
+
+    ``K[i, j] = -d F_i / d d_j`` and ``C[i, j] = -d F_i / d u_j`` for the force ``F`` on
+    the journal, in N/m and N s/m: the classical bearing coefficients, independent of
+    any shell controller.
+    """
+    d = np.asarray(relative_position, dtype=float)
+    _require_film(bearing, d)
+    _fy, _fz, kd, bm = shell_force_jacobian(d[0], d[1], 0.0, 0.0, float(speed),
+                                            *film_scale(bearing))
+    return kd, bm

@@ -1,0 +1,1 @@
+"""The case: parameters (one description per field), case files, units, studies."""

@@ -1,0 +1,375 @@
+"""The rotor–bearing case: frozen, validated parameter objects in SI units.
+
+Nothing here solves anything. Defaults are the seed paper's rotor (Section 2): a rigid,
+symmetric 0.780 kg rotor in two identical short journal bearings.
+
+References
+----------
+.. [1] Seed paper, Section 2 (parameters) and eqs. (3), (10)–(13).
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import numbers
+from dataclasses import dataclass, field, fields, replace
+from typing import Any, Literal
+
+import numpy as np
+
+from oilwhirl.errors import InputError
+from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODELS, film_prefactor, model_index
+from oilwhirl.model.units import KINDS, parse_quantity
+
+__all__ = [
+    "CONTROL_LAWS",
+    "FILM_MODELS",
+    "PARAMETERS",
+    "STANDARD_GRAVITY",
+    "Bearing",
+    "Case",
+    "Controller",
+    "Parameter",
+    "Rotor",
+    "paper_case",
+    "parameter",
+]
+
+STANDARD_GRAVITY = 9.81
+"""Gravity of the paper's rotor, m/s^2 (the paper does not state it; 9.81 is assumed)."""
+
+CONTROL_LAWS = ("none", "p", "pd")
+ControlLaw = Literal["none", "p", "pd"]
+
+
+def _check(owner: str, name: str, value: object, unit: str, *, allow_zero: bool = False
+           ) -> float:
+    """``value`` as a float if it is a finite (positive or non-negative) real number.
+
+    numpy scalars are numbers too (``numbers.Real``); booleans are not."""
+    number = (float(value) if isinstance(value, numbers.Real)
+              and not isinstance(value, bool | np.bool_) else math.nan)
+    ok = math.isfinite(number) and (number >= 0 if allow_zero else number > 0)
+    if not ok:
+        need = "a non-negative" if allow_zero else "a positive"
+        raise InputError(f"{owner}.{name} must be {need} finite number in {unit}, got {value!r}")
+    return number
+
+
+def param(default: float, *, kind: str, doc: str, display: tuple[float, str] | None = None,
+          zero_ok: bool = False) -> Any:
+    """A case parameter: a dataclass field whose metadata is the one description of it.
+
+    ``kind`` is a quantity kind of :data:`oilwhirl.model.units.KINDS` (its SI unit is the
+    field's unit); ``display`` the scale and unit a person reads it in (``(1e6, "um")``);
+    ``zero_ok`` whether 0 is allowed. The case-file schema, the ``init`` template, the
+    run metadata and :meth:`Case.replace_path` are all derived from these fields.
+    """
+    return field(default=default, metadata={"kind": kind, "doc": doc, "display": display,
+                                            "zero_ok": zero_ok})
+
+
+def choice(default: str, *, choices: tuple[str, ...], doc: str) -> Any:
+    """A case parameter that is one of a few names (a control law, a film model)."""
+    return field(default=default, metadata={"kind": "choice", "choices": choices,
+                                            "doc": doc, "display": None, "zero_ok": False})
+
+
+def check_choice(path: str, value: object, choices: tuple[str, ...]) -> str:
+    """``value`` lower-cased if it names one of ``choices``, else InputError naming them."""
+    if not isinstance(value, str) or value.lower() not in choices:
+        raise InputError(f"{path}: expected one of {', '.join(map(repr, choices))}, "
+                         f"got {value!r}")
+    return value.lower()
+
+
+def _check_all(obj: object, owner: str) -> None:
+    for f in fields(obj):  # type: ignore[arg-type]
+        if f.metadata.get("kind") == "choice":
+            object.__setattr__(obj, f.name, check_choice(f"{owner}.{f.name}",
+                                                         getattr(obj, f.name),
+                                                         f.metadata["choices"]))
+        elif "kind" in f.metadata:
+            value = _check(owner, f.name, getattr(obj, f.name), KINDS[f.metadata["kind"]][0],
+                           allow_zero=f.metadata["zero_ok"])
+            object.__setattr__(obj, f.name, value)  # frozen: store the plain float
+
+
+@dataclass(frozen=True, kw_only=True)
+class Rotor:
+    """Rigid symmetric rotor.
+
+    Parameters
+    ----------
+    mass : float
+        Total rotor mass m, kg. Each bearing carries half of it.
+    unbalance_eccentricity : float
+        Distance e_T of the centre of gravity from the axis of rotation, m (0 = balanced).
+    """
+
+    mass: float = param(0.780, kind="mass", doc="total mass; each bearing carries half",
+                        display=(1.0, "kg"))
+    unbalance_eccentricity: float = param(
+        16.5e-6, kind="length", doc="e_T, 0 = balanced", display=(1e6, "um"), zero_ok=True)
+
+    def __post_init__(self) -> None:
+        _check_all(self, "rotor")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Bearing:
+    """Plain journal bearing with a pi-film (half-Sommerfeld) cavitation model.
+
+    Parameters
+    ----------
+    journal_diameter : float
+        Diameter 2 r_J of the shaft journal, m.
+    length : float
+        Axial length L of the bearing, m.
+    radial_clearance : float
+        c = R - r_J, m (eq. 3).
+    viscosity : float
+        Dynamic viscosity eta of the oil, Pa s.
+    model : {"short", "long"}
+        Film model (:mod:`oilwhirl.films`): the paper's short bearing (default) or the
+        infinitely long bearing.
+    """
+
+    journal_diameter: float = param(29.94e-3, kind="length", doc="2 r_J",
+                                    display=(1e3, "mm"))
+    length: float = param(15e-3, kind="length",
+                          doc="axial length L; short-bearing theory wants L/D small",
+                          display=(1e3, "mm"))
+    radial_clearance: float = param(40.5e-6, kind="length", doc="c = R - r_J",
+                                    display=(1e6, "um"))
+    viscosity: float = param(0.004, kind="viscosity", doc="dynamic viscosity of the oil",
+                             display=(1.0, "Pa*s"))
+    model: str = choice("short", choices=FILM_MODELS, doc="film model: " + "; ".join(
+        f'"{name}" = {FILM_MODEL_DOCS[name]}' for name in FILM_MODELS))
+
+    def __post_init__(self) -> None:
+        _check_all(self, "bearing")
+        if self.radial_clearance >= self.journal_diameter / 2:
+            raise InputError(
+                "bearing.radial_clearance must be much smaller than the journal radius "
+                f"({self.journal_diameter / 2!r} m), got {self.radial_clearance!r} m"
+            )
+
+    @property
+    def journal_radius(self) -> float:
+        """r_J, m."""
+        return self.journal_diameter / 2
+
+    @property
+    def bore_radius(self) -> float:
+        """Radius R = r_J + c of the hole in the shell, m; the R of eqs. (8)–(9)."""
+        return self.journal_radius + self.radial_clearance
+
+    @property
+    def film_coefficient(self) -> float:
+        """The film model's force scale K, N s: eta R L (L/c)^2 in front of eqs. (8)–(9)
+        for the short bearing, eta R^3 L / c^2 for the long one."""
+        return float(film_prefactor(float(model_index(self.model)), self.viscosity,
+                                    self.bore_radius, self.length, self.radial_clearance))
+
+    @property
+    def slenderness(self) -> float:
+        """Length-to-diameter ratio L/D (the short-bearing theory wants it small)."""
+        return self.length / self.journal_diameter
+
+
+@dataclass(frozen=True, kw_only=True)
+class Controller:
+    """Law that moves the bearing shells (eqs. 11–13).
+
+    ``q_B = -kp q_J - kd dq_J/dt``; "none" keeps the shells fixed, "p" uses kp only.
+
+    Parameters
+    ----------
+    law : {"none", "p", "pd"}
+    kp : float
+        Proportional gain, dimensionless (>= 0).
+    kd : float
+        Derivative gain, s (>= 0).
+    """
+
+    law: ControlLaw = choice(
+        "none", choices=CONTROL_LAWS,
+        doc='"none" (fixed shells), "p" or "pd": q_B = -kp q_J - kd dq_J/dt')
+    kp: float = param(0.0, kind="dimensionless", doc="proportional gain, dimensionless",
+                      display=(1.0, ""), zero_ok=True)
+    kd: float = param(0.0, kind="time", doc='derivative gain, used by law = "pd" only',
+                      display=(1.0, "s"), zero_ok=True)
+
+    def __post_init__(self) -> None:
+        _check_all(self, "control")
+        if self.law == "none" and (self.kp or self.kd):
+            raise InputError("control.kp and control.kd need law = 'p' or 'pd', "
+                             "but law is 'none'")
+        if self.law == "p" and self.kd:
+            raise InputError("control.kd needs law = 'pd', but law is 'p'")
+
+    @classmethod
+    def none(cls) -> Controller:
+        """Fixed shells (eq. 13)."""
+        return cls()
+
+    @classmethod
+    def p(cls, kp: float) -> Controller:
+        """Proportional law, ``q_B = -kp q_J``."""
+        return cls(law="p", kp=kp)
+
+    @classmethod
+    def proportional(cls, kp: float) -> Controller:
+        """``p(kp)``, or fixed shells when kp = 0 (a family of P gains that starts at 0)."""
+        return cls.p(kp) if kp else cls.none()
+
+    @classmethod
+    def pd(cls, kp: float, kd: float) -> Controller:
+        """Proportional-derivative law (eqs. 11–12)."""
+        return cls(law="pd", kp=kp, kd=kd)
+
+    def as_dict(self) -> dict[str, Any]:
+        """``{"law": ..., "kp": ..., "kd": ...}`` (JSON-ready, SI)."""
+        return {"law": self.law, "kp": self.kp, "kd": self.kd}
+
+    @property
+    def label(self) -> str:
+        """Short human-readable description, e.g. ``PD kp=5 kd=1 s``."""
+        if self.law == "none":
+            return "uncontrolled"
+        if self.law == "p":
+            return f"P kp={self.kp:g}"
+        return f"PD kp={self.kp:g} kd={self.kd:g} s"
+
+
+@dataclass(frozen=True, kw_only=True)
+class Case:
+    """A rotor in two identical bearings, under gravity, with a shell controller.
+
+    Use :func:`dataclasses.replace` (or :meth:`with_control`) to make variants.
+    """
+
+    rotor: Rotor = field(default_factory=Rotor)
+    bearing: Bearing = field(default_factory=Bearing)
+    gravity: float = param(STANDARD_GRAVITY, kind="acceleration", doc="acts in -z",
+                           display=(1.0, "m/s^2"), zero_ok=True)
+    control: Controller = field(default_factory=Controller)
+    name: str = "paper rotor"
+
+    def __post_init__(self) -> None:
+        _check_all(self, "environment")
+        for attr, cls in (("rotor", Rotor), ("bearing", Bearing), ("control", Controller)):
+            if not isinstance(getattr(self, attr), cls):
+                raise InputError(f"case.{attr} must be a {cls.__name__}")
+        if not isinstance(self.name, str):
+            raise InputError(f"case name must be a string, got {self.name!r}")
+
+    def as_dict(self) -> dict[str, Any]:
+        """``{"name", "rotor", "bearing", "environment", "control"}`` in SI units: the case
+        file's sections, as the run metadata and JSON outputs carry it."""
+        out: dict[str, Any] = {"name": self.name}
+        for spec in PARAMETERS:
+            section, key = spec.path.split(".")
+            out.setdefault(section, {})[key] = self.get_path(spec.path)
+        return out
+
+    def get_path(self, path: str) -> Any:
+        """The value of a dotted case path, e.g. ``"bearing.radial_clearance"`` (SI)."""
+        spec = parameter(path)
+        section, key = spec.path.split(".")
+        return getattr(self if section == "environment" else getattr(self, section), key)
+
+    def replace_path(self, path: str, value: object) -> Case:
+        """A new, validated case with one parameter changed.
+
+        ``path`` is dotted as in a case file (``"bearing.radial_clearance"``,
+        ``"control.kd"``, ``"environment.gravity"``); ``value`` a number in SI or a string
+        with a unit (``"30 um"``). Raises InputError for an unknown path, a wrong unit or
+        an invalid value.
+
+        Examples
+        --------
+        >>> paper_case().replace_path("bearing.radial_clearance", "30 um").bearing.radial_clearance
+        3e-05
+        """
+        spec = parameter(path)
+        section, key = spec.path.split(".")
+        if spec.kind == "choice":
+            new: Any = check_choice(path, value, spec.choices)
+        else:
+            new = parse_quantity(value, spec.kind, path)
+        if section == "environment":
+            return replace(self, **{key: new})
+        return replace(self, **{section: replace(getattr(self, section), **{key: new})})
+
+    @property
+    def title(self) -> str:
+        """The case's name, with its film model when that is not the paper's short one."""
+        model = self.bearing.model
+        return self.name if model == "short" else f"{self.name} ({model} bearing)"
+
+    @property
+    def static_load_per_bearing(self) -> tuple[float, float]:
+        """External static force on the journal at one bearing, (y, z) in N: (0, -m g / 2)."""
+        return (0.0, -0.5 * self.rotor.mass * self.gravity)
+
+    def with_control(self, control: Controller) -> Case:
+        """The same rotor under another shell law."""
+        return replace(self, control=control)
+
+
+def paper_case() -> Case:
+    """The seed paper's rotor (Section 2), uncontrolled."""
+    return Case()
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """The description of one case parameter, read off the model's field metadata."""
+
+    path: str
+    """Dotted path as in a case file, e.g. ``"bearing.radial_clearance"``."""
+    kind: str
+    """Quantity kind (:data:`oilwhirl.model.units.KINDS`), or ``"choice"`` (one of
+    :attr:`choices`)."""
+    unit: str
+    """SI unit of the value inside oilwhirl."""
+    doc: str
+    default: Any
+    display: tuple[float, str] | None
+    zero_ok: bool
+    choices: tuple[str, ...] = ()
+
+
+def _parameters() -> tuple[Parameter, ...]:
+    out = []
+    for section, owner in (("rotor", Rotor), ("bearing", Bearing), ("environment", Case),
+                           ("control", Controller)):
+        for f in fields(owner):
+            if "kind" not in f.metadata:
+                continue
+            kind = f.metadata["kind"]
+            out.append(Parameter(
+                path=f"{section}.{f.name}", kind=kind,
+                unit="" if kind == "choice" else KINDS[kind][0], doc=f.metadata["doc"],
+                default=f.default, display=f.metadata["display"],
+                zero_ok=f.metadata["zero_ok"], choices=f.metadata.get("choices", ())))
+    return tuple(out)
+
+
+PARAMETERS: tuple[Parameter, ...] = _parameters()
+"""Every parameter of a case, in case-file order."""
+
+
+def parameter(path: str) -> Parameter:
+    """The :class:`Parameter` at a dotted path; InputError naming the closest valid one."""
+    for spec in PARAMETERS:
+        if spec.path == path:
+            return spec
+    valid = [p.path for p in PARAMETERS]
+    hint = difflib.get_close_matches(str(path), valid, n=1)
+    raise InputError(f"unknown case parameter {path!r}"
+                     + (f" (did you mean {hint[0]!r}?)" if hint else "")
+                     + f"; valid: {', '.join(valid)}")

@@ -1,0 +1,68 @@
+"""Solver options people type: the one default tolerance and the range that is accepted.
+
+Kept apart from the compiled modules so that the command line can check an option
+without loading numba.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+from oilwhirl.errors import InputError
+
+__all__ = [
+    "BOUNDARY_STEP",
+    "DEFAULT_ATOL",
+    "DEFAULT_MAX_STEPS",
+    "DEFAULT_RTOL",
+    "DEFAULT_SAMPLES_PER_PERIOD",
+    "HOPF_SPEED_RANGE",
+    "MAX_ECCENTRICITY_RATIO",
+    "SPEED_TOL",
+    "TOLERANCE_RANGE",
+    "check_tolerance",
+]
+
+DEFAULT_RTOL = 1e-7
+"""Default relative tolerance of ``simulate`` and ``oilwhirl simulate`` (one default).
+
+Chosen by the tolerance study in ``benchmarks/bench_transient.py``: at 1e-7 every number
+of the run summary moves by less than 0.1 % when both tolerances are divided by 100, for
+speeds 100-3000 rad/s, uncontrolled, P and PD with kd from 1e-4 to 10 s, in both phases.
+"""
+DEFAULT_ATOL = 1e-7
+"""Default absolute tolerance, in clearances (see
+``oilwhirl.systems.rigid.rotor_error_control``)."""
+TOLERANCE_RANGE = (1e-13, 1e-2)
+"""Tolerances outside this range are refused: looser cannot give a meaningful orbit near
+the shell, tighter is below what double precision resolves over a run."""
+
+# The analyses' defaults that the command line shows as its own: one value each, read by
+# both (the command line without loading the analyses).
+DEFAULT_MAX_STEPS = 50_000_000
+"""Accepted plus rejected steps per phase of a transient or ramp."""
+DEFAULT_SAMPLES_PER_PERIOD = 64
+"""Output samples per revolution of a transient or ramp."""
+SPEED_TOL = 1e-3
+"""rad/s to which a continuation locates its bifurcations."""
+MAX_ECCENTRICITY_RATIO = 0.98
+"""A whirl branch stops when the film's eccentricity ratio on its orbit exceeds this."""
+HOPF_SPEED_RANGE = (10.0, 1e5)
+"""rad/s searched for the Hopf point of the balanced rotor."""
+BOUNDARY_STEP = 0.04
+"""First step of a traced boundary, as a fraction of the plane's scaled size."""
+
+
+def check_tolerance(name: str, value: float) -> float:
+    """``value`` as a float if it is a usable tolerance, else InputError saying the range."""
+    lo, hi = TOLERANCE_RANGE
+    ok = (isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+          and math.isfinite(value) and lo <= value <= hi)
+    if not ok:
+        raise InputError(f"{name} must lie in [{lo:g}, {hi:g}], got {value!r}"
+                         + (" (looser cannot resolve the film near the shell)"
+                            if isinstance(value, numbers.Real) and value > hi else ""))
+    return float(value)

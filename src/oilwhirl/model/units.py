@@ -1,0 +1,110 @@
+"""Quantities typed by people: strings with units ("40.5 um", "3000 rpm") or SI numbers.
+
+pint is used only here, at the boundary; everything inside oilwhirl is SI floats.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+from typing import Any
+
+from oilwhirl.errors import InputError
+
+__all__ = ["KINDS", "parse_quantity"]
+
+# kind -> (SI unit, pint dimensionality, human name, example)
+KINDS: dict[str, tuple[str, str, str, str]] = {
+    "length": ("m", "[length]", "a length", "'40.5 um'"),
+    "mass": ("kg", "[mass]", "a mass", "'0.78 kg'"),
+    "viscosity": ("Pa*s", "[mass] / [length] / [time]", "a dynamic viscosity", "'0.004 Pa*s'"),
+    "acceleration": ("m/s^2", "[length] / [time] ** 2", "an acceleration", "'9.81 m/s^2'"),
+    "time": ("s", "[time]", "a time", "'10 ms'"),
+    "angular_speed": ("rad/s", "1 / [time]", "an angular speed", "'3000 rpm' or '314 rad/s'"),
+    "angular_acceleration": ("rad/s^2", "1 / [time] ** 2", "an angular acceleration",
+                             "'50 rad/s^2' or '100 rpm/s'"),
+    "dimensionless": ("1", "dimensionless", "a plain number", "'5'"),
+}
+
+
+@cache
+def _registry() -> Any:
+    import pint  # noqa: PLC0415 - pint takes 0.2 s to load; only the boundary needs it
+
+    ureg: Any = pint.UnitRegistry()
+    ureg.define("rev = revolution")
+    return ureg
+
+
+def _describe(dimensionality: object) -> str:
+    for _unit, dim, name, _example in KINDS.values():
+        if str(dimensionality) == dim:
+            return name
+    return f"a quantity of dimension {dimensionality}"
+
+
+def parse_quantity(value: object, kind: str, name: str) -> float:
+    """Convert ``value`` to a float in the SI unit of ``kind``.
+
+    Parameters
+    ----------
+    value : int, float or str
+        A plain number (taken as SI) or a string with a unit such as ``"40.5 um"``.
+    kind : str
+        One of :data:`KINDS`.
+    name : str
+        What the value is, for the error message (``"bearing.radial_clearance"``).
+
+    Raises
+    ------
+    InputError
+        Non-numeric text, an unknown unit, a unit of the wrong dimension, NaN or infinity.
+
+    Examples
+    --------
+    >>> parse_quantity("3000 rpm", "angular_speed", "speed")
+    314.1592653589793
+    >>> parse_quantity(4.05e-5, "length", "bearing.radial_clearance")
+    4.05e-05
+    """
+    si_unit, _dim, human, example = KINDS[kind]
+    expected = f"expected {human} such as {example}"
+    if kind != "dimensionless":
+        expected += f" or a plain number in {si_unit}"
+    if isinstance(value, bool) or not isinstance(value, int | float | str):
+        raise InputError(f"{name}: {value!r} is not a number; {expected}")
+    if isinstance(value, int | float):
+        number = float(value)
+    else:
+        text = value.strip()
+        try:
+            number = float(text)
+        except ValueError:
+            number = _parse_with_units(text, kind, name, expected)
+    if not math.isfinite(number):
+        raise InputError(f"{name}: {value!r} is not finite; {expected}")
+    # Unit conversion leaves last-digit noise (40.5 um -> 4.0499999999999995e-05): take
+    # the 15-digit decimal when it is within two ulps.
+    tidy = float(f"{number:.15g}")
+    return tidy if abs(tidy - number) <= 2 * math.ulp(number) else number
+
+
+def _parse_with_units(text: str, kind: str, name: str, expected: str) -> float:
+    import pint  # noqa: PLC0415
+
+    si_unit, dim, _human, _example = KINDS[kind]
+    ureg = _registry()
+    try:
+        q = ureg.Quantity(text)
+    except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError) as exc:
+        raise InputError(f"{name}: cannot read {text!r} ({exc}); {expected}") from None
+    except Exception:  # pint's parser raises assorted errors on garbage
+        raise InputError(f"{name}: cannot read {text!r}; {expected}") from None
+    if not isinstance(q, ureg.Quantity):
+        return float(q)
+    if kind == "angular_speed" and "hertz" in str(q.units):
+        raise InputError(f"{name}: {text!r} is ambiguous for an angular speed; write "
+                         f"'{q.magnitude:g} rev/s' or '{q.magnitude:g} rad/s'")
+    if str(q.dimensionality) != dim:
+        raise InputError(f"{name}: {text!r} is {_describe(q.dimensionality)}, {expected}")
+    return float(q.to(si_unit).magnitude)

@@ -1,0 +1,1 @@
+"""Figures (drawing only), the paper's report and its documents."""

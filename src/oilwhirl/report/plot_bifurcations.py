@@ -1,0 +1,259 @@
+"""Bifurcation diagrams: branches of periodic orbits against speed and stability
+boundaries in parameter planes (:mod:`oilwhirl.analyses.continuation`,
+:mod:`oilwhirl.analyses.whirl`, :mod:`oilwhirl.analyses.boundary`); drawing only."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from oilwhirl.report.plotting import _COLORS, _figure, _styled
+
+__all__ = ["plot_boundary", "plot_branch", "plot_whirl_branch"]
+
+_NAMES = {"period_doubling": "period doubling", "fold": "fold",
+          "neimark_sacker": "Neimark–Sacker", "hopf": "Hopf"}
+
+
+def _stability_line(ax: Any, x: np.ndarray, y: np.ndarray, stable: np.ndarray, color: str,
+                    label: str) -> None:
+    """One line per run of points of equal stability: solid stable, dashed unstable (a run
+    is drawn to the first point of the next so that the line is unbroken)."""
+    seen: set[bool] = set()
+    start = 0
+    for end in range(1, x.size + 1):
+        if end < x.size and stable[end] == stable[start]:
+            continue
+        kind = bool(stable[start])
+        stop = min(end + 1, x.size)
+        name = None if kind in seen or not label else f"{'stable' if kind else 'unstable'} {label}"
+        ax.plot(x[start:stop], y[start:stop], "-" if kind else "--", color=color, lw=1.6,
+                label=name)
+        seen.add(kind)
+        start = end
+
+
+def _nearest(x: np.ndarray, y: np.ndarray, at: float) -> float:
+    if np.all(np.diff(x) > 0):
+        return float(np.interp(at, x, y))
+    return float(y[np.argmin(abs(x - at))])
+
+
+@_styled
+def plot_branch(branch: Any, threshold: float | None = None,
+                switched: Sequence[Any] = ()) -> Figure:
+    """A branch of periodic responses: (a) the orbit's amplitude against speed, stable
+    solid and unstable dashed, with the bifurcations, the period-2 branches ``switched``
+    onto at period doublings and the equilibrium's linear threshold marked; (b) the
+    moduli of the Floquet multipliers against 1."""
+    fig = _figure(7.5, 6.8)
+    ax_a, ax_m = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
+    c = branch.case.bearing.radial_clearance
+    amp = branch.amplitudes / c
+    _stability_line(ax_a, branch.speeds, amp, branch.stable, _COLORS[0], "periodic response")
+    for i, s in enumerate(switched):
+        stable = np.r_[s.stable[1:2], s.stable[1:]]  # the switch point itself is neutral
+        _stability_line(ax_a, s.speeds, s.amplitudes / c, stable, _COLORS[4],
+                        "period-2 orbit" if i == 0 else "")
+        for b in s.bifurcations:
+            y = float(s.amplitudes[np.argmin(abs(s.speeds - b.speed))] / c)
+            ax_a.plot([b.speed], [y], "D", ms=6, mfc="none", mec=_COLORS[4], mew=1.4)
+            ax_a.annotate(f"{_NAMES[b.kind]} of the period-2 orbit\n{b.speed:.2f} rad/s",
+                          (b.speed, y), xytext=(12, -24), textcoords="offset points",
+                          fontsize=8)
+    for i, b in enumerate(branch.bifurcations):
+        y = _nearest(branch.speeds, amp, b.speed)
+        for ax, value in ((ax_a, y), (ax_m, abs(b.multiplier))):
+            ax.plot([b.speed], [value], "s", ms=7, mfc="none", mec="k", mew=1.4)
+        ax_a.annotate(f"{_NAMES[b.kind]}\n{b.speed:.2f} rad/s", (b.speed, y),
+                      xytext=(10, -34) if i % 2 == 0 else (10, 16), textcoords="offset points",
+                      fontsize=8, arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6})
+    if threshold is not None:
+        for ax in (ax_a, ax_m):
+            ax.axvline(threshold, color=_COLORS[1], lw=1.0, ls=":")
+        ax_a.plot([], [], ":", color=_COLORS[1],
+                  label=f"linear threshold of the equilibrium, {threshold:.0f} rad/s")
+    ax_a.set_ylabel("orbit half peak-to-peak / c [-]")
+    ax_a.legend(fontsize=8, loc="upper right" if switched else "upper left")
+    ax_a.set_title("(a) amplitude of the periodic unbalance response", fontsize=10)
+    mods = np.abs(branch.multipliers)
+    for k in range(min(2, mods.shape[1])):
+        ax_m.plot(branch.speeds, mods[:, k], "-o", ms=2.5, lw=1.2, color=_COLORS[k + 2],
+                  label=f"|multiplier {k + 1}|")
+    ax_m.axhline(1.0, color="0.3", lw=0.9, ls="--", label="|μ| = 1")
+    ax_m.set_xlabel("rotor speed [rad/s]")
+    ax_m.set_ylabel("|Floquet multiplier| [-]")
+    ax_m.set_title("(b) its largest Floquet multipliers", fontsize=10)
+    ax_m.legend(fontsize=8, loc="upper left")
+    fig.suptitle(f"Periodic unbalance response continued in speed: "
+                 f"{branch.case.control.label}, {branch.case.title}", fontsize=11)
+    return fig
+
+
+@_styled
+def plot_whirl_branch(branch: Any) -> Figure:
+    """The balanced rotor's whirl limit cycles: (a) amplitude against speed, stable solid
+    and unstable dashed, the Hopf point and folds marked, and the basin radius of the
+    equilibrium where the cycle is unstable; (b) the largest non-trivial multiplier."""
+    fig = _figure(7.5, 6.8)
+    ax_a, ax_m = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
+    hp = branch.hopf
+    c = hp.case.bearing.radial_clearance
+    amp = branch.amplitudes / c
+    # The Hopf point is neutral: draw it in the style of the cycles next to it.
+    stable = np.r_[branch.stable[1:2], branch.stable[1:]]
+    _stability_line(ax_a, branch.speeds, amp, stable, _COLORS[0], "whirl cycle")
+    unstable = ~branch.stable
+    if unstable[1:].any():
+        basin = np.where(unstable, branch.basin_radius / c, np.nan)
+        ax_a.plot(branch.speeds, basin, ":", color=_COLORS[2], lw=1.4,
+                  label="basin radius of the equilibrium (unstable cycle)")
+    ax_a.axvline(hp.hopf_speed, color=_COLORS[1], lw=1.0, ls=":",
+                 label=f"linear threshold, {hp.hopf_speed:.1f} rad/s")
+    for i, b in enumerate(branch.bifurcations):
+        y = b.amplitude / c
+        ax_a.plot([b.speed], [y], "s", ms=7, mfc="none", mec="k", mew=1.4)
+        text = f"{_NAMES[b.kind]}\n{b.speed:.2f} rad/s"
+        if b.kind == "hopf":
+            text = f"{hp.hopf_type} Hopf\n{b.speed:.2f} rad/s"
+        ax_a.annotate(text, (b.speed, y), xytext=(-70, 20) if i % 2 == 0 else (10, 16),
+                      textcoords="offset points", fontsize=8,
+                      arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6})
+    ax_a.set_ylabel("cycle half peak-to-peak / c [-]")
+    ax_a.set_ylim(bottom=0)
+    ax_a.legend(fontsize=8, loc="upper right")
+    ax_a.set_title(f"(a) whirl limit cycle of the balanced rotor "
+                   f"(l1 = {hp.first_lyapunov_coefficient:.3g})", fontsize=10)
+    mods = np.abs(branch.multipliers)[:, 0]
+    ax_m.plot(branch.speeds[1:], mods[1:], "-o", ms=2.5, lw=1.2, color=_COLORS[3],
+                  label="largest non-trivial |multiplier|")
+    ax_m.axhline(1.0, color="0.3", lw=0.9, ls="--", label="|μ| = 1")
+    ax_m.axvline(hp.hopf_speed, color=_COLORS[1], lw=1.0, ls=":")
+    ax_m.set_xlabel("rotor speed [rad/s]")
+    ax_m.set_ylabel("|Floquet multiplier| [-]")
+    ax_m.set_title("(b) stability of the cycle", fontsize=10)
+    ax_m.legend(fontsize=8, loc="upper right")
+    fig.suptitle(f"Whirl limit cycle from the Hopf point: {hp.case.control.label}, "
+                 f"{hp.case.title}", fontsize=11)
+    return fig
+
+
+def _axis_label(path: str, unit: str) -> tuple[str, float, str]:
+    """Label, scale and unit to show an axis in (micrometres for lengths)."""
+    if path == "speed":
+        return "rotor speed", 1.0, "rad/s"
+    if unit == "m":
+        return path, 1e6, "µm"
+    return path, 1.0, unit or "-"
+
+
+def _stable_side(curve: Any, x_range: tuple[float, float], y_range: tuple[float, float]
+                 ) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray]]:
+    """The region between a curve and the plane's edge on its stable side, where the
+    curve is a graph over y (or else over x) with one stable side all along. Where the
+    curve ends on the opposite edge, the strip beyond its end is stable throughout."""
+    x, y = curve.points[:, 0], curve.points[:, 1]
+    if x.size < 2:
+        return []
+    for axis, along, across, side, (lo, hi), (t_lo, t_hi) in (
+            ("y", y, x, curve.stable_below_x, x_range, y_range),
+            ("x", x, y, curve.stable_below_y, y_range, x_range)):
+        order = np.argsort(along)
+        t, v = along[order], across[order]
+        if not (np.all(np.diff(t) > 0) and (side.all() or not side.any())):
+            continue
+        edge, far = (lo, hi) if side.all() else (hi, lo)
+        out = [(axis, t, np.full(t.size, edge), v)]
+        tol = 1e-6 * (hi - lo)
+        for end, beyond in ((0, (t_lo, t[0])), (-1, (t[-1], t_hi))):
+            if abs(v[end] - far) < tol and beyond[1] > beyond[0]:
+                strip = np.array(beyond)
+                out.append((axis, strip, np.full(2, lo), np.full(2, hi)))
+        return out
+    return []
+
+
+def _stable_mask(fills: list[tuple[str, np.ndarray, np.ndarray, np.ndarray]],
+                 owners: list[int], gx: np.ndarray, gy: np.ndarray) -> np.ndarray:
+    """Where every curve's stable side covers the point (the intersection over curves of
+    the union of each curve's pieces), on the grid gx x gy."""
+    xx, yy = np.meshgrid(gx, gy)
+    stable = np.ones(xx.shape, dtype=bool)
+    for owner in sorted(set(owners)):
+        side = np.zeros(xx.shape, dtype=bool)
+        for (axis, t, a, b), k in zip(fills, owners, strict=True):
+            if k != owner:
+                continue
+            along, across = (yy, xx) if axis == "y" else (xx, yy)
+            inside = (along >= t[0]) & (along <= t[-1])
+            lo = np.interp(along, t, np.minimum(a, b))
+            hi = np.interp(along, t, np.maximum(a, b))
+            side |= inside & (across >= lo) & (across <= hi)
+        stable &= side
+    return stable
+
+
+def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
+                  legend: bool = True) -> None:
+    """The traced curves of one plane into ``ax``, the region that every curve's stable
+    side covers shaded."""
+    (x0, x1), (y0, y1) = boundary.x_range, boundary.y_range
+    xl, xs, xu = _axis_label(boundary.x, x_unit)
+    yl, ys, yu = _axis_label(boundary.y, y_unit)
+    colors = {"period_doubling": _COLORS[0], "fold": _COLORS[2],
+              "neimark_sacker": _COLORS[3], "hopf": _COLORS[1], "cycle_fold": _COLORS[4]}
+    seen: set[str] = set()
+    fills: list[tuple[str, np.ndarray, np.ndarray, np.ndarray]] = []
+    owners: list[int] = []
+    usable = True
+    for k, curve in enumerate(boundary.curves):
+        x, y = curve.points[:, 0], curve.points[:, 1]
+        label = None if curve.kind in seen else (
+            "Hopf (balanced rotor's linear threshold)" if curve.kind == "hopf"
+            else "fold of the balanced rotor's whirl cycles" if curve.kind == "cycle_fold"
+            else f"{_NAMES[curve.kind]} of the unbalance response")
+        seen.add(curve.kind)
+        ax.plot(x * xs, y * ys, {"hopf": ":", "cycle_fold": "-."}.get(curve.kind, "-"),
+                color=colors[curve.kind], lw=1.8, label=label)
+        if curve.kind == "cycle_fold":
+            continue  # no stable side of its own
+        pieces = _stable_side(curve, (x0, x1), (y0, y1))
+        usable &= bool(pieces)
+        fills.extend(pieces)
+        owners.extend([k] * len(pieces))
+    if fills and usable:
+        gx = np.geomspace(x0, x1, 400) if boundary.log_x else np.linspace(x0, x1, 400)
+        gy = np.geomspace(y0, y1, 400) if boundary.log_y else np.linspace(y0, y1, 400)
+        mask = _stable_mask(fills, owners, gx, gy)
+        ax.contourf(gx * xs, gy * ys, mask.astype(float), levels=[0.5, 1.5],
+                    colors=[_COLORS[2]], alpha=0.15)
+        ax.fill_between([], [], color=_COLORS[2], alpha=0.15,
+                        label="stable: no self-excited vibration")
+    elif boundary.curves:
+        ax.text(0.02, 0.02, "a curve is not single-valued: stable side not shaded",
+                transform=ax.transAxes, fontsize=8, color="0.3")
+    ax.set_xlim(x0 * xs, x1 * xs)
+    ax.set_ylim(y0 * ys, y1 * ys)
+    if boundary.log_x:
+        ax.set_xscale("log")
+    if boundary.log_y:
+        ax.set_yscale("log")
+    ax.set_xlabel(f"{xl} [{xu}]")
+    ax.set_ylabel(f"{yl} [{yu}]")
+    if legend:
+        ax.legend(fontsize=8, loc="upper right")
+
+
+@_styled
+def plot_boundary(boundary: Any, x_unit: str, y_unit: str) -> Figure:
+    """The traced bifurcation curves in a parameter plane, the region on every curve's
+    stable side shaded."""
+    fig = _figure(7.2, 5.4)
+    draw_boundary(fig.subplots(), boundary, x_unit, y_unit)
+    where = "" if boundary.speed is None else f" at {boundary.speed:g} rad/s"
+    fig.suptitle(f"Stability boundaries{where}: {boundary.case.control.label}, "
+                 f"{boundary.case.title}", fontsize=11)
+    return fig

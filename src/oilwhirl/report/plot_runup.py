@@ -1,0 +1,177 @@
+"""Figures of a run-up / run-down (:mod:`oilwhirl.analyses.runup`); drawing only."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from oilwhirl.analyses.runup import RunUp
+from oilwhirl.report.plotting import _COLORS, _figure, _styled
+
+__all__ = ["plot_amplitudes", "plot_bifurcation", "plot_runup_history", "plot_waterfall",
+           "runup_figures"]
+
+_RAMP_COLOR = {"up": _COLORS[0], "down": _COLORS[1]}
+
+
+def _title(ru: RunUp, what: str) -> str:
+    law = ru.case.control.label if len(ru.schedule) == 1 else "scheduled control"
+    return f"{what}: {ru.case.title}, {law}, {ru.rate:g} rad/s²"
+
+
+def _um(c: float) -> float:
+    return 1e6 * c
+
+
+@_styled
+def plot_waterfall(ru: RunUp) -> Figure:
+    """Cascade of the bins' amplitude spectra of y and z against speed, 1x and 0.5x
+    marked; one column per ramp."""
+    ramps = ru.ramps
+    fig = _figure(5.2 * len(ramps) + 0.6, 7.0)
+    axes = fig.subplots(2, len(ramps), squeeze=False, sharex=True, sharey=True)
+    c = ru.case.bearing.radial_clearance
+    span = ru.speed_max - ru.speed_min
+    scale = 0.12 * span / c  # a clearance of amplitude rises 12 % of the speed range
+    f_top = 1.25 * ru.speed_max / (2 * math.pi)
+    for col, ramp in enumerate(ramps):
+        for row, (axis, idx) in enumerate((("y", 1), ("z", 2))):
+            ax = axes[row, col]
+            order = np.argsort(ramp.speeds)[::-1]  # draw the fastest first, behind
+            for i in order:
+                spec = ramp.spectra[i]
+                if spec[0].size == 0:
+                    continue
+                base = ramp.speeds[i]
+                ax.fill_between(spec[0], base, base + scale * spec[idx], color="white",
+                                zorder=2 * (len(order) - i))
+                ax.plot(spec[0], base + scale * spec[idx], color=_RAMP_COLOR[ramp.direction],
+                        lw=0.7, zorder=2 * (len(order) - i) + 1)
+            speeds = np.array([ru.speed_min, ru.speed_max])
+            ax.plot(speeds / (2 * math.pi), speeds, "--", color="0.35", lw=0.9, zorder=999,
+                    label="1x (rotor)")
+            ax.plot(speeds / (4 * math.pi), speeds, ":", color="0.35", lw=1.2, zorder=999,
+                    label="0.5x")
+            ax.set_xlim(0, f_top)
+            ax.set_ylim(ru.speed_min - 0.02 * span, ru.speed_max + 0.16 * span)
+            ax.set_title(f"run-{ramp.direction}, journal {axis}", fontsize=10)
+            if row == 1:
+                ax.set_xlabel("frequency [Hz]")
+            if col == 0:
+                ax.set_ylabel("rotor speed [rad/s]  (+ amplitude)")
+            ax.grid(False)
+    axes[0, 0].plot([], [], " ", label=f"amplitude scale: {0.12 * span:.0f} rad/s of "
+                    f"height = 1 clearance ({_um(c):.4g} µm)")
+    axes[0, 0].legend(loc="upper left", fontsize=8, framealpha=0.9).set_zorder(1000)
+    fig.suptitle(_title(ru, "Waterfall"), fontsize=11)
+    return fig
+
+
+@_styled
+def plot_amplitudes(ru: RunUp) -> Figure:
+    """Amplitudes against speed, up and down in one figure: total half peak-to-peak,
+    the 1x component and the subsynchronous component, in clearances, with onset and
+    offset marked (the hysteresis loop)."""
+    fig = _figure(7.5, 6.2)
+    ax_total, ax_sub = fig.subplots(2, 1, sharex=True)
+    c = ru.case.bearing.radial_clearance
+    for ramp in ru.ramps:
+        color = _RAMP_COLOR[ramp.direction]
+        total = np.fmax(ramp.amplitude_y, ramp.amplitude_z) / c
+        ax_total.plot(ramp.speeds, total, "-", color=color, lw=1.6,
+                      label=f"run-{ramp.direction}: orbit half p-p (larger of y, z)")
+        ax_total.plot(ramp.speeds, ramp.synchronous_amplitude / c, "--", color=color, lw=1.0,
+                      label=f"run-{ramp.direction}: 1x component")
+        ax_sub.plot(ramp.speeds, ramp.subsynchronous_amplitude / c, "-", color=color, lw=1.6,
+                    label=f"run-{ramp.direction}")
+        if ramp.crossing_speed is not None:
+            kind = "onset" if ramp.direction == "up" else "offset"
+            for ax in (ax_total, ax_sub):
+                ax.axvline(ramp.crossing_speed, color=color, lw=0.8, ls=":")
+            ax_sub.annotate(f"{kind} {ramp.crossing_speed:.0f} rad/s",
+                            (ramp.crossing_speed, ru.onset_threshold), xytext=(6, 10),
+                            textcoords="offset points", color=color, fontsize=8)
+    ax_sub.axhline(ru.onset_threshold, color="0.4", lw=0.8, ls="--",
+                   label=f"onset threshold {ru.onset_threshold:g} c")
+    ax_total.set_ylabel("amplitude / clearance [-]")
+    ax_sub.set_ylabel("subsynchronous amplitude / c [-]")
+    ax_sub.set_xlabel("rotor speed [rad/s]")
+    ax_sub.set_yscale("log")
+    finite = [r.subsynchronous_amplitude[np.isfinite(r.subsynchronous_amplitude)] / c
+              for r in ru.ramps]
+    low = min((f.min() for f in finite if f.size), default=1e-4)
+    ax_sub.set_ylim(max(low * 0.5, 1e-6), 2.0)
+    ax_total.set_ylim(0, 1.05)
+    ax_total.legend(fontsize=8, loc="upper left")
+    ax_sub.legend(fontsize=8, loc="lower right")
+    hyst = ru.hysteresis
+    extra = f"; hysteresis {hyst:.0f} rad/s" if hyst is not None else ""
+    fig.suptitle(_title(ru, "Amplitude vs speed") + extra, fontsize=11)
+    return fig
+
+
+@_styled
+def plot_bifurcation(ru: RunUp) -> Figure:
+    """Once-per-revolution (Poincaré) samples of y and z against speed: one point per
+    speed for the 1x response, two for a half-frequency one, a cloud for quasi-periodic
+    whirl."""
+    fig = _figure(7.5, 6.2)
+    ax_y, ax_z = fig.subplots(2, 1, sharex=True)
+    c_um = _um(ru.case.bearing.radial_clearance)
+    for ramp in ru.ramps:
+        color = _RAMP_COLOR[ramp.direction]
+        for ax, values in ((ax_y, ramp.poincare_y), (ax_z, ramp.poincare_z)):
+            ax.plot(ramp.poincare_speeds, 1e6 * values, ".", ms=1.2, color=color,
+                    alpha=0.6, rasterized=True)
+    for ax, axis in ((ax_y, "y"), (ax_z, "z")):
+        ax.axhline(c_um, color="0.5", lw=0.7, ls="--")
+        ax.axhline(-c_um, color="0.5", lw=0.7, ls="--")
+        ax.set_ylabel(f"journal {axis} once per rev [µm]")
+        ax.set_ylim(-1.1 * c_um, 1.1 * c_um)
+    for ramp in ru.ramps:
+        ax_y.plot([], [], ".", color=_RAMP_COLOR[ramp.direction], label=f"run-{ramp.direction}")
+    ax_y.plot([], [], "--", color="0.5", lw=0.7, label=f"clearance ±{c_um:.4g} µm")
+    ax_y.legend(fontsize=8, loc="upper left", markerscale=3)
+    ax_z.set_xlabel("rotor speed [rad/s]")
+    fig.suptitle(_title(ru, "Bifurcation diagram (Poincaré section)"), fontsize=11)
+    return fig
+
+
+@_styled
+def plot_runup_history(ru: RunUp) -> Figure:
+    """The journal's z against time over the whole run, with the speed on a second axis."""
+    fig = _figure(8.0, 4.2)
+    ax = fig.subplots()
+    ax_speed: Any = ax.twinx()
+    c_um = _um(ru.case.bearing.radial_clearance)
+    for ramp in ru.ramps:
+        sim = ramp.simulation
+        t = ramp.t_offset + sim.t
+        step = max(1, sim.t.size // 200_000)  # enough points for every revolution's swing
+        ax.plot(t[::step], 1e6 * sim.journal_position[::step, 1],
+                color=_RAMP_COLOR[ramp.direction], lw=0.4, label=f"z, run-{ramp.direction}")
+        ax_speed.plot(t[[0, -1]], sim.speeds[[0, -1]], color="0.2", lw=1.4)
+    ax_speed.plot([], [], color="0.2", lw=1.4, label="speed")
+    ax.axhline(c_um, color="0.5", lw=0.7, ls="--")
+    ax.axhline(-c_um, color="0.5", lw=0.7, ls="--")
+    ax.set_ylim(-1.3 * c_um, 1.3 * c_um)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("journal centre z [µm]")
+    ax_speed.set_ylabel("rotor speed [rad/s]")
+    ax_speed.grid(False)
+    handles = ax.get_legend_handles_labels()
+    extra = ax_speed.get_legend_handles_labels()
+    ax.legend(handles[0] + extra[0], handles[1] + extra[1], fontsize=8, loc="lower left")
+    fig.suptitle(_title(ru, "Time history"), fontsize=11)
+    return fig
+
+
+def runup_figures(ru: RunUp) -> dict[str, Figure]:
+    """The four figures of ``oilwhirl runup --plot``, by file-name suffix."""
+    if not any(r.simulation.t.size for r in ru.ramps):
+        return {}
+    return {"waterfall": plot_waterfall(ru), "amplitude": plot_amplitudes(ru),
+            "bifurcation": plot_bifurcation(ru), "history": plot_runup_history(ru)}

@@ -1,0 +1,121 @@
+"""Writing a transient run to disk: NPZ (self-describing) or CSV with a JSON sidecar.
+
+Files are written atomically (to a temporary name, then renamed), so an interrupted run
+never leaves a file that looks complete. A run that stopped early is written with
+``"complete": false`` and its status in the metadata.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from oilwhirl import __version__
+from oilwhirl.analyses.transient import Simulation
+from oilwhirl.errors import InputError
+from oilwhirl.results.atomic import write_atomic
+from oilwhirl.results.paths import check_writable_dir
+
+__all__ = ["COLUMNS", "check_output_path", "metadata", "write_simulation"]
+
+# column name -> (attribute, index or None, unit)
+COLUMNS: dict[str, tuple[str, int | None, str]] = {
+    "t": ("t", None, "s"),
+    "journal_y": ("journal_position", 0, "m"),
+    "journal_z": ("journal_position", 1, "m"),
+    "journal_vy": ("journal_velocity", 0, "m/s"),
+    "journal_vz": ("journal_velocity", 1, "m/s"),
+    "shell_y": ("shell_position", 0, "m"),
+    "shell_z": ("shell_position", 1, "m"),
+    "shell_vy": ("shell_velocity", 0, "m/s"),
+    "shell_vz": ("shell_velocity", 1, "m/s"),
+    "film_force_y": ("film_force", 0, "N"),
+    "film_force_z": ("film_force", 1, "N"),
+    "transmitted_force_y": ("transmitted_force", 0, "N"),
+    "transmitted_force_z": ("transmitted_force", 1, "N"),
+    "eccentricity_ratio": ("eccentricity_ratio", None, "1"),
+    "phase": ("phase", None, "1"),
+    # added with the run-up; appended so that existing column positions stay
+    "speed": ("speeds", None, "rad/s"),
+    "unbalance_phase": ("unbalance_phase", None, "rad"),
+}
+
+
+def check_output_path(path: str | os.PathLike[str], *, force: bool,
+                      suffixes: tuple[str, ...] = (".npz", ".csv")) -> Path:
+    """Refuse a missing directory, an unknown format or (without ``force``) an existing file."""
+    p = Path(path)
+    if p.suffix.lower() not in suffixes:
+        raise InputError(f"--out {str(p)!r}: expected a file name ending in "
+                         f"{' or '.join(suffixes)}")
+    check_writable_dir(p.parent, str(p))
+    if p.exists() and not force:
+        raise InputError(f"{str(p)!r} exists; use --force to overwrite it")
+    return p
+
+
+def metadata(sim: Simulation, summary: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Everything needed to interpret (and reproduce) the stored arrays."""
+    ctl = sim.control
+    meta: dict[str, Any] = {
+        "format": "oilwhirl transient run",
+        "oilwhirl_version": __version__,
+        "complete": sim.complete,
+        "status": sim.status,
+        "message": sim.message,
+        "t_reached": sim.t_reached,
+        "speed": sim.speed,
+        "acceleration": sim.acceleration,
+        "initial_phase": sim.initial_phase,
+        "t_end": sim.t_end,
+        "switch_off_at": sim.switch_off_at,
+        "schedule": [{"t_start": t, "control": law.as_dict()} for t, law in sim.schedule],
+        "control_before_switch_off": ctl.as_dict(),
+        "rtol": sim.rtol,
+        "atol_in_clearances": sim.atol,
+        "case": sim.case.as_dict(),
+        "columns": {name: unit for name, (_a, _i, unit) in COLUMNS.items()},
+        "notes": ("SI units. Vectors (y, z): y horizontal, z vertical up. film_force is the "
+                  "oil film's force on one journal; transmitted_force is what one bearing "
+                  "passes to the stationary part. phase k = interval k of the schedule "
+                  "(0 = before the switch-off, 1 = after, with one switch-off); samples at a "
+                  "switch time belong to the interval that starts there."),
+        "phases": [ph.as_dict() for ph in sim.phases],
+    }
+    if summary is not None:
+        meta["summary"] = summary
+    return meta
+
+
+def _column(sim: Simulation, attr: str, idx: int | None) -> np.ndarray:
+    arr = getattr(sim, attr)
+    return arr if idx is None else arr[:, idx]
+
+
+def write_simulation(sim: Simulation, path: Path,
+                     summary: dict[str, Any] | None = None) -> list[Path]:
+    """Write ``sim`` as ``.npz`` (arrays + ``metadata`` JSON inside) or ``.csv`` (+ ``.json``).
+
+    Returns the files written.
+    """
+    meta = metadata(sim, summary)
+    text = json.dumps(meta, indent=2, allow_nan=False)
+    if path.suffix.lower() == ".npz":
+        buf = io.BytesIO()
+        arrays = {name: _column(sim, a, i) for name, (a, i, _u) in COLUMNS.items()}
+        np.savez_compressed(buf, metadata=np.array(text), **arrays)  # type: ignore[arg-type]
+        write_atomic(path, buf.getvalue())
+        return [path]
+    header = ",".join(f"{n} [{u}]" for n, (_a, _i, u) in COLUMNS.items())
+    table = np.column_stack([_column(sim, a, i) for a, i, _u in COLUMNS.values()])
+    buf = io.BytesIO()
+    np.savetxt(buf, table, delimiter=",", header=header, comments="", fmt="%.12e")
+    sidecar = path.with_name(path.name + ".json")
+    write_atomic(sidecar, text.encode())
+    write_atomic(path, buf.getvalue())
+    return [path, sidecar]

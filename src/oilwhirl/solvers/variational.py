@@ -1,0 +1,167 @@
+"""The rotor's state with its sensitivities: the variational equations, integrated.
+
+Along a trajectory ``x(t)`` from ``x0`` the monodromy-type matrix ``Phi(t) = dx(t)/dx0``
+and the speed sensitivity ``s(t) = dx(t)/d omega`` obey ``Phi' = J Phi`` and
+``s' = J s + df/d omega`` with the analytic Jacobian ``J`` of the rotor; ``Phi(T)`` over
+one period of a periodic orbit is its monodromy matrix, whose eigenvalues are the
+Floquet multipliers. Liouville's formula ``det Phi(t) = exp(int_0^t tr J dt)`` is carried
+along as a check of the result.
+
+Both integrators work: DP5 on the 25 states as they are; Rodas4 with the augmented
+system's Jacobian (exact diagonal blocks, the coupling ``d(J Phi)/dx`` by central
+differences of the analytic ``J``), i.e. the simultaneous corrector, which keeps
+Rodas4's order for the sensitivities as well as for the state (a block-diagonal
+Jacobian would make it a W-method of lower order).
+
+References
+----------
+.. [1] E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*,
+   Section I.14 (variational equations), 2nd ed., Springer 1993.
+.. [2] T. Maly, L. R. Petzold, "Numerical methods and software for sensitivity
+   analysis of differential-algebraic systems", Appl. Numer. Math. 20 (1996) 57-79
+   (simultaneous corrector).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from oilwhirl.errors import InputError, StepLimitError, StepSizeError, TrajectoryContactError
+from oilwhirl.model.case import Case, Controller
+from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, check_tolerance
+from oilwhirl.results.base import ComparableResult
+from oilwhirl.solvers.integrators import (
+    CONTACT,
+    DONE,
+    MAX_STEPS,
+    N_STATS,
+    S_ACCEPTED,
+    S_REJECTED,
+    compile_kernels,
+    integrate_chunk,
+)
+from oilwhirl.systems.rigid import (
+    N_VARIATIONAL,
+    rotor_error_control,
+    rotor_parameters,
+    rotor_variational_system,
+)
+
+__all__ = ["Variational", "integrate_variational", "monodromy"]
+
+
+@dataclass(frozen=True, eq=False)
+class Variational(ComparableResult):
+    """The end of a trajectory with its sensitivities (SI units).
+
+    Attributes
+    ----------
+    t_end : float
+        s.
+    state : ndarray, shape (4,)
+        x(t_end) = (q_y, q_z, v_y, v_z).
+    phi : ndarray, shape (4, 4)
+        d x(t_end) / d x(0).
+    d_state_d_speed : ndarray, shape (4,)
+        d x(t_end) / d omega, per rad/s (the speed held at omega over the run).
+    trace_integral : float
+        The integral of tr J over the run.
+    liouville_error : float
+        ``|det Phi - exp(trace_integral)|`` over ``exp(trace_integral) + rtol prod_i
+        |Phi_i|`` (Liouville's formula; the second term is what the rows of ``phi``, each
+        known to about rtol, can resolve of a determinant: a strongly contracting film
+        mode makes ``exp(trace_integral)`` far smaller than that).
+    steps, rejected_steps : int
+    method : str
+    """
+
+    t_end: float
+    state: np.ndarray
+    phi: np.ndarray
+    d_state_d_speed: np.ndarray
+    trace_integral: float
+    liouville_error: float
+    steps: int
+    rejected_steps: int
+    method: str
+
+
+def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: float, *,
+                          control: Controller | None = None, method: str = "dp5",
+                          rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
+                          max_steps: int = 10_000_000, phase: float = 0.0) -> Variational:
+    """Integrate the rotor from ``initial`` over ``[0, t_end]`` with its variational
+    equations, the unbalance at angle ``phase`` (rad) at the start (an arc that starts
+    later in the period, for multiple shooting).
+
+    Raises
+    ------
+    SimulationError
+        The journal reaches the shell, the step size collapses or the steps run out.
+    """
+    if method not in ("dp5", "rodas4"):
+        raise InputError(f"method must be 'dp5' or 'rodas4', got {method!r}")
+    if not (math.isfinite(t_end) and t_end > 0):
+        raise InputError(f"t_end must be a positive finite time, got {t_end!r}")
+    rtol = check_tolerance("rtol", rtol)
+    atol = check_tolerance("atol", atol)
+    law = case.control if control is None else control
+    x0 = np.asarray(initial, dtype=float).reshape(4)
+    p = rotor_parameters(case, speed, law, phase=phase)
+    atol_x, w_x, eatol = rotor_error_control(case, speed, law, atol)
+    scale = atol_x / atol  # per-component size of the state, so Phi_ij ~ scale_i/scale_j
+    atol_vec = np.concatenate([atol_x, (atol * scale[:, None] / scale[None, :]).ravel(),
+                               atol * scale / max(speed, 1.0), [atol]])
+    weights = np.zeros((w_x.shape[0], N_VARIATIONAL))
+    weights[:, :4] = w_x
+    y0 = np.concatenate([x0, np.eye(4).ravel(), np.zeros(4), [0.0]])
+    stats = np.zeros(N_STATS, dtype=np.int64)
+    compile_kernels()
+    status, t, y, h, _i, _j = integrate_chunk(
+        rotor_variational_system(with_jacobian=method == "rodas4"), method, p, 0.0, y0,
+        float(t_end), h0=0.0,
+        hmax=math.inf, rtol=rtol, atol=atol_vec, error_weights=weights, error_atol=eatol,
+        t_out=np.zeros(0), y_out=np.zeros((0, N_VARIATIONAL)),
+        yp_out=np.zeros((0, N_VARIATIONAL)), i_out=0, step_t=np.zeros(0),
+        step_y=np.zeros((0, N_VARIATIONAL)), i_step=0, max_steps=max_steps,
+        contact_ratio=1.0 - 1e-9, stats=stats)
+    if status != DONE:
+        where = f"the variational equations stopped at t = {t:.9g} s"
+        if status == CONTACT:
+            raise TrajectoryContactError(f"{where}: the journal touches the shell", time=t)
+        if status == MAX_STEPS:
+            raise StepLimitError(f"{where}: the step limit was reached", time=t)
+        raise StepSizeError(f"{where}: the step size collapsed to {h:.3g} s", time=t)
+    phi = y[4:20].reshape(4, 4).copy()
+    tau = float(y[24])
+    det = float(np.linalg.det(phi))
+    resolvable = rtol * float(np.prod(np.linalg.norm(phi, axis=1)))
+    return Variational(
+        t_end=float(t_end), state=y[:4].copy(), phi=phi, d_state_d_speed=y[20:24].copy(),
+        trace_integral=tau,
+        liouville_error=abs(det - math.exp(tau)) / (math.exp(tau) + resolvable),
+        steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]), method=method)
+
+
+_DP5_STEPS_PER_PERIOD = 20_000
+"""Above this many dp5 steps in one period the orbit is stiff: "auto" takes rodas4."""
+
+
+def monodromy(case: Case, speed: float, x0: np.ndarray, period: float, method: str,
+              rtol: float, atol: float, phase: float = 0.0) -> Variational:
+    """The variational equations over one period (or one arc of it, starting at the
+    unbalance angle ``phase``); "auto" tries dp5 and falls back on rodas4 when dp5 runs
+    out of steps on a stiff orbit."""
+    if method != "auto":
+        return integrate_variational(case, speed, x0, period, method=method, rtol=rtol,
+                                     atol=atol, phase=phase)
+    try:
+        return integrate_variational(case, speed, x0, period, method="dp5", rtol=rtol,
+                                     atol=atol, max_steps=_DP5_STEPS_PER_PERIOD,
+                                     phase=phase)
+    except StepLimitError:
+        return integrate_variational(case, speed, x0, period, method="rodas4", rtol=rtol,
+                                     atol=atol, phase=phase)

@@ -1,0 +1,1 @@
+"""Parameter studies at scale: execution on a local pool or Dask, the store."""

@@ -1,0 +1,1 @@
+"""Systems: equations of motion on the protocol the solvers and analyses consume."""

@@ -1,0 +1,481 @@
+"""Equations of motion of the rotor (eqs. 2, 7–13) as compiled kernels.
+
+State ``y = (q_y, q_z, v_y, v_z)``: the journal's position and velocity. Under the shell
+law ``q_B = -kp q - kd v`` (eqs. 11–12; kp = kd = 0 for fixed shells, eq. 13) the film
+sees ``d = (1 + kp) q + kd v`` and ``u = (1 + kp) v + kd a``. With ``f_shell = A + B u``
+(see :mod:`oilwhirl.films.force`) the acceleration appears on both sides of eq. (2); it is a 2x2
+linear solve, not a DAE::
+
+    (m I + 2 kd B(d)) a = -2 A(d) - 2 (1 + kp) B(d) v + f_G + f_U(t)
+
+The analytic Jacobian follows from differentiating that identity::
+
+    (m I + 2 kd B) da/dq = -2 (1 + kp) K(d, u)
+    (m I + 2 kd B) da/dv = -2 kd K(d, u) - 2 (1 + kp) B(d)
+
+with ``K(d, u) = d f_shell / d d`` at the actual relative velocity ``u``.
+
+:func:`rotor_system` hands these kernels to the generic integrators
+(:mod:`oilwhirl.systems.protocol`).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+from numba import njit
+
+from oilwhirl.films import film_prefactor, model_index
+from oilwhirl.films.force import shell_force_jacobian_entries, shell_force_split
+from oilwhirl.model.case import Case, Controller
+from oilwhirl.systems.kinematics import relative_motion, shell_motion
+from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
+
+__all__ = [
+    "rotor_error_control",
+    "rotor_outputs",
+    "rotor_parameters",
+    "rotor_system",
+    "rotor_variational_system",
+    "speed_sensitivity",
+    "state_scale",
+]
+
+# Layout of the rotor parameter vector: one case parameter per slot, in SI units.
+# P_FILM_MODEL holds the index of the bearing's film model (oilwhirl.films.FILM_MODELS),
+# P_PHASE0 the unbalance phase at t = 0.
+(P_MASS, P_ECCENTRICITY, P_GRAVITY, P_VISCOSITY, P_BORE_RADIUS, P_LENGTH, P_C, P_OMEGA,
+ P_ALPHA, P_KP, P_KD, P_FILM_MODEL, P_PHASE0) = range(13)
+N_ROTOR_PARAMETERS = 13
+
+
+def rotor_parameters(case: Case, speed: float, control: Controller, *,
+                     acceleration: float = 0.0, phase: float = 0.0) -> np.ndarray:
+    """Pack what the compiled right-hand side needs, SI units.
+
+    The speed is ``omega(t) = speed + acceleration t`` (rad/s, rad/s^2), the unbalance
+    phase its integral ``phase + speed t + acceleration t^2 / 2`` (rad): a run that
+    continues another (a run-down after a run-up) starts at the phase the first reached.
+    """
+    b = case.bearing
+    p = np.empty(N_ROTOR_PARAMETERS)
+    p[P_MASS] = case.rotor.mass
+    p[P_ECCENTRICITY] = case.rotor.unbalance_eccentricity
+    p[P_GRAVITY] = case.gravity
+    p[P_VISCOSITY] = b.viscosity
+    p[P_BORE_RADIUS] = b.bore_radius
+    p[P_LENGTH] = b.length
+    p[P_C] = b.radial_clearance
+    p[P_OMEGA] = speed
+    p[P_ALPHA] = acceleration
+    p[P_KP] = control.kp
+    p[P_KD] = control.kd
+    p[P_FILM_MODEL] = model_index(b.model)
+    p[P_PHASE0] = phase
+    return p
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _film_coefficient(p):
+    """The film model's force scale K, e.g. eta R L (L/c)^2 (eqs. 8-9), from its
+    parameters."""
+    return film_prefactor(p[P_FILM_MODEL], p[P_VISCOSITY], p[P_BORE_RADIUS], p[P_LENGTH],
+                          p[P_C])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def speed_at(t, p):
+    """(omega, d omega / dt, phase) at time ``t``: the speed, its rate and its integral."""
+    w0, alpha = p[P_OMEGA], p[P_ALPHA]
+    return w0 + alpha * t, alpha, p[P_PHASE0] + (w0 + 0.5 * alpha * t) * t
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def unbalance_force(t, p):
+    """The unbalance force on the rotor (y, z), N, and its time derivative.
+
+    The centre of gravity sits at ``e (cos phi, sin phi)`` from the axis, so the rotor
+    feels ``m e (phi'^2 cos phi + phi'' sin phi, phi'^2 sin phi - phi'' cos phi)``: eq. (1)
+    at constant speed, with the angular-acceleration term during a ramp.
+    """
+    w, alpha, ph = speed_at(t, p)
+    me = p[P_MASS] * p[P_ECCENTRICITY]
+    c, s = math.cos(ph), math.sin(ph)
+    fy = me * (w * w * c + alpha * s)
+    fz = me * (w * w * s - alpha * c)
+    dfy = me * (3.0 * alpha * w * c - w * w * w * s)
+    dfz = me * (3.0 * alpha * w * s + w * w * w * c)
+    return fy, fz, dfy, dfz
+
+
+def kinematic_gain(control: Controller, speed: float) -> float:
+    """``G = |(1 + kp) + j kd omega|``: under a shell law the film sees
+    ``d = (1 + kp) q + kd v``, so a journal in harmonic motion at the rotor speed moves G
+    times less than the film (G = 1 for fixed shells)."""
+    return math.hypot(1.0 + control.kp, control.kd * speed)
+
+
+def state_scale(case: Case, speed: float, control: Controller | None = None) -> np.ndarray:
+    """The size of the rotor's state ``(q_y, q_z, v_y, v_z)``: ``(c, c, c omega, c omega)``,
+    divided by the :func:`kinematic_gain` of ``control`` when one is given (the journal's
+    own motion under that law). Shooting residuals, Newton steps, tolerances and the
+    Lyapunov coefficient's normalisation are all measured in it."""
+    c = case.bearing.radial_clearance
+    scale = np.array([c, c, c * speed, c * speed])
+    return scale if control is None else scale / kinematic_gain(control, speed)
+
+
+def rotor_error_control(case: Case, speed: float, control: Controller, atol: float
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Absolute tolerances of the state and the monitored combinations for one shell law.
+
+    ``atol`` is in clearances. The film sees ``d = (1 + kp) q + kd v``, not the journal's
+    own ``q``: under a law the journal moves less than the film by the kinematic gain
+    ``G = sqrt((1 + kp)^2 + (kd omega)^2)`` (harmonic motion at the rotor speed), so the
+    state is held to ``atol c / G`` (``atol c omega / G`` for velocities) and the error of
+    ``d`` itself to ``atol c``. Without the law (G = 1, d = q) this is the plain scaling.
+
+    Returns ``(atol_state, error_weights, error_atol)`` for the integrators.
+    """
+    c = case.bearing.radial_clearance
+    kp1, kd = 1.0 + control.kp, control.kd
+    a_q = atol * c / kinematic_gain(control, speed)
+    atol_state = np.array([a_q, a_q, a_q * speed, a_q * speed])  # atol * state_scale
+    if control.law == "none":
+        return atol_state, np.zeros((0, 4)), np.zeros(0)
+    weights = np.array([[kp1, 0.0, kd, 0.0], [0.0, kp1, 0.0, kd]])
+    return atol_state, weights, np.full(2, atol * c)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _relative(y, p):
+    dy, dz, _uy, _uz = relative_motion(p[P_KP], p[P_KD], y[0], y[1], y[2], y[3], 0.0, 0.0)
+    return dy, dz
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def rotor_gap(y, p):
+    """Eccentricity ratio |d| / c of the state ``y``."""
+    dy, dz = _relative(y, p)
+    return math.sqrt(dy * dy + dz * dz) / p[P_C]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _acceleration(t, y, p):
+    """(ay, az), the entries (i11, i12, i22) of (m I + 2 kd B)^-1, and A(d) at unit speed.
+
+    The film's position part is linear in the speed, ``A(d, omega) = omega A1(d)``."""
+    m, c = p[P_MASS], p[P_C]
+    kp1, kd = 1.0 + p[P_KP], p[P_KD]
+    w, _alpha, _ph = speed_at(t, p)
+    dy, dz = _relative(y, p)
+    a1y, a1z, byy, byz, bzz = shell_force_split(dy, dz, 1.0, _film_coefficient(p), c,
+                                                 p[P_FILM_MODEL])
+    fuy, fuz, _dfy, _dfz = unbalance_force(t, p)
+    ry = -2.0 * w * a1y - 2.0 * kp1 * (byy * y[2] + byz * y[3]) + fuy
+    rz = -2.0 * w * a1z - 2.0 * kp1 * (byz * y[2] + bzz * y[3]) + fuz - m * p[P_GRAVITY]
+    if kd == 0.0:
+        inv_m = 1.0 / m
+        return ry * inv_m, rz * inv_m, inv_m, 0.0, inv_m, a1y, a1z
+    m11 = m + 2.0 * kd * byy
+    m12 = 2.0 * kd * byz
+    m22 = m + 2.0 * kd * bzz
+    inv_det = 1.0 / (m11 * m22 - m12 * m12)
+    i11, i12, i22 = m22 * inv_det, -m12 * inv_det, m11 * inv_det
+    return i11 * ry + i12 * rz, i12 * ry + i22 * rz, i11, i12, i22, a1y, a1z
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def rotor_rhs(t, y, p, out):
+    """dy/dt into ``out``; returns 1 (and leaves ``out``) if the journal touches the shell."""
+    dy, dz = _relative(y, p)
+    if dy * dy + dz * dz >= p[P_C] * p[P_C]:
+        return 1
+    acc_y, acc_z, _i11, _i12, _i22, _a1y, _a1z = _acceleration(t, y, p)
+    out[0] = y[2]
+    out[1] = y[3]
+    out[2] = acc_y
+    out[3] = acc_z
+    return 0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def rotor_jacobian(t, y, p, jac, dfdt):
+    """Analytic d(dy/dt)/dy into ``jac`` (4x4) and d(dy/dt)/dt into ``dfdt``."""
+    if rotor_gap(y, p) >= 1.0:
+        return 1
+    c = p[P_C]
+    w, alpha, _ph = speed_at(t, p)
+    kp1, kd = 1.0 + p[P_KP], p[P_KD]
+    acc_y, acc_z, i11, i12, i22, a1y, a1z = _acceleration(t, y, p)
+    dy, dz, uy, uz = relative_motion(p[P_KP], kd, y[0], y[1], y[2], y[3], acc_y, acc_z)
+    _fy, _fz, k00, k01, k10, k11, b00, b01, b11 = shell_force_jacobian_entries(
+        dy, dz, uy, uz, w, _film_coefficient(p), c, p[P_FILM_MODEL])
+    for i in range(4):
+        for j in range(4):
+            jac[i, j] = 0.0
+    jac[0, 2] = 1.0
+    jac[1, 3] = 1.0
+    for j in range(2):
+        k0j, k1j = (k00, k10) if j == 0 else (k01, k11)
+        b0j, b1j = (b00, b01) if j == 0 else (b01, b11)
+        gq0 = -2.0 * kp1 * k0j
+        gq1 = -2.0 * kp1 * k1j
+        gv0 = -2.0 * kd * k0j - 2.0 * kp1 * b0j
+        gv1 = -2.0 * kd * k1j - 2.0 * kp1 * b1j
+        jac[2, j] = i11 * gq0 + i12 * gq1
+        jac[3, j] = i12 * gq0 + i22 * gq1
+        jac[2, 2 + j] = i11 * gv0 + i12 * gv1
+        jac[3, 2 + j] = i12 * gv0 + i22 * gv1
+    _fuy, _fuz, dfuy, dfuz = unbalance_force(t, p)
+    gy = dfuy - 2.0 * alpha * a1y  # the film's A grows with the speed during a ramp
+    gz = dfuz - 2.0 * alpha * a1z
+    dfdt[0] = 0.0
+    dfdt[1] = 0.0
+    dfdt[2] = i11 * gy + i12 * gz
+    dfdt[3] = i12 * gy + i22 * gz
+    return 0
+
+
+@njit(cache=True, error_model="numpy")
+def rotor_derivatives(t, y, p, out):
+    """dy/dt at each sample (rows of ``y``) into ``out``: the derivative at step points."""
+    for k in range(t.size):
+        rotor_rhs(t[k], y[k], p, out[k])
+
+
+@njit(cache=True, error_model="numpy")
+def rotor_outputs(t, y, yp, params, phase):
+    """Per sample, from the dense output ``y`` and its derivative ``yp``: relative position,
+    film force on one journal, shell position and velocity, eccentricity ratio.
+    Sample k uses the parameter row ``params[phase[k]]`` (the law in force then).
+
+    The film force is taken from the equation of motion, ``F = (m a - f_G - f_U) / 2``,
+    with the acceleration ``a`` of the smooth dense output, not from ``F(d, u)`` of the
+    interpolated state: near the shell the film damping reaches 1e9 N s/m, so a velocity
+    error at the tolerance (1e-6 m/s) would show up as kilonewtons of spurious force.
+    """
+    n = t.size
+    d = np.empty((n, 2))
+    force = np.empty((n, 2))
+    shell = np.empty((n, 2))
+    shell_v = np.empty((n, 2))
+    eps = np.empty(n)
+    for k in range(n):  # scalar indexing only: a row view per sample costs more than this
+        j = phase[k]
+        m, c = params[j, P_MASS], params[j, P_C]
+        kp, kd = params[j, P_KP], params[j, P_KD]
+        qy, qz, vy, vz = y[k, 0], y[k, 1], y[k, 2], y[k, 3]
+        ay, az = yp[k, 2], yp[k, 3]
+        dy, dz, _uy, _uz = relative_motion(kp, kd, qy, qz, vy, vz, ay, az)
+        eps[k] = math.sqrt(dy * dy + dz * dz) / c
+        d[k, 0], d[k, 1] = dy, dz
+        fuy, fuz, _dfy, _dfz = unbalance_force(t[k], params[j])
+        force[k, 0] = 0.5 * (m * ay - fuy)
+        force[k, 1] = 0.5 * (m * az - fuz + m * params[j, P_GRAVITY])
+        shell[k, 0], shell[k, 1], shell_v[k, 0], shell_v[k, 1] = shell_motion(
+            kp, kd, qy, qz, vy, vz, ay, az)
+    return d, force, shell, shell_v, eps
+
+
+@njit(cache=True, error_model="numpy")
+def _rhs_at(t, y, p, out):
+    return rotor_rhs(t, y, p, out)
+
+
+@njit(cache=True, error_model="numpy")
+def _jacobian_at(t, y, p, jac, dfdt):
+    """rotor_jacobian as an ordinary call: the variational Jacobian calls it ten times,
+    and inlining each copy made its compilation take half a minute."""
+    return rotor_jacobian(t, y, p, jac, dfdt)
+
+
+def _rhs(t, y, p, out):
+    return rotor_rhs(t, y, p, out)  # inlined: this is the hot loop
+
+
+def _jacobian(t, y, p, jac, dfdt):
+    # A call of the one compiled copy that the variational equations use as well; the
+    # Jacobian is evaluated once a step, so the call costs nothing measurable.
+    return _jacobian_at(t, y, p, jac, dfdt)
+
+
+def _gap(y, p):
+    return rotor_gap(y, p)
+
+
+@functools.cache
+def rotor_system() -> System:
+    """The rotor's equations of motion as a :class:`~oilwhirl.systems.protocol.System`.
+
+    Compiled for the fixed signatures on first use (and cached on disk by numba), not at
+    import, so that the command line can announce the compilation. The integrators get
+    dispatchers compiled for exactly those signatures: a lazily compiled dispatcher
+    passed as a first-class function is compiled again in every process, outside
+    numba's cache.
+    """
+    return System(name="rotor", size=4,
+                  rhs=njit(RHS_SIGNATURE, cache=True, error_model="numpy")(_rhs),
+                  jacobian=njit(JACOBIAN_SIGNATURE, cache=True, error_model="numpy")(_jacobian),
+                  gap=njit(GAP_SIGNATURE, cache=True, error_model="numpy")(_gap),
+                  second_order=True)
+
+
+# ----------------------------------------------------------------------------------------
+# Variational equations: the rotor's state with its sensitivities
+# ----------------------------------------------------------------------------------------
+# State (25): x (4) | Phi = dx/dx0 (4x4, row-major, 16) | s = dx/d omega0 (4) | tau (1),
+# with x' = f, Phi' = J Phi, s' = J s + df/d omega0, tau' = tr J, so that Phi(T) is the
+# monodromy matrix of a periodic orbit and det Phi(T) = exp(tau(T)) checks it (Liouville).
+N_VARIATIONAL = 25
+_PHI, _SENS, _TAU = 4, 20, 24
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def speed_sensitivity(t, y, p, out):
+    """d f / d omega0 of the rotor (the speed parameter; the phase moves by t per rad/s).
+
+    The film's position part is omega A1(d) and the unbalance force m e (omega^2 cos phi +
+    alpha sin phi, ...) with phi = omega0 t + alpha t^2 / 2; the mass matrix
+    m I + 2 kd B(d) does not depend on the speed.
+    """
+    _ay, _az, i11, i12, i22, a1y, a1z = _acceleration(t, y, p)
+    w, alpha, ph = speed_at(t, p)
+    me = p[P_MASS] * p[P_ECCENTRICITY]
+    c, s = math.cos(ph), math.sin(ph)
+    gy = me * (2.0 * w * c - w * w * t * s + alpha * t * c) - 2.0 * a1y
+    gz = me * (2.0 * w * s + w * w * t * c + alpha * t * s) - 2.0 * a1z
+    out[0] = 0.0
+    out[1] = 0.0
+    out[2] = i11 * gy + i12 * gz
+    out[3] = i12 * gy + i22 * gz
+
+
+@njit(cache=True, error_model="numpy")
+def _speed_sensitivity_at(t, y, p, out):
+    speed_sensitivity(t, y, p, out)
+
+
+def _variational_rhs(t, y, p, out):
+    # Calls, not inlined copies, of the rotor's kernels: inlining them made this the
+    # longest compilation of all (10 s) for a few per cent of speed.
+    x = y[:4]
+    if _rhs_at(t, x, p, out[:4]) != 0:
+        return 1
+    jac = np.empty((4, 4))
+    dfdt = np.empty(4)
+    fw = np.empty(4)
+    _jacobian_at(t, x, p, jac, dfdt)
+    _speed_sensitivity_at(t, x, p, fw)
+    trace = 0.0
+    for i in range(4):
+        trace += jac[i, i]
+        for j in range(4):
+            acc = 0.0
+            for k in range(4):
+                acc += jac[i, k] * y[_PHI + 4 * k + j]
+            out[_PHI + 4 * i + j] = acc
+        acc = fw[i]
+        for k in range(4):
+            acc += jac[i, k] * y[_SENS + k]
+        out[_SENS + i] = acc
+    out[_TAU] = trace
+    return 0
+
+
+def _variational_jacobian(t, y, p, jac, dfdt):
+    """The augmented system's Jacobian: exact diagonal blocks (J, I (x) J, J), and the
+    coupling d(J Phi)/dx, d(J s + f_w)/dx, d tr J/dx and the time derivatives by central
+    differences of the analytic J and f_w (no second derivatives by hand; the error is
+    O(delta^2) ~ 1e-12 relative, far below what Rodas4's order conditions notice)."""
+    x = y[:4].copy()
+    j0 = np.empty((4, 4))
+    f_t = np.empty(4)
+    if _jacobian_at(t, x, p, j0, f_t) != 0:
+        return 1
+    n = y.size
+    for a in range(n):
+        for b in range(n):
+            jac[a, b] = 0.0
+    for i in range(4):
+        for k in range(4):
+            jac[i, k] = j0[i, k]
+            for j in range(4):
+                jac[_PHI + 4 * i + j, _PHI + 4 * k + j] = j0[i, k]
+            jac[_SENS + i, _SENS + k] = j0[i, k]
+        dfdt[i] = f_t[i]
+    c, w = p[P_C], max(abs(p[P_OMEGA]), 1.0)
+    jp = np.empty((4, 4))
+    jm = np.empty((4, 4))
+    fwp = np.empty(4)
+    fwm = np.empty(4)
+    scratch = np.empty(4)
+    xp = np.empty(4)
+    for m in range(5):  # the four state directions, then time
+        if m < 4:
+            scale = c if m < 2 else c * w
+            delta = 1e-6 * max(abs(x[m]), scale)
+            for i in range(4):
+                xp[i] = x[i]
+            xp[m] = x[m] + delta
+            ok = _jacobian_at(t, xp, p, jp, scratch) == 0
+            _speed_sensitivity_at(t, xp, p, fwp)
+            xp[m] = x[m] - delta
+            ok = ok and _jacobian_at(t, xp, p, jm, scratch) == 0
+            _speed_sensitivity_at(t, xp, p, fwm)
+        else:
+            delta = 1e-6 / w
+            ok = _jacobian_at(t + delta, x, p, jp, scratch) == 0
+            _speed_sensitivity_at(t + delta, x, p, fwp)
+            ok = ok and _jacobian_at(t - delta, x, p, jm, scratch) == 0
+            _speed_sensitivity_at(t - delta, x, p, fwm)
+        if not ok:
+            return 1
+        inv = 0.5 / delta
+        trace = 0.0
+        for i in range(4):
+            trace += (jp[i, i] - jm[i, i]) * inv
+            for j in range(4):
+                acc = 0.0
+                for k in range(4):
+                    acc += (jp[i, k] - jm[i, k]) * inv * y[_PHI + 4 * k + j]
+                if m < 4:
+                    jac[_PHI + 4 * i + j, m] = acc
+                else:
+                    dfdt[_PHI + 4 * i + j] = acc
+            acc = (fwp[i] - fwm[i]) * inv
+            for k in range(4):
+                acc += (jp[i, k] - jm[i, k]) * inv * y[_SENS + k]
+            if m < 4:
+                jac[_SENS + i, m] = acc
+            else:
+                dfdt[_SENS + i] = acc
+        if m < 4:
+            jac[_TAU, m] = trace
+        else:
+            dfdt[_TAU] = trace
+    return 0
+
+
+def _variational_gap(y, p):
+    return rotor_gap(y[:4], p)
+
+
+@functools.cache
+def rotor_variational_system(with_jacobian: bool = True) -> System:
+    """The rotor with its variational equations (25 states: x, Phi, dx/d omega0, the
+    integral of tr J) as a :class:`~oilwhirl.systems.protocol.System`.
+
+    Its Jacobian, which only Rodas4 needs, takes most of the compiling (about 10 s on
+    first use): ``with_jacobian=False`` leaves it out, for DP5.
+    """
+    jacobian = (njit(JACOBIAN_SIGNATURE, cache=True, error_model="numpy")(
+        _variational_jacobian) if with_jacobian else None)
+    return System(name="rotor-variational", size=N_VARIATIONAL,
+                  rhs=njit(RHS_SIGNATURE, cache=True, error_model="numpy")(_variational_rhs),
+                  jacobian=jacobian,
+                  gap=njit(GAP_SIGNATURE, cache=True,
+                           error_model="numpy")(_variational_gap),
+                  second_order=False)
