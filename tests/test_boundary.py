@@ -25,6 +25,7 @@ def speed_unbalance() -> object:
                               (0.5e-6, 30e-6))
 
 
+@pytest.mark.slow
 def test_forced_boundary_points_separate_stable_from_unstable(speed_unbalance) -> None:  # type: ignore[no-untyped-def]
     """Every fifth traced point of the uncontrolled period-doubling curve: the forced
     response (oilwhirl.analyses.floquet, shot afresh) is stable 0.2 % below its speed and
@@ -77,6 +78,7 @@ def test_hopf_boundary_in_the_gain_plane() -> None:
             assert (sides[0] < 0) == bool(below)
 
 
+@pytest.mark.slow
 def test_command_json_and_bad_parameter(tmp_path) -> None:  # type: ignore[no-untyped-def]
     run = [sys.executable, "-m", "oilwhirl", "boundary"]
     out = subprocess.run([*run, "--y", "rotor.unbalance_eccentricity", "--y-range",

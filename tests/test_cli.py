@@ -64,6 +64,7 @@ def test_stability_acceptance(capsys) -> None:  # type: ignore[no-untyped-def]
     assert json.loads(out)["threshold_speed"] is None
 
 
+@pytest.mark.slow
 def test_tables_and_figures(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
     png = tmp_path / "fig15.png"
     code, out, _ = run(capsys, "stability", "--speed-min", "100", "--speed-max", "3000",
@@ -149,6 +150,7 @@ def test_bad_case_file_one_line_exit_2(capsys, tmp_path, text, message) -> None:
 
 
 @pytest.mark.skipif(shutil.which("oilwhirl") is None, reason="console script not installed")
+@pytest.mark.slow
 def test_installed_command_as_a_new_user(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """The real console script: a wrong unit in a case file, no traceback, exit 2."""
     f = tmp_path / "bad.toml"

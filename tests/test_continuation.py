@@ -84,6 +84,7 @@ def test_bad_input() -> None:
         continue_periodic(CASE, -5.0, 500.0)
 
 
+@pytest.mark.slow
 def test_command_json_and_bad_range(tmp_path) -> None:  # type: ignore[no-untyped-def]
     run = [sys.executable, "-m", "oilwhirl", "continue"]
     out = subprocess.run([*run, "--speed-min", "600", "--speed-max", "800", "--json",

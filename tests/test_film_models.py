@@ -228,6 +228,7 @@ def _oilwhirl(*argv: str) -> subprocess.CompletedProcess[str]:
                           text=True, timeout=300, check=False)
 
 
+@pytest.mark.slow
 def test_case_file_and_command_line_select_the_model(tmp_path) -> None:  # type: ignore[no-untyped-def]
     case = tmp_path / "long.toml"
     case.write_text('[bearing]\nmodel = "long"\nlength = "120 mm"\n'

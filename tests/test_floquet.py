@@ -86,6 +86,7 @@ def test_cli_floquet_keys(capsys) -> None:  # type: ignore[no-untyped-def]
     assert d["max_multiplier_modulus"] > 1.0
 
 
+@pytest.mark.slow
 def test_both_integrators_give_the_same_multipliers() -> None:
     """dp5 (what "auto" takes here) and rodas4 with the augmented Jacobian: an
     independent path through the engine, the same orbit and multipliers to 1e-7."""

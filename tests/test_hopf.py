@@ -189,6 +189,7 @@ def test_subcritical_cycle_bounds_the_basin_below_the_threshold() -> None:
     assert outcome[1.5] > 3.0 * start
 
 
+@pytest.mark.slow
 def test_commands_hopf_and_whirl_branch(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """Real processes: ``oilwhirl hopf --json`` and ``oilwhirl continue --orbit whirl``
     carry the issue's keys; a range without a Hopf point is a failed computation, not a

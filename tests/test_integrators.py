@@ -188,6 +188,7 @@ def _literal_rotor_rhs(case, w, kp, kd):  # type: ignore[no-untyped-def]
 @pytest.mark.parametrize(("law", "scipy_method"), [
     (Controller.none(), "DOP853"), (Controller.pd(5.0, 1.0), "Radau")])
 @pytest.mark.parametrize("method", METHODS)
+@pytest.mark.slow
 def test_rotor_against_scipy(method, law, scipy_method) -> None:  # type: ignore[no-untyped-def]
     """The paper's rotor at 733 rad/s, 0.04 s from a displaced start: oilwhirl's kernels at
     rtol 1e-10 against scipy (DOP853 / Radau, rtol 1e-12) on an independent right-hand side."""

@@ -19,6 +19,7 @@ def _run(capsys, *argv: str):  # type: ignore[no-untyped-def]
     return code, *capsys.readouterr()
 
 
+@pytest.mark.slow
 def test_paper_quick_end_to_end(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
     out = tmp_path / "paper"
     code, text, err = _run(capsys, "paper", "--quick", "--out", str(out))

@@ -189,6 +189,7 @@ def _oilwhirl(*argv: str) -> subprocess.CompletedProcess[str]:
     (["--switch-off", "30", "--control", "pd", "--kp", "5", "--kd", "1"],
      "--switch-off must lie in (0, the end of the run = 10 s)"),
 ])
+@pytest.mark.slow
 def test_bad_input_is_one_line_and_exit_2(argv, message) -> None:  # type: ignore[no-untyped-def]
     base = ["runup", "--speed-min", "300", "--speed-max", "800", "--rate", "50"]
     out = _oilwhirl(*base, *argv)
@@ -198,6 +199,7 @@ def test_bad_input_is_one_line_and_exit_2(argv, message) -> None:  # type: ignor
     assert message in out.stderr
 
 
+@pytest.mark.slow
 def test_command_writes_json_files_and_figures(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """`--both --json --out --plot` under the paper's PD law through the range of its
     transients: the contract's keys, one file per ramp with the speed as a column, four
@@ -239,6 +241,7 @@ def test_command_writes_json_files_and_figures(tmp_path) -> None:  # type: ignor
                                                 "history"))
 
 
+@pytest.mark.slow
 def test_uncontrolled_run_up_text_output() -> None:
     out = _oilwhirl("runup", "--speed-min", "600", "--speed-max", "900", "--rate", "75",
                     "--bins", "12")
@@ -248,6 +251,7 @@ def test_uncontrolled_run_up_text_output() -> None:
     assert 700.0 < onset < 900.0
 
 
+@pytest.mark.slow
 def test_pd_law_needs_its_gains_on_runup() -> None:
     out = _oilwhirl("runup", "--speed-min", "300", "--speed-max", "800", "--rate", "50",
                     "--control", "pd", "--kp", "5")
@@ -269,6 +273,7 @@ def test_schedule_switches_in_the_time_of_the_whole_run() -> None:
                                                                         (1.0, "pd")]
 
 
+@pytest.mark.slow
 def test_onset_tends_to_the_floquet_loss_of_stability_as_the_ramp_slows() -> None:
     """Independent methods agree: the periodic unbalance response loses stability between
     680 and 700 rad/s (Floquet shooting, a multiplier through -1), and a run-up's onset
@@ -288,6 +293,7 @@ def test_onset_tends_to_the_floquet_loss_of_stability_as_the_ramp_slows() -> Non
     assert onsets[3] < 1.07 * 687.0
 
 
+@pytest.mark.slow
 def test_real_sigint_keeps_the_finished_bins(tmp_path, interrupt_on_a_terminal) -> None:  # type: ignore[no-untyped-def]
     """SIGINT to a real `oilwhirl runup` on a terminal mid-ramp: exit 130, one line saying
     it stopped early, the file written with what was finished, marked incomplete."""

@@ -54,6 +54,7 @@ def test_bad_studies_are_refused_before_anything_runs(study, words) -> None:  # 
         study_from_dict(study)
 
 
+@pytest.mark.slow
 def test_command_bad_study_is_one_line_exit_2(tmp_path) -> None:  # type: ignore[no-untyped-def]
     study = _write(tmp_path / "s.toml", 'analysis = "floquet"\n[grid]\n'
                    '"rotor.unbalance_eccentricity" = { start = "1 s", stop = "2 s", num = 3 }\n'
@@ -113,6 +114,7 @@ def _floquet_study(path: Path) -> Path:
                   "num = 10 }\n")
 
 
+@pytest.mark.slow
 def test_sigkill_then_resume_matches_an_uninterrupted_run(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """A real process sweeping 120 Floquet points in-process is killed with SIGKILL once
     its store holds 30 or more; the same command run again computes only the rest, and
@@ -154,6 +156,7 @@ def test_sigkill_then_resume_matches_an_uninterrupted_run(tmp_path) -> None:  # 
     assert float(a["max_multiplier_modulus"][7, 3]) == ref.max_multiplier_modulus
 
 
+@pytest.mark.slow
 def test_a_store_of_another_study_is_refused(tmp_path) -> None:  # type: ignore[no-untyped-def]
     first = _write(tmp_path / "a.toml", 'analysis = "floquet"\n[grid]\n"speed" = [400, 500]\n')
     second = _write(tmp_path / "b.toml", 'analysis = "floquet"\n[grid]\n"speed" = [400, 600]\n')
@@ -179,6 +182,7 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
+@pytest.mark.slow
 def test_dask_cluster_on_loopback_gives_the_local_results(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """A real scheduler and two worker processes (dask's own command-line tools) on
     127.0.0.1; the sweep sent there (a real oilwhirl process) and the same sweep run
@@ -221,6 +225,7 @@ def test_dask_cluster_on_loopback_gives_the_local_results(tmp_path) -> None:  # 
     assert time.monotonic() - start < 30
 
 
+@pytest.mark.slow
 def test_ctrl_c_to_the_process_group_keeps_the_finished_points(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """SIGINT to the whole process group, as a terminal's Ctrl-C sends it to the command
     and its two worker processes: exit 130 within seconds, one line naming the store and

@@ -167,6 +167,7 @@ def _cli(capsys, *argv: str):  # type: ignore[no-untyped-def]
     return code, out, err
 
 
+@pytest.mark.slow
 def test_cli_simulate_json_and_files(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
     out = tmp_path / "run.npz"
     code, text, err = _cli(capsys, "simulate", "--speed", "733", "--t-end", "3",
@@ -239,6 +240,7 @@ def test_default_windows(run_733) -> None:  # type: ignore[no-untyped-def]
     assert math.isclose(run_733.t[-1], 40.0)
 
 
+@pytest.mark.slow
 def test_every_step_output_and_its_derivatives() -> None:
     """output="steps": a sample per accepted step (plus each phase's start, so the
     switch-off instant appears twice, once per law); forces from the equation of motion

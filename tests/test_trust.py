@@ -131,6 +131,7 @@ def test_api_refuses_meaningless_tolerances() -> None:
 
 # --- 3. a real Ctrl-C keeps what was finished -------------------------------------------
 
+@pytest.mark.slow
 def test_real_sigint_on_a_terminal_keeps_the_finished_part(  # type: ignore[no-untyped-def]
         tmp_path, interrupt_on_a_terminal) -> None:
     """A SIGINT sent to a real `oilwhirl simulate` process while the compiled integrator
@@ -210,6 +211,7 @@ def as_user():  # type: ignore[no-untyped-def]
     (["paper", "--out", "{ro}/paper"], "paper"),
     (["paper", "--out", "{ro}"], "report.md"),
 ], ids=["simulate-out", "simulate-plot", "stability-plot", "init", "paper-new", "paper-ro"])
+@pytest.mark.slow
 def test_read_only_directory_as_an_unprivileged_user(as_user, tmp_path, argv, target) -> None:  # type: ignore[no-untyped-def]
     """Before the work starts, one line and exit 2 (before: PermissionError traceback,
     and `simulate` lost its finished integration)."""
@@ -233,6 +235,7 @@ def test_unwritable_special_directory(capsys) -> None:  # type: ignore[no-untype
     one_line_error(code, err, "'/proc' is not writable")
 
 
+@pytest.mark.slow
 def test_unsearchable_parent_as_an_unprivileged_user(as_user, tmp_path) -> None:  # type: ignore[no-untyped-def]
     """A directory above the output that the user may not enter: one line, exit 2."""
     if os.geteuid() != 0:
@@ -273,6 +276,7 @@ def test_step_limit_says_how_to_go_on(capsys) -> None:  # type: ignore[no-untype
 
 # --- 5. say what the user asked for, or refuse it ---------------------------------------
 
+@pytest.mark.slow
 def test_json_out_and_figures_are_separate_and_always_present(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
     code, out, _ = cli(capsys, "simulate", "--speed", "733", "--t-end", "0.5", "--json")
     assert code == 0
@@ -334,6 +338,7 @@ def test_windows_details_and_their_reasons(capsys, tmp_path) -> None:  # type: i
     assert "too few" in err
 
 
+@pytest.mark.slow
 def test_compiling_is_announced_once_on_stderr_only(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """A fresh numba cache: the notice goes to stderr, once; stdout stays pure JSON.
     A second run on the same cache loads the kernels and says nothing."""
@@ -346,6 +351,7 @@ def test_compiling_is_announced_once_on_stderr_only(tmp_path) -> None:  # type: 
     assert second.stderr == ""
 
 
+@pytest.mark.slow
 def test_a_filled_cache_compiles_nothing_for_transients_and_floquet(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """Every kernel a transient (both integrators) and a Floquet shooting use is in
     numba's cache after one run: a second process compiles nothing and says nothing.
