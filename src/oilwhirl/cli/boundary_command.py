@@ -92,7 +92,7 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
         progress.close()
     if target is not None:
         from oilwhirl.report.plot_bifurcations import plot_boundary  # noqa: PLC0415
-        from oilwhirl.report.plotting import save_figure  # noqa: PLC0415
+        from oilwhirl.report.style import save_figure  # noqa: PLC0415
 
         save_figure(plot_boundary(result, axis_unit(args.x), axis_unit(args.y)), target)
     report = result.as_dict()

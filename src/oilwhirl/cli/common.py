@@ -286,7 +286,7 @@ class Progress:
 
 def write_figures(figures: dict[str, Any], prefix: Path) -> list[str]:
     """Save ``{suffix: Figure}`` as ``PREFIX_suffix.png``; the paths written."""
-    from oilwhirl.report.plotting import save_figure  # noqa: PLC0415 - matplotlib only when plotting
+    from oilwhirl.report.style import save_figure  # noqa: PLC0415 - matplotlib only when plotting
 
     written = []
     for name, fig in figures.items():

@@ -103,7 +103,7 @@ def _cmd_continue(args: argparse.Namespace) -> int:
     if target is not None:
         from oilwhirl.analyses.stability import stability_vs_speed  # noqa: PLC0415
         from oilwhirl.report.plot_bifurcations import plot_branch  # noqa: PLC0415
-        from oilwhirl.report.plotting import save_figure  # noqa: PLC0415
+        from oilwhirl.report.style import save_figure  # noqa: PLC0415
 
         lo, hi = min(start, end), max(start, end)
         threshold = stability_vs_speed(case, np.linspace(lo, max(hi, 2 * hi), 400)
@@ -176,7 +176,7 @@ def _continue_whirl(args: argparse.Namespace, case: Any, target: Any) -> int:
         progress.close()
     if target is not None:
         from oilwhirl.report.plot_bifurcations import plot_whirl_branch  # noqa: PLC0415
-        from oilwhirl.report.plotting import save_figure  # noqa: PLC0415
+        from oilwhirl.report.style import save_figure  # noqa: PLC0415
 
         save_figure(plot_whirl_branch(branch), target)
     report = branch.as_dict()

@@ -41,7 +41,8 @@ def _cmd_floquet(args: argparse.Namespace) -> int:
         raise InputError(f"--segments must be at most 64, got {args.segments}")
     result = floquet(case, args.speed, segments=args.segments)
     if target is not None:
-        from oilwhirl.report.plotting import plot_floquet, save_figure  # noqa: PLC0415
+        from oilwhirl.report.plotting import plot_floquet  # noqa: PLC0415
+        from oilwhirl.report.style import save_figure  # noqa: PLC0415
 
         save_figure(plot_floquet(result), target)
     if args.json:

@@ -93,7 +93,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 def _plot(ds: Any, prefix: str) -> list[str]:
     from oilwhirl.report.plot_sweep import sweep_figures  # noqa: PLC0415
-    from oilwhirl.report.plotting import save_figure  # noqa: PLC0415
+    from oilwhirl.report.style import save_figure  # noqa: PLC0415
 
     written = []
     for name, fig in sweep_figures(ds).items():

@@ -65,7 +65,8 @@ def _cmd_stability(args: argparse.Namespace) -> int:
     finally:
         progress.close()
     if target is not None:
-        from oilwhirl.report.plotting import plot_eigenvalues, save_figure  # noqa: PLC0415
+        from oilwhirl.report.plotting import plot_eigenvalues  # noqa: PLC0415
+        from oilwhirl.report.style import save_figure  # noqa: PLC0415
 
         save_figure(plot_eigenvalues(sa), target)
     if args.json:
@@ -97,7 +98,8 @@ def _cmd_locus(args: argparse.Namespace) -> int:
     loci = [equilibrium_locus(base.with_control(Controller.proportional(kp)), speeds)
             for kp in args.kp_values]
     if target is not None:
-        from oilwhirl.report.plotting import plot_equilibrium_locus, save_figure  # noqa: PLC0415
+        from oilwhirl.report.plotting import plot_equilibrium_locus  # noqa: PLC0415
+        from oilwhirl.report.style import save_figure  # noqa: PLC0415
 
         save_figure(plot_equilibrium_locus(loci), target)
     if args.json:
@@ -134,7 +136,8 @@ def _cmd_gain_sweep(args: argparse.Namespace) -> int:
                        for kd in (args.kd_values or [1.0])]
     family = [stability_vs_speed(base.with_control(c), grid) for c in controllers]
     if target is not None:
-        from oilwhirl.report.plotting import plot_max_real_part, save_figure  # noqa: PLC0415
+        from oilwhirl.report.plotting import plot_max_real_part  # noqa: PLC0415
+        from oilwhirl.report.style import save_figure  # noqa: PLC0415
 
         title = "(a) P controller" if args.law == "p" else "(b) PD controller"
         save_figure(plot_max_real_part([family], titles=[title]), target)

@@ -19,7 +19,7 @@ from oilwhirl.errors import EquilibriumError, NotFoundError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.report.document import Figure, Heading, Paragraph
 from oilwhirl.report.plot_bifurcations import draw_boundary, plot_branch, plot_whirl_branch
-from oilwhirl.report.plotting import _figure, _styled
+from oilwhirl.report.style import new_figure, styled
 
 __all__ = ["BIFURCATION_FIGURES", "bifurcation_blocks", "bifurcation_numbers"]
 
@@ -36,11 +36,11 @@ _SPEEDS = (300.0, 2500.0)
 _UNBALANCE = (0.5e-6, 30e-6)
 
 
-@_styled
+@styled
 def plot_stability_maps(maps: dict[str, StabilityBoundary], unbalance: float) -> MplFigure:
     """One (speed, unbalance eccentricity) panel per control law, the paper's unbalance
     marked."""
-    fig = _figure(5.0 * len(maps), 5.0)
+    fig = new_figure(5.0 * len(maps), 5.0)
     axes = fig.subplots(1, len(maps), sharey=True, squeeze=False)[0]
     for ax, (name, result) in zip(axes, maps.items(), strict=True):
         draw_boundary(ax, result, axis_unit(result.x), axis_unit(result.y),

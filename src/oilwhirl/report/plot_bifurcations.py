@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from oilwhirl.report.plotting import _COLORS, _figure, _styled
+from oilwhirl.report.style import COLORS, new_figure, styled
 
 __all__ = ["plot_boundary", "plot_branch", "plot_whirl_branch"]
 
@@ -42,25 +42,25 @@ def _nearest(x: np.ndarray, y: np.ndarray, at: float) -> float:
     return float(y[np.argmin(abs(x - at))])
 
 
-@_styled
+@styled
 def plot_branch(branch: Any, threshold: float | None = None,
                 switched: Sequence[Any] = ()) -> Figure:
     """A branch of periodic responses: (a) the orbit's amplitude against speed, stable
     solid and unstable dashed, with the bifurcations, the period-2 branches ``switched``
     onto at period doublings and the equilibrium's linear threshold marked; (b) the
     moduli of the Floquet multipliers against 1."""
-    fig = _figure(7.5, 6.8)
+    fig = new_figure(7.5, 6.8)
     ax_a, ax_m = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     c = branch.case.bearing.radial_clearance
     amp = branch.amplitudes / c
-    _stability_line(ax_a, branch.speeds, amp, branch.stable, _COLORS[0], "periodic response")
+    _stability_line(ax_a, branch.speeds, amp, branch.stable, COLORS[0], "periodic response")
     for i, s in enumerate(switched):
         stable = np.r_[s.stable[1:2], s.stable[1:]]  # the switch point itself is neutral
-        _stability_line(ax_a, s.speeds, s.amplitudes / c, stable, _COLORS[4],
+        _stability_line(ax_a, s.speeds, s.amplitudes / c, stable, COLORS[4],
                         "period-2 orbit" if i == 0 else "")
         for b in s.bifurcations:
             y = float(s.amplitudes[np.argmin(abs(s.speeds - b.speed))] / c)
-            ax_a.plot([b.speed], [y], "D", ms=6, mfc="none", mec=_COLORS[4], mew=1.4)
+            ax_a.plot([b.speed], [y], "D", ms=6, mfc="none", mec=COLORS[4], mew=1.4)
             ax_a.annotate(f"{_NAMES[b.kind]} of the period-2 orbit\n{b.speed:.2f} rad/s",
                           (b.speed, y), xytext=(12, -24), textcoords="offset points",
                           fontsize=8)
@@ -73,15 +73,15 @@ def plot_branch(branch: Any, threshold: float | None = None,
                       fontsize=8, arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6})
     if threshold is not None:
         for ax in (ax_a, ax_m):
-            ax.axvline(threshold, color=_COLORS[1], lw=1.0, ls=":")
-        ax_a.plot([], [], ":", color=_COLORS[1],
+            ax.axvline(threshold, color=COLORS[1], lw=1.0, ls=":")
+        ax_a.plot([], [], ":", color=COLORS[1],
                   label=f"linear threshold of the equilibrium, {threshold:.0f} rad/s")
     ax_a.set_ylabel("orbit half peak-to-peak / c [-]")
     ax_a.legend(fontsize=8, loc="upper right" if switched else "upper left")
     ax_a.set_title("(a) amplitude of the periodic unbalance response", fontsize=10)
     mods = np.abs(branch.multipliers)
     for k in range(min(2, mods.shape[1])):
-        ax_m.plot(branch.speeds, mods[:, k], "-o", ms=2.5, lw=1.2, color=_COLORS[k + 2],
+        ax_m.plot(branch.speeds, mods[:, k], "-o", ms=2.5, lw=1.2, color=COLORS[k + 2],
                   label=f"|multiplier {k + 1}|")
     ax_m.axhline(1.0, color="0.3", lw=0.9, ls="--", label="|μ| = 1")
     ax_m.set_xlabel("rotor speed [rad/s]")
@@ -93,25 +93,25 @@ def plot_branch(branch: Any, threshold: float | None = None,
     return fig
 
 
-@_styled
+@styled
 def plot_whirl_branch(branch: Any) -> Figure:
     """The balanced rotor's whirl limit cycles: (a) amplitude against speed, stable solid
     and unstable dashed, the Hopf point and folds marked, and the basin radius of the
     equilibrium where the cycle is unstable; (b) the largest non-trivial multiplier."""
-    fig = _figure(7.5, 6.8)
+    fig = new_figure(7.5, 6.8)
     ax_a, ax_m = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     hp = branch.hopf
     c = hp.case.bearing.radial_clearance
     amp = branch.amplitudes / c
     # The Hopf point is neutral: draw it in the style of the cycles next to it.
     stable = np.r_[branch.stable[1:2], branch.stable[1:]]
-    _stability_line(ax_a, branch.speeds, amp, stable, _COLORS[0], "whirl cycle")
+    _stability_line(ax_a, branch.speeds, amp, stable, COLORS[0], "whirl cycle")
     unstable = ~branch.stable
     if unstable[1:].any():
         basin = np.where(unstable, branch.basin_radius / c, np.nan)
-        ax_a.plot(branch.speeds, basin, ":", color=_COLORS[2], lw=1.4,
+        ax_a.plot(branch.speeds, basin, ":", color=COLORS[2], lw=1.4,
                   label="basin radius of the equilibrium (unstable cycle)")
-    ax_a.axvline(hp.hopf_speed, color=_COLORS[1], lw=1.0, ls=":",
+    ax_a.axvline(hp.hopf_speed, color=COLORS[1], lw=1.0, ls=":",
                  label=f"linear threshold, {hp.hopf_speed:.1f} rad/s")
     for i, b in enumerate(branch.bifurcations):
         y = b.amplitude / c
@@ -128,10 +128,10 @@ def plot_whirl_branch(branch: Any) -> Figure:
     ax_a.set_title(f"(a) whirl limit cycle of the balanced rotor "
                    f"(l1 = {hp.first_lyapunov_coefficient:.3g})", fontsize=10)
     mods = np.abs(branch.multipliers)[:, 0]
-    ax_m.plot(branch.speeds[1:], mods[1:], "-o", ms=2.5, lw=1.2, color=_COLORS[3],
+    ax_m.plot(branch.speeds[1:], mods[1:], "-o", ms=2.5, lw=1.2, color=COLORS[3],
                   label="largest non-trivial |multiplier|")
     ax_m.axhline(1.0, color="0.3", lw=0.9, ls="--", label="|μ| = 1")
-    ax_m.axvline(hp.hopf_speed, color=_COLORS[1], lw=1.0, ls=":")
+    ax_m.axvline(hp.hopf_speed, color=COLORS[1], lw=1.0, ls=":")
     ax_m.set_xlabel("rotor speed [rad/s]")
     ax_m.set_ylabel("|Floquet multiplier| [-]")
     ax_m.set_title("(b) stability of the cycle", fontsize=10)
@@ -203,8 +203,8 @@ def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
     (x0, x1), (y0, y1) = boundary.x_range, boundary.y_range
     xl, xs, xu = _axis_label(boundary.x, x_unit)
     yl, ys, yu = _axis_label(boundary.y, y_unit)
-    colors = {"period_doubling": _COLORS[0], "fold": _COLORS[2],
-              "neimark_sacker": _COLORS[3], "hopf": _COLORS[1], "cycle_fold": _COLORS[4]}
+    colors = {"period_doubling": COLORS[0], "fold": COLORS[2],
+              "neimark_sacker": COLORS[3], "hopf": COLORS[1], "cycle_fold": COLORS[4]}
     seen: set[str] = set()
     fills: list[tuple[str, np.ndarray, np.ndarray, np.ndarray]] = []
     owners: list[int] = []
@@ -229,8 +229,8 @@ def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
         gy = np.geomspace(y0, y1, 400) if boundary.log_y else np.linspace(y0, y1, 400)
         mask = _stable_mask(fills, owners, gx, gy)
         ax.contourf(gx * xs, gy * ys, mask.astype(float), levels=[0.5, 1.5],
-                    colors=[_COLORS[2]], alpha=0.15)
-        ax.fill_between([], [], color=_COLORS[2], alpha=0.15,
+                    colors=[COLORS[2]], alpha=0.15)
+        ax.fill_between([], [], color=COLORS[2], alpha=0.15,
                         label="stable: no self-excited vibration")
     elif boundary.curves:
         ax.text(0.02, 0.02, "a curve is not single-valued: stable side not shaded",
@@ -247,11 +247,11 @@ def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
         ax.legend(fontsize=8, loc="upper right")
 
 
-@_styled
+@styled
 def plot_boundary(boundary: Any, x_unit: str, y_unit: str) -> Figure:
     """The traced bifurcation curves in a parameter plane, the region on every curve's
     stable side shaded."""
-    fig = _figure(7.2, 5.4)
+    fig = new_figure(7.2, 5.4)
     draw_boundary(fig.subplots(), boundary, x_unit, y_unit)
     where = "" if boundary.speed is None else f" at {boundary.speed:g} rad/s"
     fig.suptitle(f"Stability boundaries{where}: {boundary.case.control.label}, "

@@ -3,18 +3,20 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from oilwhirl.analyses.runup import RunUp
-from oilwhirl.report.plotting import _COLORS, _figure, _styled
+from oilwhirl.report.style import COLORS, new_figure, styled
+
+if TYPE_CHECKING:  # drawing needs the result's type, never the analysis at run time
+    from oilwhirl.analyses.runup import RunUp
 
 __all__ = ["plot_amplitudes", "plot_bifurcation", "plot_runup_history", "plot_waterfall",
            "runup_figures"]
 
-_RAMP_COLOR = {"up": _COLORS[0], "down": _COLORS[1]}
+_RAMP_COLOR = {"up": COLORS[0], "down": COLORS[1]}
 
 
 def _title(ru: RunUp, what: str) -> str:
@@ -26,12 +28,12 @@ def _um(c: float) -> float:
     return 1e6 * c
 
 
-@_styled
+@styled
 def plot_waterfall(ru: RunUp) -> Figure:
     """Cascade of the bins' amplitude spectra of y and z against speed, 1x and 0.5x
     marked; one column per ramp."""
     ramps = ru.ramps
-    fig = _figure(5.2 * len(ramps) + 0.6, 7.0)
+    fig = new_figure(5.2 * len(ramps) + 0.6, 7.0)
     axes = fig.subplots(2, len(ramps), squeeze=False, sharex=True, sharey=True)
     c = ru.case.bearing.radial_clearance
     span = ru.speed_max - ru.speed_min
@@ -70,12 +72,12 @@ def plot_waterfall(ru: RunUp) -> Figure:
     return fig
 
 
-@_styled
+@styled
 def plot_amplitudes(ru: RunUp) -> Figure:
     """Amplitudes against speed, up and down in one figure: total half peak-to-peak,
     the 1x component and the subsynchronous component, in clearances, with onset and
     offset marked (the hysteresis loop)."""
-    fig = _figure(7.5, 6.2)
+    fig = new_figure(7.5, 6.2)
     ax_total, ax_sub = fig.subplots(2, 1, sharex=True)
     c = ru.case.bearing.radial_clearance
     for ramp in ru.ramps:
@@ -113,12 +115,12 @@ def plot_amplitudes(ru: RunUp) -> Figure:
     return fig
 
 
-@_styled
+@styled
 def plot_bifurcation(ru: RunUp) -> Figure:
     """Once-per-revolution (Poincaré) samples of y and z against speed: one point per
     speed for the 1x response, two for a half-frequency one, a cloud for quasi-periodic
     whirl."""
-    fig = _figure(7.5, 6.2)
+    fig = new_figure(7.5, 6.2)
     ax_y, ax_z = fig.subplots(2, 1, sharex=True)
     c_um = _um(ru.case.bearing.radial_clearance)
     for ramp in ru.ramps:
@@ -140,10 +142,10 @@ def plot_bifurcation(ru: RunUp) -> Figure:
     return fig
 
 
-@_styled
+@styled
 def plot_runup_history(ru: RunUp) -> Figure:
     """The journal's z against time over the whole run, with the speed on a second axis."""
-    fig = _figure(8.0, 4.2)
+    fig = new_figure(8.0, 4.2)
     ax = fig.subplots()
     ax_speed: Any = ax.twinx()
     c_um = _um(ru.case.bearing.radial_clearance)

@@ -16,7 +16,7 @@ import numpy as np
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 
-from oilwhirl.report.plotting import _COLORS, _figure, _styled
+from oilwhirl.report.style import COLORS, new_figure, styled
 
 __all__ = ["sweep_figures"]
 
@@ -45,17 +45,17 @@ def _scaled(ds: Any, name: str) -> tuple[np.ndarray, str]:
     return values, f"{name} [{unit if unit not in ('', '1') else '-'}]"
 
 
-@_styled
+@styled
 def _line(ds: Any, var: str, dim: str) -> Figure:
-    fig = _figure(6.4, 4.2)
+    fig = new_figure(6.4, 4.2)
     ax = fig.subplots()
     x, xl = _scaled(ds, dim)
     y = np.asarray(ds[var].values, dtype=float)
-    ax.plot(x, y, "-o", ms=3, color=_COLORS[0])
+    ax.plot(x, y, "-o", ms=3, color=COLORS[0])
     failed = np.asarray(ds["status"].values) != "ok"
     if failed.any():
         ax.plot(x[failed], np.full(failed.sum(), np.nanmin(y) if np.isfinite(y).any() else 0),
-                "x", color=_COLORS[1], label="failed point")
+                "x", color=COLORS[1], label="failed point")
         ax.legend(fontsize=8)
     if _is_log(x):
         ax.set_xscale("log")
@@ -65,14 +65,14 @@ def _line(ds: Any, var: str, dim: str) -> Figure:
     return fig
 
 
-@_styled
+@styled
 def _maps(ds: Any, var: str, dims: list[str]) -> Figure:
     xd, yd = dims[1], dims[0]
     facet = dims[2] if len(dims) > 2 else None
     sliced = dict.fromkeys(dims[3:], 0)
     facets = [None] if facet is None else list(
         np.unique(np.linspace(0, ds.sizes[facet] - 1, min(4, ds.sizes[facet])).astype(int)))
-    fig = _figure(4.6 * len(facets) + 1.2, 4.4)
+    fig = new_figure(4.6 * len(facets) + 1.2, 4.4)
     axes = fig.subplots(1, len(facets), squeeze=False, sharey=True)[0]
     x, xl = _scaled(ds, xd)
     y, yl = _scaled(ds, yd)

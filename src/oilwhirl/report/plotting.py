@@ -6,24 +6,21 @@ so plotting works headless and never opens a window.
 
 from __future__ import annotations
 
-import functools
-import io
 import math
-import os
-from collections.abc import Callable, Sequence
-from pathlib import Path
-from typing import Any, ParamSpec, TypeVar
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
-import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter
 
-from oilwhirl.analyses.equilibrium import EquilibriumLocus
-from oilwhirl.analyses.stability import StabilityAnalysis
-from oilwhirl.analyses.transient import Simulation
-from oilwhirl.analyses.windows import Spectrum
-from oilwhirl.results.atomic import write_atomic
+from oilwhirl.report.style import COLORS, figure_title, new_figure, save_figure, styled
+
+if TYPE_CHECKING:  # drawing needs the results' types, never the analyses at run time
+    from oilwhirl.analyses.equilibrium import EquilibriumLocus
+    from oilwhirl.analyses.stability import StabilityAnalysis
+    from oilwhirl.analyses.transient import Simulation
+    from oilwhirl.analyses.windows import Spectrum
 
 __all__ = [
     "figure_title",
@@ -38,41 +35,7 @@ __all__ = [
     "window_label",
 ]
 
-P = ParamSpec("P")
-R = TypeVar("R")
-_STYLE: dict[str, Any] = {"font.size": 10, "axes.grid": True, "grid.alpha": 0.3}
-_COLORS = ["#1f4e9c", "#c0392b", "#27864a", "#8e44ad", "#d68910", "#17a2b8", "#555555"]
-
-
-def _styled(func: Callable[P, R]) -> Callable[P, R]:
-    """Draw under oilwhirl's style without touching the caller's matplotlib settings."""
-
-    @functools.wraps(func)
-    def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
-        with mpl.rc_context(_STYLE):  # type: ignore[arg-type]
-            return func(*args, **kwargs)
-
-    return wrapper
-
-
-def _figure(width: float, height: float) -> Figure:
-    return Figure(figsize=(width, height), dpi=150, layout="constrained")
-
-
-def figure_title(what: str, case_name: str, paper_figure: str | None) -> str:
-    """The paper's figure number for the paper's own figures, else the case's name."""
-    return f"{what} ({paper_figure})" if paper_figure else f"{what}: {case_name}"
-
-
-def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
-    """Write ``fig`` to ``path`` atomically; the format follows the suffix (png, pdf, svg)."""
-    target = Path(path)
-    buf = io.BytesIO()
-    fig.savefig(buf, format=target.suffix.lstrip(".") or "png")
-    return write_atomic(target, buf.getvalue())
-
-
-@_styled
+@styled
 def plot_equilibrium_locus(loci: Sequence[EquilibriumLocus], *,
                            marked_speeds: Sequence[float] = (10, 100, 314, 1000, 10000),
                            paper_figure: str | None = None) -> Figure:
@@ -81,12 +44,12 @@ def plot_equilibrium_locus(loci: Sequence[EquilibriumLocus], *,
     (a) the locus of the journal centre in the (y, z) plane with the clearance circle;
     (b) its distance from the shell centre's reference position vs speed.
     """
-    fig = _figure(10.5, 4.6)
+    fig = new_figure(10.5, 4.6)
     ax_a, ax_b = fig.subplots(1, 2, width_ratios=[1.0, 1.15])
     c_um = loci[0].case.bearing.radial_clearance * 1e6
     r_max = max(float(np.hypot(*loc.journal_positions.T).max()) for loc in loci) * 1e6
     for k, loc in enumerate(loci):
-        col = _COLORS[k % len(_COLORS)]
+        col = COLORS[k % len(COLORS)]
         q = loc.journal_positions * 1e6
         lab = loc.case.control.label
         ax_a.plot(q[:, 0], q[:, 1], color=col, lw=1.6, label=lab)
@@ -142,7 +105,7 @@ def _split_branches(lam: np.ndarray) -> list[list[int]]:
     return [order[:cut], order[cut:]]
 
 
-@_styled
+@styled
 def plot_eigenvalues(sa: StabilityAnalysis, *, paper_figure: str | None = None) -> Figure:
     """Fig. 15: real (a) and imaginary (b) parts of all four eigenvalues vs speed.
 
@@ -150,7 +113,7 @@ def plot_eigenvalues(sa: StabilityAnalysis, *, paper_figure: str | None = None) 
     about -1e4 1/s against -30 1/s), panel (a) is split into two linear axes so that the
     sign change of the small ones stays readable.
     """
-    fig = _figure(10.5, 4.8)
+    fig = new_figure(10.5, 4.8)
     lam = sa.eigenvalues
     groups = _split_branches(lam)
     if len(groups) == 2:
@@ -164,13 +127,13 @@ def plot_eigenvalues(sa: StabilityAnalysis, *, paper_figure: str | None = None) 
     styles = ["-", (0, (5, 3))]
     for ax, group in zip(re_axes, groups, strict=True):
         for j, k in enumerate(group):
-            col = _COLORS[k % len(_COLORS)]
+            col = COLORS[k % len(COLORS)]
             ax.plot(sa.speeds, lam[:, k].real, color=col, lw=1.5, ls=styles[j % 2],
                     label=f"λ{k + 1}")
         ax.legend(fontsize=7.5, loc="best", ncols=2)
         _mark_events(ax, sa)
     for k in range(lam.shape[1]):
-        ax_b.plot(sa.speeds, lam[:, k].imag, color=_COLORS[k % len(_COLORS)], lw=1.5,
+        ax_b.plot(sa.speeds, lam[:, k].imag, color=COLORS[k % len(COLORS)], lw=1.5,
                   label=f"λ{k + 1}")
     re_axes[0].axhline(0.0, color="k", lw=0.8)
     _mark_events(ax_b, sa)
@@ -197,16 +160,16 @@ def plot_eigenvalues(sa: StabilityAnalysis, *, paper_figure: str | None = None) 
     return fig
 
 
-@_styled
+@styled
 def plot_max_real_part(families: Sequence[Sequence[StabilityAnalysis]], *,
                        titles: Sequence[str] = ("(a) P controller", "(b) PD controller"),
                        paper_figure: str | None = None) -> Figure:
     """Fig. 16: the largest real part of the eigenvalues vs speed, one panel per family."""
-    fig = _figure(max(6.4, 5.4 * len(families)), 4.6)
+    fig = new_figure(max(6.4, 5.4 * len(families)), 4.6)
     axes = np.atleast_1d(fig.subplots(1, len(families)))
     for ax, family, title in zip(axes, families, titles, strict=False):
         for k, sa in enumerate(family):
-            col = _COLORS[k % len(_COLORS)]
+            col = COLORS[k % len(COLORS)]
             lab = sa.case.control.label
             if sa.threshold_speed is not None:
                 lab += f" (unstable > {sa.threshold_speed:.0f} rad/s)"
@@ -292,7 +255,7 @@ def _enlarged_orbit(ax: Any, q: np.ndarray, color: str, lw: float, title: str) -
 _ORBIT_STYLES = [("#c0392b", 2.0), ("#1f4e9c", 0.9), ("#27864a", 0.9), ("#8e44ad", 0.9)]
 
 
-@_styled
+@styled
 def plot_orbits(sim: Simulation, *, windows: Sequence[tuple[float, float]]) -> Figure:
     """Figs. 5 and 7: orbits of the journal centre, controlled and uncontrolled.
 
@@ -309,7 +272,7 @@ def plot_orbits(sim: Simulation, *, windows: Sequence[tuple[float, float]]) -> F
         col, lw = _ORBIT_STYLES[min(k, len(_ORBIT_STYLES) - 1)]
         orbits.append((q, col, lw, window_label(sim, a, b)))
     small = [o for o in orbits if o[0].size and np.ptp(o[0], axis=0).max() < 0.25 * c]
-    fig = _figure(4.6 * (1 + len(small)) + 0.4, 5.3)
+    fig = new_figure(4.6 * (1 + len(small)) + 0.4, 5.3)
     axes = list(np.atleast_1d(fig.subplots(1, 1 + len(small))))
     ax = axes[0]
     c_um = c * 1e6
@@ -360,7 +323,7 @@ def _mark_switches(ax: Any, sim: Simulation, a: float = -math.inf, b: float = ma
     return marked
 
 
-@_styled
+@styled
 def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence[float] = (),
                       periods: float = 12.0, show_full: bool = True) -> Figure:
     """Figs. 6, 8, 9 (displacement) and 11-14 (film force): the whole history (a) and
@@ -383,7 +346,7 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
         what = f"{comp} component of the hydraulic force"
     wins = _detail_windows(sim, details, periods)
     n = int(show_full) + len(wins)
-    fig = _figure(10.5, 2.6 * n + 0.4)
+    fig = new_figure(10.5, 2.6 * n + 0.4)
     axes = list(np.atleast_1d(fig.subplots(n, 1)))
     letters = iter("abcdefgh")
     if show_full:
@@ -417,7 +380,7 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
     return fig
 
 
-@_styled
+@styled
 def plot_spectra(spectra: Sequence[Spectrum], *, titles: Sequence[str] | None = None,
                  subject: str = "", max_ratio: float = 3.0) -> Figure:
     """Fig. 10: amplitude spectra of the z displacement, one panel per window.
@@ -425,7 +388,7 @@ def plot_spectra(spectra: Sequence[Spectrum], *, titles: Sequence[str] | None = 
     ``titles`` name the panels (e.g. :func:`window_label`); ``subject`` ends the figure
     title (e.g. the speed). Amplitudes below 0.1 µm are drawn in nm.
     """
-    fig = _figure(5.2 * len(spectra), 4.0)
+    fig = new_figure(5.2 * len(spectra), 4.0)
     axes = np.atleast_1d(fig.subplots(1, len(spectra)))
     titles = list(titles) if titles is not None else [
         f"{sp.t_start:g}-{sp.t_end:g} s" for sp in spectra]
@@ -458,11 +421,11 @@ def plot_spectra(spectra: Sequence[Spectrum], *, titles: Sequence[str] | None = 
     return fig
 
 
-@_styled
+@styled
 def plot_floquet(result: Any) -> Figure:
     """The periodic unbalance response in the clearance circle (a), enlarged about its
     mean (b), and its Floquet multipliers with the unit circle (c)."""
-    fig = _figure(14.0, 4.9)
+    fig = new_figure(14.0, 4.9)
     ax_a, ax_b, ax_c = fig.subplots(1, 3)
     case = result.case
     c_um = case.bearing.radial_clearance * 1e6
