@@ -1,5 +1,8 @@
 """Benchmark of one Floquet shooting (the periodic unbalance response and its multipliers).
-Run: python benchmarks/bench_floquet.py
+Run: python benchmarks/bench_floquet.py [--against REV]
+
+With ``--against REV``: the same shootings in fresh processes for this tree and for the
+commit REV (a temporary git worktree), alternating, each with its own numba cache.
 
 oilwhirl: Newton on the period map with the monodromy matrix of the compiled variational
 equations (``oilwhirl.analyses.floquet``). Baseline, in the same run: what a user writes first,
@@ -12,8 +15,11 @@ the baseline, which takes seconds), and the multipliers of both side by side.
 
 from __future__ import annotations
 
+import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -56,7 +62,55 @@ def baseline(speed: float) -> tuple[np.ndarray, int]:
     return mu[np.argsort(-np.abs(mu))], iteration
 
 
+SHOOTING_SNIPPET = """
+import statistics, sys, time
+from oilwhirl import paper_case
+from oilwhirl.{module} import floquet
+case = paper_case()
+floquet(case, 314.0); floquet(case, 733.0, method="rodas4")  # compile or load
+for speed, method in ((314.0, "auto"), (733.0, "auto"), (733.0, "rodas4")):
+    times = []
+    for _ in range(15):
+        t = time.perf_counter()
+        floquet(case, speed, method=method)
+        times.append(time.perf_counter() - t)
+    print(statistics.median(times))
+"""
+
+
+def shooting_in(src: Path) -> list[float]:
+    """Median times of one shooting at 314 and 733 rad/s (auto) and 733 rad/s (rodas4),
+    importing oilwhirl from ``src`` in a fresh process with its own numba cache."""
+    module = "analyses.floquet" if (src / "oilwhirl" / "analyses").is_dir() else "floquet"
+    env = dict(os.environ, PYTHONPATH=str(src))
+    with tempfile.TemporaryDirectory() as cache:
+        env["NUMBA_CACHE_DIR"] = cache
+        out = subprocess.check_output(
+            [sys.executable, "-c", SHOOTING_SNIPPET.format(module=module)], env=env,
+            cwd=src.parent, text=True)
+    return [float(x) for x in out.split()]
+
+
+def against(rev: str, rounds: int = 3) -> None:
+    """This tree against commit ``rev``, alternating in the same run; medians of rounds."""
+    here = Path(__file__).resolve().parents[1] / "src"
+    ours: list[list[float]] = []
+    theirs: list[list[float]] = []
+    with bench_transient.worktree(rev) as src:
+        for _ in range(rounds):
+            ours.append(shooting_in(here))
+            theirs.append(shooting_in(src))
+    print(f"one shooting, this tree against {rev}, median of {rounds} rounds of 15")
+    for k, label in enumerate(("314 rad/s auto", "733 rad/s auto", "733 rad/s rodas4")):
+        a = statistics.median(r[k] for r in ours)
+        b = statistics.median(r[k] for r in theirs)
+        print(f"   {label:<17} {a * 1e3:7.2f} ms against {b * 1e3:7.2f} ms: ratio {a / b:.3f}")
+
+
 def main() -> None:
+    if "--against" in sys.argv:
+        against(sys.argv[sys.argv.index("--against") + 1])
+        return
     floquet(CASE, 314.0)  # compile or load the kernels
     for speed in (314.0, 733.0):
         times = []

@@ -24,12 +24,14 @@ shells, to 40 s.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -49,8 +51,7 @@ KEYS = ("max_eccentricity_ratio", "min_film_gap_ratio", "max_journal_displacemen
 
 PAPER_CASE_SNIPPET = """
 import statistics, sys, time
-from oilwhirl import Controller, paper_case
-from oilwhirl.analyses.transient import simulate
+from oilwhirl import Controller, paper_case, simulate
 case, pd = paper_case(), Controller.pd(5.0, 1.0)
 simulate(case, 733.0, t_end=0.5, control=pd, switch_off_at=0.2)
 walls = []
@@ -85,19 +86,27 @@ def paper_case_in(src: Path) -> tuple[float, int]:
     return float(wall), int(steps)
 
 
+@contextlib.contextmanager
+def worktree(rev: str) -> Iterator[Path]:
+    """The ``src`` of commit ``rev``, checked out in a temporary git worktree."""
+    here = Path(__file__).resolve().parents[1]
+    with tempfile.TemporaryDirectory() as tmp:
+        tree = Path(tmp) / "baseline"
+        subprocess.run(["git", "worktree", "add", "--detach", str(tree), rev],
+                       check=True, capture_output=True, cwd=here)
+        try:
+            yield tree / "src"
+        finally:
+            subprocess.run(["git", "worktree", "remove", "--force", str(tree)],
+                           check=False, capture_output=True, cwd=here)
+
+
 def side_by_side(rev: str | None) -> None:
     here = Path(__file__).resolve().parents[1] / "src"
     rows = [("this tree", *paper_case_in(here))]
     if rev is not None:
-        with tempfile.TemporaryDirectory() as tmp:
-            tree = Path(tmp) / "baseline"
-            subprocess.run(["git", "worktree", "add", "--detach", str(tree), rev],
-                           check=True, capture_output=True, cwd=here.parent)
-            try:
-                rows.append((f"{rev} (worktree)", *paper_case_in(tree / "src")))
-            finally:
-                subprocess.run(["git", "worktree", "remove", "--force", str(tree)],
-                               check=False, capture_output=True, cwd=here.parent)
+        with worktree(rev) as src:
+            rows.append((f"{rev} (worktree)", *paper_case_in(src)))
     print("2. 40 s paper case (733 rad/s, PD off at 10 s), rtol = atol = 1e-7, median of 5")
     print("   tree                         integration [s]   steps")
     for name, wall, steps in rows:

@@ -43,11 +43,11 @@ from oilwhirl.solvers.integrators import (
     compile_kernels,
     integrate_chunk,
 )
-from oilwhirl.systems.rigid import (
-    N_VARIATIONAL,
-    rotor_error_control,
-    rotor_parameters,
-    rotor_variational_system,
+from oilwhirl.systems.rigid import system_for
+from oilwhirl.systems.variational import (
+    augmented_size,
+    initial_augmented_state,
+    split_augmented_state,
 )
 
 __all__ = ["Variational", "integrate_variational", "monodromy"]
@@ -61,11 +61,11 @@ class Variational(ComparableResult):
     ----------
     t_end : float
         s.
-    state : ndarray, shape (4,)
-        x(t_end) = (q_y, q_z, v_y, v_z).
-    phi : ndarray, shape (4, 4)
+    state : ndarray, shape (n,)
+        x(t_end), n the system's size (the rigid rotor: (q_y, q_z, v_y, v_z)).
+    phi : ndarray, shape (n, n)
         d x(t_end) / d x(0).
-    d_state_d_speed : ndarray, shape (4,)
+    d_state_d_speed : ndarray, shape (n,)
         d x(t_end) / d omega, per rad/s (the speed held at omega over the run).
     trace_integral : float
         The integral of tr J over the run.
@@ -108,25 +108,27 @@ def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: 
         raise InputError(f"t_end must be a positive finite time, got {t_end!r}")
     rtol = check_tolerance("rtol", rtol)
     atol = check_tolerance("atol", atol)
-    law = case.control if control is None else control
-    x0 = np.asarray(initial, dtype=float).reshape(4)
-    p = rotor_parameters(case, speed, law, phase=phase)
-    atol_x, w_x, eatol = rotor_error_control(case, speed, law, atol)
+    system = system_for(case, control)
+    n = system.size
+    x0 = np.asarray(initial, dtype=float).reshape(n)
+    p = system.parameters(speed, phase=phase)
+    atol_x, w_x, eatol = system.error_control(speed, atol)
     scale = atol_x / atol  # per-component size of the state, so Phi_ij ~ scale_i/scale_j
     atol_vec = np.concatenate([atol_x, (atol * scale[:, None] / scale[None, :]).ravel(),
                                atol * scale / max(speed, 1.0), [atol]])
-    weights = np.zeros((w_x.shape[0], N_VARIATIONAL))
-    weights[:, :4] = w_x
-    y0 = np.concatenate([x0, np.eye(4).ravel(), np.zeros(4), [0.0]])
+    size = augmented_size(n)
+    weights = np.zeros((w_x.shape[0], size))
+    weights[:, :n] = w_x
+    y0 = initial_augmented_state(x0)
     stats = np.zeros(N_STATS, dtype=np.int64)
     compile_kernels()
     status, t, y, h, _i, _j = integrate_chunk(
-        rotor_variational_system(with_jacobian=method == "rodas4"), method, p, 0.0, y0,
+        system.variational(with_jacobian=method == "rodas4"), method, p, 0.0, y0,
         float(t_end), h0=0.0,
         hmax=math.inf, rtol=rtol, atol=atol_vec, error_weights=weights, error_atol=eatol,
-        t_out=np.zeros(0), y_out=np.zeros((0, N_VARIATIONAL)),
-        yp_out=np.zeros((0, N_VARIATIONAL)), i_out=0, step_t=np.zeros(0),
-        step_y=np.zeros((0, N_VARIATIONAL)), i_step=0, max_steps=max_steps,
+        t_out=np.zeros(0), y_out=np.zeros((0, size)),
+        yp_out=np.zeros((0, size)), i_out=0, step_t=np.zeros(0),
+        step_y=np.zeros((0, size)), i_step=0, max_steps=max_steps,
         contact_ratio=1.0 - 1e-9, stats=stats)
     if status != DONE:
         where = f"the variational equations stopped at t = {t:.9g} s"
@@ -135,12 +137,11 @@ def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: 
         if status == MAX_STEPS:
             raise StepLimitError(f"{where}: the step limit was reached", time=t)
         raise StepSizeError(f"{where}: the step size collapsed to {h:.3g} s", time=t)
-    phi = y[4:20].reshape(4, 4).copy()
-    tau = float(y[24])
+    state, phi, sensitivity, tau = split_augmented_state(y, n)
     det = float(np.linalg.det(phi))
     resolvable = rtol * float(np.prod(np.linalg.norm(phi, axis=1)))
     return Variational(
-        t_end=float(t_end), state=y[:4].copy(), phi=phi, d_state_d_speed=y[20:24].copy(),
+        t_end=float(t_end), state=state, phi=phi, d_state_d_speed=sensitivity,
         trace_integral=tau,
         liouville_error=abs(det - math.exp(tau)) / (math.exp(tau) + resolvable),
         steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]), method=method)

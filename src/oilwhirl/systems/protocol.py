@@ -20,11 +20,12 @@ the functions are numba dispatchers compiled for exactly them.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar, Protocol, runtime_checkable
 
+import numpy as np
 from numba import types
 
-__all__ = ["GAP_SIGNATURE", "JACOBIAN_SIGNATURE", "RHS_SIGNATURE", "System"]
+__all__ = ["GAP_SIGNATURE", "JACOBIAN_SIGNATURE", "RHS_SIGNATURE", "RotorSystem", "System"]
 
 _V = types.float64[::1]
 RHS_SIGNATURE = types.int64(types.float64, _V, _V, _V)
@@ -42,3 +43,42 @@ class System:
     jacobian: Any
     gap: Any
     second_order: bool = False
+
+
+@runtime_checkable
+class RotorSystem(Protocol):
+    """What every analysis is given: a system that knows its own equations.
+
+    The analyses size everything from ``size`` and never read the case's rotor or
+    bearings themselves; the rigid rotor (:class:`oilwhirl.systems.rigid.RigidRotor`) is
+    one implementation.
+    """
+
+    size: ClassVar[int]
+    """Number of states."""
+    name: ClassVar[str]
+
+    def parameters(self, speed: float, *, acceleration: float = 0.0,
+                   phase: float = 0.0) -> np.ndarray:
+        """The compiled functions' parameter vector at ``speed`` (rad/s), its rate
+        ``acceleration`` (rad/s^2) and the unbalance angle ``phase`` at t = 0."""
+        ...
+
+    def equations(self) -> System:
+        """Right-hand side, Jacobian and gap, compiled for the integrators."""
+        ...
+
+    def variational(self, *, with_jacobian: bool) -> System:
+        """The state with Phi = dx/dx0, dx/d omega0 and the integral of tr J."""
+        ...
+
+    def state_scale(self, speed: float) -> np.ndarray:
+        """The size of each state (residuals, Newton steps and tolerances are measured
+        in it)."""
+        ...
+
+    def error_control(self, speed: float, atol: float
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(atol_state, error_weights, error_atol)`` for the integrators, ``atol`` in
+        the units of :meth:`state_scale`."""
+        ...

@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import functools
 import math
+from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 from numba import njit
@@ -32,8 +34,11 @@ from oilwhirl.films.force import shell_force_jacobian_entries, shell_force_split
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.kinematics import relative_motion, shell_motion
 from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
+from oilwhirl.systems.variational import augmented_size, variational_jacobian, variational_rhs
 
 __all__ = [
+    "RigidRotor",
+    "kinematic_gain",
     "rotor_error_control",
     "rotor_outputs",
     "rotor_parameters",
@@ -41,6 +46,7 @@ __all__ = [
     "rotor_variational_system",
     "speed_sensitivity",
     "state_scale",
+    "system_for",
 ]
 
 # Layout of the rotor parameter vector: one case parameter per slot, in SI units.
@@ -324,13 +330,11 @@ def rotor_system() -> System:
 
 
 # ----------------------------------------------------------------------------------------
-# Variational equations: the rotor's state with its sensitivities
+# Variational equations: the rotor's state with its sensitivities, by the generic kernels
+# of oilwhirl.systems.variational (any n) inlined into the rotor's own two wrappers.
 # ----------------------------------------------------------------------------------------
-# State (25): x (4) | Phi = dx/dx0 (4x4, row-major, 16) | s = dx/d omega0 (4) | tau (1),
-# with x' = f, Phi' = J Phi, s' = J s + df/d omega0, tau' = tr J, so that Phi(T) is the
-# monodromy matrix of a periodic orbit and det Phi(T) = exp(tau(T)) checks it (Liouville).
-N_VARIATIONAL = 25
-_PHI, _SENS, _TAU = 4, 20, 24
+_N = 4  # states: (q_y, q_z, v_y, v_z)
+N_VARIATIONAL = augmented_size(_N)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -358,109 +362,31 @@ def _speed_sensitivity_at(t, y, p, out):
     speed_sensitivity(t, y, p, out)
 
 
+@njit(cache=True, error_model="numpy")
+def _state_sizes(p, out):
+    """(c, c, c w, c w) into ``out`` and 1/w, w = max(|omega0|, 1 rad/s): the scales of
+    the difference steps in the variational Jacobian."""
+    c, w = p[P_C], max(abs(p[P_OMEGA]), 1.0)
+    out[0] = c
+    out[1] = c
+    out[2] = c * w
+    out[3] = c * w
+    return 1.0 / w
+
+
 def _variational_rhs(t, y, p, out):
     # Calls, not inlined copies, of the rotor's kernels: inlining them made this the
     # longest compilation of all (10 s) for a few per cent of speed.
-    x = y[:4]
-    if _rhs_at(t, x, p, out[:4]) != 0:
-        return 1
-    jac = np.empty((4, 4))
-    dfdt = np.empty(4)
-    fw = np.empty(4)
-    _jacobian_at(t, x, p, jac, dfdt)
-    _speed_sensitivity_at(t, x, p, fw)
-    trace = 0.0
-    for i in range(4):
-        trace += jac[i, i]
-        for j in range(4):
-            acc = 0.0
-            for k in range(4):
-                acc += jac[i, k] * y[_PHI + 4 * k + j]
-            out[_PHI + 4 * i + j] = acc
-        acc = fw[i]
-        for k in range(4):
-            acc += jac[i, k] * y[_SENS + k]
-        out[_SENS + i] = acc
-    out[_TAU] = trace
-    return 0
+    return variational_rhs(_rhs_at, _jacobian_at, _speed_sensitivity_at, _N, t, y, p, out)
 
 
 def _variational_jacobian(t, y, p, jac, dfdt):
-    """The augmented system's Jacobian: exact diagonal blocks (J, I (x) J, J), and the
-    coupling d(J Phi)/dx, d(J s + f_w)/dx, d tr J/dx and the time derivatives by central
-    differences of the analytic J and f_w (no second derivatives by hand; the error is
-    O(delta^2) ~ 1e-12 relative, far below what Rodas4's order conditions notice)."""
-    x = y[:4].copy()
-    j0 = np.empty((4, 4))
-    f_t = np.empty(4)
-    if _jacobian_at(t, x, p, j0, f_t) != 0:
-        return 1
-    n = y.size
-    for a in range(n):
-        for b in range(n):
-            jac[a, b] = 0.0
-    for i in range(4):
-        for k in range(4):
-            jac[i, k] = j0[i, k]
-            for j in range(4):
-                jac[_PHI + 4 * i + j, _PHI + 4 * k + j] = j0[i, k]
-            jac[_SENS + i, _SENS + k] = j0[i, k]
-        dfdt[i] = f_t[i]
-    c, w = p[P_C], max(abs(p[P_OMEGA]), 1.0)
-    jp = np.empty((4, 4))
-    jm = np.empty((4, 4))
-    fwp = np.empty(4)
-    fwm = np.empty(4)
-    scratch = np.empty(4)
-    xp = np.empty(4)
-    for m in range(5):  # the four state directions, then time
-        if m < 4:
-            scale = c if m < 2 else c * w
-            delta = 1e-6 * max(abs(x[m]), scale)
-            for i in range(4):
-                xp[i] = x[i]
-            xp[m] = x[m] + delta
-            ok = _jacobian_at(t, xp, p, jp, scratch) == 0
-            _speed_sensitivity_at(t, xp, p, fwp)
-            xp[m] = x[m] - delta
-            ok = ok and _jacobian_at(t, xp, p, jm, scratch) == 0
-            _speed_sensitivity_at(t, xp, p, fwm)
-        else:
-            delta = 1e-6 / w
-            ok = _jacobian_at(t + delta, x, p, jp, scratch) == 0
-            _speed_sensitivity_at(t + delta, x, p, fwp)
-            ok = ok and _jacobian_at(t - delta, x, p, jm, scratch) == 0
-            _speed_sensitivity_at(t - delta, x, p, fwm)
-        if not ok:
-            return 1
-        inv = 0.5 / delta
-        trace = 0.0
-        for i in range(4):
-            trace += (jp[i, i] - jm[i, i]) * inv
-            for j in range(4):
-                acc = 0.0
-                for k in range(4):
-                    acc += (jp[i, k] - jm[i, k]) * inv * y[_PHI + 4 * k + j]
-                if m < 4:
-                    jac[_PHI + 4 * i + j, m] = acc
-                else:
-                    dfdt[_PHI + 4 * i + j] = acc
-            acc = (fwp[i] - fwm[i]) * inv
-            for k in range(4):
-                acc += (jp[i, k] - jm[i, k]) * inv * y[_SENS + k]
-            if m < 4:
-                jac[_SENS + i, m] = acc
-            else:
-                dfdt[_SENS + i] = acc
-        if m < 4:
-            jac[_TAU, m] = trace
-        else:
-            dfdt[_TAU] = trace
-    return 0
+    return variational_jacobian(_jacobian_at, _speed_sensitivity_at, _state_sizes, _N, t, y,
+                                p, jac, dfdt)
 
 
 def _variational_gap(y, p):
-    return rotor_gap(y[:4], p)
+    return rotor_gap(y[:_N], p)
 
 
 @functools.cache
@@ -479,3 +405,49 @@ def rotor_variational_system(with_jacobian: bool = True) -> System:
                   gap=njit(GAP_SIGNATURE, cache=True,
                            error_model="numpy")(_variational_gap),
                   second_order=False)
+
+
+@dataclass(frozen=True)
+class RigidRotor:
+    """The paper's rotor as a system (:class:`~oilwhirl.systems.protocol.RotorSystem`):
+    rigid, symmetric, in two identical bearings under one shell law.
+
+    State ``(q_y, q_z, v_y, v_z)``: the journal's position and velocity (eqs. 2, 7-13).
+    """
+
+    case: Case
+    control: Controller
+    size: ClassVar[int] = 4
+    name: ClassVar[str] = "rigid"
+
+    def parameters(self, speed: float, *, acceleration: float = 0.0,
+                   phase: float = 0.0) -> np.ndarray:
+        """The compiled functions' parameter vector (:func:`rotor_parameters`)."""
+        return rotor_parameters(self.case, speed, self.control, acceleration=acceleration,
+                                phase=phase)
+
+    def equations(self) -> System:
+        """Right-hand side, Jacobian and gap, compiled for the integrators."""
+        return rotor_system()
+
+    def variational(self, *, with_jacobian: bool) -> System:
+        """The state with Phi, dx/d omega0 and the integral of tr J (any n: the generic
+        kernels of :mod:`oilwhirl.systems.variational`)."""
+        return rotor_variational_system(with_jacobian=with_jacobian)
+
+    def state_scale(self, speed: float) -> np.ndarray:
+        """The size of each state under this system's law (:func:`state_scale`)."""
+        return state_scale(self.case, speed, self.control)
+
+    def error_control(self, speed: float, atol: float
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Absolute tolerances of the state and monitored combinations
+        (:func:`rotor_error_control`)."""
+        return rotor_error_control(self.case, speed, self.control, atol)
+
+
+def system_for(case: Case, control: Controller | None = None) -> RigidRotor:
+    """The system that a case describes, under ``control`` (default: the case's law).
+
+    The one place an analysis learns which equations of motion it runs on."""
+    return RigidRotor(case=case, control=case.control if control is None else control)

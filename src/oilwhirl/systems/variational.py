@@ -1,0 +1,165 @@
+"""The variational equations of any system of n states, as compiled kernels.
+
+State of the augmented system, ``(n + 1)^2`` values::
+
+    x (n) | Phi = dx/dx0 (n x n, row-major) | s = dx/d omega0 (n) | tau (1)
+
+with ``x' = f``, ``Phi' = J Phi``, ``s' = J s + df/d omega0`` and ``tau' = tr J``, so that
+``Phi(T)`` over a period is the monodromy matrix and ``det Phi(T) = exp(tau(T))`` checks
+it (Liouville). The kernels take the system's own compiled functions as arguments and are
+inlined into two small wrappers that each system module defines at module level (see
+:mod:`oilwhirl.systems.rigid`): inlined, the wrappers are cached on disk by numba like any
+other kernel, while a jitted function that received the dispatchers as run-time values
+would be compiled again in every process.
+
+A system provides, with ``p`` its parameter vector:
+
+- ``rhs(t, x, p, out) -> int`` and ``jacobian(t, x, p, jac, dfdt) -> int`` (non-zero:
+  ``x`` outside the system's domain), as for the integrators;
+- ``sensitivity(t, x, p, out)``: ``df/d omega0`` (the speed parameter);
+- ``scale(p, out) -> float``: the size of each state into ``out`` and a time scale, for
+  the difference steps of the Jacobian's coupling terms.
+
+References
+----------
+.. [1] E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*,
+   Section I.14 (variational equations), 2nd ed., Springer 1993.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "augmented_size",
+    "initial_augmented_state",
+    "split_augmented_state",
+    "variational_jacobian",
+    "variational_rhs",
+]
+
+
+def augmented_size(n: int) -> int:
+    """The number of values of the variational system of an n-state system."""
+    return (n + 1) * (n + 1)
+
+
+def initial_augmented_state(x0: np.ndarray) -> np.ndarray:
+    """``(x0, I, 0, 0)``: the variational system's state at the start of a trajectory."""
+    n = x0.size
+    return np.concatenate([x0, np.eye(n).ravel(), np.zeros(n), [0.0]])
+
+
+def split_augmented_state(y: np.ndarray, n: int
+                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """``(x, Phi, s, tau)`` of an augmented state (copies)."""
+    return (y[:n].copy(), y[n:n + n * n].reshape(n, n).copy(),
+            y[n + n * n:2 * n + n * n].copy(), float(y[2 * n + n * n]))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def variational_rhs(rhs, jacobian, sensitivity, n, t, y, p, out):
+    """d/dt of the augmented state of an ``n``-state system into ``out``; 1 where ``x``
+    leaves the domain. ``n`` is passed as the system's constant, so that the compiler
+    sees fixed loop bounds once this is inlined."""
+    phi0, sens0, tau = n, n + n * n, 2 * n + n * n
+    if rhs(t, y[:n], p, out[:n]) != 0:
+        return 1
+    jac = np.empty((n, n))
+    dfdt = np.empty(n)
+    fw = np.empty(n)
+    jacobian(t, y[:n], p, jac, dfdt)
+    sensitivity(t, y[:n], p, fw)
+    trace = 0.0
+    for i in range(n):
+        trace += jac[i, i]
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += jac[i, k] * y[phi0 + n * k + j]
+            out[phi0 + n * i + j] = acc
+        acc = fw[i]
+        for k in range(n):
+            acc += jac[i, k] * y[sens0 + k]
+        out[sens0 + i] = acc
+    out[tau] = trace
+    return 0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def variational_jacobian(jacobian, sensitivity, scale, n, t, y, p, jac, dfdt):
+    """The augmented system's Jacobian into ``jac`` and its time derivative into ``dfdt``.
+
+    The diagonal blocks (J, I (x) J, J) are exact; the couplings d(J Phi)/dx,
+    d(J s + f_w)/dx, d tr J/dx and the time derivatives are central differences of the
+    analytic J and f_w (no second derivatives by hand; the error is O(delta^2) ~ 1e-12
+    relative, below what Rodas4's order conditions notice)."""
+    phi0, sens0, tau = n, n + n * n, 2 * n + n * n
+    x = y[:n].copy()
+    j0 = np.empty((n, n))
+    f_t = np.empty(n)
+    if jacobian(t, x, p, j0, f_t) != 0:
+        return 1
+    size = y.size
+    for a in range(size):
+        for b in range(size):
+            jac[a, b] = 0.0
+    for i in range(n):
+        for k in range(n):
+            jac[i, k] = j0[i, k]
+            for j in range(n):
+                jac[phi0 + n * i + j, phi0 + n * k + j] = j0[i, k]
+            jac[sens0 + i, sens0 + k] = j0[i, k]
+        dfdt[i] = f_t[i]
+    sizes = np.empty(n)
+    time_scale = scale(p, sizes)
+    jp = np.empty((n, n))
+    jm = np.empty((n, n))
+    fwp = np.empty(n)
+    fwm = np.empty(n)
+    scratch = np.empty(n)
+    xp = np.empty(n)
+    for m in range(n + 1):  # the n state directions, then time
+        if m < n:
+            delta = 1e-6 * max(abs(x[m]), sizes[m])
+            for i in range(n):
+                xp[i] = x[i]
+            xp[m] = x[m] + delta
+            ok = jacobian(t, xp, p, jp, scratch) == 0
+            sensitivity(t, xp, p, fwp)
+            xp[m] = x[m] - delta
+            ok = ok and jacobian(t, xp, p, jm, scratch) == 0
+            sensitivity(t, xp, p, fwm)
+        else:
+            delta = 1e-6 * time_scale
+            ok = jacobian(t + delta, x, p, jp, scratch) == 0
+            sensitivity(t + delta, x, p, fwp)
+            ok = ok and jacobian(t - delta, x, p, jm, scratch) == 0
+            sensitivity(t - delta, x, p, fwm)
+        if not ok:
+            return 1
+        inv = 0.5 / delta
+        trace = 0.0
+        for i in range(n):
+            trace += (jp[i, i] - jm[i, i]) * inv
+            for j in range(n):
+                acc = 0.0
+                for k in range(n):
+                    acc += (jp[i, k] - jm[i, k]) * inv * y[phi0 + n * k + j]
+                if m < n:
+                    jac[phi0 + n * i + j, m] = acc
+                else:
+                    dfdt[phi0 + n * i + j] = acc
+            acc = (fwp[i] - fwm[i]) * inv
+            for k in range(n):
+                acc += (jp[i, k] - jm[i, k]) * inv * y[sens0 + k]
+            if m < n:
+                jac[sens0 + i, m] = acc
+            else:
+                dfdt[sens0 + i] = acc
+        if m < n:
+            jac[tau, m] = trace
+        else:
+            dfdt[tau] = trace
+    return 0
