@@ -41,7 +41,7 @@ from oilwhirl.results.base import ComparableResult
 from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
 from oilwhirl.solvers.variational import Variational, integrate_variational
-from oilwhirl.systems.rigid import rotor_parameters, rotor_system, state_scale
+from oilwhirl.systems.rigid import system_for
 
 __all__ = ["Bifurcation", "Branch", "continue_periodic", "switch_at_period_doubling",
            "switch_at_period_doublings"]
@@ -145,14 +145,15 @@ class _Problem:
 
     def __init__(self, case: Case, w_ref: float, rtol: float, atol: float,
                  periods: int = 1) -> None:
-        law = case.control
         self.case, self.w_ref, self.rtol, self.atol = case, w_ref, rtol, atol
         self.periods = periods
-        self.scale = state_scale(case, w_ref, law)
-        self.system = rotor_system()
+        self.system = system_for(case)
+        self.n = self.system.size
+        self.scale = self.system.state_scale(w_ref)
+        self.equations = self.system.equations()
 
     def state(self, u: np.ndarray) -> tuple[np.ndarray, float]:
-        return u[:4] * self.scale, float(u[4] * self.w_ref)
+        return u[:self.n] * self.scale, float(u[self.n] * self.w_ref)
 
     def evaluate(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, Variational]:
         x0, w = self.state(u)
@@ -161,14 +162,14 @@ class _Problem:
         period = self.periods * 2 * math.pi / w
         v = integrate_variational(self.case, w, x0, period, method="dp5", rtol=self.rtol,
                                   atol=self.atol, max_steps=200_000 * self.periods)
-        f_end = np.empty(4)
-        self.system.rhs(period, v.state, rotor_parameters(self.case, w, self.case.control),
-                        f_end)
+        n = self.n
+        f_end = np.empty(n)
+        self.equations.rhs(period, v.state, self.system.parameters(w), f_end)
         dfdw = v.d_state_d_speed + f_end * (-period / w)
         residual = (v.state - x0) / self.scale
-        jac = np.empty((4, 5))
-        jac[:, :4] = (v.phi - np.eye(4)) * self.scale[None, :] / self.scale[:, None]
-        jac[:, 4] = dfdw * self.w_ref / self.scale
+        jac = np.empty((n, n + 1))
+        jac[:, :n] = (v.phi - np.eye(n)) * self.scale[None, :] / self.scale[:, None]
+        jac[:, n] = dfdw * self.w_ref / self.scale
         return residual, jac, v
 
 
@@ -216,8 +217,8 @@ def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
     x0 = unbalance_response_state(case, speed_start)
     u = np.r_[x0 / problem.scale, 1.0]
     # The first point: Newton at fixed speed (the tangent's speed row held).
-    fixed = np.zeros(5)
-    fixed[4] = 1.0
+    fixed = np.zeros(problem.n + 1)
+    fixed[problem.n] = 1.0
     u, jac, v, _n, res = correct(problem.evaluate, u, fixed, tol, 30)
     lo, hi = sorted((float(speed_start), float(speed_end)))
     return _follow(problem, u, v, res, tangent(jac, None, direction), lo, hi, step=step,

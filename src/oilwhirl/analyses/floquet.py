@@ -33,7 +33,7 @@ from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
 from oilwhirl.results.base import ComparableResult
 from oilwhirl.solvers.multipliers import by_modulus
 from oilwhirl.solvers.variational import Variational, monodromy
-from oilwhirl.systems.rigid import state_scale
+from oilwhirl.systems.rigid import system_for
 
 __all__ = ["FloquetResult", "floquet"]
 
@@ -151,7 +151,7 @@ def floquet(case: Case, speed: float, *, control: Controller | None = None,
     law = case.control if control is None else control
     case = case.with_control(law)
     period = 2.0 * math.pi / speed
-    scale = state_scale(case, speed, law)
+    scale = system_for(case).state_scale(speed)
     if segments > 1:
         return _multiple_shooting(case, speed, initial, segments, method, rtol, atol, tol,
                                   max_iterations, scale)
@@ -176,7 +176,7 @@ def floquet(case: Case, speed: float, *, control: Controller | None = None,
         loose = loose and residual > _LOOSE_UNTIL
         if residual < tol:
             continue  # converged on the loose integration: confirm at full accuracy
-        x0 = x0 + np.linalg.solve(v.phi - np.eye(4), -r)
+        x0 = x0 + np.linalg.solve(v.phi - np.eye(x0.size), -r)
     if residual >= tol:
         raise ConvergenceError(
             f"shooting for the periodic response at {speed:g} rad/s did not converge in "
@@ -228,20 +228,21 @@ def _multiple_shooting(case: Case, speed: float, initial: np.ndarray | None, n: 
         residual = float(np.abs(r).max())
         if residual < tol:
             break
-        jac = np.zeros((4 * n, 4 * n))
+        m = scale.size  # the system's states
+        jac = np.zeros((m * n, m * n))
         for k in range(n):
-            rows = slice(4 * k, 4 * k + 4)
-            jac[rows, 4 * k:4 * k + 4] = arcs[k].phi * scale[None, :] / scale[:, None]
+            rows = slice(m * k, m * k + m)
+            jac[rows, m * k:m * k + m] = arcs[k].phi * scale[None, :] / scale[:, None]
             nxt = (k + 1) % n
-            jac[rows, 4 * nxt:4 * nxt + 4] -= np.eye(4)
-        step = np.linalg.solve(jac, -r.ravel()).reshape(n, 4)
+            jac[rows, m * nxt:m * nxt + m] -= np.eye(m)
+        step = np.linalg.solve(jac, -r.ravel()).reshape(n, m)
         xs = xs + step * scale
     if residual >= tol:
         raise ConvergenceError(
             f"multiple shooting ({n} arcs) for the periodic response at {speed:g} rad/s "
             f"did not converge in {max_iterations} Newton iterations (scaled residual "
             f"{residual:.3g})", partial=xs[0], residual=residual)
-    phi = np.eye(4)
+    phi = np.eye(scale.size)
     for v in arcs:
         phi = v.phi @ phi
     liouville = max(v.liouville_error for v in arcs)

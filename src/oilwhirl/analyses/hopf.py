@@ -43,7 +43,7 @@ from oilwhirl.errors import EquilibriumError, InputError, NotFoundError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import HOPF_SPEED_RANGE
 from oilwhirl.results.base import ComparableResult
-from oilwhirl.systems.rigid import rotor_parameters, rotor_system, state_scale
+from oilwhirl.systems.rigid import state_scale, system_for
 
 __all__ = ["HopfPoint", "balanced", "critical_eigenpair", "find_hopf",
            "first_lyapunov_coefficient", "hopf_point"]
@@ -157,11 +157,12 @@ class _ScaledField:
     """The rotor's right-hand side and analytic Jacobian in scaled state xi = x / S."""
 
     def __init__(self, case: Case, speed: float) -> None:
-        self.system = rotor_system()
-        self.p = rotor_parameters(case, speed, case.control)
+        system = system_for(case)
+        self.system = system.equations()
+        self.p = system.parameters(speed)
         self.scale = state_scale(case, speed)
-        self._jac = np.empty((4, 4))
-        self._dfdt = np.empty(4)
+        self._jac = np.empty((system.size, system.size))
+        self._dfdt = np.empty(system.size)
 
     def jacobian(self, xi: np.ndarray) -> np.ndarray:
         self.system.jacobian(0.0, np.ascontiguousarray(xi * self.scale), self.p, self._jac,
@@ -169,7 +170,7 @@ class _ScaledField:
         return self._jac * self.scale[None, :] / self.scale[:, None]
 
     def rhs(self, xi: np.ndarray) -> np.ndarray:
-        out = np.empty(4)
+        out = np.empty(self.scale.size)
         self.system.rhs(0.0, np.ascontiguousarray(xi * self.scale), self.p, out)
         return out / self.scale
 

@@ -47,7 +47,7 @@ from oilwhirl.results.base import ComparableResult
 from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
 from oilwhirl.solvers.variational import Variational, monodromy
-from oilwhirl.systems.rigid import rotor_parameters, rotor_system, state_scale
+from oilwhirl.systems.rigid import state_scale, system_for
 
 __all__ = ["WhirlBifurcation", "WhirlBranch", "continue_whirl"]
 
@@ -179,20 +179,22 @@ class _CycleProblem:
         self.case = hopf.case
         self.w_ref = hopf.hopf_speed
         self.t_ref = 2 * math.pi / hopf.whirl_frequency
+        self.system = system_for(self.case)
+        self.n = n = self.system.size
+        # the Hopf point's own measure: clearances and c w_H, whatever the law
         self.scale = state_scale(self.case, self.w_ref)
         self.method, self.rtol, self.atol = method, rtol, atol
-        self.system = rotor_system()
-        self.phase_normal = np.zeros(4)
-        self.phase_origin = np.zeros(4)
+        self.equations = self.system.equations()
+        self.phase_normal = np.zeros(n)
+        self.phase_origin = np.zeros(n)
 
     def unpack(self, u: np.ndarray) -> tuple[np.ndarray, float, float]:
-        return u[:4] * self.scale, float(u[4] * self.t_ref), float(u[5] * self.w_ref)
+        n = self.n
+        return u[:n] * self.scale, float(u[n] * self.t_ref), float(u[n + 1] * self.w_ref)
 
     def flow(self, x: np.ndarray, w: float) -> np.ndarray:
-        out = np.empty(4)
-        self.system.rhs(0.0, np.ascontiguousarray(x), rotor_parameters(self.case, w,
-                                                                        self.case.control),
-                        out)
+        out = np.empty(self.n)
+        self.equations.rhs(0.0, np.ascontiguousarray(x), self.system.parameters(w), out)
         return out
 
     def set_phase(self, u: np.ndarray) -> None:
@@ -200,7 +202,7 @@ class _CycleProblem:
         x0, _t, w = self.unpack(u)
         n = self.flow(x0, w) / self.scale
         self.phase_normal = n / np.linalg.norm(n)
-        self.phase_origin = u[:4].copy()
+        self.phase_origin = u[:self.n].copy()
 
     def evaluate(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, _Point]:
         x0, period, w = self.unpack(u)
@@ -211,12 +213,13 @@ class _CycleProblem:
         if self.method == "auto" and v.method == "rodas4":
             self.method = "rodas4"  # the branch has become stiff: no more dp5 attempts
         f_end = self.flow(v.state, w)
-        r = np.r_[(v.state - x0) / self.scale, self.phase_normal @ (u[:4] - self.phase_origin)]
-        jac = np.zeros((5, 6))
-        jac[:4, :4] = (v.phi - np.eye(4)) * self.scale[None, :] / self.scale[:, None]
-        jac[:4, 4] = f_end * self.t_ref / self.scale
-        jac[:4, 5] = v.d_state_d_speed * self.w_ref / self.scale
-        jac[4, :4] = self.phase_normal
+        n = self.n
+        r = np.r_[(v.state - x0) / self.scale, self.phase_normal @ (u[:n] - self.phase_origin)]
+        jac = np.zeros((n + 1, n + 2))
+        jac[:n, :n] = (v.phi - np.eye(n)) * self.scale[None, :] / self.scale[:, None]
+        jac[:n, n] = f_end * self.t_ref / self.scale
+        jac[:n, n + 1] = v.d_state_d_speed * self.w_ref / self.scale
+        jac[n, :n] = self.phase_normal
         mu = np.linalg.eigvals(v.phi)
         k = int(np.argmin(np.abs(mu - 1.0)))
         rest = np.delete(mu, k)
@@ -284,9 +287,10 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
     a = start_amplitude
     u = np.r_[xi_eq + a * q.real, 1.0, 1.0 + hp.cycle_speed_offset(a) / w_h]
     problem.phase_normal = -q.imag / np.linalg.norm(q.imag)
-    problem.phase_origin = u[:4].copy()
-    hold = np.zeros(6)
-    hold[:4] = q.real / np.linalg.norm(q.real)
+    n = problem.n
+    problem.phase_origin = u[:n].copy()
+    hold = np.zeros(n + 2)
+    hold[:n] = q.real / np.linalg.norm(q.real)
     try:
         u, jac, point, _n, res = correct(problem.evaluate, u, hold, tol, 30)
     except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
@@ -294,7 +298,7 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
                                f"Hopf point at {w_h:.6g} rad/s: {exc}") from exc
     # The branch grows away from the Hopf point: amplitude (along Re q) increasing.
     along = tangent(jac, None, 1.0)
-    if along[:4] @ hold[:4] < 0:
+    if along[:n] @ hold[:n] < 0:
         along = -along
 
     speeds, periods, states = [w_h], [problem.t_ref], [hp.equilibrium_state.copy()]
@@ -396,10 +400,9 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
 
 
 def _jacobian_at_equilibrium(problem: _CycleProblem, hp: HopfPoint) -> np.ndarray:
-    jac, dfdt = np.empty((4, 4)), np.empty(4)
-    problem.system.jacobian(0.0, np.ascontiguousarray(hp.equilibrium_state),
-                            rotor_parameters(problem.case, hp.hopf_speed,
-                                             problem.case.control), jac, dfdt)
+    jac, dfdt = np.empty((problem.n, problem.n)), np.empty(problem.n)
+    problem.equations.jacobian(0.0, np.ascontiguousarray(hp.equilibrium_state),
+                               problem.system.parameters(hp.hopf_speed), jac, dfdt)
     return jac
 
 
