@@ -21,18 +21,18 @@ References
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from oilwhirl.analyses.linear import unbalance_response_state
-from oilwhirl.analyses.transient import simulate
 from oilwhirl.errors import ConvergenceError, InputError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
 from oilwhirl.results.base import ComparableResult
 from oilwhirl.solvers.multipliers import by_modulus
 from oilwhirl.solvers.variational import Variational, monodromy
+from oilwhirl.systems.protocol import RotorSystem
 from oilwhirl.systems.rigid import system_for
 
 __all__ = ["FloquetResult", "floquet"]
@@ -44,7 +44,8 @@ class FloquetResult(ComparableResult):
 
     Attributes
     ----------
-    case : Case
+    case : Case or None
+        The rotor's case (None for a system given directly).
     speed : float
         rad/s.
     period : float
@@ -67,11 +68,15 @@ class FloquetResult(ComparableResult):
         Liouville's check of the monodromy matrix
         (:class:`~oilwhirl.solvers.variational.Variational`).
     newton_iterations : int
-    orbit_position : ndarray, shape (n, 2)
+    orbit_position : ndarray, shape (k, 2)
         The journal's position over one period (256 samples), m.
+    orbit_states : ndarray, shape (k, n)
+        The state at those samples, from the converged shooting's own integration.
+    measures : dict
+        Every scalar measure the system reads off the orbit, by name.
     """
 
-    case: Case
+    case: Case | None
     speed: float
     period: float
     initial_state: np.ndarray
@@ -85,12 +90,14 @@ class FloquetResult(ComparableResult):
     multiplier_check: float
     newton_iterations: int
     orbit_position: np.ndarray
+    orbit_states: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    measures: dict[str, float] = field(default_factory=dict)
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready (the ``oilwhirl floquet --json`` keys)."""
         return {
             "speed": self.speed, "period": self.period,
-            "control": self.case.control.as_dict(),
+            "control": None if self.case is None else self.case.control.as_dict(),
             "multipliers": [[float(z.real), float(z.imag)] for z in self.multipliers],
             "max_multiplier_modulus": self.max_multiplier_modulus, "stable": self.stable,
             "max_eccentricity_ratio": self.max_eccentricity_ratio,
@@ -107,7 +114,36 @@ _LOOSE_UNTIL = 0.1
 tolerances."""
 
 
-def floquet(case: Case, speed: float, *, control: Controller | None = None,
+_SAMPLES = 256
+"""Samples of the converged orbit, from the shooting's own dense output."""
+
+
+def _periodic_model(model: Case | RotorSystem, control: Controller | None
+                    ) -> tuple[RotorSystem, Case | None]:
+    """The system a shooting runs on, and the case when the model is one."""
+    if isinstance(model, Case):
+        case = model.with_control(model.control if control is None else control)
+        return system_for(case), case
+    if not isinstance(model, RotorSystem):
+        raise InputError(f"expected a Case or a system, got {type(model).__name__}")
+    if control is not None:
+        raise InputError("control= applies to a case; a system carries its own law")
+    return model, None
+
+
+def _start(system: RotorSystem, case: Case | None, speed: float, phase: float
+           ) -> np.ndarray:
+    """Where Newton starts at the unbalance angle ``phase``: the linearised steady
+    response of a case's rotor, or the system's own ``periodic_start``."""
+    if case is not None:
+        return unbalance_response_state(case, speed, phase=phase)
+    start = getattr(system, "periodic_start", None)
+    if start is None:
+        raise InputError(f"the {system.name} system has no periodic_start: give initial=")
+    return np.asarray(start(speed, phase), dtype=float)
+
+
+def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | None = None,
             initial: np.ndarray | None = None, method: str = "auto",
             rtol: float = DEFAULT_RTOL * 1e-2, atol: float = DEFAULT_ATOL * 1e-2,
             tol: float = 1e-9, max_iterations: int = 30, segments: int = 1
@@ -116,10 +152,13 @@ def floquet(case: Case, speed: float, *, control: Controller | None = None,
 
     Parameters
     ----------
-    case, speed
-        The rotor and omega (rad/s); ``control`` overrides the case's law.
-    initial : array_like, shape (4,), optional
-        A state near the orbit at t = 0 (default: the linearised steady response).
+    model, speed
+        The rotor (a :class:`~oilwhirl.model.case.Case`, or any system of the protocol
+        :class:`~oilwhirl.systems.protocol.RotorSystem`) and the forcing frequency omega
+        (rad/s); ``control`` overrides a case's law.
+    initial : array_like, shape (n,), optional
+        A state near the orbit at t = 0 (default: the linearised steady response of a
+        case, or the system's ``periodic_start``).
     method : {"auto", "dp5", "rodas4"}
         Integrator of the variational equations. "auto" takes dp5, 5-8 times faster on
         the paper's forced responses (e/c about 0.1, measured: the same multipliers to 6
@@ -148,14 +187,16 @@ def floquet(case: Case, speed: float, *, control: Controller | None = None,
         raise InputError("max_iterations must be a positive integer")
     if not (isinstance(segments, int) and 1 <= segments <= 64):
         raise InputError(f"segments must be an integer from 1 to 64, got {segments!r}")
-    law = case.control if control is None else control
-    case = case.with_control(law)
+    if not (math.isfinite(speed) and speed > 0):
+        raise InputError(f"speed must be a positive angular speed, got {speed!r}")
+    system, case = _periodic_model(model, control)
     period = 2.0 * math.pi / speed
-    scale = system_for(case).state_scale(speed)
+    scale = system.state_scale(speed)
     if segments > 1:
-        return _multiple_shooting(case, speed, initial, segments, method, rtol, atol, tol,
-                                  max_iterations, scale)
-    x0 = unbalance_response_state(case, speed) if initial is None else np.asarray(initial, float)
+        return _multiple_shooting(system, case, speed, initial, segments, method, rtol,
+                                  atol, tol, max_iterations, scale)
+    x0 = (_start(system, case, speed, 0.0) if initial is None
+          else np.asarray(initial, float).reshape(system.size))
     v: Variational | None = None
     residual = math.inf
     iteration = 0
@@ -168,7 +209,8 @@ def floquet(case: Case, speed: float, *, control: Controller | None = None,
     while iteration < max_iterations:
         iteration += 1
         factor = 100.0 if loose else 1.0
-        v = monodromy(case, speed, x0, period, method, rtol * factor, atol * factor)
+        v = monodromy(system, speed, x0, period, method, rtol * factor, atol * factor,
+                      samples=0 if loose else _SAMPLES)
         r = v.state - x0
         residual = float(np.abs(r / scale).max())
         if residual < tol and not loose:
@@ -183,38 +225,40 @@ def floquet(case: Case, speed: float, *, control: Controller | None = None,
             f"{max_iterations} Newton iterations (scaled residual {residual:.3g})",
             partial=x0, residual=residual)
     assert v is not None
-    return _result(case, speed, x0, v.phi, residual, v.liouville_error, iteration,
-                   v.method, rtol, atol)
+    return _result(system, case, speed, x0, v.phi, residual, v.liouville_error, iteration,
+                   v.samples)
 
 
-def _result(case: Case, speed: float, x0: np.ndarray, phi: np.ndarray, residual: float,
-            liouville: float, iterations: int, method: str, rtol: float, atol: float
-            ) -> FloquetResult:
-    period = 2.0 * math.pi / speed
-    # The orbit's samples: the integrator that just converged on it (dp5 unless the
-    # orbit was stiff) is the fastest here too.
-    orbit = simulate(case, speed, t_end=period, initial=x0, rtol=rtol, atol=atol,
-                     samples_per_period=256, method=method)
+def _result(system: RotorSystem, case: Case | None, speed: float, x0: np.ndarray,
+            phi: np.ndarray, residual: float, liouville: float, iterations: int,
+            samples: np.ndarray) -> FloquetResult:
+    """The result, its measures read off the converged shooting's own samples."""
+    measures = system.orbit_measures(samples)
     mu = by_modulus(np.linalg.eigvals(phi))
     return FloquetResult(
-        case=case, speed=float(speed), period=period, initial_state=x0.copy(),
-        multipliers=mu, monodromy=phi, max_multiplier_modulus=float(np.abs(mu).max()),
-        stable=bool(np.abs(mu).max() < 1.0),
-        max_eccentricity_ratio=float(orbit.eccentricity_ratio.max()),
-        max_journal_displacement=float(np.hypot(*orbit.journal_position.T).max()),
+        case=case, speed=float(speed), period=2.0 * math.pi / speed,
+        initial_state=x0.copy(), multipliers=mu, monodromy=phi,
+        max_multiplier_modulus=float(np.abs(mu).max()), stable=bool(np.abs(mu).max() < 1.0),
+        max_eccentricity_ratio=float(measures.get("max_eccentricity_ratio", math.nan)),
+        max_journal_displacement=float(measures.get("max_journal_displacement", math.nan)),
         shooting_residual=residual, multiplier_check=liouville,
-        newton_iterations=iterations, orbit_position=orbit.journal_position.copy())
+        newton_iterations=iterations,
+        orbit_position=np.asarray(measures.get("orbit_position", samples)),
+        orbit_states=samples, measures={k: v for k, v in measures.items()
+                                        if np.ndim(v) == 0})
 
 
-def _multiple_shooting(case: Case, speed: float, initial: np.ndarray | None, n: int,
-                       method: str, rtol: float, atol: float, tol: float,
-                       max_iterations: int, scale: np.ndarray) -> FloquetResult:
+def _multiple_shooting(system: RotorSystem, case: Case | None, speed: float,
+                       initial: np.ndarray | None, n: int, method: str, rtol: float,
+                       atol: float, tol: float, max_iterations: int, scale: np.ndarray
+                       ) -> FloquetResult:
     """Newton on the n arcs' continuity ``x(t_k+1; x_k) - x_k+1 = 0`` (cyclic), the
-    4n x 4n matrix of blocks Phi_k and -I solved densely (n <= 64)."""
+    (n m) x (n m) matrix of blocks Phi_k and -I solved densely (n <= 64, m states)."""
     period = 2.0 * math.pi / speed
     arc = period / n
     phases = speed * arc * np.arange(n)
-    xs = np.array([unbalance_response_state(case, speed, phase=float(ph)) for ph in phases])
+    per_arc = -(-_SAMPLES // n)
+    xs = np.array([_start(system, case, speed, float(ph)) for ph in phases])
     if initial is not None:
         xs[0] = np.asarray(initial, float)
     residual = math.inf
@@ -222,8 +266,8 @@ def _multiple_shooting(case: Case, speed: float, initial: np.ndarray | None, n: 
     iterations = 0
     while iterations < max_iterations:
         iterations += 1
-        arcs = [monodromy(case, speed, xs[k], arc, method, rtol, atol, phase=float(phases[k]))
-                for k in range(n)]
+        arcs = [monodromy(system, speed, xs[k], arc, method, rtol, atol,
+                          phase=float(phases[k]), samples=per_arc) for k in range(n)]
         r = np.array([(arcs[k].state - xs[(k + 1) % n]) / scale for k in range(n)])
         residual = float(np.abs(r).max())
         if residual < tol:
@@ -246,5 +290,5 @@ def _multiple_shooting(case: Case, speed: float, initial: np.ndarray | None, n: 
     for v in arcs:
         phi = v.phi @ phi
     liouville = max(v.liouville_error for v in arcs)
-    return _result(case, speed, xs[0], phi, residual, liouville, iterations,
-                   arcs[-1].method, rtol, atol)
+    return _result(system, case, speed, xs[0], phi, residual, liouville, iterations,
+                   np.concatenate([v.samples for v in arcs]))

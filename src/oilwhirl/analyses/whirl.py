@@ -209,7 +209,7 @@ class _CycleProblem:
         if not (w > 0 and period > 0):
             raise ConvergenceError(f"the branch reached a non-positive speed or period "
                                   f"({w:g} rad/s, {period:g} s)")
-        v = monodromy(self.case, w, x0, period, self.method, self.rtol, self.atol)
+        v = monodromy(self.system, w, x0, period, self.method, self.rtol, self.atol)
         if self.method == "auto" and v.method == "rodas4":
             self.method = "rodas4"  # the branch has become stiff: no more dp5 attempts
         f_end = self.flow(v.state, w)

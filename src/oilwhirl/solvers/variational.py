@@ -25,7 +25,7 @@ References
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -43,6 +43,7 @@ from oilwhirl.solvers.integrators import (
     compile_kernels,
     integrate_chunk,
 )
+from oilwhirl.systems.protocol import RotorSystem
 from oilwhirl.systems.rigid import system_for
 from oilwhirl.systems.variational import (
     augmented_size,
@@ -50,7 +51,7 @@ from oilwhirl.systems.variational import (
     split_augmented_state,
 )
 
-__all__ = ["Variational", "integrate_variational", "monodromy"]
+__all__ = ["Variational", "integrate_system", "integrate_variational", "monodromy"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,6 +77,11 @@ class Variational(ComparableResult):
         mode makes ``exp(trace_integral)`` far smaller than that).
     steps, rejected_steps : int
     method : str
+    sample_times : ndarray, shape (k,)
+        s: ``k`` uniform instants of ``[0, t_end)`` at which the trajectory was sampled
+        from the same integration's dense output (none unless asked for).
+    samples : ndarray, shape (k, n)
+        The state at those instants.
     """
 
     t_end: float
@@ -87,6 +93,8 @@ class Variational(ComparableResult):
     steps: int
     rejected_steps: int
     method: str
+    sample_times: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    samples: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
 
 def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: float, *,
@@ -108,7 +116,17 @@ def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: 
         raise InputError(f"t_end must be a positive finite time, got {t_end!r}")
     rtol = check_tolerance("rtol", rtol)
     atol = check_tolerance("atol", atol)
-    system = system_for(case, control)
+    return integrate_system(system_for(case, control), speed, initial, t_end, method=method,
+                            rtol=rtol, atol=atol, max_steps=max_steps, phase=phase)
+
+
+def integrate_system(system: RotorSystem, speed: float, initial: np.ndarray, t_end: float, *,
+                     method: str, rtol: float, atol: float, max_steps: int = 10_000_000,
+                     phase: float = 0.0, samples: int = 0) -> Variational:
+    """:func:`integrate_variational` on any system, options already checked; with
+    ``samples`` > 0 the trajectory is also sampled at that many uniform instants of
+    ``[0, t_end)`` from the same integration (the orbit of a shooting, never integrated
+    a second time)."""
     n = system.size
     x0 = np.asarray(initial, dtype=float).reshape(n)
     p = system.parameters(speed, phase=phase)
@@ -122,12 +140,14 @@ def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: 
     y0 = initial_augmented_state(x0)
     stats = np.zeros(N_STATS, dtype=np.int64)
     compile_kernels()
+    t_out = np.arange(samples) * (float(t_end) / samples) if samples else np.zeros(0)
+    y_out = np.empty((t_out.size, size))
     status, t, y, h, _i, _j = integrate_chunk(
         system.variational(with_jacobian=method == "rodas4"), method, p, 0.0, y0,
         float(t_end), h0=0.0,
         hmax=math.inf, rtol=rtol, atol=atol_vec, error_weights=weights, error_atol=eatol,
-        t_out=np.zeros(0), y_out=np.zeros((0, size)),
-        yp_out=np.zeros((0, size)), i_out=0, step_t=np.zeros(0),
+        t_out=t_out, y_out=y_out,
+        yp_out=np.empty_like(y_out), i_out=0, step_t=np.zeros(0),
         step_y=np.zeros((0, size)), i_step=0, max_steps=max_steps,
         contact_ratio=1.0 - 1e-9, stats=stats)
     if status != DONE:
@@ -144,25 +164,26 @@ def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: 
         t_end=float(t_end), state=state, phi=phi, d_state_d_speed=sensitivity,
         trace_integral=tau,
         liouville_error=abs(det - math.exp(tau)) / (math.exp(tau) + resolvable),
-        steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]), method=method)
+        steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]), method=method,
+        sample_times=t_out, samples=y_out[:, :n].copy())
 
 
 _DP5_STEPS_PER_PERIOD = 20_000
 """Above this many dp5 steps in one period the orbit is stiff: "auto" takes rodas4."""
 
 
-def monodromy(case: Case, speed: float, x0: np.ndarray, period: float, method: str,
-              rtol: float, atol: float, phase: float = 0.0) -> Variational:
-    """The variational equations over one period (or one arc of it, starting at the
-    unbalance angle ``phase``); "auto" tries dp5 and falls back on rodas4 when dp5 runs
-    out of steps on a stiff orbit."""
+def monodromy(system: RotorSystem, speed: float, x0: np.ndarray, period: float, method: str,
+              rtol: float, atol: float, phase: float = 0.0, samples: int = 0) -> Variational:
+    """The variational equations of ``system`` over one period (or one arc of it,
+    starting at the unbalance angle ``phase``), sampled at ``samples`` instants; "auto"
+    tries dp5 and falls back on rodas4 when dp5 runs out of steps on a stiff orbit."""
     if method != "auto":
-        return integrate_variational(case, speed, x0, period, method=method, rtol=rtol,
-                                     atol=atol, phase=phase)
+        return integrate_system(system, speed, x0, period, method=method, rtol=rtol,
+                                atol=atol, phase=phase, samples=samples)
     try:
-        return integrate_variational(case, speed, x0, period, method="dp5", rtol=rtol,
-                                     atol=atol, max_steps=_DP5_STEPS_PER_PERIOD,
-                                     phase=phase)
+        return integrate_system(system, speed, x0, period, method="dp5", rtol=rtol,
+                                atol=atol, max_steps=_DP5_STEPS_PER_PERIOD, phase=phase,
+                                samples=samples)
     except StepLimitError:
-        return integrate_variational(case, speed, x0, period, method="rodas4", rtol=rtol,
-                                     atol=atol, phase=phase)
+        return integrate_system(system, speed, x0, period, method="rodas4", rtol=rtol,
+                                atol=atol, phase=phase, samples=samples)

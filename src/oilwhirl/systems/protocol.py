@@ -82,3 +82,8 @@ class RotorSystem(Protocol):
         """``(atol_state, error_weights, error_atol)`` for the integrators, ``atol`` in
         the units of :meth:`state_scale`."""
         ...
+
+    def orbit_measures(self, states: np.ndarray) -> dict[str, Any]:
+        """What the samples of a periodic orbit (one row per instant) measure, by name
+        (the rotor: the film's largest eccentricity ratio, the journal's displacement)."""
+        ...

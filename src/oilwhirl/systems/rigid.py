@@ -24,7 +24,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 from numba import njit
@@ -444,6 +444,17 @@ class RigidRotor:
         """Absolute tolerances of the state and monitored combinations
         (:func:`rotor_error_control`)."""
         return rotor_error_control(self.case, speed, self.control, atol)
+
+    def orbit_measures(self, states: np.ndarray) -> dict[str, Any]:
+        """What a periodic orbit's samples (rows of ``states``) say about the rotor: the
+        film's largest eccentricity ratio ``|d| / c`` (``d = (1 + kp) q + kd v``, eqs.
+        11-12), the journal's largest displacement (m) and its path ``orbit_position``."""
+        q, v = states[:, :2], states[:, 2:4]
+        d = (1.0 + self.control.kp) * q + self.control.kd * v
+        c = self.case.bearing.radial_clearance
+        return {"max_eccentricity_ratio": float(np.hypot(*d.T).max() / c),
+                "max_journal_displacement": float(np.hypot(*q.T).max()),
+                "orbit_position": q.copy()}
 
 
 def system_for(case: Case, control: Controller | None = None) -> RigidRotor:
