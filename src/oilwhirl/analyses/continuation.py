@@ -27,21 +27,20 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from oilwhirl.analyses.linear import unbalance_response_state
-from oilwhirl.analyses.transient import simulate
+from oilwhirl.analyses.periodic import ORBIT_SAMPLES, periodic_model, periodic_start
 from oilwhirl.errors import ConvergenceError, InputError, SimulationError, status_of
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, SPEED_TOL
 from oilwhirl.results.base import ComparableResult
 from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
-from oilwhirl.solvers.variational import Variational, integrate_variational
-from oilwhirl.systems.rigid import system_for
+from oilwhirl.solvers.variational import Variational, integrate_system
+from oilwhirl.systems.protocol import RotorSystem
 
 __all__ = ["Bifurcation", "Branch", "continue_periodic", "switch_at_period_doubling",
            "switch_at_period_doublings"]
@@ -87,7 +86,8 @@ class Branch(ComparableResult):
 
     Attributes
     ----------
-    case : Case
+    case : Case or None
+        The rotor's case (None for a system given directly).
     speeds : ndarray, shape (n,)
         rad/s, in the order of the branch (not monotonic past a fold).
     states : ndarray, shape (n, 4)
@@ -100,7 +100,9 @@ class Branch(ComparableResult):
     max_eccentricity_ratios : ndarray, shape (n,)
         Largest |d|/c of the film over each point's orbit.
     amplitudes : ndarray, shape (n,)
-        Half the peak-to-peak of the journal's larger axis over each orbit, m.
+        Half the peak-to-peak of the journal's larger axis over each orbit, m (the
+        system's ``amplitude`` measure), read off the orbit's samples from the same
+        integration that corrected it.
     bifurcations : tuple of Bifurcation
     status : {"ok", "contact", "no_convergence"}
     message : str
@@ -108,9 +110,11 @@ class Branch(ComparableResult):
         The orbit repeats after this many forcing periods (2 on a branch switched onto at
         a period doubling: the half-frequency response); its multipliers are those of
         that many periods.
+    system : RotorSystem
+        The system the branch was followed on.
     """
 
-    case: Case
+    case: Case | None
     speeds: np.ndarray
     states: np.ndarray
     multipliers: np.ndarray
@@ -122,11 +126,13 @@ class Branch(ComparableResult):
     status: str
     message: str
     period_multiple: int = 1
+    system: RotorSystem | None = field(default=None, compare=False)
 
     def as_dict(self) -> dict[str, Any]:
         """What ``oilwhirl continue --json`` prints (SI units)."""
         return {
-            "control": self.case.control.as_dict(), "period_multiple": self.period_multiple,
+            "control": None if self.case is None else self.case.control.as_dict(),
+            "period_multiple": self.period_multiple,
             "status": self.status, "complete": self.status == "ok", "message": self.message,
             "speeds": self.speeds.tolist(),
             "max_multiplier_modulus": np.abs(self.multipliers).max(axis=1).tolist(),
@@ -143,11 +149,11 @@ class Branch(ComparableResult):
 class _Problem:
     """F and its Jacobian in scaled unknowns u = (x0 / S, w / w_ref)."""
 
-    def __init__(self, case: Case, w_ref: float, rtol: float, atol: float,
-                 periods: int = 1) -> None:
+    def __init__(self, system: RotorSystem, case: Case | None, w_ref: float, rtol: float,
+                 atol: float, periods: int = 1) -> None:
         self.case, self.w_ref, self.rtol, self.atol = case, w_ref, rtol, atol
         self.periods = periods
-        self.system = system_for(case)
+        self.system = system
         self.n = self.system.size
         self.scale = self.system.state_scale(w_ref)
         self.equations = self.system.equations()
@@ -155,13 +161,20 @@ class _Problem:
     def state(self, u: np.ndarray) -> tuple[np.ndarray, float]:
         return u[:self.n] * self.scale, float(u[self.n] * self.w_ref)
 
+    def integrate(self, w: float, x0: np.ndarray) -> Variational:
+        """Its periods from ``x0`` with the variational equations, the orbit sampled by
+        the same integration (:data:`ORBIT_SAMPLES` per period) for its measures."""
+        return integrate_system(self.system, w, x0, self.periods * 2 * math.pi / w,
+                                method="dp5", rtol=self.rtol, atol=self.atol,
+                                max_steps=200_000 * self.periods,
+                                samples=ORBIT_SAMPLES * self.periods)
+
     def evaluate(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, Variational]:
         x0, w = self.state(u)
         if not w > 0:
             raise ConvergenceError(f"the branch reached a non-positive speed ({w:g} rad/s)")
         period = self.periods * 2 * math.pi / w
-        v = integrate_variational(self.case, w, x0, period, method="dp5", rtol=self.rtol,
-                                  atol=self.atol, max_steps=200_000 * self.periods)
+        v = self.integrate(w, x0)
         n = self.n
         f_end = np.empty(n)
         self.equations.rhs(period, v.state, self.system.parameters(w), f_end)
@@ -173,7 +186,7 @@ class _Problem:
         return residual, jac, v
 
 
-def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
+def continue_periodic(model: Case | RotorSystem, speed_start: float, speed_end: float, *,
                       control: Controller | None = None, step: float = 0.02,
                       max_step: float = 0.1, tol: float = 1e-9, speed_tol: float = SPEED_TOL,
                       max_points: int = 2000, rtol: float = DEFAULT_RTOL * 1e-2,
@@ -183,7 +196,8 @@ def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
 
     Parameters
     ----------
-    case : Case
+    model : Case or RotorSystem
+        The rotor (a case) or any system of the protocol, forced at the speed.
     speed_start, speed_end : float
         rad/s; the branch starts at the first (by shooting from the linearised response)
         and stops where it passes the second (or turns back beyond the start).
@@ -210,11 +224,10 @@ def continue_periodic(case: Case, speed_start: float, speed_end: float, *,
         raise InputError("speed_start and speed_end must differ")
     if not (0 < step <= max_step):
         raise InputError("need 0 < step <= max_step")
-    law = case.control if control is None else control
-    case = case.with_control(law)
+    system, case = periodic_model(model, control)
     direction = 1.0 if speed_end > speed_start else -1.0
-    problem = _Problem(case, float(speed_start), rtol, atol)
-    x0 = unbalance_response_state(case, speed_start)
+    problem = _Problem(system, case, float(speed_start), rtol, atol)
+    x0 = periodic_start(system, case, float(speed_start), 0.0)
     u = np.r_[x0 / problem.scale, 1.0]
     # The first point: Newton at fixed speed (the tangent's speed row held).
     fixed = np.zeros(problem.n + 1)
@@ -250,14 +263,16 @@ def switch_at_period_doubling(branch: Branch, bifurcation: Bifurcation, *,
     if bifurcation.kind != "period_doubling":
         raise InputError(f"branch switching needs a period doubling, not a "
                          f"{bifurcation.kind.replace('_', ' ')}")
-    case = branch.case
     w_pd = bifurcation.speed
+    system = branch.system
+    if system is None:
+        raise InputError("the branch does not say which system it was followed on")
     lo = float(branch.speeds.min()) if speed_min is None else float(speed_min)
     hi = float(branch.speeds.max()) if speed_max is None else float(speed_max)
     if not lo < w_pd < hi:
         raise InputError(f"the speed range {lo:g}-{hi:g} rad/s must contain the period "
                          f"doubling at {w_pd:.6g} rad/s")
-    one = _Problem(case, w_pd, rtol, atol)
+    one = _Problem(system, branch.case, w_pd, rtol, atol)
     u_pd = np.r_[bifurcation.initial_state / one.scale, 1.0]
     _r, jac1, v1 = one.evaluate(u_pd)
     old_tangent = tangent(jac1, None, 1.0)
@@ -272,7 +287,7 @@ def switch_at_period_doubling(branch: Branch, bifurcation: Bifurcation, *,
     e = np.r_[np.real(vecs[:, k]) / one.scale, 0.0]
     e -= (e @ old_tangent) * old_tangent
     e /= np.linalg.norm(e)
-    two = _Problem(case, w_pd, rtol, atol, periods=2)
+    two = _Problem(system, branch.case, w_pd, rtol, atol, periods=2)
     h = step
     while True:
         try:
@@ -315,16 +330,17 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
     branch starts from); the branch also ends when it reaches one of ``ends`` (another
     period doubling of the parent branch, where a period-2 branch rejoins it)."""
     targets = [np.r_[b.initial_state / problem.scale, b.speed / problem.w_ref] for b in ends]
-    case = problem.case
     speeds: list[float] = []
     states: list[np.ndarray] = []
     mus: list[np.ndarray] = []
     residuals: list[float] = []
     bifurcations: list[Bifurcation] = []
+    measures: list[dict[str, Any]] = []
 
     def record(u_: np.ndarray, v_: Variational, res_: float) -> np.ndarray:
         x, w = problem.state(u_)
         mu = by_modulus(np.linalg.eigvals(v_.phi))
+        measures.append(problem.system.orbit_measures(v_.samples))
         speeds.append(w)
         states.append(x)
         mus.append(mu)
@@ -333,8 +349,7 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
 
     if first is not None:
         x_first, w_first = first
-        v_first = integrate_variational(case, w_first, x_first, problem.periods * 2 * math.pi
-                                        / w_first, rtol=problem.rtol, atol=problem.atol)
+        v_first = problem.integrate(w_first, x_first)
         record(np.r_[x_first / problem.scale, w_first / problem.w_ref], v_first, 0.0)
     mu_prev = record(u, v, res)
     status, message = "ok", ""
@@ -385,9 +400,7 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
         near = [k for k, t in enumerate(targets) if np.linalg.norm(u - t) < 1.5 * h]
         if near:
             end = ends[near[0]]
-            v_end = integrate_variational(case, end.speed, end.initial_state,
-                                          problem.periods * 2 * math.pi / end.speed,
-                                          rtol=problem.rtol, atol=problem.atol)
+            v_end = problem.integrate(end.speed, end.initial_state)
             record(targets[near[0]], v_end, 0.0)
             message = (f"rejoined the period-1 response at its period doubling at "
                        f"{end.speed:.6g} rad/s")
@@ -397,27 +410,15 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
     else:
         status = "no_convergence"
         message = f"stopped after {max_points} points at {speeds[-1]:.6g} rad/s"
-    ecc, amp = _orbit_sizes(case, speeds, states, problem.rtol, problem.atol,
-                            problem.periods)
-    return Branch(case=case, speeds=np.array(speeds), states=np.array(states),
+    ecc = np.array([m.get("max_eccentricity_ratio", math.nan) for m in measures])
+    amp = np.array([m.get("amplitude", math.nan) for m in measures])
+    return Branch(case=problem.case, system=problem.system, speeds=np.array(speeds),
+                  states=np.array(states),
                   multipliers=np.array(mus), stable=np.array([np.abs(m).max() < 1.0
                                                               for m in mus]),
                   residuals=np.array(residuals), max_eccentricity_ratios=ecc,
                   amplitudes=amp, bifurcations=tuple(bifurcations), status=status,
                   message=message, period_multiple=problem.periods)
-
-
-def _orbit_sizes(case: Case, speeds: list[float], states: list[np.ndarray], rtol: float,
-                 atol: float, periods: int = 1) -> tuple[np.ndarray, np.ndarray]:
-    """Max film eccentricity ratio and half peak-to-peak (larger axis) of each orbit,
-    from its periods integrated with dense output (128 samples each)."""
-    ecc, amp = [], []
-    for w, x in zip(speeds, states, strict=True):
-        orbit = simulate(case, w, t_end=periods * 2 * math.pi / w, initial=x, rtol=rtol,
-                         atol=atol, samples_per_period=128)
-        ecc.append(float(orbit.eccentricity_ratio.max()))
-        amp.append(float(0.5 * np.ptp(orbit.journal_position, axis=0).max()))
-    return np.array(ecc), np.array(amp)
 
 
 def _locate(problem: _Problem, u: np.ndarray, along: np.ndarray, h: float,

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from oilwhirl.analyses.linear import unbalance_response_state
+from oilwhirl.analyses.periodic import periodic_model, periodic_start
 from oilwhirl.errors import ConvergenceError, InputError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
@@ -33,7 +33,6 @@ from oilwhirl.results.base import ComparableResult
 from oilwhirl.solvers.multipliers import by_modulus
 from oilwhirl.solvers.variational import Variational, monodromy
 from oilwhirl.systems.protocol import RotorSystem
-from oilwhirl.systems.rigid import system_for
 
 __all__ = ["FloquetResult", "floquet"]
 
@@ -118,31 +117,6 @@ _SAMPLES = 256
 """Samples of the converged orbit, from the shooting's own dense output."""
 
 
-def _periodic_model(model: Case | RotorSystem, control: Controller | None
-                    ) -> tuple[RotorSystem, Case | None]:
-    """The system a shooting runs on, and the case when the model is one."""
-    if isinstance(model, Case):
-        case = model.with_control(model.control if control is None else control)
-        return system_for(case), case
-    if not isinstance(model, RotorSystem):
-        raise InputError(f"expected a Case or a system, got {type(model).__name__}")
-    if control is not None:
-        raise InputError("control= applies to a case; a system carries its own law")
-    return model, None
-
-
-def _start(system: RotorSystem, case: Case | None, speed: float, phase: float
-           ) -> np.ndarray:
-    """Where Newton starts at the unbalance angle ``phase``: the linearised steady
-    response of a case's rotor, or the system's own ``periodic_start``."""
-    if case is not None:
-        return unbalance_response_state(case, speed, phase=phase)
-    start = getattr(system, "periodic_start", None)
-    if start is None:
-        raise InputError(f"the {system.name} system has no periodic_start: give initial=")
-    return np.asarray(start(speed, phase), dtype=float)
-
-
 def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | None = None,
             initial: np.ndarray | None = None, method: str = "auto",
             rtol: float = DEFAULT_RTOL * 1e-2, atol: float = DEFAULT_ATOL * 1e-2,
@@ -189,13 +163,13 @@ def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | No
         raise InputError(f"segments must be an integer from 1 to 64, got {segments!r}")
     if not (math.isfinite(speed) and speed > 0):
         raise InputError(f"speed must be a positive angular speed, got {speed!r}")
-    system, case = _periodic_model(model, control)
+    system, case = periodic_model(model, control)
     period = 2.0 * math.pi / speed
     scale = system.state_scale(speed)
     if segments > 1:
         return _multiple_shooting(system, case, speed, initial, segments, method, rtol,
                                   atol, tol, max_iterations, scale)
-    x0 = (_start(system, case, speed, 0.0) if initial is None
+    x0 = (periodic_start(system, case, speed, 0.0) if initial is None
           else np.asarray(initial, float).reshape(system.size))
     v: Variational | None = None
     residual = math.inf
@@ -258,7 +232,7 @@ def _multiple_shooting(system: RotorSystem, case: Case | None, speed: float,
     arc = period / n
     phases = speed * arc * np.arange(n)
     per_arc = -(-_SAMPLES // n)
-    xs = np.array([_start(system, case, speed, float(ph)) for ph in phases])
+    xs = np.array([periodic_start(system, case, speed, float(ph)) for ph in phases])
     if initial is not None:
         xs[0] = np.asarray(initial, float)
     residual = math.inf

@@ -39,7 +39,7 @@ import numpy as np
 
 from oilwhirl.analyses.equilibrium import find_equilibrium
 from oilwhirl.analyses.hopf import HopfPoint, hopf_point
-from oilwhirl.analyses.transient import simulate
+from oilwhirl.analyses.periodic import ORBIT_SAMPLES
 from oilwhirl.errors import ConvergenceError, InputError, SimulationError, status_of
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, MAX_ECCENTRICITY_RATIO, SPEED_TOL
@@ -209,7 +209,9 @@ class _CycleProblem:
         if not (w > 0 and period > 0):
             raise ConvergenceError(f"the branch reached a non-positive speed or period "
                                   f"({w:g} rad/s, {period:g} s)")
-        v = monodromy(self.system, w, x0, period, self.method, self.rtol, self.atol)
+        samples = max(2, round(ORBIT_SAMPLES * w * period / (2 * math.pi)))
+        v = monodromy(self.system, w, x0, period, self.method, self.rtol, self.atol,
+                      samples=samples)
         if self.method == "auto" and v.method == "rodas4":
             self.method = "rodas4"  # the branch has become stiff: no more dp5 attempts
         f_end = self.flow(v.state, w)
@@ -311,9 +313,8 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
     c = case.bearing.radial_clearance
     sizes = [(0.0, float(np.hypot(*hp.equilibrium_state[:2]) / c), 0.0)]
 
-    def measure(u_: np.ndarray) -> tuple[float, float, float]:
-        x0, period, w = problem.unpack(u_)
-        return _orbit_sizes(problem, w, period, x0)
+    def measure(u_: np.ndarray, p_: _Point) -> tuple[float, float, float]:
+        return _orbit_sizes(problem, problem.unpack(u_)[2], p_)
 
     def record(u_: np.ndarray, p_: _Point, res_: float,
                size: tuple[float, float, float]) -> None:
@@ -326,7 +327,7 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
         trivial.append(p_.trivial_error)
         residuals.append(res_)
 
-    record(u, point, res, measure(u))
+    record(u, point, res, measure(u, point))
     problem.set_phase(u)
     status, message = "ok", ""
     h = step
@@ -338,7 +339,7 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
         try:
             u_new, jac_new, p_new, iterations, res = correct(problem.evaluate, u + h * along,
                                                              along, tol, 8)
-            size_new = measure(u_new)
+            size_new = measure(u_new, p_new)
         except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
             if h > 1e-4:
                 h *= 0.5
@@ -406,20 +407,14 @@ def _jacobian_at_equilibrium(problem: _CycleProblem, hp: HopfPoint) -> np.ndarra
     return jac
 
 
-def _orbit(problem: _CycleProblem, w: float, period: float, x0: np.ndarray,
-           samples: int = 128) -> Any:
-    return simulate(problem.case, w, t_end=period, initial=x0, rtol=problem.rtol,
-                    atol=problem.atol, samples_per_period=max(2, round(samples * w * period
-                                                                       / (2 * math.pi))))
-
-
-def _orbit_sizes(problem: _CycleProblem, w: float, period: float, x0: np.ndarray
+def _orbit_sizes(problem: _CycleProblem, w: float, point: _Point
                  ) -> tuple[float, float, float]:
-    """Amplitude (half p-p, larger axis), max e/c and basin radius of one orbit."""
+    """Amplitude (half p-p, larger axis), max e/c and basin radius of one orbit, read
+    off the samples of the shooting that corrected it."""
     eq = find_equilibrium(problem.case, w).journal_position
-    orbit = _orbit(problem, w, period, x0)
-    pos = orbit.journal_position
-    return (float(0.5 * np.ptp(pos, axis=0).max()), float(orbit.eccentricity_ratio.max()),
+    measures = problem.system.orbit_measures(point.v.samples)
+    pos = measures["orbit_position"]
+    return (float(measures["amplitude"]), float(measures["max_eccentricity_ratio"]),
             float(np.hypot(*(pos - eq).T).min()))
 
 
@@ -433,10 +428,10 @@ def _locate_fold(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h: fl
 
     u_f, _jac, p_f = locate_zero(problem.evaluate, u, along, h, g, g0, g1, tol, 0.0,
                                  g_tol=1e-9)
-    x0, period, w = problem.unpack(u_f)
+    w = problem.unpack(u_f)[2]
     mu = p_f.multipliers
     k = int(np.argmin(np.abs(mu - 1.0)))
-    size = _orbit_sizes(problem, w, period, x0)
+    size = _orbit_sizes(problem, w, p_f)
     fold = WhirlBifurcation("fold", w, complex(mu[k]), size[0],
                             "minimum" if g0 < 0 < g1 else "maximum")
     return fold, u_f, p_f, size
@@ -450,6 +445,6 @@ def _locate_crossing(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h
 
     u_b, _jac, p_b = locate_zero(problem.evaluate, u, along, h, g, abs(mu_a[k]) - 1.0,
                                  abs(mu_b[k]) - 1.0, tol, speed_tol / problem.w_ref)
-    x0, period, w = problem.unpack(u_b)
+    w = problem.unpack(u_b)[2]
     z = complex(p_b.multipliers[k])
-    return WhirlBifurcation(crossing_kind(z), w, z, _orbit_sizes(problem, w, period, x0)[0])
+    return WhirlBifurcation(crossing_kind(z), w, z, _orbit_sizes(problem, w, p_b)[0])

@@ -448,12 +448,14 @@ class RigidRotor:
     def orbit_measures(self, states: np.ndarray) -> dict[str, Any]:
         """What a periodic orbit's samples (rows of ``states``) say about the rotor: the
         film's largest eccentricity ratio ``|d| / c`` (``d = (1 + kp) q + kd v``, eqs.
-        11-12), the journal's largest displacement (m) and its path ``orbit_position``."""
+        11-12), the journal's largest displacement (m), ``amplitude`` (half the
+        peak-to-peak of its larger axis, m) and its path ``orbit_position``."""
         q, v = states[:, :2], states[:, 2:4]
         d = (1.0 + self.control.kp) * q + self.control.kd * v
         c = self.case.bearing.radial_clearance
         return {"max_eccentricity_ratio": float(np.hypot(*d.T).max() / c),
                 "max_journal_displacement": float(np.hypot(*q.T).max()),
+                "amplitude": float(0.5 * np.ptp(q, axis=0).max()),
                 "orbit_position": q.copy()}
 
 
