@@ -1,0 +1,247 @@
+"""The periodic analyses on a system that is not a rotor: the forced Duffing oscillator
+``x'' + delta x' + alpha x + beta x^3 = F cos(omega t + phi)``, written on the system
+protocol (issue 16, "proof that it is generic"). The same ``floquet`` and
+``continue_periodic`` that run the rotor run it, checked against closed forms, an
+independent scipy integration and the harmonic-balance frequency response.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+import pytest
+from numba import njit
+from numpy.testing import assert_allclose
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from oilwhirl import continue_periodic, floquet
+from oilwhirl.systems.protocol import (
+    GAP_SIGNATURE,
+    JACOBIAN_SIGNATURE,
+    RHS_SIGNATURE,
+    RotorSystem,
+    System,
+)
+from oilwhirl.systems.variational import augmented_size, variational_jacobian, variational_rhs
+
+# Compiled without numba's disk cache: a cached kernel of a test module records the name
+# pytest imported it under, and would not load under another.
+# parameter vector: delta, alpha, beta, F, omega, phi0
+_DELTA, _ALPHA, _BETA, _F, _OMEGA, _PHI0 = range(6)
+_N = 2
+
+
+@njit(cache=False)
+def _rhs(t, y, p, out):
+    out[0] = y[1]
+    out[1] = (-p[_DELTA] * y[1] - p[_ALPHA] * y[0] - p[_BETA] * y[0] ** 3
+              + p[_F] * math.cos(p[_OMEGA] * t + p[_PHI0]))
+    return 0
+
+
+@njit(cache=False)
+def _jacobian(t, y, p, jac, dfdt):
+    jac[0, 0] = 0.0
+    jac[0, 1] = 1.0
+    jac[1, 0] = -p[_ALPHA] - 3.0 * p[_BETA] * y[0] ** 2
+    jac[1, 1] = -p[_DELTA]
+    dfdt[0] = 0.0
+    dfdt[1] = -p[_F] * p[_OMEGA] * math.sin(p[_OMEGA] * t + p[_PHI0])
+    return 0
+
+
+@njit(cache=False)
+def _sensitivity(t, y, p, out):
+    out[0] = 0.0
+    out[1] = -p[_F] * t * math.sin(p[_OMEGA] * t + p[_PHI0])
+
+
+@njit(cache=False)
+def _sizes(p, out):
+    w = max(abs(p[_OMEGA]), 1e-3)
+    out[0] = 1.0
+    out[1] = w
+    return 1.0 / w
+
+
+def _var_rhs(t, y, p, out):
+    return variational_rhs(_rhs, _jacobian, _sensitivity, _N, t, y, p, out)
+
+
+def _var_jacobian(t, y, p, jac, dfdt):
+    return variational_jacobian(_jacobian, _sensitivity, _sizes, _N, t, y, p, jac, dfdt)
+
+
+def _gap(y, p):
+    return 0.0  # the whole plane is the domain
+
+
+_COMPILED: dict[str, System] = {}
+
+
+def _compiled(kind: str) -> System:
+    if kind not in _COMPILED:
+        gap = njit(GAP_SIGNATURE, cache=False)(_gap)
+        if kind == "equations":
+            _COMPILED[kind] = System("duffing", _N, njit(RHS_SIGNATURE, cache=False)(_rhs.py_func),
+                                     njit(JACOBIAN_SIGNATURE, cache=False)(_jacobian.py_func), gap,
+                                     second_order=True)
+        else:
+            jac = (njit(JACOBIAN_SIGNATURE, cache=False)(_var_jacobian)
+                   if kind == "variational-jacobian" else None)
+            _COMPILED[kind] = System("duffing-variational", augmented_size(_N),
+                                     njit(RHS_SIGNATURE, cache=False)(_var_rhs), jac, gap)
+    return _COMPILED[kind]
+
+
+@dataclass(frozen=True)
+class Duffing:
+    """The forced Duffing oscillator as a system of the protocol."""
+
+    delta: float
+    alpha: float
+    beta: float
+    force: float
+    size: ClassVar[int] = _N
+    name: ClassVar[str] = "duffing"
+
+    def parameters(self, speed: float, *, acceleration: float = 0.0,
+                   phase: float = 0.0) -> np.ndarray:
+        return np.array([self.delta, self.alpha, self.beta, self.force, speed, phase])
+
+    def equations(self) -> System:
+        return _compiled("equations")
+
+    def variational(self, *, with_jacobian: bool) -> System:
+        return _compiled("variational-jacobian" if with_jacobian else "variational")
+
+    def state_scale(self, speed: float) -> np.ndarray:
+        return np.array([1.0, speed])
+
+    def error_control(self, speed: float, atol: float
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return atol * self.state_scale(speed), np.zeros((0, _N)), np.zeros(0)
+
+    def orbit_measures(self, states: np.ndarray) -> dict[str, Any]:
+        return {"amplitude": float(0.5 * np.ptp(states[:, 0]))}
+
+    def linear_amplitude(self, speed: float) -> complex:
+        """X of the linear response x = Re(X e^(j omega t)) (beta = 0: exact)."""
+        return self.force / (self.alpha - speed**2 + 1j * self.delta * speed)
+
+    def periodic_start(self, speed: float, phase: float) -> np.ndarray:
+        x = self.linear_amplitude(speed) * np.exp(1j * phase)
+        return np.array([x.real, (1j * speed * x).real])
+
+
+def _independent_monodromy(system: Duffing, speed: float, x0: np.ndarray) -> np.ndarray:
+    """Phi(T) by scipy's DOP853 on the variational equations written again in numpy."""
+    d, a, b, f = system.delta, system.alpha, system.beta, system.force
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        x, v = y[0], y[1]
+        jac = np.array([[0.0, 1.0], [-a - 3 * b * x * x, -d]])
+        phi = y[2:].reshape(2, 2)
+        return np.r_[v, -d * v - a * x - b * x**3 + f * math.cos(speed * t),
+                     (jac @ phi).ravel()]
+
+    sol = solve_ivp(rhs, (0.0, 2 * math.pi / speed), np.r_[x0, 1.0, 0.0, 0.0, 1.0],
+                    method="DOP853", rtol=1e-12, atol=1e-14)
+    return sol.y[2:, -1].reshape(2, 2)
+
+
+LINEAR = Duffing(delta=0.1, alpha=1.0, beta=0.0, force=0.2)
+HARDENING = Duffing(delta=0.05, alpha=1.0, beta=0.1, force=0.1)
+
+
+def test_the_oscillator_is_a_system_of_the_protocol() -> None:
+    assert isinstance(HARDENING, RotorSystem)
+
+
+@pytest.mark.parametrize("speed", [0.5, 1.0, 1.7])
+def test_linear_oscillator_orbit_and_multipliers_are_the_closed_forms(speed: float) -> None:
+    result = floquet(LINEAR, speed)
+    x = LINEAR.linear_amplitude(speed)
+    assert_allclose(result.initial_state, [x.real, (1j * speed * x).real], atol=1e-9)
+    # the free oscillator's eigenvalues lambda^2 + delta lambda + alpha = 0, over T
+    lam = np.roots([1.0, LINEAR.delta, LINEAR.alpha])
+    expected = np.exp(lam * 2 * math.pi / speed)
+    assert_allclose(np.sort_complex(result.multipliers), np.sort_complex(expected),
+                    rtol=1e-8, atol=1e-10)
+    assert result.case is None
+    # sampled at 256 instants: half the peak-to-peak is low by at most 1 - cos(pi / 256)
+    assert result.measures["amplitude"] <= abs(x) * (1 + 1e-9)
+    assert result.measures["amplitude"] >= abs(x) * math.cos(math.pi / 256)
+
+
+@pytest.mark.parametrize("speed", [0.9, 1.3])
+def test_nonlinear_multipliers_match_scipy_and_liouville(speed: float) -> None:
+    result = floquet(HARDENING, speed)
+    period = 2 * math.pi / speed
+    # Liouville: det Phi = exp(integral of tr J) = exp(-delta T), a closed form, to what
+    # floquet's integration (rtol 1e-9 per step) holds over one period
+    assert np.prod(result.multipliers).real == pytest.approx(
+        math.exp(-HARDENING.delta * period), rel=2e-8)
+    assert result.multiplier_check < 1e-7
+    reference = np.linalg.eigvals(_independent_monodromy(HARDENING, speed,
+                                                         result.initial_state))
+    assert_allclose(np.sort_complex(result.multipliers), np.sort_complex(reference),
+                    rtol=1e-6, atol=1e-9)
+
+
+def _harmonic_balance_folds(system: Duffing) -> list[float]:
+    """The folds of the first-order harmonic-balance frequency response
+    A^2 [(alpha - w^2 + 3/4 beta A^2)^2 + (delta w)^2] = F^2 (Nayfeh & Mook,
+    *Nonlinear Oscillations*, 1979, Sec. 4.1): where w^2 as a function of A^2 turns."""
+    d, a, b, f = system.delta, system.alpha, system.beta, system.force
+
+    def w2(amp2: float, sign: float) -> float:
+        # solve (a - s + k)^2 + d^2 s = f^2/A^2 for s = w^2, k = 3/4 b A^2
+        k = 0.75 * b * amp2
+        bq = -(2 * (a + k) - d * d)
+        cq = (a + k) ** 2 - f * f / amp2
+        disc = bq * bq - 4 * cq
+        return (-bq + sign * math.sqrt(disc)) / 2
+
+    amp2 = np.linspace(0.05, 4.2, 40_000)
+    folds = []
+    for sign in (1.0, -1.0):
+        values = []
+        for x in amp2:
+            try:
+                values.append(w2(float(x), sign))
+            except ValueError:
+                values.append(math.nan)
+        s = np.gradient(np.array(values), amp2)
+        for i in np.flatnonzero(np.sign(s[:-1]) * np.sign(s[1:]) < 0):
+            root = brentq(lambda x, sg=sign: (w2(x + 1e-7, sg) - w2(x - 1e-7, sg)),
+                          amp2[i], amp2[i + 1])
+            folds.append(math.sqrt(w2(root, sign)))
+    return sorted(folds)
+
+
+def test_continuation_finds_the_folds_of_the_frequency_response() -> None:
+    branch = continue_periodic(HARDENING, 0.8, 1.8)
+    folds = sorted(b.speed for b in branch.bifurcations if b.kind == "fold")
+    hb = _harmonic_balance_folds(HARDENING)
+    assert len(hb) == 2
+    assert len(folds) == 2
+    # first-order harmonic balance drops the third harmonic (relative size beta A^2 / 32,
+    # about 1e-2 at A = 2); its frequencies are off by the square of that, about 1e-4
+    assert_allclose(folds, hb, rtol=2e-3)
+    # at each fold a multiplier is +1 and the product stays Liouville's exp(-delta T)
+    for b in branch.bifurcations:
+        assert b.multiplier == pytest.approx(1.0, abs=1e-3)
+    # the branch turns at the folds: stable up to the first turn, unstable between the
+    # turns (the middle branch, one multiplier above 1), stable after the second
+    turns = np.flatnonzero(np.diff(np.sign(np.diff(branch.speeds))) != 0) + 1
+    assert turns.size == 2
+    first, second = turns
+    assert branch.stable[:first - 1].all()
+    assert not branch.stable[first + 1:second - 1].any()
+    assert branch.stable[second + 2:].all()
+    assert branch.status == "ok"
