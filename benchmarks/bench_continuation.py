@@ -1,4 +1,6 @@
 """Benchmark of the continuation of periodic orbits. Run: python benchmarks/bench_continuation.py
+[--against REV] (with it: the two branches in fresh processes for this tree and for commit
+REV in a temporary git worktree, alternating, each with its own numba cache).
 
 1. The paper rotor's unbalance response continued over 300-1000 rad/s in 200 points
    (pseudo-arclength with a fixed step), through and locating its two period doublings
@@ -16,8 +18,11 @@ points. Medians of 3 runs for oilwhirl after a warm-up.
 
 from __future__ import annotations
 
+import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -106,7 +111,62 @@ def scipy_whirl(speed: float, x0: np.ndarray, period: float) -> tuple[float, flo
     return time.perf_counter() - t, period
 
 
+BRANCHES_SNIPPET = """
+import statistics, time
+from oilwhirl import paper_case
+try:
+    from oilwhirl.analyses.continuation import continue_periodic
+    from oilwhirl.analyses.whirl import continue_whirl
+except ImportError:  # a commit from before the layout by role
+    from oilwhirl.continuation import continue_periodic
+    from oilwhirl.whirl import continue_whirl
+case = paper_case()
+heavy = case.replace_path("rotor.mass", "30 kg").replace_path(
+    "rotor.unbalance_eccentricity", 0.0)
+continue_periodic(case, 300.0, 400.0); continue_whirl(heavy, max_points=3)
+h = (1000.0 - 300.0) / 300.0 / 200
+for run in (lambda: continue_periodic(case, 300.0, 1000.0, step=h, max_step=h),
+            lambda: continue_whirl(heavy, stop_at_fold=True)):
+    times = []
+    for _ in range(3):
+        t = time.perf_counter()
+        run()
+        times.append(time.perf_counter() - t)
+    print(statistics.median(times))
+"""
+
+
+def branches_in(src: Path) -> list[float]:
+    """Median times of the 200-point forced branch and the heavy rotor's whirl branch,
+    importing oilwhirl from ``src`` in a fresh process with its own numba cache."""
+    env = dict(os.environ, PYTHONPATH=str(src))
+    with tempfile.TemporaryDirectory() as cache:
+        env["NUMBA_CACHE_DIR"] = cache
+        out = subprocess.check_output([sys.executable, "-c", BRANCHES_SNIPPET], env=env,
+                                      cwd=src.parent, text=True)
+    return [float(x) for x in out.split()]
+
+
+def against(rev: str, rounds: int = 3) -> None:
+    """This tree against commit ``rev``, alternating in the same run; medians of rounds."""
+    here = Path(__file__).resolve().parents[1] / "src"
+    ours: list[list[float]] = []
+    theirs: list[list[float]] = []
+    with bench_transient.worktree(rev) as src:
+        for _ in range(rounds):
+            ours.append(branches_in(here))
+            theirs.append(branches_in(src))
+    print(f"branches, this tree against {rev}, median of {rounds} rounds of 3")
+    for k, label in enumerate(("forced 300-1000 rad/s", "whirl Hopf to fold, 30 kg")):
+        a = statistics.median(r[k] for r in ours)
+        b = statistics.median(r[k] for r in theirs)
+        print(f"   {label:<27} {a:7.3f} s against {b:7.3f} s: ratio {a / b:.3f}")
+
+
 def main() -> None:
+    if "--against" in sys.argv:
+        against(sys.argv[sys.argv.index("--against") + 1])
+        return
     continue_periodic(CASE, 300.0, 400.0)  # compile or load the kernels
     span = (1000.0 - 300.0) / 300.0  # the speed's share of the scaled arclength
     h = span / 200

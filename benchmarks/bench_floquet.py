@@ -65,7 +65,10 @@ def baseline(speed: float) -> tuple[np.ndarray, int]:
 SHOOTING_SNIPPET = """
 import statistics, sys, time
 from oilwhirl import paper_case
-from oilwhirl.{module} import floquet
+try:
+    from oilwhirl.analyses.floquet import floquet
+except ImportError:  # a commit from before the layout by role
+    from oilwhirl.floquet import floquet
 case = paper_case()
 floquet(case, 314.0); floquet(case, 733.0, method="rodas4")  # compile or load
 for speed, method in ((314.0, "auto"), (733.0, "auto"), (733.0, "rodas4")):
@@ -81,12 +84,11 @@ for speed, method in ((314.0, "auto"), (733.0, "auto"), (733.0, "rodas4")):
 def shooting_in(src: Path) -> list[float]:
     """Median times of one shooting at 314 and 733 rad/s (auto) and 733 rad/s (rodas4),
     importing oilwhirl from ``src`` in a fresh process with its own numba cache."""
-    module = "analyses.floquet" if (src / "oilwhirl" / "analyses").is_dir() else "floquet"
     env = dict(os.environ, PYTHONPATH=str(src))
     with tempfile.TemporaryDirectory() as cache:
         env["NUMBA_CACHE_DIR"] = cache
         out = subprocess.check_output(
-            [sys.executable, "-c", SHOOTING_SNIPPET.format(module=module)], env=env,
+            [sys.executable, "-c", SHOOTING_SNIPPET], env=env,
             cwd=src.parent, text=True)
     return [float(x) for x in out.split()]
 
