@@ -19,6 +19,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from oilwhirl import continue_periodic, floquet
+from oilwhirl.solvers.continuation import StepControl
 from oilwhirl.systems.protocol import (
     GAP_SIGNATURE,
     JACOBIAN_SIGNATURE,
@@ -245,3 +246,18 @@ def test_continuation_finds_the_folds_of_the_frequency_response() -> None:
     assert not branch.stable[first + 1:second - 1].any()
     assert branch.stable[second + 2:].all()
     assert branch.status == "ok"
+
+
+def test_a_branch_that_reaches_its_point_limit_says_so() -> None:
+    branch = continue_periodic(HARDENING, 0.8, 1.8, max_points=5)
+    assert branch.speeds.size == 5
+    assert branch.status == "point_limit"
+    assert branch.message.startswith("stopped after 5 points at ")
+
+
+def test_the_step_grows_after_easy_corrections_and_shrinks_after_hard_ones() -> None:
+    control = StepControl(step=0.02, max_step=0.05, min_step=1e-5, tol=1e-9)
+    assert control.next(0.02, 2) == pytest.approx(0.03)
+    assert control.next(0.04, 2) == 0.05  # capped
+    assert control.next(0.02, 4) == 0.02
+    assert control.next(0.02, 6) == pytest.approx(0.014)

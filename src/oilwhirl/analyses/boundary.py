@@ -41,17 +41,17 @@ from scipy.optimize import brentq
 from oilwhirl.analyses.floquet import floquet
 from oilwhirl.analyses.linear import linearize
 from oilwhirl.analyses.whirl import continue_whirl
-from oilwhirl.errors import ConvergenceError, InputError, SimulationError
+from oilwhirl.errors import ConvergenceError, InputError
 from oilwhirl.model.case import Case, parameter
 from oilwhirl.model.options import BOUNDARY_STEP
 from oilwhirl.results.base import ComparableResult
 from oilwhirl.solvers.arclength import correct, tangent
+from oilwhirl.solvers.continuation import FAILURES, Step, StepControl, follow
 from oilwhirl.solvers.multipliers import crossing_kind
 
 __all__ = ["BOUNDARY_KINDS", "BoundaryCurve", "StabilityBoundary", "stability_boundary"]
 
 BOUNDARY_KINDS = ("forced", "hopf", "cycle_fold")
-_FAILURES = (ConvergenceError, SimulationError, np.linalg.LinAlgError)
 
 
 @dataclass(frozen=True)
@@ -197,7 +197,7 @@ def _edge_roots(plane: _Plane, y_edge: float, points: int) -> list[float]:
     for x in xs:
         try:
             values.append(plane.g(np.array([x, y_edge]))[0])
-        except _FAILURES:
+        except FAILURES:
             values.append(None)
     roots = []
     for k in range(points - 1):
@@ -221,33 +221,30 @@ def _trace(plane: _Plane, u: np.ndarray, direction: float, step: float, tol: flo
         t = -t
     points, crit, below = [u.copy()], [critical], [(bool(jac[0, 0] > 0),
                                                     bool(jac[0, 1] > 0))]
-    h = step
-    message = f"stopped after {max_points} points"
-    while len(points) < max_points:
-        # Land the last step on the plane's edge instead of beyond it.
-        exits = [(edge - u[i]) / t[i] for i in (0, 1) for edge in (0.0, 1.0)
-                 if t[i] != 0 and (edge - u[i]) / t[i] > 1e-12]
-        h = min(h, min(exits, default=h))
-        try:
-            u_new, jac_new, c_new, iterations, _res = correct(plane.evaluate, u + h * t, t,
-                                                             tol, 8)
-        except _FAILURES as exc:
-            if h > step / 64:
-                h *= 0.5
-                continue
-            x, y = plane.to_value(0, u[0]), plane.to_value(1, u[1])
-            message = f"the curve stops at ({x:.6g}, {y:.6g}): {exc}"
-            break
-        t = tangent(jac_new, t, 1.0)
-        u = u_new
-        points.append(u.copy())
-        crit.append(c_new)
-        below.append((bool(jac_new[0, 0] > 0), bool(jac_new[0, 1] > 0)))
-        if not (1e-6 < u[0] < 1 - 1e-6 and 1e-6 < u[1] < 1 - 1e-6):
-            message = "the curve reached the edge of the plane"
-            break
-        h = min(2 * step, h * 1.3) if iterations <= 3 else (0.6 * h if iterations > 5
-                                                             else h)
+
+    def land_on_edge(u_: np.ndarray, t_: np.ndarray, h: float) -> float:
+        """The last step lands on the plane's edge instead of beyond it."""
+        exits = [(edge - u_[i]) / t_[i] for i in (0, 1) for edge in (0.0, 1.0)
+                 if t_[i] != 0 and (edge - u_[i]) / t_[i] > 1e-12]
+        return min(h, min(exits, default=h))
+
+    def on_step(taken: Step) -> str | None:
+        points.append(taken.u_new.copy())
+        crit.append(taken.extra_new)
+        below.append((bool(taken.jac_new[0, 0] > 0), bool(taken.jac_new[0, 1] > 0)))
+        u_ = taken.u_new
+        if not (1e-6 < u_[0] < 1 - 1e-6 and 1e-6 < u_[1] < 1 - 1e-6):
+            return "the curve reached the edge of the plane"
+        return None
+
+    ended = follow(plane.evaluate, u, t,
+                   StepControl(step=step, max_step=2 * step, min_step=step / 64, tol=tol,
+                               grow=1.3, shrink=0.6),
+                   on_step=on_step, points=lambda: len(points), max_points=max_points,
+                   describe=lambda u_: (f"({plane.to_value(0, u_[0]):.6g}, "
+                                        f"{plane.to_value(1, u_[1]):.6g})"),
+                   noun="curve", limit=land_on_edge)
+    message = ended.message
     return points, crit, below, message
 
 
@@ -294,7 +291,7 @@ def _trace_rows(plane: _Plane, x0: float, y_edge: float, direction: float, step:
                 break
             x = float(brentq(g_at, lo, hi, xtol=1e-9))
             _value, critical = plane.g(np.array([x, y]))
-        except _FAILURES as exc:
+        except FAILURES as exc:
             message = f"the curve stops at y = {plane.to_value(1, y):.6g}: {exc}"
             break
         points.append(np.array([x, y]))
@@ -389,7 +386,7 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
             try:
                 pts, crit, below, message = _trace(plane, u0, direction, step, tol,
                                                    max_points)
-            except _FAILURES as exc:
+            except FAILURES as exc:
                 pts, crit, below, message = [], [], [], str(exc)
             if len(pts) < 3 or not message.startswith("the curve reached"):
                 # Newton on G failed early: G is not smooth here; fall back on rows.
@@ -432,7 +429,7 @@ def _cycle_folds(case: Case, x: str, y: str, x_range: tuple[float, float],
             branch = continue_whirl(row, speed_min=x_range[0], speed_max=x_range[1],
                                     stop_at_fold=True, max_eccentricity_ratio=0.95)
             fold = branch.fold_speed
-        except _FAILURES:
+        except FAILURES:
             fold = None
         if fold is None or not x_range[0] <= fold <= x_range[1]:
             missing += 1

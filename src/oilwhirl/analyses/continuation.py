@@ -33,11 +33,12 @@ from typing import Any
 import numpy as np
 
 from oilwhirl.analyses.periodic import ORBIT_SAMPLES, periodic_model, periodic_start
-from oilwhirl.errors import ConvergenceError, InputError, SimulationError, status_of
+from oilwhirl.errors import ConvergenceError, InputError, SimulationError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, SPEED_TOL
 from oilwhirl.results.base import ComparableResult
 from oilwhirl.solvers.arclength import correct, locate_zero, tangent
+from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
 from oilwhirl.solvers.variational import Variational, integrate_system
 from oilwhirl.systems.protocol import RotorSystem
@@ -352,64 +353,44 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
         v_first = problem.integrate(w_first, x_first)
         record(np.r_[x_first / problem.scale, w_first / problem.w_ref], v_first, 0.0)
     mu_prev = record(u, v, res)
-    status, message = "ok", ""
-    h = step
     w_start = speeds[0]
     total = hi - lo
-    while len(speeds) < max_points:
-        try:
-            u_new, jac_new, v_new, iterations, res = correct(problem.evaluate, u + h * along,
-                                                             along, tol, 8)
-        except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
-            if h > 1e-5:
-                h *= 0.5
-                continue
-            status = status_of(exc)
-            message = f"the branch stops at {speeds[-1]:.6g} rad/s: {exc}"
-            break
-        mu_new = by_modulus(np.linalg.eigvals(v_new.phi))
+
+    def on_step(taken: Step) -> str | None:
+        nonlocal mu_prev
+        mu_new = by_modulus(np.linalg.eigvals(taken.extra_new.phi))
         n_prev, n_new = outside_unit_circle(mu_prev), outside_unit_circle(mu_new)
         k = min(n_prev, n_new)
         crossed: list[Bifurcation] = []
-        try:
-            while k < max(n_prev, n_new):  # each multiplier that crossed in this step
-                found = _locate(problem, u, along, h, mu_prev, mu_new, k, tol, speed_tol)
-                crossed.append(found)
-                k += 2 if found.kind == "neimark_sacker" else 1
-        except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
-            # A trial point inside a long step off a curved branch: take a shorter step.
-            if h > 1e-5:
-                h *= 0.5
-                continue
-            status = status_of(exc)
-            message = (f"the bifurcation after {speeds[-1]:.6g} rad/s could not be located: "
-                       f"{exc}")
-            break
+        while k < max(n_prev, n_new):  # each multiplier that crossed in this step
+            # (a trial point off a long step may fail: the driver shortens the step)
+            found = _locate(problem, taken.u, taken.along, taken.h, mu_prev, mu_new, k, tol,
+                            speed_tol)
+            crossed.append(found)
+            k += 2 if found.kind == "neimark_sacker" else 1
         bifurcations.extend(crossed)
-        along = tangent(jac_new, along, 1.0)
-        u = u_new
-        mu_prev = record(u, v_new, res)
+        mu_prev = record(taken.u_new, taken.extra_new, taken.residual)
         w = speeds[-1]
         if progress is not None:
             progress(min(abs(w - w_start), total), total)
         if w >= hi or w <= lo:
             reached = hi if w >= hi else lo
-            message = (f"reached {reached:g} rad/s" if reached != w_start
-                       else f"the branch turned back past the start ({w:.6g} rad/s)")
-            break
-        near = [k for k, t in enumerate(targets) if np.linalg.norm(u - t) < 1.5 * h]
+            return (f"reached {reached:g} rad/s" if reached != w_start
+                    else f"the branch turned back past the start ({w:.6g} rad/s)")
+        near = [k for k, t in enumerate(targets)
+                if np.linalg.norm(taken.u_new - t) < 1.5 * taken.h]
         if near:
             end = ends[near[0]]
-            v_end = problem.integrate(end.speed, end.initial_state)
-            record(targets[near[0]], v_end, 0.0)
-            message = (f"rejoined the period-1 response at its period doubling at "
-                       f"{end.speed:.6g} rad/s")
-            break
-        h = min(max_step, h * 1.5) if iterations <= 3 else (h * 0.7 if iterations > 5
-                                                             else h)
-    else:
-        status = "no_convergence"
-        message = f"stopped after {max_points} points at {speeds[-1]:.6g} rad/s"
+            record(targets[near[0]], problem.integrate(end.speed, end.initial_state), 0.0)
+            return (f"rejoined the period-1 response at its period doubling at "
+                    f"{end.speed:.6g} rad/s")
+        return None
+
+    ended = follow(problem.evaluate, u, along,
+                   StepControl(step=step, max_step=max_step, min_step=1e-5, tol=tol),
+                   on_step=on_step, points=lambda: len(speeds), max_points=max_points,
+                   describe=lambda _u: f"{speeds[-1]:.6g} rad/s")
+    status, message = ended.status, ended.message
     ecc = np.array([m.get("max_eccentricity_ratio", math.nan) for m in measures])
     amp = np.array([m.get("amplitude", math.nan) for m in measures])
     return Branch(case=problem.case, system=problem.system, speeds=np.array(speeds),

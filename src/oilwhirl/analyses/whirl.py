@@ -40,11 +40,12 @@ import numpy as np
 from oilwhirl.analyses.equilibrium import find_equilibrium
 from oilwhirl.analyses.hopf import HopfPoint, hopf_point
 from oilwhirl.analyses.periodic import ORBIT_SAMPLES
-from oilwhirl.errors import ConvergenceError, InputError, SimulationError, status_of
+from oilwhirl.errors import ConvergenceError, InputError, SimulationError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, MAX_ECCENTRICITY_RATIO, SPEED_TOL
 from oilwhirl.results.base import ComparableResult
 from oilwhirl.solvers.arclength import correct, locate_zero, tangent
+from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
 from oilwhirl.solvers.variational import Variational, monodromy
 from oilwhirl.systems.rigid import state_scale, system_for
@@ -329,63 +330,56 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
 
     record(u, point, res, measure(u, point))
     problem.set_phase(u)
-    status, message = "ok", ""
-    h = step
     eccentricity = sizes[-1][1]
-    while True:
-        if len(speeds) >= max_points:
-            status, message = "no_convergence", f"stopped after {max_points} points"
-            break
-        try:
-            u_new, jac_new, p_new, iterations, res = correct(problem.evaluate, u + h * along,
-                                                             along, tol, 8)
-            size_new = measure(u_new, p_new)
-        except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
-            if h > 1e-4:
-                h *= 0.5
-                continue
-            status = status_of(exc)
-            message = (f"the branch stops at {speeds[-1]:.6g} rad/s, e/c "
-                       f"{eccentricity:.4f}: {exc}")
-            break
-        along_new = tangent(jac_new, along, 1.0)
+    speed_row = problem.n + 1  # the speed's place in the unknowns
+
+    def on_step(taken: Step) -> str | None:
+        nonlocal point, eccentricity
+        p_new, size_new = taken.extra_new
+        along, along_new = taken.along, taken.along_new
+        found: list[WhirlBifurcation] = []
         fold_point: tuple[np.ndarray, _Point, tuple[float, float, float]] | None = None
-        if along_new[5] * along[5] < 0:
-            fold, u_fold, p_fold, size_fold = _locate_fold(problem, u, along, h, along[5],
-                                                           along_new[5], tol)
-            bifurcations.append(fold)
+        if along_new[speed_row] * along[speed_row] < 0:
+            fold, u_fold, p_fold, size_fold = _locate_fold(
+                problem, taken.u, along, taken.h, along[speed_row], along_new[speed_row], tol)
+            found.append(fold)
             fold_point = (u_fold, p_fold, size_fold)
         n_prev = outside_unit_circle(point.multipliers)
         n_new = outside_unit_circle(p_new.multipliers)
         j = min(n_prev, n_new)
         while j < max(n_prev, n_new):
-            found = _locate_crossing(problem, u, along, h, point.multipliers,
-                                     p_new.multipliers, j, tol, speed_tol)
-            if found.kind != "fold":  # folds are located by the tangent above
-                bifurcations.append(found)
-            j += 2 if found.kind == "neimark_sacker" else 1
-        u, along, point, eccentricity = u_new, along_new, p_new, size_new[1]
+            crossing = _locate_crossing(problem, taken.u, along, taken.h, point.multipliers,
+                                        p_new.multipliers, j, tol, speed_tol)
+            if crossing.kind != "fold":  # folds are located by the tangent above
+                found.append(crossing)
+            j += 2 if crossing.kind == "neimark_sacker" else 1
+        bifurcations.extend(found)
+        point, eccentricity = p_new, size_new[1]
         if fold_point is not None:  # the fold itself is a point of the branch
             x_f = problem.unpack(fold_point[0])[0]
             res_f = float(np.abs((fold_point[1].v.state - x_f) / problem.scale).max())
             record(*fold_point[:2], res_f, fold_point[2])
-        record(u, point, res, size_new)
-        problem.set_phase(u)
+        record(taken.u_new, point, taken.residual, size_new)
+        problem.set_phase(taken.u_new)
         w = speeds[-1]
         if progress is not None:
             progress(min(eccentricity, max_eccentricity_ratio), max_eccentricity_ratio)
         if eccentricity > max_eccentricity_ratio:
-            message = (f"the orbit reached e/c {eccentricity:.4f} (limit "
-                       f"{max_eccentricity_ratio:g}) at {w:.6g} rad/s")
-            break
+            return (f"the orbit reached e/c {eccentricity:.4f} (limit "
+                    f"{max_eccentricity_ratio:g}) at {w:.6g} rad/s")
         if not lo <= w <= hi:
-            message = f"the branch left {lo:.6g}-{hi:.6g} rad/s at {w:.6g} rad/s"
-            break
+            return f"the branch left {lo:.6g}-{hi:.6g} rad/s at {w:.6g} rad/s"
         if stop_at_fold and any(b.kind == "fold" for b in bifurcations):
-            message = f"stopped after the fold of cycles, at {w:.6g} rad/s"
-            break
-        h = min(max_step, h * 1.5) if iterations <= 3 else (h * 0.6 if iterations > 5
-                                                             else h)
+            return f"stopped after the fold of cycles, at {w:.6g} rad/s"
+        return None
+
+    ended = follow(problem.evaluate, u, along,
+                   StepControl(step=step, max_step=max_step, min_step=1e-4, tol=tol,
+                               shrink=0.6),
+                   on_step=on_step, points=lambda: len(speeds), max_points=max_points,
+                   describe=lambda _u: f"{speeds[-1]:.6g} rad/s, e/c {eccentricity:.4f}",
+                   measure=measure)
+    status, message = ended.status, ended.message
     folds = [b.speed for b in bifurcations if b.kind == "fold"]
     mu_arr = np.array(mus)
     return WhirlBranch(
@@ -424,7 +418,7 @@ def _locate_fold(problem: _CycleProblem, u: np.ndarray, along: np.ndarray, h: fl
     """Where the speed component of the tangent vanishes between u and u + h along: the
     speed is extreme there, so the bracket is narrowed in the arclength, not the speed."""
     def g(_u: np.ndarray, jac: np.ndarray, _p: _Point) -> float:
-        return float(tangent(jac, along, 1.0)[5])
+        return float(tangent(jac, along, 1.0)[problem.n + 1])
 
     u_f, _jac, p_f = locate_zero(problem.evaluate, u, along, h, g, g0, g1, tol, 0.0,
                                  g_tol=1e-9)
