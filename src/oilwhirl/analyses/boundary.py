@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -44,7 +43,7 @@ from oilwhirl.analyses.whirl import continue_whirl
 from oilwhirl.errors import ConvergenceError, InputError
 from oilwhirl.model.case import Case, parameter
 from oilwhirl.model.options import BOUNDARY_STEP
-from oilwhirl.results.base import ComparableResult
+from oilwhirl.results.boundary import BoundaryCurve, StabilityBoundary
 from oilwhirl.solvers.arclength import correct, tangent
 from oilwhirl.solvers.continuation import FAILURES, Step, StepControl, follow
 from oilwhirl.solvers.multipliers import crossing_kind
@@ -52,68 +51,6 @@ from oilwhirl.solvers.multipliers import crossing_kind
 __all__ = ["BOUNDARY_KINDS", "BoundaryCurve", "StabilityBoundary", "stability_boundary"]
 
 BOUNDARY_KINDS = ("forced", "hopf", "cycle_fold")
-
-
-@dataclass(frozen=True)
-class BoundaryCurve:
-    """One traced curve of one bifurcation type.
-
-    kind : {"period_doubling", "fold", "neimark_sacker", "hopf"}
-    points : ndarray, shape (n, 2)
-        (x, y) in SI units, in the order traced.
-    stable_below_x, stable_below_y : ndarray of bool, shape (n,)
-        True where the stable side (G < 0) lies towards smaller x (smaller y).
-    """
-
-    kind: str
-    points: np.ndarray
-    stable_below_x: np.ndarray
-    stable_below_y: np.ndarray
-
-    def as_dict(self) -> dict[str, Any]:
-        return {"type": self.kind, "points": self.points.tolist(),
-                "stable_below_x": self.stable_below_x.tolist(),
-                "stable_below_y": self.stable_below_y.tolist()}
-
-
-@dataclass(frozen=True, eq=False)
-class StabilityBoundary(ComparableResult):
-    """The traced boundaries in one parameter plane.
-
-    Attributes
-    ----------
-    case : Case
-    x, y : str
-        The axes: ``"speed"`` or dotted case paths.
-    x_range, y_range : tuple of float
-        SI units.
-    speed : float or None
-        The fixed speed when neither axis is the speed, rad/s.
-    curves : tuple of BoundaryCurve
-    messages : tuple of str
-        Why each traced curve ended.
-    log_x, log_y : bool
-        Whether the axes were traced in their logarithms.
-    """
-
-    case: Case
-    x: str
-    y: str
-    x_range: tuple[float, float]
-    y_range: tuple[float, float]
-    speed: float | None
-    curves: tuple[BoundaryCurve, ...]
-    messages: tuple[str, ...]
-    log_x: bool = False
-    log_y: bool = False
-
-    def as_dict(self) -> dict[str, Any]:
-        """What ``oilwhirl boundary --json`` prints (SI units)."""
-        return {"x": self.x, "y": self.y, "x_range": list(self.x_range),
-                "y_range": list(self.y_range), "speed": self.speed,
-                "control": self.case.control.as_dict(),
-                "curves": [c.as_dict() for c in self.curves],
-                "messages": list(self.messages)}
 
 
 def axis_unit(path: str) -> str:

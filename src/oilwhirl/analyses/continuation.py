@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -36,7 +35,7 @@ from oilwhirl.analyses.periodic import ORBIT_SAMPLES, periodic_model, periodic_s
 from oilwhirl.errors import ConvergenceError, InputError, SimulationError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, SPEED_TOL
-from oilwhirl.results.base import ComparableResult
+from oilwhirl.results.periodic import Bifurcation, Branch
 from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
@@ -49,102 +48,6 @@ __all__ = ["Bifurcation", "Branch", "continue_periodic", "switch_at_period_doubl
 _KINDS = {"period_doubling": "a multiplier through -1",
           "fold": "a multiplier through +1",
           "neimark_sacker": "a complex pair through the unit circle"}
-
-
-@dataclass(frozen=True)
-class Bifurcation:
-    """A loss or gain of stability on the branch.
-
-    Attributes
-    ----------
-    kind : {"period_doubling", "fold", "neimark_sacker"}
-    speed : float
-        rad/s, located to the branch's ``speed_tol``.
-    multiplier : complex
-        The multiplier that crossed, at the located point (modulus ~1).
-    initial_state : ndarray, shape (4,)
-        The periodic response there.
-    gains_stability : bool
-        True if the response is stable beyond the point in the direction of the branch.
-    """
-
-    kind: str
-    speed: float
-    multiplier: complex
-    initial_state: np.ndarray
-    gains_stability: bool
-
-    def as_dict(self) -> dict[str, Any]:
-        return {"type": self.kind, "speed": self.speed,
-                "multiplier": [self.multiplier.real, self.multiplier.imag],
-                "initial_state": self.initial_state.tolist(),
-                "gains_stability": self.gains_stability}
-
-
-@dataclass(frozen=True, eq=False)
-class Branch(ComparableResult):
-    """A branch of periodic unbalance responses against speed.
-
-    Attributes
-    ----------
-    case : Case or None
-        The rotor's case (None for a system given directly).
-    speeds : ndarray, shape (n,)
-        rad/s, in the order of the branch (not monotonic past a fold).
-    states : ndarray, shape (n, 4)
-        The response's state at t = 0 (a multiple of the period).
-    multipliers : ndarray of complex, shape (n, 4)
-        Largest modulus first.
-    stable : ndarray of bool, shape (n,)
-    residuals : ndarray, shape (n,)
-        Scaled shooting residual of each point.
-    max_eccentricity_ratios : ndarray, shape (n,)
-        Largest |d|/c of the film over each point's orbit.
-    amplitudes : ndarray, shape (n,)
-        Half the peak-to-peak of the journal's larger axis over each orbit, m (the
-        system's ``amplitude`` measure), read off the orbit's samples from the same
-        integration that corrected it.
-    bifurcations : tuple of Bifurcation
-    status : {"ok", "contact", "no_convergence"}
-    message : str
-    period_multiple : int
-        The orbit repeats after this many forcing periods (2 on a branch switched onto at
-        a period doubling: the half-frequency response); its multipliers are those of
-        that many periods.
-    system : RotorSystem
-        The system the branch was followed on.
-    """
-
-    case: Case | None
-    speeds: np.ndarray
-    states: np.ndarray
-    multipliers: np.ndarray
-    stable: np.ndarray
-    residuals: np.ndarray
-    max_eccentricity_ratios: np.ndarray
-    amplitudes: np.ndarray
-    bifurcations: tuple[Bifurcation, ...]
-    status: str
-    message: str
-    period_multiple: int = 1
-    system: RotorSystem | None = field(default=None, compare=False)
-
-    def as_dict(self) -> dict[str, Any]:
-        """What ``oilwhirl continue --json`` prints (SI units)."""
-        return {
-            "control": None if self.case is None else self.case.control.as_dict(),
-            "period_multiple": self.period_multiple,
-            "status": self.status, "complete": self.status == "ok", "message": self.message,
-            "speeds": self.speeds.tolist(),
-            "max_multiplier_modulus": np.abs(self.multipliers).max(axis=1).tolist(),
-            "multipliers": [[[float(z.real), float(z.imag)] for z in row]
-                            for row in self.multipliers],
-            "stable": self.stable.tolist(),
-            "max_eccentricity_ratio": self.max_eccentricity_ratios.tolist(),
-            "amplitude": self.amplitudes.tolist(),
-            "shooting_residuals": self.residuals.tolist(),
-            "bifurcations": [b.as_dict() for b in self.bifurcations],
-        }
 
 
 class _Problem:

@@ -21,7 +21,6 @@ References
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -29,83 +28,12 @@ from oilwhirl.analyses.periodic import periodic_model, periodic_start
 from oilwhirl.errors import ConvergenceError, InputError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
-from oilwhirl.results.base import ComparableResult
+from oilwhirl.results.periodic import FloquetResult
 from oilwhirl.solvers.multipliers import by_modulus
 from oilwhirl.solvers.variational import Variational, monodromy
 from oilwhirl.systems.protocol import RotorSystem
 
 __all__ = ["FloquetResult", "floquet"]
-
-
-@dataclass(frozen=True, eq=False)
-class FloquetResult(ComparableResult):
-    """A periodic unbalance response and its stability (SI units).
-
-    Attributes
-    ----------
-    case : Case or None
-        The rotor's case (None for a system given directly).
-    speed : float
-        rad/s.
-    period : float
-        2 pi / omega, s.
-    initial_state : ndarray, shape (4,)
-        (q_y, q_z, v_y, v_z) on the orbit at t = 0 (a multiple of the period).
-    multipliers : ndarray, shape (4,)
-        Eigenvalues of the monodromy matrix, largest modulus first.
-    monodromy : ndarray, shape (4, 4)
-    max_multiplier_modulus : float
-    stable : bool
-        All multipliers inside the unit circle.
-    max_eccentricity_ratio : float
-        Largest |d|/c of the film over the orbit.
-    max_journal_displacement : float
-        Largest |q_J| over the orbit, m.
-    shooting_residual : float
-        |x(T) - x(0)| scaled by the clearance (positions) and c omega (velocities).
-    multiplier_check : float
-        Liouville's check of the monodromy matrix
-        (:class:`~oilwhirl.solvers.variational.Variational`).
-    newton_iterations : int
-    orbit_position : ndarray, shape (k, 2)
-        The journal's position over one period (256 samples), m.
-    orbit_states : ndarray, shape (k, n)
-        The state at those samples, from the converged shooting's own integration.
-    measures : dict
-        Every scalar measure the system reads off the orbit, by name.
-    """
-
-    case: Case | None
-    speed: float
-    period: float
-    initial_state: np.ndarray
-    multipliers: np.ndarray
-    monodromy: np.ndarray
-    max_multiplier_modulus: float
-    stable: bool
-    max_eccentricity_ratio: float
-    max_journal_displacement: float
-    shooting_residual: float
-    multiplier_check: float
-    newton_iterations: int
-    orbit_position: np.ndarray
-    orbit_states: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
-    measures: dict[str, float] = field(default_factory=dict)
-
-    def as_dict(self) -> dict[str, object]:
-        """JSON-ready (the ``oilwhirl floquet --json`` keys)."""
-        return {
-            "speed": self.speed, "period": self.period,
-            "control": None if self.case is None else self.case.control.as_dict(),
-            "multipliers": [[float(z.real), float(z.imag)] for z in self.multipliers],
-            "max_multiplier_modulus": self.max_multiplier_modulus, "stable": self.stable,
-            "max_eccentricity_ratio": self.max_eccentricity_ratio,
-            "max_journal_displacement": self.max_journal_displacement,
-            "initial_state": self.initial_state.tolist(),
-            "shooting_residual": self.shooting_residual,
-            "multiplier_check": self.multiplier_check,
-            "newton_iterations": self.newton_iterations,
-        }
 
 
 _LOOSE_UNTIL = 0.1

@@ -33,7 +33,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -43,7 +42,7 @@ from oilwhirl.analyses.periodic import ORBIT_SAMPLES
 from oilwhirl.errors import ConvergenceError, InputError, SimulationError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, MAX_ECCENTRICITY_RATIO, SPEED_TOL
-from oilwhirl.results.base import ComparableResult
+from oilwhirl.results.periodic import WhirlBifurcation, WhirlBranch
 from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
@@ -51,119 +50,6 @@ from oilwhirl.solvers.variational import Variational, monodromy
 from oilwhirl.systems.rigid import state_scale, system_for
 
 __all__ = ["WhirlBifurcation", "WhirlBranch", "continue_whirl"]
-
-
-@dataclass(frozen=True)
-class WhirlBifurcation:
-    """A special point of the whirl branch.
-
-    kind : {"hopf", "fold", "period_doubling", "neimark_sacker"}
-    speed : float
-        rad/s.
-    multiplier : complex
-        The non-trivial multiplier that crossed the unit circle (1 at a fold, 1 at Hopf).
-    amplitude : float
-        Half the journal's peak-to-peak, larger axis, m (0 at Hopf).
-    speed_turn : {"minimum", "maximum"} or None
-        At a fold, whether the branch's speed is least or greatest there: below a
-        minimum no cycle of the branch exists; above a maximum the cycle it carried is
-        gone and the rotor jumps elsewhere.
-    """
-
-    kind: str
-    speed: float
-    multiplier: complex
-    amplitude: float
-    speed_turn: str | None = None
-
-    def as_dict(self) -> dict[str, Any]:
-        return {"type": self.kind, "speed": self.speed,
-                "multiplier": [self.multiplier.real, self.multiplier.imag],
-                "amplitude": self.amplitude, "speed_turn": self.speed_turn}
-
-
-@dataclass(frozen=True, eq=False)
-class WhirlBranch(ComparableResult):
-    """The balanced rotor's whirl limit cycles against speed (SI units).
-
-    Attributes
-    ----------
-    hopf : HopfPoint
-        Where the branch starts.
-    speeds : ndarray, shape (n,)
-        rad/s, in the order of the branch (the first point is the Hopf point itself).
-    periods : ndarray, shape (n,)
-        s.
-    states : ndarray, shape (n, 4)
-        The orbit's state at its start.
-    multipliers : ndarray of complex, shape (n, 3)
-        The non-trivial multipliers, largest modulus first.
-    trivial_multiplier_error : ndarray, shape (n,)
-        ``|mu - 1|`` of the multiplier that belongs to the phase shift.
-    stable : ndarray of bool, shape (n,)
-        All non-trivial multipliers inside the unit circle (False at the Hopf point, which
-        is neutral).
-    amplitudes : ndarray, shape (n,)
-        Half the peak-to-peak of the journal's larger axis, m.
-    max_eccentricity_ratios : ndarray, shape (n,)
-        Largest |d|/c of the film over each orbit.
-    basin_radius : ndarray, shape (n,)
-        The smallest distance of the orbit's journal position from the equilibrium's, m:
-        where the cycle is unstable it bounds the equilibrium's basin, and a displacement
-        of the journal about this large (at the right phase and velocity) starts whirl.
-    residuals : ndarray, shape (n,)
-    bifurcations : tuple of WhirlBifurcation
-    fold_speed : float or None
-        The lowest speed of a fold of cycles on the branch, rad/s. Where that fold is a
-        speed minimum of a branch leaving a subcritical Hopf point, no whirl cycle of the
-        branch exists below it: the lowest speed at which self-excited whirl can persist.
-    status : {"ok", "contact", "no_convergence"}
-    message : str
-    """
-
-    hopf: HopfPoint
-    speeds: np.ndarray
-    periods: np.ndarray
-    states: np.ndarray
-    multipliers: np.ndarray
-    trivial_multiplier_error: np.ndarray
-    stable: np.ndarray
-    amplitudes: np.ndarray
-    max_eccentricity_ratios: np.ndarray
-    basin_radius: np.ndarray
-    residuals: np.ndarray
-    bifurcations: tuple[WhirlBifurcation, ...]
-    fold_speed: float | None
-    status: str
-    message: str
-
-    @property
-    def whirl_ratios(self) -> np.ndarray:
-        """Whirl frequency over rotor speed, (2 pi / T) / omega."""
-        return 2 * math.pi / self.periods / self.speeds
-
-    def as_dict(self) -> dict[str, Any]:
-        """What ``oilwhirl continue --orbit whirl --json`` prints (SI units)."""
-        return {
-            "orbit": "whirl", "control": self.hopf.case.control.as_dict(),
-            "status": self.status, "complete": self.status == "ok", "message": self.message,
-            "hopf_speed": self.hopf.hopf_speed, "hopf_type": self.hopf.hopf_type,
-            "first_lyapunov_coefficient": self.hopf.first_lyapunov_coefficient,
-            "whirl_ratio_at_hopf": self.hopf.whirl_ratio,
-            "fold_speed": self.fold_speed,
-            "speeds": self.speeds.tolist(), "periods": self.periods.tolist(),
-            "whirl_ratios": self.whirl_ratios.tolist(),
-            "max_multiplier_modulus": np.abs(self.multipliers).max(axis=1).tolist(),
-            "multipliers": [[[float(z.real), float(z.imag)] for z in row]
-                            for row in self.multipliers],
-            "trivial_multiplier_error": self.trivial_multiplier_error.tolist(),
-            "stable": self.stable.tolist(),
-            "max_eccentricity_ratio": self.max_eccentricity_ratios.tolist(),
-            "amplitude": self.amplitudes.tolist(),
-            "basin_radius": self.basin_radius.tolist(),
-            "shooting_residuals": self.residuals.tolist(),
-            "bifurcations": [b.as_dict() for b in self.bifurcations],
-        }
 
 
 @dataclass

@@ -3,15 +3,13 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from oilwhirl.report.style import COLORS, new_figure, styled
-
-if TYPE_CHECKING:  # drawing needs the result's type, never the analysis at run time
-    from oilwhirl.analyses.runup import RunUp
+from oilwhirl.results.runup import RunUp
 
 __all__ = ["plot_amplitudes", "plot_bifurcation", "plot_runup_history", "plot_waterfall",
            "runup_figures"]

@@ -8,19 +8,17 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter
 
 from oilwhirl.report.style import COLORS, figure_title, new_figure, save_figure, styled
-
-if TYPE_CHECKING:  # drawing needs the results' types, never the analyses at run time
-    from oilwhirl.analyses.equilibrium import EquilibriumLocus
-    from oilwhirl.analyses.stability import StabilityAnalysis
-    from oilwhirl.analyses.transient import Simulation
-    from oilwhirl.analyses.windows import Spectrum
+from oilwhirl.results.stability import StabilityAnalysis
+from oilwhirl.results.statics import EquilibriumLocus
+from oilwhirl.results.transient import Simulation
+from oilwhirl.results.windows import Spectrum
 
 __all__ = [
     "figure_title",

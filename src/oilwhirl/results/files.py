@@ -16,10 +16,10 @@ from typing import Any
 import numpy as np
 
 from oilwhirl import __version__
-from oilwhirl.analyses.transient import Simulation
 from oilwhirl.errors import InputError
 from oilwhirl.results.atomic import write_atomic
 from oilwhirl.results.paths import check_writable_dir
+from oilwhirl.results.transient import Simulation
 
 __all__ = ["COLUMNS", "check_output_path", "metadata", "write_simulation"]
 

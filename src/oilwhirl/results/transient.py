@@ -1,0 +1,165 @@
+"""Result of a transient run: histories and solver diagnostics per phase.
+
+Frozen result types only: the analyses (:mod:`oilwhirl.analyses`) compute them, drawing
+and files read them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from oilwhirl.model.case import Case, Controller
+from oilwhirl.results.base import ComparableResult
+
+if TYPE_CHECKING:
+    pass
+
+__all__ = ["PhaseStats", "Simulation"]
+
+
+@dataclass(frozen=True)
+class PhaseStats:
+    """Solver diagnostics of one phase (one shell law)."""
+
+    control: Controller
+    method: str
+    t_start: float
+    t_end: float
+    status: str
+    accepted_steps: int
+    rejected_steps: int
+    rhs_evaluations: int
+    jacobian_evaluations: int
+    lu_decompositions: int
+    contact_rejections: int
+    wall_time_s: float = field(compare=False)
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready."""
+        return {
+            "control": self.control.as_dict(),
+            "method": self.method, "t_start": self.t_start, "t_end": self.t_end,
+            "status": self.status, "steps": self.accepted_steps,
+            "rejected_steps": self.rejected_steps, "rhs_evaluations": self.rhs_evaluations,
+            "jacobian_evaluations": self.jacobian_evaluations,
+            "lu_decompositions": self.lu_decompositions,
+            "contact_rejections": self.contact_rejections, "wall_time_s": self.wall_time_s,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class Simulation(ComparableResult):
+    """A transient run: time histories on the output grid and solver diagnostics.
+
+    Arrays have one row per sample; vectors are (y, z) in SI units. Film forces are per
+    bearing (the rotor has two identical ones).
+
+    Attributes
+    ----------
+    case : Case
+    speed : float
+        rad/s, at t = 0 (the run's speed unless it is a ramp).
+    control : Controller
+        The controller of the run: the law in force before ``switch_off_at`` (for the
+        whole run if the schedule never changes it).
+    switch_off_at : float or None
+        First time the controller is switched off, s.
+    schedule : tuple of (float, Controller)
+        The law in force from each start time on (the first starts at 0); phase k of
+        the samples is interval k.
+    t : ndarray, shape (n,)
+        s.
+    journal_position, journal_velocity, journal_acceleration : ndarray, shape (n, 2)
+        m, m/s, m/s^2.
+    shell_position, shell_velocity : ndarray, shape (n, 2)
+        m, m/s (what the actuators must deliver).
+    relative_position : ndarray, shape (n, 2)
+        d = q_J - q_B, m.
+    film_force : ndarray, shape (n, 2)
+        Force of the oil film on one journal, N.
+    transmitted_force : ndarray, shape (n, 2)
+        Force one bearing passes to the stationary part, N: the film force on the shell
+        (= -film_force), carried to the casing by the massless shell and its actuator.
+    eccentricity_ratio : ndarray, shape (n,)
+        |d| / c.
+    phase : ndarray of int, shape (n,)
+        0 before the switch-off, 1 after.
+    status : str
+        "ok", "contact", "step_size_collapse", "step_limit" or "interrupted".
+    message : str
+    t_reached : float
+        Time the integration reached (= t_end unless it stopped early).
+    phases : tuple of PhaseStats
+        Solver counters and integration wall time per phase.
+    compile_time_s : float
+        Time this call spent compiling or loading the kernels (0 once they are loaded).
+    acceleration : float
+        d omega / dt, rad/s^2: the speed is ``speed + acceleration t`` (0: constant).
+    initial_phase : float
+        Unbalance phase at t = 0, rad.
+    """
+
+    case: Case
+    speed: float
+    control: Controller
+    switch_off_at: float | None
+    t_end: float
+    schedule: tuple[tuple[float, Controller], ...]
+    t: np.ndarray
+    journal_position: np.ndarray
+    journal_velocity: np.ndarray
+    journal_acceleration: np.ndarray
+    shell_position: np.ndarray
+    shell_velocity: np.ndarray
+    relative_position: np.ndarray
+    film_force: np.ndarray
+    transmitted_force: np.ndarray
+    eccentricity_ratio: np.ndarray
+    phase: np.ndarray
+    status: str
+    message: str
+    t_reached: float
+    rtol: float
+    atol: float
+    phases: tuple[PhaseStats, ...] = field(default_factory=tuple)
+    compile_time_s: float = field(default=0.0, compare=False)
+    acceleration: float = 0.0
+    initial_phase: float = 0.0
+
+    @property
+    def speeds(self) -> np.ndarray:
+        """The rotor speed at each sample, rad/s."""
+        return self.speed + self.acceleration * self.t
+
+    @property
+    def unbalance_phase(self) -> np.ndarray:
+        """The unbalance's angle at each sample, rad: the integral of the speed."""
+        return self.initial_phase + (self.speed + 0.5 * self.acceleration * self.t) * self.t
+
+    @property
+    def complete(self) -> bool:
+        """True if the run reached ``t_end``."""
+        return self.status == "ok"
+
+    @property
+    def rotor_frequency_hz(self) -> float:
+        """omega / (2 pi)."""
+        return self.speed / (2 * math.pi)
+
+    @property
+    def wall_time_s(self) -> float:
+        """Integration wall time, all phases."""
+        return sum(ph.wall_time_s for ph in self.phases)
+
+    def totals(self) -> dict[str, int]:
+        """Steps, rejected steps, right-hand-side and Jacobian evaluations, all phases."""
+        return {
+            "steps": sum(ph.accepted_steps for ph in self.phases),
+            "rejected_steps": sum(ph.rejected_steps for ph in self.phases),
+            "rhs_evaluations": sum(ph.rhs_evaluations for ph in self.phases),
+            "jacobian_evaluations": sum(ph.jacobian_evaluations for ph in self.phases),
+        }
