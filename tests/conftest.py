@@ -47,6 +47,12 @@ OTHER_ROTORS = {
 }
 
 
+@pytest.fixture
+def corpus() -> dict[str, Case]:
+    """Every rotor of the tests: the paper's and the others."""
+    return {**OTHER_ROTORS, "paper": paper_case()}
+
+
 @pytest.fixture(params=sorted(OTHER_ROTORS))
 def other(request: pytest.FixtureRequest) -> Case:
     """Rotors other than the paper's."""

@@ -10,7 +10,15 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from oilwhirl import Controller, InputError, linearize, paper_case, simulate
+from oilwhirl import (
+    Case,
+    Controller,
+    ConvergenceError,
+    InputError,
+    linearize,
+    paper_case,
+    simulate,
+)
 from oilwhirl.analyses.floquet import floquet
 from oilwhirl.cli import main
 
@@ -124,3 +132,29 @@ def test_multiple_shooting_gives_the_same_orbit_and_bifurcation() -> None:
     assert abs(w[0] - w[1]) < 1e-5
     with pytest.raises(InputError, match="segments"):
         floquet(CASE, 733.0, segments=0)
+
+
+@pytest.mark.slow
+def test_shooting_converges_on_the_corpus_of_rotors(corpus: dict[str, Case]) -> None:
+    """Every rotor of the corpus (heavy and light, short and long bearings, small and
+    large clearances) under no law, P and PD, on a grid of speeds: the damped Newton
+    (iterates kept inside the clearance, a start drawn inside it, multiple shooting when
+    one arc is too sensitive) converges, with Liouville's check of the monodromy matrix;
+    where it does not, it says so as a convergence failure, never as a contact."""
+    laws = (Controller.none(), Controller.p(1.0), Controller.pd(5.0, 1e-3))
+    failed = []
+    for name, case in corpus.items():
+        for speed in (300.0, 600.0, 900.0, 1200.0, 1500.0):
+            for law in laws:
+                try:
+                    result = floquet(case, speed, control=law)
+                except ConvergenceError:
+                    failed.append((name, speed, law.law))
+                    continue
+                assert result.shooting_residual < 1e-9
+                assert result.multiplier_check < 1e-6
+                assert result.max_eccentricity_ratio < 1.0
+    # the long pi-film's own orbits near its Hopf point (issue 17, item 8) are the only
+    # ones not found: 2 of 90
+    assert all(name == "long" for name, _w, _law in failed), failed
+    assert len(failed) <= 2

@@ -21,11 +21,18 @@ References
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
 from oilwhirl.analyses.periodic import periodic_model, periodic_start
-from oilwhirl.errors import ConvergenceError, InputError
+from oilwhirl.errors import (
+    ConvergenceError,
+    InputError,
+    SimulationError,
+    StepSizeError,
+    TrajectoryContactError,
+)
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
 from oilwhirl.results.periodic import FloquetResult
@@ -92,16 +99,49 @@ def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | No
     if not (math.isfinite(speed) and speed > 0):
         raise InputError(f"speed must be a positive angular speed, got {speed!r}")
     system, case = periodic_model(model, control)
-    period = 2.0 * math.pi / speed
     scale = system.state_scale(speed)
     if segments > 1:
         return _multiple_shooting(system, case, speed, initial, segments, method, rtol,
                                   atol, tol, max_iterations, scale)
+    try:
+        return _single_shooting(system, case, speed, initial, method, rtol, atol, tol,
+                                max_iterations, scale)
+    except ConvergenceError as single:
+        if initial is not None:
+            raise
+        # One arc over the whole period too sensitive (a strongly unstable orbit): the
+        # same Newton over shorter arcs, each started on the linearised response.
+        tried = [f"one arc: {single}"]
+        for arcs in _FALLBACK_ARCS:
+            try:
+                return _multiple_shooting(system, case, speed, None, arcs, method, rtol,
+                                          atol, tol, max_iterations, scale)
+            except (ConvergenceError, SimulationError) as exc:
+                tried.append(f"{arcs} arcs: {exc}")
+        raise ConvergenceError(
+            f"the periodic response at {speed:g} rad/s was not found from the linearised "
+            f"start by single or multiple shooting ({'; '.join(tried)})",
+            partial=single.partial, residual=single.residual) from single
+
+
+_FALLBACK_ARCS = (4, 16)
+"""Multiple shootings tried, in order, when single shooting from the linearised start does
+not converge."""
+
+
+def _single_shooting(system: RotorSystem, case: Case | None, speed: float,
+                     initial: np.ndarray | None, method: str, rtol: float, atol: float,
+                     tol: float, max_iterations: int, scale: np.ndarray) -> FloquetResult:
+    """Newton on the period map ``x(T; x0) - x0 = 0``, its steps damped to stay inside the
+    system's domain."""
+    period = 2.0 * math.pi / speed
     x0 = (periodic_start(system, case, speed, 0.0) if initial is None
           else np.asarray(initial, float).reshape(system.size))
+    inside = _domain(system, speed)
     v: Variational | None = None
     residual = math.inf
     iteration = 0
+    previous: np.ndarray | None = None  # the last iterate whose trajectory was integrated
     # Far from the orbit a Newton step needs no 1e-9 integration: the first iterate, and
     # any after it while the residual stays above _LOOSE_UNTIL, is integrated at 100
     # times the tolerances (less than half the steps of dp5); only an iterate integrated
@@ -111,8 +151,18 @@ def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | No
     while iteration < max_iterations:
         iteration += 1
         factor = 100.0 if loose else 1.0
-        v = monodromy(system, speed, x0, period, method, rtol * factor, atol * factor,
-                      samples=0 if loose else _SAMPLES)
+        try:
+            v = monodromy(system, speed, x0, period, method, rtol * factor, atol * factor,
+                          samples=0 if loose else _SAMPLES)
+        except (TrajectoryContactError, StepSizeError) as exc:
+            if previous is None:  # the start itself
+                raise ConvergenceError(
+                    f"shooting for the periodic response at {speed:g} rad/s did not "
+                    f"converge from this start: its trajectory stops ({exc})",
+                    partial=x0) from exc
+            x0 = previous + 0.5 * (x0 - previous)  # a shorter Newton step
+            continue
+        previous = x0
         r = v.state - x0
         residual = float(np.abs(r / scale).max())
         if residual < tol and not loose:
@@ -120,7 +170,7 @@ def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | No
         loose = loose and residual > _LOOSE_UNTIL
         if residual < tol:
             continue  # converged on the loose integration: confirm at full accuracy
-        x0 = x0 + np.linalg.solve(v.phi - np.eye(x0.size), -r)
+        x0 = _damped(x0, np.linalg.solve(v.phi - np.eye(x0.size), -r), inside)
     if residual >= tol:
         raise ConvergenceError(
             f"shooting for the periodic response at {speed:g} rad/s did not converge in "
@@ -129,6 +179,28 @@ def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | No
     assert v is not None
     return _result(system, case, speed, x0, v.phi, residual, v.liouville_error, iteration,
                    v.samples)
+
+
+_INSIDE = 0.99
+"""A Newton iterate is kept where the system's gap (the rotor: the film's eccentricity
+ratio) is below this."""
+
+
+def _domain(system: RotorSystem, speed: float) -> Callable[[np.ndarray], bool]:
+    """Whether a state lies inside the system's domain (the journal inside the shell)."""
+    gap, p = system.equations().gap, system.parameters(speed)
+    return lambda x: bool(gap(np.ascontiguousarray(x, dtype=float), p) < _INSIDE)
+
+
+def _damped(x: np.ndarray, step: np.ndarray, inside: Callable[[np.ndarray], bool]
+            ) -> np.ndarray:
+    """``x + lambda step`` with the largest ``lambda`` of 1, 1/2, 1/4, ... that stays
+    inside the domain: a full Newton step from a heavily loaded rotor's start can leave
+    the clearance, where the film model ends."""
+    lam = 1.0
+    while not inside(x + lam * step) and lam > 1e-4:
+        lam *= 0.5
+    return x + lam * step
 
 
 def _result(system: RotorSystem, case: Case | None, speed: float, x0: np.ndarray,
@@ -160,6 +232,7 @@ def _multiple_shooting(system: RotorSystem, case: Case | None, speed: float,
     arc = period / n
     phases = speed * arc * np.arange(n)
     per_arc = -(-_SAMPLES // n)
+    inside = _domain(system, speed)
     xs = np.array([periodic_start(system, case, speed, float(ph)) for ph in phases])
     if initial is not None:
         xs[0] = np.asarray(initial, float)
@@ -181,8 +254,11 @@ def _multiple_shooting(system: RotorSystem, case: Case | None, speed: float,
             jac[rows, m * k:m * k + m] = arcs[k].phi * scale[None, :] / scale[:, None]
             nxt = (k + 1) % n
             jac[rows, m * nxt:m * nxt + m] -= np.eye(m)
-        step = np.linalg.solve(jac, -r.ravel()).reshape(n, m)
-        xs = xs + step * scale
+        step = np.linalg.solve(jac, -r.ravel()).reshape(n, m) * scale
+        lam = 1.0
+        while not all(inside(x) for x in xs + lam * step) and lam > 1e-4:
+            lam *= 0.5
+        xs = xs + lam * step
     if residual >= tol:
         raise ConvergenceError(
             f"multiple shooting ({n} arcs) for the periodic response at {speed:g} rad/s "

@@ -11,16 +11,21 @@ from __future__ import annotations
 
 import numpy as np
 
+from oilwhirl.analyses.equilibrium import find_equilibrium
 from oilwhirl.analyses.linear import unbalance_response_state
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.protocol import RotorSystem
 from oilwhirl.systems.rigid import system_for
 
-__all__ = ["ORBIT_SAMPLES", "periodic_model", "periodic_start"]
+__all__ = ["ORBIT_SAMPLES", "START_ECCENTRICITY", "periodic_model", "periodic_start"]
 
 ORBIT_SAMPLES = 128
 """Samples per forcing period that a shooting's own dense output gives of its orbit."""
+START_ECCENTRICITY = 0.9
+"""A start that the linearised response puts beyond this eccentricity ratio (a heavily
+loaded rotor, whose linear response may lie outside the clearance) is drawn towards the
+equilibrium until it is inside."""
 
 
 def periodic_model(model: Case | RotorSystem, control: Controller | None
@@ -41,8 +46,28 @@ def periodic_start(system: RotorSystem, case: Case | None, speed: float, phase: 
     """Where Newton starts at the forcing angle ``phase``: the linearised steady
     unbalance response of a case's rotor, or the system's own ``periodic_start``."""
     if case is not None:
-        return unbalance_response_state(case, speed, phase=phase)
+        return _inside_the_clearance(system, case, speed,
+                                     unbalance_response_state(case, speed, phase=phase))
     start = getattr(system, "periodic_start", None)
     if start is None:
         raise InputError(f"the {system.name} system has no periodic_start: give a start")
     return np.asarray(start(speed, phase), dtype=float)
+
+
+def _inside_the_clearance(system: RotorSystem, case: Case, speed: float, x: np.ndarray
+                          ) -> np.ndarray:
+    """``x`` itself if the film's eccentricity ratio there is below
+    :data:`START_ECCENTRICITY`, else the point of the segment from the equilibrium to
+    ``x`` where it is (bisection on the segment)."""
+    gap, p = system.equations().gap, system.parameters(speed)
+    if gap(np.ascontiguousarray(x), p) < START_ECCENTRICITY:
+        return x
+    eq = np.r_[find_equilibrium(case, speed).journal_position, 0.0, 0.0]
+    lo, hi = 0.0, 1.0
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        if gap(np.ascontiguousarray(eq + mid * (x - eq)), p) < START_ECCENTRICITY:
+            lo = mid
+        else:
+            hi = mid
+    return eq + lo * (x - eq)
