@@ -27,7 +27,7 @@ from oilwhirl import (
     stability_vs_speed,
 )
 from oilwhirl.films import FILM_MODELS
-from oilwhirl.films import film_coefficients as model_coefficients
+from oilwhirl.films.dispatch import film_coefficients as model_coefficients
 from oilwhirl.systems.rigid import rotor_parameters, rotor_system
 
 LONG = Case(rotor=Rotor(mass=100.0, unbalance_eccentricity=20e-6),

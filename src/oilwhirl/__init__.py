@@ -22,14 +22,11 @@ command line's start) loads only what is used.
 from __future__ import annotations
 
 import importlib
-from importlib.metadata import version as _version
 from typing import TYPE_CHECKING, Any
 
 from oilwhirl._caches import ensure_cache_dirs
 
 ensure_cache_dirs()  # before numba and matplotlib are imported by the modules below
-
-__version__ = _version("oilwhirl")
 
 _EXPORTS: dict[str, str] = {
     # the case
@@ -156,6 +153,11 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
+    if name == "__version__":  # read on use: importlib.metadata takes 0.07 s to load
+        from importlib.metadata import version  # noqa: PLC0415
+
+        value = globals()[name] = version("oilwhirl")
+        return value
     module = _EXPORTS.get(name)
     if module is None:
         raise AttributeError(f"module 'oilwhirl' has no attribute {name!r}")

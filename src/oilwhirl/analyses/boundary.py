@@ -35,7 +35,6 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from oilwhirl.analyses.floquet import floquet
 from oilwhirl.analyses.linear import linearize
@@ -47,6 +46,7 @@ from oilwhirl.results.boundary import BoundaryCurve, StabilityBoundary
 from oilwhirl.solvers.arclength import correct, tangent
 from oilwhirl.solvers.continuation import FAILURES, Step, StepControl, follow
 from oilwhirl.solvers.multipliers import crossing_kind
+from oilwhirl.solvers.roots import brentq
 
 __all__ = ["BOUNDARY_KINDS", "BoundaryCurve", "StabilityBoundary", "stability_boundary"]
 

@@ -25,14 +25,14 @@ import math
 
 import numpy as np
 from numba import njit
-from scipy.optimize import brentq
 
 from oilwhirl.errors import EquilibriumError, InputError
-from oilwhirl.films import film_coefficients
+from oilwhirl.films.dispatch import film_coefficients
 from oilwhirl.films.force import film_scale, shell_force_jacobian, shell_force_jacobian_entries
 from oilwhirl.model.case import Case
 from oilwhirl.results.statics import Equilibrium, EquilibriumLocus
 from oilwhirl.results.status import Status
+from oilwhirl.solvers.roots import brentq
 
 __all__ = ["Equilibrium", "EquilibriumLocus", "equilibria_over_speeds", "equilibrium_locus",
            "find_equilibrium"]

@@ -35,7 +35,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from oilwhirl.analyses.equilibrium import find_equilibrium
 from oilwhirl.analyses.linear import linearize
@@ -43,6 +42,7 @@ from oilwhirl.errors import EquilibriumError, InputError, NotFoundError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import HOPF_SPEED_RANGE
 from oilwhirl.results.base import ComparableResult
+from oilwhirl.solvers.roots import brentq
 from oilwhirl.systems.rigid import state_scale, system_for
 
 __all__ = ["HopfPoint", "balanced", "critical_eigenpair", "find_hopf",

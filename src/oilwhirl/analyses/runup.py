@@ -52,7 +52,9 @@ from oilwhirl.errors import InputError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import (
     DEFAULT_ATOL,
+    DEFAULT_BINS,
     DEFAULT_MAX_STEPS,
+    DEFAULT_ONSET_THRESHOLD,
     DEFAULT_RTOL,
     DEFAULT_SAMPLES_PER_PERIOD,
 )
@@ -62,10 +64,6 @@ __all__ = ["DEFAULT_BINS", "DEFAULT_ONSET_THRESHOLD", "DIRECTIONS", "MIN_BIN_REV
            "SUBSYNCHRONOUS_BAND", "RampResult", "RunUp", "run_up"]
 
 DIRECTIONS = ("up", "down", "both")
-DEFAULT_BINS = 50
-"""Speed bins of a ramp: 2 % of the range each."""
-DEFAULT_ONSET_THRESHOLD = 0.05
-"""Subsynchronous amplitude, in clearances, that marks self-excited vibration."""
 MIN_BIN_REVOLUTIONS = 20
 """Revolutions a bin needs so that a peak at 0.9x is resolved from the 1x line (the Hann
 window's main lobe is 4 frequency bins wide: 4 / 20 = 0.2x)."""

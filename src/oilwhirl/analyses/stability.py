@@ -15,18 +15,18 @@ References
 from __future__ import annotations
 
 import itertools
-import math
 from collections.abc import Callable
 
 import numpy as np
 from numba import njit
-from scipy.optimize import brentq
 
 from oilwhirl.analyses.linear import eigenvalues_of, state_matrices_over_speeds
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import Case
+from oilwhirl.model.options import check_speed_range
 from oilwhirl.resources import available_memory, format_bytes
 from oilwhirl.results.stability import StabilityAnalysis
+from oilwhirl.solvers.roots import brentq
 
 __all__ = ["StabilityAnalysis", "speed_grid", "stability_vs_speed"]
 
@@ -40,12 +40,7 @@ REAL_TOLERANCE = 1e-6
 
 def speed_grid(speed_min: float, speed_max: float, points: int) -> np.ndarray:
     """Evenly spaced speeds, rad/s, with the checks a user-facing range needs."""
-    for name, v in (("speed-min", speed_min), ("speed-max", speed_max)):
-        if not (math.isfinite(v) and v > 0):
-            raise InputError(f"{name} must be a positive finite angular speed, got {v!r}")
-    if not speed_max > speed_min:
-        raise InputError(f"the speed range is empty: speed-max ({speed_max:g} rad/s) must "
-                         f"exceed speed-min ({speed_min:g} rad/s)")
+    check_speed_range(speed_min, speed_max)
     if not (isinstance(points, int) and points >= 2):
         raise InputError(f"points must be an integer >= 2, got {points!r}")
     need, have = points * BYTES_PER_SPEED, available_memory()

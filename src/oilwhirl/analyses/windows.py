@@ -21,6 +21,7 @@ from scipy.signal import get_window
 
 from oilwhirl.analyses.transient import Simulation
 from oilwhirl.errors import InputError
+from oilwhirl.model.options import MIN_SPECTRUM_REVOLUTIONS
 from oilwhirl.results.windows import RunSummary, Spectrum, WindowSummary
 
 __all__ = [
@@ -36,9 +37,6 @@ __all__ = [
 ]
 
 
-MIN_SPECTRUM_REVOLUTIONS = 4
-"""A window shorter than this many revolutions gives no dominant frequency: the Hann
-window's main lobe is 4 bins wide, so fewer revolutions cannot tell 1x from 0.5x."""
 
 
 def amplitude_spectrum(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

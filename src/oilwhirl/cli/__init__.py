@@ -13,7 +13,6 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from oilwhirl import __version__
 from oilwhirl.cli import (
     boundary_command,
     continue_command,
@@ -32,12 +31,23 @@ from oilwhirl.errors import InputError, OilwhirlError
 __all__ = ["build_parser", "main"]
 
 
+class _Version(argparse.Action):
+    """``--version``, reading the version only when asked (its lookup costs 0.07 s)."""
+
+    def __call__(self, parser: argparse.ArgumentParser, *_: object) -> None:
+        import oilwhirl  # noqa: PLC0415
+
+        print(f"oilwhirl {oilwhirl.__version__}")
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``oilwhirl`` command."""
     parser = Parser(prog="oilwhirl", description=(
         "Oil whirl and oil whip of a rigid rotor in two journal bearings whose "
         "shells may be moved by a P or PD controller."))
-    parser.add_argument("--version", action="version", version=f"oilwhirl {__version__}")
+    parser.add_argument("--version", action=_Version, nargs=0,
+                        help="show the program's version number and exit")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                 parser_class=Parser)
     for module in (statics, sweeps, paper_command, simulate, runup_command, floquet_command,
@@ -46,39 +56,10 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-_COMPILE_NOTICE = "oilwhirl: compiling numerical kernels (once, up to a minute)..."
-
-
-def _announce_compiling() -> None:
-    """Say so on stderr, once, when numba really compiles (not when it loads its cache).
-
-    numba emits a ``numba:compile`` event for each compilation and none for a cache hit.
-    """
-    from numba.core import event  # noqa: PLC0415 - not needed by `init`
-
-    class Notice(event.Listener):
-        def on_start(self, event: event.Event) -> None:
-            if not _COMPILE_STATE["said"]:
-                _COMPILE_STATE["said"] = True
-                print(_COMPILE_NOTICE, file=sys.stderr, flush=True)
-
-        def on_end(self, event: event.Event) -> None:
-            pass
-
-    if not _COMPILE_STATE["listening"]:
-        _COMPILE_STATE["listening"] = True
-        event.register("numba:compile", Notice())
-
-
-_COMPILE_STATE = {"listening": False, "said": False}
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``oilwhirl`` command; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    if args.command != "init":
-        _announce_compiling()
     try:
         return int(args.handler(args))
     except InputError as exc:

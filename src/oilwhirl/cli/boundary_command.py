@@ -16,6 +16,7 @@ from oilwhirl.cli.common import (
     emit_json,
     plot_target,
     positive,
+    start_work,
 )
 from oilwhirl.model.options import BOUNDARY_STEP
 
@@ -62,6 +63,9 @@ def _range(text: str | None, path: str, option: str) -> tuple[float, float]:
             return 300.0, 3000.0
         raise InputError(f"{option} is needed for {path!r} (e.g. {option} 0:10)")
     kind = "angular_speed" if path == "speed" else parameter(path).kind
+    if kind == "choice":
+        raise InputError(f"{option.replace('-range', '')} {path!r} is a choice, not a number: "
+                         "a boundary's axes are numeric case parameters or speed")
     parts = text.split(":")
     if len(parts) != 2:
         raise InputError(f"{option} {text!r}: expected A:B, e.g. '1 um:30 um'")
@@ -72,7 +76,6 @@ def _range(text: str | None, path: str, option: str) -> tuple[float, float]:
 
 
 def _cmd_boundary(args: argparse.Namespace) -> int:
-    from oilwhirl.analyses.boundary import axis_unit, stability_boundary  # noqa: PLC0415
     from oilwhirl.errors import InputError  # noqa: PLC0415
 
     case = case_from_args(args)
@@ -82,6 +85,9 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
     x_range = _range(args.x_range, args.x, "--x-range")
     y_range = _range(args.y_range, args.y, "--y-range")
     target = plot_target(args.plot)
+    start_work()
+    from oilwhirl.analyses.boundary import axis_unit, stability_boundary  # noqa: PLC0415
+
     progress = Progress(sys.stderr.isatty() and not args.json, what="tracing",
                         unit="curves")
     try:

@@ -12,9 +12,7 @@ import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, NoReturn
-
-import numpy as np
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from oilwhirl.errors import InputError
 from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODELS
@@ -23,6 +21,9 @@ from oilwhirl.model.casefile import load_case
 from oilwhirl.model.options import check_tolerance
 from oilwhirl.model.units import parse_quantity
 from oilwhirl.results.paths import check_writable_dir
+
+if TYPE_CHECKING:
+    import numpy as np
 
 EXIT_OK = 0
 EXIT_USAGE = 2
@@ -131,20 +132,20 @@ def count(minimum: int) -> Callable[[str], int]:
     return convert
 
 
-def positive(kind: str, name: str) -> Callable[[str], float]:
+def positive(kind: str, name: str, what: str = "value") -> Callable[[str], float]:
     base = quantity(kind, name)
 
     def convert(text: str) -> float:
         v = base(text)
         if not v > 0:
-            raise argparse.ArgumentTypeError(f"expected a positive value, got {text!r}")
+            raise argparse.ArgumentTypeError(f"expected a positive {what}, got {text!r}")
         return v
 
     convert.__name__ = name
     return convert
 
 
-SPEED = quantity("angular_speed", "speed")
+SPEED = positive("angular_speed", "speed", "speed")  # no analysis has a rotor at rest
 POSITIVE_TIME = positive("time", "time")
 TIME_VALUE = quantity("time", "time")
 GAIN = quantity("dimensionless", "kp")
@@ -186,6 +187,36 @@ def add_range(p: argparse.ArgumentParser, lo: float | None, hi: float | None,
                    help="highest speed" + (f"; default {hi:g} rad/s" if hi else ""))
     p.add_argument("--points", type=count(2), default=points, metavar="N",
                    help=f"speeds in the grid (default {points})")
+
+
+_COMPILE_NOTICE = "oilwhirl: compiling numerical kernels (once, up to a minute)..."
+
+
+def start_work() -> None:
+    """The input is read and checked; the computation starts. From here on, say so on
+    stderr, once, when numba really compiles (not when it loads its cache).
+
+    numba emits a ``numba:compile`` event for each compilation and none for a cache hit.
+    Every command calls it after its checks and before it imports an analysis, so that
+    a bad input is refused without loading numba or scipy (0.5-1.5 s).
+    """
+    from numba.core import event  # noqa: PLC0415 - only once the input is good
+
+    class Notice(event.Listener):
+        def on_start(self, event: event.Event) -> None:
+            if not _COMPILE_STATE["said"]:
+                _COMPILE_STATE["said"] = True
+                print(_COMPILE_NOTICE, file=sys.stderr, flush=True)
+
+        def on_end(self, event: event.Event) -> None:
+            pass
+
+    if not _COMPILE_STATE["listening"]:
+        _COMPILE_STATE["listening"] = True
+        event.register("numba:compile", Notice())
+
+
+_COMPILE_STATE = {"listening": False, "said": False}
 
 
 def case_from_args(args: argparse.Namespace) -> Case:

@@ -8,8 +8,6 @@ import argparse
 import sys
 from typing import Any
 
-import numpy as np
-
 from oilwhirl.cli.common import (
     SPEED,
     Progress,
@@ -21,6 +19,7 @@ from oilwhirl.cli.common import (
     plot_target,
     positive,
     run_exit_status,
+    start_work,
 )
 from oilwhirl.model.options import MAX_ECCENTRICITY_RATIO, SPEED_TOL
 
@@ -56,10 +55,6 @@ def register(sub: Any) -> None:
 
 
 def _cmd_continue(args: argparse.Namespace) -> int:
-    from oilwhirl.analyses.continuation import (  # noqa: PLC0415
-        continue_periodic,
-        switch_at_period_doubling,
-    )
     from oilwhirl.errors import (  # noqa: PLC0415
         ConvergenceError,
         InputError,
@@ -76,7 +71,13 @@ def _cmd_continue(args: argparse.Namespace) -> int:
         if args.down:
             raise InputError("--down applies to --orbit forced; the whirl branch starts at "
                              "its Hopf point and goes where the cycle goes")
+        start_work()
         return _continue_whirl(args, case, target)
+    start_work()
+    from oilwhirl.analyses.continuation import (  # noqa: PLC0415
+        continue_periodic,
+        switch_at_period_doubling,
+    )
     start, end = ((args.speed_max, args.speed_min) if args.down
                   else (args.speed_min, args.speed_max))
     progress = Progress(sys.stderr.isatty() and not args.json, what="continuing",
@@ -101,12 +102,14 @@ def _cmd_continue(args: argparse.Namespace) -> int:
     finally:
         progress.close()
     if target is not None:
+        import numpy  # noqa: PLC0415 - not needed to read the command line
+
         from oilwhirl.analyses.stability import stability_vs_speed  # noqa: PLC0415
         from oilwhirl.report.plot_bifurcations import plot_branch  # noqa: PLC0415
         from oilwhirl.report.style import save_figure  # noqa: PLC0415
 
         lo, hi = min(start, end), max(start, end)
-        threshold = stability_vs_speed(case, np.linspace(lo, max(hi, 2 * hi), 400)
+        threshold = stability_vs_speed(case, numpy.linspace(lo, max(hi, 2 * hi), 400)
                                        ).threshold_speed
         save_figure(plot_branch(branch, threshold, switched), target)
     report = branch.as_dict()
@@ -152,7 +155,7 @@ def _print_switched(s: Any, c: float) -> None:
             "jumps to a distant orbit" if side == "below" and not stable[:3].any() else
             "neither plainly sub- nor supercritical")
     print(f"  period-2 orbit from {w0:.4f} rad/s: it leaves {side} it, {state}; {kind}")
-    k = int(np.argmax(s.amplitudes))
+    k = int(s.amplitudes.argmax())
     print(f"    {s.speeds.size} points, {s.speeds.min():.4g}-{s.speeds.max():.4g} rad/s, "
           f"largest {s.amplitudes[k] / c:.4f} c at {s.speeds[k]:.4g} rad/s; {s.status}: "
           f"{s.message}")

@@ -14,6 +14,7 @@ from oilwhirl.cli.common import (
     count,
     emit_json,
     plot_target,
+    start_work,
 )
 
 
@@ -31,14 +32,15 @@ def register(sub: Any) -> None:
 
 
 def _cmd_floquet(args: argparse.Namespace) -> int:
-    from oilwhirl.analyses.floquet import floquet  # noqa: PLC0415
-
     case = case_from_args(args)
     target = plot_target(args.plot)
     if args.segments > 64:
         from oilwhirl.errors import InputError  # noqa: PLC0415
 
         raise InputError(f"--segments must be at most 64, got {args.segments}")
+    start_work()
+    from oilwhirl.analyses.floquet import floquet  # noqa: PLC0415
+
     result = floquet(case, args.speed, segments=args.segments)
     if target is not None:
         from oilwhirl.report.plotting import plot_floquet  # noqa: PLC0415

@@ -13,6 +13,7 @@ from oilwhirl.cli.common import (
     add_output_options,
     case_from_args,
     emit_json,
+    start_work,
 )
 from oilwhirl.model.options import HOPF_SPEED_RANGE
 
@@ -31,13 +32,15 @@ def register(sub: Any) -> None:
 
 
 def _cmd_hopf(args: argparse.Namespace) -> int:
-    from oilwhirl.analyses.hopf import hopf_point  # noqa: PLC0415
     from oilwhirl.errors import InputError  # noqa: PLC0415
 
     case = case_from_args(args)
     if not args.speed_max > args.speed_min:
         raise InputError(f"--speed-max ({args.speed_max:g} rad/s) must be above --speed-min "
                          f"({args.speed_min:g} rad/s)")
+    start_work()
+    from oilwhirl.analyses.hopf import hopf_point  # noqa: PLC0415
+
     hp = hopf_point(case, speed_min=args.speed_min, speed_max=args.speed_max)
     if args.json:
         emit_json(hp.as_dict())

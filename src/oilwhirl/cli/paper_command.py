@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import Any
 
 from oilwhirl.cli.common import (
     EXIT_OK,
+    start_work,
 )
 
 
@@ -24,6 +26,10 @@ def register(sub: Any) -> None:
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
+    from oilwhirl.report.paper_output import check_paper_output  # noqa: PLC0415
+
+    check_paper_output(Path(args.out), quick=args.quick, force=args.force)
+    start_work()
     from oilwhirl.report.paper import reproduce_paper  # noqa: PLC0415
 
     def show(msg: str) -> None:

@@ -19,6 +19,7 @@ from oilwhirl.cli.common import (
     plot_prefix,
     positive,
     run_exit_status,
+    start_work,
     write_figures,
 )
 from oilwhirl.cli.simulate import (
@@ -29,13 +30,14 @@ from oilwhirl.cli.simulate import (
     schedule_from_args,
 )
 from oilwhirl.errors import InputError
+from oilwhirl.model.options import DEFAULT_BINS, DEFAULT_ONSET_THRESHOLD
+from oilwhirl.results.paths import check_output_path
 
 RATE = positive("angular_acceleration", "rate")
 
 
 def register(sub: Any) -> None:
     """Add ``runup`` to the ``oilwhirl`` parser."""
-    from oilwhirl.analyses.runup import DEFAULT_BINS, DEFAULT_ONSET_THRESHOLD  # noqa: PLC0415
 
     p = sub.add_parser("runup", help="run-up / run-down through a speed ramp: waterfall, "
                        "hysteresis, bifurcation diagram")
@@ -124,9 +126,6 @@ def _print(ru: Any, written: list[str]) -> None:
 
 
 def _cmd_runup(args: argparse.Namespace) -> int:
-    from oilwhirl.analyses.runup import run_up  # noqa: PLC0415
-    from oilwhirl.results.files import check_output_path  # noqa: PLC0415
-
     case = case_from_args(args)
     _check(args)
     out = check_output_path(args.out, force=args.force) if args.out else None
@@ -134,6 +133,9 @@ def _cmd_runup(args: argparse.Namespace) -> int:
         for d in ("up", "down"):
             check_output_path(out.with_name(f"{out.stem}_{d}{out.suffix}"), force=args.force)
     prefix = plot_prefix(args.plot)
+    start_work()
+    from oilwhirl.analyses.runup import run_up  # noqa: PLC0415
+
     progress = Progress(sys.stderr.isatty() and not args.json)
     try:
         ru = run_up(case, args.speed_min, args.speed_max, args.rate,

@@ -21,6 +21,7 @@ from oilwhirl.cli.common import (
     emit_json,
     plot_prefix,
     run_exit_status,
+    start_work,
     tolerance,
     window,
     write_figures,
@@ -32,8 +33,10 @@ from oilwhirl.model.options import (
     DEFAULT_MAX_STEPS,
     DEFAULT_RTOL,
     DEFAULT_SAMPLES_PER_PERIOD,
+    MIN_SPECTRUM_REVOLUTIONS,
     TOLERANCE_RANGE,
 )
+from oilwhirl.results.paths import check_output_path
 
 
 def register(sub: Any) -> None:
@@ -113,8 +116,6 @@ def check_switch_times(args: argparse.Namespace, t_end: float, end_name: str) ->
 
 
 def _check_simulate_args(args: argparse.Namespace) -> None:
-    from oilwhirl.analyses.windows import MIN_SPECTRUM_REVOLUTIONS  # noqa: PLC0415
-
     check_switch_times(args, args.t_end, "--t-end")
     revolution = 2 * math.pi / args.speed
     for a, b in args.window or []:
@@ -209,14 +210,15 @@ def schedule_from_args(args: argparse.Namespace, case: Case
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from oilwhirl.analyses.transient import simulate  # noqa: PLC0415
-    from oilwhirl.analyses.windows import default_windows, summarize  # noqa: PLC0415
-    from oilwhirl.results.files import check_output_path, write_simulation  # noqa: PLC0415
-
     case = case_from_args(args)
     _check_simulate_args(args)
     out = check_output_path(args.out, force=args.force) if args.out else None
     prefix = plot_prefix(args.plot)
+    start_work()
+    from oilwhirl.analyses.transient import simulate  # noqa: PLC0415
+    from oilwhirl.analyses.windows import default_windows, summarize  # noqa: PLC0415
+    from oilwhirl.results.files import write_simulation  # noqa: PLC0415
+
     progress = Progress(sys.stderr.isatty() and not args.json)
     try:
         sim = simulate(case, args.speed, t_end=args.t_end, schedule=schedule_from_args(args, case),

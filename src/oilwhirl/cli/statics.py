@@ -5,9 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 from pathlib import Path
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from oilwhirl.cli.common import (
     EXIT_OK,
@@ -17,12 +15,16 @@ from oilwhirl.cli.common import (
     case_from_args,
     emit_json,
     fmt_vec,
+    start_work,
 )
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import paper_case
 from oilwhirl.model.casefile import case_to_toml
 from oilwhirl.results.atomic import write_atomic
 from oilwhirl.results.paths import check_writable_dir
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 def register(sub: Any) -> None:
@@ -59,9 +61,10 @@ def _cmd_init(args: argparse.Namespace) -> int:
 
 
 def _cmd_equilibrium(args: argparse.Namespace) -> int:
+    case = case_from_args(args)
+    start_work()
     from oilwhirl.analyses.equilibrium import find_equilibrium  # noqa: PLC0415
 
-    case = case_from_args(args)
     eq = find_equilibrium(case, args.speed)
     if args.json:
         emit_json(eq.as_dict())
@@ -83,9 +86,10 @@ def _matrix_lines(name: str, m: np.ndarray, unit: str) -> list[str]:
 
 
 def _cmd_linearize(args: argparse.Namespace) -> int:
+    case = case_from_args(args)
+    start_work()
     from oilwhirl.analyses.linear import linearize  # noqa: PLC0415
 
-    case = case_from_args(args)
     lm = linearize(case, args.speed)
     if args.json:
         emit_json(lm.as_dict())

@@ -4,11 +4,16 @@ written as an xarray Dataset (NetCDF); ``oilwhirl plot``: its maps and lines."""
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from pathlib import Path
 from typing import Any
 
-from oilwhirl.cli.common import EXIT_OK, Progress, count, emit_json
+from oilwhirl.cli.common import EXIT_OK, Progress, count, emit_json, start_work
+
+# Dask's address forms: PROTOCOL://HOST:PORT (tcp, tls, ucx, ws, wss, inproc) or HOST:PORT
+_SCHEDULER = re.compile(r"^(?:(?:tcp|tls|ucx|ws|wss)://)?(?:\[[0-9A-Fa-f:.]+\]|[\w.-]+):\d{1,5}$"
+                        r"|^inproc://\S+$")
 
 
 def register(sub: Any) -> None:
@@ -39,8 +44,10 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     from oilwhirl.errors import InputError  # noqa: PLC0415
     from oilwhirl.model.study import load_study  # noqa: PLC0415
     from oilwhirl.results.paths import check_writable_dir  # noqa: PLC0415
-    from oilwhirl.sweeps.execution import store_path, sweep  # noqa: PLC0415
 
+    if args.scheduler is not None and not _SCHEDULER.match(args.scheduler):
+        raise InputError(f"--scheduler {args.scheduler!r}: expected a Dask scheduler address "
+                         "such as tcp://10.0.0.5:8786 or 10.0.0.5:8786")
     study = load_study(args.study)
     out = Path(args.out)
     if out.suffix.lower() != ".nc":
@@ -52,6 +59,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.workers is not None and args.scheduler is not None:
         raise InputError("--workers and --scheduler exclude each other (the cluster has its "
                          "own workers)")
+    start_work()
+    from oilwhirl.sweeps.execution import store_path, sweep  # noqa: PLC0415
+
     resumed = store_path(out).exists()
     progress = Progress(sys.stderr.isatty() and not args.json, what="sweeping",
                         unit="points")

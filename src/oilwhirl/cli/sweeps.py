@@ -6,8 +6,6 @@ import argparse
 import sys
 from typing import Any
 
-import numpy as np
-
 from oilwhirl.cli.common import (
     EXIT_OK,
     GAIN,
@@ -19,9 +17,11 @@ from oilwhirl.cli.common import (
     case_from_args,
     emit_json,
     plot_target,
+    start_work,
 )
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import Controller
+from oilwhirl.model.options import check_speed_range
 
 
 def register(sub: Any) -> None:
@@ -54,10 +54,12 @@ def register(sub: Any) -> None:
 
 
 def _cmd_stability(args: argparse.Namespace) -> int:
-    from oilwhirl.analyses.stability import speed_grid, stability_vs_speed  # noqa: PLC0415
-
     case = case_from_args(args)
     target = plot_target(args.plot)
+    check_speed_range(args.speed_min, args.speed_max)
+    start_work()
+    from oilwhirl.analyses.stability import speed_grid, stability_vs_speed  # noqa: PLC0415
+
     grid = speed_grid(args.speed_min, args.speed_max, args.points)
     progress = Progress(sys.stderr.isatty() and not args.json, "eigenvalues", "speeds")
     try:
@@ -88,12 +90,16 @@ def _cmd_stability(args: argparse.Namespace) -> int:
 
 
 def _cmd_locus(args: argparse.Namespace) -> int:
+    base = case_from_args(args)
+    target = plot_target(args.plot)
+    check_speed_range(args.speed_min, args.speed_max)
+    start_work()
+    import numpy as np  # noqa: PLC0415
+
     from oilwhirl.analyses.equilibrium import equilibrium_locus  # noqa: PLC0415
     from oilwhirl.analyses.stability import speed_grid  # noqa: PLC0415
 
-    base = case_from_args(args)
-    target = plot_target(args.plot)
-    speed_grid(args.speed_min, args.speed_max, args.points)  # the range checks
+    speed_grid(args.speed_min, args.speed_max, args.points)  # the memory check
     speeds = np.geomspace(args.speed_min, args.speed_max, args.points)
     loci = [equilibrium_locus(base.with_control(Controller.proportional(kp)), speeds)
             for kp in args.kp_values]
@@ -121,15 +127,16 @@ def _cmd_locus(args: argparse.Namespace) -> int:
 
 
 def _cmd_gain_sweep(args: argparse.Namespace) -> int:
-    from oilwhirl.analyses.stability import speed_grid, stability_vs_speed  # noqa: PLC0415
-
     base = case_from_args(args)
     target = plot_target(args.plot)
+    check_speed_range(args.speed_min, args.speed_max)
+    if args.law == "p" and args.kd_values is not None:
+        raise InputError("--kd-values needs --law pd (the P law has no derivative gain)")
+    start_work()
+    from oilwhirl.analyses.stability import speed_grid, stability_vs_speed  # noqa: PLC0415
+
     grid = speed_grid(args.speed_min, args.speed_max, args.points)
     if args.law == "p":
-        if args.kd_values is not None:
-            raise InputError("--kd-values needs --law pd (the P law has no derivative "
-                             "gain)")
         controllers = [Controller.proportional(kp) for kp in args.kp_values]
     else:
         controllers = [Controller.pd(kp, kd) for kp in args.kp_values

@@ -42,8 +42,9 @@ import numpy as np
 from numba import njit
 
 from oilwhirl.errors import ContactError
-from oilwhirl.films import film_coefficients as model_coefficients
-from oilwhirl.films import film_force_coefficients, model_index
+from oilwhirl.films import model_index
+from oilwhirl.films.dispatch import film_coefficients as model_coefficients
+from oilwhirl.films.dispatch import film_force_coefficients
 
 if TYPE_CHECKING:
     from oilwhirl.model.case import Bearing

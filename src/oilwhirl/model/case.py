@@ -12,14 +12,12 @@ from __future__ import annotations
 
 import difflib
 import math
-import numbers
 from dataclasses import dataclass, field, fields, replace
 from typing import Any, Literal
 
-import numpy as np
-
 from oilwhirl.errors import InputError
-from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODELS, film_prefactor, model_index
+from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODELS, model_index
+from oilwhirl.model.options import is_real_number
 from oilwhirl.model.units import KINDS, parse_quantity
 
 __all__ = [
@@ -48,8 +46,7 @@ def _check(owner: str, name: str, value: object, unit: str, *, allow_zero: bool 
     """``value`` as a float if it is a finite (positive or non-negative) real number.
 
     numpy scalars are numbers too (``numbers.Real``); booleans are not."""
-    number = (float(value) if isinstance(value, numbers.Real)
-              and not isinstance(value, bool | np.bool_) else math.nan)
+    number = float(value) if is_real_number(value) else math.nan
     ok = math.isfinite(number) and (number >= 0 if allow_zero else number > 0)
     if not ok:
         need = "a non-negative" if allow_zero else "a positive"
@@ -170,6 +167,8 @@ class Bearing:
     def film_coefficient(self) -> float:
         """The film model's force scale K, N s: eta R L (L/c)^2 in front of eqs. (8)–(9)
         for the short bearing, eta R^3 L / c^2 for the long one."""
+        from oilwhirl.films.dispatch import film_prefactor  # noqa: PLC0415 - numba on use
+
         return float(film_prefactor(float(model_index(self.model)), self.viscosity,
                                     self.bore_radius, self.length, self.radial_clearance))
 

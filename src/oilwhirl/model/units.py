@@ -6,12 +6,13 @@ pint is used only here, at the boundary; everything inside oilwhirl is SI floats
 from __future__ import annotations
 
 import math
+import re
 from functools import cache
 from typing import Any
 
 from oilwhirl.errors import InputError
 
-__all__ = ["KINDS", "parse_quantity"]
+__all__ = ["COMMON_UNITS", "KINDS", "parse_quantity"]
 
 # kind -> (SI unit, pint dimensionality, human name, example)
 KINDS: dict[str, tuple[str, str, str, str]] = {
@@ -25,6 +26,31 @@ KINDS: dict[str, tuple[str, str, str, str]] = {
                              "'50 rad/s^2' or '100 rpm/s'"),
     "dimensionless": ("1", "dimensionless", "a plain number", "'5'"),
 }
+
+
+_MICRO = ("u", "\u00b5", "\u03bc")  # "u", the micro sign and the Greek mu
+_REV = 2 * math.pi
+# The units people type most, read without pint: its registry takes about a second to
+# build, which a command line that answers at once cannot spend. Every entry is checked
+# against pint in tests/test_units.py; anything else goes to pint.
+COMMON_UNITS: dict[str, tuple[str, float]] = {
+    "m": ("length", 1.0), "cm": ("length", 1e-2), "mm": ("length", 1e-3),
+    **{f"{mu}m": ("length", 1e-6) for mu in _MICRO}, "micron": ("length", 1e-6),
+    "nm": ("length", 1e-9),
+    "kg": ("mass", 1.0), "g": ("mass", 1e-3),
+    "Pa*s": ("viscosity", 1.0), "Pa s": ("viscosity", 1.0),
+    "mPa*s": ("viscosity", 1e-3), "mPa s": ("viscosity", 1e-3), "cP": ("viscosity", 1e-3),
+    "m/s^2": ("acceleration", 1.0), "m/s**2": ("acceleration", 1.0),
+    "s": ("time", 1.0), "ms": ("time", 1e-3), **{f"{mu}s": ("time", 1e-6) for mu in _MICRO},
+    "min": ("time", 60.0),
+    "rad/s": ("angular_speed", 1.0), "rpm": ("angular_speed", _REV / 60),
+    "rev/min": ("angular_speed", _REV / 60), "rev/s": ("angular_speed", _REV),
+    "rad/s^2": ("angular_acceleration", 1.0), "rad/s**2": ("angular_acceleration", 1.0),
+    "rpm/s": ("angular_acceleration", _REV / 60),
+}
+_NUMBER_AND_UNIT = re.compile(
+    r"^([-+]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|inf|infinity|nan))\s*(.*?)$",
+    re.IGNORECASE)
 
 
 @cache
@@ -80,13 +106,29 @@ def parse_quantity(value: object, kind: str, name: str) -> float:
         try:
             number = float(text)
         except ValueError:
-            number = _parse_with_units(text, kind, name, expected)
+            common = _parse_common(text, kind, name, expected)
+            number = (common if common is not None
+                      else _parse_with_units(text, kind, name, expected))
     if not math.isfinite(number):
         raise InputError(f"{name}: {value!r} is not finite; {expected}")
     # Unit conversion leaves last-digit noise (40.5 um -> 4.0499999999999995e-05): take
     # the 15-digit decimal when it is within two ulps.
     tidy = float(f"{number:.15g}")
     return tidy if abs(tidy - number) <= 2 * math.ulp(number) else number
+
+
+def _parse_common(text: str, kind: str, name: str, expected: str) -> float | None:
+    """``text`` in SI if it is a number and one of :data:`COMMON_UNITS`; None when only
+    pint can tell."""
+    match = _NUMBER_AND_UNIT.match(text)
+    if match is None and not any(ch.isdigit() for ch in text):
+        raise InputError(f"{name}: cannot read {text!r} (no number in it); {expected}")
+    if match is None or match.group(2) not in COMMON_UNITS:
+        return None
+    unit_kind, factor = COMMON_UNITS[match.group(2)]
+    if unit_kind != kind:
+        raise InputError(f"{name}: {text!r} is {KINDS[unit_kind][2]}, {expected}")
+    return float(match.group(1)) * factor
 
 
 def _parse_with_units(text: str, kind: str, name: str, expected: str) -> float:

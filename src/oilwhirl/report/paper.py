@@ -18,7 +18,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from oilwhirl import __version__
 from oilwhirl.analyses.equilibrium import equilibrium_locus, find_equilibrium
@@ -27,7 +26,7 @@ from oilwhirl.analyses.runup import RunUp, run_up
 from oilwhirl.analyses.stability import StabilityAnalysis, stability_vs_speed
 from oilwhirl.analyses.transient import Simulation, simulate
 from oilwhirl.analyses.windows import RunSummary, summarize
-from oilwhirl.errors import InputError, SimulationError
+from oilwhirl.errors import SimulationError
 from oilwhirl.model.case import Controller, paper_case
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
 from oilwhirl.report.document import Figure, Heading, Paragraph, Table, to_html, to_markdown
@@ -37,6 +36,7 @@ from oilwhirl.report.paper_bifurcations import (
     bifurcation_blocks,
     bifurcation_numbers,
 )
+from oilwhirl.report.paper_output import MARKER, check_paper_output, mark_paper_output
 from oilwhirl.report.paper_values import PAPER_VALUES
 from oilwhirl.report.plot_runup import plot_amplitudes, plot_bifurcation, plot_waterfall
 from oilwhirl.report.plotting import (
@@ -47,11 +47,10 @@ from oilwhirl.report.plotting import (
     save_figure,
 )
 from oilwhirl.results.atomic import write_atomic
-from oilwhirl.results.paths import check_writable_dir
+from oilwhirl.solvers.roots import brentq
 
 __all__ = ["FIGURES", "MARKER", "PaperSettings", "reproduce_paper"]
 
-MARKER = ".oilwhirl-paper"
 """File that marks a directory as oilwhirl paper output (safe to overwrite)."""
 
 FIGURES = {
@@ -119,21 +118,6 @@ class PaperSettings:
                      for t in full)
 
 
-def _prepare(out: Path, force: bool) -> None:
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out {str(out)!r} is a file, expected a directory")
-    if out.is_dir() and any(out.iterdir()) and not (out / MARKER).exists() and not force:
-        raise InputError(f"{str(out)!r} is not empty and is not earlier oilwhirl paper "
-                         "output; choose another --out or use --force")
-    if out.is_dir():
-        check_writable_dir(out, str(out / "report.md"))
-    else:
-        check_writable_dir(out.parent, str(out))
-    out.mkdir(exist_ok=True)
-    write_atomic(out / MARKER, json.dumps({"generator": "oilwhirl paper",
-                                           "oilwhirl_version": __version__}).encode())
-
-
 def _versions() -> dict[str, str]:
     out = {"python": platform.python_version(), "oilwhirl": __version__}
     for dist in ("numpy", "scipy", "numba", "llvmlite", "matplotlib", "pint"):
@@ -169,7 +153,8 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
         The content of ``summary.json``.
     """
     out = Path(out)
-    _prepare(out, force)
+    check_paper_output(out, quick=quick, force=force)
+    mark_paper_output(out, quick=quick, version=__version__)
     st = PaperSettings(quick=quick)
     start = time.perf_counter()
 

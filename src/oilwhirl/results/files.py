@@ -9,16 +9,14 @@ from __future__ import annotations
 
 import io
 import json
-import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from oilwhirl import __version__
-from oilwhirl.errors import InputError
 from oilwhirl.results.atomic import write_atomic
-from oilwhirl.results.paths import check_writable_dir
+from oilwhirl.results.paths import check_output_path
 from oilwhirl.results.transient import Simulation
 
 __all__ = ["COLUMNS", "check_output_path", "metadata", "write_simulation"]
@@ -44,19 +42,6 @@ COLUMNS: dict[str, tuple[str, int | None, str]] = {
     "speed": ("speeds", None, "rad/s"),
     "unbalance_phase": ("unbalance_phase", None, "rad"),
 }
-
-
-def check_output_path(path: str | os.PathLike[str], *, force: bool,
-                      suffixes: tuple[str, ...] = (".npz", ".csv")) -> Path:
-    """Refuse a missing directory, an unknown format or (without ``force``) an existing file."""
-    p = Path(path)
-    if p.suffix.lower() not in suffixes:
-        raise InputError(f"--out {str(p)!r}: expected a file name ending in "
-                         f"{' or '.join(suffixes)}")
-    check_writable_dir(p.parent, str(p))
-    if p.exists() and not force:
-        raise InputError(f"{str(p)!r} exists; use --force to overwrite it")
-    return p
 
 
 def metadata(sim: Simulation, summary: dict[str, Any] | None = None) -> dict[str, Any]:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from oilwhirl.errors import InputError
 
-__all__ = ["check_writable_dir"]
+__all__ = ["check_output_path", "check_writable_dir"]
 
 
 def check_writable_dir(directory: str | os.PathLike[str], target: str) -> Path:
@@ -37,3 +37,19 @@ def check_writable_dir(directory: str | os.PathLike[str], target: str) -> Path:
         raise InputError(f"cannot write {target!r}: directory {str(d)!r} is not writable "
                          f"({reason})") from None
     return d
+
+
+def check_output_path(path: str | os.PathLike[str], *, force: bool,
+                      suffixes: tuple[str, ...] = (".npz", ".csv")) -> Path:
+    """Refuse a missing directory, an unknown format or (without ``force``) an existing file."""
+    p = Path(path)
+    if p.suffix.lower() not in suffixes:
+        raise InputError(f"--out {str(p)!r}: expected a file name ending in "
+                         f"{' or '.join(suffixes)}")
+    if p.is_dir():
+        raise InputError(f"--out {str(p)!r} is a directory; expected a file name ending in "
+                         f"{' or '.join(suffixes)}")
+    check_writable_dir(p.parent, str(p))
+    if p.exists() and not force:
+        raise InputError(f"{str(p)!r} exists; use --force to overwrite it")
+    return p

@@ -29,7 +29,8 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from oilwhirl.films import film_prefactor, model_index
+from oilwhirl.films import model_index
+from oilwhirl.films.dispatch import film_prefactor
 from oilwhirl.films.force import shell_force_jacobian_entries, shell_force_split
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.kinematics import relative_motion, shell_motion
