@@ -24,6 +24,7 @@ from oilwhirl import (
 from oilwhirl.analyses.hopf import find_hopf
 from oilwhirl.cli import build_parser
 from oilwhirl.errors import StepLimitError, status_of
+from oilwhirl.model import options
 
 CASE = paper_case()
 C = CASE.bearing.radial_clearance
@@ -83,8 +84,12 @@ def test_every_name_of_the_package_resolves() -> None:
 
 
 @pytest.mark.parametrize(("argv", "option", "function", "parameter"), [
-    (["continue", "--speed-min", "300", "--speed-max", "900"], "max_eccentricity",
-     oilwhirl.continue_whirl, "max_eccentricity_ratio"),
+    (["continue", "--speed-min", "300", "--speed-max", "900", "--orbit", "whirl"],
+     "max_eccentricity", oilwhirl.continue_whirl, "max_eccentricity_ratio"),
+    (["continue", "--speed-min", "300", "--speed-max", "900"], "max_points",
+     oilwhirl.continue_periodic, "max_points"),
+    (["continue", "--speed-min", "300", "--speed-max", "900", "--orbit", "whirl"],
+     "max_points", oilwhirl.continue_whirl, "max_points"),
     (["continue", "--speed-min", "300", "--speed-max", "900"], "speed_tol",
      oilwhirl.continue_periodic, "speed_tol"),
     (["hopf"], "speed_min", oilwhirl.hopf_point, "speed_min"),
@@ -99,6 +104,16 @@ def test_every_name_of_the_package_resolves() -> None:
 def test_command_line_defaults_are_the_analyses_own(argv: list[str], option: str,
                                                     function: object, parameter: str
                                                     ) -> None:
+    """An option left out takes the analysis's default: either the parser's default is
+    it, or the parser leaves None (an option that only one of a command's analyses
+    takes) and the command reads the same constant of model.options that the analysis
+    has as its default."""
     args = build_parser().parse_args(argv)
     default = inspect.signature(function).parameters[parameter].default  # type: ignore[arg-type]
-    assert getattr(args, option) == default
+    value = getattr(args, option)
+    if value is None:
+        value = {("max_eccentricity", "whirl"): options.MAX_ECCENTRICITY_RATIO,
+                 ("max_points", "forced"): options.MAX_POINTS_FORCED,
+                 ("max_points", "whirl"): options.MAX_POINTS_WHIRL}[
+            option, getattr(args, "orbit", "forced")]
+    assert value == default

@@ -40,6 +40,7 @@ from oilwhirl.analyses.floquet import floquet
 from oilwhirl.analyses.linear import linearize
 from oilwhirl.analyses.whirl import continue_whirl
 from oilwhirl.errors import ConvergenceError, InputError
+from oilwhirl.interrupt import InterruptFlag, deferred_interrupt, interrupt_requested
 from oilwhirl.model.case import Case, parameter
 from oilwhirl.model.options import BOUNDARY_STEP
 from oilwhirl.results.boundary import BoundaryCurve, StabilityBoundary
@@ -132,6 +133,8 @@ def _edge_roots(plane: _Plane, y_edge: float, points: int) -> list[float]:
     xs = np.linspace(0.0, 1.0, points)
     values: list[float | None] = []
     for x in xs:
+        if interrupt_requested():
+            return []
         try:
             values.append(plane.g(np.array([x, y_edge]))[0])
         except FAILURES:
@@ -276,6 +279,39 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
     tol : float
         Residual of G at every point.
     """
+    _check_plane(case, x, y, x_range, y_range, kinds, speed, log_x, log_y)
+    curves: list[BoundaryCurve] = []
+    messages: list[str] = []
+    status, stopped = "ok", ""
+    with deferred_interrupt() as sigint:
+        for kind in kinds:
+            if kind == "cycle_fold":
+                found, why = _cycle_folds(case, x, y, x_range, y_range, log_y, step)
+                curves.extend(found)
+                messages.append(f"cycle_fold: {why}")
+            else:
+                plane = _Plane(case, x, y, x_range, y_range, speed, kind, log_x, log_y)
+                _trace_kind(plane, kind, step, tol, edge_points, max_points, curves,
+                            messages, sigint)
+            if progress is not None:
+                progress(kinds.index(kind) + 1, len(kinds))
+            if sigint.requested:
+                status = "interrupted"
+                stopped = (f"interrupted while tracing the {kind} curves; the curves "
+                           "finished before are kept")
+                break
+    return StabilityBoundary(case=case, x=x, y=y,
+                             x_range=(float(x_range[0]), float(x_range[1])),
+                             y_range=(float(y_range[0]), float(y_range[1])), speed=speed,
+                             curves=tuple(curves), messages=tuple(messages),
+                             log_x=log_x, log_y=log_y, status=status,
+                             message=stopped or "every curve found was traced")
+
+
+def _check_plane(case: Case, x: str, y: str, x_range: tuple[float, float],
+                 y_range: tuple[float, float], kinds: tuple[str, ...], speed: float | None,
+                 log_x: bool, log_y: bool) -> None:
+    """InputError for a plane that cannot be traced, before anything is."""
     for path in (x, y):
         if path != "speed":
             spec = parameter(path)
@@ -302,52 +338,42 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
     probe = _Plane(case, x, y, x_range, y_range, speed, "hopf", log_x, log_y)
     for corner in ((0.0, 0.0), (1.0, 1.0)):
         probe.setup(np.array(corner))
-    curves: list[BoundaryCurve] = []
-    messages: list[str] = []
-    done = 0
-    for kind in kinds:
-        if kind == "cycle_fold":
-            found, why = _cycle_folds(case, x, y, x_range, y_range, log_y, step)
-            curves.extend(found)
-            messages.append(f"cycle_fold: {why}")
+
+
+def _trace_kind(plane: _Plane, kind: str, step: float, tol: float, edge_points: int,
+                max_points: int, curves: list[BoundaryCurve], messages: list[str],
+                sigint: InterruptFlag) -> None:
+    """Every curve of ``kind`` that crosses the bottom or top edge, into ``curves``."""
+    traced: list[np.ndarray] = []
+    starts = [(s, 0.0, 1.0) for s in _edge_roots(plane, 0.0, edge_points)]
+    starts += [(s, 1.0, -1.0) for s in _edge_roots(plane, 1.0, edge_points)]
+    for s, y_edge, direction in starts:
+        u0 = np.array([s, y_edge])
+        if sigint.requested:
+            return
+        if _near_traced(u0, traced, 0.5 * step):
             continue
-        plane = _Plane(case, x, y, x_range, y_range, speed, kind, log_x, log_y)
-        traced: list[np.ndarray] = []
-        starts = [(s, 0.0, 1.0) for s in _edge_roots(plane, 0.0, edge_points)]
-        starts += [(s, 1.0, -1.0) for s in _edge_roots(plane, 1.0, edge_points)]
-        for s, y_edge, direction in starts:
-            u0 = np.array([s, y_edge])
-            if _near_traced(u0, traced, 0.5 * step):
-                continue
-            plane.initial = None
-            try:
-                pts, crit, below, message = _trace(plane, u0, direction, step, tol,
-                                                   max_points)
-            except FAILURES as exc:
-                pts, crit, below, message = [], [], [], str(exc)
-            if len(pts) < 3 or not message.startswith("the curve reached"):
-                # Newton on G failed early: G is not smooth here; fall back on rows.
-                why = message
-                rows = _trace_rows(plane, s, y_edge, direction, step)
-                if len(rows[0]) > len(pts):
-                    pts, crit, below, message = rows
-                    message += f" (traced row by row in y: arclength failed: {why})"
-            if len(pts) < 2:
-                messages.append(f"{kind}: no curve from ({plane.to_value(0, s):.6g}, "
-                                f"{plane.to_value(1, y_edge):.6g}): {message}")
-                continue
-            arr = np.array(pts)
-            traced.append(arr)
-            messages.append(f"{kind}: {message}")
-            curves.extend(_split_by_type(plane, kind, arr, crit, below))
-            done += 1
-            if progress is not None:
-                progress(done, len(starts) * len(kinds))
-    return StabilityBoundary(case=case, x=x, y=y,
-                             x_range=(float(x_range[0]), float(x_range[1])),
-                             y_range=(float(y_range[0]), float(y_range[1])), speed=speed,
-                             curves=tuple(curves), messages=tuple(messages),
-                             log_x=log_x, log_y=log_y)
+        plane.initial = None
+        try:
+            pts, crit, below, message = _trace(plane, u0, direction, step, tol, max_points)
+        except FAILURES as exc:
+            pts, crit, below, message = [], [], [], str(exc)
+        if not sigint.requested and (len(pts) < 3
+                                     or not message.startswith("the curve reached")):
+            # Newton on G failed early: G is not smooth here; fall back on rows.
+            why = message
+            rows = _trace_rows(plane, s, y_edge, direction, step)
+            if len(rows[0]) > len(pts):
+                pts, crit, below, message = rows
+                message += f" (traced row by row in y: arclength failed: {why})"
+        if len(pts) < 2:
+            messages.append(f"{kind}: no curve from ({plane.to_value(0, s):.6g}, "
+                            f"{plane.to_value(1, y_edge):.6g}): {message}")
+            continue
+        arr = np.array(pts)
+        traced.append(arr)
+        messages.append(f"{kind}: {message}")
+        curves.extend(_split_by_type(plane, kind, arr, crit, below))
 
 
 def _cycle_folds(case: Case, x: str, y: str, x_range: tuple[float, float],

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -34,7 +35,7 @@ import numpy as np
 from oilwhirl.analyses.periodic import ORBIT_SAMPLES, periodic_model, periodic_start
 from oilwhirl.errors import ConvergenceError, InputError, SimulationError
 from oilwhirl.model.case import Case, Controller
-from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, SPEED_TOL
+from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, MAX_POINTS_FORCED, SPEED_TOL
 from oilwhirl.results.periodic import Bifurcation, Branch
 from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
@@ -42,7 +43,8 @@ from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit
 from oilwhirl.solvers.variational import Variational, integrate_system
 from oilwhirl.systems.protocol import RotorSystem
 
-__all__ = ["Bifurcation", "Branch", "continue_periodic", "switch_at_period_doubling",
+__all__ = ["Bifurcation", "Branch", "already_followed", "continue_periodic",
+           "switch_at_period_doubling",
            "switch_at_period_doublings"]
 
 _KINDS = {"period_doubling": "a multiplier through -1",
@@ -93,7 +95,7 @@ class _Problem:
 def continue_periodic(model: Case | RotorSystem, speed_start: float, speed_end: float, *,
                       control: Controller | None = None, step: float = 0.02,
                       max_step: float = 0.1, tol: float = 1e-9, speed_tol: float = SPEED_TOL,
-                      max_points: int = 2000, rtol: float = DEFAULT_RTOL * 1e-2,
+                      max_points: int = MAX_POINTS_FORCED, rtol: float = DEFAULT_RTOL * 1e-2,
                       atol: float = DEFAULT_ATOL * 1e-2,
                       progress: Callable[[float, float], None] | None = None) -> Branch:
     """Follow the periodic unbalance response from ``speed_start`` towards ``speed_end``.
@@ -147,7 +149,7 @@ def switch_at_period_doubling(branch: Branch, bifurcation: Bifurcation, *,
                               speed_min: float | None = None,
                               speed_max: float | None = None, step: float = 0.02,
                               max_step: float = 0.1, tol: float = 1e-9,
-                              speed_tol: float = SPEED_TOL, max_points: int = 2000,
+                              speed_tol: float = SPEED_TOL, max_points: int = MAX_POINTS_FORCED,
                               rtol: float = DEFAULT_RTOL * 1e-2,
                               atol: float = DEFAULT_ATOL * 1e-2,
                               progress: Callable[[float, float], None] | None = None
@@ -216,10 +218,18 @@ def switch_at_period_doublings(branch: Branch, **options: Any) -> list[Branch]:
     branch, followed once). Options as for that function."""
     out: list[Branch] = []
     for b in branch.bifurcations:
-        if b.kind != "period_doubling" or any(s.speeds[-1] == b.speed for s in out):
-            continue
-        out.append(switch_at_period_doubling(branch, b, **options))
+        if b.kind == "period_doubling" and not already_followed(
+                out, b, options.get("speed_tol", SPEED_TOL)):
+            out.append(switch_at_period_doubling(branch, b, **options))
     return out
+
+
+def already_followed(switched: list[Branch], bifurcation: Bifurcation, speed_tol: float
+                     ) -> bool:
+    """Whether a period-2 branch of ``switched`` ended at ``bifurcation`` (to 10
+    ``speed_tol``, the accuracy both were located to): a branch that leaves one period
+    doubling and rejoins at the other is one branch, followed once."""
+    return any(abs(s.speeds[-1] - bifurcation.speed) <= 10 * speed_tol for s in switched)
 
 
 def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
@@ -271,7 +281,8 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
                             speed_tol)
             crossed.append(found)
             k += 2 if found.kind == "neimark_sacker" else 1
-        bifurcations.extend(crossed)
+        bifurcations.extend(_counted(crossed, n_prev, n_new, problem.state(taken.u)[1],
+                                     speed_tol))
         mu_prev = record(taken.u_new, taken.extra_new, taken.residual)
         w = speeds[-1]
         if progress is not None:
@@ -303,6 +314,27 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
                   residuals=np.array(residuals), max_eccentricity_ratios=ecc,
                   amplitudes=amp, bifurcations=tuple(bifurcations), status=status,
                   message=message, period_multiple=problem.periods)
+
+
+def _counted(crossed: list[Bifurcation], n_prev: int, n_new: int, w_from: float,
+             speed_tol: float) -> list[Bifurcation]:
+    """The crossings of one step in the order the branch meets them, each with the
+    number of multipliers outside the unit circle on either side; crossings of the same
+    kind at one speed (within 10 speed_tol: a pair crossing together) merged into one."""
+    out: list[Bifurcation] = []
+    n = n_prev
+    for b in sorted(crossed, key=lambda b: abs(b.speed - w_from)):
+        width = 2 if b.kind == "neimark_sacker" else 1
+        after = n + width if n_new > n_prev else n - width
+        if out and out[-1].kind == b.kind and abs(out[-1].speed - b.speed) <= 10 * speed_tol:
+            last = out.pop()
+            out.append(replace(last, multiplicity=last.multiplicity + 1, unstable_after=after,
+                               gains_stability=after < last.unstable_before))
+        else:
+            out.append(replace(b, unstable_before=n, unstable_after=after,
+                               gains_stability=after < n))
+        n = after
+    return out
 
 
 def _locate(problem: _Problem, u: np.ndarray, along: np.ndarray, h: float,

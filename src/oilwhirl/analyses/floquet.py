@@ -33,6 +33,7 @@ from oilwhirl.errors import (
     StepSizeError,
     TrajectoryContactError,
 )
+from oilwhirl.interrupt import check_interrupt
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
 from oilwhirl.results.periodic import FloquetResult
@@ -150,6 +151,7 @@ def _single_shooting(system: RotorSystem, case: Case | None, speed: float,
     loose = True
     while iteration < max_iterations:
         iteration += 1
+        check_interrupt()
         factor = 100.0 if loose else 1.0
         try:
             v = monodromy(system, speed, x0, period, method, rtol * factor, atol * factor,
@@ -241,6 +243,7 @@ def _multiple_shooting(system: RotorSystem, case: Case | None, speed: float,
     iterations = 0
     while iterations < max_iterations:
         iterations += 1
+        check_interrupt()
         arcs = [monodromy(system, speed, xs[k], arc, method, rtol, atol,
                           phase=float(phases[k]), samples=per_arc) for k in range(n)]
         r = np.array([(arcs[k].state - xs[(k + 1) % n]) / scale for k in range(n)])

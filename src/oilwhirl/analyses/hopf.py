@@ -39,6 +39,7 @@ import numpy as np
 from oilwhirl.analyses.equilibrium import find_equilibrium
 from oilwhirl.analyses.linear import linearize
 from oilwhirl.errors import EquilibriumError, InputError, NotFoundError
+from oilwhirl.interrupt import check_interrupt
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import HOPF_SPEED_RANGE
 from oilwhirl.results.base import ComparableResult
@@ -141,6 +142,7 @@ def find_hopf(case: Case, speed_min: float = 10.0, speed_max: float = 1e5, *,
     if previous >= 0:
         raise NotFoundError(f"the equilibrium is already unstable at {speed_min:g} rad/s")
     for lo, hi in itertools.pairwise(grid):
+        check_interrupt()
         try:
             current = _max_real(case, float(hi))
         except EquilibriumError as exc:

@@ -41,7 +41,13 @@ from oilwhirl.analyses.hopf import HopfPoint, hopf_point
 from oilwhirl.analyses.periodic import ORBIT_SAMPLES
 from oilwhirl.errors import ConvergenceError, InputError, SimulationError
 from oilwhirl.model.case import Case, Controller
-from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, MAX_ECCENTRICITY_RATIO, SPEED_TOL
+from oilwhirl.model.options import (
+    DEFAULT_ATOL,
+    DEFAULT_RTOL,
+    MAX_ECCENTRICITY_RATIO,
+    MAX_POINTS_WHIRL,
+    SPEED_TOL,
+)
 from oilwhirl.results.periodic import WhirlBifurcation, WhirlBranch
 from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
@@ -120,7 +126,8 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
                    speed_max: float | None = None, start_amplitude: float = 0.01,
                    step: float = 0.02, max_step: float = 0.1,
                    max_eccentricity_ratio: float = MAX_ECCENTRICITY_RATIO,
-                   tol: float = 1e-9, speed_tol: float = SPEED_TOL, max_points: int = 400,
+                   tol: float = 1e-9, speed_tol: float = SPEED_TOL,
+                   max_points: int = MAX_POINTS_WHIRL,
                    method: str = "auto",
                    stop_at_fold: bool = False,
                    rtol: float = DEFAULT_RTOL * 1e-2, atol: float = DEFAULT_ATOL * 1e-2,

@@ -10,6 +10,7 @@ share are defined once in :mod:`oilwhirl.cli.common`.
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -61,6 +62,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        return _run(args)
+    finally:
+        if argv is None:  # the program itself, not a caller's test: its output is out, and
+            # a late Ctrl-C must not turn a finished run into a death by signal at exit
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _run(args: argparse.Namespace) -> int:
+    try:
         return int(args.handler(args))
     except InputError as exc:
         print(f"oilwhirl {args.command}: error: {exc}", file=sys.stderr)
@@ -73,6 +83,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"oilwhirl {args.command}: error: cannot write{where}: "
               f"{exc.strerror or exc}", file=sys.stderr)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print(f"oilwhirl {args.command}: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        kept = f"; {exc}" if str(exc) else ""
+        print(f"oilwhirl {args.command}: interrupted{kept}", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except SystemError as exc:
+        # A Ctrl-C that landed while a compiled kernel returned (outside the regions of
+        # oilwhirl.interrupt, or a second Ctrl-C): numba reports it as a SystemError whose
+        # context is the KeyboardInterrupt.
+        if isinstance(exc.__context__ or exc.__cause__, KeyboardInterrupt):
+            print(f"oilwhirl {args.command}: interrupted", file=sys.stderr)
+            return EXIT_INTERRUPTED
+        raise

@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
 from oilwhirl.cli.common import (
-    EXIT_OK,
     SPEED,
     Progress,
     add_case_options,
@@ -16,6 +14,7 @@ from oilwhirl.cli.common import (
     emit_json,
     plot_target,
     positive,
+    run_exit_status,
     start_work,
 )
 from oilwhirl.model.options import BOUNDARY_STEP
@@ -88,7 +87,7 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
     start_work()
     from oilwhirl.analyses.boundary import axis_unit, stability_boundary  # noqa: PLC0415
 
-    progress = Progress(sys.stderr.isatty() and not args.json, what="tracing",
+    progress = Progress(not args.json, what="tracing",
                         unit="curves")
     try:
         result = stability_boundary(case, args.x, args.y, x_range, y_range, kinds=kinds,
@@ -105,7 +104,7 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
     report["figures"] = [str(target)] if target is not None else []
     if args.json:
         emit_json(report)
-        return EXIT_OK
+        return run_exit_status("boundary", result.status, result.message, report["figures"])
     print(f"{case.title}, {case.control.label}: stability boundaries in ({args.x}, "
           f"{args.y}), {len(result.curves)} curve(s)")
     for curve in result.curves:
@@ -116,4 +115,4 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
         print(f"  {message}")
     if target is not None:
         print(f"  figure: {target}")
-    return EXIT_OK
+    return run_exit_status("boundary", result.status, result.message, report["figures"])

@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import re
 import sys
 import time
@@ -278,32 +279,53 @@ def fmt_vec(v: np.ndarray, scale: float = 1e6) -> str:
     return f"({v[0] * scale:+.4f}, {v[1] * scale:+.4f})"
 
 
+PROGRESS_INTERVAL = 10.0
+"""Seconds between the progress lines of a long command whose stderr is not a terminal
+(``OILWHIRL_PROGRESS_INTERVAL`` overrides it), so that a batch job is never silent."""
+
+
 class Progress:
-    """A one-line progress bar with an ETA on stderr, on a terminal after the first second.
+    """Progress on stderr: on a terminal a one-line bar with an ETA after the first second
+    (unless ``enabled`` is false, as under ``--json``); elsewhere (a batch job, a pipe)
+    a plain line every :data:`PROGRESS_INTERVAL` seconds.
 
     ``progress(done, total)`` with any unit of work (simulated seconds, speeds).
     """
 
     def __init__(self, enabled: bool, what: str = "simulating", unit: str = "s") -> None:
+        self.terminal = sys.stderr.isatty()
         self.enabled = enabled
         self.what = what
         self.unit = unit
         self.start = time.perf_counter()
         self.last = 0.0
         self.shown = False
+        try:
+            self.interval = float(os.environ.get("OILWHIRL_PROGRESS_INTERVAL",
+                                                 PROGRESS_INTERVAL))
+        except ValueError:
+            self.interval = PROGRESS_INTERVAL
 
     def __call__(self, done: float, total: float) -> None:
         now = time.perf_counter()
-        if not self.enabled or now - self.start < 1.0 or now - self.last < 0.1:
+        if self.terminal:
+            if not self.enabled or now - self.start < 1.0 or now - self.last < 0.1:
+                return
+        elif now - max(self.last, self.start) < self.interval:
             return
         self.last = now
-        frac = min(1.0, done / total)
-        bar = "#" * int(30 * frac)
+        frac = min(1.0, done / total) if total > 0 else 0.0
         eta = (now - self.start) * (1.0 - frac) / frac if frac > 0 else math.inf
         eta_text = f"{eta:6.0f} s left" if math.isfinite(eta) else ""
         digits = ".0f" if total >= 100 else ".3f"
         count = (f"t = {done:7.3f} / {total:g} s" if self.unit == "s"
                  else f"{done:{digits}} / {total:{digits}} {self.unit}")
+        if not self.terminal:
+            sys.stderr.write(f"oilwhirl: {self.what} {100 * frac:5.1f}%  {count}  "
+                             f"{now - self.start:.0f} s elapsed  {eta_text.strip()}\n")
+            sys.stderr.flush()
+            return
+        bar = "#" * int(30 * frac)
         sys.stderr.write(f"\r  {self.what} [{bar:<30}] {100 * frac:5.1f}%  {count}  "
                          f"{eta_text}")
         sys.stderr.flush()

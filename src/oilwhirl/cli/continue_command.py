@@ -5,7 +5,6 @@ balanced rotor's whirl limit cycle from its Hopf point (``--orbit whirl``) with 
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
 from oilwhirl.cli.common import (
@@ -15,13 +14,20 @@ from oilwhirl.cli.common import (
     add_output_options,
     case_from_args,
     contact_ratio,
+    count,
     emit_json,
     plot_target,
     positive,
     run_exit_status,
     start_work,
 )
-from oilwhirl.model.options import MAX_ECCENTRICITY_RATIO, SPEED_TOL
+from oilwhirl.interrupt import deferred_interrupt
+from oilwhirl.model.options import (
+    MAX_ECCENTRICITY_RATIO,
+    MAX_POINTS_FORCED,
+    MAX_POINTS_WHIRL,
+    SPEED_TOL,
+)
 
 SPEED_TOLERANCE = positive("angular_speed", "speed tolerance")
 
@@ -44,9 +50,13 @@ def register(sub: Any) -> None:
     p.add_argument("--switch", action="store_true",
                    help="forced orbit: at each period doubling also follow the period-2 "
                    "orbit born there (the half-frequency response), over A-B")
-    p.add_argument("--max-eccentricity", type=contact_ratio, default=MAX_ECCENTRICITY_RATIO,
-                   metavar="E", help="whirl orbit: stop when the film's e/c exceeds this "
+    p.add_argument("--max-eccentricity", type=contact_ratio, metavar="E",
+                   help="whirl orbit: stop when the film's e/c exceeds this "
                    f"(default {MAX_ECCENTRICITY_RATIO:g})")
+    p.add_argument("--max-points", type=count(2), metavar="N",
+                   help="stop a branch after N points, saying so (default "
+                   f"{MAX_POINTS_FORCED} for the forced orbit, {MAX_POINTS_WHIRL} for the "
+                   "whirl cycle)")
     p.add_argument("--speed-tol", type=SPEED_TOLERANCE, default=SPEED_TOL, metavar="DW",
                    help=f"rad/s to which bifurcations are located (default {SPEED_TOL:g})")
     add_case_options(p)
@@ -68,39 +78,51 @@ def _cmd_continue(args: argparse.Namespace) -> int:
                          f"({args.speed_min:g} rad/s); --down goes from the maximum down")
     target = plot_target(args.plot)
     if args.orbit == "whirl":
-        if args.down:
-            raise InputError("--down applies to --orbit forced; the whirl branch starts at "
-                             "its Hopf point and goes where the cycle goes")
+        for flag, given in (("--down", args.down), ("--switch", args.switch)):
+            if given:
+                raise InputError(f"{flag} applies to --orbit forced; the whirl branch starts "
+                                 "at its Hopf point and goes where the cycle goes")
         start_work()
-        return _continue_whirl(args, case, target)
+        with deferred_interrupt():
+            return _continue_whirl(args, case, target)
+    if args.max_eccentricity is not None:
+        raise InputError("--max-eccentricity applies to --orbit whirl; the forced branch "
+                         "stops where its orbit touches the shell")
     start_work()
     from oilwhirl.analyses.continuation import (  # noqa: PLC0415
+        already_followed,
         continue_periodic,
         switch_at_period_doubling,
     )
     start, end = ((args.speed_max, args.speed_min) if args.down
                   else (args.speed_min, args.speed_max))
-    progress = Progress(sys.stderr.isatty() and not args.json, what="continuing",
+    progress = Progress(not args.json, what="continuing",
                         unit="rad/s")
     switched: list[Any] = []
     failed: list[dict[str, Any]] = []
-    try:
-        branch = continue_periodic(case, start, end, speed_tol=args.speed_tol,
-                                   progress=progress)
-        if args.switch:
-            for b in branch.bifurcations:
-                if b.kind != "period_doubling" or any(s.speeds[-1] == b.speed
-                                                      for s in switched):
-                    continue  # a period-2 branch already ended here
+    max_points = args.max_points or MAX_POINTS_FORCED
+    # One Ctrl-C region over the branch and its switches: a Ctrl-C stops the piece that
+    # runs and every piece after it, and what finished is reported and drawn.
+    with deferred_interrupt() as sigint:
+        try:
+            branch = continue_periodic(case, start, end, speed_tol=args.speed_tol,
+                                       max_points=max_points, progress=progress)
+            for b in branch.bifurcations if args.switch else ():
+                if sigint.requested:
+                    break
+                if b.kind != "period_doubling" or already_followed(switched, b,
+                                                                   args.speed_tol):
+                    continue
                 try:
                     switched.append(switch_at_period_doubling(
                         branch, b, speed_min=args.speed_min, speed_max=args.speed_max,
-                        speed_tol=args.speed_tol))
+                        speed_tol=args.speed_tol, max_points=max_points))
                 except (ConvergenceError, SimulationError) as exc:
                     failed.append({"from_speed": b.speed, "status": status_of(exc),
                                    "message": str(exc)})
-    finally:
-        progress.close()
+        finally:
+            progress.close()
+        interrupted = sigint.requested
     if target is not None:
         import numpy  # noqa: PLC0415 - not needed to read the command line
 
@@ -112,7 +134,19 @@ def _cmd_continue(args: argparse.Namespace) -> int:
         threshold = stability_vs_speed(case, numpy.linspace(lo, max(hi, 2 * hi), 400)
                                        ).threshold_speed
         save_figure(plot_branch(branch, threshold, switched), target)
+    worst = next((s for s in switched if s.status != "ok"), branch)
+    status, message = worst.status, worst.message
+    if failed and status == "ok":
+        status, message = failed[0]["status"], failed[0]["message"]
+    if interrupted and status != "interrupted":
+        status, message = "interrupted", ("interrupted before the period-2 branches were "
+                                          "all followed; those finished are kept")
     report = branch.as_dict()
+    # The run's own outcome, which the exit status gives too; the period-1 branch's
+    # ending is its "branch_status".
+    report["branch_status"], report["branch_message"] = branch.status, branch.message
+    report["status"], report["message"] = status, message
+    report["complete"] = status == "ok"
     if args.switch:
         report["period_doubled_branches"] = [s.as_dict() for s in switched] + failed
     report["figures"] = [str(target)] if target is not None else []
@@ -123,9 +157,9 @@ def _cmd_continue(args: argparse.Namespace) -> int:
               f"{start:g} to {end:g} rad/s, {branch.speeds.size} points: {branch.status} "
               f"({branch.message})")
         for b in branch.bifurcations:
-            change = "regains" if b.gains_stability else "loses"
+            pair = " (two multipliers cross together)" if b.multiplicity > 1 else ""
             print(f"  {b.kind.replace('_', ' ')} at {b.speed:.4f} rad/s: the response "
-                  f"{change} stability (multiplier {b.multiplier.real:+.6f} "
+                  f"{b.change}{pair} (multiplier {b.multiplier.real:+.6f} "
                   f"{b.multiplier.imag:+.6f}j)")
         if not branch.bifurcations:
             stable = "stable" if branch.stable.all() else "unstable"
@@ -136,10 +170,6 @@ def _cmd_continue(args: argparse.Namespace) -> int:
             print(f"  no period-2 branch from {f['from_speed']:.4f} rad/s: {f['message']}")
         if target is not None:
             print(f"  figure: {target}")
-    worst = next((s for s in switched if s.status != "ok"), branch)
-    status, message = worst.status, worst.message
-    if failed and status == "ok":
-        status, message = failed[0]["status"], failed[0]["message"]
     return run_exit_status("continue", status, message, report["figures"])
 
 
@@ -168,12 +198,14 @@ def _continue_whirl(args: argparse.Namespace, case: Any, target: Any) -> int:
     from oilwhirl.analyses.whirl import continue_whirl  # noqa: PLC0415
 
     hp = hopf_point(case, speed_min=args.speed_min, speed_max=args.speed_max)
-    progress = Progress(sys.stderr.isatty() and not args.json, what="following the cycle",
+    progress = Progress(not args.json, what="following the cycle",
                         unit="e/c")
     try:
         branch = continue_whirl(case, hopf=hp, speed_min=args.speed_min,
                                 speed_max=args.speed_max, speed_tol=args.speed_tol,
-                                max_eccentricity_ratio=args.max_eccentricity,
+                                max_eccentricity_ratio=(args.max_eccentricity
+                                                        or MAX_ECCENTRICITY_RATIO),
+                                max_points=args.max_points or MAX_POINTS_WHIRL,
                                 progress=progress)
     finally:
         progress.close()

@@ -16,6 +16,7 @@ from oilwhirl.cli.common import (
     plot_target,
     start_work,
 )
+from oilwhirl.interrupt import deferred_interrupt
 
 
 def register(sub: Any) -> None:
@@ -41,7 +42,8 @@ def _cmd_floquet(args: argparse.Namespace) -> int:
     start_work()
     from oilwhirl.analyses.floquet import floquet  # noqa: PLC0415
 
-    result = floquet(case, args.speed, segments=args.segments)
+    with deferred_interrupt():  # Ctrl-C between Newton iterations, never inside numba
+        result = floquet(case, args.speed, segments=args.segments)
     if target is not None:
         from oilwhirl.report.plotting import plot_floquet  # noqa: PLC0415
         from oilwhirl.report.style import save_figure  # noqa: PLC0415

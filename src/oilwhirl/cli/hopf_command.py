@@ -15,6 +15,7 @@ from oilwhirl.cli.common import (
     emit_json,
     start_work,
 )
+from oilwhirl.interrupt import deferred_interrupt
 from oilwhirl.model.options import HOPF_SPEED_RANGE
 
 
@@ -40,10 +41,22 @@ def _cmd_hopf(args: argparse.Namespace) -> int:
                          f"({args.speed_min:g} rad/s)")
     start_work()
     from oilwhirl.analyses.hopf import hopf_point  # noqa: PLC0415
+    from oilwhirl.errors import NotFoundError  # noqa: PLC0415
 
-    hp = hopf_point(case, speed_min=args.speed_min, speed_max=args.speed_max)
+    try:
+        with deferred_interrupt():  # Ctrl-C between speeds, never inside numba
+            hp = hopf_point(case, speed_min=args.speed_min, speed_max=args.speed_max)
+    except NotFoundError as exc:  # no Hopf point in the range is an answer, not a failure
+        if args.json:
+            emit_json({"control": case.control.as_dict(), "hopf_speed": None,
+                       "status": "not_found", "message": str(exc),
+                       "speed_range": [args.speed_min, args.speed_max]})
+        else:
+            print(f"{case.title}, {case.control.label}, without unbalance: no Hopf point in "
+                  f"{args.speed_min:g}-{args.speed_max:g} rad/s: {exc}")
+        return EXIT_OK
     if args.json:
-        emit_json(hp.as_dict())
+        emit_json({**hp.as_dict(), "status": "ok", "message": "found"})
         return EXIT_OK
     print(f"{case.title}, {case.control.label}, without unbalance: Hopf point at "
           f"{hp.hopf_speed:.6f} rad/s")

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 from typing import Any
 
 from oilwhirl.cli.common import (
@@ -136,7 +135,7 @@ def _cmd_runup(args: argparse.Namespace) -> int:
     start_work()
     from oilwhirl.analyses.runup import run_up  # noqa: PLC0415
 
-    progress = Progress(sys.stderr.isatty() and not args.json)
+    progress = Progress(not args.json)
     try:
         ru = run_up(case, args.speed_min, args.speed_max, args.rate,
                     direction=_direction(args), bins=args.bins,

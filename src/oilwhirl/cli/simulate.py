@@ -219,7 +219,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     from oilwhirl.analyses.windows import default_windows, summarize  # noqa: PLC0415
     from oilwhirl.results.files import write_simulation  # noqa: PLC0415
 
-    progress = Progress(sys.stderr.isatty() and not args.json)
+    progress = Progress(not args.json)
     try:
         sim = simulate(case, args.speed, t_end=args.t_end, schedule=schedule_from_args(args, case),
                        method=args.method, rtol=args.rtol, atol=args.atol,

@@ -63,7 +63,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     from oilwhirl.sweeps.execution import store_path, sweep  # noqa: PLC0415
 
     resumed = store_path(out).exists()
-    progress = Progress(sys.stderr.isatty() and not args.json, what="sweeping",
+    progress = Progress(not args.json, what="sweeping",
                         unit="points")
     try:
         ds = sweep(study, out, workers=args.workers, scheduler=args.scheduler,

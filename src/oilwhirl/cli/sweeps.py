@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
 from oilwhirl.cli.common import (
@@ -61,7 +60,7 @@ def _cmd_stability(args: argparse.Namespace) -> int:
     from oilwhirl.analyses.stability import speed_grid, stability_vs_speed  # noqa: PLC0415
 
     grid = speed_grid(args.speed_min, args.speed_max, args.points)
-    progress = Progress(sys.stderr.isatty() and not args.json, "eigenvalues", "speeds")
+    progress = Progress(not args.json, "eigenvalues", "speeds")
     try:
         sa = stability_vs_speed(case, grid, progress=progress)
     finally:

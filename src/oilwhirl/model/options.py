@@ -23,6 +23,8 @@ __all__ = [
     "DEFAULT_SAMPLES_PER_PERIOD",
     "HOPF_SPEED_RANGE",
     "MAX_ECCENTRICITY_RATIO",
+    "MAX_POINTS_FORCED",
+    "MAX_POINTS_WHIRL",
     "MIN_SPECTRUM_REVOLUTIONS",
     "SPEED_TOL",
     "TOLERANCE_RANGE",
@@ -55,6 +57,10 @@ SPEED_TOL = 1e-3
 """rad/s to which a continuation locates its bifurcations."""
 MAX_ECCENTRICITY_RATIO = 0.98
 """A whirl branch stops when the film's eccentricity ratio on its orbit exceeds this."""
+MAX_POINTS_FORCED = 2000
+"""Points after which a branch of forced orbits stops (status point_limit)."""
+MAX_POINTS_WHIRL = 400
+"""Points after which a branch of whirl cycles stops."""
 HOPF_SPEED_RANGE = (10.0, 1e5)
 """rad/s searched for the Hopf point of the balanced rotor."""
 BOUNDARY_STEP = 0.04

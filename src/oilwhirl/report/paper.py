@@ -27,6 +27,7 @@ from oilwhirl.analyses.stability import StabilityAnalysis, stability_vs_speed
 from oilwhirl.analyses.transient import Simulation, simulate
 from oilwhirl.analyses.windows import RunSummary, summarize
 from oilwhirl.errors import SimulationError
+from oilwhirl.interrupt import deferred_interrupt
 from oilwhirl.model.case import Controller, paper_case
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
 from oilwhirl.report.document import Figure, Heading, Paragraph, Table, to_html, to_markdown
@@ -157,21 +158,84 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     mark_paper_output(out, quick=quick, version=__version__)
     st = PaperSettings(quick=quick)
     start = time.perf_counter()
+    written: list[str] = []
+    numbers: dict[str, Any] = {}
 
     def say(msg: str) -> None:
         if progress is not None:
             progress(f"[{time.perf_counter() - start:6.1f} s] {msg}")
 
-    def fig(name: str, figure: Any) -> None:
-        save_figure(figure, out / name)
-        say(f"wrote {name}")
+    with deferred_interrupt() as sigint:
+        def fig(name: str, figure: Any) -> None:
+            save_figure(figure, out / name)
+            written.append(name)
+            say(f"wrote {name}")
+            if sigint.requested:  # Ctrl-C: stop after the figure that was being drawn
+                raise KeyboardInterrupt
 
+        try:
+            return _reproduce(out, st, numbers, fig, say, start)
+        except BaseException as exc:
+            # A Ctrl-C ends the piece that runs, which may then fail on its partial result
+            if not (isinstance(exc, KeyboardInterrupt) or sigint.requested):
+                raise
+            partial = {"generator": "oilwhirl paper", "quick": quick, "status": "interrupted",
+                       "complete": False, "figures": written, "numbers": numbers,
+                       "wall_time_s": time.perf_counter() - start}
+            write_atomic(out / "summary.json",
+                         json.dumps(partial, indent=2, allow_nan=False).encode())
+            raise KeyboardInterrupt(f"{len(written)} figures finished are kept in {out}; "
+                                    "summary.json lists them") from None
+
+
+def _reproduce(out: Path, st: PaperSettings, numbers: dict[str, Any],
+               fig: Callable[[str, Any], None], say: Callable[[str], None],
+               start: float) -> dict[str, Any]:
     case = paper_case()
-    c = case.bearing.radial_clearance
-    numbers: dict[str, Any] = {}
+    numbers["equilibrium"] = _statics_section(case, st, fig)
+    free, p_family, pd_family, numbers["stability"] = _stability_section(case, st, fig)
+    # --- beyond the paper: where the unbalance response loses stability -----------
+    numbers["floquet"] = _floquet_numbers(case)
+    say(f"the unbalance response loses stability at "
+        f"{numbers['floquet']['period_doubling_speed']:.1f} rad/s (Floquet)")
+    # --- beyond the paper: continuation, Hopf point, whirl cycle, stability maps -----
+    numbers["bifurcations"] = bifurcation_numbers(case, st.quick, fig, say)
+    numbers["runup"] = _runup_section(case, st, fig, say)
+    summaries = _transient_section(case, st, numbers, fig, say)
+    # --- report --------------------------------------------------------------------
+    comparison = _comparison(numbers, summaries, free, p_family, pd_family,
+                             case.bearing.radial_clearance, st.quick)
+    summary = {
+        "generator": "oilwhirl paper",
+        "quick": st.quick,
+        "status": "ok",
+        "complete": True,
+        "settings": {"t_end": st.t_end, "switch_off_at": st.switch_off, "kp": KP, "kd": KD,
+                     "rtol": st.rtol, "atol_in_clearances": st.atol},
+        "versions": _versions(),
+        "figures": FIGURES,
+        "comparison": comparison,
+        "numbers": numbers,
+        "wall_time_s": time.perf_counter() - start,
+    }
+    blocks = _report_blocks(summary, comparison, numbers, st)
+    write_atomic(out / "report.md", to_markdown(blocks).encode())
+    say("wrote report.md")
+    write_atomic(out / "report.html",
+                 to_html(blocks, "oilwhirl: the seed paper reproduced"
+                         + (" (quick run)" if st.quick else ""), out).encode())
+    say("wrote report.html")
+    summary["wall_time_s"] = time.perf_counter() - start
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2, allow_nan=False).encode())
+    say("wrote summary.json")
+    return summary
 
-    # --- Fig. 4: equilibrium locus --------------------------------------------------
-    speeds = np.geomspace(10.0, 10_000.0, 60 if quick else 300)
+
+def _statics_section(case: Any, st: PaperSettings, fig: Callable[[str, Any], None]
+                     ) -> dict[str, Any]:
+    """Fig. 4: the equilibrium locus, and the numbers the paper states about it."""
+    c = case.bearing.radial_clearance
+    speeds = np.geomspace(10.0, 10_000.0, 60 if st.quick else 300)
     kps = (0.0, 1.0, 2.0, 5.0)
     loci = [equilibrium_locus(case.with_control(Controller.proportional(k)),
                               speeds) for k in kps]
@@ -179,14 +243,19 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     r0 = np.hypot(*loci[0].journal_positions.T)
     scaling = max(float(np.abs(loc.journal_positions * (1 + k) - loci[0].journal_positions)
                         .max() / c) for k, loc in zip(kps, loci, strict=True))
-    numbers["equilibrium"] = {
+    return {
         "eccentricity_ratio": {f"{w:g}": find_equilibrium(case, w).eccentricity_ratio
                                for w in (10.0, 314.0, 733.0, 10_000.0)},
         "approaches_centre_monotonically": bool(np.all(np.diff(r0) < 0) and r0[-1] > 0),
         "p_scaling_max_deviation_in_clearances": scaling,
     }
 
-    # --- Figs. 15-16: linear stability ----------------------------------------------
+
+def _stability_section(case: Any, st: PaperSettings, fig: Callable[[str, Any], None]
+                       ) -> tuple[StabilityAnalysis, list[StabilityAnalysis],
+                                  list[StabilityAnalysis], dict[str, Any]]:
+    """Figs. 15-16: eigenvalues against speed, uncontrolled and under P and PD laws."""
+    kps = (0.0, 1.0, 2.0, 5.0)
     grid = np.linspace(100.0, 3000.0, st.points)
     free = stability_vs_speed(case, grid)
     fig("fig15_eigenvalues.png", plot_eigenvalues(free, paper_figure="Fig. 15"))
@@ -197,8 +266,7 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
                  for k in kps]
     fig("fig16_pd_stability.png", plot_max_real_part([p_family, pd_family],
                                                          paper_figure="Fig. 16"))
-
-    numbers["stability"] = {
+    numbers = {
         "threshold_speed": free.threshold_speed,
         "real_pair_merge_speed": free.real_pair_merge_speed,
         "whirl_ratio_at_threshold": free.whirl_ratio_at_threshold,
@@ -207,30 +275,31 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
                                 for k, sa in zip(kps, pd_family, strict=True)},
         "pd_range": [float(wide[0]), float(wide[-1])],
     }
+    return free, p_family, pd_family, numbers
 
-    # --- beyond the paper: where the unbalance response loses stability -----------
-    numbers["floquet"] = _floquet_numbers(case)
-    say(f"the unbalance response loses stability at "
-        f"{numbers['floquet']['period_doubling_speed']:.1f} rad/s (Floquet)")
 
-    # --- beyond the paper: continuation, Hopf point, whirl cycle, stability maps -----
-    numbers["bifurcations"] = bifurcation_numbers(case, quick, fig, say)
-
-    # --- beyond the paper: run-up and run-down through the transients' range --------
+def _runup_section(case: Any, st: PaperSettings, fig: Callable[[str, Any], None],
+                   say: Callable[[str], None]) -> dict[str, Any]:
+    """Beyond the paper: run-up and run-down through the transients' range."""
     ramps = _runups(case, st)
     fig("runup_waterfall.png", plot_waterfall(ramps["uncontrolled"]))
     fig("runup_amplitude.png", plot_amplitudes(ramps["uncontrolled"]))
     fig("runup_bifurcation.png", plot_bifurcation(ramps["uncontrolled"]))
     fig("runup_pd_amplitude.png", plot_amplitudes(ramps["pd"]))
-    numbers["runup"] = {name: _runup_numbers(ramps[name]) for name in ("uncontrolled", "pd")}
+    numbers = {name: _runup_numbers(ramps[name]) for name in ("uncontrolled", "pd")}
     slow = ramps["slow"]
-    numbers["runup"]["slow"] = {"rate": slow.rate, "speed_min": slow.speed_min,
-                                "speed_max": slow.speed_max,
-                                "onset_speed": slow.up.crossing_speed if slow.up else None}
+    numbers["slow"] = {"rate": slow.rate, "speed_min": slow.speed_min,
+                       "speed_max": slow.speed_max,
+                       "onset_speed": slow.up.crossing_speed if slow.up else None}
     say(f"run-up: subsynchronous vibration from "
-        f"{numbers['runup']['uncontrolled']['onset_speed'] or float('nan'):.0f} rad/s")
+        f"{numbers['uncontrolled']['onset_speed'] or float('nan'):.0f} rad/s")
+    return numbers
 
-    # --- Figs. 5-14: transients at 314 and 733 rad/s --------------------------------
+
+def _transient_section(case: Any, st: PaperSettings, numbers: dict[str, Any],
+                       fig: Callable[[str, Any], None], say: Callable[[str], None]
+                       ) -> dict[int, RunSummary]:
+    """Figs. 5-14: transients at 314 and 733 rad/s, PD law switched off mid-run."""
     pd = Controller.pd(KP, KD)
     sims: dict[int, Simulation] = {}
     summaries: dict[int, RunSummary] = {}
@@ -263,38 +332,9 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
             fig("fig09_z_details_733.png", plot_time_history(
                 sims[733], quantity="z", details=st.details("z_733"), show_full=False))
     for w in (314, 733):
-        s = summaries[w]
-        numbers[f"transient_{w}"] = {
-            **s.as_dict(),
-            "status": sims[w].status,
-            **sims[w].totals(),
-            "wall_time_s": sims[w].wall_time_s,
-        }
-
-    # --- report --------------------------------------------------------------------
-    comparison = _comparison(numbers, summaries, free, p_family, pd_family, c, quick)
-    summary = {
-        "generator": "oilwhirl paper",
-        "quick": quick,
-        "settings": {"t_end": st.t_end, "switch_off_at": st.switch_off, "kp": KP, "kd": KD,
-                     "rtol": st.rtol, "atol_in_clearances": st.atol},
-        "versions": _versions(),
-        "figures": FIGURES,
-        "comparison": comparison,
-        "numbers": numbers,
-        "wall_time_s": time.perf_counter() - start,
-    }
-    blocks = _report_blocks(summary, comparison, numbers, st)
-    write_atomic(out / "report.md", to_markdown(blocks).encode())
-    say("wrote report.md")
-    write_atomic(out / "report.html",
-                 to_html(blocks, "oilwhirl: the seed paper reproduced"
-                         + (" (quick run)" if quick else ""), out).encode())
-    say("wrote report.html")
-    summary["wall_time_s"] = time.perf_counter() - start
-    write_atomic(out / "summary.json", json.dumps(summary, indent=2, allow_nan=False).encode())
-    say("wrote summary.json")
-    return summary
+        numbers[f"transient_{w}"] = {**summaries[w].as_dict(), "status": sims[w].status,
+                                     **sims[w].totals(), "wall_time_s": sims[w].wall_time_s}
+    return summaries
 
 
 def _floquet_numbers(case: Any) -> dict[str, Any]:

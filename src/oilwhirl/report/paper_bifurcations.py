@@ -58,7 +58,7 @@ def plot_stability_maps(maps: dict[str, StabilityBoundary], unbalance: float) ->
 
 
 def _first_loss(branch: Branch) -> dict[str, Any] | None:
-    lost = [b for b in branch.bifurcations if not b.gains_stability]
+    lost = [b for b in branch.bifurcations if b.unstable_before == 0]
     if not lost:
         return None
     b = lost[0]

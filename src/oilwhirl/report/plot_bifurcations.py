@@ -89,7 +89,8 @@ def plot_branch(branch: Any, threshold: float | None = None,
     ax_m.set_title("(b) its largest Floquet multipliers", fontsize=10)
     ax_m.legend(fontsize=8, loc="upper left")
     fig.suptitle(f"Periodic unbalance response continued in speed: "
-                 f"{branch.case.control.label}, {branch.case.title}", fontsize=11)
+                 f"{branch.case.control.label}, {branch.case.title}"
+                 f"{_partial(branch.status)}", fontsize=11)
     return fig
 
 
@@ -137,8 +138,14 @@ def plot_whirl_branch(branch: Any) -> Figure:
     ax_m.set_title("(b) stability of the cycle", fontsize=10)
     ax_m.legend(fontsize=8, loc="upper right")
     fig.suptitle(f"Whirl limit cycle from the Hopf point: {hp.case.control.label}, "
-                 f"{hp.case.title}", fontsize=11)
+                 f"{hp.case.title}{_partial(branch.status)}", fontsize=11)
     return fig
+
+
+def _partial(status: str) -> str:
+    """What a title adds when the run did not finish, so a figure cannot pass for whole."""
+    return "" if status == "ok" else "\n(partial: interrupted)" if status == "interrupted" \
+        else f"\n(partial: stopped early, {status.replace('_', ' ')})"
 
 
 def _axis_label(path: str, unit: str) -> tuple[str, float, str]:
@@ -255,5 +262,5 @@ def plot_boundary(boundary: Any, x_unit: str, y_unit: str) -> Figure:
     draw_boundary(fig.subplots(), boundary, x_unit, y_unit)
     where = "" if boundary.speed is None else f" at {boundary.speed:g} rad/s"
     fig.suptitle(f"Stability boundaries{where}: {boundary.case.control.label}, "
-                 f"{boundary.case.title}", fontsize=11)
+                 f"{boundary.case.title}{_partial(boundary.status)}", fontsize=11)
     return fig

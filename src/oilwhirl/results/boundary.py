@@ -60,6 +60,10 @@ class StabilityBoundary(ComparableResult):
         Why each traced curve ended.
     log_x, log_y : bool
         Whether the axes were traced in their logarithms.
+    status : str
+        ``"ok"`` or ``"interrupted"`` (Ctrl-C: the curves finished before are kept).
+    message : str
+        How the tracing ended.
     """
 
     case: Case
@@ -72,10 +76,14 @@ class StabilityBoundary(ComparableResult):
     messages: tuple[str, ...]
     log_x: bool = False
     log_y: bool = False
+    status: str = "ok"
+    message: str = "every curve found was traced"
 
     def as_dict(self) -> dict[str, Any]:
         """What ``oilwhirl boundary --json`` prints (SI units)."""
-        return {"x": self.x, "y": self.y, "x_range": list(self.x_range),
+        return {"status": self.status, "complete": self.status == "ok",
+                "message": self.message, "x": self.x, "y": self.y,
+                "x_range": list(self.x_range),
                 "y_range": list(self.y_range), "speed": self.speed,
                 "control": self.case.control.as_dict(),
                 "curves": [c.as_dict() for c in self.curves],

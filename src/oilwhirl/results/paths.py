@@ -43,11 +43,11 @@ def check_output_path(path: str | os.PathLike[str], *, force: bool,
                       suffixes: tuple[str, ...] = (".npz", ".csv")) -> Path:
     """Refuse a missing directory, an unknown format or (without ``force``) an existing file."""
     p = Path(path)
-    if p.suffix.lower() not in suffixes:
-        raise InputError(f"--out {str(p)!r}: expected a file name ending in "
-                         f"{' or '.join(suffixes)}")
     if p.is_dir():
         raise InputError(f"--out {str(p)!r} is a directory; expected a file name ending in "
+                         f"{' or '.join(suffixes)}")
+    if p.suffix.lower() not in suffixes:
+        raise InputError(f"--out {str(p)!r}: expected a file name ending in "
                          f"{' or '.join(suffixes)}")
     check_writable_dir(p.parent, str(p))
     if p.exists() and not force:

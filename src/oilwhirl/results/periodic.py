@@ -108,7 +108,13 @@ class Bifurcation:
     initial_state : ndarray, shape (4,)
         The periodic response there.
     gains_stability : bool
-        True if the response is stable beyond the point in the direction of the branch.
+        True if fewer multipliers lie outside the unit circle beyond the point, in the
+        direction of the branch, than before it.
+    unstable_before, unstable_after : int
+        How many multipliers lie outside the unit circle before and beyond the point.
+    multiplicity : int
+        How many multipliers cross here together (2 for the degenerate doubling of the
+        paper's PD law, where a pair crosses -1 at once): one point, reported once.
     """
 
     kind: str
@@ -116,12 +122,28 @@ class Bifurcation:
     multiplier: complex
     initial_state: np.ndarray
     gains_stability: bool
+    unstable_before: int = 0
+    unstable_after: int = 1
+    multiplicity: int = 1
+
+    @property
+    def change(self) -> str:
+        """What the point does to the response's stability, in words."""
+        if self.unstable_before == 0:
+            return "loses stability"
+        if self.unstable_after == 0:
+            return "regains stability"
+        return (f"stays unstable ({self.unstable_before} -> {self.unstable_after} "
+                "multipliers outside the unit circle)")
 
     def as_dict(self) -> dict[str, Any]:
         return {"type": self.kind, "speed": self.speed,
                 "multiplier": [self.multiplier.real, self.multiplier.imag],
                 "initial_state": self.initial_state.tolist(),
-                "gains_stability": self.gains_stability}
+                "gains_stability": self.gains_stability,
+                "unstable_multipliers_before": self.unstable_before,
+                "unstable_multipliers_after": self.unstable_after,
+                "multiplicity": self.multiplicity, "change": self.change}
 
 
 @dataclass(frozen=True, eq=False)

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from oilwhirl.errors import ConvergenceError, SimulationError, status_of
+from oilwhirl.interrupt import InterruptFlag, deferred_interrupt
 from oilwhirl.results.status import Status
 from oilwhirl.solvers.arclength import Evaluate, correct, tangent
 
@@ -89,6 +90,21 @@ class Continued:
     message: str
 
 
+def _retraces(history: list[tuple[np.ndarray, np.ndarray]], u_new: np.ndarray,
+              along_new: np.ndarray, h: float) -> bool:
+    """Whether the corrected point goes back over ground already covered: it lies within
+    half a step of an accepted point other than the last two, heading the other way.
+    That is a predictor that stepped over a fold and a corrector that landed on the
+    branch behind it, after which a branch runs along its own stable part again and
+    again; a closed loop comes back heading the same way and is not refused."""
+    if len(history) < 3:
+        return False
+    us = np.array([p for p, _ in history[:-2]])
+    alongs = np.array([t for _, t in history[:-2]])
+    near = np.linalg.norm(us - u_new, axis=1) < 0.5 * h
+    return bool(np.any(near & (alongs @ along_new < 0)))
+
+
 def follow(evaluate: Evaluate, u: np.ndarray, along: np.ndarray, control: StepControl, *,
            on_step: Callable[[Step], str | None], points: Callable[[], int],
            max_points: int, describe: Callable[[np.ndarray], str],
@@ -107,19 +123,38 @@ def follow(evaluate: Evaluate, u: np.ndarray, along: np.ndarray, control: StepCo
     ``measure(u, extra)``, if given, runs inside the retry (an orbit's sizes, which can
     fail too) and its value is handed on as ``step.extra_new = (extra, value)``.
     ``limit(u, along, h)`` may shorten the step before the prediction (to land on the
-    edge of a plane).
+    edge of a plane). Ctrl-C ends the branch at its last accepted point, with status
+    ``interrupted`` (:mod:`oilwhirl.interrupt`).
     """
+    with deferred_interrupt() as sigint:
+        return _follow(evaluate, u, along, control, on_step, points, max_points, describe,
+                       noun, measure, limit, sigint)
+
+
+def _follow(evaluate: Evaluate, u: np.ndarray, along: np.ndarray, control: StepControl,
+            on_step: Callable[[Step], str | None], points: Callable[[], int],
+            max_points: int, describe: Callable[[np.ndarray], str], noun: str,
+            measure: Callable[[np.ndarray, Any], Any] | None,
+            limit: Callable[[np.ndarray, np.ndarray, float], float] | None,
+            sigint: InterruptFlag) -> Continued:
     h = control.step
+    history = [(u, along)]  # the accepted points and their tangents
     while points() < max_points:
+        if sigint.requested:
+            return Continued(u, along, Status.INTERRUPTED,
+                             f"interrupted at {describe(u)}; the {noun} up to there is kept")
         if limit is not None:
             h = limit(u, along, h)
         try:
             u_new, jac_new, extra, iterations, res = correct(
                 evaluate, u + h * along, along, control.tol, control.max_iterations)
+            along_new = tangent(jac_new, along, 1.0)
+            if _retraces(history, u_new, along_new, h):
+                raise ConvergenceError(f"the {noun} turns back along itself at "
+                                       f"{describe(u_new)} (a step over a fold)")
             if measure is not None:
                 extra = (extra, measure(u_new, extra))
-            step = Step(u, along, h, u_new, jac_new, extra, tangent(jac_new, along, 1.0),
-                        iterations, res)
+            step = Step(u, along, h, u_new, jac_new, extra, along_new, iterations, res)
             done = on_step(step)
         except FAILURES as exc:
             if h > control.min_step:
@@ -128,6 +163,7 @@ def follow(evaluate: Evaluate, u: np.ndarray, along: np.ndarray, control: StepCo
             return Continued(u, along, status_of(exc),
                              f"the {noun} stops at {describe(u)}: {exc}")
         u, along = step.u_new, step.along_new
+        history.append((u, along))
         if done is not None:
             return Continued(u, along, Status.OK, done)
         h = control.next(h, iterations)

@@ -1,0 +1,120 @@
+"""What the command line promises, met as a user meets it (a real process): a bad input is
+refused before any heavy library loads, the exit status and the JSON always agree, an
+option a command would ignore is refused, and a search that finds nothing is an answer."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+CLI = [sys.executable, "-m", "oilwhirl"]
+
+LOADED = """
+import sys
+from oilwhirl.cli import main
+try:
+    status = main({argv!r})
+except SystemExit as exc:
+    status = exc.code
+heavy = sorted(m for m in ("numba", "scipy", "pint", "matplotlib", "xarray", "numpy")
+               if m in sys.modules)
+print(status, ",".join(heavy))
+"""
+
+
+def _run(argv: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([*CLI, *argv], capture_output=True, text=True, cwd=cwd,
+                          timeout=600, check=False)
+
+
+@pytest.mark.parametrize("argv", [
+    ["--help"],
+    ["continue", "--help"],
+    ["equilibrium", "--speed", "fast"],
+    ["equilibrium", "--speed", "3000 rpm", "--kd", "10 kg", "--control", "pd"],
+    ["floquet", "--speed", "0 rpm"],
+    ["stability", "--speed-min", "300", "--speed-max", "200"],
+    ["continue", "--speed-min", "300", "--speed-max", "1000", "--orbit", "whirl",
+     "--switch"],
+    ["boundary", "--x", "control.kp", "--x-range", "0:5", "--y", "bearing.model",
+     "--y-range", "1:2"],
+    ["simulate", "--speed", "300", "--t-end", "1", "--out", "."],
+], ids=lambda a: " ".join(a)[:40])
+def test_a_bad_input_loads_no_heavy_library(argv: list[str], tmp_path: Path) -> None:
+    """Help and every refusal (exit 0 or 2) come before numba, scipy, pint, matplotlib
+    or numpy is imported: what made `--help` take 2 s and an error 3 s (issue 20)."""
+    done = subprocess.run([sys.executable, "-c", LOADED.format(argv=argv)],
+                          capture_output=True, text=True, cwd=tmp_path, timeout=120,
+                          check=False)
+    status, heavy = done.stdout.split("\n")[-2].split(" ", 1) if " " in done.stdout else (
+        done.stdout.strip(), "")
+    assert status in ("0", "2"), done.stderr
+    assert heavy == "", f"{argv}: loaded {heavy}"
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["continue", "--speed-min", "300", "--speed-max", "1000", "--max-eccentricity",
+      "0.9"], "--max-eccentricity applies to --orbit whirl"),
+    (["continue", "--speed-min", "300", "--speed-max", "1000", "--orbit", "whirl",
+      "--switch"], "--switch applies to --orbit forced"),
+    (["floquet", "--speed", "0"], "expected a positive speed"),
+    (["hopf", "--speed-min", "0"], "expected a positive speed"),
+    (["simulate", "--speed", "300", "--t-end", "1", "--out", "."], "is a directory"),
+    (["sweep", "s.toml", "--out", "r.nc", "--scheduler", "foo"],
+     "expected a Dask scheduler address"),
+])
+def test_refusals_are_one_line_and_exit_2(argv: list[str], message: str,
+                                          tmp_path: Path) -> None:
+    done = _run(argv, tmp_path)
+    assert done.returncode == 2, done.stderr
+    assert message in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1, done.stderr
+
+
+def test_paper_quick_never_replaces_a_full_run(tmp_path: Path) -> None:
+    """A folder that a full `oilwhirl paper` wrote is refused to `--quick` unless
+    `--force`; the check comes before any work."""
+    out = tmp_path / "paper"
+    out.mkdir()
+    (out / ".oilwhirl-paper").write_text(json.dumps({"generator": "oilwhirl paper",
+                                                     "quick": False}))
+    (out / "fig04_equilibrium.png").write_bytes(b"a full run's figure")
+    done = _run(["paper", "--quick", "--out", str(out)], tmp_path)
+    assert done.returncode == 2
+    assert "holds a full run" in done.stderr
+    assert (out / "fig04_equilibrium.png").read_bytes() == b"a full run's figure"
+
+
+@pytest.mark.slow
+def test_no_hopf_point_in_the_range_is_an_answer(tmp_path: Path) -> None:
+    """The paper's rotor is stable up to 1359 rad/s (its linear threshold, eq. (20)), so
+    there is no Hopf point below 1000 rad/s: exit 0, `hopf_speed` null and why."""
+    done = _run(["hopf", "--speed-max", "1000", "--json"], tmp_path)
+    assert done.returncode == 0, done.stderr
+    report = json.loads(done.stdout)
+    assert report["hopf_speed"] is None
+    assert report["status"] == "not_found"
+    assert "stays stable up to 1000" in report["message"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("argv", [
+    ["--switch", "--control", "pd", "--kp", "5", "--kd", "1"],
+    ["--max-points", "6"],
+], ids=["pd-switch", "point-limit"])
+def test_exit_status_and_json_agree(argv: list[str], tmp_path: Path) -> None:
+    """Exit 0 exactly when the JSON says complete, 3 with the JSON's status otherwise; a
+    branch stopped by --max-points says point_limit (issue 17, item 2)."""
+    done = _run(["continue", "--speed-min", "300", "--speed-max", "1000", "--json", *argv],
+                tmp_path)
+    report = json.loads(done.stdout)
+    assert report["complete"] is (report["status"] == "ok")
+    assert done.returncode == (0 if report["complete"] else 3), done.stderr
+    if "--max-points" in argv:
+        assert report["status"] == "point_limit"
+        assert len(report["speeds"]) == 6
+        assert "stopped after 6 points" in done.stderr
