@@ -118,3 +118,77 @@ def test_cycle_fold_curve_rows_are_the_whirl_branch_folds() -> None:
     for w, m in zip(speeds, masses, strict=True):
         hopf = hopf_point(CASE.replace_path("rotor.mass", float(m))).hopf_speed
         assert hopf < w < 1.1 * hopf
+
+
+def _distance_to(points: np.ndarray, polyline: np.ndarray, scale: np.ndarray) -> float:
+    """Largest distance, in units of ``scale`` per axis, from ``points`` to ``polyline``."""
+    p, q = points / scale, polyline / scale
+    a, b = q[:-1], q[1:]
+    worst = 0.0
+    for x in p:
+        t = np.clip(np.einsum("ij,ij->i", x - a, b - a)
+                    / np.maximum(np.einsum("ij,ij->i", b - a, b - a), 1e-300), 0.0, 1.0)
+        worst = max(worst, float(np.min(np.hypot(*(a + t[:, None] * (b - a) - x).T))))
+    return worst
+
+
+@pytest.mark.slow
+def test_swapping_the_axes_gives_the_same_curves() -> None:
+    """Issue 17, item 3: in the (kp, speed) plane under a P law the period-doubling curve
+    enters and leaves through the side edges, which only the bottom and top were searched
+    for, so it was missed and everything below the Hopf line shaded stable. Both
+    orientations now find both curves, on top of each other (to 0.2 % of the plane's
+    size: the points are exact, the polyline between them is not)."""
+    case = CASE.with_control(Controller.proportional(1.0))
+    a = stability_boundary(case, "control.kp", "speed", (0.0, 5.0), (300.0, 3000.0))
+    b = stability_boundary(case, "speed", "control.kp", (300.0, 3000.0), (0.0, 5.0))
+    assert a.status == "ok"
+    assert b.status == "ok"
+    scale = np.array([5.0, 2700.0])
+    for kind in ("period_doubling", "hopf"):
+        ca = [c for c in a.curves if c.kind == kind]
+        cb = [c for c in b.curves if c.kind == kind]
+        assert len(ca) == 1, (kind, a.messages)
+        assert len(cb) == 1, (kind, b.messages)
+        assert _distance_to(cb[0].points[:, ::-1], ca[0].points, scale) < 2e-3
+        assert _distance_to(ca[0].points, cb[0].points[:, ::-1], scale) < 2e-3
+    # The response at kp = 1, 1000 rad/s lies above the doubling curve: unstable there.
+    pd = next(c for c in a.curves if c.kind == "period_doubling").points
+    assert float(np.interp(1.0, pd[:, 0], pd[:, 1])) < 1000.0
+    assert not floquet(case, 1000.0).stable
+
+
+class _CirclePlane:
+    """A plane whose G vanishes on a circle inside it, touching no edge: an isola that
+    no edge search can find."""
+
+    def __init__(self) -> None:
+        self.initial = None
+
+    def g(self, u: np.ndarray) -> tuple[float, complex]:
+        return float((u[0] - 0.5) ** 2 + (u[1] - 0.5) ** 2 - 0.09), 1j
+
+    def evaluate(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, complex]:
+        return (np.array([self.g(u)[0]]), np.array([[2 * (u[0] - 0.5), 2 * (u[1] - 0.5)]]),
+                1j)
+
+    def to_value(self, _i: int, s: float) -> float:
+        return float(s)
+
+    def transposed(self) -> _CirclePlane:
+        return self
+
+
+def test_a_crossing_without_a_curve_is_reported_not_shaded() -> None:
+    """Where G changes sign and no traced curve accounts for it, the tracing says so
+    (and stability_boundary then reports status incomplete, exit 3, no shading)."""
+    from oilwhirl.analyses.boundary import _trace_kind  # noqa: PLC0415
+    from oilwhirl.interrupt import InterruptFlag  # noqa: PLC0415
+
+    curves: list[object] = []
+    messages: list[str] = []
+    missed = _trace_kind(_CirclePlane(), "hopf", 0.04, 1e-10, 24, 200,  # type: ignore[arg-type]
+                         curves, messages, InterruptFlag())  # type: ignore[arg-type]
+    assert curves == []
+    assert missed
+    assert all("where no curve was traced" in m for m in missed)

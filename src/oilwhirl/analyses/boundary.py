@@ -30,6 +30,7 @@ References
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Callable
 from typing import Any
@@ -68,6 +69,11 @@ class _Plane:
         self.case, self.x, self.y, self.kind, self.speed = case, x, y, kind, speed
         self.maps = [(x, x_range, log_x), (y, y_range, log_y)]
         self.initial: np.ndarray | None = None  # the last forced orbit, to start from
+
+    def transposed(self) -> _Plane:
+        """The same plane with its axes swapped."""
+        (x, x_range, log_x), (y, y_range, log_y) = self.maps
+        return _Plane(self.case, y, x, y_range, x_range, self.speed, self.kind, log_y, log_x)
 
     def to_value(self, i: int, s: float) -> float:
         _path, (lo, hi), log = self.maps[i]
@@ -282,6 +288,7 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
     _check_plane(case, x, y, x_range, y_range, kinds, speed, log_x, log_y)
     curves: list[BoundaryCurve] = []
     messages: list[str] = []
+    missed: list[str] = []
     status, stopped = "ok", ""
     with deferred_interrupt() as sigint:
         for kind in kinds:
@@ -291,8 +298,8 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
                 messages.append(f"cycle_fold: {why}")
             else:
                 plane = _Plane(case, x, y, x_range, y_range, speed, kind, log_x, log_y)
-                _trace_kind(plane, kind, step, tol, edge_points, max_points, curves,
-                            messages, sigint)
+                missed += _trace_kind(plane, kind, step, tol, edge_points, max_points,
+                                      curves, messages, sigint)
             if progress is not None:
                 progress(kinds.index(kind) + 1, len(kinds))
             if sigint.requested:
@@ -300,6 +307,11 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
                 stopped = (f"interrupted while tracing the {kind} curves; the curves "
                            "finished before are kept")
                 break
+    if status == "ok" and missed:
+        status = "incomplete"
+        stopped = (f"{len(missed)} boundary crossing(s) not traced, so the stable region "
+                   f"is not known: {missed[0]}")
+        messages.extend(missed)
     return StabilityBoundary(case=case, x=x, y=y,
                              x_range=(float(x_range[0]), float(x_range[1])),
                              y_range=(float(y_range[0]), float(y_range[1])), speed=speed,
@@ -342,38 +354,102 @@ def _check_plane(case: Case, x: str, y: str, x_range: tuple[float, float],
 
 def _trace_kind(plane: _Plane, kind: str, step: float, tol: float, edge_points: int,
                 max_points: int, curves: list[BoundaryCurve], messages: list[str],
-                sigint: InterruptFlag) -> None:
-    """Every curve of ``kind`` that crosses the bottom or top edge, into ``curves``."""
-    traced: list[np.ndarray] = []
-    starts = [(s, 0.0, 1.0) for s in _edge_roots(plane, 0.0, edge_points)]
-    starts += [(s, 1.0, -1.0) for s in _edge_roots(plane, 1.0, edge_points)]
-    for s, y_edge, direction in starts:
-        u0 = np.array([s, y_edge])
-        if sigint.requested:
-            return
-        if _near_traced(u0, traced, 0.5 * step):
-            continue
-        plane.initial = None
-        try:
-            pts, crit, below, message = _trace(plane, u0, direction, step, tol, max_points)
-        except FAILURES as exc:
-            pts, crit, below, message = [], [], [], str(exc)
-        if not sigint.requested and (len(pts) < 3
-                                     or not message.startswith("the curve reached")):
-            # Newton on G failed early: G is not smooth here; fall back on rows.
-            why = message
-            rows = _trace_rows(plane, s, y_edge, direction, step)
-            if len(rows[0]) > len(pts):
-                pts, crit, below, message = rows
-                message += f" (traced row by row in y: arclength failed: {why})"
-        if len(pts) < 2:
-            messages.append(f"{kind}: no curve from ({plane.to_value(0, s):.6g}, "
-                            f"{plane.to_value(1, y_edge):.6g}): {message}")
-            continue
-        arr = np.array(pts)
-        traced.append(arr)
-        messages.append(f"{kind}: {message}")
-        curves.extend(_split_by_type(plane, kind, arr, crit, below))
+                sigint: InterruptFlag) -> list[str]:
+    """Every curve of ``kind`` that crosses an edge of the plane, into ``curves``; the
+    sign changes of G that no traced curve accounts for, as sentences.
+
+    The left and right edges are searched as the bottom and top of the transposed
+    plane, so that swapping the axes gives the same curves."""
+    traced: list[np.ndarray] = []  # scaled points of the traced curves, in plane's axes
+    missed: list[str] = []
+    for view, swap in ((plane, False), (plane.transposed(), True)):
+        starts = [(s, 0.0, 1.0) for s in _edge_roots(view, 0.0, edge_points)]
+        starts += [(s, 1.0, -1.0) for s in _edge_roots(view, 1.0, edge_points)]
+        for s, y_edge, direction in starts:
+            if sigint.requested:
+                return missed
+            u0 = np.array([s, y_edge])
+            if _near_traced(u0[::-1] if swap else u0, traced, 0.5 * step):
+                continue
+            pts, crit, below, message = _trace_from(view, u0, direction, step, tol,
+                                                    max_points, sigint)
+            where = (f"({view.to_value(0, s):.6g}, {view.to_value(1, y_edge):.6g})"
+                     if not swap else
+                     f"({view.to_value(1, y_edge):.6g}, {view.to_value(0, s):.6g})")
+            if len(pts) < 2:
+                messages.append(f"{kind}: no curve from {where}: {message}")
+                missed.append(f"G of {kind} changes sign at {where} on the edge, but no "
+                              f"curve could be traced from there ({message})")
+                continue
+            arr = np.array(pts)
+            traced.append(arr[:, ::-1] if swap else arr)
+            messages.append(f"{kind}: {message}")
+            found = _split_by_type(view, kind, arr, crit, below)
+            curves.extend(c.transposed() if swap else c for c in found)
+    if not sigint.requested:
+        inside, signs = _untraced_inside(plane, kind, traced)
+        missed += inside
+        if not traced and not missed and signs:
+            side = "stable" if signs == {True} else "unstable"
+            messages.append(f"{kind}: no curve in the plane: {side} at every point sampled "
+                            f"({_INSIDE_GRID} x {_INSIDE_GRID} and the edges)")
+    return missed
+
+
+def _trace_from(view: _Plane, u0: np.ndarray, direction: float, step: float, tol: float,
+                max_points: int, sigint: InterruptFlag
+                ) -> tuple[list[np.ndarray], list[complex], list[tuple[bool, bool]], str]:
+    """Pseudo-arclength from an edge root; row by row where G is not smooth enough."""
+    view.initial = None
+    try:
+        pts, crit, below, message = _trace(view, u0, direction, step, tol, max_points)
+    except FAILURES as exc:
+        pts, crit, below, message = [], [], [], str(exc)
+    if not sigint.requested and (len(pts) < 3 or not message.startswith("the curve reached")):
+        # Newton on G failed early: G is not smooth here; fall back on rows.
+        why = message
+        rows = _trace_rows(view, float(u0[0]), float(u0[1]), direction, step)
+        if len(rows[0]) > len(pts):
+            pts, crit, below, message = rows
+            message += f" (traced row by row in y: arclength failed: {why})"
+    return pts, crit, below, message
+
+
+_INSIDE_GRID = 7
+"""Nodes per side of the interior grid on which G is sampled to find curves that no edge
+search reached (a closed curve inside the plane)."""
+
+
+def _untraced_inside(plane: _Plane, kind: str, traced: list[np.ndarray]
+                     ) -> tuple[list[str], set[bool]]:
+    """Sign changes of G between neighbours of a coarse interior grid with no traced
+    curve passing between them (a curve that exists and was not drawn), and the sides
+    (G < 0: True) met on the grid."""
+    nodes = np.linspace(0.0, 1.0, _INSIDE_GRID)
+    values = np.full((_INSIDE_GRID, _INSIDE_GRID), np.nan)
+    for i, x in enumerate(nodes):
+        for j, y in enumerate(nodes):
+            plane.initial = None
+            with contextlib.suppress(*FAILURES):
+                values[i, j] = plane.g(np.array([x, y]))[0]
+    gap = 1.0 / (_INSIDE_GRID - 1)
+    missed = []
+    for i in range(_INSIDE_GRID):
+        for j in range(_INSIDE_GRID):
+            for di, dj in ((1, 0), (0, 1)):
+                if i + di >= _INSIDE_GRID or j + dj >= _INSIDE_GRID:
+                    continue
+                a, b = values[i, j], values[i + di, j + dj]
+                if not (np.isfinite(a) and np.isfinite(b)) or (a < 0) == (b < 0):
+                    continue
+                mid = np.array([nodes[i] + di * gap / 2, nodes[j] + dj * gap / 2])
+                if not _near_traced(mid, traced, gap):
+                    missed.append(
+                        f"G of {kind} changes sign between ({plane.to_value(0, nodes[i]):.6g}, "
+                        f"{plane.to_value(1, nodes[j]):.6g}) and "
+                        f"({plane.to_value(0, nodes[i + di]):.6g}, "
+                        f"{plane.to_value(1, nodes[j + dj]):.6g}), where no curve was traced")
+    return missed, {bool(v < 0) for v in values.ravel() if np.isfinite(v)}
 
 
 def _cycle_folds(case: Case, x: str, y: str, x_range: tuple[float, float],

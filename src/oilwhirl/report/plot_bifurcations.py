@@ -231,7 +231,8 @@ def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
         usable &= bool(pieces)
         fills.extend(pieces)
         owners.extend([k] * len(pieces))
-    if fills and usable:
+    known = getattr(boundary, "status", "ok") == "ok"  # every crossing traced
+    if fills and usable and known:
         gx = np.geomspace(x0, x1, 400) if boundary.log_x else np.linspace(x0, x1, 400)
         gy = np.geomspace(y0, y1, 400) if boundary.log_y else np.linspace(y0, y1, 400)
         mask = _stable_mask(fills, owners, gx, gy)
@@ -240,7 +241,10 @@ def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
         ax.fill_between([], [], color=COLORS[2], alpha=0.15,
                         label="stable: no self-excited vibration")
     elif boundary.curves:
-        ax.text(0.02, 0.02, "a curve is not single-valued: stable side not shaded",
+        why = ("a curve is not single-valued" if known and not usable
+               else "a boundary crossing was not traced" if not known
+               else "no stable side found")
+        ax.text(0.02, 0.02, f"{why}: the stable region is not shaded",
                 transform=ax.transAxes, fontsize=8, color="0.3")
     ax.set_xlim(x0 * xs, x1 * xs)
     ax.set_ylim(y0 * ys, y1 * ys)
@@ -250,7 +254,11 @@ def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
         ax.set_yscale("log")
     ax.set_xlabel(f"{xl} [{xu}]")
     ax.set_ylabel(f"{yl} [{yu}]")
-    if legend:
+    if not boundary.curves:
+        ax.text(0.5, 0.5, "no boundary crosses this plane\n" + "\n".join(
+            m.split(": ", 1)[1] for m in boundary.messages if "no curve in the plane" in m),
+            transform=ax.transAxes, ha="center", va="center", fontsize=9, color="0.3")
+    elif legend:
         ax.legend(fontsize=8, loc="upper right")
 
 
@@ -261,6 +269,19 @@ def plot_boundary(boundary: Any, x_unit: str, y_unit: str) -> Figure:
     fig = new_figure(7.2, 5.4)
     draw_boundary(fig.subplots(), boundary, x_unit, y_unit)
     where = "" if boundary.speed is None else f" at {boundary.speed:g} rad/s"
-    fig.suptitle(f"Stability boundaries{where}: {boundary.case.control.label}, "
+    fig.suptitle(f"Stability boundaries{where}: {_law_label(boundary)}, "
                  f"{boundary.case.title}{_partial(boundary.status)}", fontsize=11)
     return fig
+
+
+def _law_label(boundary: Any) -> str:
+    """The law, naming as swept the gains that are axes (not their value in the case)."""
+    law = boundary.case.control
+    swept = {boundary.x, boundary.y}
+    if law.law == "none":
+        return "uncontrolled"
+    gains = [f"{name} swept" if f"control.{name}" in swept
+             else f"{name}={value:g}{' s' if name == 'kd' else ''}"
+             for name, value in (("kp", law.kp), ("kd", law.kd))
+             if name == "kp" or law.law == "pd"]
+    return f"{law.law.upper()} law, {', '.join(gains)}"

@@ -36,6 +36,11 @@ class BoundaryCurve:
     stable_below_x: np.ndarray
     stable_below_y: np.ndarray
 
+    def transposed(self) -> BoundaryCurve:
+        """The curve in the plane with its axes swapped."""
+        return BoundaryCurve(self.kind, self.points[:, ::-1].copy(), self.stable_below_y,
+                             self.stable_below_x)
+
     def as_dict(self) -> dict[str, Any]:
         return {"type": self.kind, "points": self.points.tolist(),
                 "stable_below_x": self.stable_below_x.tolist(),
@@ -61,7 +66,9 @@ class StabilityBoundary(ComparableResult):
     log_x, log_y : bool
         Whether the axes were traced in their logarithms.
     status : str
-        ``"ok"`` or ``"interrupted"`` (Ctrl-C: the curves finished before are kept).
+        ``"ok"``; ``"incomplete"`` when G changes sign somewhere no traced curve
+        accounts for (the curves drawn are right, but the stable region is not known);
+        ``"interrupted"`` (Ctrl-C: the curves finished before are kept).
     message : str
         How the tracing ended.
     """

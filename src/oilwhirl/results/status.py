@@ -25,6 +25,7 @@ class Status(enum.StrEnum):
     POINT_LIMIT = "point_limit"
     NOT_FOUND = "not_found"
     INTERRUPTED = "interrupted"
+    INCOMPLETE = "incomplete"
     INPUT = "input"
     FAILED = "failed"
 
@@ -48,6 +49,7 @@ _MEANINGS = {
     Status.POINT_LIMIT: "a continuation stopped at its limit of points",
     Status.NOT_FOUND: "what was looked for does not exist in the range searched",
     Status.INTERRUPTED: "interrupted (Ctrl-C); what was finished is kept",
+    Status.INCOMPLETE: "part of what was asked could not be computed; the rest is kept",
     Status.INPUT: "an input was wrong",
     Status.FAILED: "failed",
 }
