@@ -7,6 +7,7 @@ from __future__ import annotations
 import csv
 import json
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -25,6 +26,11 @@ from oilwhirl.model.study import load_study, study_from_dict
 from oilwhirl.sweeps.execution import STORE_SUFFIX, sweep
 
 OILWHIRL = [sys.executable, "-m", "oilwhirl"]
+
+
+def _own_lines(stderr: str) -> list[str]:
+    """stderr without the informational lines (the point count, progress, compiling)."""
+    return [line for line in stderr.splitlines() if not line.startswith("oilwhirl: ")]
 
 
 def _write(path: Path, text: str) -> Path:
@@ -220,7 +226,7 @@ def test_dask_cluster_on_loopback_gives_the_local_results(tmp_path) -> None:  # 
                            "--scheduler", f"tcp://127.0.0.1:{_free_port()}"],
                           capture_output=True, text=True, check=False, timeout=120)
     assert gone.returncode == 2
-    assert gone.stderr.count("\n") == 1
+    assert len(_own_lines(gone.stderr)) == 1, gone.stderr
     assert "cannot reach the Dask scheduler" in gone.stderr
     assert time.monotonic() - start < 30
 
@@ -251,8 +257,52 @@ def test_ctrl_c_to_the_process_group_keeps_the_finished_points(tmp_path) -> None
     assert proc.returncode == 130, stderr
     text = stderr.decode()
     assert "Traceback" not in text
-    assert text.count("\n") == 1
+    assert len(_own_lines(text)) == 1, text
     assert "run the same command again" in text
     again = subprocess.run(run, capture_output=True, text=True, check=False, timeout=600)
     assert again.returncode == 0, again.stderr
     assert "(resumed)" in again.stdout
+
+
+@pytest.mark.parametrize(("study", "words"), [
+    ({"analysis": "stability"}, r"\[grid\] is empty or missing"),
+    ({"analysis": "stability", "grid": {}}, r"\[grid\] is empty or missing"),
+])
+def test_a_study_without_a_grid_is_refused(study, words) -> None:  # type: ignore[no-untyped-def]
+    """README: an empty grid is refused (it ran one point)."""
+    with pytest.raises(InputError, match=words):
+        study_from_dict(study)
+
+
+@pytest.mark.parametrize(("text", "words"), [
+    ('analysis = "runup"\n[grid]\n"rotor.unbalance_eccentricity" = ["5 um", "10 um"]\n'
+     '[options]\nspeed_min = 300\n'
+     'speed_max = 1500\nrate = 1e6\n', r"\[options\]: the lowest speed bin spans only"),
+    ('analysis = "simulate"\n[grid]\n"speed" = [300, 600]\n[options]\nt_end = 1e9\n',
+     r"\[options\]: the output grid would hold .* lower t_end \(at the grid point speed"),
+    ('analysis = "simulate"\n[grid]\n"speed" = [300, 600]\n[options]\nt_end = 1\n'
+     'switch_off_at = 2\n', r"\[options\]: switch_off_at \(2 s\) must come before t_end"),
+])
+def test_options_that_fail_every_point_are_refused_first(tmp_path, text, words) -> None:  # type: ignore[no-untyped-def]
+    """Issue 17, item 5: a study whose options fail at every point exited 0 with every
+    point failed; now a real `oilwhirl sweep` refuses it in one line naming the study's
+    keys, exit 2, and no results store is written."""
+    study = _write(tmp_path / "s.toml", text)
+    done = subprocess.run([*OILWHIRL, "sweep", str(study), "--out", str(tmp_path / "r.nc")],
+                          capture_output=True, text=True, timeout=300, check=False)
+    assert done.returncode == 2, done.stderr
+    assert re.search(words, done.stderr), done.stderr
+    assert "--" not in done.stderr.split("error:", 1)[1]  # no command-line flag named
+    assert not (tmp_path / f"r.nc{STORE_SUFFIX}").exists()
+
+
+def test_workers_beyond_the_cores_are_capped(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """--workers 1000 on this machine runs on its cores, with a note, and says how many
+    points it will run before it starts."""
+    study = _write(tmp_path / "s.toml", 'analysis = "floquet"\n[grid]\n"speed" = [400, 500]\n')
+    done = subprocess.run([*OILWHIRL, "sweep", str(study), "--out", str(tmp_path / "r.nc"),
+                           "--workers", "1000"], capture_output=True, text=True, timeout=300,
+                          check=False)
+    assert done.returncode == 0, done.stderr
+    assert f"more than this machine's {os.cpu_count()} cores" in done.stderr
+    assert "sweep of 2 points of floquet over 1 dimension(s)" in done.stderr

@@ -60,8 +60,18 @@ from oilwhirl.model.options import (
 )
 from oilwhirl.results.runup import SUBSYNCHRONOUS_BAND, RampResult, RunUp
 
-__all__ = ["DEFAULT_BINS", "DEFAULT_ONSET_THRESHOLD", "DIRECTIONS", "MIN_BIN_REVOLUTIONS",
-           "SUBSYNCHRONOUS_BAND", "RampResult", "RunUp", "run_up"]
+__all__ = [
+    "DEFAULT_BINS",
+    "DEFAULT_ONSET_THRESHOLD",
+    "DIRECTIONS",
+    "MIN_BIN_REVOLUTIONS",
+    "RAMP_MEMORY_HINT",
+    "SUBSYNCHRONOUS_BAND",
+    "RampResult",
+    "RunUp",
+    "check_ramp_inputs",
+    "run_up",
+]
 
 DIRECTIONS = ("up", "down", "both")
 MIN_BIN_REVOLUTIONS = 20
@@ -69,7 +79,11 @@ MIN_BIN_REVOLUTIONS = 20
 window's main lobe is 4 frequency bins wide: 4 / 20 = 0.2x)."""
 
 
-def _check_ramp_inputs(speed_min: float, speed_max: float, rate: float, direction: str,
+RAMP_MEMORY_HINT = ("raise the rate or lower the samples per revolution (--rate, "
+                    "--samples-per-period)")
+
+
+def check_ramp_inputs(speed_min: float, speed_max: float, rate: float, direction: str,
                        bins: int, onset_threshold: float) -> None:
     for name, value in (("speed_min", speed_min), ("speed_max", speed_max), ("rate", rate)):
         if not (isinstance(value, int | float | np.floating) and math.isfinite(value)
@@ -278,7 +292,8 @@ def run_up(case: Case, speed_min: float, speed_max: float, rate: float, *,
            method: str = "auto", rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
            samples_per_period: int = DEFAULT_SAMPLES_PER_PERIOD, max_steps: int = DEFAULT_MAX_STEPS,
            contact_ratio: float | None = None,
-           progress: Callable[[float, float], None] | None = None) -> RunUp:
+           progress: Callable[[float, float], None] | None = None,
+           memory_hint: str = RAMP_MEMORY_HINT) -> RunUp:
     """Run the rotor up, down, or up and then down, through a linear speed ramp.
 
     Parameters
@@ -303,6 +318,9 @@ def run_up(case: Case, speed_min: float, speed_max: float, rate: float, *,
         revolutions at the top speed).
     progress : callable, optional
         ``progress(t_reached, t_total)`` over the whole run.
+    memory_hint : str
+        What to change when the ramp's output would not fit in memory, in the caller's
+        words, for the error.
 
     Returns
     -------
@@ -322,13 +340,12 @@ def run_up(case: Case, speed_min: float, speed_max: float, rate: float, *,
     >>> ru.up.crossing_speed is None  # no self-excited vibration up to 700 rad/s
     True
     """
-    _check_ramp_inputs(speed_min, speed_max, rate, direction, bins, onset_threshold)
+    check_ramp_inputs(speed_min, speed_max, rate, direction, bins, onset_threshold)
     events = _schedule_events(case, schedule)
     duration = (speed_max - speed_min) / rate
     ramps = 2 if direction == "both" else 1
     n = ramps * output_samples(duration, speed_max, int(samples_per_period), None)
-    check_memory(n, "raise the rate or lower the samples per revolution (--rate, "
-                 "--samples-per-period)")
+    check_memory(n, memory_hint)
     solver = {"method": method, "rtol": rtol, "atol": atol,
               "samples_per_period": samples_per_period, "max_steps": max_steps,
               "contact_ratio": contact_ratio}

@@ -123,8 +123,11 @@ def output_samples(t_end: float, speed: float, samples_per_period: int,
     return max(1, round(t_end / dt)) + 1
 
 
-def check_memory(n_samples: int, lower: str = "lower t_end or samples_per_period "
-                 "(--t-end, --samples-per-period), or use a coarser output_dt") -> None:
+_MEMORY_HINT = ("lower t_end or samples_per_period (--t-end, --samples-per-period), or use "
+                "a coarser output_dt")
+
+
+def check_memory(n_samples: int, lower: str = _MEMORY_HINT) -> None:
     """InputError unless ``n_samples`` output samples fit in memory; ``lower`` says
     which options make the run smaller."""
     need = n_samples * BYTES_PER_SAMPLE
@@ -322,7 +325,8 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
              contact_ratio: float | None = None,
              schedule: Sequence[tuple[float, Controller]] | None = None,
              acceleration: float = 0.0, initial_phase: float = 0.0,
-             progress: Callable[[float, float], None] | None = None) -> Simulation:
+             progress: Callable[[float, float], None] | None = None,
+             memory_hint: str = _MEMORY_HINT) -> Simulation:
     """Integrate the nonlinear equations of motion of the rotor.
 
     Parameters
@@ -381,6 +385,9 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         (default ``CONTACT_RATIO`` = 1 - 1e-9).
     progress : callable, optional
         Called as ``progress(t_reached, t_end)`` after each chunk.
+    memory_hint : str
+        What to lower when the output would not fit in memory, in the caller's words
+        (its option names), for the error.
 
     Returns
     -------
@@ -418,7 +425,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     switch_off_at = next((t for t, law in events[1:] if law.law == "none"), None)
     n_grid = output_samples(t_end, top_speed, int(samples_per_period), output_dt)
     if output == "grid":
-        check_memory(n_grid)
+        check_memory(n_grid, lower=memory_hint)
     y0 = _initial_state(case, speed, events[0][1], initial)
     t_grid = _output_grid(t_end, top_speed, int(samples_per_period), output_dt)
     phases_spec = [(ta, tb, law) for (ta, law), (tb, _next) in

@@ -4,6 +4,7 @@ written as an xarray Dataset (NetCDF); ``oilwhirl plot``: its maps and lines."""
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import sys
 from pathlib import Path
@@ -59,14 +60,35 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.workers is not None and args.scheduler is not None:
         raise InputError("--workers and --scheduler exclude each other (the cluster has its "
                          "own workers)")
+    workers = args.workers
+    cores = os.cpu_count() or 1
+    if workers is not None and workers > cores:
+        print(f"oilwhirl sweep: note: --workers {workers} is more than this machine's "
+              f"{cores} cores, which would only slow it down; using {cores}",
+              file=sys.stderr)
+        workers = cores
     start_work()
-    from oilwhirl.sweeps.execution import store_path, sweep  # noqa: PLC0415
+    from oilwhirl.sweeps.execution import (  # noqa: PLC0415
+        ResultStore,
+        check_study,
+        store_path,
+        sweep,
+    )
 
+    check_study(study)
     resumed = store_path(out).exists()
+    if resumed:
+        ResultStore(store_path(out), study)  # refuses a store of another study, first
+    on = (f"on the Dask cluster at {args.scheduler}" if args.scheduler
+          else f"on {workers or cores} worker(s)")
+    print(f"oilwhirl: sweep of {study.size} points of {study.analysis} over "
+          f"{len(study.dims)} dimension(s) {on}"
+          + ("; resuming, finished points are kept" if resumed else "")
+          + "; the time left is shown as the first points finish", file=sys.stderr)
     progress = Progress(not args.json, what="sweeping",
                         unit="points")
     try:
-        ds = sweep(study, out, workers=args.workers, scheduler=args.scheduler,
+        ds = sweep(study, out, workers=workers, scheduler=args.scheduler,
                    progress=progress)
     except KeyboardInterrupt:
         progress.close()

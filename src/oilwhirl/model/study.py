@@ -229,6 +229,9 @@ def study_from_dict(data: dict[str, Any], base: Path | None = None) -> Study:
     if "speed_min" in options and "speed_max" in options and not (
             options["speed_max"] > options["speed_min"]):
         raise InputError("[options]: speed_max must be above speed_min")
+    if not grid:
+        raise InputError("[grid] is empty or missing: a study sweeps at least one "
+                         "parameter (for one point, run the analysis's own command)")
     study = Study(case=case, analysis=analysis, dims=dims, options=options, fixed=fixed,
                   source=data)
     if study.size == 0:

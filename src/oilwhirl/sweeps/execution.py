@@ -22,6 +22,7 @@ the same Dataset. A store of another study is refused.
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import os
@@ -37,11 +38,12 @@ import numpy as np
 
 from oilwhirl import __version__
 from oilwhirl.errors import InputError, OilwhirlError, SimulationError, status_of
+from oilwhirl.model.options import DEFAULT_ONSET_THRESHOLD, DEFAULT_SAMPLES_PER_PERIOD
 from oilwhirl.model.study import Study
 from oilwhirl.results.status import Status
 
-__all__ = ["RESULTS", "STORE_SUFFIX", "ResultStore", "evaluate_point", "run_sweep", "sweep",
-           "to_dataset"]
+__all__ = ["RESULTS", "STORE_SUFFIX", "ResultStore", "check_study", "evaluate_point",
+           "run_sweep", "sweep", "to_dataset"]
 
 # analysis -> (result name, unit, meaning)
 RESULTS: dict[str, tuple[tuple[str, str, str], ...]] = {
@@ -122,6 +124,52 @@ def _analyse(study: Study, case: Any, speed: float | None) -> dict[str, float | 
     return {"onset_speed": _number(up.crossing_speed),
             "max_eccentricity_ratio": _number(np.nanmax(up.max_eccentricity_ratio)),
             "max_subsynchronous_amplitude": _number(np.nanmax(up.subsynchronous_amplitude))}
+
+
+def check_study(study: Study) -> None:
+    """The analysis's own input checks at every corner of the grid, before any point
+    runs: a study whose options would fail at every point (a run too long to hold, a
+    ramp too fast to bin) is refused in one line that names its keys."""
+    corners = {int(np.ravel_multi_index(c, study.shape))
+               for c in itertools.product(*[(0, d.values.size - 1) for d in study.dims])}
+    for index in sorted(corners) if study.dims else [0]:
+        case, grid = study.point(index)
+        try:
+            _check_point(study, case, grid.get("speed", study.options.get("speed")))
+        except InputError as exc:
+            where = ", ".join(f"{name} = {value:g}" for name, value in grid.items())
+            raise InputError(f"[options]: {exc}"
+                             + (f" (at the grid point {where})" if where else "")) from None
+
+
+def _check_point(study: Study, case: Any, speed: float | None) -> None:
+    opts = study.options
+    if study.analysis == "stability":
+        from oilwhirl.analyses.stability import speed_grid  # noqa: PLC0415
+
+        speed_grid(opts["speed_min"], opts["speed_max"], opts["points"])
+    elif study.analysis == "floquet":
+        if not 1 <= opts["segments"] <= 64:
+            raise InputError(f"segments must lie in 1-64, got {opts['segments']}")
+    elif study.analysis == "simulate":
+        from oilwhirl.analyses.transient import check_memory, output_samples  # noqa: PLC0415
+
+        assert speed is not None
+        switch = opts["switch_off_at"]
+        if switch >= 0 and not switch < opts["t_end"]:
+            raise InputError(f"switch_off_at ({switch:g} s) must come before t_end "
+                             f"({opts['t_end']:g} s)")
+        check_memory(output_samples(opts["t_end"], speed, DEFAULT_SAMPLES_PER_PERIOD, None),
+                     lower="lower t_end")
+    else:
+        from oilwhirl.analyses.runup import check_ramp_inputs  # noqa: PLC0415
+        from oilwhirl.analyses.transient import check_memory, output_samples  # noqa: PLC0415
+
+        duration = (opts["speed_max"] - opts["speed_min"]) / opts["rate"]
+        check_ramp_inputs(opts["speed_min"], opts["speed_max"], opts["rate"], "up",
+                          opts["bins"], DEFAULT_ONSET_THRESHOLD)
+        check_memory(output_samples(duration, opts["speed_max"], DEFAULT_SAMPLES_PER_PERIOD,
+                                    None), lower="raise rate")
 
 
 def evaluate_point(study: Study, index: int) -> dict[str, Any]:
@@ -386,6 +434,7 @@ def sweep(study: Study, out: str | Path | None = None, *, workers: int | None = 
             return sweep(study, Path(tmp) / "results.nc", workers=workers,
                          scheduler=scheduler, progress=progress)
     out = Path(out)
+    check_study(study)
     store = ResultStore(store_path(out), study)
     run_sweep(study, store, workers=workers, scheduler=scheduler, progress=progress)
     ds = to_dataset(study, store.records)
