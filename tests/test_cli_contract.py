@@ -66,6 +66,12 @@ def test_a_bad_input_loads_no_heavy_library(argv: list[str], tmp_path: Path) -> 
     (["simulate", "--speed", "300", "--t-end", "1", "--out", "."], "is a directory"),
     (["sweep", "s.toml", "--out", "r.nc", "--scheduler", "foo"],
      "expected a Dask scheduler address"),
+    # Issue 17, item 5: a bare number is SI, so values typed in the wrong unit are caught
+    # by a plausible range relative to the case, and the message names the unit assumed.
+    (["equilibrium", "--speed", "300000"], "beyond the 500 m/s of any plain journal"),
+    (["boundary", "--x", "speed", "--x-range", "300:1500", "--y",
+      "rotor.unbalance_eccentricity", "--y-range", "1:30"],
+     "radial clearances (4.05e-05 m); more than 100"),
 ])
 def test_refusals_are_one_line_and_exit_2(argv: list[str], message: str,
                                           tmp_path: Path) -> None:
@@ -118,3 +124,14 @@ def test_exit_status_and_json_agree(argv: list[str], tmp_path: Path) -> None:
         assert report["status"] == "point_limit"
         assert len(report["speeds"]) == 6
         assert "stopped after 6 points" in done.stderr
+
+
+def test_a_clearance_typed_in_metres_is_refused(tmp_path: Path) -> None:
+    """`radial_clearance = 40` in a case file is 40 m (bare numbers are SI): refused with
+    c/R and the unit assumed, instead of computing a rotor in a 40 m gap."""
+    case = tmp_path / "c.toml"
+    case.write_text("[bearing]\nradial_clearance = 40\n")
+    done = _run(["equilibrium", "--speed", "300", "--case", str(case)], tmp_path)
+    assert done.returncode == 2
+    assert "c/R = 2.67e+03" in done.stderr
+    assert "bare numbers are SI: m" in done.stderr

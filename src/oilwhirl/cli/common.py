@@ -17,7 +17,13 @@ from typing import TYPE_CHECKING, Any, NoReturn
 
 from oilwhirl.errors import InputError
 from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODELS
-from oilwhirl.model.case import CONTROL_LAWS, Case, Controller, paper_case
+from oilwhirl.model.case import (
+    CONTROL_LAWS,
+    MAX_SURFACE_SPEED,
+    Case,
+    Controller,
+    paper_case,
+)
 from oilwhirl.model.casefile import load_case
 from oilwhirl.model.options import check_tolerance
 from oilwhirl.model.units import parse_quantity
@@ -224,8 +230,22 @@ def case_from_args(args: argparse.Namespace) -> Case:
     """The case file (or the paper's rotor) with the command line's control overrides.
 
     ``--control p`` needs ``--kp`` and ``--control pd`` needs ``--kp`` and ``--kd``; a gain
-    left out is taken from the case file only when the case has that same law.
+    left out is taken from the case file only when the case has that same law. A
+    ``--speed`` at which the journal's surface would run faster than any plain bearing's
+    is refused (a speed typed in the wrong unit).
     """
+    case = _case_with_overrides(args)
+    speed = getattr(args, "speed", None)
+    surface = None if speed is None else speed * case.bearing.journal_radius
+    if surface is not None and surface > MAX_SURFACE_SPEED:
+        raise InputError(f"--speed {speed:g} rad/s turns the journal's surface at "
+                         f"{surface:.3g} m/s, beyond the {MAX_SURFACE_SPEED:g} m/s of any "
+                         "plain journal bearing (a bare number is rad/s; '3000 rpm' is "
+                         f"{3000 * math.pi / 30:.4g} rad/s)")
+    return case
+
+
+def _case_with_overrides(args: argparse.Namespace) -> Case:
     case = load_case(args.case) if args.case else paper_case()
     if getattr(args, "bearing_model", None):
         case = case.replace_path("bearing.model", args.bearing_model)

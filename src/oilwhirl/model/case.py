@@ -23,6 +23,9 @@ from oilwhirl.model.units import KINDS, parse_quantity
 __all__ = [
     "CONTROL_LAWS",
     "FILM_MODELS",
+    "MAX_CLEARANCE_RATIO",
+    "MAX_SURFACE_SPEED",
+    "MAX_UNBALANCE_CLEARANCES",
     "PARAMETERS",
     "STANDARD_GRAVITY",
     "Bearing",
@@ -36,6 +39,16 @@ __all__ = [
 
 STANDARD_GRAVITY = 9.81
 """Gravity of the paper's rotor, m/s^2 (the paper does not state it; 9.81 is assumed)."""
+
+MAX_CLEARANCE_RATIO = 0.05
+"""Largest radial clearance over journal radius accepted: real bearings have about 1e-3,
+and the film models assume c << R."""
+MAX_UNBALANCE_CLEARANCES = 100.0
+"""Largest unbalance eccentricity accepted, in radial clearances: beyond it the rotor
+could not turn in its bearing (a value typed in m that was meant in um)."""
+MAX_SURFACE_SPEED = 500.0
+"""Largest journal surface speed omega R accepted for a computed speed, m/s: plain journal
+bearings run below about 150 m/s, so more is a speed typed in the wrong unit."""
 
 CONTROL_LAWS = ("none", "p", "pd")
 ControlLaw = Literal["none", "p", "pd"]
@@ -147,11 +160,14 @@ class Bearing:
 
     def __post_init__(self) -> None:
         _check_all(self, "bearing")
-        if self.radial_clearance >= self.journal_diameter / 2:
+        ratio = self.radial_clearance / (self.journal_diameter / 2)
+        if ratio > MAX_CLEARANCE_RATIO:
             raise InputError(
                 "bearing.radial_clearance must be much smaller than the journal radius "
-                f"({self.journal_diameter / 2!r} m), got {self.radial_clearance!r} m"
-            )
+                f"({self.journal_diameter / 2:g} m; the film theory holds for c/R up to "
+                f"about {MAX_CLEARANCE_RATIO:g}), got {self.radial_clearance:g} m, "
+                f"c/R = {ratio:.3g} (bare numbers are SI: m; write '{self.radial_clearance:g} "
+                "um' for micrometres)")
 
     @property
     def journal_radius(self) -> float:
@@ -264,6 +280,13 @@ class Case:
                 raise InputError(f"case.{attr} must be a {cls.__name__}")
         if not isinstance(self.name, str):
             raise InputError(f"case name must be a string, got {self.name!r}")
+        e, c = self.rotor.unbalance_eccentricity, self.bearing.radial_clearance
+        if e > MAX_UNBALANCE_CLEARANCES * c:
+            raise InputError(
+                f"rotor.unbalance_eccentricity = {e:g} m is {e / c:.3g} radial clearances "
+                f"({c:g} m); more than {MAX_UNBALANCE_CLEARANCES:g} is no rotor that runs "
+                f"in this bearing (bare numbers are SI: m; write '{e:g} um' for "
+                "micrometres)")
 
     def as_dict(self) -> dict[str, Any]:
         """``{"name", "rotor", "bearing", "environment", "control"}`` in SI units: the case
