@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 CLI = [sys.executable, "-m", "oilwhirl"]
@@ -135,3 +136,64 @@ def test_a_clearance_typed_in_metres_is_refused(tmp_path: Path) -> None:
     assert done.returncode == 2
     assert "c/R = 2.67e+03" in done.stderr
     assert "bare numbers are SI: m" in done.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("argv", [
+    ["floquet", "--speed", "733"],
+    ["hopf"],
+    ["continue", "--speed-min", "600", "--speed-max", "800"],
+    ["boundary", "--x", "speed", "--x-range", "600:800", "--y",
+     "rotor.unbalance_eccentricity", "--y-range", "10 um:20 um", "--curves", "forced"],
+], ids=lambda a: a[0])
+def test_results_are_saved_as_json_and_netcdf(argv: list[str], tmp_path: Path) -> None:
+    """Issue 17, item 6: floquet, hopf, continue and boundary save their result with
+    --out: the JSON file is the --json object, and the NetCDF file holds the same numbers
+    (the per-point arrays as variables, the scalars as attributes)."""
+    import xarray as xr  # noqa: PLC0415
+
+    printed = _run([*argv, "--json", "--out", str(tmp_path / "r.json")], tmp_path)
+    assert printed.returncode == 0, printed.stderr
+    report = json.loads(printed.stdout)
+    assert report["out"] == [str(tmp_path / "r.json")]
+    assert json.loads((tmp_path / "r.json").read_text()) == report
+    nc = _run([*argv, "--out", str(tmp_path / "r.nc")], tmp_path)
+    assert nc.returncode == 0, nc.stderr
+    assert f"result saved to {tmp_path / 'r.nc'}" in nc.stdout
+    ds = xr.load_dataset(tmp_path / "r.nc", engine="scipy")
+    if "speeds" in report:
+        np.testing.assert_array_equal(ds["speeds"].values, report["speeds"])
+    for key in ("speed", "hopf_speed", "max_multiplier_modulus", "status"):
+        if report.get(key) is not None and not isinstance(report[key], list):
+            assert ds.attrs[key] == report[key]
+    again = _run([*argv, "--out", str(tmp_path / "r.nc")], tmp_path)
+    assert again.returncode == 2
+    assert "use --force" in again.stderr
+
+
+def test_plot_names_what_a_file_is_not(tmp_path: Path) -> None:
+    """`oilwhirl plot` on a file that is not NetCDF says so (it suggested installing
+    netcdf4), and on a directory says that."""
+    text = tmp_path / "notes.nc"
+    text.write_text("not a dataset\n")
+    done = _run(["plot", str(text)], tmp_path)
+    assert done.returncode == 2
+    assert "is not a NetCDF file; oilwhirl sweep writes its results as NetCDF 3" in done.stderr
+    assert "netcdf4" not in done.stderr
+    done = _run(["plot", str(tmp_path)], tmp_path)
+    assert done.returncode == 2
+    assert "is a directory, not a results file" in done.stderr
+
+
+@pytest.mark.slow
+def test_a_plot_directory_gets_named_figures(tmp_path: Path) -> None:
+    """`--plot DIR/` writes DIR/<name>_<figure>.png, not DIR/_<figure>.png."""
+    study = tmp_path / "s.toml"
+    study.write_text('analysis = "floquet"\n[grid]\n"speed" = [400, 500]\n')
+    (tmp_path / "figs").mkdir()
+    done = _run(["sweep", str(study), "--out", str(tmp_path / "r.nc"), "--plot", "figs/"],
+                tmp_path)
+    assert done.returncode == 0, done.stderr
+    names = sorted(p.name for p in (tmp_path / "figs").iterdir())
+    assert names
+    assert all(n.startswith("r_") for n in names), names

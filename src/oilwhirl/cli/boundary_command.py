@@ -14,7 +14,9 @@ from oilwhirl.cli.common import (
     emit_json,
     plot_target,
     positive,
+    result_out,
     run_exit_status,
+    save_result,
     start_work,
 )
 from oilwhirl.model.options import BOUNDARY_STEP
@@ -48,7 +50,7 @@ def register(sub: Any) -> None:
     p.add_argument("--step", type=STEP, default=BOUNDARY_STEP, metavar="S",
                    help=f"arclength step as a fraction of the plane (default {BOUNDARY_STEP:g})")
     add_case_options(p)
-    add_output_options(p, plot=True)
+    add_output_options(p, plot=True, out=True)
     p.set_defaults(handler=_cmd_boundary)
 
 
@@ -83,7 +85,8 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
         raise InputError("--curves: expected forced, hopf or forced,hopf")
     x_range = _range(args.x_range, args.x, "--x-range")
     y_range = _range(args.y_range, args.y, "--y-range")
-    target = plot_target(args.plot)
+    target = plot_target(args.plot, "boundary")
+    out = result_out(args)
     start_work()
     from oilwhirl.analyses.boundary import axis_unit, stability_boundary  # noqa: PLC0415
 
@@ -102,6 +105,8 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
         save_figure(plot_boundary(result, axis_unit(args.x), axis_unit(args.y)), target)
     report = result.as_dict()
     report["figures"] = [str(target)] if target is not None else []
+    save_result(report, out, f"stability boundaries in ({args.x}, {args.y})",
+                announce=not args.json)
     if args.json:
         emit_json(report)
         return run_exit_status("boundary", result.status, result.message, report["figures"])

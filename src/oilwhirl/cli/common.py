@@ -27,7 +27,7 @@ from oilwhirl.model.case import (
 from oilwhirl.model.casefile import load_case
 from oilwhirl.model.options import check_tolerance
 from oilwhirl.model.units import parse_quantity
-from oilwhirl.results.paths import check_writable_dir
+from oilwhirl.results.paths import check_output_path, check_writable_dir
 
 if TYPE_CHECKING:
     import numpy as np
@@ -179,10 +179,36 @@ def add_case_options(p: argparse.ArgumentParser, *, gains: bool = True) -> None:
                        help="derivative gain, e.g. 1, '10 ms'")
 
 
-def add_output_options(p: argparse.ArgumentParser, *, plot: bool = False) -> None:
+def add_output_options(p: argparse.ArgumentParser, *, plot: bool = False,
+                       out: bool = False) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     if plot:
         p.add_argument("--plot", metavar="FILE.png", help="write the figure to this file")
+    if out:
+        p.add_argument("--out", metavar="FILE.json|FILE.nc",
+                       help="save the result: JSON (the --json object) or NetCDF (the same, "
+                       "as an xarray Dataset)")
+        p.add_argument("--force", action="store_true", help="overwrite an existing --out")
+
+
+def result_out(args: argparse.Namespace) -> Path | None:
+    """The checked ``--out`` of a command that saves its result, before any work."""
+    if getattr(args, "out", None) is None:
+        return None
+    return check_output_path(args.out, force=args.force, suffixes=(".json", ".nc"))
+
+
+def save_result(report: dict[str, Any], out: Path | None, title: str, *,
+                announce: bool) -> None:
+    """Write ``report`` to ``--out`` (JSON or NetCDF) and list it under ``"out"``; with
+    ``announce`` (not under ``--json``) say so on stdout."""
+    report["out"] = [] if out is None else [str(out)]
+    if out is not None:
+        from oilwhirl.results.files import write_report  # noqa: PLC0415
+
+        write_report(report, out, title)
+        if announce:
+            print(f"result saved to {out}")
 
 
 def add_range(p: argparse.ArgumentParser, lo: float | None, hi: float | None,
@@ -285,9 +311,14 @@ def emit_json(obj: dict[str, Any]) -> None:
     sys.stdout.write(json.dumps(obj, indent=2, allow_nan=False) + "\n")
 
 
-def plot_target(path: str | None) -> Path | None:
+def plot_target(path: str | None, default: str = "figure") -> Path | None:
+    """The figure file to write; a directory (existing, or written with a trailing
+    slash) gets ``DIR/<default>.png``."""
     if path is None:
         return None
+    if _names_a_directory(path):
+        check_writable_dir(path, str(Path(path) / f"{default}.png"))
+        return Path(path) / f"{default}.png"
     p = Path(path)
     if p.suffix.lower() not in {".png", ".pdf", ".svg"}:
         raise InputError(f"--plot {path!r}: expected a file name ending in .png, .pdf or .svg")
@@ -379,9 +410,18 @@ def run_exit_status(command: str, status: str, message: str, written: list[str])
     return EXIT_INTERRUPTED if status == "interrupted" else EXIT_FAILED
 
 
-def plot_prefix(prefix: str | None) -> Path | None:
+def _names_a_directory(path: str) -> bool:
+    return path.endswith(("/", os.sep)) or Path(path).is_dir()
+
+
+def plot_prefix(prefix: str | None, default: str) -> Path | None:
+    """Where ``PREFIX_<figure>.png`` go; a directory (existing, or written with a
+    trailing slash) gets ``DIR/<default>_<figure>.png``."""
     if prefix is None:
         return None
+    if _names_a_directory(prefix):
+        check_writable_dir(prefix, str(Path(prefix) / f"{default}_*.png"))
+        return Path(prefix) / default
     p = Path(prefix)
     check_writable_dir(p.parent, f"{prefix}_*.png")
     return p

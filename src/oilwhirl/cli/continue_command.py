@@ -18,7 +18,9 @@ from oilwhirl.cli.common import (
     emit_json,
     plot_target,
     positive,
+    result_out,
     run_exit_status,
+    save_result,
     start_work,
 )
 from oilwhirl.interrupt import deferred_interrupt
@@ -60,7 +62,7 @@ def register(sub: Any) -> None:
     p.add_argument("--speed-tol", type=SPEED_TOLERANCE, default=SPEED_TOL, metavar="DW",
                    help=f"rad/s to which bifurcations are located (default {SPEED_TOL:g})")
     add_case_options(p)
-    add_output_options(p, plot=True)
+    add_output_options(p, plot=True, out=True)
     p.set_defaults(handler=_cmd_continue)
 
 
@@ -76,7 +78,8 @@ def _cmd_continue(args: argparse.Namespace) -> int:
     if not args.speed_max > args.speed_min:
         raise InputError(f"--speed-max ({args.speed_max:g} rad/s) must be above --speed-min "
                          f"({args.speed_min:g} rad/s); --down goes from the maximum down")
-    target = plot_target(args.plot)
+    target = plot_target(args.plot, "continue")
+    out = result_out(args)
     if args.orbit == "whirl":
         for flag, given in (("--down", args.down), ("--switch", args.switch)):
             if given:
@@ -84,7 +87,7 @@ def _cmd_continue(args: argparse.Namespace) -> int:
                                  "at its Hopf point and goes where the cycle goes")
         start_work()
         with deferred_interrupt():
-            return _continue_whirl(args, case, target)
+            return _continue_whirl(args, case, target, out)
     if args.max_eccentricity is not None:
         raise InputError("--max-eccentricity applies to --orbit whirl; the forced branch "
                          "stops where its orbit touches the shell")
@@ -150,6 +153,8 @@ def _cmd_continue(args: argparse.Namespace) -> int:
     if args.switch:
         report["period_doubled_branches"] = [s.as_dict() for s in switched] + failed
     report["figures"] = [str(target)] if target is not None else []
+    save_result(report, out, "periodic unbalance response continued in speed",
+                announce=not args.json)
     if args.json:
         emit_json(report)
     else:
@@ -193,7 +198,7 @@ def _print_switched(s: Any, c: float) -> None:
         print(f"    {b.kind.replace('_', ' ')} of the period-2 orbit at {b.speed:.4f} rad/s")
 
 
-def _continue_whirl(args: argparse.Namespace, case: Any, target: Any) -> int:
+def _continue_whirl(args: argparse.Namespace, case: Any, target: Any, out: Any) -> int:
     from oilwhirl.analyses.hopf import hopf_point  # noqa: PLC0415
     from oilwhirl.analyses.whirl import continue_whirl  # noqa: PLC0415
 
@@ -216,6 +221,8 @@ def _continue_whirl(args: argparse.Namespace, case: Any, target: Any) -> int:
         save_figure(plot_whirl_branch(branch), target)
     report = branch.as_dict()
     report["figures"] = [str(target)] if target is not None else []
+    save_result(report, out, "whirl limit cycle continued from the Hopf point",
+                announce=not args.json)
     if args.json:
         emit_json(report)
     else:

@@ -14,6 +14,8 @@ from oilwhirl.cli.common import (
     count,
     emit_json,
     plot_target,
+    result_out,
+    save_result,
     start_work,
 )
 from oilwhirl.interrupt import deferred_interrupt
@@ -28,13 +30,14 @@ def register(sub: Any) -> None:
                    help="multiple shooting over N arcs of the period (default 1: single "
                    "shooting); for strongly unstable orbits near the shell")
     add_case_options(p)
-    add_output_options(p, plot=True)
+    add_output_options(p, plot=True, out=True)
     p.set_defaults(handler=_cmd_floquet)
 
 
 def _cmd_floquet(args: argparse.Namespace) -> int:
     case = case_from_args(args)
-    target = plot_target(args.plot)
+    target = plot_target(args.plot, "floquet")
+    out = result_out(args)
     if args.segments > 64:
         from oilwhirl.errors import InputError  # noqa: PLC0415
 
@@ -49,8 +52,11 @@ def _cmd_floquet(args: argparse.Namespace) -> int:
         from oilwhirl.report.style import save_figure  # noqa: PLC0415
 
         save_figure(plot_floquet(result), target)
+    report = {**result.as_dict(), "figures": [str(target)] if target is not None else []}
+    save_result(report, out, f"Floquet analysis at {result.speed:g} rad/s",
+                announce=not args.json)
     if args.json:
-        emit_json(result.as_dict())
+        emit_json(report)
         return EXIT_OK
     print(f"{case.title}, {case.control.label}, speed {result.speed:g} rad/s: periodic "
           f"unbalance response (period {result.period * 1e3:.4g} ms)")

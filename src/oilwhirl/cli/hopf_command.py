@@ -13,6 +13,8 @@ from oilwhirl.cli.common import (
     add_output_options,
     case_from_args,
     emit_json,
+    result_out,
+    save_result,
     start_work,
 )
 from oilwhirl.interrupt import deferred_interrupt
@@ -28,7 +30,7 @@ def register(sub: Any) -> None:
     p.add_argument("--speed-max", type=SPEED, default=HOPF_SPEED_RANGE[1], metavar="B",
                    help=f"highest speed searched (default {HOPF_SPEED_RANGE[1]:g} rad/s)")
     add_case_options(p)
-    add_output_options(p)
+    add_output_options(p, out=True)
     p.set_defaults(handler=_cmd_hopf)
 
 
@@ -39,6 +41,7 @@ def _cmd_hopf(args: argparse.Namespace) -> int:
     if not args.speed_max > args.speed_min:
         raise InputError(f"--speed-max ({args.speed_max:g} rad/s) must be above --speed-min "
                          f"({args.speed_min:g} rad/s)")
+    out = result_out(args)
     start_work()
     from oilwhirl.analyses.hopf import hopf_point  # noqa: PLC0415
     from oilwhirl.errors import NotFoundError  # noqa: PLC0415
@@ -47,16 +50,23 @@ def _cmd_hopf(args: argparse.Namespace) -> int:
         with deferred_interrupt():  # Ctrl-C between speeds, never inside numba
             hp = hopf_point(case, speed_min=args.speed_min, speed_max=args.speed_max)
     except NotFoundError as exc:  # no Hopf point in the range is an answer, not a failure
+        report: dict[str, Any] = {"control": case.control.as_dict(), "hopf_speed": None,
+                                  "status": "not_found", "message": str(exc),
+                                  "speed_range": [args.speed_min, args.speed_max]}
+        save_result(report, out, "Hopf point of the balanced rotor",
+                    announce=not args.json)
         if args.json:
-            emit_json({"control": case.control.as_dict(), "hopf_speed": None,
-                       "status": "not_found", "message": str(exc),
-                       "speed_range": [args.speed_min, args.speed_max]})
+            emit_json(report)
         else:
             print(f"{case.title}, {case.control.label}, without unbalance: no Hopf point in "
                   f"{args.speed_min:g}-{args.speed_max:g} rad/s: {exc}")
         return EXIT_OK
+    report = {**hp.as_dict(), "status": "ok", "message": "found", "speed_range": [
+        args.speed_min, args.speed_max]}
+    save_result(report, out, "Hopf point of the balanced rotor",
+                announce=not args.json)
     if args.json:
-        emit_json({**hp.as_dict(), "status": "ok", "message": "found"})
+        emit_json(report)
         return EXIT_OK
     print(f"{case.title}, {case.control.label}, without unbalance: Hopf point at "
           f"{hp.hopf_speed:.6f} rad/s")

@@ -131,7 +131,7 @@ def _cmd_runup(args: argparse.Namespace) -> int:
     if out is not None and args.both:
         for d in ("up", "down"):
             check_output_path(out.with_name(f"{out.stem}_{d}{out.suffix}"), force=args.force)
-    prefix = plot_prefix(args.plot)
+    prefix = plot_prefix(args.plot, "runup")
     start_work()
     from oilwhirl.analyses.runup import run_up  # noqa: PLC0415
 

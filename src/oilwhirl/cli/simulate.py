@@ -213,7 +213,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     case = case_from_args(args)
     _check_simulate_args(args)
     out = check_output_path(args.out, force=args.force) if args.out else None
-    prefix = plot_prefix(args.plot)
+    prefix = plot_prefix(args.plot, "simulate")
     start_work()
     from oilwhirl.analyses.transient import simulate  # noqa: PLC0415
     from oilwhirl.analyses.windows import default_windows, summarize  # noqa: PLC0415

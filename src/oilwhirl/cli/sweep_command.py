@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from oilwhirl.cli.common import EXIT_OK, Progress, count, emit_json, start_work
+from oilwhirl.cli.common import EXIT_OK, Progress, count, emit_json, plot_prefix, start_work
 
 # Dask's address forms: PROTOCOL://HOST:PORT (tcp, tls, ucx, ws, wss, inproc) or HOST:PORT
 _SCHEDULER = re.compile(r"^(?:(?:tcp|tls|ucx|ws|wss)://)?(?:\[[0-9A-Fa-f:.]+\]|[\w.-]+):\d{1,5}$"
@@ -54,9 +54,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if out.suffix.lower() != ".nc":
         raise InputError(f"--out {args.out!r}: expected a file name ending in .nc")
     check_writable_dir(out.parent, args.out)
-    for value in (args.csv, args.plot):
-        if value is not None:
-            check_writable_dir(Path(value).parent, value)
+    if args.csv is not None:
+        check_writable_dir(Path(args.csv).parent, args.csv)
+    prefix = plot_prefix(args.plot, out.stem)
     if args.workers is not None and args.scheduler is not None:
         raise InputError("--workers and --scheduler exclude each other (the cluster has its "
                          "own workers)")
@@ -101,8 +101,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         from oilwhirl.sweeps.execution import write_csv  # noqa: PLC0415
 
         write_csv(study, ds, Path(args.csv))
-    if args.plot:
-        figures = _plot(ds, args.plot)
+    if prefix is not None:
+        figures = _plot(ds, str(prefix))
     status = ds["status"].values.ravel()
     failed = int((status != "ok").sum())
     summary = {"out": str(out), "store": str(store_path(out)), "points": study.size,
@@ -139,8 +139,18 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     from oilwhirl.errors import InputError  # noqa: PLC0415
 
     path = Path(args.results)
-    if not path.exists():
+    if path.is_dir():
+        raise InputError(f"{args.results!r} is a directory, not a results file")
+    if not path.is_file():
         raise InputError(f"results file {args.results!r} does not exist")
+    prefix = plot_prefix(args.prefix or str(path.with_suffix("")), path.stem)
+    with open(path, "rb") as fh:
+        magic = fh.read(4)
+    if magic[:3] != b"CDF":  # NetCDF 3, what oilwhirl sweep writes (scipy's engine)
+        kind = ("an HDF5 or NetCDF 4 file" if magic == b"\x89HDF" else
+                "empty" if not magic else "not a NetCDF file")
+        raise InputError(f"{args.results!r} is {kind}; oilwhirl sweep writes its results "
+                         "as NetCDF 3 (--out RESULTS.nc)")
     import xarray as xr  # noqa: PLC0415
 
     try:
@@ -150,7 +160,7 @@ def _cmd_plot(args: argparse.Namespace) -> int:
                          f"{exc}") from None
     if "status" not in ds:
         raise InputError(f"{args.results!r} is not a results file of oilwhirl sweep")
-    prefix = args.prefix or str(path.with_suffix(""))
-    for f in _plot(ds, prefix):
+    assert prefix is not None
+    for f in _plot(ds, str(prefix)):
         print(f"figure: {f}")
     return EXIT_OK

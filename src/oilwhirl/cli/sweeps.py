@@ -54,7 +54,7 @@ def register(sub: Any) -> None:
 
 def _cmd_stability(args: argparse.Namespace) -> int:
     case = case_from_args(args)
-    target = plot_target(args.plot)
+    target = plot_target(args.plot, args.command)
     check_speed_range(args.speed_min, args.speed_max)
     start_work()
     from oilwhirl.analyses.stability import speed_grid, stability_vs_speed  # noqa: PLC0415
@@ -90,7 +90,7 @@ def _cmd_stability(args: argparse.Namespace) -> int:
 
 def _cmd_locus(args: argparse.Namespace) -> int:
     base = case_from_args(args)
-    target = plot_target(args.plot)
+    target = plot_target(args.plot, args.command)
     check_speed_range(args.speed_min, args.speed_max)
     start_work()
     import numpy as np  # noqa: PLC0415
@@ -127,7 +127,7 @@ def _cmd_locus(args: argparse.Namespace) -> int:
 
 def _cmd_gain_sweep(args: argparse.Namespace) -> int:
     base = case_from_args(args)
-    target = plot_target(args.plot)
+    target = plot_target(args.plot, args.command)
     check_speed_range(args.speed_min, args.speed_max)
     if args.law == "p" and args.kd_values is not None:
         raise InputError("--kd-values needs --law pd (the P law has no derivative gain)")

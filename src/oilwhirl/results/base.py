@@ -1,4 +1,5 @@
-"""What every result type shares: equality that understands numpy arrays.
+"""What every result type shares: equality that understands numpy arrays, and its
+JSON form as an xarray Dataset.
 
 A frozen dataclass compares its fields as a tuple, and ``array == array`` is an array,
 so ``==`` on two results holding arrays raises ``ValueError: The truth value of an array
@@ -36,3 +37,11 @@ class ComparableResult:
             return NotImplemented
         return all(_equal(getattr(self, f.name), getattr(other, f.name))
                    for f in fields(self) if f.compare)  # type: ignore[arg-type]
+
+    def to_dataset(self) -> Any:
+        """The result as an xarray Dataset: its ``as_dict()`` (the ``--json`` object) by
+        the rules of :mod:`oilwhirl.results.dataset`, titled by the type's summary."""
+        from oilwhirl.results.dataset import report_dataset  # noqa: PLC0415 - xarray on use
+
+        title = (type(self).__doc__ or type(self).__name__).strip().splitlines()[0]
+        return report_dataset(self.as_dict(), title)  # type: ignore[attr-defined]

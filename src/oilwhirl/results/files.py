@@ -16,10 +16,11 @@ import numpy as np
 
 from oilwhirl import __version__
 from oilwhirl.results.atomic import write_atomic
+from oilwhirl.results.dataset import report_dataset
 from oilwhirl.results.paths import check_output_path
 from oilwhirl.results.transient import Simulation
 
-__all__ = ["COLUMNS", "check_output_path", "metadata", "write_simulation"]
+__all__ = ["COLUMNS", "check_output_path", "metadata", "write_report", "write_simulation"]
 
 # column name -> (attribute, index or None, unit)
 COLUMNS: dict[str, tuple[str, int | None, str]] = {
@@ -104,3 +105,11 @@ def write_simulation(sim: Simulation, path: Path,
     write_atomic(sidecar, text.encode())
     write_atomic(path, buf.getvalue())
     return [path, sidecar]
+
+
+def write_report(report: dict[str, Any], path: Path, title: str) -> None:
+    """``report`` as JSON (``.json``) or NetCDF 3 (``.nc``), atomically."""
+    if path.suffix.lower() == ".json":
+        write_atomic(path, (json.dumps(report, indent=2, allow_nan=False) + "\n").encode())
+        return
+    write_atomic(path, report_dataset(report, title).to_netcdf(engine="scipy"))
