@@ -68,14 +68,28 @@ def plot_branch(branch: Any, threshold: float | None = None,
         y = _nearest(branch.speeds, amp, b.speed)
         for ax, value in ((ax_a, y), (ax_m, abs(b.multiplier))):
             ax.plot([b.speed], [value], "s", ms=7, mfc="none", mec="k", mew=1.4)
+        # Labels above the branch, staggered, so that they stay inside the axes and off
+        # the curve they mark.
         ax_a.annotate(f"{_NAMES[b.kind]}\n{b.speed:.2f} rad/s", (b.speed, y),
-                      xytext=(10, -34) if i % 2 == 0 else (10, 16), textcoords="offset points",
-                      fontsize=8, arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6})
+                      xytext=(-70 if i % 2 == 0 else 12, 22 + 26 * (i % 2)),
+                      textcoords="offset points", fontsize=8,
+                      bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none",
+                            "alpha": 0.85},
+                      arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6})
+    speeds = np.concatenate([branch.speeds, *[s.speeds for s in switched]])
+    lo, hi = float(speeds.min()), float(speeds.max())
+    pad = 0.03 * (hi - lo)
+    ax_a.set_xlim(lo - pad, hi + pad)  # the data's range, not the threshold's
     if threshold is not None:
-        for ax in (ax_a, ax_m):
-            ax.axvline(threshold, color=COLORS[1], lw=1.0, ls=":")
+        inside = lo - pad <= threshold <= hi + pad
+        if inside:
+            for ax in (ax_a, ax_m):
+                ax.axvline(threshold, color=COLORS[1], lw=1.0, ls=":")
         ax_a.plot([], [], ":", color=COLORS[1],
-                  label=f"linear threshold of the equilibrium, {threshold:.0f} rad/s")
+                  label=f"linear threshold of the equilibrium, {threshold:.0f} rad/s"
+                  + ("" if inside else " (beyond this range)"))
+    ax_a.set_ylim(bottom=0.0, top=1.25 * float(np.nanmax(np.concatenate(
+        [amp, *[s.amplitudes / c for s in switched]]))))
     ax_a.set_ylabel("orbit half peak-to-peak / c [-]")
     ax_a.legend(fontsize=8, loc="upper right" if switched else "upper left")
     ax_a.set_title("(a) amplitude of the periodic unbalance response", fontsize=10)
@@ -107,25 +121,30 @@ def plot_whirl_branch(branch: Any) -> Figure:
     # The Hopf point is neutral: draw it in the style of the cycles next to it.
     stable = np.r_[branch.stable[1:2], branch.stable[1:]]
     _stability_line(ax_a, branch.speeds, amp, stable, COLORS[0], "whirl cycle")
+    # The basin radius is the equilibrium's: it means something only where the
+    # equilibrium is stable (below a subcritical Hopf point, above a supercritical one).
     unstable = ~branch.stable
-    if unstable[1:].any():
-        basin = np.where(unstable, branch.basin_radius / c, np.nan)
+    below = branch.speeds < hp.hopf_speed
+    equilibrium_stable = below if hp.hopf_type == "subcritical" else ~below
+    if (unstable & equilibrium_stable)[1:].any():
+        basin = np.where(unstable & equilibrium_stable, branch.basin_radius / c, np.nan)
         ax_a.plot(branch.speeds, basin, ":", color=COLORS[2], lw=1.4,
                   label="basin radius of the equilibrium (unstable cycle)")
     ax_a.axvline(hp.hopf_speed, color=COLORS[1], lw=1.0, ls=":",
                  label=f"linear threshold, {hp.hopf_speed:.1f} rad/s")
     for i, b in enumerate(branch.bifurcations):
         y = b.amplitude / c
-        ax_a.plot([b.speed], [y], "s", ms=7, mfc="none", mec="k", mew=1.4)
+        ax_a.plot([b.speed], [y], "s", ms=7, mfc="none", mec="k", mew=1.4,
+                  clip_on=False)  # the Hopf point sits on the axis
         text = f"{_NAMES[b.kind]}\n{b.speed:.2f} rad/s"
         if b.kind == "hopf":
             text = f"{hp.hopf_type} Hopf\n{b.speed:.2f} rad/s"
         ax_a.annotate(text, (b.speed, y), xytext=(-70, 20) if i % 2 == 0 else (10, 16),
                       textcoords="offset points", fontsize=8,
                       arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6})
-    ax_a.set_ylabel("cycle half peak-to-peak / c [-]")
+    ax_a.set_ylabel("size / c [-]: cycle's half peak-to-peak,\nequilibrium's basin radius")
     ax_a.set_ylim(bottom=0)
-    ax_a.legend(fontsize=8, loc="upper right")
+    ax_a.legend(fontsize=8, loc="best")
     ax_a.set_title(f"(a) whirl limit cycle of the balanced rotor "
                    f"(l1 = {hp.first_lyapunov_coefficient:.3g})", fontsize=10)
     mods = np.abs(branch.multipliers)[:, 0]
@@ -136,7 +155,7 @@ def plot_whirl_branch(branch: Any) -> Figure:
     ax_m.set_xlabel("rotor speed [rad/s]")
     ax_m.set_ylabel("|Floquet multiplier| [-]")
     ax_m.set_title("(b) stability of the cycle", fontsize=10)
-    ax_m.legend(fontsize=8, loc="upper right")
+    ax_m.legend(fontsize=8, loc="best")
     fig.suptitle(f"Whirl limit cycle from the Hopf point: {hp.case.control.label}, "
                  f"{hp.case.title}{_partial(branch.status)}", fontsize=11)
     return fig

@@ -440,11 +440,14 @@ def plot_floquet(result: Any) -> Figure:
     ax_c.plot(mu.real, mu.imag, "o", color=col, ms=7, label="multipliers")
     listing = "\n".join(f"μ{k + 1} = {z.real:+.4f} {z.imag:+.4f}j  (|μ| = {abs(z):.4f})"
                         for k, z in enumerate(mu))
-    ax_c.text(0.02, 0.98, listing, transform=ax_c.transAxes, va="top", fontsize=7.5,
-              family="monospace", bbox={"fc": "white", "ec": "0.7", "alpha": 0.9})
+    # The listing goes in a band added above the unit circle, so that it can hide no
+    # multiplier (it covered the circle's upper left, and mu1 with the long film).
     r = max(1.15, 1.1 * float(np.abs(mu).max()))
+    band = 0.16 * r * len(mu) / 4 + 0.2 * r
+    ax_c.text(0.02, 0.985, listing, transform=ax_c.transAxes, va="top", fontsize=7.5,
+              family="monospace", bbox={"fc": "white", "ec": "0.7", "alpha": 0.9})
     ax_c.set_xlim(-r, r)
-    ax_c.set_ylim(-r, r)
+    ax_c.set_ylim(-r, r + band)
     ax_c.set_aspect("equal")
     ax_c.axhline(0, color="0.8", lw=0.8)
     ax_c.axvline(0, color="0.8", lw=0.8)
