@@ -117,3 +117,22 @@ def test_command_line_defaults_are_the_analyses_own(argv: list[str], option: str
                  ("max_points", "whirl"): options.MAX_POINTS_WHIRL}[
             option, getattr(args, "orbit", "forced")]
     assert value == default
+
+
+@pytest.mark.parametrize("call", [
+    lambda case, **kw: oilwhirl.find_equilibrium(case, 733.0, **kw).journal_position,
+    lambda case, **kw: oilwhirl.equilibrium_locus(case, np.array([300.0, 733.0]),
+                                                  **kw).journal_positions,
+    lambda case, **kw: oilwhirl.linearize(case, 733.0, **kw).eigenvalues,
+    lambda case, **kw: oilwhirl.stability_vs_speed(case, np.linspace(300, 3000, 20),
+                                                   **kw).max_real_part,
+    lambda case, **kw: oilwhirl.floquet(case, 733.0, **kw).multipliers,
+], ids=["find_equilibrium", "equilibrium_locus", "linearize", "stability_vs_speed",
+        "floquet"])
+def test_control_is_accepted_wherever_the_law_matters(call) -> None:  # type: ignore[no-untyped-def]
+    """Issue 16, item 6: `control=` on every analysis whose answer depends on the law,
+    meaning the same as the case with that law."""
+    law = oilwhirl.Controller.pd(5.0, 1e-2)
+    case = oilwhirl.paper_case()
+    np.testing.assert_array_equal(call(case, control=law), call(case.with_control(law)))
+    assert not np.array_equal(call(case, control=law), call(case))

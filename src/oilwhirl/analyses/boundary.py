@@ -42,7 +42,7 @@ from oilwhirl.analyses.linear import linearize
 from oilwhirl.analyses.whirl import continue_whirl
 from oilwhirl.errors import ConvergenceError, InputError
 from oilwhirl.interrupt import InterruptFlag, deferred_interrupt, interrupt_requested
-from oilwhirl.model.case import Case, parameter
+from oilwhirl.model.case import Case, Controller, parameter
 from oilwhirl.model.options import BOUNDARY_STEP
 from oilwhirl.results.boundary import BoundaryCurve, StabilityBoundary
 from oilwhirl.solvers.arclength import correct, tangent
@@ -257,7 +257,8 @@ def _near_traced(u: np.ndarray, traced: list[np.ndarray], gap: float) -> bool:
 
 
 def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
-                       y_range: tuple[float, float], *, kinds: tuple[str, ...] = (
+                       y_range: tuple[float, float], *, control: Controller | None = None,
+                       kinds: tuple[str, ...] = (
                            "forced", "hopf"), speed: float | None = None,
                        log_x: bool = False, log_y: bool = False, step: float = BOUNDARY_STEP,
                        edge_points: int = 24, tol: float = 1e-9, max_points: int = 200,
@@ -268,6 +269,8 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
     Parameters
     ----------
     case : Case
+    control : Controller, optional
+        The shell law instead of the case's own.
     x, y : str
         ``"speed"`` or a dotted case path (``"rotor.unbalance_eccentricity"``,
         ``"control.kp"``, ...); not the same twice.
@@ -285,6 +288,7 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
     tol : float
         Residual of G at every point.
     """
+    case = case if control is None else case.with_control(control)
     _check_plane(case, x, y, x_range, y_range, kinds, speed, log_x, log_y)
     curves: list[BoundaryCurve] = []
     messages: list[str] = []

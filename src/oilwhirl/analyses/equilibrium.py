@@ -29,7 +29,7 @@ from numba import njit
 from oilwhirl.errors import EquilibriumError, InputError
 from oilwhirl.films.dispatch import film_coefficients
 from oilwhirl.films.force import film_scale, shell_force_jacobian, shell_force_jacobian_entries
-from oilwhirl.model.case import Case
+from oilwhirl.model.case import Case, Controller
 from oilwhirl.results.statics import Equilibrium, EquilibriumLocus
 from oilwhirl.results.status import Status
 from oilwhirl.solvers.roots import brentq
@@ -76,8 +76,9 @@ def _check_speed(speed: float) -> float:
     return float(speed)
 
 
-def find_equilibrium(case: Case, speed: float, *, initial: np.ndarray | None = None,
-                     rtol: float = 1e-13, max_iterations: int = 50) -> Equilibrium:
+def find_equilibrium(case: Case, speed: float, *, control: Controller | None = None,
+                     initial: np.ndarray | None = None, rtol: float = 1e-13,
+                     max_iterations: int = 50) -> Equilibrium:
     """Static equilibrium of eq. (14) (fixed shells) or eq. (15) (P or PD law).
 
     Parameters
@@ -85,6 +86,8 @@ def find_equilibrium(case: Case, speed: float, *, initial: np.ndarray | None = N
     case : Case
     speed : float
         Rotor angular speed, rad/s (> 0: a film needs rotation).
+    control : Controller, optional
+        The shell law, instead of the case's own.
     initial : array_like, shape (2,), optional
         Start Newton from this relative position ``d`` (m) instead of the closed form.
     rtol : float
@@ -108,6 +111,7 @@ def find_equilibrium(case: Case, speed: float, *, initial: np.ndarray | None = N
     0.1213
     """
     speed = _check_speed(speed)
+    case = case if control is None else case.with_control(control)
     b = case.bearing
     k0, c, model = film_scale(b)
     # Eq. (14): 2 f_B,journal + f_G = 0 with f_B,journal = -f_shell, so f_shell = W.
@@ -155,8 +159,10 @@ def find_equilibrium(case: Case, speed: float, *, initial: np.ndarray | None = N
                        residual=residual)
 
 
-def equilibrium_locus(case: Case, speeds: np.ndarray) -> EquilibriumLocus:
-    """Equilibrium of ``case`` at every speed in ``speeds`` (rad/s), Fig. 4.
+def equilibrium_locus(case: Case, speeds: np.ndarray, *, control: Controller | None = None
+                      ) -> EquilibriumLocus:
+    """Equilibrium of ``case`` (under ``control`` instead of its own law, if given) at
+    every speed in ``speeds`` (rad/s), Fig. 4.
 
     Raises
     ------
@@ -166,6 +172,7 @@ def equilibrium_locus(case: Case, speeds: np.ndarray) -> EquilibriumLocus:
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or speeds.size == 0:
         raise InputError("speeds must be a non-empty 1-D array of angular speeds in rad/s")
+    case = case if control is None else case.with_control(control)
     eqs = [find_equilibrium(case, float(w)) for w in speeds]
     nan = float("nan")
     return EquilibriumLocus(

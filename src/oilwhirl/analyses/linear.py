@@ -26,7 +26,7 @@ from numba import njit
 
 from oilwhirl.analyses.equilibrium import Equilibrium, equilibria_over_speeds, find_equilibrium
 from oilwhirl.films.force import film_scale, shell_force_jacobian, shell_force_jacobian_entries
-from oilwhirl.model.case import Case
+from oilwhirl.model.case import Case, Controller
 from oilwhirl.results.base import ComparableResult
 
 __all__ = ["LinearModel", "eigenvalues_of", "linearize", "state_matrices_over_speeds",
@@ -125,7 +125,7 @@ def _coefficients(case: Case, eq: Equilibrium) -> tuple[np.ndarray, ...]:
     return stiffness, damping, added_mass, kf, cf
 
 
-def linearize(case: Case, speed: float, *,
+def linearize(case: Case, speed: float, *, control: Controller | None = None,
               equilibrium: Equilibrium | None = None) -> LinearModel:
     """Linearise ``case`` about its static equilibrium at ``speed`` (eqs. 16–21).
 
@@ -134,6 +134,8 @@ def linearize(case: Case, speed: float, *,
     case : Case
     speed : float
         rad/s.
+    control : Controller, optional
+        The shell law, instead of the case's own.
     equilibrium : Equilibrium, optional
         Reuse an equilibrium already found for this case and speed.
 
@@ -149,6 +151,7 @@ def linearize(case: Case, speed: float, *,
     >>> round(lam.real, 1), round(abs(lam.imag), 1)
     (-26.5, 368.7)
     """
+    case = case if control is None else case.with_control(control)
     eq = equilibrium if equilibrium is not None else find_equilibrium(case, speed)
     stiffness, damping, added_mass, kf, cf = _coefficients(case, eq)
     lam = eigenvalues_of(state_matrix(case.rotor.mass, stiffness, damping, added_mass))

@@ -286,6 +286,7 @@ def _ramp(case: Case, start: float, end: float, rate: float, events: list[tuple[
 
 
 def run_up(case: Case, speed_min: float, speed_max: float, rate: float, *,
+           control: Controller | None = None,
            direction: str = "up", bins: int = DEFAULT_BINS,
            onset_threshold: float = DEFAULT_ONSET_THRESHOLD,
            schedule: Sequence[tuple[float, Controller]] | None = None,
@@ -300,6 +301,8 @@ def run_up(case: Case, speed_min: float, speed_max: float, rate: float, *,
     ----------
     case : Case
         Its control law is the law throughout unless ``schedule`` is given.
+    control : Controller, optional
+        The law instead of the case's own (throughout, unless ``schedule`` is given).
     speed_min, speed_max : float
         The ramp's range, rad/s (``speed_min > 0``).
     rate : float
@@ -340,6 +343,7 @@ def run_up(case: Case, speed_min: float, speed_max: float, rate: float, *,
     >>> ru.up.crossing_speed is None  # no self-excited vibration up to 700 rad/s
     True
     """
+    case = case if control is None else case.with_control(control)
     check_ramp_inputs(speed_min, speed_max, rate, direction, bins, onset_threshold)
     events = _schedule_events(case, schedule)
     duration = (speed_max - speed_min) / rate

@@ -22,7 +22,7 @@ from numba import njit
 
 from oilwhirl.analyses.linear import eigenvalues_of, state_matrices_over_speeds
 from oilwhirl.errors import InputError
-from oilwhirl.model.case import Case
+from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import check_speed_range
 from oilwhirl.resources import available_memory, format_bytes
 from oilwhirl.results.stability import StabilityAnalysis
@@ -108,7 +108,8 @@ def _track(lam: np.ndarray) -> np.ndarray:
     return out
 
 
-def stability_vs_speed(case: Case, speeds: np.ndarray, *, xtol: float = 1e-6,
+def stability_vs_speed(case: Case, speeds: np.ndarray, *, control: Controller | None = None,
+                       xtol: float = 1e-6,
                        progress: Callable[[float, float], None] | None = None
                        ) -> StabilityAnalysis:
     """Eigenvalues of eq. (21) over ``speeds`` and the stability threshold.
@@ -120,6 +121,8 @@ def stability_vs_speed(case: Case, speeds: np.ndarray, *, xtol: float = 1e-6,
     speeds : array_like, shape (n,)
         Increasing grid of angular speeds, rad/s. The grid only brackets events: the
         threshold and merge speeds are refined to ``xtol`` between grid points.
+    control : Controller, optional
+        The shell law, instead of the case's own.
     xtol : float
         Absolute tolerance of the refined speeds, rad/s.
     progress : callable, optional
@@ -137,6 +140,7 @@ def stability_vs_speed(case: Case, speeds: np.ndarray, *, xtol: float = 1e-6,
     >>> round(sa.threshold_speed), round(sa.real_pair_merge_speed)
     (1359, 1108)
     """
+    case = case if control is None else case.with_control(control)
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or speeds.size < 2 or np.any(np.diff(speeds) <= 0):
         raise InputError("speeds must be an increasing 1-D grid of at least 2 speeds")
