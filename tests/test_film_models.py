@@ -258,3 +258,38 @@ def test_case_file_and_command_line_select_the_model(tmp_path) -> None:  # type:
     assert bad.returncode == 2, bad.stderr
     assert bad.stderr.count("\n") == 1, bad.stderr
     assert "bearing.model: expected one of 'short', 'long', got 'finte'" in bad.stderr
+
+
+def test_a_model_outside_its_range_says_so_once(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Issue 17, item 8: the paper's L/D = 0.5 is far outside the long model's L/D >= 2;
+    a real `oilwhirl` process says so once, in one line, and computes."""
+    import subprocess  # noqa: PLC0415
+    import sys  # noqa: PLC0415
+
+    done = subprocess.run([sys.executable, "-m", "oilwhirl", "stability", "--speed-min",
+                           "100", "--speed-max", "3000", "--bearing-model", "long"],
+                          capture_output=True, text=True, cwd=tmp_path, timeout=300,
+                          check=False)
+    assert done.returncode == 0, done.stderr
+    lines = [line for line in done.stderr.splitlines() if "warning" in line]
+    assert lines == ["oilwhirl: warning: the long film model is meant for L/D >= 2; this "
+                     "bearing has L/D = 0.501, so its numbers are the model's, not the "
+                     "bearing's"]
+
+
+def test_the_long_films_whirl_branch_starts_next_to_the_centre() -> None:
+    """Issue 17, item 8: under the long model the paper's rotor sits 0.007 c from the
+    bearing centre at its Hopf point, where that model's force is not smooth; the cycle
+    of 0.01 c found no normal form to start from (the branch ran to -1776 rad/s), a
+    smaller one does, and the branch is followed."""
+    import warnings  # noqa: PLC0415
+
+    from oilwhirl import continue_whirl, paper_case  # noqa: PLC0415
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        case = paper_case().replace_path("bearing.model", "long")
+    branch = continue_whirl(case, speed_min=100.0, speed_max=3000.0, max_points=8)
+    assert branch.status == "point_limit"
+    assert branch.speeds.size == 8
+    assert np.all(branch.speeds > 100.0)

@@ -28,6 +28,7 @@ __all__ = [
     "ContactError",
     "ConvergenceError",
     "EquilibriumError",
+    "FilmModelRangeWarning",
     "InputError",
     "NotFoundError",
     "OilwhirlError",
@@ -121,6 +122,12 @@ class NotFoundError(OilwhirlError):
     """What was searched for does not exist in the range searched."""
 
     status = Status.NOT_FOUND
+
+
+class FilmModelRangeWarning(UserWarning):
+    """A film model used outside the bearing proportions it was derived for (the short
+    bearing for large L/D, the long bearing for small): the numbers are the model's, and
+    the model is not the bearing's."""
 
 
 def status_of(exc: BaseException) -> Status:

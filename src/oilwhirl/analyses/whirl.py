@@ -40,6 +40,7 @@ from oilwhirl.analyses.equilibrium import find_equilibrium
 from oilwhirl.analyses.hopf import HopfPoint, hopf_point
 from oilwhirl.analyses.periodic import ORBIT_SAMPLES
 from oilwhirl.errors import ConvergenceError, InputError, SimulationError
+from oilwhirl.films import NOT_SMOOTH_AT_CENTRE
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import (
     DEFAULT_ATOL,
@@ -121,6 +122,19 @@ class _CycleProblem:
         return r, jac, _Point(v, by_modulus(rest), float(abs(mu[k] - 1.0)))
 
 
+def _centre_note(hp: HopfPoint) -> str:
+    """Why a film whose force is not smooth at the bearing centre may have no cycle to
+    start from: the equilibrium at the Hopf point lies closer to the centre than the
+    smallest cycle tried."""
+    b = hp.case.bearing
+    if b.model not in NOT_SMOOTH_AT_CENTRE:
+        return ""
+    e = float(np.hypot(*hp.equilibrium_state[:2])) / b.radial_clearance
+    return (f"; the equilibrium lies {e:.3g} c from the bearing centre, where the {b.model} "
+            f"film's force is not smooth ({NOT_SMOOTH_AT_CENTRE[b.model]}), so cycles "
+            "around it follow no normal form")
+
+
 def continue_whirl(case: Case, *, control: Controller | None = None,
                    hopf: HopfPoint | None = None, speed_min: float | None = None,
                    speed_max: float | None = None, start_amplitude: float = 0.01,
@@ -180,18 +194,25 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
     # amplitude (the projection on Re q) for its first correction.
     q = hp.eigenvector
     xi_eq = hp.equilibrium_state / problem.scale
-    a = start_amplitude
-    u = np.r_[xi_eq + a * q.real, 1.0, 1.0 + hp.cycle_speed_offset(a) / w_h]
     problem.phase_normal = -q.imag / np.linalg.norm(q.imag)
     n = problem.n
-    problem.phase_origin = u[:n].copy()
     hold = np.zeros(n + 2)
     hold[:n] = q.real / np.linalg.norm(q.real)
-    try:
-        u, jac, point, _n, res = correct(problem.evaluate, u, hold, tol, 30)
-    except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
-        raise ConvergenceError(f"no whirl cycle of amplitude {a:g} c found next to the "
-                               f"Hopf point at {w_h:.6g} rad/s: {exc}") from exc
+    # The normal form holds for small cycles: if the first correction fails, smaller
+    # ones are tried before the branch is given up.
+    failures = []
+    for a in (start_amplitude, start_amplitude / 4, start_amplitude / 16):
+        u = np.r_[xi_eq + a * q.real, 1.0, 1.0 + hp.cycle_speed_offset(a) / w_h]
+        problem.phase_origin = u[:n].copy()
+        try:
+            u, jac, point, _n, res = correct(problem.evaluate, u, hold, tol, 30)
+            break
+        except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
+            failures.append(f"{a:g} c: {exc}")
+    else:
+        raise ConvergenceError(f"no whirl cycle found next to the Hopf point at {w_h:.6g} "
+                               f"rad/s (started at amplitudes {'; '.join(failures)})"
+                               + _centre_note(hp))
     # The branch grows away from the Hopf point: amplitude (along Re q) increasing.
     along = tangent(jac, None, 1.0)
     if along[:n] @ hold[:n] < 0:

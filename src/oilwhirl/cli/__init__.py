@@ -12,7 +12,9 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
+import warnings
 from collections.abc import Sequence
+from typing import Any
 
 from oilwhirl.cli import (
     boundary_command,
@@ -57,8 +59,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line_warning(message: Warning | str, category: type[Warning], *_: Any,
+                      **__: Any) -> None:
+    print(f"oilwhirl: warning: {message}", file=sys.stderr)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``oilwhirl`` command; returns the exit status."""
+    warnings.showwarning = _one_line_warning  # a user reads sentences, not source lines
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

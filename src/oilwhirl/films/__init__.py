@@ -24,7 +24,8 @@ does not load numba.
 
 from __future__ import annotations
 
-__all__ = ["FILM_MODELS", "FILM_MODEL_DOCS", "model_index"]
+__all__ = ["FILM_MODELS", "FILM_MODEL_DOCS", "FILM_MODEL_RANGES", "NOT_SMOOTH_AT_CENTRE",
+           "model_index"]
 
 FILM_MODELS: tuple[str, ...] = ("short", "long")
 """Names of the film models, in the order of their index in the compiled kernels."""
@@ -33,6 +34,23 @@ FILM_MODEL_DOCS: dict[str, str] = {
     "short": "short-bearing pi-film of the seed paper (Ocvirk), for L/D up to about 0.5",
     "long": "infinitely long pi-film (Sommerfeld, Guembel's condition), for L/D > 2",
 }
+
+
+FILM_MODEL_RANGES: dict[str, tuple[float, float]] = {
+    "short": (0.0, 1.0),
+    "long": (2.0, float("inf")),
+}
+"""L/D for which each model describes a real bearing: the short-bearing theory loses its
+accuracy as L/D approaches 1 (Ocvirk's load is about twice the finite bearing's there),
+the long-bearing one below about 2 (Hamrock, Schmid and Jacobson, *Fundamentals of Fluid
+Film Lubrication*, ch. 10: its load is several times the finite bearing's at L/D = 0.5)."""
+
+
+NOT_SMOOTH_AT_CENTRE: dict[str, str] = {
+    "long": "its squeeze damping depends on the direction of the line of centres: "
+            "a(0) = 6 pi - 48/pi radially against cc(0) = 6 pi tangentially",
+}
+"""The models whose force has no derivative at the bearing centre, and why."""
 
 
 def model_index(name: str) -> int:

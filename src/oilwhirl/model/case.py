@@ -12,11 +12,12 @@ from __future__ import annotations
 
 import difflib
 import math
+import warnings
 from dataclasses import dataclass, field, fields, replace
 from typing import Any, Literal
 
-from oilwhirl.errors import InputError
-from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODELS, model_index
+from oilwhirl.errors import FilmModelRangeWarning, InputError
+from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODEL_RANGES, FILM_MODELS, model_index
 from oilwhirl.model.options import is_real_number
 from oilwhirl.model.units import KINDS, parse_quantity
 
@@ -160,6 +161,14 @@ class Bearing:
 
     def __post_init__(self) -> None:
         _check_all(self, "bearing")
+        lo, hi = FILM_MODEL_RANGES[self.model]
+        if not lo <= self.slenderness <= hi:
+            # Python shows a warning once per message: a sweep says it once, not per point
+            meant = f"L/D >= {lo:g}" if hi == math.inf else f"L/D <= {hi:g}"
+            warnings.warn(f"the {self.model} film model is meant for {meant}; "
+                          f"this bearing has L/D = {self.slenderness:.3g}, so its numbers "
+                          "are the model's, not the bearing's", FilmModelRangeWarning,
+                          stacklevel=2)
         ratio = self.radial_clearance / (self.journal_diameter / 2)
         if ratio > MAX_CLEARANCE_RATIO:
             raise InputError(
