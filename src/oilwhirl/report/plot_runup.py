@@ -63,10 +63,12 @@ def plot_waterfall(ru: RunUp) -> Figure:
             if col == 0:
                 ax.set_ylabel("rotor speed [rad/s]  (+ amplitude)")
             ax.grid(False)
-    axes[0, 0].plot([], [], " ", label=f"amplitude scale: {0.12 * span:.0f} rad/s of "
-                    f"height = 1 clearance ({_um(c):.4g} µm)")
-    axes[0, 0].legend(loc="upper left", fontsize=8, framealpha=0.9).set_zorder(1000)
-    fig.suptitle(_title(ru, "Waterfall"), fontsize=11)
+    # The legend goes where no trace is (low speeds, high frequencies: right of the 1x
+    # line), and the amplitude scale, which has no symbol, into the title.
+    axes[-1, -1].legend(loc="lower right", fontsize=8, framealpha=0.95).set_zorder(1000)
+    fig.suptitle(f"{_title(ru, 'Waterfall')}\namplitude scale: a trace rising "
+                 f"{0.12 * span:.0f} rad/s above its bin's speed is 1 clearance "
+                 f"({_um(c):.4g} µm) of amplitude", fontsize=10)
     return fig
 
 
@@ -82,7 +84,7 @@ def plot_amplitudes(ru: RunUp) -> Figure:
         color = _RAMP_COLOR[ramp.direction]
         total = np.fmax(ramp.amplitude_y, ramp.amplitude_z) / c
         ax_total.plot(ramp.speeds, total, "-", color=color, lw=1.6,
-                      label=f"run-{ramp.direction}: orbit half p-p (larger of y, z)")
+                      label=f"run-{ramp.direction}: half p-p about the drifting equilibrium")
         ax_total.plot(ramp.speeds, ramp.synchronous_amplitude / c, "--", color=color, lw=1.0,
                       label=f"run-{ramp.direction}: 1x component")
         ax_sub.plot(ramp.speeds, ramp.subsynchronous_amplitude / c, "-", color=color, lw=1.6,
@@ -96,7 +98,10 @@ def plot_amplitudes(ru: RunUp) -> Figure:
                             textcoords="offset points", color=color, fontsize=8)
     ax_sub.axhline(ru.onset_threshold, color="0.4", lw=0.8, ls="--",
                    label=f"onset threshold {ru.onset_threshold:g} c")
-    ax_total.set_ylabel("amplitude / clearance [-]")
+    # Half the peak-to-peak of the motion about the equilibrium, which drifts within a
+    # bin as the speed changes, can pass 1 c although e/c stays below 1: say so.
+    ax_total.set_ylabel("amplitude / c [-]\n(larger of y, z; may pass 1 c\nas the "
+                        "equilibrium drifts)", fontsize=9)
     ax_sub.set_ylabel("subsynchronous amplitude / c [-]")
     ax_sub.set_xlabel("rotor speed [rad/s]")
     ax_sub.set_yscale("log")
@@ -104,8 +109,12 @@ def plot_amplitudes(ru: RunUp) -> Figure:
               for r in ru.ramps]
     low = min((f.min() for f in finite if f.size), default=1e-4)
     ax_sub.set_ylim(max(low * 0.5, 1e-6), 2.0)
-    ax_total.set_ylim(0, 1.05)
-    ax_total.legend(fontsize=8, loc="upper left")
+    tops = [np.nanmax(np.fmax(r.amplitude_y, r.amplitude_z)) / c for r in ru.ramps
+            if np.isfinite(np.fmax(r.amplitude_y, r.amplitude_z)).any()]
+    ax_total.set_ylim(0, 1.12 * max([1.0, *tops]))
+    # Between the branches: below the whirl (near 1 c), above the forced response.
+    ax_total.legend(fontsize=8, loc="center left", bbox_to_anchor=(0.01, 0.55),
+                    framealpha=0.95)
     ax_sub.legend(fontsize=8, loc="lower right")
     hyst = ru.hysteresis
     extra = f"; hysteresis {hyst:.0f} rad/s" if hyst is not None else ""
