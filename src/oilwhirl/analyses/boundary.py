@@ -337,6 +337,8 @@ def _check_plane(case: Case, x: str, y: str, x_range: tuple[float, float],
         raise InputError(f"the two axes must differ (both are {x!r})")
     if "speed" not in (x, y) and not (speed is not None and speed > 0):
         raise InputError("a plane without the speed needs a fixed speed (--speed)")
+    if "speed" in (x, y) and speed is not None:
+        raise InputError("speed is an axis of this plane: a fixed speed would be ignored")
     for name, (lo, hi), log in (("x", x_range, log_x), ("y", y_range, log_y)):
         if not (math.isfinite(lo) and math.isfinite(hi) and hi > lo):
             raise InputError(f"the {name} range must be increasing, got {lo:g}:{hi:g}")

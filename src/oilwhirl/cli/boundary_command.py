@@ -83,6 +83,9 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
     kinds = tuple(k.strip() for k in args.curves.split(",") if k.strip())
     if not kinds:
         raise InputError("--curves: expected forced, hopf or forced,hopf")
+    if args.speed is not None and "speed" in (args.x, args.y):
+        raise InputError("--speed fixes the speed of a plane without it; here the speed is "
+                         "an axis (drop --speed, or give its range with --x-range/--y-range)")
     x_range = _range(args.x_range, args.x, "--x-range")
     y_range = _range(args.y_range, args.y, "--y-range")
     target = plot_target(args.plot, "boundary")
