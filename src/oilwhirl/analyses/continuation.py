@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from oilwhirl.analyses.floquet import floquet
 from oilwhirl.analyses.periodic import ORBIT_SAMPLES, periodic_model, periodic_start
 from oilwhirl.errors import ConvergenceError, InputError, SimulationError
 from oilwhirl.model.case import Case, Controller
@@ -133,12 +134,7 @@ def continue_periodic(model: Case | RotorSystem, speed_start: float, speed_end: 
     system, case = periodic_model(model, control)
     direction = 1.0 if speed_end > speed_start else -1.0
     problem = _Problem(system, case, float(speed_start), rtol, atol)
-    x0 = periodic_start(system, case, float(speed_start), 0.0)
-    u = np.r_[x0 / problem.scale, 1.0]
-    # The first point: Newton at fixed speed (the tangent's speed row held).
-    fixed = np.zeros(problem.n + 1)
-    fixed[problem.n] = 1.0
-    u, jac, v, _n, res = correct(problem.evaluate, u, fixed, tol, 30)
+    u, jac, v, res = _first_point(problem, system, case, float(speed_start), tol)
     lo, hi = sorted((float(speed_start), float(speed_end)))
     return _follow(problem, u, v, res, tangent(jac, None, direction), lo, hi, step=step,
                    max_step=max_step, tol=tol, speed_tol=speed_tol, max_points=max_points,
@@ -314,6 +310,28 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
                   residuals=np.array(residuals), max_eccentricity_ratios=ecc,
                   amplitudes=amp, bifurcations=tuple(bifurcations), status=status,
                   message=message, period_multiple=problem.periods)
+
+
+def _first_point(problem: _Problem, system: RotorSystem, case: Case | None, speed: float,
+                 tol: float) -> tuple[np.ndarray, np.ndarray, Variational, float]:
+    """The branch's first point: Newton at fixed speed (the tangent's speed row held)
+    from the linearised response, or, where that start is not good enough (a heavily
+    loaded rotor whose linear response leaves the clearance), from the orbit that
+    :func:`~oilwhirl.analyses.floquet.floquet` finds with its damped and multiple
+    shooting."""
+    fixed = np.zeros(problem.n + 1)
+    fixed[problem.n] = 1.0
+    x0 = periodic_start(system, case, speed, 0.0)
+    try:
+        u, jac, v, _n, res = correct(problem.evaluate, np.r_[x0 / problem.scale, 1.0],
+                                     fixed, tol, 30)
+    except (ConvergenceError, SimulationError, np.linalg.LinAlgError):
+        orbit = floquet(case if case is not None else system, speed, rtol=problem.rtol,
+                        atol=problem.atol, tol=tol)
+        u, jac, v, _n, res = correct(problem.evaluate,
+                                     np.r_[orbit.initial_state / problem.scale, 1.0],
+                                     fixed, tol, 30)
+    return u, jac, v, res
 
 
 def _counted(crossed: list[Bifurcation], n_prev: int, n_new: int, w_from: float,
