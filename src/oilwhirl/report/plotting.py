@@ -205,7 +205,8 @@ def window_label(sim: Simulation, t_start: float, t_end: float) -> str:
 
 
 def _speed_tag(sim: Simulation) -> str:
-    tag = f"ω = {sim.speed:g} rad/s"
+    """The run in words: rotor (and film model), speed and law, for every title."""
+    tag = f"{sim.case.title}, ω = {sim.speed:g} rad/s"
     switches = [f"{'off' if law.law == 'none' else 'on'} at {t:g} s"
                 for t, law in sim.schedule[1:]]
     if switches:
@@ -305,6 +306,13 @@ def _headroom(ax: Any, fraction: float = 0.16) -> None:
     ax.set_ylim(lo, hi + fraction * (hi - lo))
 
 
+def _near_right_edge(ax: Any, t: float, a: float, b: float, sim: Simulation) -> bool:
+    """Whether a label at time ``t`` would run past the right edge of the axes (the last
+    sixth of the time shown): then it goes to the left of its line."""
+    lo, hi = max(a, float(sim.t[0])), min(b, float(sim.t_end))
+    return hi > lo and (t - lo) / (hi - lo) > 5 / 6
+
+
 def _mark_switches(ax: Any, sim: Simulation, a: float = -math.inf, b: float = math.inf
                    ) -> bool:
     """Dashed lines, labelled, where the schedule switches the controller; True if any."""
@@ -313,10 +321,11 @@ def _mark_switches(ax: Any, sim: Simulation, a: float = -math.inf, b: float = ma
         if not a <= t <= b:
             continue
         ax.axvline(t, color="#c0392b", ls="--", lw=1)
+        right = _near_right_edge(ax, t, a, b, sim)
         ax.annotate("controller " + ("off" if law.law == "none" else "on"), (t, 1.0),
-                    xycoords=("data", "axes fraction"), xytext=(3, -3),
-                    textcoords="offset points", va="top", ha="left", fontsize=8,
-                    color="#c0392b")
+                    xycoords=("data", "axes fraction"), xytext=(-3 if right else 3, -3),
+                    textcoords="offset points", va="top", ha="right" if right else "left",
+                    fontsize=8, color="#c0392b")
         marked = True
     return marked
 
@@ -354,10 +363,11 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
         for a, b in wins:
             mid = 0.5 * (a + b)
             ax.axvline(mid, color="#d68910", lw=1.2, ls=":")
+            right = _near_right_edge(ax, mid, -math.inf, math.inf, sim)
             ax.annotate(f"detail at {mid:.3g} s", (mid, 1.0),  # a row below the switches
-                        xycoords=("data", "axes fraction"), xytext=(3, -14),
+                        xycoords=("data", "axes fraction"), xytext=(-3 if right else 3, -14),
                         textcoords="offset points", va="top", fontsize=7.5,
-                        color="#9a6400")
+                        ha="right" if right else "left", color="#9a6400")
         ax.set_xlim(sim.t[0], sim.t_end)
         _headroom(ax, 0.28)  # the two rows of marker labels sit above the data
         ax.set_xlabel("time t [s]")

@@ -20,7 +20,9 @@ __all__ = ["COLORS", "STYLE", "figure_title", "new_figure", "save_figure", "styl
 
 P = ParamSpec("P")
 R = TypeVar("R")
-STYLE: dict[str, Any] = {"font.size": 10, "axes.grid": True, "grid.alpha": 0.3}
+STYLE: dict[str, Any] = {"font.size": 10, "axes.grid": True, "grid.alpha": 0.3,
+                         # tick labels say their values: no "1e-6 + 5.0039e-1" offset
+                         "axes.formatter.useoffset": False}
 """matplotlib settings in force while oilwhirl draws (the caller's are left alone)."""
 COLORS = ["#1f4e9c", "#c0392b", "#27864a", "#8e44ad", "#d68910", "#17a2b8", "#555555"]
 """The line colours, in order."""
