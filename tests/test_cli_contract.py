@@ -65,6 +65,8 @@ def test_a_bad_input_loads_no_heavy_library(argv: list[str], tmp_path: Path) -> 
     (["floquet", "--speed", "0"], "expected a positive speed"),
     (["hopf", "--speed-min", "0"], "expected a positive speed"),
     (["simulate", "--speed", "300", "--t-end", "1", "--out", "."], "is a directory"),
+    (["runup", "--speed-min", "300", "--speed-max", "1500", "--rate", "50", "--keep",
+      "bins", "--out", "r.npz"], "--keep bins keeps no history to write"),
     (["boundary", "--x", "speed", "--x-range", "300:1500", "--y", "control.kp",
       "--y-range", "0:5", "--speed", "700"], "the speed is an axis"),
     (["sweep", "s.toml", "--out", "r.nc", "--scheduler", "foo"],

@@ -309,3 +309,28 @@ def test_real_sigint_keeps_the_finished_bins(tmp_path, interrupt_on_a_terminal) 
     assert meta["status"] == "interrupted"
     assert meta["summary"]["runup"]["status"] == "interrupted"
     assert b"run-up: onset" in stdout
+
+
+def test_what_a_ramp_keeps_of_its_history() -> None:
+    """Issue 17, item 6: keep="decimated" holds every 8th sample (and the last) and
+    keep="bins" only the first and last, with the bins' results unchanged."""
+    from oilwhirl.analyses.runup import DECIMATION  # noqa: PLC0415
+
+    full = run_up(paper_case(), 600.0, 700.0, 50.0, bins=5)
+    for keep in ("decimated", "bins"):
+        ru = run_up(paper_case(), 600.0, 700.0, 50.0, bins=5, keep=keep)
+        assert ru.up is not None
+        assert full.up is not None
+        np.testing.assert_array_equal(ru.up.amplitude_y, full.up.amplitude_y)
+        np.testing.assert_array_equal(ru.up.subsynchronous_amplitude,
+                                      full.up.subsynchronous_amplitude)
+        sim, ref = ru.up.simulation, full.up.simulation
+        assert sim.t[-1] == ref.t[-1]
+        np.testing.assert_array_equal(sim.journal_position[-1], ref.journal_position[-1])
+        if keep == "decimated":
+            np.testing.assert_array_equal(sim.t[:-1], ref.t[::DECIMATION][:sim.t.size - 1])
+            assert sim.nbytes < ref.nbytes / (DECIMATION - 1)
+        else:
+            assert sim.t.size == 2
+    with pytest.raises(InputError, match="keep must be one of"):
+        run_up(paper_case(), 600.0, 700.0, 50.0, bins=5, keep="some")

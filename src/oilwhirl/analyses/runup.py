@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -74,6 +75,11 @@ __all__ = [
 ]
 
 DIRECTIONS = ("up", "down", "both")
+KEEP = ("all", "decimated", "bins")
+"""What a ramp keeps of its history (:func:`run_up`'s ``keep``)."""
+DECIMATION = 8
+"""Every how many samples ``keep="decimated"`` keeps: 8 of the 64 per revolution at the
+top speed, enough to draw the history, an eighth of the memory."""
 MIN_BIN_REVOLUTIONS = 20
 """Revolutions a bin needs so that a peak at 0.9x is resolved from the 1x line (the Hann
 window's main lobe is 4 frequency bins wide: 4 / 20 = 0.2x)."""
@@ -286,7 +292,7 @@ def _ramp(case: Case, start: float, end: float, rate: float, events: list[tuple[
 
 
 def run_up(case: Case, speed_min: float, speed_max: float, rate: float, *,
-           control: Controller | None = None,
+           control: Controller | None = None, keep: str = "all",
            direction: str = "up", bins: int = DEFAULT_BINS,
            onset_threshold: float = DEFAULT_ONSET_THRESHOLD,
            schedule: Sequence[tuple[float, Controller]] | None = None,
@@ -303,6 +309,11 @@ def run_up(case: Case, speed_min: float, speed_max: float, rate: float, *,
         Its control law is the law throughout unless ``schedule`` is given.
     control : Controller, optional
         The law instead of the case's own (throughout, unless ``schedule`` is given).
+    keep : {"all", "decimated", "bins"}
+        What each ramp keeps of its history once it is binned: every sample, every
+        :data:`DECIMATION`-th (enough to draw the time history), or only its first and
+        last sample (the bins' results are whole either way; the memory needed while a
+        ramp runs is the same).
     speed_min, speed_max : float
         The ramp's range, rad/s (``speed_min > 0``).
     rate : float
@@ -345,6 +356,8 @@ def run_up(case: Case, speed_min: float, speed_max: float, rate: float, *,
     """
     case = case if control is None else case.with_control(control)
     check_ramp_inputs(speed_min, speed_max, rate, direction, bins, onset_threshold)
+    if keep not in KEEP:
+        raise InputError(f"keep must be one of {', '.join(KEEP)}, got {keep!r}")
     events = _schedule_events(case, schedule)
     duration = (speed_max - speed_min) / rate
     ramps = 2 if direction == "both" else 1
@@ -378,5 +391,13 @@ def run_up(case: Case, speed_min: float, speed_max: float, rate: float, *,
         last = down.simulation
     return RunUp(case=case, speed_min=float(speed_min), speed_max=float(speed_max),
                  rate=float(rate), onset_threshold=float(onset_threshold),
-                 schedule=tuple(events), up=up, down=down, status=last.status,
-                 message=last.message)
+                 schedule=tuple(events), up=_kept(up, keep), down=_kept(down, keep),
+                 status=last.status, message=last.message)
+
+
+def _kept(ramp: RampResult | None, keep: str) -> RampResult | None:
+    if ramp is None or keep == "all":
+        return ramp
+    sim = ramp.simulation
+    every = DECIMATION if keep == "decimated" else max(1, sim.t.size)
+    return replace(ramp, simulation=sim.decimated(every))

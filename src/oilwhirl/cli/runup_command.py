@@ -57,6 +57,10 @@ def register(sub: Any) -> None:
                    help="subsynchronous amplitude, as a fraction of the clearance in (0, 1), "
                    "that marks onset (up) and offset (down) of self-excited vibration "
                    f"(default {DEFAULT_ONSET_THRESHOLD:g})")
+    p.add_argument("--keep", choices=("all", "decimated", "bins"), default="all",
+                   help="what each ramp keeps of its history once binned: every sample "
+                   "(default), every 8th (enough for the time-history figure), or none "
+                   "(the bins only; no --out data and no history figure)")
     add_schedule_options(p)
     add_solver_options(p)
     add_file_options(p)
@@ -127,6 +131,9 @@ def _print(ru: Any, written: list[str]) -> None:
 def _cmd_runup(args: argparse.Namespace) -> int:
     case = case_from_args(args)
     _check(args)
+    if args.keep == "bins" and args.out:
+        raise InputError("--keep bins keeps no history to write with --out (keep "
+                         "'decimated' or 'all')")
     out = check_output_path(args.out, force=args.force) if args.out else None
     if out is not None and args.both:
         for d in ("up", "down"):
@@ -143,7 +150,7 @@ def _cmd_runup(args: argparse.Namespace) -> int:
                     schedule=schedule_from_args(args, case), method=args.method,
                     rtol=args.rtol, atol=args.atol, samples_per_period=args.samples_per_period,
                     max_steps=args.max_steps, contact_ratio=args.contact_ratio,
-                    progress=progress)
+                    keep=args.keep, progress=progress)
     finally:
         progress.close()
     report = ru.as_dict()

@@ -182,5 +182,8 @@ def runup_figures(ru: RunUp) -> dict[str, Figure]:
     """The four figures of ``oilwhirl runup --plot``, by file-name suffix."""
     if not any(r.simulation.t.size for r in ru.ramps):
         return {}
-    return {"waterfall": plot_waterfall(ru), "amplitude": plot_amplitudes(ru),
-            "bifurcation": plot_bifurcation(ru), "history": plot_runup_history(ru)}
+    figures = {"waterfall": plot_waterfall(ru), "amplitude": plot_amplitudes(ru),
+               "bifurcation": plot_bifurcation(ru)}
+    if any(r.simulation.t.size > 2 for r in ru.ramps):  # a history was kept
+        figures["history"] = plot_runup_history(ru)
+    return figures

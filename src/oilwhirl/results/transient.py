@@ -7,7 +7,7 @@ and files read them.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -154,6 +154,23 @@ class Simulation(ComparableResult):
     def wall_time_s(self) -> float:
         """Integration wall time, all phases."""
         return sum(ph.wall_time_s for ph in self.phases)
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes held by the histories."""
+        return sum(v.nbytes for v in vars(self).values() if isinstance(v, np.ndarray))
+
+    def decimated(self, every: int) -> Simulation:
+        """The same run keeping every ``every``-th sample of its histories (and the
+        last, so that the final state stays), e.g. to hold a long ramp's binned results
+        without its full history."""
+        if not (isinstance(every, int) and every >= 1):
+            raise ValueError(f"every must be a positive integer, got {every!r}")
+        n = self.t.size
+        keep = np.unique(np.r_[np.arange(0, n, every), n - 1]) if n else np.arange(0)
+        sliced = {name: value[keep] for name, value in vars(self).items()
+                  if isinstance(value, np.ndarray) and value.shape[:1] == (n,)}
+        return replace(self, **sliced)
 
     def totals(self) -> dict[str, int]:
         """Steps, rejected steps, right-hand-side and Jacobian evaluations, all phases."""
