@@ -26,6 +26,7 @@ import itertools
 import json
 import math
 import os
+import signal
 import sys
 import threading
 from collections.abc import Callable, Iterable, Sequence
@@ -191,7 +192,11 @@ def run_batch(study: Study, indices: Sequence[int]) -> list[dict[str, Any]]:
 
 
 def warm_up(study: Study) -> None:
-    """Load (or compile) the kernels the study's analysis uses: a worker's initializer."""
+    """A local worker's initializer: leave Ctrl-C to the command (a terminal sends it to
+    the whole process group; the command stops the pool and keeps the finished points,
+    while a worker that took it would die with a traceback), then load (or compile) the
+    kernels the study's analysis uses."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     evaluate_point(study, 0)
 
 
