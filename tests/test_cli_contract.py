@@ -67,6 +67,7 @@ def test_a_bad_input_loads_no_heavy_library(argv: list[str], tmp_path: Path) -> 
     (["simulate", "--speed", "300", "--t-end", "1", "--out", "."], "is a directory"),
     (["runup", "--speed-min", "300", "--speed-max", "1500", "--rate", "50", "--keep",
       "bins", "--out", "r.npz"], "--keep bins keeps no history to write"),
+    (["sweep", "s.toml", "--out", "d.nc"], "--out 'd.nc' is a directory"),
     (["boundary", "--x", "speed", "--x-range", "300:1500", "--y", "control.kp",
       "--y-range", "0:5", "--speed", "700"], "the speed is an axis"),
     (["sweep", "s.toml", "--out", "r.nc", "--scheduler", "foo"],
@@ -80,6 +81,7 @@ def test_a_bad_input_loads_no_heavy_library(argv: list[str], tmp_path: Path) -> 
 ])
 def test_refusals_are_one_line_and_exit_2(argv: list[str], message: str,
                                           tmp_path: Path) -> None:
+    (tmp_path / "d.nc").mkdir()  # an output path that is a directory
     done = _run(argv, tmp_path)
     assert done.returncode == 2, done.stderr
     assert message in done.stderr

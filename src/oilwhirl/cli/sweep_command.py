@@ -49,14 +49,17 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.scheduler is not None and not _SCHEDULER.match(args.scheduler):
         raise InputError(f"--scheduler {args.scheduler!r}: expected a Dask scheduler address "
                          "such as tcp://10.0.0.5:8786 or 10.0.0.5:8786")
-    study = load_study(args.study)
     out = Path(args.out)
+    if out.is_dir():
+        raise InputError(f"--out {args.out!r} is a directory; expected a file name ending "
+                         "in .nc")
     if out.suffix.lower() != ".nc":
         raise InputError(f"--out {args.out!r}: expected a file name ending in .nc")
     check_writable_dir(out.parent, args.out)
     if args.csv is not None:
         check_writable_dir(Path(args.csv).parent, args.csv)
     prefix = plot_prefix(args.plot, out.stem)
+    study = load_study(args.study)  # the outputs first: a study may take a while to read
     if args.workers is not None and args.scheduler is not None:
         raise InputError("--workers and --scheduler exclude each other (the cluster has its "
                          "own workers)")
