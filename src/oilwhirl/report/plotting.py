@@ -228,8 +228,9 @@ def _window_mask(sim: Simulation, a: float, b: float) -> np.ndarray:
 def _clearance_axes(ax: Any, c_um: float, *, label: str | None = None) -> None:
     """The clearance circle (dashed), the shell centre (+), equal axes in µm."""
     phi = np.linspace(0, 2 * np.pi, 361)
-    ax.plot(c_um * np.cos(phi), c_um * np.sin(phi), color="0.55", ls="--", lw=0.9,
-            label=label)
+    # A wide pale band, so that an orbit running next to it stays visible on top of it
+    ax.plot(c_um * np.cos(phi), c_um * np.sin(phi), color="0.8", lw=3.0, label=label,
+            zorder=1)
     ax.plot(0, 0, "+", color="k", ms=10)
     ax.set_aspect("equal")
     lim = 1.08 * c_um
@@ -276,10 +277,19 @@ def plot_orbits(sim: Simulation, *, windows: Sequence[tuple[float, float]]) -> F
     ax = axes[0]
     c_um = c * 1e6
     _clearance_axes(ax, c_um, label=f"clearance circle (c = {c_um:g} µm)")
+    near = []
     for k, (q, col, lw, label) in enumerate(orbits):
         ax.plot(q[:, 0] * 1e6, q[:, 1] * 1e6, color=col, lw=lw, label=label, zorder=3 - k)
         if q.size and np.ptp(q, axis=0).max() < 0.02 * c:
             ax.plot(*(q.mean(axis=0) * 1e6), "o", color=col, ms=4, zorder=4)
+        gap = c - float(np.hypot(*sim.relative_position[_window_mask(sim, *windows[k])].T)
+                        .max()) if q.size else c
+        if gap < 0.1 * c:  # an orbit on top of the circle: say how close it runs
+            near.append(f"{label.split(',')[0]}: within {gap * 1e6:.2g} µm of the shell "
+                        f"(e/c up to {1 - gap / c:.3f})")
+    if near:
+        ax.text(0.5, 0.3, "\n".join(near), transform=ax.transAxes, ha="center",
+                va="center", fontsize=8, bbox={"fc": "white", "ec": "0.7", "alpha": 0.9})
     ax.set_title("(a) in the clearance circle (+: shell centre)", fontsize=9.5)
     for letter, axk, (q, col, lw, label) in zip("bcdefg", axes[1:], small, strict=False):
         _enlarged_orbit(axk, q, col, max(lw, 1.2),
