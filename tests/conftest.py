@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import pty
 import select
@@ -12,9 +13,10 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from oilwhirl import Bearing, Case, Rotor, paper_case
+from oilwhirl import Bearing, Case, Rotor, film_force, paper_case
 
 
 @pytest.fixture
@@ -93,3 +95,31 @@ def _interrupt_on_a_terminal(argv: list[str], cwd: Path, *, wait_for: bytes = b"
 def interrupt_on_a_terminal() -> Callable[..., tuple[int, str, bytes]]:
     """:func:`_interrupt_on_a_terminal`: a real SIGINT to a real process on a pty."""
     return _interrupt_on_a_terminal
+
+
+def _literal_rotor_rhs(case, w, kp, kd):  # type: ignore[no-untyped-def]
+    """Eq. (2) with eqs. (7)-(12), written independently: film force from
+    oilwhirl.film_force at (d, u), the acceleration solved from its affine dependence."""
+    m = case.rotor.mass
+    me = m * case.rotor.unbalance_eccentricity * w * w
+
+    def rhs(t, y):  # type: ignore[no-untyped-def]
+        q, v = y[:2], y[2:]
+        d = (1 + kp) * q + kd * v
+        ext = np.array([me * math.cos(w * t), me * math.sin(w * t) - m * case.gravity])
+        f0 = film_force(case.bearing, w, d, (1 + kp) * v).on_journal
+        # F(u + kd a) = F(u) + kd dF/du a, dF/du = -B from two probes of the affine force.
+        bcols = [film_force(case.bearing, w, d, (1 + kp) * v + e).on_journal - f0
+                 for e in np.eye(2)]
+        dfdu = np.column_stack(bcols)
+        a = np.linalg.solve(m * np.eye(2) - 2 * kd * dfdu, 2 * f0 + ext)
+        return np.r_[v, a]
+
+    return rhs
+
+
+@pytest.fixture
+def literal_rotor_rhs() -> Callable[..., Callable[[float, np.ndarray], np.ndarray]]:
+    """:func:`_literal_rotor_rhs`: the rotor's equations written apart from its kernels,
+    for scipy to integrate."""
+    return _literal_rotor_rhs

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 import pytest
@@ -158,3 +159,48 @@ def test_shooting_converges_on_the_corpus_of_rotors(corpus: dict[str, Case]) -> 
     # ones not found: 2 of 90
     assert all(name == "long" for name, _w, _law in failed), failed
     assert len(failed) <= 2
+
+
+def _scipy_multipliers(rhs_of: Any, case: Case, speed: float, x0: np.ndarray,
+                       period: float) -> np.ndarray:
+    """Floquet multipliers computed independently of oilwhirl's kernels: the monodromy
+    matrix by central differences of trajectories that scipy's DOP853 integrates at
+    rtol 1e-12 on the literal right-hand side of conftest (eqs. 2, 7-12)."""
+    from scipy.integrate import solve_ivp  # noqa: PLC0415
+
+    law = case.control
+    rhs = rhs_of(case, speed, law.kp, law.kd)
+    c = case.bearing.radial_clearance
+    scale = np.array([c, c, c * speed, c * speed])
+    phi = np.empty((4, 4))
+    for j in range(4):
+        h = 1e-5 * scale[j]
+        ends = []
+        for sign in (1.0, -1.0):
+            y0 = x0.copy()
+            y0[j] += sign * h
+            sol = solve_ivp(rhs, (0.0, period), y0, method="DOP853", rtol=1e-12,
+                            atol=1e-14 * scale, first_step=period / 2000,
+                            max_step=period / 40)
+            assert sol.success
+            ends.append(sol.y[:, -1])
+        phi[:, j] = (ends[0] - ends[1]) / (2 * h)
+    mu = np.linalg.eigvals(phi)
+    return mu[np.lexsort((np.angle(mu), -np.abs(mu)))]
+
+
+@pytest.mark.slow
+def test_multipliers_on_the_corpus_against_scipy(corpus: dict[str, Case],
+                                                 literal_rotor_rhs: Any) -> None:
+    """Issue 17, item 1: at two speeds per rotor of the corpus, the multipliers of
+    oilwhirl's shooting (its own variational equations) agree with the independent
+    scipy computation above to 1e-6 (central differences of 1e-5 of the state's scale
+    leave about 1e-9 of truncation and 1e-7 of rounding)."""
+    for name, case in corpus.items():
+        for speed in (500.0, 1000.0):
+            result = floquet(case, speed)
+            mu = result.multipliers[np.lexsort((np.angle(result.multipliers),
+                                                -np.abs(result.multipliers)))]
+            ref = _scipy_multipliers(literal_rotor_rhs, case, speed, result.initial_state,
+                                     result.period)
+            assert np.abs(mu - ref).max() < 1e-6, (name, speed, mu, ref)

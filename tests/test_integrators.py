@@ -11,7 +11,7 @@ from numba import njit
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
-from oilwhirl import Controller, film_force, find_equilibrium, paper_case
+from oilwhirl import Controller, find_equilibrium, paper_case
 from oilwhirl.solvers.integrators import (
     CONTACT,
     DONE,
@@ -164,32 +164,11 @@ def test_stiff_linear_system_favours_rodas4() -> None:
     assert res["dp5"][5][S_ACCEPTED] > 3.3e5 * 0.9 / 3.3
 
 
-def _literal_rotor_rhs(case, w, kp, kd):  # type: ignore[no-untyped-def]
-    """Eq. (2) with eqs. (7)-(12), written independently: film force from
-    oilwhirl.film_force at (d, u), the acceleration solved from its affine dependence."""
-    m = case.rotor.mass
-    me = m * case.rotor.unbalance_eccentricity * w * w
-
-    def rhs(t, y):  # type: ignore[no-untyped-def]
-        q, v = y[:2], y[2:]
-        d = (1 + kp) * q + kd * v
-        ext = np.array([me * math.cos(w * t), me * math.sin(w * t) - m * case.gravity])
-        f0 = film_force(case.bearing, w, d, (1 + kp) * v).on_journal
-        # F(u + kd a) = F(u) + kd dF/du a, dF/du = -B from two probes of the affine force.
-        bcols = [film_force(case.bearing, w, d, (1 + kp) * v + e).on_journal - f0
-                 for e in np.eye(2)]
-        dfdu = np.column_stack(bcols)
-        a = np.linalg.solve(m * np.eye(2) - 2 * kd * dfdu, 2 * f0 + ext)
-        return np.r_[v, a]
-
-    return rhs
-
-
 @pytest.mark.parametrize(("law", "scipy_method"), [
     (Controller.none(), "DOP853"), (Controller.pd(5.0, 1.0), "Radau")])
 @pytest.mark.parametrize("method", METHODS)
 @pytest.mark.slow
-def test_rotor_against_scipy(method, law, scipy_method) -> None:  # type: ignore[no-untyped-def]
+def test_rotor_against_scipy(method, law, scipy_method, literal_rotor_rhs) -> None:  # type: ignore[no-untyped-def]
     """The paper's rotor at 733 rad/s, 0.04 s from a displaced start: oilwhirl's kernels at
     rtol 1e-10 against scipy (DOP853 / Radau, rtol 1e-12) on an independent right-hand side."""
     case = paper_case()
@@ -203,7 +182,7 @@ def test_rotor_against_scipy(method, law, scipy_method) -> None:  # type: ignore
     status, _t, _y, yo, _yp, _stats = run(ROTOR, method, p, y0, 0.04, rtol=1e-10,
                                           atol=1e-10 * c, t_out=t_out)
     assert status == DONE
-    ref = solve_ivp(_literal_rotor_rhs(case, w, law.kp, law.kd), (0, 0.04), y0,
+    ref = solve_ivp(literal_rotor_rhs(case, w, law.kp, law.kd), (0, 0.04), y0,
                     method=scipy_method, rtol=1e-12, atol=1e-14 * c, t_eval=t_out)
     assert ref.success
     assert_allclose(yo[:, :2], ref.y[:2].T, rtol=0, atol=1e-6 * c)
