@@ -40,7 +40,7 @@ def plot_equilibrium_locus(loci: Sequence[EquilibriumLocus], *,
     """Fig. 4: equilibrium of the journal centre vs speed, uncontrolled and P-controlled.
 
     (a) the locus of the journal centre in the (y, z) plane with the clearance circle;
-    (b) its distance from the shell centre's reference position vs speed.
+    (b) its distance from the shell centre (the shell's position without load) vs speed.
     """
     fig = new_figure(10.5, 4.6)
     ax_a, ax_b = fig.subplots(1, 2, width_ratios=[1.0, 1.15])
@@ -77,7 +77,7 @@ def plot_equilibrium_locus(loci: Sequence[EquilibriumLocus], *,
                 title_fontsize=7.5)
     ax_b.set_xlabel("angular speed ω [rad/s]")
     ax_b.set_ylabel("journal displacement $|q_{JEQ}|$ [µm]")
-    ax_b.set_title("(b) distance from the reference position")
+    ax_b.set_title("(b) distance of the journal centre from the shell centre", fontsize=9.5)
     ax_b.legend(fontsize=8)
     ax_b.set_ylim(bottom=0)
     fig.suptitle(figure_title("Equilibrium position of the uncontrolled and P-controlled "
