@@ -72,6 +72,11 @@ def plot_waterfall(ru: RunUp) -> Figure:
     return fig
 
 
+_SUB_FLOOR = 1e-6
+"""Subsynchronous amplitudes below this (in clearances) are drawn at it: they are the
+spectrum's floor, not a measurement."""
+
+
 @styled
 def plot_amplitudes(ru: RunUp) -> Figure:
     """Amplitudes against speed, up and down in one figure: total half peak-to-peak,
@@ -80,15 +85,27 @@ def plot_amplitudes(ru: RunUp) -> Figure:
     fig = new_figure(7.5, 6.2)
     ax_total, ax_sub = fig.subplots(2, 1, sharex=True)
     c = ru.case.bearing.radial_clearance
+    # Under a shell law the shells follow the journal, so the whirl lives in the film's
+    # relative motion: draw it, and how far the shells move, beside the journal's.
+    shells = any(law.law != "none" for _t, law in ru.schedule)
+    floor = _SUB_FLOOR
     for ramp in ru.ramps:
         color = _RAMP_COLOR[ramp.direction]
         total = np.fmax(ramp.amplitude_y, ramp.amplitude_z) / c
         ax_total.plot(ramp.speeds, total, "-", color=color, lw=1.6,
-                      label=f"run-{ramp.direction}: half p-p about the drifting equilibrium")
+                      label=f"run-{ramp.direction}: journal, half p-p about the "
+                      "drifting equilibrium")
         ax_total.plot(ramp.speeds, ramp.synchronous_amplitude / c, "--", color=color, lw=1.0,
-                      label=f"run-{ramp.direction}: 1x component")
-        ax_sub.plot(ramp.speeds, ramp.subsynchronous_amplitude / c, "-", color=color, lw=1.6,
-                    label=f"run-{ramp.direction}")
+                      label=f"run-{ramp.direction}: journal, 1x component")
+        if shells:
+            ax_total.plot(ramp.speeds, ramp.max_shell_displacement / c, ":", color=color,
+                          lw=1.4, label=f"run-{ramp.direction}: largest shell displacement")
+        ax_sub.plot(ramp.speeds, np.fmax(ramp.subsynchronous_amplitude / c, floor), "-",
+                    color=color, lw=1.6, label=f"run-{ramp.direction}: journal")
+        if shells:
+            ax_sub.plot(ramp.speeds, np.fmax(ramp.subsynchronous_film_amplitude / c, floor),
+                        "-.", color=color, lw=1.3,
+                        label=f"run-{ramp.direction}: film (journal relative to shell)")
         if ramp.crossing_speed is not None:
             kind = "onset" if ramp.direction == "up" else "offset"
             for ax in (ax_total, ax_sub):
@@ -102,20 +119,20 @@ def plot_amplitudes(ru: RunUp) -> Figure:
     # bin as the speed changes, can pass 1 c although e/c stays below 1: say so.
     ax_total.set_ylabel("amplitude / c [-]\n(larger of y, z; may pass 1 c\nas the "
                         "equilibrium drifts)", fontsize=9)
-    ax_sub.set_ylabel("subsynchronous amplitude / c [-]")
+    ax_sub.set_ylabel(f"subsynchronous amplitude / c [-]\n(below {floor:g} drawn at "
+                      f"{floor:g})", fontsize=9)
     ax_sub.set_xlabel("rotor speed [rad/s]")
     ax_sub.set_yscale("log")
-    finite = [r.subsynchronous_amplitude[np.isfinite(r.subsynchronous_amplitude)] / c
-              for r in ru.ramps]
-    low = min((f.min() for f in finite if f.size), default=1e-4)
-    ax_sub.set_ylim(max(low * 0.5, 1e-6), 2.0)
-    tops = [np.nanmax(np.fmax(r.amplitude_y, r.amplitude_z)) / c for r in ru.ramps
-            if np.isfinite(np.fmax(r.amplitude_y, r.amplitude_z)).any()]
-    ax_total.set_ylim(0, 1.12 * max([1.0, *tops]))
-    # Between the branches: below the whirl (near 1 c), above the forced response.
-    ax_total.legend(fontsize=8, loc="center left", bbox_to_anchor=(0.01, 0.55),
-                    framealpha=0.95)
-    ax_sub.legend(fontsize=8, loc="lower right")
+    ax_sub.set_ylim(0.5 * floor, 2.0)
+    series = [np.fmax(r.amplitude_y, r.amplitude_z) / c for r in ru.ramps]
+    if shells:
+        series += [r.max_shell_displacement / c for r in ru.ramps]
+    tops = [float(np.nanmax(v)) for v in series if np.isfinite(v).any()]
+    # The data's own scale: a law that holds the journal still must not leave the
+    # panel empty under a 1 c axis.
+    ax_total.set_ylim(0, 1.12 * max(tops, default=1.0))
+    ax_total.legend(fontsize=7.5, loc="best", framealpha=0.95)
+    ax_sub.legend(fontsize=7.5, loc="lower right")
     hyst = ru.hysteresis
     extra = f"; hysteresis {hyst:.0f} rad/s" if hyst is not None else ""
     fig.suptitle(_title(ru, "Amplitude vs speed") + extra, fontsize=11)
