@@ -334,3 +334,16 @@ def test_what_a_ramp_keeps_of_its_history() -> None:
             assert sim.t.size == 2
     with pytest.raises(InputError, match="keep must be one of"):
         run_up(paper_case(), 600.0, 700.0, 50.0, bins=5, keep="some")
+
+
+def test_a_run_up_that_stopped_early_is_drawn_as_partial() -> None:
+    """Issue 17, item 7: the figures of a ramp that did not finish say so in their
+    titles (here the step limit stops it; Ctrl-C gives 'partial: interrupted')."""
+    from oilwhirl.report.plot_runup import runup_figures  # noqa: PLC0415
+
+    ru = run_up(paper_case(), 600.0, 700.0, 50.0, bins=5, max_steps=2000)
+    assert ru.status == "step_limit"
+    figures = runup_figures(ru)
+    assert figures
+    for fig in figures.values():
+        assert "(partial: step limit)" in fig.get_suptitle()

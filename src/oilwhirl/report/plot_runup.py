@@ -19,7 +19,9 @@ _RAMP_COLOR = {"up": COLORS[0], "down": COLORS[1]}
 
 def _title(ru: RunUp, what: str) -> str:
     law = ru.case.control.label if len(ru.schedule) == 1 else "scheduled control"
-    return f"{what}: {ru.case.title}, {law}, {ru.rate:g} rad/s²"
+    partial = ("" if ru.status == "ok" else " (partial: interrupted)"
+               if ru.status == "interrupted" else f" (partial: {ru.status.replace('_', ' ')})")
+    return f"{what}: {ru.case.title}, {law}, {ru.rate:g} rad/s²{partial}"
 
 
 def _um(c: float) -> float:
