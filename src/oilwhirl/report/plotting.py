@@ -302,12 +302,19 @@ def plot_orbits(sim: Simulation, *, windows: Sequence[tuple[float, float]]) -> F
 
 def _detail_windows(sim: Simulation, details: Sequence[float], periods: float
                     ) -> list[tuple[float, float]]:
+    """A window of ``periods`` revolutions about each detail time; times the run did
+    not reach are dropped, and details that would show the same window are shown once
+    (a run that stopped early would otherwise repeat its last window)."""
     t_rev = 2 * np.pi / sim.speed
     span = periods * t_rev
-    out = []
+    out: list[tuple[float, float]] = []
     for t0 in details:
+        if t0 > sim.t_reached:
+            continue
         a = min(max(t0 - span / 2, 0.0), sim.t_reached - span)
-        out.append((max(a, 0.0), min(a + span, sim.t_reached)))
+        window = (max(a, 0.0), min(a + span, sim.t_reached))
+        if all(abs(window[0] - w[0]) > 0.5 * span for w in out):
+            out.append(window)
     return out
 
 
@@ -327,13 +334,18 @@ def _mark_switches(ax: Any, sim: Simulation, a: float = -math.inf, b: float = ma
                    ) -> bool:
     """Dashed lines, labelled, where the schedule switches the controller; True if any."""
     marked = False
+    shown = 0
     for t, law in sim.schedule[1:]:
         if not a <= t <= b:
             continue
         ax.axvline(t, color="#c0392b", ls="--", lw=1)
         right = _near_right_edge(ax, t, a, b, sim)
+        # Successive switches alternate between two rows (the details' labels sit
+        # between them), so that labels of close switches do not overlap.
+        row = -3 - 22 * (shown % 2)
+        shown += 1
         ax.annotate("controller " + ("off" if law.law == "none" else "on"), (t, 1.0),
-                    xycoords=("data", "axes fraction"), xytext=(-3 if right else 3, -3),
+                    xycoords=("data", "axes fraction"), xytext=(-3 if right else 3, row),
                     textcoords="offset points", va="top", ha="right" if right else "left",
                     fontsize=8, color="#c0392b")
         marked = True
@@ -370,16 +382,28 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
         ax = axes.pop(0)
         ax.plot(sim.t, data, color="#1f4e9c", lw=0.5, rasterized=True)
         _mark_switches(ax, sim)
-        for a, b in wins:
+        # Detail labels go on the rows between the switches' two, alternating; details
+        # closer than a tenth of the axis share one label ("details at 2, 2.09 s").
+        gap = 0.1 * (sim.t_end - float(sim.t[0]))
+        groups: list[list[float]] = []
+        for a, b in sorted(wins):
             mid = 0.5 * (a + b)
             ax.axvline(mid, color="#d68910", lw=1.2, ls=":")
-            right = _near_right_edge(ax, mid, -math.inf, math.inf, sim)
-            ax.annotate(f"detail at {mid:.3g} s", (mid, 1.0),  # a row below the switches
-                        xycoords=("data", "axes fraction"), xytext=(-3 if right else 3, -14),
+            if groups and mid - groups[-1][0] < gap:
+                groups[-1].append(mid)
+            else:
+                groups.append([mid])
+        for row, mids in enumerate(groups):
+            right = _near_right_edge(ax, mids[0], -math.inf, math.inf, sim)
+            text = ("detail at " if len(mids) == 1 else "details at ") + ", ".join(
+                f"{m:.3g}" for m in mids) + " s"
+            ax.annotate(text, (mids[0], 1.0), xycoords=("data", "axes fraction"),
+                        xytext=(-3 if right else 3, -14 - 22 * (row % 2)),
                         textcoords="offset points", va="top", fontsize=7.5,
                         ha="right" if right else "left", color="#9a6400")
         ax.set_xlim(sim.t[0], sim.t_end)
-        _headroom(ax, 0.28)  # the two rows of marker labels sit above the data
+        rows = 4 if len(wins) > 1 or len(sim.schedule) > 2 else 2
+        _headroom(ax, 0.14 * rows)  # the rows of marker labels sit above the data
         ax.set_xlabel("time t [s]")
         ax.set_ylabel(ylabel)
         ax.set_title(f"({next(letters)}) {what}, {_speed_tag(sim)}", fontsize=9.5)
