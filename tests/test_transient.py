@@ -310,3 +310,18 @@ def test_cli_partial_run_is_written_and_marked(capsys, tmp_path) -> None:  # typ
     assert 1.0 < meta["t_reached"] < 6.0
     assert data["t"][-1] <= meta["t_reached"]
     assert np.all(np.isfinite(data["film_force_z"]))
+
+
+def test_details_past_an_early_stop_are_not_drawn_again() -> None:
+    """Issue 17, item 7: a run that stopped early (switching PD on into a whirl moves the
+    shells onto the journal) drew its last window once per detail time past the stop."""
+    from oilwhirl.report.plotting import _detail_windows  # noqa: PLC0415
+
+    sim = simulate(paper_case(), 733.0, t_end=4.0, schedule=[
+        (0.0, Controller.pd(5.0, 1.0)), (1.0, Controller.none()),
+        (1.5, Controller.pd(5.0, 1.0))])
+    assert sim.status == "contact"
+    assert sim.t_reached == pytest.approx(1.5)
+    wins = _detail_windows(sim, [1.0, 1.5, 2.0, 2.3, 3.0], 12.0)
+    assert len(wins) == 2  # 1.0 and the one ending at the stop; 2.0-3.0 were not reached
+    assert wins[-1][1] == pytest.approx(sim.t_reached)
