@@ -318,6 +318,26 @@ def _detail_windows(sim: Simulation, details: Sequence[float], periods: float
     return out
 
 
+def _envelope(t: np.ndarray, y: np.ndarray, bins: int = 4000
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """What a line of many more samples than pixels looks like, drawn from fewer points:
+    each of ``bins`` runs of samples is replaced by its minimum and maximum, in their
+    order in time, so every peak the eye could see stays (a 40 s run has 300 000
+    samples for a panel 1500 pixels wide; drawing them all takes most of a second)."""
+    n = t.size
+    if n <= 4 * bins:
+        return t, y
+    k = n // bins
+    m = (n // k) * k
+    tb, yb = t[:m].reshape(-1, k), y[:m].reshape(-1, k)
+    lo, hi = yb.argmin(axis=1), yb.argmax(axis=1)
+    first, second = np.minimum(lo, hi), np.maximum(lo, hi)
+    rows = np.arange(tb.shape[0])
+    tt = np.column_stack([tb[rows, first], tb[rows, second]]).ravel()
+    yy = np.column_stack([yb[rows, first], yb[rows, second]]).ravel()
+    return np.r_[tt, t[m:]], np.r_[yy, y[m:]]
+
+
 def _headroom(ax: Any, fraction: float = 0.16) -> None:
     lo, hi = ax.get_ylim()
     ax.set_ylim(lo, hi + fraction * (hi - lo))
@@ -380,7 +400,7 @@ def plot_time_history(sim: Simulation, *, quantity: str = "z", details: Sequence
     letters = iter("abcdefgh")
     if show_full:
         ax = axes.pop(0)
-        ax.plot(sim.t, data, color="#1f4e9c", lw=0.5, rasterized=True)
+        ax.plot(*_envelope(sim.t, data), color="#1f4e9c", lw=0.5, rasterized=True)
         _mark_switches(ax, sim)
         # Detail labels go on the rows between the switches' two, alternating; details
         # closer than a tenth of the axis share one label ("details at 2, 2.09 s").
