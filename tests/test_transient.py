@@ -325,3 +325,19 @@ def test_details_past_an_early_stop_are_not_drawn_again() -> None:
     wins = _detail_windows(sim, [1.0, 1.5, 2.0, 2.3, 3.0], 12.0)
     assert len(wins) == 2  # 1.0 and the one ending at the stop; 2.0-3.0 were not reached
     assert wins[-1][1] == pytest.approx(sim.t_reached)
+
+
+def test_the_drawn_envelope_keeps_every_peak() -> None:
+    """The whole-run history is drawn from each run of samples' minimum and maximum:
+    every extreme of the signal is among the drawn points, in time order."""
+    from oilwhirl.report.plotting import _envelope  # noqa: PLC0415
+
+    t = np.linspace(0.0, 40.0, 300_001)
+    y = np.sin(2 * np.pi * 58.3 * t) * np.exp(0.05 * t)
+    tt, yy = _envelope(t, y)
+    assert tt.size <= 8_100
+    assert np.all(np.diff(tt) >= 0)
+    assert yy.max() == y.max()
+    assert yy.min() == y.min()
+    small = np.arange(10.0)
+    assert _envelope(small, small)[0] is small  # few samples: drawn as they are
