@@ -43,15 +43,18 @@ def plot_waterfall(ru: RunUp) -> Figure:
         for row, (axis, idx) in enumerate((("y", 1), ("z", 2))):
             ax = axes[row, col]
             order = np.argsort(ramp.speeds)[::-1]  # draw the fastest first, behind
-            for i in order:
+            for rank, i in enumerate(order):
                 spec = ramp.spectra[i]
                 if spec[0].size == 0:
                     continue
                 base = ramp.speeds[i]
+                # A slower trace lies in front of the faster ones its peaks rise into,
+                # in either ramp's order (the run-down's were stacked the wrong way
+                # round, which cut its peaks into hatches).
                 ax.fill_between(spec[0], base, base + scale * spec[idx], color="white",
-                                zorder=2 * (len(order) - i))
+                                zorder=2 * rank + 2)
                 ax.plot(spec[0], base + scale * spec[idx], color=_RAMP_COLOR[ramp.direction],
-                        lw=0.7, zorder=2 * (len(order) - i) + 1)
+                        lw=0.7, zorder=2 * rank + 3)
             speeds = np.array([ru.speed_min, ru.speed_max])
             ax.plot(speeds / (2 * math.pi), speeds, "--", color="0.35", lw=0.9, zorder=999,
                     label="1x (rotor)")
