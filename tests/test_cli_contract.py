@@ -203,3 +203,17 @@ def test_a_plot_directory_gets_named_figures(tmp_path: Path) -> None:
     names = sorted(p.name for p in (tmp_path / "figs").iterdir())
     assert names
     assert all(n.startswith("r_") for n in names), names
+
+
+@pytest.mark.slow
+def test_hopf_draws_its_point(tmp_path: Path) -> None:
+    """Issue 17, item 6: `hopf --plot` draws the growth rate through zero and the
+    normal form's cycles; with no Hopf point in the range nothing is drawn."""
+    done = _run(["hopf", "--json", "--plot", str(tmp_path / "h.png")], tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["figures"] == [str(tmp_path / "h.png")]
+    assert (tmp_path / "h.png").stat().st_size > 20_000
+    none = _run(["hopf", "--json", "--speed-max", "1000", "--plot", str(tmp_path / "n.png")],
+                tmp_path)
+    assert json.loads(none.stdout)["figures"] == []
+    assert not (tmp_path / "n.png").exists()

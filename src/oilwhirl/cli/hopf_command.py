@@ -13,6 +13,7 @@ from oilwhirl.cli.common import (
     add_output_options,
     case_from_args,
     emit_json,
+    plot_target,
     result_out,
     save_result,
     start_work,
@@ -30,7 +31,7 @@ def register(sub: Any) -> None:
     p.add_argument("--speed-max", type=SPEED, default=HOPF_SPEED_RANGE[1], metavar="B",
                    help=f"highest speed searched (default {HOPF_SPEED_RANGE[1]:g} rad/s)")
     add_case_options(p)
-    add_output_options(p, out=True)
+    add_output_options(p, plot=True, out=True)
     p.set_defaults(handler=_cmd_hopf)
 
 
@@ -42,6 +43,7 @@ def _cmd_hopf(args: argparse.Namespace) -> int:
         raise InputError(f"--speed-max ({args.speed_max:g} rad/s) must be above --speed-min "
                          f"({args.speed_min:g} rad/s)")
     out = result_out(args)
+    target = plot_target(args.plot, "hopf")
     start_work()
     from oilwhirl.analyses.hopf import hopf_point  # noqa: PLC0415
     from oilwhirl.errors import NotFoundError  # noqa: PLC0415
@@ -52,7 +54,8 @@ def _cmd_hopf(args: argparse.Namespace) -> int:
     except NotFoundError as exc:  # no Hopf point in the range is an answer, not a failure
         report: dict[str, Any] = {"control": case.control.as_dict(), "hopf_speed": None,
                                   "status": "not_found", "message": str(exc),
-                                  "speed_range": [args.speed_min, args.speed_max]}
+                                  "speed_range": [args.speed_min, args.speed_max],
+                                  "figures": []}  # nothing to draw
         save_result(report, out, "Hopf point of the balanced rotor",
                     announce=not args.json)
         if args.json:
@@ -62,7 +65,18 @@ def _cmd_hopf(args: argparse.Namespace) -> int:
                   f"{args.speed_min:g}-{args.speed_max:g} rad/s: {exc}")
         return EXIT_OK
     report = {**hp.as_dict(), "status": "ok", "message": "found", "speed_range": [
-        args.speed_min, args.speed_max]}
+        args.speed_min, args.speed_max], "figures": [] if target is None else [str(target)]}
+    if target is not None:
+        import numpy as np  # noqa: PLC0415
+
+        from oilwhirl.analyses.hopf import balanced  # noqa: PLC0415
+        from oilwhirl.analyses.stability import stability_vs_speed  # noqa: PLC0415
+        from oilwhirl.report.plot_bifurcations import plot_hopf  # noqa: PLC0415
+        from oilwhirl.report.style import save_figure  # noqa: PLC0415
+
+        near = np.linspace(max(args.speed_min, 0.6 * hp.hopf_speed),
+                           min(args.speed_max, 1.4 * hp.hopf_speed), 200)
+        save_figure(plot_hopf(hp, stability_vs_speed(balanced(case), near)), target)
     save_result(report, out, "Hopf point of the balanced rotor",
                 announce=not args.json)
     if args.json:

@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 
 from oilwhirl.report.style import COLORS, new_figure, styled
 
-__all__ = ["plot_boundary", "plot_branch", "plot_whirl_branch"]
+__all__ = ["plot_boundary", "plot_branch", "plot_hopf", "plot_whirl_branch"]
 
 _NAMES = {"period_doubling": "period doubling", "fold": "fold",
           "neimark_sacker": "Neimark–Sacker", "hopf": "Hopf"}
@@ -304,3 +304,46 @@ def _law_label(boundary: Any) -> str:
              for name, value in (("kp", law.kp), ("kd", law.kd))
              if name == "kp" or law.law == "pd"]
     return f"{law.law.upper()} law, {', '.join(gains)}"
+
+
+@styled
+def plot_hopf(hp: Any, stability: Any) -> Figure:
+    """The balanced rotor's Hopf point: (a) the largest real part of the linearised
+    eigenvalues against speed (``stability``, a StabilityAnalysis of the balanced rotor)
+    through zero at the Hopf speed; (b) the small cycles that the normal form predicts
+    there, stable (supercritical) or unstable (subcritical), beside the equilibrium."""
+    fig = new_figure(10.5, 4.4)
+    ax_g, ax_n = fig.subplots(1, 2)
+    w_h = hp.hopf_speed
+    ax_g.plot(stability.speeds, stability.max_real_part, color=COLORS[0], lw=1.6,
+              label="largest real part of the eigenvalues")
+    ax_g.axhline(0.0, color="0.3", lw=0.9, ls="--")
+    ax_g.plot([w_h], [0.0], "s", ms=7, mfc="none", mec="k", mew=1.4,
+              label=f"Hopf point {w_h:.2f} rad/s, whirl ratio {hp.whirl_ratio:.4f}")
+    ax_g.set_xlabel("rotor speed [rad/s]")
+    ax_g.set_ylabel("max Re λ [1/s]")
+    ax_g.set_title("(a) growth rate of the balanced rotor's equilibrium", fontsize=9.5)
+    ax_g.legend(fontsize=8, loc="best")
+    # The normal form holds next to the point: its cycles are drawn over the speeds of
+    # panel (a) only, and up to 0.2 at most.
+    lo, hi = float(stability.speeds[0]), float(stability.speeds[-1])
+    a = np.linspace(0.0, 0.2, 401)
+    w = w_h + np.array([hp.cycle_speed_offset(float(x)) for x in a])
+    inside = (w >= lo) & (w <= hi)
+    a, w = a[inside], w[inside]
+    sub = hp.hopf_type == "subcritical"
+    ax_n.plot([lo, w_h], [0, 0], "-", color=COLORS[2], lw=1.8, label="stable equilibrium")
+    ax_n.plot([w_h, hi], [0, 0], "--", color=COLORS[2], lw=1.8, label="unstable equilibrium")
+    ax_n.plot(w, a, "--" if sub else "-", color=COLORS[1], lw=1.6,
+              label=f"{'unstable' if sub else 'stable'} cycle ({hp.hopf_type}, "
+              f"l1 = {hp.first_lyapunov_coefficient:+.3g})")
+    ax_n.plot([w_h], [0.0], "s", ms=7, mfc="none", mec="k", mew=1.4, clip_on=False)
+    ax_n.set_xlim(lo, hi)
+    ax_n.set_ylim(-0.01 * max(a.max(), 0.01), 1.08 * max(a.max(), 0.01))
+    ax_n.set_xlabel("rotor speed [rad/s]")
+    ax_n.set_ylabel("cycle amplitude, scaled state [-]\n(clearances and c ω_H)", fontsize=9)
+    ax_n.set_title("(b) the cycles the normal form predicts next to it", fontsize=9.5)
+    ax_n.legend(fontsize=8, loc="best")
+    fig.suptitle(f"Hopf point of the balanced rotor: {hp.case.control.label}, "
+                 f"{hp.case.title}", fontsize=11)
+    return fig
