@@ -67,12 +67,7 @@ def register(sub: Any) -> None:
 
 
 def _cmd_continue(args: argparse.Namespace) -> int:
-    from oilwhirl.errors import (  # noqa: PLC0415
-        ConvergenceError,
-        InputError,
-        SimulationError,
-        status_of,
-    )
+    from oilwhirl.errors import InputError  # noqa: PLC0415
 
     case = case_from_args(args)
     if not args.speed_max > args.speed_min:
@@ -92,15 +87,41 @@ def _cmd_continue(args: argparse.Namespace) -> int:
         raise InputError("--max-eccentricity applies to --orbit whirl; the forced branch "
                          "stops where its orbit touches the shell")
     start_work()
+    branch, switched, failed, interrupted = _follow_forced(args, case)
+    if target is not None:
+        _draw_forced(case, _ends(args), branch, switched, target)
+    status, message = _outcome(branch, switched, failed, interrupted)
+    report = branch.as_dict()
+    # The run's own outcome, which the exit status gives too; the period-1 branch's
+    # ending is its "branch_status".
+    report["branch_status"], report["branch_message"] = branch.status, branch.message
+    report["status"], report["message"] = status, message
+    report["complete"] = status == "ok"
+    if args.switch:
+        report["period_doubled_branches"] = [s.as_dict() for s in switched] + failed
+    report["figures"] = [str(target)] if target is not None else []
+    save_result(report, out, "periodic unbalance response continued in speed",
+                announce=not args.json)
+    if args.json:
+        emit_json(report)
+    else:
+        _print_forced(args, case, branch, switched, failed, target)
+    return run_exit_status("continue", status, message, report["figures"])
+
+
+def _follow_forced(args: argparse.Namespace, case: Any
+                   ) -> tuple[Any, list[Any], list[dict[str, Any]], bool]:
+    """The forced branch and, with ``--switch``, the period-2 branches at its doublings;
+    the doublings no branch could be switched onto; whether Ctrl-C stopped the run."""
     from oilwhirl.analyses.continuation import (  # noqa: PLC0415
         already_followed,
         continue_periodic,
         switch_at_period_doubling,
     )
-    start, end = ((args.speed_max, args.speed_min) if args.down
-                  else (args.speed_min, args.speed_max))
-    progress = Progress(not args.json, what="continuing",
-                        unit="rad/s")
+    from oilwhirl.errors import ConvergenceError, SimulationError, status_of  # noqa: PLC0415
+
+    start, end = _ends(args)
+    progress = Progress(not args.json, what="continuing", unit="rad/s")
     switched: list[Any] = []
     failed: list[dict[str, Any]] = []
     max_points = args.max_points or MAX_POINTS_FORCED
@@ -125,18 +146,18 @@ def _cmd_continue(args: argparse.Namespace) -> int:
                                    "message": str(exc)})
         finally:
             progress.close()
-        interrupted = sigint.requested
-    if target is not None:
-        import numpy  # noqa: PLC0415 - not needed to read the command line
+        return branch, switched, failed, sigint.requested
 
-        from oilwhirl.analyses.stability import stability_vs_speed  # noqa: PLC0415
-        from oilwhirl.report.plot_bifurcations import plot_branch  # noqa: PLC0415
-        from oilwhirl.report.style import save_figure  # noqa: PLC0415
 
-        lo, hi = min(start, end), max(start, end)
-        threshold = stability_vs_speed(case, numpy.linspace(lo, max(hi, 2 * hi), 400)
-                                       ).threshold_speed
-        save_figure(plot_branch(branch, threshold, switched), target)
+def _ends(args: argparse.Namespace) -> tuple[float, float]:
+    return ((args.speed_max, args.speed_min) if args.down
+            else (args.speed_min, args.speed_max))
+
+
+def _outcome(branch: Any, switched: list[Any], failed: list[dict[str, Any]],
+             interrupted: bool) -> tuple[str, str]:
+    """The run's status and message: the first branch that did not finish decides them,
+    then the first doubling no branch could be switched onto, then a Ctrl-C."""
     worst = next((s for s in switched if s.status != "ok"), branch)
     status, message = worst.status, worst.message
     if failed and status == "ok":
@@ -144,38 +165,43 @@ def _cmd_continue(args: argparse.Namespace) -> int:
     if interrupted and status != "interrupted":
         status, message = "interrupted", ("interrupted before the period-2 branches were "
                                           "all followed; those finished are kept")
-    report = branch.as_dict()
-    # The run's own outcome, which the exit status gives too; the period-1 branch's
-    # ending is its "branch_status".
-    report["branch_status"], report["branch_message"] = branch.status, branch.message
-    report["status"], report["message"] = status, message
-    report["complete"] = status == "ok"
-    if args.switch:
-        report["period_doubled_branches"] = [s.as_dict() for s in switched] + failed
-    report["figures"] = [str(target)] if target is not None else []
-    save_result(report, out, "periodic unbalance response continued in speed",
-                announce=not args.json)
-    if args.json:
-        emit_json(report)
-    else:
-        print(f"{case.title}, {case.control.label}: periodic unbalance response from "
-              f"{start:g} to {end:g} rad/s, {branch.speeds.size} points: {branch.status} "
-              f"({branch.message})")
-        for b in branch.bifurcations:
-            pair = " (two multipliers cross together)" if b.multiplicity > 1 else ""
-            print(f"  {b.kind.replace('_', ' ')} at {b.speed:.4f} rad/s: the response "
-                  f"{b.change}{pair} (multiplier {b.multiplier.real:+.6f} "
-                  f"{b.multiplier.imag:+.6f}j)")
-        if not branch.bifurcations:
-            stable = "stable" if branch.stable.all() else "unstable"
-            print(f"  no bifurcation: the response is {stable} all along")
-        for s in switched:
-            _print_switched(s, case.bearing.radial_clearance)
-        for f in failed:
-            print(f"  no period-2 branch from {f['from_speed']:.4f} rad/s: {f['message']}")
-        if target is not None:
-            print(f"  figure: {target}")
-    return run_exit_status("continue", status, message, report["figures"])
+    return status, message
+
+
+def _draw_forced(case: Any, ends: tuple[float, float], branch: Any, switched: list[Any],
+                 target: Any) -> None:
+    import numpy  # noqa: PLC0415 - not needed to read the command line
+
+    from oilwhirl.analyses.stability import stability_vs_speed  # noqa: PLC0415
+    from oilwhirl.report.plot_bifurcations import plot_branch  # noqa: PLC0415
+    from oilwhirl.report.style import save_figure  # noqa: PLC0415
+
+    lo, hi = min(ends), max(ends)
+    threshold = stability_vs_speed(case, numpy.linspace(lo, max(hi, 2 * hi), 400)
+                                   ).threshold_speed
+    save_figure(plot_branch(branch, threshold, switched), target)
+
+
+def _print_forced(args: argparse.Namespace, case: Any, branch: Any, switched: list[Any],
+                  failed: list[dict[str, Any]], target: Any) -> None:
+    start, end = _ends(args)
+    print(f"{case.title}, {case.control.label}: periodic unbalance response from "
+          f"{start:g} to {end:g} rad/s, {branch.speeds.size} points: {branch.status} "
+          f"({branch.message})")
+    for b in branch.bifurcations:
+        pair = " (two multipliers cross together)" if b.multiplicity > 1 else ""
+        print(f"  {b.kind.replace('_', ' ')} at {b.speed:.4f} rad/s: the response "
+              f"{b.change}{pair} (multiplier {b.multiplier.real:+.6f} "
+              f"{b.multiplier.imag:+.6f}j)")
+    if not branch.bifurcations:
+        stable = "stable" if branch.stable.all() else "unstable"
+        print(f"  no bifurcation: the response is {stable} all along")
+    for s in switched:
+        _print_switched(s, case.bearing.radial_clearance)
+    for f in failed:
+        print(f"  no period-2 branch from {f['from_speed']:.4f} rad/s: {f['message']}")
+    if target is not None:
+        print(f"  figure: {target}")
 
 
 def _print_switched(s: Any, c: float) -> None:

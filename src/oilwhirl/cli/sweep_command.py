@@ -41,14 +41,18 @@ def register(sub: Any) -> None:
     q.set_defaults(handler=_cmd_plot)
 
 
-def _cmd_sweep(args: argparse.Namespace) -> int:
+def _checked_outputs(args: argparse.Namespace) -> tuple[Path, Path | None, int | None]:
+    """The results file, the figures' prefix and the local workers, checked before the
+    study is even read: a bad output is found before any work."""
     from oilwhirl.errors import InputError  # noqa: PLC0415
-    from oilwhirl.model.study import load_study  # noqa: PLC0415
     from oilwhirl.results.paths import check_writable_dir  # noqa: PLC0415
 
     if args.scheduler is not None and not _SCHEDULER.match(args.scheduler):
         raise InputError(f"--scheduler {args.scheduler!r}: expected a Dask scheduler address "
                          "such as tcp://10.0.0.5:8786 or 10.0.0.5:8786")
+    if args.workers is not None and args.scheduler is not None:
+        raise InputError("--workers and --scheduler exclude each other (the cluster has its "
+                         "own workers)")
     out = Path(args.out)
     if out.is_dir():
         raise InputError(f"--out {args.out!r} is a directory; expected a file name ending "
@@ -59,10 +63,6 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.csv is not None:
         check_writable_dir(Path(args.csv).parent, args.csv)
     prefix = plot_prefix(args.plot, out.stem)
-    study = load_study(args.study)  # the outputs first: a study may take a while to read
-    if args.workers is not None and args.scheduler is not None:
-        raise InputError("--workers and --scheduler exclude each other (the cluster has its "
-                         "own workers)")
     workers = args.workers
     cores = os.cpu_count() or 1
     if workers is not None and workers > cores:
@@ -70,6 +70,15 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
               f"{cores} cores, which would only slow it down; using {cores}",
               file=sys.stderr)
         workers = cores
+    return out, prefix, workers
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from oilwhirl.model.study import load_study  # noqa: PLC0415
+
+    out, prefix, workers = _checked_outputs(args)
+    study = load_study(args.study)
+    cores = os.cpu_count() or 1
     start_work()
     from oilwhirl.sweeps.execution import (  # noqa: PLC0415
         ResultStore,
