@@ -36,6 +36,7 @@ from oilwhirl.model.options import (
     DEFAULT_RTOL,
     DEFAULT_SAMPLES_PER_PERIOD,
     check_tolerance,
+    is_real_number,
 )
 from oilwhirl.resources import available_memory, format_bytes
 from oilwhirl.results.status import Status as ResultStatus
@@ -110,8 +111,7 @@ film and shell outputs, masks), measured; used to refuse runs that cannot fit.""
 
 
 def _check_positive(name: str, value: float) -> float:
-    if not (isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
-            and math.isfinite(value) and value > 0):
+    if not (is_real_number(value) and math.isfinite(value) and value > 0):
         raise InputError(f"{name} must be a positive finite number, got {value!r}")
     return float(value)
 
