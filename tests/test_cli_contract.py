@@ -44,6 +44,10 @@ def _run(argv: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
     ["boundary", "--x", "control.kp", "--x-range", "0:5", "--y", "bearing.model",
      "--y-range", "1:2"],
     ["simulate", "--speed", "300", "--t-end", "1", "--out", "."],
+    ["bearing", "--help"],
+    ["bearing", "--speed", "314", "--bearing-model", "finite", "--grid", "10x4"],
+    ["bearing", "--speed", "314", "--bearing-model", "finite", "--grooves", "2",
+     "--groove-width", "200 deg"],
 ], ids=lambda a: " ".join(a)[:40])
 def test_a_bad_input_loads_no_heavy_library(argv: list[str], tmp_path: Path) -> None:
     """Help and every refusal (exit 0 or 2) come before numba, scipy, pint, matplotlib

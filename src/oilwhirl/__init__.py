@@ -5,6 +5,8 @@ The public API, in the order the analyses build on each other:
 - the case: :class:`Rotor`, :class:`Bearing`, :class:`Controller`, :class:`Case`,
   :func:`paper_case`;
 - the film: :func:`film_force`, :func:`film_force_split`, :func:`film_coefficients`;
+  one bearing's statics for any film model, the finite-length Reynolds film included:
+  :func:`bearing_state`, :func:`bearing_chart` (:class:`FiniteFilm`, :func:`solve_film`);
 - statics: :func:`find_equilibrium`, :func:`equilibrium_locus`;
 - linear analysis: :func:`linearize`, :func:`stability_vs_speed`;
 - transients: :func:`simulate` (a :class:`Simulation`), analysed by :func:`summarize`;
@@ -44,6 +46,13 @@ _EXPORTS: dict[str, str] = {
     "film_force": "oilwhirl.films.force",
     "film_force_split": "oilwhirl.films.force",
     "sommerfeld_number": "oilwhirl.films.force",
+    "FilmGrid": "oilwhirl.films.finite",
+    "FiniteFilm": "oilwhirl.films.finite",
+    "solve_film": "oilwhirl.films.reynolds",
+    "BearingState": "oilwhirl.results.bearing",
+    "BearingChart": "oilwhirl.results.bearing",
+    "bearing_state": "oilwhirl.analyses.bearing",
+    "bearing_chart": "oilwhirl.analyses.bearing",
     # analyses and their results
     "Equilibrium": "oilwhirl.results.statics",
     "EquilibriumLocus": "oilwhirl.results.statics",

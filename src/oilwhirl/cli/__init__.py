@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from oilwhirl.cli import (
+    bearing_command,
     boundary_command,
     continue_command,
     floquet_command,
@@ -53,8 +54,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="show the program's version number and exit")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                 parser_class=Parser)
-    for module in (statics, sweeps, paper_command, simulate, runup_command, floquet_command,
-                   continue_command, hopf_command, boundary_command, sweep_command):
+    for module in (statics, bearing_command, sweeps, paper_command, simulate, runup_command,
+                   floquet_command, continue_command, hopf_command, boundary_command,
+                   sweep_command):
         module.register(sub)
     return parser
 

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
 from oilwhirl.errors import InputError
-from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODELS
+from oilwhirl.films import FILM_MODEL_DOCS
 from oilwhirl.model.case import (
     CONTROL_LAWS,
     MAX_SURFACE_SPEED,
@@ -165,12 +165,16 @@ def add_speed(p: argparse.ArgumentParser) -> None:
                    help="rotor speed: rad/s, or with a unit ('3000 rpm')")
 
 
-def add_case_options(p: argparse.ArgumentParser, *, gains: bool = True) -> None:
+def add_case_options(p: argparse.ArgumentParser, *, gains: bool = True,
+                     extra_models: dict[str, str] | None = None) -> None:
+    """``--case``, ``--bearing-model`` (the film models, and ``extra_models`` a command
+    answers for besides) and, with ``gains``, the control overrides."""
     g = p.add_argument_group("case")
     g.add_argument("--case", metavar="FILE", help="TOML case file (default: the paper's rotor)")
-    g.add_argument("--bearing-model", choices=FILM_MODELS,
+    docs = {**FILM_MODEL_DOCS, **(extra_models or {})}
+    g.add_argument("--bearing-model", choices=tuple(docs),
                    help="film model, overriding the case file's [bearing] model: "
-                   + "; ".join(f"{n} = {FILM_MODEL_DOCS[n]}" for n in FILM_MODELS))
+                   + "; ".join(f"{n} = {d}" for n, d in docs.items()))
     if gains:
         g.add_argument("--control", choices=CONTROL_LAWS,
                        help="shell law, overriding the case file's")
@@ -311,7 +315,8 @@ def emit_json(obj: dict[str, Any]) -> None:
     sys.stdout.write(json.dumps(obj, indent=2, allow_nan=False) + "\n")
 
 
-def plot_target(path: str | None, default: str = "figure") -> Path | None:
+def plot_target(path: str | None, default: str = "figure", option: str = "--plot"
+                ) -> Path | None:
     """The figure file to write; a directory (existing, or written with a trailing
     slash) gets ``DIR/<default>.png``."""
     if path is None:
@@ -321,7 +326,8 @@ def plot_target(path: str | None, default: str = "figure") -> Path | None:
         return Path(path) / f"{default}.png"
     p = Path(path)
     if p.suffix.lower() not in {".png", ".pdf", ".svg"}:
-        raise InputError(f"--plot {path!r}: expected a file name ending in .png, .pdf or .svg")
+        raise InputError(f"{option} {path!r}: expected a file name ending in .png, .pdf "
+                         "or .svg")
     check_writable_dir(p.parent, path)
     return p
 

@@ -24,7 +24,10 @@ KINDS: dict[str, tuple[str, str, str, str]] = {
     "angular_speed": ("rad/s", "1 / [time]", "an angular speed", "'3000 rpm' or '314 rad/s'"),
     "angular_acceleration": ("rad/s^2", "1 / [time] ** 2", "an angular acceleration",
                              "'50 rad/s^2' or '100 rpm/s'"),
+    "force": ("N", "[length] * [mass] / [time] ** 2", "a force", "'3.8 N' or '2 kN'"),
+    "pressure": ("Pa", "[mass] / [length] / [time] ** 2", "a pressure", "'0.1 MPa' or '2 bar'"),
     "dimensionless": ("1", "dimensionless", "a plain number", "'5'"),
+    "angle": ("rad", "dimensionless", "an angle", "'20 deg'"),
 }
 
 
@@ -47,6 +50,10 @@ COMMON_UNITS: dict[str, tuple[str, float]] = {
     "rev/min": ("angular_speed", _REV / 60), "rev/s": ("angular_speed", _REV),
     "rad/s^2": ("angular_acceleration", 1.0), "rad/s**2": ("angular_acceleration", 1.0),
     "rpm/s": ("angular_acceleration", _REV / 60),
+    "N": ("force", 1.0), "kN": ("force", 1e3),
+    "Pa": ("pressure", 1.0), "kPa": ("pressure", 1e3), "MPa": ("pressure", 1e6),
+    "bar": ("pressure", 1e5),
+    "deg": ("angle", math.pi / 180), "rad": ("angle", 1.0),
 }
 _NUMBER_AND_UNIT = re.compile(
     r"^([-+]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|inf|infinity|nan))\s*(.*?)$",

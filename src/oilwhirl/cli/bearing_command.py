@@ -1,0 +1,195 @@
+"""``oilwhirl bearing``: one bearing's statics, design chart and pressure field."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+from typing import Any
+
+from oilwhirl.cli.common import (
+    EXIT_OK,
+    SPEED,
+    add_case_options,
+    case_from_args,
+    count,
+    emit_json,
+    plot_target,
+    positive,
+    quantity,
+    start_work,
+)
+from oilwhirl.errors import InputError
+from oilwhirl.films.finite import CONDITIONS, FilmGrid, FiniteFilm
+
+_FINITE_DOC = ("finite-length film from the Reynolds equation (any L/D; see "
+               "--condition, --grid, --grooves)")
+_DEFAULT_GRID = (120, 20)
+
+
+def _grid(text: str) -> tuple[int, int]:
+    match = re.fullmatch(r"\s*(\d+)\s*[xX×]\s*(\d+)\s*", text)
+    if match is None:
+        raise argparse.ArgumentTypeError(
+            f"cannot read {text!r}; expected CIRCUMFERENTIAL x AXIAL cells such as 120x20")
+    return int(match.group(1)), int(match.group(2))
+
+
+def _eccentricity_ratio(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"cannot read {text!r}; expected a number between 0 and 1 such as 0.6") from None
+    if not 0.0 < value < 1.0:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is outside (0, 1); the eccentricity ratio e/c of a journal inside "
+            "its clearance lies between 0 and 1")
+    return value
+
+
+def register(sub: Any) -> None:
+    """Add ``bearing`` to the ``oilwhirl`` parser."""
+    p = sub.add_parser(
+        "bearing", help="one bearing's statics: Sommerfeld number, attitude, pressure, "
+        "flows, friction, stiffness and damping; design chart and pressure field",
+        description="One bearing of the case at a given speed and eccentricity ratio or "
+        "load (default: its share of the rotor's weight). Every film model answers: the "
+        "short and long pi-films from their closed forms, the finite film from the "
+        "Reynolds equation.")
+    p.add_argument("--speed", type=SPEED, required=True, metavar="W",
+                   help="journal speed: rad/s, or with a unit ('3000 rpm')")
+    at = p.add_mutually_exclusive_group()
+    at.add_argument("--eccentricity-ratio", type=_eccentricity_ratio, metavar="E",
+                    help="the journal's eccentricity ratio e/c, between 0 and 1")
+    at.add_argument("--load", type=positive("force", "--load", "load"), metavar="F",
+                    help="the load on this bearing, N or with a unit ('2 kN'); default: "
+                    "its share of the rotor's weight")
+    add_case_options(p, gains=False, extra_models={"finite": _FINITE_DOC})
+    g = p.add_argument_group("finite film (--bearing-model finite)")
+    g.add_argument("--condition", choices=CONDITIONS, default=None,
+                   help="cavitation: reynolds = Swift-Stieber, solved as a complementarity "
+                   "problem (default); gumbel = the pi-film of the short and long models")
+    g.add_argument("--grid", type=_grid, default=None, metavar="NxM",
+                   help="cells over 360 degrees x cells over the length (default "
+                   f"{_DEFAULT_GRID[0]}x{_DEFAULT_GRID[1]})")
+    g.add_argument("--grooves", type=count(0), default=None, metavar="N",
+                   help="axial grooves over the whole length, evenly spaced (default 0: a "
+                   "plain bearing fed at the line of maximum film thickness)")
+    g.add_argument("--groove-width", type=positive("angle", "--groove-width", "width"),
+                   default=None, metavar="ANGLE", help="each groove's width ('20 deg', "
+                   "the default; a bare number is rad)")
+    g.add_argument("--groove-angle", type=quantity("angle", "--groove-angle"), default=None,
+                   metavar="ANGLE", help="the first groove's centre from the load line in "
+                   "the sense of rotation ('90 deg', the default)")
+    g.add_argument("--feed-pressure", type=quantity("pressure", "--feed-pressure"),
+                   default=None, metavar="P", help="gauge feed pressure at the grooves "
+                   "('0.1 MPa'; default 0)")
+    p.add_argument("--chart", metavar="FILE.png",
+                   help="write the design chart: S, attitude, friction, stiffness and "
+                   "damping against e/c")
+    p.add_argument("--pressure", metavar="FILE.png",
+                   help="write the film's pressure field and film thickness")
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    p.set_defaults(handler=_cmd_bearing)
+
+
+def _film_options(args: argparse.Namespace, model: str) -> FiniteFilm:
+    finite_only = [flag for flag, value in (
+        ("--condition", args.condition), ("--grid", args.grid), ("--grooves", args.grooves),
+        ("--groove-width", args.groove_width), ("--groove-angle", args.groove_angle),
+        ("--feed-pressure", args.feed_pressure)) if value is not None]
+    if model != "finite" and finite_only:
+        raise InputError(f"{', '.join(finite_only)} only go with --bearing-model finite "
+                         f"(the {model} pi-film has no such option)")
+    if not args.grooves and any(v is not None for v in (args.groove_width,
+                                                        args.groove_angle)):
+        raise InputError("--groove-width and --groove-angle need --grooves N")
+    if args.feed_pressure is not None and args.feed_pressure < 0:
+        raise InputError(f"--feed-pressure must be zero or positive (gauge), got "
+                         f"{args.feed_pressure:g} Pa")
+    grid = FilmGrid(*(args.grid or _DEFAULT_GRID))
+    options: dict[str, Any] = {"grid": grid}
+    for key, value in (("condition", args.condition), ("grooves", args.grooves),
+                       ("groove_width", args.groove_width),
+                       ("groove_angle", args.groove_angle),
+                       ("feed_pressure", args.feed_pressure)):
+        if value is not None:
+            options[key] = value
+    return FiniteFilm(**options)
+
+
+def _cmd_bearing(args: argparse.Namespace) -> int:
+    model = args.bearing_model
+    if model == "finite":
+        args.bearing_model = None  # the case's own bearing, solved by the finite film
+    case = case_from_args(args)
+    model = model or case.bearing.model
+    chart_path = plot_target(args.chart, "bearing-chart", "--chart")
+    pressure_path = plot_target(args.pressure, "bearing-pressure", "--pressure")
+    film = _film_options(args, model)
+    load = args.load
+    if args.eccentricity_ratio is None and load is None:
+        load = float(math.hypot(*case.static_load_per_bearing))
+    start_work()
+    from oilwhirl.analyses.bearing import bearing_chart, bearing_state  # noqa: PLC0415
+
+    state = bearing_state(case.bearing, args.speed, eccentricity_ratio=args.eccentricity_ratio,
+                          load=None if args.eccentricity_ratio is not None else load,
+                          model=model, film=film)
+    written = _figures(state, case, args.speed, model, film, chart_path, pressure_path,
+                       bearing_chart)
+    if args.json:
+        emit_json({**state.as_dict(), "figures": written})
+        return EXIT_OK
+    _print_state(state, case.title)
+    for path in written:
+        print(f"figure written to {path}")
+    return EXIT_OK
+
+
+def _figures(state: Any, case: Any, speed: float, model: str, film: Any, chart_path: Any,
+             pressure_path: Any, bearing_chart: Any) -> list[str]:
+    if chart_path is None and pressure_path is None:
+        return []
+    from oilwhirl.report.plot_bearing import plot_bearing_chart, plot_pressure_field  # noqa: PLC0415
+    from oilwhirl.report.style import save_figure  # noqa: PLC0415
+
+    written = []
+    if chart_path is not None:
+        chart = bearing_chart(case.bearing, speed, operating_point=state, model=model,
+                              film=film)
+        written.append(str(save_figure(plot_bearing_chart(chart), chart_path)))
+    if pressure_path is not None:
+        written.append(str(save_figure(plot_pressure_field(state), pressure_path)))
+    return written
+
+
+def _print_state(s: Any, title: str) -> None:
+    b = s.bearing
+    film = s.model if s.model != "finite" else f"finite, {s.condition} condition, grid " \
+        f"{s.grid[0]}x{s.grid[1]}" + (f", {s.grooves} grooves" if s.grooves else "")
+    print(f"{title}: bearing L/D = {b.slenderness:.4g}, film {film}, speed {s.speed:g} "
+          f"rad/s ({s.speed * 30 / math.pi:g} rpm)")
+    rows = [
+        ("load", f"{s.load:.6g} N"),
+        ("eccentricity ratio e/c", f"{s.eccentricity_ratio:.6f}"),
+        ("attitude angle", f"{s.attitude_angle_deg:.3f} deg"),
+        ("Sommerfeld number S", f"{s.sommerfeld_number:.6g}"),
+        ("min film thickness", f"{s.min_film_thickness * 1e6:.4g} um"),
+        ("max pressure", f"{s.max_pressure / 1e3:.6g} kPa at "
+                         f"{s.max_pressure_angle_deg:.1f} deg from the load line"),
+        ("side flow", f"{s.side_flow * 6e4:.4g} l/min"),
+        ("friction coefficient", f"{s.friction_coefficient:.5g} ((r/c) f = "
+                                 f"{s.friction_variable:.5g}), power loss "
+                                 f"{s.power_loss:.4g} W"),
+    ]
+    if s.inlet_flow is not None:
+        rows.insert(7, ("inlet flow", f"{s.inlet_flow * 6e4:.4g} l/min "
+                                      f"(Q/(r c N L) = {s.flow_variable:.4g})"))
+    for name, value in rows:
+        print(f"  {name:<24} {value}")
+    for what, m, unit in (("stiffness", s.stiffness, "N/m"), ("damping", s.damping, "N s/m")):
+        print(f"  {what} ({unit}), rows and columns (y, z):")
+        for row in m:
+            print(f"    {row[0]:+.5e}  {row[1]:+.5e}")

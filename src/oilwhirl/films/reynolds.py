@@ -1,0 +1,449 @@
+"""Finite-length journal bearings: the Reynolds equation on the unwrapped film.
+
+The film between a journal of radius R turning at ``omega`` and a shell of length L, both
+moving sideways, with the journal's centre at ``d = (dy, dz)`` clearances from the
+shell's and moving at ``u = (uy, uz)`` clearances per second, has the thickness
+``H = h/c = 1 - dy cos T - dz sin T`` (the angle ``T`` from the y axis in the sense of
+rotation) and, with ``Z = 2 z / L`` and ``p = 6 eta (R/c)^2 P``::
+
+    d/dT (H^3 dP/dT) + (D/L)^2 d/dZ (H^3 dP/dZ) = omega dH/dT + 2 dH/dt
+
+(``P`` in 1/s). It is discretised by finite volumes on ``n_circumferential`` cells over
+the full circle and ``n_axial`` cells over the length (the film is symmetric about the
+mid-plane, so only half is solved), second order in both directions. The force on the
+shell is ``F = 6 eta R^3 L / c^2 * int_0^1 int P (cos T, sin T) dT dZ``.
+
+Conditions at the film's edges:
+
+- ``"reynolds"``: Swift–Stieber, solved as the complementarity problem ``P >= 0``,
+  ``M P - b >= 0``, ``P (M P - b) = 0`` (``M`` the discrete operator, an M-matrix) by a
+  primal–dual active set, exactly (no clipping after a linear solve). A plain bearing
+  is fed at the line of maximum film thickness, as in Raimondi and Boyd; a grooved one
+  at its grooves, at the feed pressure.
+- ``"gumbel"``: the pi-film of :mod:`oilwhirl.films.short` and :mod:`oilwhirl.films.long`,
+  the equation solved on the converging half ``(T0, T0 + pi)`` from the line of maximum
+  film thickness with ``P = 0`` at both ends, linear in the velocities; it tends to the
+  short film as L/D -> 0 and to the long one as L/D -> infinity.
+
+The linear solves use a banded LU without pivoting: written here because the operator
+is an M-matrix (no pivoting needed), its band is only ``n_axial/2`` wide, and a solve
+costs tens of microseconds inside one compiled call, where scipy's banded solver would
+cost more in call overhead than in arithmetic. The derivatives of the force with respect
+to the position and the velocity follow from the same factors on the converged active
+set (the first-order perturbation of the Reynolds equation, as in Lund's method).
+
+References
+----------
+.. [1] A. A. Raimondi and J. Boyd, A solution for the finite journal bearing and its
+       application to analysis and design, ASLE Transactions 1 (1958) 159–209.
+.. [2] J. W. Lund and K. K. Thomsen, A calculation method and data for the dynamic
+       coefficients of oil-lubricated journal bearings, ASME Topics in Fluid Film
+       Bearing and Rotor Bearing System Design and Optimization (1978) 1–28.
+.. [3] M. Hintermueller, K. Ito and K. Kunisch, The primal-dual active set strategy as a
+       semismooth Newton method, SIAM J. Optim. 13 (2003) 865–888.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from oilwhirl.errors import ContactError, InputError
+from oilwhirl.films.finite import CONDITIONS, MIN_CIRCUMFERENTIAL_CELLS, FilmGrid, Groove
+
+__all__ = ["FilmSolution", "solve_film"]
+
+_MAX_ACTIVE_SET_ITERATIONS = 200
+
+
+@dataclass(frozen=True)
+class FilmSolution:
+    """The pressure field of one film and what follows from it, in the solver's units.
+
+    ``pressure`` is ``P`` (1/s; ``p = 6 eta (R/c)^2 P``) on ``theta`` x ``zeta`` (from the
+    mid-plane ``zeta = 0`` to the edge ``zeta = 1``); ``force`` is
+    ``int_0^1 int P (cos T, sin T) dT dZ`` (multiply by ``6 eta R^3 L / c^2`` for newtons
+    on the shell); ``force_jacobian`` its derivatives with respect to ``(dy, dz, uy, uz)``
+    (clearances and clearances per second) when asked for.
+    """
+
+    theta: np.ndarray
+    zeta: np.ndarray
+    pressure: np.ndarray
+    film: np.ndarray
+    force: np.ndarray
+    force_jacobian: np.ndarray | None
+    condition: str
+    iterations: int
+    cavitated_fraction: float
+    lcp_residual: float = field(default=0.0)
+
+
+def _domain(grid: FilmGrid, condition: str, dy: float, dz: float,
+            grooves: tuple[Groove, ...]) -> tuple[float, float, int]:
+    """Start angle, span and number of cells of the solved arc."""
+    eps = math.hypot(dy, dz)
+    max_film = math.atan2(dz, dy) + math.pi if eps > 0.0 else math.pi
+    if condition == "gumbel":
+        return max_film, math.pi, grid.n_circumferential // 2
+    if grooves:
+        return grooves[0].angle, 2.0 * math.pi, grid.n_circumferential
+    return max_film, 2.0 * math.pi, grid.n_circumferential
+
+
+def _fixed_nodes(theta: np.ndarray, grooves: tuple[Groove, ...], feed: float
+                 ) -> np.ndarray:
+    """The value of ``P`` at each circumferential node held fixed (NaN where free)."""
+    fixed = np.full(theta.size, np.nan)
+    fixed[0] = fixed[-1] = feed
+    for g in grooves:
+        off = np.angle(np.exp(1j * (theta - g.angle)))
+        fixed[np.abs(off) <= 0.5 * g.width + 1e-12] = feed
+    return fixed
+
+
+def solve_film(length_to_diameter: float, position: tuple[float, float],
+               velocity: tuple[float, float], omega: float, *,
+               condition: str = "reynolds", grid: FilmGrid | None = None,
+               grooves: tuple[Groove, ...] = (), feed: float = 0.0,
+               jacobian: bool = False, start_angle: float | None = None) -> FilmSolution:
+    """Solve the film at ``position`` (clearances) and ``velocity`` (clearances per
+    second) for a journal turning at ``omega`` (rad/s).
+
+    ``feed`` is the feed pressure in the solver's units (``p_feed / (6 eta (R/c)^2)``);
+    ``start_angle`` holds the plain bearing's feed line where it is (the perturbation
+    of a converged film keeps its boundary). Raises :class:`ContactError` when the
+    journal reaches the shell and :class:`InputError` for a film it cannot solve.
+    """
+    grid = grid or FilmGrid()
+    if condition not in CONDITIONS:
+        raise InputError(f"condition must be one of {', '.join(CONDITIONS)}, "
+                         f"got {condition!r}")
+    if condition == "gumbel" and (grooves or feed):
+        raise InputError("the pi-film (gumbel) condition is defined for a plain bearing "
+                         "without feed pressure; use condition 'reynolds' with grooves")
+    dy, dz = float(position[0]), float(position[1])
+    eps = math.hypot(dy, dz)
+    if not eps < 1.0:
+        raise ContactError(f"journal touches the shell: eccentricity ratio {eps:.6g} >= 1",
+                           eccentricity_ratio=eps)
+    start, span, n = _domain(grid, condition, dy, dz, grooves)
+    if start_angle is not None:
+        start = float(start_angle)
+    theta = start + span * np.arange(n + 1) / n
+    fixed = _fixed_nodes(theta, grooves, feed)
+    m = grid.n_axial // 2
+    lam = 1.0 / length_to_diameter ** 2  # (2R/L)^2 from Z = 2z/L
+    args = (dy, dz, float(velocity[0]), float(velocity[1]), float(omega))
+    cavitate = condition == "reynolds"
+    active = (_coarse_guess(length_to_diameter, start, span, n, m, grooves, feed, args)
+              if cavitate else np.zeros((n + 1, m), dtype=np.bool_))
+    p, dforce, iterations, residual = _solve(theta, fixed, lam, m, dy, dz, args[2], args[3],
+                                             args[4], cavitate, jacobian, active)
+    if iterations < 0:
+        raise InputError("the Reynolds complementarity problem did not settle in "
+                         f"{_MAX_ACTIVE_SET_ITERATIONS} active-set iterations "
+                         "(a grid too coarse for this eccentricity?)")
+    zeta = np.linspace(0.0, 1.0, m + 1)
+    weights = _weights(theta, m)
+    force = np.array([np.sum(weights * p * np.cos(theta)[:, None]),
+                      np.sum(weights * p * np.sin(theta)[:, None])])
+    film = 1.0 - dy * np.cos(theta) - dz * np.sin(theta)
+    free = np.isnan(fixed)
+    cavitated = float(np.mean(p[free, :m] <= 0.0)) if condition == "reynolds" else 0.0
+    return FilmSolution(theta, zeta, p, film, force, dforce if jacobian else None,
+                        condition, int(iterations), cavitated, float(residual))
+
+
+def _coarse_guess(length_to_diameter: float, start: float, span: float, n: int, m: int,
+                  grooves: tuple[Groove, ...], feed: float, args: tuple[float, ...]
+                  ) -> np.ndarray:
+    """The cavitated nodes of the film solved on a grid half as fine, recursively
+    (nested iteration): the active set then needs only a few corrections, each one
+    LU, instead of moving the cavitation boundary node by node from a full film."""
+    if n % 2 or m % 2 or n < MIN_CIRCUMFERENTIAL_CELLS or m < 4:
+        return np.zeros((n + 1, m), dtype=np.bool_)
+    nc, mc = n // 2, m // 2
+    coarse = _coarse_guess(length_to_diameter, start, span, nc, mc, grooves, feed, args)
+    theta = start + span * np.arange(nc + 1) / nc
+    dy, dz, uy, uz, omega = args
+    p, _, _, _ = _solve(theta, _fixed_nodes(theta, grooves, feed),
+                        1.0 / length_to_diameter ** 2, mc, dy, dz, uy, uz, omega, True,
+                        False, coarse)
+    # the coarse pressure at the fine nodes, bilinear; cavitated where it is not positive
+    pf = np.empty((n + 1, m + 1))
+    pf[::2, ::2] = p
+    pf[1::2, ::2] = 0.5 * (p[:-1] + p[1:])
+    pf[:, 1::2] = 0.5 * (pf[:, :-1:2] + pf[:, 2::2])
+    return pf[:, :m] <= 0.0
+
+
+def _weights(theta: np.ndarray, m: int) -> np.ndarray:
+    """Trapezoidal weights on the solved half of the film (nodes x axial nodes)."""
+    dth = theta[1] - theta[0]
+    wt = np.full(theta.size, dth)
+    wt[0] = wt[-1] = 0.5 * dth
+    wz = np.full(m + 1, 1.0 / m)
+    wz[0] = wz[-1] = 0.5 / m
+    return wt[:, None] * wz[None, :]
+
+
+# ----------------------------------------------------------------------------------------
+# compiled kernels
+# ----------------------------------------------------------------------------------------
+
+
+@njit(cache=True, error_model="numpy")
+def _coefficients(theta, dy, dz, lam, m):
+    """``(a_w, a_e, a_z)`` of each circumferential node: the west and east conductances
+    ``H^3`` at the cell faces over dT^2 and the axial one ``lam H^3`` over dZ^2."""
+    n = theta.size
+    dth = theta[1] - theta[0]
+    dzeta = 1.0 / m
+    aw = np.empty(n)
+    ae = np.empty(n)
+    az = np.empty(n)
+    for i in range(n):
+        hw = 1.0 - dy * math.cos(theta[i] - 0.5 * dth) - dz * math.sin(theta[i] - 0.5 * dth)
+        he = 1.0 - dy * math.cos(theta[i] + 0.5 * dth) - dz * math.sin(theta[i] + 0.5 * dth)
+        hn = 1.0 - dy * math.cos(theta[i]) - dz * math.sin(theta[i])
+        aw[i] = hw * hw * hw / (dth * dth)
+        ae[i] = he * he * he / (dth * dth)
+        az[i] = lam * hn * hn * hn / (dzeta * dzeta)
+    return aw, ae, az
+
+
+@njit(cache=True, error_model="numpy")
+def _coefficient_derivatives(theta, dy, dz, lam, m, direction):
+    """Derivatives of :func:`_coefficients` along ``dy`` (direction 0) or ``dz`` (1)."""
+    n = theta.size
+    dth = theta[1] - theta[0]
+    dzeta = 1.0 / m
+    out_w = np.empty(n)
+    out_e = np.empty(n)
+    out_z = np.empty(n)
+    for i in range(n):
+        for k, t in enumerate((theta[i] - 0.5 * dth, theta[i] + 0.5 * dth, theta[i])):
+            h = 1.0 - dy * math.cos(t) - dz * math.sin(t)
+            dh = -math.cos(t) if direction == 0 else -math.sin(t)
+            value = 3.0 * h * h * dh
+            if k == 0:
+                out_w[i] = value / (dth * dth)
+            elif k == 1:
+                out_e[i] = value / (dth * dth)
+            else:
+                out_z[i] = lam * value / (dzeta * dzeta)
+    return out_w, out_e, out_z
+
+
+@njit(cache=True, error_model="numpy")
+def _source(theta, dy, dz, uy, uz, omega):
+    """``b = -(omega dH/dT + 2 dH/dt)`` at each circumferential node, the wedge term as
+    the difference of the face thicknesses (conservative)."""
+    n = theta.size
+    dth = theta[1] - theta[0]
+    b = np.empty(n)
+    for i in range(n):
+        tw, te, t = theta[i] - 0.5 * dth, theta[i] + 0.5 * dth, theta[i]
+        hw = 1.0 - dy * math.cos(tw) - dz * math.sin(tw)
+        he = 1.0 - dy * math.cos(te) - dz * math.sin(te)
+        hdot = -(uy * math.cos(t) + uz * math.sin(t))
+        b[i] = -(omega * (he - hw) / dth + 2.0 * hdot)
+    return b
+
+
+@njit(cache=True, error_model="numpy")
+def _apply(aw, ae, az, p, m, i, j):
+    """``(M p)`` at node ``(i, j)``: the discrete operator, sign flipped to an M-matrix;
+    the mid-plane ``j = 0`` mirrors its axial neighbour, the edge ``j = m`` is 0."""
+    north = p[i, j + 1] if j + 1 < m else 0.0
+    south = p[i, j - 1] if j > 0 else p[i, 1] if m > 1 else 0.0
+    return ((aw[i] + ae[i] + 2.0 * az[i]) * p[i, j] - aw[i] * p[i - 1, j]
+            - ae[i] * p[i + 1, j] - az[i] * (north + south))
+
+
+@njit(cache=True, error_model="numpy")
+def _assemble(aw, ae, az, fixed, active, m, band):
+    """The band (rows = unknowns, ``band[r, k]`` the coefficient of unknown
+    ``r + k - m``) of the operator with fixed and cavitated nodes as identity rows."""
+    n = fixed.size
+    band[:, :] = 0.0
+    for i in range(n):
+        for j in range(m):
+            r = i * m + j
+            if not math.isnan(fixed[i]) or active[i, j]:
+                band[r, m] = 1.0
+                continue
+            band[r, m] = aw[i] + ae[i] + 2.0 * az[i]
+            band[r, 0] = -aw[i]
+            band[r, 2 * m] = -ae[i]
+            if j + 1 < m:
+                band[r, m + 1] = -az[i] * (2.0 if j == 0 else 1.0)
+            if j > 0:
+                band[r, m - 1] = -az[i]
+
+
+@njit(cache=True, error_model="numpy")
+def _factor(band, m):
+    """In-place LU of the band matrix without pivoting (an M-matrix needs none); the
+    pivot row is copied out so that the row updates do not alias it and vectorise."""
+    rows = band.shape[0]
+    pivot_row = np.empty(m + 1)
+    for k in range(rows):
+        inv = 1.0 / band[k, m]
+        top = min(m, rows - 1 - k)
+        for q in range(1, top + 1):
+            pivot_row[q] = band[k, m + q]
+        for lk in range(1, top + 1):
+            r = k + lk
+            factor = band[r, m - lk] * inv
+            if factor == 0.0:
+                continue
+            band[r, m - lk] = factor
+            base = m - lk
+            for q in range(1, top + 1):
+                band[r, base + q] -= factor * pivot_row[q]
+
+
+@njit(cache=True, error_model="numpy")
+def _band_solve(band, m, rhs):
+    """Solve with the factors of :func:`_factor`; ``rhs`` is overwritten."""
+    rows = band.shape[0]
+    for r in range(rows):
+        acc = rhs[r]
+        for col in range(max(0, r - m), r):
+            acc -= band[r, col - r + m] * rhs[col]
+        rhs[r] = acc
+    for r in range(rows - 1, -1, -1):
+        acc = rhs[r]
+        for col in range(r + 1, min(rows, r + m + 1)):
+            acc -= band[r, col - r + m] * rhs[col]
+        rhs[r] = acc / band[r, m]
+
+
+@njit(cache=True, error_model="numpy")
+def _linear_solve(aw, ae, az, b, fixed, active, m, band, p):
+    """``p`` on the free nodes from ``M p = b``, ``p`` fixed and 0 where cavitated."""
+    n = fixed.size
+    _assemble(aw, ae, az, fixed, active, m, band)
+    _factor(band, m)
+    rhs = np.empty(n * m)
+    for i in range(n):
+        for j in range(m):
+            if not math.isnan(fixed[i]):
+                rhs[i * m + j] = fixed[i]
+            elif active[i, j]:
+                rhs[i * m + j] = 0.0
+            else:
+                rhs[i * m + j] = b[i]
+    # a fixed neighbour's value is moved to the right-hand side through its identity row:
+    # the band keeps its coefficient, so the elimination carries it.
+    _band_solve(band, m, rhs)
+    for i in range(n):
+        for j in range(m):
+            p[i, j] = rhs[i * m + j]
+        p[i, m] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _solve(theta, fixed, lam, m, dy, dz, uy, uz, omega, cavitate, want_jacobian, active):
+    """Pressure field, force derivatives, iterations (-1 if the active set cycled) and
+    the complementarity residual (relative to the largest pressure), from the first
+    guess ``active`` of the cavitated nodes (updated in place)."""
+    n = theta.size
+    aw, ae, az = _coefficients(theta, dy, dz, lam, m)
+    b = _source(theta, dy, dz, uy, uz, omega)
+    band = np.empty((n * m, 2 * m + 1))
+    p = np.zeros((n, m + 1))
+    iterations = 0
+    _linear_solve(aw, ae, az, b, fixed, active, m, band, p)
+    if cavitate:
+        while True:
+            iterations += 1
+            changed = False
+            for i in range(n):
+                if not math.isnan(fixed[i]):
+                    continue
+                for j in range(m):
+                    if active[i, j]:
+                        # the multiplier: the flow the film would have to take in
+                        if _apply(aw, ae, az, p, m, i, j) - b[i] < 0.0:
+                            active[i, j] = False
+                            changed = True
+                    elif p[i, j] < 0.0:
+                        active[i, j] = True
+                        changed = True
+            if not changed:
+                break
+            if iterations > _MAX_ACTIVE_SET_ITERATIONS:
+                return p, np.zeros((2, 4)), -1, math.inf
+            _linear_solve(aw, ae, az, b, fixed, active, m, band, p)
+    scale = 0.0
+    residual = 0.0
+    for i in range(n):
+        for j in range(m):
+            scale = max(scale, abs(p[i, j]))
+    for i in range(n):
+        if not math.isnan(fixed[i]):
+            continue
+        for j in range(m):
+            w = _apply(aw, ae, az, p, m, i, j) - b[i]
+            r = min(p[i, j], w) if cavitate else w
+            residual = max(residual, abs(r))
+    residual /= max(scale * (aw.max() + ae.max() + 2.0 * az.max()), 1e-300)
+    dforce = np.zeros((2, 4))
+    if want_jacobian:
+        dforce = _force_derivatives(theta, fixed, active, lam, m, dy, dz, omega, p, band)
+    return p, dforce, iterations, residual
+
+
+@njit(cache=True, error_model="numpy")
+def _force_derivatives(theta, fixed, active, lam, m, dy, dz, omega, p, band):
+    """``d force / d (dy, dz, uy, uz)`` on the converged active set: the perturbed
+    equations ``M dP = db - dM P`` on the free nodes, with the LU of the last solve."""
+    n = theta.size
+    dth = theta[1] - theta[0]
+    out = np.zeros((2, 4))
+    dp = np.zeros((n, m + 1))
+    dwy, dey, dzy = _coefficient_derivatives(theta, dy, dz, lam, m, 0)
+    dwz, dez, dzz = _coefficient_derivatives(theta, dy, dz, lam, m, 1)
+    for k in range(4):
+        rhs = np.zeros(n * m)
+        for i in range(n):
+            if not math.isnan(fixed[i]):
+                continue
+            if k < 2:
+                tw, te = theta[i] - 0.5 * dth, theta[i] + 0.5 * dth
+                # b = -omega (H_e - H_w) / dT: dH/d(dy) = -cos T, dH/d(dz) = -sin T
+                if k == 0:
+                    db = omega * (math.cos(te) - math.cos(tw)) / dth
+                else:
+                    db = omega * (math.sin(te) - math.sin(tw)) / dth
+            else:
+                # b holds +2 (uy cos T + uz sin T), from -2 dH/dt
+                db = 2.0 * (math.cos(theta[i]) if k == 2 else math.sin(theta[i]))
+            for j in range(m):
+                if active[i, j]:
+                    continue
+                value = db
+                if k == 0:
+                    value -= _apply(dwy, dey, dzy, p, m, i, j)
+                elif k == 1:
+                    value -= _apply(dwz, dez, dzz, p, m, i, j)
+                rhs[i * m + j] = value
+        _band_solve(band, m, rhs)
+        for i in range(n):
+            for j in range(m):
+                dp[i, j] = rhs[i * m + j]
+        wz0 = 0.5 / m
+        for i in range(n):
+            wt = dth * (0.5 if i == 0 or i == n - 1 else 1.0)
+            ct, st = math.cos(theta[i]), math.sin(theta[i])
+            for j in range(m):
+                w = wt * (wz0 if j == 0 else 1.0 / m)
+                out[0, k] += w * dp[i, j] * ct
+                out[1, k] += w * dp[i, j] * st
+    return out
