@@ -34,7 +34,7 @@ def test_full_bearing_against_raimondi_and_boyd(slenderness: float) -> None:
     b = _bearing(slenderness)
     for eps, s, attitude, friction, flow, side in FULL_BEARING[slenderness]:
         st = bearing_state(b, 314.0, eccentricity_ratio=eps, model="finite",
-                           film=FiniteFilm(grid=FINE))
+                           film=FiniteFilm(condition="reynolds", grid=FINE))
         loose = 1.75 if eps > 0.95 else 1.0
         assert st.sommerfeld_number == pytest.approx(s, rel=0.02 * loose), eps
         assert st.attitude_angle_deg == pytest.approx(attitude, abs=0.6), eps
@@ -124,6 +124,30 @@ def test_perturbation_jacobian_against_finite_differences(condition, grooves, fe
     assert np.abs(numeric - s.force_jacobian).max() < 1e-7 * np.abs(numeric).max()
 
 
+@pytest.mark.parametrize("condition", ["reynolds", "gumbel"])
+def test_plain_bearing_stiffness_turns_with_the_line_of_centres(condition: str) -> None:
+    """A plain bearing's film (its feed line at the maximum film thickness, or its
+    pi-film arc) turns with the line of centres: oilwhirl bearing's stiffness is the
+    derivative of that force, checked by central differences of the solver with the
+    film's boundary moving with the journal."""
+    b = Bearing()
+    d = np.array([0.3, -0.4]) * b.radial_clearance
+    film = FiniteFilm(condition=condition)
+    state = bearing_state(b, 314.0, eccentricity_ratio=0.5, model="finite", film=film)
+    d = state.relative_position
+    h = 1e-7 * b.radial_clearance
+
+    def force(x: np.ndarray) -> np.ndarray:
+        s = solve_film(b.length / (2 * b.bore_radius), tuple(x / b.radial_clearance),
+                       (0.0, 0.0), 314.0, condition=condition)
+        return 6 * b.viscosity * b.bore_radius ** 3 * b.length / b.radial_clearance ** 2 * (
+            s.force)
+
+    numeric = np.column_stack([(force(d + h * e) - force(d - h * e)) / (2 * h)
+                               for e in np.eye(2)])
+    assert np.abs(state.stiffness - numeric).max() < 1e-6 * np.abs(numeric).max()
+
+
 def _psor(theta: np.ndarray, lam: float, m: int, eps: float, sweeps: int) -> np.ndarray:
     """An independent solver of the same discrete complementarity problem: Christopherson's
     projected Gauss-Seidel (over-relaxed), written from the equation in plain numpy."""
@@ -204,7 +228,7 @@ def test_grooved_bearing_carries_its_load_on_the_load_line() -> None:
     """Two axial grooves at 90 and 270 deg from the load, fed at 20 kPa: Newton puts the
     journal where the film's force balances the load in both components."""
     b = Bearing()
-    film = FiniteFilm(grooves=2, feed_pressure=2e4)
+    film = FiniteFilm(condition="reynolds", grooves=2, feed_pressure=2e4)
     st = bearing_state(b, 314.0, load=20.0, model="finite", film=film)
     assert st.load == pytest.approx(20.0, rel=1e-10)
     at_eps = bearing_state(b, 314.0, eccentricity_ratio=st.eccentricity_ratio,
@@ -219,6 +243,8 @@ def test_grooved_bearing_carries_its_load_on_the_load_line() -> None:
     (lambda: FilmGrid(122, 20), "multiple of 4"),
     (lambda: FiniteFilm(grooves=2, groove_width=math.radians(200)), "overlap"),
     (lambda: FiniteFilm(grooves=2, groove_width=math.radians(1)), "narrower than one"),
+    (lambda: bearing_state(Bearing(), 314.0, load=3.0, model="finite",
+                           film=FiniteFilm(grooves=2)), "--condition reynolds"),
     (lambda: FiniteFilm(feed_pressure=-1.0), "zero or positive"),
     (lambda: FiniteFilm(condition="gumbel", grooves=2), "plain bearing"),
     (lambda: FiniteFilm(condition="elrod"), "one of"),

@@ -41,8 +41,9 @@ def test_finite_film_with_its_figures(tmp_path: Path) -> None:
     """The finite film at e/c = 0.6 answers Raimondi and Boyd's L/D = 1/2 row (the
     paper's bearing has L/D = 0.501: 1.5 %), and writes both figures."""
     (tmp_path / "figs").mkdir()
-    done = _run(["--bearing-model", "finite", "--eccentricity-ratio", "0.6", "--chart",
-                 "chart.png", "--pressure", "figs/", "--json"], tmp_path)
+    done = _run(["--bearing-model", "finite", "--condition", "reynolds",
+                 "--eccentricity-ratio", "0.6", "--chart", "chart.png", "--pressure", "figs/",
+                 "--json"], tmp_path)
     assert done.returncode == 0, done.stderr
     out = json.loads(done.stdout)
     row = next(r for r in FULL_BEARING[0.5] if r[0] == 0.6)
@@ -56,8 +57,8 @@ def test_finite_film_with_its_figures(tmp_path: Path) -> None:
 
 
 def test_grooved_bearing_text_report(tmp_path: Path) -> None:
-    done = _run(["--bearing-model", "finite", "--grooves", "2", "--feed-pressure",
-                 "0.2 bar", "--load", "20 N"], tmp_path)
+    done = _run(["--bearing-model", "finite", "--condition", "reynolds", "--grooves", "2",
+                 "--feed-pressure", "0.2 bar", "--load", "20 N"], tmp_path)
     assert done.returncode == 0, done.stderr
     assert "2 grooves" in done.stdout
     assert "20 N" in done.stdout
@@ -72,8 +73,11 @@ def test_grooved_bearing_text_report(tmp_path: Path) -> None:
     (["--bearing-model", "finite", "--grid", "10x4"], "at least 24"),
     (["--bearing-model", "finite", "--grid", "120x21"], "even"),
     (["--bearing-model", "finite", "--grid", "big"], "cannot read"),
-    (["--bearing-model", "finite", "--grooves", "2", "--groove-width", "200 deg"], "overlap"),
-    (["--bearing-model", "finite", "--grooves", "2", "--groove-width", "20"], "'20 deg'"),
+    (["--bearing-model", "finite", "--condition", "reynolds", "--grooves", "2",
+      "--groove-width", "200 deg"], "overlap"),
+    (["--bearing-model", "finite", "--condition", "reynolds", "--grooves", "2",
+      "--groove-width", "20"], "'20 deg'"),
+    (["--bearing-model", "finite", "--grooves", "2"], "--condition reynolds"),
     (["--bearing-model", "finite", "--groove-width", "20 deg"], "need --grooves"),
     (["--bearing-model", "finite", "--feed-pressure", "-1 bar"], "zero or positive"),
     (["--bearing-model", "finite", "--condition", "gumbel", "--grooves", "2"],

@@ -52,6 +52,9 @@ def test_textbook_closed_forms(other) -> None:  # type: ignore[no-untyped-def]
     Film Lubrication*, 2004, ch. 10): tan(phi) = pi sqrt(1-e^2)/(2e),
     W = 6 eta w R^3 L e sqrt(pi^2 (1-e^2) + 4 e^2) / (c^2 (2+e^2)(1-e^2))."""
     b = other.bearing
+    if b.model == "finite":
+        pytest.skip("the finite film has no closed form: tests/test_finite_film.py checks "
+                    "it against the modal and two-dimensional solutions")
     c = b.radial_clearance
     for w in (50.0, 700.0, 5000.0):
         eq = find_equilibrium(other, w)

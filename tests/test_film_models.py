@@ -28,6 +28,7 @@ from oilwhirl import (
 )
 from oilwhirl.films import FILM_MODELS
 from oilwhirl.films.dispatch import film_coefficients as model_coefficients
+from oilwhirl.films.force import film_block
 from oilwhirl.systems.rigid import rotor_parameters, rotor_system
 
 LONG = Case(rotor=Rotor(mass=100.0, unbalance_eccentricity=20e-6),
@@ -140,7 +141,7 @@ def test_long_bearing_damping_is_symmetric_positive_and_anisotropic_at_the_centr
         _kf, b = film_coefficients(BEARING, 300.0, [0.0, -eps * C])
         assert_allclose(b, b.T, rtol=1e-14)
         assert np.all(np.linalg.eigvalsh(b) > 0)
-    coeffs = model_coefficients(FILM_MODELS.index("long"), 0.0)
+    coeffs = model_coefficients(np.array([float(FILM_MODELS.index("long"))]), 0.0)
     assert coeffs[6] == pytest.approx(6 * math.pi - 48 / math.pi, rel=1e-15)
     assert coeffs[8] == pytest.approx(6 * math.pi, rel=1e-15)
 
@@ -148,9 +149,10 @@ def test_long_bearing_damping_is_symmetric_positive_and_anisotropic_at_the_centr
 @pytest.mark.parametrize("model", FILM_MODELS)
 def test_every_model_has_consistent_derivatives(model) -> None:  # type: ignore[no-untyped-def]
     """The derivatives and ratios a model returns, against central differences and
-    division of its own coefficient functions (what the Jacobians are assembled from)."""
-    index = FILM_MODELS.index(model)
-    for eps in (0.02, 0.3, 0.7, 0.95):
+    division of its own coefficient functions (what the Jacobians are assembled from);
+    the finite film's tabulated ratios past their last node too (0.99)."""
+    index = film_block(Bearing(model=model))
+    for eps in (0.02, 0.3, 0.7, 0.95, 0.99):
         c0 = np.array(model_coefficients(index, eps))
         h = 1e-6 * (1 - eps)
         fd = (np.array(model_coefficients(index, eps + h))
@@ -249,15 +251,16 @@ def test_case_file_and_command_line_select_the_model(tmp_path) -> None:  # type:
     stab = _oilwhirl("stability", "--case", str(case), "--speed-min", "50", "--speed-max",
                      "1000", "--points", "40", "--json")
     assert stab.returncode == 0, stab.stderr
-    bad = _oilwhirl("equilibrium", "--speed", "300", "--bearing-model", "finite")
+    bad = _oilwhirl("equilibrium", "--speed", "300", "--bearing-model", "medium")
     assert bad.returncode == 2
     assert "Traceback" not in bad.stderr
-    assert "'short', 'long'" in bad.stderr
+    assert "'short', 'long', 'finite'" in bad.stderr
     case.write_text('[bearing]\nmodel = "finte"\n', encoding="utf-8")
     bad = _oilwhirl("equilibrium", "--speed", "300", "--case", str(case))
     assert bad.returncode == 2, bad.stderr
     assert bad.stderr.count("\n") == 1, bad.stderr
-    assert "bearing.model: expected one of 'short', 'long', got 'finte'" in bad.stderr
+    assert ("bearing.model: expected one of 'short', 'long', 'finite', got 'finte'"
+            in bad.stderr)
 
 
 def test_a_model_outside_its_range_says_so_once(tmp_path) -> None:  # type: ignore[no-untyped-def]

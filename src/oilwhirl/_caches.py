@@ -16,7 +16,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-__all__ = ["ensure_cache_dirs"]
+__all__ = ["data_cache_dir", "ensure_cache_dirs"]
 
 
 def _writable(d: Path) -> bool:
@@ -54,3 +54,18 @@ def ensure_cache_dirs() -> None:
         config_home = Path(os.environ.get("XDG_CONFIG_HOME") or home / ".config")
         if not _writable(config_home / "matplotlib"):
             os.environ["MPLCONFIGDIR"] = _private("matplotlib")
+
+
+def data_cache_dir(kind: str) -> Path:
+    """A writable directory for oilwhirl's own cached data of ``kind`` (film tables):
+    ``$OILWHIRL_CACHE_DIR/kind``, else ``$XDG_CACHE_HOME/oilwhirl/kind`` (``~/.cache``),
+    else a private directory in the system's temporary directory."""
+    root = os.environ.get("OILWHIRL_CACHE_DIR")
+    if root:
+        d = Path(root) / kind
+    else:
+        d = Path(os.environ.get("XDG_CACHE_HOME") or _home() / ".cache") / "oilwhirl" / kind
+    if not _writable(d):
+        d = Path(_private("data")) / kind
+    d.mkdir(parents=True, exist_ok=True)
+    return d

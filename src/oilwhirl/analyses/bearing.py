@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 
 from oilwhirl.errors import ContactError, InputError
+from oilwhirl.films.finite import GROOVES_NEED_REYNOLDS, FiniteFilm
 from oilwhirl.films.finite import LOAD_ANGLE as _LOAD_ANGLE
-from oilwhirl.films.finite import FiniteFilm
 from oilwhirl.films.force import film_coefficients, film_force, sommerfeld_number
 from oilwhirl.films.reynolds import solve_film
 from oilwhirl.model.case import Bearing
@@ -51,7 +51,7 @@ class _Film:
     def __init__(self, bearing: Bearing, speed: float, model: str, options: FiniteFilm):
         self.bearing, self.speed, self.model, self.options = bearing, speed, model, options
         # the closed forms read the model from the bearing
-        self.closed_form = (replace(bearing, model=model)
+        self.closed_form = (replace(bearing, model=model, cavitation="gumbel")
                             if model not in ("finite", bearing.model) else bearing)
         b = bearing
         self.c = b.radial_clearance
@@ -62,6 +62,10 @@ class _Film:
         # the film's R is the bore's, as in every force scale of oilwhirl.films
         self.slenderness = b.length / (2.0 * b.bore_radius)
         self.grooves = options.groove_list() if model == "finite" else ()
+        self.condition = ((options.condition or bearing.cavitation) if model == "finite"
+                          else "gumbel")
+        if self.grooves and self.condition == "gumbel":
+            raise InputError(GROOVES_NEED_REYNOLDS)
 
     @property
     def rotationally_symmetric(self) -> bool:
@@ -77,12 +81,23 @@ class _Film:
         jac = s.force_jacobian
         assert jac is not None
         scale = self.force_scale / self.c
-        return self.force_scale * s.force, scale * jac[:, :2], scale * jac[:, 2:]
+        force, stiffness = self.force_scale * s.force, scale * jac[:, :2]
+        e = math.hypot(*d)
+        if self.rotationally_symmetric and e > 0.0:
+            # A plain bearing's film (its pi-film arc, or its feed line at the maximum
+            # film thickness) turns with the line of centres: a sideways step turns the
+            # force with it, dF/dt = J F / e, where the solver held the boundary fixed.
+            n = d / e
+            t = np.array([-n[1], n[0]])
+            along = stiffness @ n
+            across = np.array([-force[1], force[0]]) / e
+            stiffness = np.outer(along, n) + np.outer(across, t)
+        return force, stiffness, scale * jac[:, 2:]
 
     def _solve(self, d: np.ndarray, *, jacobian: bool = False):
         o = self.options
         return solve_film(self.slenderness, (d[0] / self.c, d[1] / self.c),
-                          (0.0, 0.0), self.speed, condition=o.condition, grid=o.grid,
+                          (0.0, 0.0), self.speed, condition=self.condition, grid=o.grid,
                           grooves=self.grooves, feed=self.feed, jacobian=jacobian)
 
     def field(self, d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
@@ -131,8 +146,9 @@ def bearing_state(bearing: Bearing, speed: float, *, eccentricity_ratio: float |
     """The bearing's static state at ``speed`` (rad/s) for a given eccentricity ratio or
     load (N, acting on the journal in -z).
 
-    ``model`` defaults to the bearing's own (``"short"`` or ``"long"``); ``"finite"``
-    solves the Reynolds equation as ``film`` says.
+    ``model`` defaults to the bearing's own; ``"finite"`` solves the Reynolds equation
+    directly, as ``film`` says (its condition defaults to the bearing's
+    ``cavitation``).
 
     Raises
     ------
@@ -143,8 +159,9 @@ def bearing_state(bearing: Bearing, speed: float, *, eccentricity_ratio: float |
 
     Examples
     --------
-    >>> from oilwhirl import Bearing
-    >>> s = bearing_state(Bearing(), 314.0, eccentricity_ratio=0.6, model="finite")
+    >>> from oilwhirl import Bearing, FiniteFilm
+    >>> s = bearing_state(Bearing(), 314.0, eccentricity_ratio=0.6, model="finite",
+    ...                   film=FiniteFilm(condition="reynolds"))
     >>> round(s.sommerfeld_number, 2)  # Raimondi and Boyd: 0.319 at L/D = 1/2
     0.32
     """
@@ -239,9 +256,8 @@ def _state(f: _Film, d: np.ndarray) -> BearingState:
     attitude = math.degrees(_wrap(_direction(d) - _direction(force)))
     dimensionless = f.c / w
     return BearingState(
-        bearing=b, model=f.model, condition=f.options.condition if f.model == "finite"
-        else "gumbel", speed=f.speed, relative_position=d, eccentricity_ratio=eps,
-        attitude_angle_deg=attitude, load=w,
+        bearing=b, model=f.model, condition=f.condition, speed=f.speed,
+        relative_position=d, eccentricity_ratio=eps, attitude_angle_deg=attitude, load=w,
         sommerfeld_number=sommerfeld_number(b, f.speed, w),
         min_film_thickness=f.c * (1.0 - eps), stiffness=k, damping=c,
         stiffness_dimensionless=k * dimensionless,

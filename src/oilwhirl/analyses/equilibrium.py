@@ -40,7 +40,7 @@ __all__ = ["Equilibrium", "EquilibriumLocus", "equilibria_over_speeds", "equilib
 _EPS_MAX = 1.0 - 1e-12
 
 
-def _load_function(model: float, eps: float) -> float:
+def _load_function(model: np.ndarray, eps: float) -> float:
     """|A(d)| / (K omega) as a function of eps, e.g. eps sqrt(16 eps^2 + pi^2 s) / (4 s^2)
     for the short bearing."""
     alpha, beta = film_coefficients(model, eps)[:2]
@@ -48,7 +48,7 @@ def _load_function(model: float, eps: float) -> float:
 
 
 def _closed_form_start(load: np.ndarray, speed: float, k0: float, c: float,
-                       model: float) -> np.ndarray:
+                       model: np.ndarray) -> np.ndarray:
     w = float(np.hypot(*load))
     if w == 0.0:
         return np.zeros(2)

@@ -30,6 +30,17 @@ from oilwhirl.solvers.roots import brentq
 
 __all__ = ["StabilityAnalysis", "speed_grid", "stability_vs_speed"]
 
+
+def _root_between(f: Callable[[float], float], a: float, b: float, xtol: float) -> float:
+    """The zero of ``f`` in ``[a, b]``, where the speed grid saw a sign change. The grid's
+    values come from the batch kernels and ``f`` from the one-speed path; when rounding
+    makes ``f`` itself change no sign there (a value at zero to the last digits), the
+    end nearer zero is the crossing."""
+    fa, fb = f(a), f(b)
+    if fa == 0.0 or fb == 0.0 or (fa < 0.0) == (fb < 0.0):
+        return float(a if abs(fa) <= abs(fb) else b)
+    return float(brentq(f, a, b, xtol=xtol))
+
 _PERMUTATIONS = np.array(list(itertools.permutations(range(4))))
 BYTES_PER_SPEED = 1200
 """Memory one speed of a sweep takes: state matrix, eigenvalues (raw and tracked) and
@@ -150,7 +161,7 @@ def stability_vs_speed(case: Case, speeds: np.ndarray, *, control: Controller | 
     crossings: list[tuple[float, int]] = []
     sign = np.sign(max_re)
     for i in np.flatnonzero(sign[:-1] * sign[1:] < 0):
-        s = brentq(lambda w: _max_real(case, w), speeds[i], speeds[i + 1], xtol=xtol)
+        s = _root_between(lambda w: _max_real(case, w), speeds[i], speeds[i + 1], xtol)
         crossings.append((float(s), 1 if max_re[i] < 0 else -1))
     stable_at_start = bool(max_re[0] < 0)
     ups = [s for s, d in crossings if d > 0]
@@ -166,8 +177,8 @@ def stability_vs_speed(case: Case, speeds: np.ndarray, *, control: Controller | 
     n_real = np.sum(np.abs(lam.imag) <= REAL_TOLERANCE * np.abs(lam), axis=1)
     merge = None
     for i in np.flatnonzero((n_real[:-1] == 2) & (n_real[1:] == 0)):
-        merge = float(brentq(lambda w: _discriminant_sign_function(case, w),
-                             speeds[i], speeds[i + 1], xtol=xtol))
+        merge = _root_between(lambda w: _discriminant_sign_function(case, w),
+                              speeds[i], speeds[i + 1], xtol)
         break
     lo, hi = speeds[0], speeds[-1]
     if threshold is not None:

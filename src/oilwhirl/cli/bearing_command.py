@@ -22,8 +22,6 @@ from oilwhirl.cli.common import (
 from oilwhirl.errors import InputError
 from oilwhirl.films.finite import CONDITIONS, FilmGrid, FiniteFilm
 
-_FINITE_DOC = ("finite-length film from the Reynolds equation (any L/D; see "
-               "--condition, --grid, --grooves)")
 _DEFAULT_GRID = (120, 20)
 
 
@@ -65,11 +63,12 @@ def register(sub: Any) -> None:
     at.add_argument("--load", type=positive("force", "--load", "load"), metavar="F",
                     help="the load on this bearing, N or with a unit ('2 kN'); default: "
                     "its share of the rotor's weight")
-    add_case_options(p, gains=False, extra_models={"finite": _FINITE_DOC})
+    add_case_options(p, gains=False)
     g = p.add_argument_group("finite film (--bearing-model finite)")
     g.add_argument("--condition", choices=CONDITIONS, default=None,
                    help="cavitation: reynolds = Swift-Stieber, solved as a complementarity "
-                   "problem (default); gumbel = the pi-film of the short and long models")
+                   "problem (Raimondi and Boyd's); gumbel = the pi-film of the short and "
+                   "long models; default: the case's [bearing] cavitation ('gumbel')")
     g.add_argument("--grid", type=_grid, default=None, metavar="NxM",
                    help="cells over 360 degrees x cells over the length (default "
                    f"{_DEFAULT_GRID[0]}x{_DEFAULT_GRID[1]})")
@@ -120,11 +119,8 @@ def _film_options(args: argparse.Namespace, model: str) -> FiniteFilm:
 
 
 def _cmd_bearing(args: argparse.Namespace) -> int:
-    model = args.bearing_model
-    if model == "finite":
-        args.bearing_model = None  # the case's own bearing, solved by the finite film
     case = case_from_args(args)
-    model = model or case.bearing.model
+    model = case.bearing.model
     chart_path = plot_target(args.chart, "bearing-chart", "--chart")
     pressure_path = plot_target(args.pressure, "bearing-pressure", "--pressure")
     film = _film_options(args, model)

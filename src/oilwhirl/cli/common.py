@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
 from oilwhirl.errors import InputError
-from oilwhirl.films import FILM_MODEL_DOCS
+from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODELS
 from oilwhirl.model.case import (
     CONTROL_LAWS,
     MAX_SURFACE_SPEED,
@@ -165,16 +165,13 @@ def add_speed(p: argparse.ArgumentParser) -> None:
                    help="rotor speed: rad/s, or with a unit ('3000 rpm')")
 
 
-def add_case_options(p: argparse.ArgumentParser, *, gains: bool = True,
-                     extra_models: dict[str, str] | None = None) -> None:
-    """``--case``, ``--bearing-model`` (the film models, and ``extra_models`` a command
-    answers for besides) and, with ``gains``, the control overrides."""
+def add_case_options(p: argparse.ArgumentParser, *, gains: bool = True) -> None:
+    """``--case``, ``--bearing-model`` and, with ``gains``, the control overrides."""
     g = p.add_argument_group("case")
     g.add_argument("--case", metavar="FILE", help="TOML case file (default: the paper's rotor)")
-    docs = {**FILM_MODEL_DOCS, **(extra_models or {})}
-    g.add_argument("--bearing-model", choices=tuple(docs),
+    g.add_argument("--bearing-model", choices=FILM_MODELS,
                    help="film model, overriding the case file's [bearing] model: "
-                   + "; ".join(f"{n} = {d}" for n, d in docs.items()))
+                   + "; ".join(f"{n} = {FILM_MODEL_DOCS[n]}" for n in FILM_MODELS))
     if gains:
         g.add_argument("--control", choices=CONTROL_LAWS,
                        help="shell law, overriding the case file's")

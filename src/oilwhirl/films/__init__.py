@@ -1,4 +1,4 @@
-"""Film models: the closed-form coefficient functions of the oil film, one module each.
+"""Film models: the coefficient functions of the oil film, one module each.
 
 Every model here is a plain circular bearing with its pressure arc tied to the line of
 centres, so by rotational symmetry its force on the shell is affine in the relative
@@ -27,18 +27,21 @@ from __future__ import annotations
 __all__ = ["FILM_MODELS", "FILM_MODEL_DOCS", "FILM_MODEL_RANGES", "NOT_SMOOTH_AT_CENTRE",
            "model_index"]
 
-FILM_MODELS: tuple[str, ...] = ("short", "long")
+FILM_MODELS: tuple[str, ...] = ("short", "long", "finite")
 """Names of the film models, in the order of their index in the compiled kernels."""
 
 FILM_MODEL_DOCS: dict[str, str] = {
     "short": "short-bearing pi-film of the seed paper (Ocvirk), for L/D up to about 0.5",
     "long": "infinitely long pi-film (Sommerfeld, Guembel's condition), for L/D > 2",
+    "finite": "finite-length film from the Reynolds equation, any L/D (the pi-film "
+              "condition in every analysis; the Reynolds condition in 'oilwhirl bearing')",
 }
 
 
 FILM_MODEL_RANGES: dict[str, tuple[float, float]] = {
     "short": (0.0, 1.0),
     "long": (2.0, float("inf")),
+    "finite": (0.0, float("inf")),
 }
 """L/D for which each model describes a real bearing: the short-bearing theory loses its
 accuracy as L/D approaches 1 (Ocvirk's load is about twice the finite bearing's there),
@@ -49,6 +52,8 @@ Film Lubrication*, ch. 10: its load is several times the finite bearing's at L/D
 NOT_SMOOTH_AT_CENTRE: dict[str, str] = {
     "long": "its squeeze damping depends on the direction of the line of centres: "
             "a(0) = 6 pi - 48/pi radially against cc(0) = 6 pi tangentially",
+    "finite": "its pi-film arc is tied to the line of centres, so its squeeze damping "
+              "differs radially and tangentially at the centre, as the long film's",
 }
 """The models whose force has no derivative at the bearing centre, and why."""
 

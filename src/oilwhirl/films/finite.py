@@ -13,6 +13,7 @@ from oilwhirl.errors import InputError
 
 __all__ = [
     "CONDITIONS",
+    "GROOVES_NEED_REYNOLDS",
     "LOAD_ANGLE",
     "MIN_AXIAL_CELLS",
     "MIN_CIRCUMFERENTIAL_CELLS",
@@ -29,6 +30,8 @@ MIN_CIRCUMFERENTIAL_CELLS = 24
 MIN_AXIAL_CELLS = 4
 """Fewer cells over the length cannot show the axial pressure profile."""
 MAX_GROOVES = 8
+GROOVES_NEED_REYNOLDS = ("the pi-film (gumbel) condition is defined for a plain bearing; "
+                         "grooves need the Reynolds condition (--condition reynolds)")
 LOAD_ANGLE = -0.5 * math.pi
 """The direction of the static load on the journal (-z, the rotor's weight), rad."""
 
@@ -75,10 +78,11 @@ class FiniteFilm:
 
     ``grooves`` axial grooves over the whole length, evenly spaced, the first at
     ``groove_angle`` from the load line in the sense of rotation (rad), each
-    ``groove_width`` wide (rad), fed at ``feed_pressure`` (Pa, gauge).
+    ``groove_width`` wide (rad), fed at ``feed_pressure`` (Pa, gauge). ``condition``
+    None is the bearing's own cavitation condition (``Bearing.cavitation``).
     """
 
-    condition: str = "reynolds"
+    condition: str | None = None
     grid: FilmGrid = field(default_factory=FilmGrid)
     grooves: int = 0
     groove_width: float = math.radians(20.0)
@@ -86,7 +90,7 @@ class FiniteFilm:
     feed_pressure: float = 0.0
 
     def __post_init__(self) -> None:
-        if self.condition not in CONDITIONS:
+        if self.condition is not None and self.condition not in CONDITIONS:
             raise InputError(f"condition must be one of {', '.join(CONDITIONS)}, got "
                              f"{self.condition!r}")
         if isinstance(self.grooves, bool) or not isinstance(self.grooves, int) or not (
@@ -114,8 +118,7 @@ class FiniteFilm:
                 f"{math.degrees(4 * cell):.3g} deg, four grid cells; a bare number is rad: "
                 "write '20 deg')")
         if self.condition == "gumbel":
-            raise InputError("the pi-film (gumbel) condition is defined for a plain "
-                             "bearing; grooves need condition 'reynolds'")
+            raise InputError(GROOVES_NEED_REYNOLDS)
 
     def groove_list(self) -> tuple[Groove, ...]:
         """The grooves at their absolute angles (from the y axis)."""

@@ -41,7 +41,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
-from oilwhirl.errors import ContactError
+from oilwhirl.errors import ContactError, InputError
 from oilwhirl.films import model_index
 from oilwhirl.films.dispatch import film_coefficients as model_coefficients
 from oilwhirl.films.dispatch import film_force_coefficients
@@ -52,6 +52,7 @@ if TYPE_CHECKING:
 __all__ = [
     "FilmForce",
     "eccentricity_ratio",
+    "film_block",
     "film_coefficients",
     "film_force",
     "film_force_split",
@@ -73,14 +74,14 @@ def _frame(dy: float, dz: float, c: float) -> tuple[float, float, float, float]:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def shell_force_split(dy, dz, omega, k0, c, model):
+def shell_force_split(dy, dz, omega, k0, c, film):
     """A(d) and B(d) of ``f_shell = A + B u``: (ay, az, byy, byz, bzz); B is symmetric.
 
     ``k0`` is the model's force scale K (:func:`oilwhirl.films.film_prefactor`) and
-    ``model`` its index in :data:`oilwhirl.films.FILM_MODELS`."""
+    ``film`` its film block (:mod:`oilwhirl.films.dispatch`)."""
     eps, _e, ny, nz = _frame(dy, dz, c)
     ty, tz = -nz, ny
-    alpha, beta, a, b, cc = film_force_coefficients(model, eps)
+    alpha, beta, a, b, cc = film_force_coefficients(film, eps)
     ay = k0 * omega * (alpha * ny + beta * ty)
     az = k0 * omega * (alpha * nz + beta * tz)
     g = k0 / c
@@ -91,7 +92,7 @@ def shell_force_split(dy, dz, omega, k0, c, model):
 
 
 @njit(cache=True, error_model="numpy")
-def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, model):
+def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film):
     """f_shell and its analytic Jacobians as a flat tuple (no allocation, for hot loops).
 
     Returns ``(fy, fz, k00, k01, k10, k11, b00, b01, b11)`` with
@@ -102,7 +103,7 @@ def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, model):
     ty, tz = -nz, ny
     # alpha/eps and beta/eps enter through dn/dd = t t'/e and dt/dd = -n t'/e.
     (alpha, beta, dalpha, dbeta, alpha_e, beta_e,
-     a, b, cc, da, db, dcc, amc_e, b_e) = model_coefficients(model, eps)
+     a, b, cc, da, db, dcc, amc_e, b_e) = model_coefficients(film, eps)
     un = ny * uy + nz * uz
     ut = ty * uy + tz * uz
     w = k0 * omega
@@ -127,14 +128,14 @@ def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, model):
 
 
 @njit(cache=True, error_model="numpy")
-def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, model):
+def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film):
     """f_shell and its analytic Jacobians.
 
     Returns ``(fy, fz, Kd, B)`` with ``Kd[i, j] = d f_i / d d_j`` (2x2 array) and
     ``B[i, j] = d f_i / d u_j`` (2x2 array).
     """
     fy, fz, k00, k01, k10, k11, b00, b01, b11 = shell_force_jacobian_entries(
-        dy, dz, uy, uz, omega, k0, c, model)
+        dy, dz, uy, uz, omega, k0, c, film)
     kd = np.empty((2, 2))
     kd[0, 0], kd[0, 1], kd[1, 0], kd[1, 1] = k00, k01, k10, k11
     bm = np.empty((2, 2))
@@ -170,13 +171,34 @@ def sommerfeld_number(bearing: Bearing, speed: float, load: float) -> float:
             * (b.journal_radius / b.radial_clearance) ** 2)
 
 
-def film_scale(bearing: Bearing) -> tuple[float, float, float]:
-    """``(K, c, model)``: the bearing's force scale (N s), clearance (m) and film-model
-    index, the three bearing arguments of the compiled film kernels. The index is a
-    float, as in the rotor's parameter vector, so that one compiled specialisation of
-    the film kernels serves both."""
-    return (bearing.film_coefficient, bearing.radial_clearance,
-            float(model_index(bearing.model)))
+def film_block(bearing: Bearing) -> np.ndarray:
+    """The bearing's film block (:mod:`oilwhirl.films.dispatch`): ``[index]`` for the
+    closed-form films, the finite pi-film's table after its index for ``"finite"``
+    (built once per L/D and cached, :mod:`oilwhirl.films.finite_table`).
+
+    Raises
+    ------
+    InputError
+        For the finite film under the Reynolds condition, which only ``oilwhirl bearing``
+        (:func:`oilwhirl.bearing_state`) solves: its force is not affine in the relative
+        velocity, and its table over the squeeze direction is not built yet.
+    """
+    if bearing.model != "finite":
+        return np.array([float(model_index(bearing.model))])
+    if bearing.cavitation != "gumbel":
+        raise InputError(
+            "the finite film with cavitation = 'reynolds' is solved by 'oilwhirl bearing' "
+            "only (statics and coefficients); the other analyses need cavitation = "
+            "'gumbel', the pi-film of the short and long models")
+    from oilwhirl.films.finite_table import film_block as finite_block  # noqa: PLC0415
+
+    return finite_block(bearing.length / (2.0 * bearing.bore_radius)).copy()
+
+
+def film_scale(bearing: Bearing) -> tuple[float, float, np.ndarray]:
+    """``(K, c, film)``: the bearing's force scale (N s), clearance (m) and film block,
+    the three bearing arguments of the compiled film kernels."""
+    return bearing.film_coefficient, bearing.radial_clearance, film_block(bearing)
 
 
 def _require_film(bearing: Bearing, d: np.ndarray) -> None:

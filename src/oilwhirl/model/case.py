@@ -18,6 +18,7 @@ from typing import Any, Literal
 
 from oilwhirl.errors import FilmModelRangeWarning, InputError
 from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODEL_RANGES, FILM_MODELS, model_index
+from oilwhirl.films.finite import CONDITIONS as CAVITATION_CONDITIONS
 from oilwhirl.model.options import is_real_number
 from oilwhirl.model.units import KINDS, parse_quantity
 
@@ -142,9 +143,12 @@ class Bearing:
         c = R - r_J, m (eq. 3).
     viscosity : float
         Dynamic viscosity eta of the oil, Pa s.
-    model : {"short", "long"}
-        Film model (:mod:`oilwhirl.films`): the paper's short bearing (default) or the
-        infinitely long bearing.
+    model : {"short", "long", "finite"}
+        Film model (:mod:`oilwhirl.films`): the paper's short bearing (default), the
+        infinitely long bearing or the finite-length film of the Reynolds equation.
+    cavitation : {"gumbel", "reynolds"}
+        The film's cavitation condition: the pi-film (default; the short and long
+        models' only one) or, for the finite film, Swift-Stieber.
     """
 
     journal_diameter: float = param(29.94e-3, kind="length", doc="2 r_J",
@@ -158,9 +162,17 @@ class Bearing:
                              display=(1.0, "Pa*s"))
     model: str = choice("short", choices=FILM_MODELS, doc="film model: " + "; ".join(
         f'"{name}" = {FILM_MODEL_DOCS[name]}' for name in FILM_MODELS))
+    cavitation: str = choice("gumbel", choices=CAVITATION_CONDITIONS, doc=(
+        'cavitation condition: "gumbel" = the pi-film (the paper\'s, and the only one '
+        'of the short and long models); "reynolds" = Swift-Stieber, for the finite film '
+        "in 'oilwhirl bearing'"))
 
     def __post_init__(self) -> None:
         _check_all(self, "bearing")
+        if self.cavitation != "gumbel" and self.model != "finite":
+            raise InputError(f"bearing.cavitation = {self.cavitation!r} needs model = "
+                             f"'finite': the {self.model} film is a pi-film (cavitation "
+                             "'gumbel')")
         lo, hi = FILM_MODEL_RANGES[self.model]
         if not lo <= self.slenderness <= hi:
             # Python shows a warning once per message: a sweep says it once, not per point
@@ -191,11 +203,14 @@ class Bearing:
     @property
     def film_coefficient(self) -> float:
         """The film model's force scale K, N s: eta R L (L/c)^2 in front of eqs. (8)–(9)
-        for the short bearing, eta R^3 L / c^2 for the long one."""
+        for the short bearing, eta R^3 L / c^2 for the long and the finite ones."""
+        import numpy as np  # noqa: PLC0415
+
         from oilwhirl.films.dispatch import film_prefactor  # noqa: PLC0415 - numba on use
 
-        return float(film_prefactor(float(model_index(self.model)), self.viscosity,
-                                    self.bore_radius, self.length, self.radial_clearance))
+        return float(film_prefactor(np.array([float(model_index(self.model))]),
+                                    self.viscosity, self.bore_radius, self.length,
+                                    self.radial_clearance))
 
     @property
     def slenderness(self) -> float:

@@ -31,7 +31,7 @@ from numba import njit
 
 from oilwhirl.films import model_index
 from oilwhirl.films.dispatch import film_prefactor
-from oilwhirl.films.force import shell_force_jacobian_entries, shell_force_split
+from oilwhirl.films.force import film_block, shell_force_jacobian_entries, shell_force_split
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.kinematics import relative_motion, shell_motion
 from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
@@ -52,10 +52,12 @@ __all__ = [
 
 # Layout of the rotor parameter vector: one case parameter per slot, in SI units.
 # P_FILM_MODEL holds the index of the bearing's film model (oilwhirl.films.FILM_MODELS),
-# P_PHASE0 the unbalance phase at t = 0.
+# P_PHASE0 the unbalance phase at t = 0; from P_FILM on, the film block
+# (oilwhirl.films.dispatch: the index again, then what the model needs, e.g. its table).
 (P_MASS, P_ECCENTRICITY, P_GRAVITY, P_VISCOSITY, P_BORE_RADIUS, P_LENGTH, P_C, P_OMEGA,
  P_ALPHA, P_KP, P_KD, P_FILM_MODEL, P_PHASE0) = range(13)
 N_ROTOR_PARAMETERS = 13
+P_FILM = N_ROTOR_PARAMETERS
 
 
 def rotor_parameters(case: Case, speed: float, control: Controller, *,
@@ -67,7 +69,9 @@ def rotor_parameters(case: Case, speed: float, control: Controller, *,
     continues another (a run-down after a run-up) starts at the phase the first reached.
     """
     b = case.bearing
-    p = np.empty(N_ROTOR_PARAMETERS)
+    film = film_block(b)
+    p = np.empty(N_ROTOR_PARAMETERS + film.size)
+    p[P_FILM:] = film
     p[P_MASS] = case.rotor.mass
     p[P_ECCENTRICITY] = case.rotor.unbalance_eccentricity
     p[P_GRAVITY] = case.gravity
@@ -88,7 +92,7 @@ def rotor_parameters(case: Case, speed: float, control: Controller, *,
 def _film_coefficient(p):
     """The film model's force scale K, e.g. eta R L (L/c)^2 (eqs. 8-9), from its
     parameters."""
-    return film_prefactor(p[P_FILM_MODEL], p[P_VISCOSITY], p[P_BORE_RADIUS], p[P_LENGTH],
+    return film_prefactor(p[P_FILM:], p[P_VISCOSITY], p[P_BORE_RADIUS], p[P_LENGTH],
                           p[P_C])
 
 
@@ -179,7 +183,7 @@ def _acceleration(t, y, p):
     w, _alpha, _ph = speed_at(t, p)
     dy, dz = _relative(y, p)
     a1y, a1z, byy, byz, bzz = shell_force_split(dy, dz, 1.0, _film_coefficient(p), c,
-                                                 p[P_FILM_MODEL])
+                                                 p[P_FILM:])
     fuy, fuz, _dfy, _dfz = unbalance_force(t, p)
     ry = -2.0 * w * a1y - 2.0 * kp1 * (byy * y[2] + byz * y[3]) + fuy
     rz = -2.0 * w * a1z - 2.0 * kp1 * (byz * y[2] + bzz * y[3]) + fuz - m * p[P_GRAVITY]
@@ -219,7 +223,7 @@ def rotor_jacobian(t, y, p, jac, dfdt):
     acc_y, acc_z, i11, i12, i22, a1y, a1z = _acceleration(t, y, p)
     dy, dz, uy, uz = relative_motion(p[P_KP], kd, y[0], y[1], y[2], y[3], acc_y, acc_z)
     _fy, _fz, k00, k01, k10, k11, b00, b01, b11 = shell_force_jacobian_entries(
-        dy, dz, uy, uz, w, _film_coefficient(p), c, p[P_FILM_MODEL])
+        dy, dz, uy, uz, w, _film_coefficient(p), c, p[P_FILM:])
     for i in range(4):
         for j in range(4):
             jac[i, j] = 0.0

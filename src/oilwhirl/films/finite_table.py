@@ -1,0 +1,104 @@
+"""The finite pi-film's coefficient table: built once per L/D, cached on disk.
+
+For a bearing of slenderness ``L/D`` (D the bore's diameter, as in every force scale of
+:mod:`oilwhirl.films`) the five coefficient functions of the finite film with the pi-film
+condition are solved by separation into axial modes (:mod:`oilwhirl.films.modal`, to
+about 1e-6; the two-dimensional solver of :mod:`oilwhirl.films.reynolds` agrees, and the
+tests check it) at ``NODES`` values of ``v = sqrt(1 - eps^2)`` from :data:`V_MIN` to 1,
+divided by the long film's closed forms and splined with the exact limit ``g = 1`` at
+the shell (:mod:`oilwhirl.films.tabulated`). The block is cached as ``.npy`` under
+:func:`oilwhirl._caches.data_cache_dir`, keyed by L/D, the grids and the table's layout,
+so a second run loads it in microseconds.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import io
+import math
+
+import numpy as np
+
+from oilwhirl._caches import data_cache_dir
+from oilwhirl.films import long, model_index
+from oilwhirl.films.finite import FilmGrid
+from oilwhirl.films.modal import pi_film_coefficients
+from oilwhirl.films.tabulated import HEADER
+from oilwhirl.results.atomic import write_atomic
+
+__all__ = ["CELLS", "MODES", "NODES", "V_MIN", "direct_coefficients", "film_block",
+           "nodes"]
+
+NODES = 60
+"""Nodes of the table: ``v = 0`` and ``NODES - 1`` solved ones."""
+V_MIN = 0.03
+"""The solved node nearest the shell, ``v = sqrt(1 - eps^2)`` (eps = 0.99955); between
+it and the shell the spline runs to the exact limit."""
+CELLS, MODES = 1600, 120
+"""Cells over the arc (and twice as many, for Richardson) and axial modes of the modal
+solution."""
+_CENTRE = 1e-4  # the ratios are even in eps: at 1e-4 they are their limit to 1e-8
+_LAYOUT = 3  # bump when the block's layout or construction changes
+
+
+def nodes() -> np.ndarray:
+    """The table's nodes in ``v = sqrt(1 - eps^2)``, ascending."""
+    return np.concatenate([[0.0], np.linspace(V_MIN, 1.0, NODES - 1)])
+
+
+def direct_coefficients(slenderness: float, eps: float, grid: FilmGrid) -> np.ndarray:
+    """``(alpha, beta, a, b, cc)`` of the finite pi-film in the long film's scale
+    ``K = eta R^3 L / c^2``, solved directly on ``grid``."""
+    from oilwhirl.films.reynolds import solve_film  # noqa: PLC0415 - the solver on use
+
+    s = solve_film(slenderness, (eps, 0.0), (0.0, 0.0), 1.0, condition="gumbel",
+                   grid=grid, jacobian=True)
+    assert s.force_jacobian is not None
+    f, jac = s.force, s.force_jacobian  # the solver's F = 6 eta R^3 L / c^2 int P
+    return 6.0 * np.array([f[0], f[1], jac[0, 2], jac[0, 3], jac[1, 3]])
+
+
+def _build(slenderness: float) -> np.ndarray:
+    from scipy.interpolate import CubicSpline  # noqa: PLC0415 - only to build a table
+
+    v = nodes()
+    ratio = np.ones((5, NODES))  # the shell's node: the long film's limit
+    for i in range(1, NODES):
+        eps = max(math.sqrt(max(1.0 - v[i] ** 2, 0.0)), _CENTRE)
+        value = pi_film_coefficients(slenderness, eps, cells=CELLS, modes=MODES)
+        ratio[:, i] = value / np.array(long.force_coefficients(eps))
+    slopes = CubicSpline(v, ratio, axis=1)(v, 1)
+    return np.concatenate([[float(model_index("finite")), NODES], v, ratio.ravel(),
+                           slopes.ravel()])
+
+
+def _key(slenderness: float) -> str:
+    text = repr((_LAYOUT, round(slenderness, 12), NODES, V_MIN, CELLS, MODES))
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+@functools.lru_cache(maxsize=32)
+def _cached(slenderness: float) -> np.ndarray:
+    path = data_cache_dir("films") / f"finite-pi-film-{_key(slenderness)}.npy"
+    if path.exists():
+        try:
+            block = np.load(path, allow_pickle=False)
+            if block.shape == (HEADER + 11 * NODES,) and np.all(np.isfinite(block)):
+                return block
+        except (OSError, ValueError):
+            pass  # a damaged file is rebuilt
+    block = _build(slenderness)
+    buf = io.BytesIO()
+    np.save(buf, block, allow_pickle=False)
+    write_atomic(path, buf.getvalue())
+    return block
+
+
+def film_block(slenderness: float) -> np.ndarray:
+    """The finite pi-film's block for ``slenderness`` (L over the bore's diameter)."""
+    if not (math.isfinite(slenderness) and slenderness > 0):
+        raise ValueError(f"slenderness must be positive, got {slenderness!r}")
+    block = _cached(float(slenderness))
+    block.setflags(write=False)
+    return block

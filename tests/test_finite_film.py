@@ -1,0 +1,205 @@
+"""The finite-length pi-film in every analysis: its modal solution against the
+two-dimensional Reynolds solver, its table against the modal solution, its statics
+against direct solves, its kernels against finite differences and scipy, and its limits
+against the closed-form short film."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from scipy.integrate import solve_ivp
+
+from oilwhirl import (
+    Bearing,
+    Case,
+    FiniteFilm,
+    Rotor,
+    bearing_state,
+    find_equilibrium,
+    linearize,
+    paper_case,
+    simulate,
+    stability_vs_speed,
+)
+from oilwhirl.errors import FilmModelRangeWarning, InputError
+from oilwhirl.films import finite_table, tabulated
+from oilwhirl.films.finite import FilmGrid
+from oilwhirl.films.force import film_block
+from oilwhirl.films.modal import pi_film_coefficients
+from oilwhirl.model.case import Controller
+from oilwhirl.systems.rigid import rotor_parameters, rotor_system
+
+PAPER_FINITE = paper_case().replace_path("bearing.model", "finite")
+
+
+def _slenderness(bearing: Bearing) -> float:
+    return bearing.length / (2 * bearing.bore_radius)
+
+
+@pytest.mark.parametrize(("ld", "eps"), [(0.2, 0.3), (0.2, 0.9), (1.0, 0.3), (1.0, 0.9)])
+def test_modal_solution_against_the_two_dimensional_solver(ld: float, eps: float) -> None:
+    """Two independent discretisations of the same pi-film: axial modes with tridiagonal
+    circumferential problems against the two-dimensional finite volumes (Richardson on
+    480x40 and 960x80), within the latter's 2e-5."""
+    coarse, fine = (finite_table.direct_coefficients(ld, eps, FilmGrid(n, m))
+                    for n, m in ((480, 40), (960, 80)))
+    assert_allclose(pi_film_coefficients(ld, eps), (4 * fine - coarse) / 3, rtol=2e-5)
+
+
+def test_table_against_the_modal_solution() -> None:
+    """Between its nodes the table interpolates the modal solution within 2e-5 up to
+    e/c = 0.99 and 3e-3 up to 0.9995 (the last solved node is 0.99955; README); the
+    ratios obey the pi-film's identities b = -2 alpha/eps and cc = -2 beta/eps (the
+    tangential squeeze acts as the omega - 2 phi' of the wedge) and tend to the long
+    film at the shell."""
+    ld = _slenderness(PAPER_FINITE.bearing)
+    block = film_block(PAPER_FINITE.bearing)
+    v = finite_table.nodes()
+    eps = np.sqrt(1 - (0.5 * (v[1:] + v[:-1])) ** 2)
+    for e in eps:
+        table = np.array(tabulated.force_coefficients(block, float(e)))
+        err = np.abs(table / pi_film_coefficients(ld, float(e)) - 1).max()
+        assert err < (2e-5 if e <= 0.99 else 3e-3), e
+    for e in (0.0, 0.4, 0.9, 0.999):
+        g = tabulated.ratios(block, e)
+        assert g[3] == pytest.approx(g[0], rel=1e-8)
+        assert g[4] == pytest.approx(g[1], rel=1e-8)
+    at_shell = np.array(tabulated.ratios(block, 1.0 - 1e-12)[:5])
+    assert_allclose(at_shell, 1.0, atol=1e-5)
+
+
+def test_finite_statics_against_direct_solves() -> None:
+    """oilwhirl's equilibrium and film coefficients with the finite film (the table in
+    the compiled kernels) against oilwhirl bearing's direct two-dimensional solves with
+    the pi-film condition, extrapolated from 240x20 and 480x40 (Richardson): e/c and
+    attitude to 1e-5, stiffness and damping to 1e-4 of their largest entry."""
+    speed = 314.0
+    eq = find_equilibrium(PAPER_FINITE, speed)
+    load = float(np.hypot(*PAPER_FINITE.static_load_per_bearing))
+    grids = (FilmGrid(240, 20), FilmGrid(480, 40))
+    direct = [bearing_state(PAPER_FINITE.bearing, speed, load=load,
+                            film=FiniteFilm(condition="gumbel", grid=g)) for g in grids]
+
+    def extrapolated(get):  # type: ignore[no-untyped-def]
+        return (4 * get(direct[1]) - get(direct[0])) / 3
+
+    assert eq.eccentricity_ratio == pytest.approx(
+        extrapolated(lambda s: s.eccentricity_ratio), rel=1e-5)
+    assert eq.attitude_angle_deg is not None
+    assert eq.attitude_angle_deg == pytest.approx(
+        extrapolated(lambda s: s.attitude_angle_deg), abs=1e-3)
+    lm = linearize(PAPER_FINITE, speed)
+    at = [bearing_state(PAPER_FINITE.bearing, speed, eccentricity_ratio=eq.eccentricity_ratio,
+                        film=FiniteFilm(condition="gumbel", grid=g)) for g in grids]
+    for mine, name in ((lm.film_stiffness, "stiffness"), (lm.film_damping, "damping")):
+        ref = (4 * getattr(at[1], name) - getattr(at[0], name)) / 3
+        assert np.abs(mine - ref).max() < 1e-4 * np.abs(ref).max(), name
+
+
+def test_rotor_jacobian_with_the_finite_film() -> None:
+    """The compiled rotor system's analytic Jacobian under PD control against central
+    differences of its right-hand side: the table's slopes are the derivatives of its
+    values."""
+    law = Controller.pd(2.0, 1e-3)
+    case = PAPER_FINITE.with_control(law)
+    c = case.bearing.radial_clearance
+    speed = 500.0
+    p = rotor_parameters(case, speed, law)
+    eq = find_equilibrium(case, speed)
+    y = np.r_[eq.journal_position + 0.05 * c, 0.1 * c * speed, -0.1 * c * speed] / 3
+    system = rotor_system()
+    jac, dfdt = np.empty((4, 4)), np.empty(4)
+    assert system.jacobian(0.01, y, p, jac, dfdt) == 0
+
+    def f(yy: np.ndarray) -> np.ndarray:
+        out = np.empty(4)
+        assert system.rhs(0.01, np.ascontiguousarray(yy), p, out) == 0
+        return out
+
+    scale = np.array([c, c, c * speed, c * speed]) * 1e-7
+    fd = np.column_stack([(f(y + scale[j] * np.eye(4)[j]) - f(y - scale[j] * np.eye(4)[j]))
+                          / (2 * scale[j]) for j in range(4)])
+    assert_allclose(jac, fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())
+
+
+@pytest.mark.parametrize("law", [Controller.none(), Controller.pd(1.0, 5e-4)],
+                         ids=["none", "pd"])
+def test_transient_against_scipy(law: Controller, literal_rotor_rhs) -> None:  # type: ignore[no-untyped-def]
+    """The nonlinear transient at 733 rad/s with the finite film: oilwhirl's kernels
+    against scipy's DOP853 on the rotor's equations written apart from them (conftest),
+    with the film force taken from oilwhirl.film_force, to 1e-6 c after 0.05 s."""
+    case = PAPER_FINITE.with_control(law)
+    speed, t_end = 733.0, 0.05
+    run = simulate(case, speed, t_end=t_end, rtol=1e-10, atol=1e-12)
+    y0 = np.r_[run.journal_position[0], run.journal_velocity[0]]
+    ref = solve_ivp(literal_rotor_rhs(case, speed, law.kp, law.kd), (0.0, t_end), y0,
+                    method="DOP853", rtol=1e-11, atol=1e-14)
+    c = case.bearing.radial_clearance
+    assert run.t[-1] == pytest.approx(t_end)
+    assert np.abs(run.journal_position[-1] - ref.y[:2, -1]).max() < 1e-6 * c
+
+
+def test_finite_film_tends_to_the_short_film_in_the_stability_threshold() -> None:
+    """On a short bearing the finite film's linear stability threshold approaches the
+    short film's, the gap about halving with L/D (first order: the radial squeeze's
+    boundary layer at the pi-film's ends, see test_bearing.py). The rate holds below
+    L/D = 0.1, where the gap changes sign (README); the thresholds there are the model's
+    (tens of thousands of rad/s on the paper's rotor)."""
+    gaps = []
+    for ld in (0.05, 0.025):
+        base = paper_case()
+        b = replace(base.bearing, length=ld * base.bearing.journal_diameter)
+        thresholds = []
+        for model in ("short", "finite"):
+            case = replace(base, bearing=replace(b, model=model))
+            sa = stability_vs_speed(case, np.geomspace(100.0, 1e5, 300))
+            assert sa.threshold_speed is not None
+            thresholds.append(sa.threshold_speed)
+        gaps.append(abs(thresholds[1] / thresholds[0] - 1))
+    assert gaps[1] < 0.05
+    assert 1.5 < gaps[0] / gaps[1] < 2.5, gaps
+
+
+def test_reynolds_cavitation_is_refused_outside_the_bearing_command() -> None:
+    case = PAPER_FINITE.replace_path("bearing.cavitation", "reynolds")
+    with pytest.raises(InputError, match="oilwhirl bearing"):
+        find_equilibrium(case, 314.0)
+    with pytest.raises(InputError, match="needs model = 'finite'"):
+        Bearing(cavitation="reynolds")
+
+
+def test_a_table_is_built_once_and_read_from_disk(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """A second process (here: a cleared memory cache) reads the table from disk; a
+    damaged file is rebuilt, not trusted."""
+    monkeypatch.setenv("OILWHIRL_CACHE_DIR", str(tmp_path))
+    finite_table._cached.cache_clear()
+    first = finite_table.film_block(0.7)
+    files = list((tmp_path / "films").glob("*.npy"))
+    assert len(files) == 1
+    finite_table._cached.cache_clear()
+    assert_allclose(finite_table.film_block(0.7), first, rtol=0, atol=0)
+    files[0].write_bytes(b"not a table")
+    finite_table._cached.cache_clear()
+    assert_allclose(finite_table.film_block(0.7), first, rtol=0, atol=0)
+    finite_table._cached.cache_clear()
+
+
+def test_heavy_rotor_in_a_long_finite_bearing() -> None:
+    """Off the paper's rotor: a 40 kg rotor in an L/D = 1 bearing, where neither closed
+    form holds. Each closed form drops one direction in which the pressure is relieved
+    (the short film the circumferential flow, the long film the side leakage), so each
+    carries more than the finite film at a given e/c (Hamrock et al., ch. 10): under one
+    load the finite film runs at the largest e/c of the three."""
+    case = Case(rotor=Rotor(mass=40.0, unbalance_eccentricity=20e-6),
+                bearing=Bearing(journal_diameter=60e-3, length=60e-3,
+                                radial_clearance=80e-6, viscosity=0.03, model="finite"),
+                name="heavy-finite")
+    eps = {m: find_equilibrium(case.replace_path("bearing.model", m), 500.0)
+           .eccentricity_ratio for m in ("short", "finite")}
+    with pytest.warns(FilmModelRangeWarning, match="long film model"):
+        eps["long"] = find_equilibrium(case.replace_path("bearing.model", "long"),
+                                       500.0).eccentricity_ratio
+    assert eps["finite"] > max(eps["short"], eps["long"])
