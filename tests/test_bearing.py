@@ -13,7 +13,7 @@ from oilwhirl import Bearing, bearing_state, film_coefficients, find_equilibrium
 from oilwhirl.errors import ContactError, InputError
 from oilwhirl.films import long, short
 from oilwhirl.films.finite import FilmGrid, FiniteFilm, Groove
-from oilwhirl.films.raimondi_boyd import FULL_BEARING
+from oilwhirl.films.raimondi_boyd import FULL_BEARING, LONG_BEARING
 from oilwhirl.films.reynolds import solve_film
 
 FINE = FilmGrid(240, 40)
@@ -42,6 +42,25 @@ def test_full_bearing_against_raimondi_and_boyd(slenderness: float) -> None:
         assert st.flow_variable == pytest.approx(flow, rel=0.005), eps
         assert st.inlet_flow is not None
         assert st.side_flow / st.inlet_flow == pytest.approx(side, rel=0.01), eps
+
+
+def test_infinitely_long_bearing_against_raimondi_and_boyd() -> None:
+    """Their L/D = infinity row, under the Reynolds condition: the solver without its
+    axial term (L/D = 1e8, so (D/L)^2 = 1e-16) is the infinitely long film; the pressure
+    is then the same along the length, and the trapezoidal weights, which end at the
+    edge node P = 0, are divided out. S to 1 % and the attitude to 0.4 deg up to e/c =
+    0.9. At 0.97 the grid-converged solution (S = 0.003746, 18.22 deg, to 1e-5 over
+    four grids) lies 6 % and 1.8 deg from the table, where their relaxation was coarsest;
+    that row is not tested."""
+    weights = 1.0 / (1.0 - 0.5 / 2)  # two axial cells on the half length
+    for eps, s, attitude in LONG_BEARING:
+        if eps > 0.95:
+            continue
+        forces = [solve_film(1e8, (eps, 0.0), (0.0, 0.0), 1.0, grid=FilmGrid(n, 4)).force
+                  for n in (960, 1920)]
+        f = 6 * weights * (4 * forces[1] - forces[0]) / 3
+        assert 1 / (math.pi * np.hypot(*f)) == pytest.approx(s, rel=0.01), eps
+        assert math.degrees(-math.atan2(f[1], f[0])) == pytest.approx(attitude, abs=0.4)
 
 
 def test_grid_convergence_is_second_order() -> None:

@@ -19,7 +19,7 @@ the tests check the finite film against it.
 
 from __future__ import annotations
 
-__all__ = ["FULL_BEARING"]
+__all__ = ["FULL_BEARING", "LONG_BEARING"]
 
 FULL_BEARING: dict[float, tuple[tuple[float, float, float, float, float, float], ...]] = {
     1.0: (
@@ -51,3 +51,16 @@ FULL_BEARING: dict[float, tuple[tuple[float, float, float, float, float, float],
     ),
 }
 """L/D -> rows (eps, S, attitude deg, (r/c) f, Q/(r c N L), Q_s/Q)."""
+
+LONG_BEARING: tuple[tuple[float, float, float], ...] = (
+    (0.1, 0.240, 69.10),
+    (0.2, 0.123, 67.26),
+    (0.4, 0.0626, 61.94),
+    (0.6, 0.0389, 54.31),
+    (0.8, 0.021, 42.22),
+    (0.9, 0.0115, 31.62),
+    (0.97, 0.00400, 19.99),
+)
+"""The same table's infinitely long bearing (L/D = infinity): rows (eps, S, attitude
+deg), under the Reynolds condition, which is not the long pi-film of
+:mod:`oilwhirl.films.long`."""

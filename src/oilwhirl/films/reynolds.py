@@ -163,21 +163,32 @@ def _coarse_guess(length_to_diameter: float, start: float, span: float, n: int, 
                   ) -> np.ndarray:
     """The cavitated nodes of the film solved on a grid half as fine, recursively
     (nested iteration): the active set then needs only a few corrections, each one
-    LU, instead of moving the cavitation boundary node by node from a full film."""
-    if n % 2 or m % 2 or n < MIN_CIRCUMFERENTIAL_CELLS or m < 4:
+    LU, instead of moving the cavitation boundary node by node from a full film. Each
+    direction is halved while it can be (an even count, above its least)."""
+    nc = n // 2 if n % 2 == 0 and n // 2 >= MIN_CIRCUMFERENTIAL_CELLS // 2 else n
+    mc = m // 2 if m % 2 == 0 and m >= 4 else m
+    if (nc, mc) == (n, m):
         return np.zeros((n + 1, m), dtype=np.bool_)
-    nc, mc = n // 2, m // 2
     coarse = _coarse_guess(length_to_diameter, start, span, nc, mc, grooves, feed, args)
     theta = start + span * np.arange(nc + 1) / nc
     dy, dz, uy, uz, omega = args
     p, _, _, _ = _solve(theta, _fixed_nodes(theta, grooves, feed),
                         1.0 / length_to_diameter ** 2, mc, dy, dz, uy, uz, omega, True,
                         False, coarse)
-    # the coarse pressure at the fine nodes, bilinear; cavitated where it is not positive
-    pf = np.empty((n + 1, m + 1))
-    pf[::2, ::2] = p
-    pf[1::2, ::2] = 0.5 * (p[:-1] + p[1:])
-    pf[:, 1::2] = 0.5 * (pf[:, :-1:2] + pf[:, 2::2])
+    # the coarse pressure at the fine nodes, linear in each halved direction; cavitated
+    # where it is not positive
+    if mc != m:
+        pz = np.empty((nc + 1, m + 1))
+        pz[:, ::2] = p
+        pz[:, 1::2] = 0.5 * (p[:, :-1] + p[:, 1:])
+    else:
+        pz = p
+    if nc != n:
+        pf = np.empty((n + 1, m + 1))
+        pf[::2] = pz
+        pf[1::2] = 0.5 * (pz[:-1] + pz[1:])
+    else:
+        pf = pz
     return pf[:, :m] <= 0.0
 
 

@@ -11,8 +11,9 @@ two-dimensional, so the long film's closed form carries the singularity exactly.
 splined in ``v = sqrt(1 - eps^2)``, which is analytic in ``eps^2`` at the centre and
 resolves the approach to the shell; the node ``v = 0`` holds the exact limit ``g = 1``.
 
-Layout of the film block (float64): ``[index, n, v (n), g (5 x n), g' (5 x n)]``, nodes
-ascending in ``v``, ratios in the order alpha, beta, a, b, cc, slopes ``dg/dv``.
+Layout of the film block (float64): ``[index, n, v (n), g (5 x n), g' (5 x n)]``, the
+nodes ``v = 0`` and then uniform from the second node to ``v = 1``, ratios in the order
+alpha, beta, a, b, cc, slopes ``dg/dv``.
 :mod:`oilwhirl.films.finite_table` builds it.
 """
 
@@ -33,16 +34,14 @@ _EPS_FLOOR = 1e-8
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _interval(film, v):
-    """The node interval holding ``v`` (bisection on the ascending nodes)."""
+    """The node interval holding ``v``: the nodes are ``0`` and then uniform from the
+    second node to 1, so the index is computed, not searched."""
     n = int(film[1])
-    lo, hi = 0, n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) >> 1
-        if film[HEADER + mid] <= v:
-            lo = mid
-        else:
-            hi = mid
-    return lo
+    v1 = film[HEADER + 1]
+    if v < v1:
+        return 0
+    i = 1 + int((v - v1) * (n - 2) / (1.0 - v1))
+    return min(i, n - 2)
 
 
 @njit(cache=True, error_model="numpy", inline="always")

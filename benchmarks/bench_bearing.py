@@ -1,0 +1,151 @@
+"""Benchmark of the finite-length film (issue 19's speed goals), with ratios measured in
+this run. Run: python benchmarks/bench_bearing.py
+
+- one static Reynolds solve (Swift-Stieber, plain bearing, L/D = 1/2, e/c = 0.6) on a
+  100 x 20 grid: oilwhirl's primal-dual active set on its banded LU against the same
+  active-set iteration written with scipy.sparse (spsolve on the same finite volumes),
+  the first thing one writes with scipy; goal < 1 ms;
+- one finite pi-film table (one L/D): by axial modes (what oilwhirl does) against the
+  two-dimensional solver on the grids that reach the same accuracy; goal < 10 s;
+- the paper's 40 s transient at 733 rad/s (PD off at 10 s) and one Floquet shooting at
+  733 rad/s with the finite film against the short film; goals < 2x and < 20 ms;
+- one evaluation of the film force and its Jacobian inside compiled code (finite
+  against short); goal < 200 ns.
+
+Medians of repeated runs: this machine is shared and noisy.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+
+import numpy as np
+import scipy.sparse as sp
+from numba import njit
+from scipy.sparse.linalg import spsolve
+
+from oilwhirl import Controller, floquet, paper_case, simulate
+from oilwhirl.films import finite_table
+from oilwhirl.films.finite import FilmGrid
+from oilwhirl.films.force import film_block, shell_force_jacobian_entries, shell_force_split
+from oilwhirl.films.reynolds import solve_film
+
+
+def median_time(f, repeat: int) -> float:  # type: ignore[no-untyped-def]
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def scipy_active_set(ld: float, eps: float, n: int, m: int) -> np.ndarray:
+    """The same finite volumes and active-set iteration with scipy.sparse's spsolve."""
+    theta = math.pi + 2 * math.pi * np.arange(n + 1) / n
+    dth, dz = theta[1] - theta[0], 1.0 / m
+    lam = 1.0 / ld ** 2
+
+    def h(t: np.ndarray) -> np.ndarray:
+        return 1.0 - eps * np.cos(t)
+
+    aw, ae = h(theta - dth / 2) ** 3 / dth ** 2, h(theta + dth / 2) ** 3 / dth ** 2
+    az = lam * h(theta) ** 3 / dz ** 2
+    b = -(h(theta + dth / 2) - h(theta - dth / 2)) / dth
+    interior = np.arange(1, n)
+    index = {(i, j): k for k, (i, j) in enumerate((i, j) for i in interior for j in range(m))}
+    size = len(index)
+    rows, cols, vals = [], [], []
+    for (i, j), k in index.items():
+        rows.append(k)
+        cols.append(k)
+        vals.append(aw[i] + ae[i] + 2 * az[i])
+        for (ii, jj), coef in (((i - 1, j), aw[i]), ((i + 1, j), ae[i]),
+                               ((i, j + 1), az[i] * (2 if j == 0 else 1)),
+                               ((i, j - 1), az[i])):
+            if (ii, jj) in index:
+                rows.append(k)
+                cols.append(index[(ii, jj)])
+                vals.append(-coef)
+    matrix = sp.csr_matrix((vals, (rows, cols)), shape=(size, size))
+    rhs = np.array([b[i] for (i, _j) in index])
+    active = np.zeros(size, dtype=bool)
+    identity = sp.identity(size, format="csr")
+    for _ in range(200):
+        keep = sp.diags((~active).astype(float))
+        system = keep @ matrix + sp.diags(active.astype(float)) @ identity
+        p = spsolve(system.tocsc(), np.where(active, 0.0, rhs))
+        w = matrix @ p - rhs
+        new = np.where(active, w > 0.0, p < 0.0)
+        if np.array_equal(new, active):
+            return p
+        active = new
+    raise RuntimeError("no convergence")
+
+
+@njit(cache=False)
+def _force_loop(film, n):  # type: ignore[no-untyped-def]
+    acc = 0.0
+    for k in range(n):
+        dy = 0.3 + 1e-9 * k
+        fy, fz, k00, _k01, _k10, _k11, b00, _b01, _b11 = shell_force_jacobian_entries(
+            dy * 1e-5, -0.4e-5, 1e-4, -2e-4, 733.0, 1.0, 1e-5, film)
+        ay, az, byy, byz, bzz = shell_force_split(dy * 1e-5, -0.4e-5, 1.0, 1.0, 1e-5, film)
+        acc += fy + fz + k00 + b00 + ay + az + byy + byz + bzz
+    return acc
+
+
+def main() -> None:
+    print("oilwhirl finite-length film, medians; ratio = baseline / oilwhirl\n")
+    solve_film(0.5, (0.6, 0.0), (0.0, 0.0), 1.0, grid=FilmGrid(100, 20))
+    ours = median_time(lambda: solve_film(0.5, (0.6, 0.0), (0.0, 0.0), 1.0,
+                                          grid=FilmGrid(100, 20)), 200)
+    base = median_time(lambda: scipy_active_set(0.5, 0.6, 100, 10), 5)
+    print(f"static Reynolds solve, 100x20        {ours * 1e3:8.3f} ms   scipy.sparse "
+          f"active set {base * 1e3:8.1f} ms   ratio {base / ours:6.0f}x   goal < 1 ms")
+
+    finite_table._cached.cache_clear()
+    t = time.perf_counter()
+    finite_table._build(0.5)
+    table = time.perf_counter() - t
+    t = time.perf_counter()
+    grids = (FilmGrid(480, 40), FilmGrid(960, 80))
+    for e in np.sqrt(1 - np.linspace(0.1, 1.0, 6) ** 2):  # 6 of the 59 nodes
+        for g in grids:
+            finite_table.direct_coefficients(0.5, max(float(e), 1e-4), g)
+    direct = (time.perf_counter() - t) * (finite_table.NODES - 1) / 6
+    print(f"finite pi-film table, one L/D        {table:8.2f} s    2-D solver on "
+          f"480x40+960x80 {direct:6.1f} s   ratio {direct / table:6.0f}x   goal < 10 s")
+
+    short, finite = paper_case(), paper_case().replace_path("bearing.model", "finite")
+    pd = Controller.pd(5.0, 1.0)
+    for case in (short, finite):
+        simulate(case, 733.0, t_end=0.5, control=pd, switch_off_at=0.2)
+        floquet(case, 733.0)
+    runs = {name: median_time(lambda c=case: simulate(c, 733.0, t_end=40.0, control=pd,
+                                                      switch_off_at=10.0, output="steps"), 3)
+            for name, case in (("short", short), ("finite", finite))}
+    print(f"40 s transient, finite film          {runs['finite']:8.3f} s    short film "
+          f"{runs['short']:8.3f} s    ratio {runs['finite'] / runs['short']:6.2f}    "
+          "goal < 2")
+    shoot = {name: median_time(lambda c=case: floquet(c, 733.0), 7)
+             for name, case in (("short", short), ("finite", finite))}
+    print(f"Floquet shooting at 733 rad/s        {shoot['finite'] * 1e3:8.2f} ms   short "
+          f"film {shoot['short'] * 1e3:8.2f} ms   ratio "
+          f"{shoot['finite'] / shoot['short']:6.2f}    goal < 20 ms")
+
+    n = 1_000_000
+    per = {}
+    for name, case in (("short", short), ("finite", finite)):
+        block = film_block(case.bearing)
+        _force_loop(block, 10)
+        per[name] = median_time(lambda b=block: _force_loop(b, n), 5) / n
+    print(f"film force + Jacobian, compiled      {per['finite'] * 1e9:8.0f} ns   short "
+          f"film {per['short'] * 1e9:8.0f} ns   ratio {per['finite'] / per['short']:6.2f}"
+          "    goal < 200 ns")
+
+
+if __name__ == "__main__":
+    main()
