@@ -90,9 +90,9 @@ def _force_loop(film, n):  # type: ignore[no-untyped-def]
     acc = 0.0
     for k in range(n):
         dy = 0.3 + 1e-9 * k
-        fy, fz, k00, _k01, _k10, _k11, b00, _b01, _b11 = shell_force_jacobian_entries(
-            dy * 1e-5, -0.4e-5, 1e-4, -2e-4, 733.0, 1.0, 1e-5, film)
-        ay, az, byy, byz, bzz = shell_force_split(dy * 1e-5, -0.4e-5, 1.0, 1.0, 1e-5, film)
+        fy, fz, k00, _k01, _k10, _k11, b00, _b01, _b10, _b11 = shell_force_jacobian_entries(
+            dy * 1e-5, -0.4e-5, 1e-4, -2e-4, 733.0, 1.0, 1e-5, film, 0)
+        ay, az, byy, byz, bzz = shell_force_split(dy * 1e-5, -0.4e-5, 1.0, 1.0, 1e-5, film, 0)
         acc += fy + fz + k00 + b00 + ay + az + byy + byz + bzz
     return acc
 

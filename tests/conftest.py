@@ -41,10 +41,12 @@ OTHER_ROTORS = {
                   bearing=Bearing(journal_diameter=60e-3, length=25e-3,
                               radial_clearance=80e-6, viscosity=0.03),
                   gravity=11.0, name="heavy"),
-    # An L/D = 1 bearing, where neither closed form holds, under the finite film.
+    # An L/D = 1 bearing, where neither closed form holds, under the finite film with
+    # the Reynolds condition (its force is not affine in the velocity).
     "finite": Case(rotor=Rotor(mass=12.0, unbalance_eccentricity=15e-6),
                    bearing=Bearing(journal_diameter=40e-3, length=40e-3,
-                                   radial_clearance=60e-6, viscosity=0.01, model="finite"),
+                                   radial_clearance=60e-6, viscosity=0.01, model="finite",
+                                   cavitation="reynolds"),
                    name="finite"),
     # A long bearing (L/D = 2.4) under the long-bearing film model.
     "long": Case(rotor=Rotor(mass=100.0, unbalance_eccentricity=20e-6),

@@ -141,7 +141,7 @@ def test_long_bearing_damping_is_symmetric_positive_and_anisotropic_at_the_centr
         _kf, b = film_coefficients(BEARING, 300.0, [0.0, -eps * C])
         assert_allclose(b, b.T, rtol=1e-14)
         assert np.all(np.linalg.eigvalsh(b) > 0)
-    coeffs = model_coefficients(np.array([float(FILM_MODELS.index("long"))]), 0.0)
+    coeffs = model_coefficients(np.array([float(FILM_MODELS.index("long"))]), 0, 0.0)
     assert coeffs[6] == pytest.approx(6 * math.pi - 48 / math.pi, rel=1e-15)
     assert coeffs[8] == pytest.approx(6 * math.pi, rel=1e-15)
 
@@ -153,10 +153,10 @@ def test_every_model_has_consistent_derivatives(model) -> None:  # type: ignore[
     the finite film's tabulated ratios past their last node too (0.99)."""
     index = film_block(Bearing(model=model))
     for eps in (0.02, 0.3, 0.7, 0.95, 0.99):
-        c0 = np.array(model_coefficients(index, eps))
+        c0 = np.array(model_coefficients(index, 0, eps))
         h = 1e-6 * (1 - eps)
-        fd = (np.array(model_coefficients(index, eps + h))
-              - np.array(model_coefficients(index, eps - h))) / (2 * h)
+        fd = (np.array(model_coefficients(index, 0, eps + h))
+              - np.array(model_coefficients(index, 0, eps - h))) / (2 * h)
         for value, deriv in ((0, 2), (1, 3), (6, 9), (7, 10), (8, 11)):
             assert c0[deriv] == pytest.approx(fd[value], rel=1e-6, abs=1e-6), (model, value)
         assert c0[4] * eps == pytest.approx(c0[0], rel=1e-13)

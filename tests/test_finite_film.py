@@ -5,6 +5,7 @@ against the closed-form short film."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -24,8 +25,9 @@ from oilwhirl import (
     simulate,
     stability_vs_speed,
 )
-from oilwhirl.errors import FilmModelRangeWarning, InputError
-from oilwhirl.films import finite_table, tabulated
+from oilwhirl.analyses.linear import eigenvalues_of, state_matrix
+from oilwhirl.errors import FilmModelRangeWarning
+from oilwhirl.films import finite_table, reynolds_table, tabulated, tabulated_reynolds
 from oilwhirl.films.finite import FilmGrid
 from oilwhirl.films.force import film_block
 from oilwhirl.films.modal import pi_film_coefficients
@@ -60,14 +62,14 @@ def test_table_against_the_modal_solution() -> None:
     v = finite_table.nodes()
     eps = np.sqrt(1 - (0.5 * (v[1:] + v[:-1])) ** 2)
     for e in eps:
-        table = np.array(tabulated.force_coefficients(block, float(e)))
+        table = np.array(tabulated.force_coefficients(block, 0, float(e)))
         err = np.abs(table / pi_film_coefficients(ld, float(e)) - 1).max()
         assert err < (2e-5 if e <= 0.99 else 3e-3), e
     for e in (0.0, 0.4, 0.9, 0.999):
-        g = tabulated.ratios(block, e)
+        g = tabulated.ratios(block, 0, e)
         assert g[3] == pytest.approx(g[0], rel=1e-8)
         assert g[4] == pytest.approx(g[1], rel=1e-8)
-    at_shell = np.array(tabulated.ratios(block, 1.0 - 1e-12)[:5])
+    at_shell = np.array(tabulated.ratios(block, 0, 1.0 - 1e-12)[:5])
     assert_allclose(at_shell, 1.0, atol=1e-5)
 
 
@@ -125,6 +127,7 @@ def test_rotor_jacobian_with_the_finite_film() -> None:
     assert_allclose(jac, fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("law", [Controller.none(), Controller.pd(1.0, 5e-4)],
                          ids=["none", "pd"])
 def test_transient_against_scipy(law: Controller, literal_rotor_rhs) -> None:  # type: ignore[no-untyped-def]
@@ -163,12 +166,111 @@ def test_finite_film_tends_to_the_short_film_in_the_stability_threshold() -> Non
     assert 1.5 < gaps[0] / gaps[1] < 2.5, gaps
 
 
-def test_reynolds_cavitation_is_refused_outside_the_bearing_command() -> None:
-    case = PAPER_FINITE.replace_path("bearing.cavitation", "reynolds")
-    with pytest.raises(InputError, match="oilwhirl bearing"):
-        find_equilibrium(case, 314.0)
-    with pytest.raises(InputError, match="needs model = 'finite'"):
-        Bearing(cavitation="reynolds")
+PAPER_REYNOLDS = PAPER_FINITE.replace_path("bearing.cavitation", "reynolds")
+
+
+def test_reynolds_table_against_direct_solves() -> None:
+    """The Reynolds condition's table over (e/c, direction of the squeeze) against
+    direct solves on its own grid at random points: 2e-3 of the force (the median
+    1e-4); positively homogeneous, so one table serves every speed and velocity."""
+    ld = _slenderness(PAPER_REYNOLDS.bearing)
+    block = film_block(PAPER_REYNOLDS.bearing)
+    rng = np.random.default_rng(7)
+    errors = []
+    for _ in range(30):
+        eps, psi = rng.uniform(0.0, 0.99), rng.uniform(-math.pi, math.pi)
+        direct = reynolds_table.unit_squeeze_force(ld, eps, psi)
+        table = tabulated_reynolds.reynolds_force(block, 0, eps, 0.5 * math.sin(psi),
+                                                  -0.5 * math.cos(psi), 0.0)[:2]
+        errors.append(np.abs(np.array(table) - direct).max() / np.abs(direct).max())
+    assert max(errors) < 2e-3
+    assert float(np.median(errors)) < 2e-4
+    at_rest = tabulated_reynolds.reynolds_force(block, 0, 0.5, 0.0, 0.0, 300.0)[:2]
+    twice = tabulated_reynolds.reynolds_force(block, 0, 0.5, 0.0, 0.0, 600.0)[:2]
+    assert_allclose(twice, 2 * np.array(at_rest), rtol=1e-12)
+
+
+def test_reynolds_statics_against_direct_solves() -> None:
+    """Equilibrium, stiffness and damping of the Reynolds film in the kernels (the
+    table) against oilwhirl bearing's direct solve on the table's grid (120x20): e/c to
+    2e-4, K to 1e-3 and C to 5e-3 of their largest entries (C is the table's
+    derivative across the squeeze direction)."""
+    speed = 314.0
+    eq = find_equilibrium(PAPER_REYNOLDS, speed)
+    load = float(np.hypot(*PAPER_REYNOLDS.static_load_per_bearing))
+    direct = bearing_state(PAPER_REYNOLDS.bearing, speed, load=load,
+                           film=FiniteFilm(grid=reynolds_table.GRID))
+    assert direct.condition == "reynolds"
+    assert eq.eccentricity_ratio == pytest.approx(direct.eccentricity_ratio, rel=2e-4)
+    lm = linearize(PAPER_REYNOLDS, speed)
+    assert np.abs(lm.film_stiffness - direct.stiffness).max() < 1e-3 * np.abs(
+        direct.stiffness).max()
+    assert np.abs(lm.film_damping - direct.damping).max() < 5e-3 * np.abs(
+        direct.damping).max()
+
+
+@pytest.mark.parametrize("law", [Controller.none(), Controller.pd(2.0, 1e-3)],
+                         ids=["none", "pd"])
+def test_rotor_jacobian_with_the_reynolds_film(law: Controller) -> None:
+    """Not affine in the velocity: under PD the acceleration comes from a Newton
+    iteration in the right-hand side; the analytic Jacobian (the film's own dF/dd and
+    dF/du at the actual velocity) against central differences of that right-hand
+    side."""
+    case = PAPER_REYNOLDS.with_control(law)
+    c = case.bearing.radial_clearance
+    speed = 700.0
+    p = rotor_parameters(case, speed, law)
+    eq = find_equilibrium(case, speed)
+    y = np.r_[eq.journal_position + 0.05 * c, 0.1 * c * speed, -0.1 * c * speed] / 3
+    system = rotor_system()
+    jac, dfdt = np.empty((4, 4)), np.empty(4)
+    assert system.jacobian(0.01, y, p, jac, dfdt) == 0
+
+    def f(yy: np.ndarray) -> np.ndarray:
+        out = np.empty(4)
+        assert system.rhs(0.01, np.ascontiguousarray(yy), p, out) == 0
+        return out
+
+    scale = np.array([c, c, c * speed, c * speed]) * 1e-7
+    fd = np.column_stack([(f(y + scale[j] * np.eye(4)[j]) - f(y - scale[j] * np.eye(4)[j]))
+                          / (2 * scale[j]) for j in range(4)])
+    # the Jacobian's B is the table's symmetric part (the interpolated dF/du is not
+    # exactly symmetric): 1e-3 of the largest entry
+    assert np.abs(jac - fd).max() < 1e-3 * np.abs(fd).max()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law", [Controller.none(), Controller.p(1.0)], ids=["none", "p"])
+def test_reynolds_transient_against_scipy(law: Controller, literal_rotor_rhs) -> None:  # type: ignore[no-untyped-def]
+    """The nonlinear transient at 1600 rad/s (above the Reynolds film's Hopf point) with
+    the film force from oilwhirl.film_force, integrated by scipy apart from oilwhirl's
+    kernels, to 1e-6 c after 0.05 s. (The conftest equations solve a PD law's
+    acceleration from an affine force, so PD is checked by the Jacobian above and by
+    Floquet's Liouville check.)"""
+    case = PAPER_REYNOLDS.with_control(law)
+    speed, t_end = 1600.0, 0.05
+    run = simulate(case, speed, t_end=t_end, rtol=1e-10, atol=1e-12)
+    y0 = np.r_[run.journal_position[0], run.journal_velocity[0]]
+    ref = solve_ivp(literal_rotor_rhs(case, speed, law.kp, law.kd), (0.0, t_end), y0,
+                    method="DOP853", rtol=1e-11, atol=1e-14)
+    c = case.bearing.radial_clearance
+    assert np.abs(run.journal_position[-1] - ref.y[:2, -1]).max() < 1e-6 * c
+
+
+def test_reynolds_threshold_against_the_direct_linear_analysis() -> None:
+    """The paper's rotor under the Reynolds condition: the stability threshold of the
+    kernels (the table) against the eigenvalues assembled from oilwhirl bearing's
+    direct equilibrium, K and C on the table's grid, at the speed found: the growth rate
+    there is 0 to 1e-3 of the whirl frequency."""
+    sa = stability_vs_speed(PAPER_REYNOLDS, np.linspace(800.0, 2500.0, 60))
+    assert sa.threshold_speed is not None
+    w = sa.threshold_speed
+    load = float(np.hypot(*PAPER_REYNOLDS.static_load_per_bearing))
+    st = bearing_state(PAPER_REYNOLDS.bearing, w, load=load,
+                       film=FiniteFilm(grid=reynolds_table.GRID))
+    lam = eigenvalues_of(state_matrix(PAPER_REYNOLDS.rotor.mass, st.stiffness, st.damping,
+                                      np.zeros((2, 2))))
+    assert abs(lam[0].real) < 1e-3 * abs(lam[0].imag)
 
 
 def test_a_table_is_built_once_and_read_from_disk(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]

@@ -43,7 +43,7 @@ _EPS_MAX = 1.0 - 1e-12
 def _load_function(model: np.ndarray, eps: float) -> float:
     """|A(d)| / (K omega) as a function of eps, e.g. eps sqrt(16 eps^2 + pi^2 s) / (4 s^2)
     for the short bearing."""
-    alpha, beta = film_coefficients(model, eps)[:2]
+    alpha, beta = film_coefficients(model, 0, eps)[:2]
     return math.hypot(alpha, beta)
 
 
@@ -62,7 +62,7 @@ def _closed_form_start(load: np.ndarray, speed: float, k0: float, c: float,
                  xtol=1e-16, rtol=4 * np.finfo(float).eps) if target > 1e-150 else 0.0
     # The film force at zero velocity points at attitude angle phi behind the line of
     # centres: f = |f| (cos(-phi') n + ...); rotate the load direction back by it.
-    alpha, beta = film_coefficients(model, eps)[:2]
+    alpha, beta = film_coefficients(model, 0, eps)[:2]
     angle_f_from_n = math.atan2(beta, alpha)
     gamma = math.atan2(load[1], load[0]) - angle_f_from_n
     return eps * c * np.array([math.cos(gamma), math.sin(gamma)])
@@ -194,7 +194,7 @@ def _start_kernel(ly, lz, speed, k0, c, model):
     lo, hi = -345.0, math.log(_EPS_MAX)  # eps from 1e-150 to 1 - 1e-12
     for _ in range(200):
         mid = 0.5 * (lo + hi)
-        alpha, beta = film_coefficients(model, math.exp(mid))[:2]
+        alpha, beta = film_coefficients(model, 0, math.exp(mid))[:2]
         if math.sqrt(alpha * alpha + beta * beta) < target:
             lo = mid
         else:
@@ -202,7 +202,7 @@ def _start_kernel(ly, lz, speed, k0, c, model):
         if hi - lo < 1e-15:
             break
     eps = math.exp(0.5 * (lo + hi))
-    alpha, beta = film_coefficients(model, eps)[:2]
+    alpha, beta = film_coefficients(model, 0, eps)[:2]
     gamma = math.atan2(lz, ly) - math.atan2(beta, alpha)
     return eps * c * math.cos(gamma), eps * c * math.sin(gamma)
 
@@ -224,8 +224,8 @@ def _equilibria_kernel(speeds, ly, lz, k0, c, model, rtol, out):
             dy, dz = _start_kernel(ly, lz, speed, k0, c, model)
         done = -1
         for it in range(50):
-            fy, fz, k00, k01, k10, k11, _b0, _b1, _b2 = shell_force_jacobian_entries(
-                dy, dz, 0.0, 0.0, speed, k0, c, model)
+            fy, fz, k00, k01, k10, k11, _b0, _b1, _b2, _b3 = shell_force_jacobian_entries(
+                dy, dz, 0.0, 0.0, speed, k0, c, model, 0)
             ry, rz = fy - ly, fz - lz
             if math.sqrt(ry * ry + rz * rz) <= rtol * w:
                 done = it

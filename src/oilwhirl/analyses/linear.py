@@ -179,28 +179,29 @@ def unbalance_response_state(case: Case, speed: float, phase: float = 0.0) -> np
 @njit(cache=True, error_model="numpy")
 def _state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, out):
     for i in range(speeds.size):
-        (_fy, _fz, k00, k01, k10, k11, b00, b01, b11) = shell_force_jacobian_entries(
-            d[i, 0], d[i, 1], 0.0, 0.0, speeds[i], k0, c, model)
+        (_fy, _fz, k00, k01, k10, k11, b00, b01, b10, b11) = shell_force_jacobian_entries(
+            d[i, 0], d[i, 1], 0.0, 0.0, speeds[i], k0, c, model, 0)
         g = 1.0 + kp
-        # per bearing: K = g Kf, C = kd Kf + g Cf, M = kd Cf (Cf symmetric)
+        # per bearing: K = g Kf, C = kd Kf + g Cf, M = kd Cf
         s00, s01, s10, s11 = g * k00, g * k01, g * k10, g * k11
         c00, c01 = kd * k00 + g * b00, kd * k01 + g * b01
-        c10, c11 = kd * k10 + g * b01, kd * k11 + g * b11
-        m00, m01, m11 = mass + 2.0 * kd * b00, 2.0 * kd * b01, mass + 2.0 * kd * b11
-        det = m00 * m11 - m01 * m01
-        i00, i01, i11 = m11 / det, -m01 / det, m00 / det
+        c10, c11 = kd * k10 + g * b10, kd * k11 + g * b11
+        m00, m01 = mass + 2.0 * kd * b00, 2.0 * kd * b01
+        m10, m11 = 2.0 * kd * b10, mass + 2.0 * kd * b11
+        det = m00 * m11 - m01 * m10
+        i00, i01, i10, i11 = m11 / det, -m01 / det, -m10 / det, m00 / det
         a = out[i]
         a[:, :] = 0.0
         a[0, 2] = 1.0
         a[1, 3] = 1.0
         a[2, 0] = -2.0 * (i00 * s00 + i01 * s10)
         a[2, 1] = -2.0 * (i00 * s01 + i01 * s11)
-        a[3, 0] = -2.0 * (i01 * s00 + i11 * s10)
-        a[3, 1] = -2.0 * (i01 * s01 + i11 * s11)
+        a[3, 0] = -2.0 * (i10 * s00 + i11 * s10)
+        a[3, 1] = -2.0 * (i10 * s01 + i11 * s11)
         a[2, 2] = -2.0 * (i00 * c00 + i01 * c10)
         a[2, 3] = -2.0 * (i00 * c01 + i01 * c11)
-        a[3, 2] = -2.0 * (i01 * c00 + i11 * c10)
-        a[3, 3] = -2.0 * (i01 * c01 + i11 * c11)
+        a[3, 2] = -2.0 * (i10 * c00 + i11 * c10)
+        a[3, 3] = -2.0 * (i10 * c01 + i11 * c11)
 
 
 def state_matrices_over_speeds(case: Case, speeds: np.ndarray) -> np.ndarray:

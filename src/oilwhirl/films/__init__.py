@@ -33,8 +33,8 @@ FILM_MODELS: tuple[str, ...] = ("short", "long", "finite")
 FILM_MODEL_DOCS: dict[str, str] = {
     "short": "short-bearing pi-film of the seed paper (Ocvirk), for L/D up to about 0.5",
     "long": "infinitely long pi-film (Sommerfeld, Guembel's condition), for L/D > 2",
-    "finite": "finite-length film from the Reynolds equation, any L/D (the pi-film "
-              "condition in every analysis; the Reynolds condition in 'oilwhirl bearing')",
+    "finite": "finite-length film from the Reynolds equation, any L/D, with the pi-film "
+              "or the Reynolds condition ([bearing] cavitation)",
 }
 
 

@@ -12,32 +12,45 @@ from __future__ import annotations
 
 from numba import njit
 
-from oilwhirl.films import long, short, tabulated
+from oilwhirl.films import long, short, tabulated, tabulated_reynolds
 
-__all__ = ["film_coefficients", "film_force_coefficients", "film_prefactor"]
+__all__ = ["film_coefficients", "film_force_coefficients", "film_prefactor",
+           "prefactor_of"]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def film_prefactor(film, viscosity, bore_radius, length, clearance):
-    """The model's force scale K (N s) from eta (Pa s), R, L and c (m); the finite film's
-    table is in the long film's scale."""
-    if film[0] == 1 or film[0] == 2:
+def prefactor_of(index, viscosity, bore_radius, length, clearance):
+    """The force scale K (N s) of the model with compiled ``index`` from eta (Pa s), R,
+    L and c (m): the short film's, or the long film's scale, in which the long film and
+    both finite films' tables are written."""
+    if index >= 1:
         return long.prefactor(viscosity, bore_radius, length, clearance)
     return short.prefactor(viscosity, bore_radius, length, clearance)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def film_force_coefficients(film, eps):
-    """``(alpha, beta, a, b, cc)`` at eccentricity ratio ``eps``: what the force needs."""
-    if film[0] == 1:
+def film_prefactor(film, viscosity, bore_radius, length, clearance):
+    """The model's force scale K (N s), its block's :func:`prefactor_of`."""
+    return prefactor_of(film[0], viscosity, bore_radius, length, clearance)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def film_force_coefficients(film, at, eps):
+    """``(alpha, beta, a, b, cc)`` at eccentricity ratio ``eps``: what the force needs.
+    The block starts at ``film[at]`` (the rotor passes its parameter vector and the
+    block's offset, so that no array view is made in the hot loop)."""
+    if film[at] == 1:
         return long.force_coefficients(eps)
-    if film[0] == 2:
-        return tabulated.force_coefficients(film, eps)
+    if film[at] == 2:
+        return tabulated.force_coefficients(film, at, eps)
+    if film[at] == 3:  # not affine: only its rest, for the callers that ask at u = 0
+        alpha, beta = tabulated_reynolds.static_coefficients(film, at, eps)
+        return alpha, beta, 0.0, 0.0, 0.0
     return short.force_coefficients(eps)
 
 
 @njit(cache=True, error_model="numpy")
-def film_coefficients(film, eps):
+def film_coefficients(film, at, eps):
     """The model's dimensionless coefficient functions at eccentricity ratio ``eps``.
 
     Returns ``(alpha, beta, dalpha, dbeta, alpha/eps, beta/eps, a, b, cc, da, db, dcc,
@@ -47,8 +60,12 @@ def film_coefficients(film, eps):
     An ordinary call, not inlined: only the Jacobians need it, once a step, and one
     compiled copy instead of one per caller saves seconds of first-use compiling.
     """
-    if film[0] == 1:
+    if film[at] == 1:
         return long.coefficients(eps)
-    if film[0] == 2:
-        return tabulated.coefficients(film, eps)
+    if film[at] == 2:
+        return tabulated.coefficients(film, at, eps)
+    if film[at] == 3:  # not affine: the equilibrium's start reads alpha and beta only
+        alpha, beta = tabulated_reynolds.static_coefficients(film, at, eps)
+        return (alpha, beta, 0.0, 0.0, alpha / max(eps, 1e-300), beta / max(eps, 1e-300),
+                0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     return short.coefficients(eps)

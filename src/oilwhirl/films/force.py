@@ -41,10 +41,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
-from oilwhirl.errors import ContactError, InputError
+from oilwhirl.errors import ContactError
 from oilwhirl.films import model_index
 from oilwhirl.films.dispatch import film_coefficients as model_coefficients
 from oilwhirl.films.dispatch import film_force_coefficients
+from oilwhirl.films.tabulated_reynolds import REYNOLDS_INDEX, reynolds_force
 
 if TYPE_CHECKING:
     from oilwhirl.model.case import Bearing
@@ -73,15 +74,56 @@ def _frame(dy: float, dz: float, c: float) -> tuple[float, float, float, float]:
     return 0.0, 0.0, 1.0, 0.0
 
 
+@njit(cache=True, error_model="numpy")
+def reynolds_entries(dy, dz, uy, uz, omega, k0, c, film, at):
+    """The finite film under the Reynolds condition at ``(d, u)``: ``(fy, fz, k00, k01,
+    k10, k11, b00, b01, b10, b11, wy, wz)`` with ``k = df/dd``, ``b = df/du`` (not
+    symmetric in general) and ``w = df/domega``, all at the actual velocity (the force is
+    not affine in it; :mod:`oilwhirl.films.tabulated_reynolds`)."""
+    eps, e, ny, nz = _frame(dy, dz, c)
+    ty, tz = -nz, ny
+    un = (ny * uy + nz * uz) / c
+    ut = (ty * uy + tz * uz) / c
+    (fn, ft, fn_e, ft_e, fn_un, ft_un, fn_ut, ft_ut, fn_w,
+     ft_w) = reynolds_force(film, at, eps, un, ut, omega)
+    fy = k0 * (fn * ny + ft * ty)
+    fz = k0 * (fn * nz + ft * tz)
+    g = k0 / c
+    # in the frame (n, t): columns along n (eps grows) and along t (n turns by dt / e:
+    # u_n and u_t turn with it, and so does the force's frame)
+    inv_e = 1.0 / max(e, 1e-8 * c)
+    c_nn, c_tn = g * fn_e, g * ft_e
+    c_nt = (k0 * (fn_un * ut - fn_ut * un) - k0 * ft) * inv_e
+    c_tt = (k0 * (ft_un * ut - ft_ut * un) + k0 * fn) * inv_e
+    k00 = c_nn * ny * ny + c_nt * ny * ty + c_tn * ty * ny + c_tt * ty * ty
+    k01 = c_nn * ny * nz + c_nt * ny * tz + c_tn * ty * nz + c_tt * ty * tz
+    k10 = c_nn * nz * ny + c_nt * nz * ty + c_tn * tz * ny + c_tt * tz * ty
+    k11 = c_nn * nz * nz + c_nt * nz * tz + c_tn * tz * nz + c_tt * tz * tz
+    m_nn, m_nt, m_tn, m_tt = g * fn_un, g * fn_ut, g * ft_un, g * ft_ut
+    b00 = m_nn * ny * ny + m_nt * ny * ty + m_tn * ty * ny + m_tt * ty * ty
+    b01 = m_nn * ny * nz + m_nt * ny * tz + m_tn * ty * nz + m_tt * ty * tz
+    b10 = m_nn * nz * ny + m_nt * nz * ty + m_tn * tz * ny + m_tt * tz * ty
+    b11 = m_nn * nz * nz + m_nt * nz * tz + m_tn * tz * nz + m_tt * tz * tz
+    wy = k0 * (fn_w * ny + ft_w * ty)
+    wz = k0 * (fn_w * nz + ft_w * tz)
+    return fy, fz, k00, k01, k10, k11, b00, b01, b10, b11, wy, wz
+
+
 @njit(cache=True, error_model="numpy", inline="always")
-def shell_force_split(dy, dz, omega, k0, c, film):
+def shell_force_split(dy, dz, omega, k0, c, film, at):
     """A(d) and B(d) of ``f_shell = A + B u``: (ay, az, byy, byz, bzz); B is symmetric.
 
     ``k0`` is the model's force scale K (:func:`oilwhirl.films.film_prefactor`) and
-    ``film`` its film block (:mod:`oilwhirl.films.dispatch`)."""
+    ``film[at:]`` its film block (:mod:`oilwhirl.films.dispatch`). For the
+    Reynolds-condition film, whose force is not affine in ``u``, its tangent at
+    ``u = 0``."""
+    if film[at] == REYNOLDS_INDEX:
+        (fy, fz, _k00, _k01, _k10, _k11, b00, b01, b10, b11, _wy,
+         _wz) = reynolds_entries(dy, dz, 0.0, 0.0, omega, k0, c, film, at)
+        return fy, fz, b00, 0.5 * (b01 + b10), b11
     eps, _e, ny, nz = _frame(dy, dz, c)
     ty, tz = -nz, ny
-    alpha, beta, a, b, cc = film_force_coefficients(film, eps)
+    alpha, beta, a, b, cc = film_force_coefficients(film, at, eps)
     ay = k0 * omega * (alpha * ny + beta * ty)
     az = k0 * omega * (alpha * nz + beta * tz)
     g = k0 / c
@@ -92,18 +134,24 @@ def shell_force_split(dy, dz, omega, k0, c, film):
 
 
 @njit(cache=True, error_model="numpy")
-def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film):
+def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
     """f_shell and its analytic Jacobians as a flat tuple (no allocation, for hot loops).
 
-    Returns ``(fy, fz, k00, k01, k10, k11, b00, b01, b11)`` with
-    ``k_ij = d f_i / d d_j`` and ``b_ij = d f_i / d u_j`` (B is symmetric). An ordinary
-    call, compiled once for every caller: Jacobians are evaluated once a step.
+    Returns ``(fy, fz, k00, k01, k10, k11, b00, b01, b10, b11)`` with
+    ``k_ij = d f_i / d d_j`` and ``b_ij = d f_i / d u_j`` (B is symmetric for the
+    affine films, ``b10 = b01``; the Reynolds-condition film's, interpolated, is not
+    quite). An ordinary call, compiled once for every caller: Jacobians are evaluated
+    once a step.
     """
+    if film[at] == REYNOLDS_INDEX:
+        (fy, fz, k00, k01, k10, k11, b00, b01, b10, b11, _wy,
+         _wz) = reynolds_entries(dy, dz, uy, uz, omega, k0, c, film, at)
+        return fy, fz, k00, k01, k10, k11, b00, b01, b10, b11
     eps, _e, ny, nz = _frame(dy, dz, c)
     ty, tz = -nz, ny
     # alpha/eps and beta/eps enter through dn/dd = t t'/e and dt/dd = -n t'/e.
     (alpha, beta, dalpha, dbeta, alpha_e, beta_e,
-     a, b, cc, da, db, dcc, amc_e, b_e) = model_coefficients(film, eps)
+     a, b, cc, da, db, dcc, amc_e, b_e) = model_coefficients(film, at, eps)
     un = ny * uy + nz * uz
     ut = ty * uy + tz * uz
     w = k0 * omega
@@ -124,7 +172,7 @@ def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film):
     b00 = g * (a * ny * ny + 2.0 * b * ny * ty + cc * ty * ty)
     b01 = g * (a * ny * nz + b * (ny * tz + ty * nz) + cc * ty * tz)
     b11 = g * (a * nz * nz + 2.0 * b * nz * tz + cc * tz * tz)
-    return fy, fz, k00, k01, k10, k11, b00, b01, b11
+    return fy, fz, k00, k01, k10, k11, b00, b01, b01, b11
 
 
 @njit(cache=True, error_model="numpy")
@@ -134,12 +182,12 @@ def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film):
     Returns ``(fy, fz, Kd, B)`` with ``Kd[i, j] = d f_i / d d_j`` (2x2 array) and
     ``B[i, j] = d f_i / d u_j`` (2x2 array).
     """
-    fy, fz, k00, k01, k10, k11, b00, b01, b11 = shell_force_jacobian_entries(
-        dy, dz, uy, uz, omega, k0, c, film)
+    fy, fz, k00, k01, k10, k11, b00, b01, b10, b11 = shell_force_jacobian_entries(
+        dy, dz, uy, uz, omega, k0, c, film, 0)
     kd = np.empty((2, 2))
     kd[0, 0], kd[0, 1], kd[1, 0], kd[1, 1] = k00, k01, k10, k11
     bm = np.empty((2, 2))
-    bm[0, 0], bm[0, 1], bm[1, 0], bm[1, 1] = b00, b01, b01, b11
+    bm[0, 0], bm[0, 1], bm[1, 0], bm[1, 1] = b00, b01, b10, b11
     return fy, fz, kd, bm
 
 
@@ -173,26 +221,20 @@ def sommerfeld_number(bearing: Bearing, speed: float, load: float) -> float:
 
 def film_block(bearing: Bearing) -> np.ndarray:
     """The bearing's film block (:mod:`oilwhirl.films.dispatch`): ``[index]`` for the
-    closed-form films, the finite pi-film's table after its index for ``"finite"``
-    (built once per L/D and cached, :mod:`oilwhirl.films.finite_table`).
-
-    Raises
-    ------
-    InputError
-        For the finite film under the Reynolds condition, which only ``oilwhirl bearing``
-        (:func:`oilwhirl.bearing_state`) solves: its force is not affine in the relative
-        velocity, and its table over the squeeze direction is not built yet.
-    """
+    closed-form films; for ``"finite"`` its table after its index, built once per L/D
+    and cached: the pi-film's (:mod:`oilwhirl.films.finite_table`) or, under
+    ``cavitation = "reynolds"``, the Reynolds condition's over the squeeze direction
+    (:mod:`oilwhirl.films.reynolds_table`)."""
     if bearing.model != "finite":
         return np.array([float(model_index(bearing.model))])
-    if bearing.cavitation != "gumbel":
-        raise InputError(
-            "the finite film with cavitation = 'reynolds' is solved by 'oilwhirl bearing' "
-            "only (statics and coefficients); the other analyses need cavitation = "
-            "'gumbel', the pi-film of the short and long models")
+    slenderness = bearing.length / (2.0 * bearing.bore_radius)
+    if bearing.cavitation == "reynolds":
+        from oilwhirl.films.reynolds_table import film_block as reynolds_block  # noqa: PLC0415
+
+        return reynolds_block(slenderness).copy()
     from oilwhirl.films.finite_table import film_block as finite_block  # noqa: PLC0415
 
-    return finite_block(bearing.length / (2.0 * bearing.bore_radius)).copy()
+    return finite_block(slenderness).copy()
 
 
 def film_scale(bearing: Bearing) -> tuple[float, float, np.ndarray]:
@@ -255,7 +297,7 @@ def film_force_split(bearing: Bearing, speed: float,
     d = np.asarray(relative_position, dtype=float)
     _require_film(bearing, d)
     ay, az, byy, byz, bzz = shell_force_split(d[0], d[1], float(speed),
-                                              *film_scale(bearing))
+                                              *film_scale(bearing), 0)
     return np.array([ay, az]), np.array([[byy, byz], [byz, bzz]])
 
 
@@ -290,6 +332,13 @@ def film_force(bearing: Bearing, speed: float, relative_position: np.ndarray,
     """
     a, b = film_force_split(bearing, speed, relative_position)
     u = np.asarray(relative_velocity, dtype=float)
+    if bearing.model == "finite" and bearing.cavitation == "reynolds":
+        # not affine in u: the force itself, and its damping at this velocity
+        d = np.asarray(relative_position, dtype=float)
+        fy, fz, _kd, b = shell_force_jacobian(d[0], d[1], u[0], u[1], float(speed),
+                                              *film_scale(bearing))
+        return FilmForce(np.array([fy, fz]), a, b,
+                         eccentricity_ratio(bearing, relative_position))
     return FilmForce(a + b @ u, a, b, eccentricity_ratio(bearing, relative_position))
 
 

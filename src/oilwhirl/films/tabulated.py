@@ -13,7 +13,8 @@ resolves the approach to the shell; the node ``v = 0`` holds the exact limit ``g
 
 Layout of the film block (float64): ``[index, n, v (n), g (5 x n), g' (5 x n)]``, the
 nodes ``v = 0`` and then uniform from the second node to ``v = 1``, ratios in the order
-alpha, beta, a, b, cc, slopes ``dg/dv``.
+alpha, beta, a, b, cc, slopes ``dg/dv``. Every function takes the array holding the
+block and the block's offset ``at`` in it.
 :mod:`oilwhirl.films.finite_table` builds it.
 """
 
@@ -33,24 +34,24 @@ _EPS_FLOOR = 1e-8
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _interval(film, v):
+def _interval(film, at, v):
     """The node interval holding ``v``: the nodes are ``0`` and then uniform from the
     second node to 1, so the index is computed, not searched."""
-    n = int(film[1])
-    v1 = film[HEADER + 1]
+    n = int(film[at + 1])
+    v1 = film[at + HEADER + 1]
     if v < v1:
         return 0
     i = 1 + int((v - v1) * (n - 2) / (1.0 - v1))
     return min(i, n - 2)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _hermite(film, k, i, v):
+@njit(cache=True, error_model="numpy")
+def _hermite(film, at, k, i, v):
     """Ratio ``k`` and its v-derivative at ``v`` in node interval ``i``."""
-    n = int(film[1])
-    nodes = HEADER
-    values = HEADER + n + k * n
-    slopes = HEADER + 6 * n + k * n
+    n = int(film[at + 1])
+    nodes = at + HEADER
+    values = at + HEADER + n + k * n
+    slopes = at + HEADER + 6 * n + k * n
     v0, v1 = film[nodes + i], film[nodes + i + 1]
     h = v1 - v0
     t = (v - v0) / h
@@ -66,29 +67,30 @@ def _hermite(film, k, i, v):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def ratios(film, eps):
+def ratios(film, at, eps):
     """The five ratios (alpha, beta, a, b, cc) and their eps-derivatives at ``eps``."""
     v = math.sqrt(max(1.0 - eps * eps, 0.0))
-    i = _interval(film, v)
-    ga, sa = _hermite(film, 0, i, v)
-    gb, sb = _hermite(film, 1, i, v)
-    gaa, saa = _hermite(film, 2, i, v)
-    gbb, sbb = _hermite(film, 3, i, v)
-    gc, sc = _hermite(film, 4, i, v)
+    i = _interval(film, at, v)
+    ga, sa = _hermite(film, at, 0, i, v)
+    gb, sb = _hermite(film, at, 1, i, v)
+    gaa, saa = _hermite(film, at, 2, i, v)
+    gbb, sbb = _hermite(film, at, 3, i, v)
+    gc, sc = _hermite(film, at, 4, i, v)
     dv = -eps / v if v > 0.0 else 0.0  # dv/deps
     return ga, gb, gaa, gbb, gc, sa * dv, sb * dv, saa * dv, sbb * dv, sc * dv
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def force_coefficients(film, eps):
-    """``(alpha, beta, a, b, cc)``: see :func:`oilwhirl.films.dispatch.film_force_coefficients`."""
+@njit(cache=True, error_model="numpy")
+def force_coefficients(film, at, eps):
+    """``(alpha, beta, a, b, cc)``: see :func:`oilwhirl.films.dispatch.film_force_coefficients`.
+    An ordinary call: inlined, its patches would be compiled into every kernel."""
     alpha, beta, a, b, cc = long.force_coefficients(eps)
-    ga, gb, gaa, gbb, gc, _da, _db, _daa, _dbb, _dc = ratios(film, eps)
+    ga, gb, gaa, gbb, gc, _da, _db, _daa, _dbb, _dc = ratios(film, at, eps)
     return ga * alpha, gb * beta, gaa * a, gbb * b, gc * cc
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def coefficients(film, eps):
+@njit(cache=True, error_model="numpy")
+def coefficients(film, at, eps):
     """See :func:`oilwhirl.films.dispatch.film_coefficients` for the tuple returned.
 
     ``(a - cc)/eps`` is ``ga (a_L - cc_L)/eps + (ga - gc) cc_L / eps``: the finite arc's
@@ -97,7 +99,7 @@ def coefficients(film, eps):
     """
     (alpha, beta, dalpha, dbeta, alpha_e, beta_e, a, b, cc, da, db, dcc, amc_e,
      b_e) = long.coefficients(eps)
-    ga, gb, gaa, gbb, gc, sa, sb, saa, sbb, sc = ratios(film, eps)
+    ga, gb, gaa, gbb, gc, sa, sb, saa, sbb, sc = ratios(film, at, eps)
     e = max(eps, _EPS_FLOOR)
     return (ga * alpha, gb * beta, sa * alpha + ga * dalpha, sb * beta + gb * dbeta,
             ga * alpha_e, gb * beta_e, gaa * a, gbb * b, gc * cc,

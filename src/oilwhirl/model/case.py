@@ -164,8 +164,8 @@ class Bearing:
         f'"{name}" = {FILM_MODEL_DOCS[name]}' for name in FILM_MODELS))
     cavitation: str = choice("gumbel", choices=CAVITATION_CONDITIONS, doc=(
         'cavitation condition: "gumbel" = the pi-film (the paper\'s, and the only one '
-        'of the short and long models); "reynolds" = Swift-Stieber, for the finite film '
-        "in 'oilwhirl bearing'"))
+        'of the short and long models); "reynolds" = Swift-Stieber, for the finite '
+        "film"))
 
     def __post_init__(self) -> None:
         _check_all(self, "bearing")

@@ -29,9 +29,14 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from oilwhirl.films import model_index
-from oilwhirl.films.dispatch import film_prefactor
-from oilwhirl.films.force import film_block, shell_force_jacobian_entries, shell_force_split
+from oilwhirl.films.dispatch import prefactor_of
+from oilwhirl.films.force import (
+    film_block,
+    reynolds_entries,
+    shell_force_jacobian_entries,
+    shell_force_split,
+)
+from oilwhirl.films.tabulated_reynolds import REYNOLDS_INDEX
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.kinematics import relative_motion, shell_motion
 from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
@@ -51,8 +56,8 @@ __all__ = [
 ]
 
 # Layout of the rotor parameter vector: one case parameter per slot, in SI units.
-# P_FILM_MODEL holds the index of the bearing's film model (oilwhirl.films.FILM_MODELS),
-# P_PHASE0 the unbalance phase at t = 0; from P_FILM on, the film block
+# P_FILM_MODEL holds the compiled index of the bearing's film (the film block's first
+# entry), P_PHASE0 the unbalance phase at t = 0; from P_FILM on, the film block
 # (oilwhirl.films.dispatch: the index again, then what the model needs, e.g. its table).
 (P_MASS, P_ECCENTRICITY, P_GRAVITY, P_VISCOSITY, P_BORE_RADIUS, P_LENGTH, P_C, P_OMEGA,
  P_ALPHA, P_KP, P_KD, P_FILM_MODEL, P_PHASE0) = range(13)
@@ -83,7 +88,7 @@ def rotor_parameters(case: Case, speed: float, control: Controller, *,
     p[P_ALPHA] = acceleration
     p[P_KP] = control.kp
     p[P_KD] = control.kd
-    p[P_FILM_MODEL] = model_index(b.model)
+    p[P_FILM_MODEL] = film[0]  # the compiled index: the Reynolds film has its own
     p[P_PHASE0] = phase
     return p
 
@@ -92,7 +97,7 @@ def rotor_parameters(case: Case, speed: float, control: Controller, *,
 def _film_coefficient(p):
     """The film model's force scale K, e.g. eta R L (L/c)^2 (eqs. 8-9), from its
     parameters."""
-    return film_prefactor(p[P_FILM:], p[P_VISCOSITY], p[P_BORE_RADIUS], p[P_LENGTH],
+    return prefactor_of(p[P_FILM_MODEL], p[P_VISCOSITY], p[P_BORE_RADIUS], p[P_LENGTH],
                           p[P_C])
 
 
@@ -173,29 +178,65 @@ def rotor_gap(y, p):
     return math.sqrt(dy * dy + dz * dz) / p[P_C]
 
 
+@njit(cache=True, error_model="numpy")
+def _acceleration_newton(t, y, p):
+    """:func:`_acceleration` for a film whose force is not affine in the velocity (the
+    Reynolds condition): ``m a + 2 F(d, (1 + kp) v + kd a) = f`` solved for ``a`` by
+    Newton with the film's own ``dF/du`` (at once without a derivative gain). Returns
+    the same as :func:`_acceleration`, with ``dF/domega`` at the solution for ``A1``."""
+    m, c, k0 = p[P_MASS], p[P_C], _film_coefficient(p)
+    kp1, kd = 1.0 + p[P_KP], p[P_KD]
+    w, _alpha, _ph = speed_at(t, p)
+    dy, dz = _relative(y, p)
+    fuy, fuz, _dfy, _dfz = unbalance_force(t, p)
+    ey, ez = fuy, fuz - m * p[P_GRAVITY]
+    ay, az = 0.0, 0.0
+    i11, i12, i21, i22 = 1.0 / m, 0.0, 0.0, 1.0 / m
+    wy, wz = 0.0, 0.0
+    for _ in range(30):
+        uy, uz = kp1 * y[2] + kd * ay, kp1 * y[3] + kd * az
+        (fy, fz, _k00, _k01, _k10, _k11, b00, b01, b10, b11, wy,
+         wz) = reynolds_entries(dy, dz, uy, uz, w, k0, c, p, P_FILM)
+        ry, rz = m * ay + 2.0 * fy - ey, m * az + 2.0 * fz - ez
+        m11, m12 = m + 2.0 * kd * b00, 2.0 * kd * b01
+        m21, m22 = 2.0 * kd * b10, m + 2.0 * kd * b11
+        inv_det = 1.0 / (m11 * m22 - m12 * m21)
+        sy = (m22 * ry - m12 * rz) * inv_det
+        sz = (-m21 * ry + m11 * rz) * inv_det
+        ay -= sy
+        az -= sz
+        i11, i12, i21, i22 = m22 * inv_det, -m12 * inv_det, -m21 * inv_det, m11 * inv_det
+        if kd == 0.0 or abs(sy) + abs(sz) <= 1e-13 * (abs(ay) + abs(az)) + 1e-300:
+            break
+    return ay, az, i11, i12, i21, i22, wy, wz
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def _acceleration(t, y, p):
-    """(ay, az), the entries (i11, i12, i22) of (m I + 2 kd B)^-1, and A(d) at unit speed.
+    """(ay, az), the entries (i11, i12, i21, i22) of (m I + 2 kd B)^-1, and A(d) at unit
+    speed (= dF/domega).
 
     The film's position part is linear in the speed, ``A(d, omega) = omega A1(d)``."""
+    if p[P_FILM_MODEL] == REYNOLDS_INDEX:
+        return _acceleration_newton(t, y, p)
     m, c = p[P_MASS], p[P_C]
     kp1, kd = 1.0 + p[P_KP], p[P_KD]
     w, _alpha, _ph = speed_at(t, p)
     dy, dz = _relative(y, p)
     a1y, a1z, byy, byz, bzz = shell_force_split(dy, dz, 1.0, _film_coefficient(p), c,
-                                                 p[P_FILM:])
+                                                 p, P_FILM)
     fuy, fuz, _dfy, _dfz = unbalance_force(t, p)
     ry = -2.0 * w * a1y - 2.0 * kp1 * (byy * y[2] + byz * y[3]) + fuy
     rz = -2.0 * w * a1z - 2.0 * kp1 * (byz * y[2] + bzz * y[3]) + fuz - m * p[P_GRAVITY]
     if kd == 0.0:
         inv_m = 1.0 / m
-        return ry * inv_m, rz * inv_m, inv_m, 0.0, inv_m, a1y, a1z
+        return ry * inv_m, rz * inv_m, inv_m, 0.0, 0.0, inv_m, a1y, a1z
     m11 = m + 2.0 * kd * byy
     m12 = 2.0 * kd * byz
     m22 = m + 2.0 * kd * bzz
     inv_det = 1.0 / (m11 * m22 - m12 * m12)
     i11, i12, i22 = m22 * inv_det, -m12 * inv_det, m11 * inv_det
-    return i11 * ry + i12 * rz, i12 * ry + i22 * rz, i11, i12, i22, a1y, a1z
+    return i11 * ry + i12 * rz, i12 * ry + i22 * rz, i11, i12, i12, i22, a1y, a1z
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -204,7 +245,7 @@ def rotor_rhs(t, y, p, out):
     dy, dz = _relative(y, p)
     if dy * dy + dz * dz >= p[P_C] * p[P_C]:
         return 1
-    acc_y, acc_z, _i11, _i12, _i22, _a1y, _a1z = _acceleration(t, y, p)
+    acc_y, acc_z, _i11, _i12, _i21, _i22, _a1y, _a1z = _acceleration(t, y, p)
     out[0] = y[2]
     out[1] = y[3]
     out[2] = acc_y
@@ -220,10 +261,10 @@ def rotor_jacobian(t, y, p, jac, dfdt):
     c = p[P_C]
     w, alpha, _ph = speed_at(t, p)
     kp1, kd = 1.0 + p[P_KP], p[P_KD]
-    acc_y, acc_z, i11, i12, i22, a1y, a1z = _acceleration(t, y, p)
+    acc_y, acc_z, i11, i12, i21, i22, a1y, a1z = _acceleration(t, y, p)
     dy, dz, uy, uz = relative_motion(p[P_KP], kd, y[0], y[1], y[2], y[3], acc_y, acc_z)
-    _fy, _fz, k00, k01, k10, k11, b00, b01, b11 = shell_force_jacobian_entries(
-        dy, dz, uy, uz, w, _film_coefficient(p), c, p[P_FILM:])
+    _fy, _fz, k00, k01, k10, k11, b00, b01, b10, b11 = shell_force_jacobian_entries(
+        dy, dz, uy, uz, w, _film_coefficient(p), c, p, P_FILM)
     for i in range(4):
         for j in range(4):
             jac[i, j] = 0.0
@@ -231,22 +272,22 @@ def rotor_jacobian(t, y, p, jac, dfdt):
     jac[1, 3] = 1.0
     for j in range(2):
         k0j, k1j = (k00, k10) if j == 0 else (k01, k11)
-        b0j, b1j = (b00, b01) if j == 0 else (b01, b11)
+        b0j, b1j = (b00, b10) if j == 0 else (b01, b11)
         gq0 = -2.0 * kp1 * k0j
         gq1 = -2.0 * kp1 * k1j
         gv0 = -2.0 * kd * k0j - 2.0 * kp1 * b0j
         gv1 = -2.0 * kd * k1j - 2.0 * kp1 * b1j
         jac[2, j] = i11 * gq0 + i12 * gq1
-        jac[3, j] = i12 * gq0 + i22 * gq1
+        jac[3, j] = i21 * gq0 + i22 * gq1
         jac[2, 2 + j] = i11 * gv0 + i12 * gv1
-        jac[3, 2 + j] = i12 * gv0 + i22 * gv1
+        jac[3, 2 + j] = i21 * gv0 + i22 * gv1
     _fuy, _fuz, dfuy, dfuz = unbalance_force(t, p)
     gy = dfuy - 2.0 * alpha * a1y  # the film's A grows with the speed during a ramp
     gz = dfuz - 2.0 * alpha * a1z
     dfdt[0] = 0.0
     dfdt[1] = 0.0
     dfdt[2] = i11 * gy + i12 * gz
-    dfdt[3] = i12 * gy + i22 * gz
+    dfdt[3] = i21 * gy + i22 * gz
     return 0
 
 
@@ -350,7 +391,7 @@ def speed_sensitivity(t, y, p, out):
     alpha sin phi, ...) with phi = omega0 t + alpha t^2 / 2; the mass matrix
     m I + 2 kd B(d) does not depend on the speed.
     """
-    _ay, _az, i11, i12, i22, a1y, a1z = _acceleration(t, y, p)
+    _ay, _az, i11, i12, i21, i22, a1y, a1z = _acceleration(t, y, p)
     w, alpha, ph = speed_at(t, p)
     me = p[P_MASS] * p[P_ECCENTRICITY]
     c, s = math.cos(ph), math.sin(ph)
@@ -359,7 +400,7 @@ def speed_sensitivity(t, y, p, out):
     out[0] = 0.0
     out[1] = 0.0
     out[2] = i11 * gy + i12 * gz
-    out[3] = i12 * gy + i22 * gz
+    out[3] = i21 * gy + i22 * gz
 
 
 @njit(cache=True, error_model="numpy")

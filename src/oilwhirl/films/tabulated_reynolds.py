@@ -1,0 +1,146 @@
+"""The finite film under the Reynolds condition inside compiled code: a table over the
+eccentricity ratio and the direction of the squeeze, exact up to interpolation.
+
+In the frame of the line of centres (``n`` from the shell's centre to the journal's,
+``t = J n``) a plain bearing fed at its line of maximum film thickness sees the source
+``b = A sin T + B cos T`` (``T`` from ``n``), ``A = 2 u_t - omega eps``, ``B = 2 u_n``
+(velocities in clearances per second). Its complementarity problem is positively
+homogeneous of degree 1 in ``(A, B)``, so with ``(-A, B) = r (cos psi, sin psi)`` the
+force on the shell is ``K r G(eps, psi)``, ``K = eta R^3 L / c^2``. At rest ``psi = 0``
+and ``r = omega eps``. ``G`` is tabulated times ``v^3`` (``v = sqrt(1 - eps^2)``, the
+strongest singularity, the radial squeeze's) on a uniform grid in
+``w = 1 - sqrt(1 - eps)`` (linear in eps at the centre, resolving the ``sqrt(1 - eps)``
+scale of the pressure peak at the shell) and in ``psi`` (periodic), and interpolated by
+bicubic Hermite patches from values and derivatives at the nodes, so its derivatives
+are those of the interpolant, as Rodas4 and the variational equations need. Past the
+last node in ``w`` the table continues along its tangent. The force is not affine in
+the velocity; :mod:`oilwhirl.systems.rigid` solves the acceleration under a PD law by
+Newton.
+
+Layout of the film block (float64): ``[index, nw, npsi, w_max, f (4 x 2 x nw x npsi)]``,
+the four arrays ``f, f_w, f_psi, f_wpsi`` of the two components (n, t). Every function
+takes the array holding the block and the block's offset ``at`` in it.
+:mod:`oilwhirl.films.reynolds_table` builds it.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+__all__ = ["HEADER", "REYNOLDS_INDEX", "reynolds_force", "static_coefficients"]
+
+HEADER = 4
+REYNOLDS_INDEX = 3
+"""The compiled index of the finite film under the Reynolds condition (after the
+indices of :data:`oilwhirl.films.FILM_MODELS`)."""
+_TWO_PI = 2.0 * math.pi
+_R_FLOOR = 1e-300
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _basis(s):
+    s2 = s * s
+    s3 = s2 * s
+    return (2.0 * s3 - 3.0 * s2 + 1.0, -2.0 * s3 + 3.0 * s2, s3 - 2.0 * s2 + s, s3 - s2,
+            6.0 * s2 - 6.0 * s, -6.0 * s2 + 6.0 * s, 3.0 * s2 - 4.0 * s + 1.0, 3.0 * s2 - 2.0 * s)
+
+
+@njit(cache=True, error_model="numpy")
+def _patch(film, at, comp, w, psi):
+    """``(g, dg/dw, dg/dpsi)`` of component ``comp`` (0: n, 1: t) of ``v^3 G``."""
+    nw, npsi, w_max = int(film[at + 1]), int(film[at + 2]), film[at + 3]
+    hw = w_max / (nw - 1)
+    hp = _TWO_PI / npsi
+    x = w / hw
+    beyond = x > nw - 1
+    i = nw - 2 if beyond else min(int(x), nw - 2)
+    s = 1.0 if beyond else x - i
+    y = (psi + math.pi) / hp
+    j = math.floor(y)
+    t = y - j
+    j = j % npsi
+    j1 = (j + 1) % npsi
+    size = nw * npsi
+    base = at + HEADER + comp * size
+    stride = 2 * size  # from f to f_w, f_psi, f_wpsi
+    h0, h1, g0, g1, dh0, dh1, dg0, dg1 = _basis(s)
+    k0, k1, l0, l1, dk0, dk1, dl0, dl1 = _basis(t)
+    value = 0.0
+    dw = 0.0
+    dpsi = 0.0
+    for a in range(2):
+        ha, ga, dha, dga = (h0, g0, dh0, dg0) if a == 0 else (h1, g1, dh1, dg1)
+        row = (i + a) * npsi
+        for b in range(2):
+            kb, lb, dkb, dlb = (k0, l0, dk0, dl0) if b == 0 else (k1, l1, dk1, dl1)
+            at = base + row + (j if b == 0 else j1)
+            f = film[at]
+            fw = film[at + stride] * hw
+            fp = film[at + 2 * stride] * hp
+            fwp = film[at + 3 * stride] * hw * hp
+            value += ha * kb * f + ga * kb * fw + ha * lb * fp + ga * lb * fwp
+            dw += (dha * kb * f + dga * kb * fw + dha * lb * fp + dga * lb * fwp) / hw
+            dpsi += (ha * dkb * f + ga * dkb * fw + ha * dlb * fp + ga * dlb * fwp) / hp
+    if beyond:
+        value += dw * (w - w_max)
+    return value, dw, dpsi
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _g(film, at, eps, psi):
+    """``G`` (n, t) at ``(eps, psi)`` and its derivatives in eps and psi."""
+    root = math.sqrt(max(1.0 - eps, 1e-300))
+    w = 1.0 - root
+    v3 = (1.0 - eps * eps) * math.sqrt(max(1.0 - eps * eps, 1e-300))
+    gn, gnw, gnp = _patch(film, at, 0, w, psi)
+    gt, gtw, gtp = _patch(film, at, 1, w, psi)
+    inv3 = 1.0 / v3
+    dw = 0.5 / root  # dw/deps
+    dlog = 3.0 * eps / (1.0 - eps * eps)  # -d ln(v^3)/deps
+    # G = g / v^3: dG/deps = (g_w dw + 3 eps g / v^2) / v^3
+    return (gn * inv3, gt * inv3, (gnw * dw + gn * dlog) * inv3,
+            (gtw * dw + gt * dlog) * inv3, gnp * inv3, gtp * inv3)
+
+
+@njit(cache=True, error_model="numpy")
+def reynolds_force(film, at, eps, un, ut, omega):
+    """The force on the shell over ``K`` in the frame (n, t), and its derivatives with
+    respect to eps, u_n, u_t (clearances per second) and omega: a tuple of ten,
+    ``(fn, ft, fn_eps, ft_eps, fn_un, ft_un, fn_ut, ft_ut, fn_w, ft_w)``.
+
+    An ordinary call, not inlined: every kernel that reaches the rotor's acceleration
+    would otherwise compile its own copy of the table's patches."""
+    x = omega * eps - 2.0 * ut  # -A
+    y = 2.0 * un  # B
+    r = math.sqrt(x * x + y * y)
+    psi = math.atan2(y, x)
+    gn, gt, gn_e, gt_e, gn_p, gt_p = _g(film, at, eps, psi)
+    rr = max(r, _R_FLOOR)
+    # r and psi against (x, y): dr = (x dx + y dy)/r, dpsi = (x dy - y dx)/r^2
+    r_x, r_y = x / rr, y / rr
+    p_x, p_y = -y / (rr * rr), x / (rr * rr)
+    fn, ft = r * gn, r * gt
+
+    def along(dx, dy):
+        dr = r_x * dx + r_y * dy
+        dp = p_x * dx + p_y * dy
+        return gn * dr + r * gn_p * dp, gt * dr + r * gt_p * dp
+
+    fn_eps, ft_eps = along(omega, 0.0)
+    fn_eps += r * gn_e
+    ft_eps += r * gt_e
+    fn_un, ft_un = along(0.0, 2.0)
+    fn_ut, ft_ut = along(-2.0, 0.0)
+    fn_w, ft_w = along(eps, 0.0)
+    return fn, ft, fn_eps, ft_eps, fn_un, ft_un, fn_ut, ft_ut, fn_w, ft_w
+
+
+@njit(cache=True, error_model="numpy")
+def static_coefficients(film, at, eps):
+    """``(alpha, beta)`` of the film at rest, ``F = K omega (alpha n + beta t)``: what
+    the equilibrium's closed-form start needs. An ordinary call, not inlined (see
+    :func:`reynolds_force`)."""
+    gn, gt, _gne, _gte, _gnp, _gtp = _g(film, at, eps, 0.0)
+    return eps * gn, eps * gt
