@@ -279,3 +279,46 @@ def test_bad_film_input(make, message: str) -> None:  # type: ignore[no-untyped-
 def test_a_load_the_film_cannot_carry_is_contact() -> None:
     with pytest.raises(ContactError, match="cannot carry"):
         bearing_state(Bearing(), 10.0, load=1e5, model="finite")
+
+
+# Lund and Thomsen (1978), "A calculation method and data for the dynamic coefficients
+# of oil-lubricated journal bearings", two-axial-groove bearing (two 20 deg grooves at
+# the horizontal split, 160 deg pads, Swift-Stieber condition), as transcribed in ROSS's
+# literature tests (petrobras/ross, ross/tests/test_fluid_film_literature.py). Rows:
+# S, e/c, attitude (deg), Kxx, Kxy, Kyx, Kyy, Bxx, Bxy, Byy in their frame (x along the
+# load, y horizontal), K = k c / W and B = b c omega / W.
+LUND_THOMSEN_TWO_GROOVE = {
+    0.5: [(1.656, 0.244, 65.85, 1.69, 5.06, -2.20, 1.95, 9.93, 2.15, 4.80),
+          (0.917, 0.372, 57.45, 2.12, 4.01, -1.30, 1.85, 7.70, 2.06, 3.23),
+          (0.580, 0.477, 51.01, 2.67, 3.70, -0.78, 1.75, 6.96, 1.94, 2.40),
+          (0.379, 0.570, 45.43, 3.33, 3.64, -0.43, 1.68, 6.76, 1.87, 1.89),
+          (0.244, 0.655, 40.25, 4.21, 3.74, -0.13, 1.64, 6.87, 1.82, 1.54)],
+    1.0: [(0.991, 0.150, 70.58, 1.56, 7.29, -2.16, 1.52, 14.66, 1.58, 4.49),
+          (0.635, 0.224, 63.54, 1.62, 5.33, -1.57, 1.56, 10.80, 1.70, 3.41),
+          (0.235, 0.460, 49.27, 2.19, 3.57, -0.80, 1.55, 7.36, 1.89, 2.19),
+          (0.159, 0.559, 44.33, 2.73, 3.36, -0.48, 1.48, 6.94, 1.78, 1.74),
+          (0.108, 0.650, 39.72, 3.45, 3.34, -0.23, 1.44, 6.89, 1.72, 1.43)],
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("slenderness", sorted(LUND_THOMSEN_TWO_GROOVE))
+def test_two_axial_groove_bearing_against_lund_and_thomsen(slenderness: float) -> None:
+    """The grooved bearing under its load at Lund and Thomsen's Sommerfeld numbers: e/c
+    to 0.005, the attitude to 0.8 deg (oilwhirl's is 0.3-0.6 deg larger throughout) and
+    the eight coefficients to 7 % (their 1978 finite-difference table; ROSS's engine
+    passes the same rows at 6 %). Their x is oilwhirl's -z (the load) and their y is +y,
+    so Kxx = K_zz, Kxy = -K_zy, Kyx = -K_yz, Kyy = K_yy, and alike for damping."""
+    d, viscosity, omega = 0.1, 0.02, 100 * math.pi
+    b = Bearing(journal_diameter=d, length=slenderness * d, radial_clearance=100e-6,
+                viscosity=viscosity, model="finite")
+    film = FiniteFilm(condition="reynolds", grooves=2, grid=FINE)
+    for s, eps, attitude, *coefficients in LUND_THOMSEN_TWO_GROOVE[slenderness]:
+        load = viscosity * 50.0 * slenderness * d * d * (0.5 * d / 100e-6) ** 2 / s
+        st = bearing_state(b, omega, load=load, film=film)
+        k, c = st.stiffness_dimensionless, st.damping_dimensionless
+        mine = [k[1, 1], -k[1, 0], -k[0, 1], k[0, 0], c[1, 1], -c[1, 0], c[0, 0]]
+        assert st.eccentricity_ratio == pytest.approx(eps, abs=0.005), s
+        assert st.attitude_angle_deg == pytest.approx(attitude, abs=0.8), s
+        for got, ref in zip(mine, coefficients, strict=True):
+            assert got == pytest.approx(ref, rel=0.07, abs=0.07), (s, mine, coefficients)

@@ -27,7 +27,7 @@ from oilwhirl.errors import ContactError, InputError
 from oilwhirl.films.finite import GROOVES_NEED_REYNOLDS, FiniteFilm
 from oilwhirl.films.finite import LOAD_ANGLE as _LOAD_ANGLE
 from oilwhirl.films.force import film_coefficients, film_force, sommerfeld_number
-from oilwhirl.films.reynolds import solve_film
+from oilwhirl.films.reynolds import solve_film, trapezoid_weights
 from oilwhirl.model.case import Bearing
 from oilwhirl.results.bearing import BearingChart, BearingState, PressureField
 from oilwhirl.solvers.roots import brentq
@@ -283,10 +283,7 @@ def _film_measures(f: _Film, theta: np.ndarray, zeta: np.ndarray, p: np.ndarray,
     h = 1.0 - dy * np.cos(theta) - dz * np.sin(theta)
     dh = dy * np.sin(theta) - dz * np.cos(theta)
     dth, dzeta = theta[1] - theta[0], zeta[1] - zeta[0]
-    wt = np.full(theta.size, dth)
-    wt[0] = wt[-1] = 0.5 * dth
-    wz = np.full(zeta.size, dzeta)
-    wz[0] = wz[-1] = 0.5 * dzeta
+    wt, wz = trapezoid_weights(theta, zeta.size - 1)
     i, j = np.unravel_index(int(np.argmax(p)), p.shape)
     # the edge gradient by a one-sided second-order difference (p = 0 at the edge)
     if f.model == "long":

@@ -54,7 +54,7 @@ from numba import njit
 from oilwhirl.errors import ContactError, InputError
 from oilwhirl.films.finite import CONDITIONS, MIN_CIRCUMFERENTIAL_CELLS, FilmGrid, Groove
 
-__all__ = ["FilmSolution", "solve_film"]
+__all__ = ["FilmSolution", "solve_film", "trapezoid_weights"]
 
 _MAX_ACTIVE_SET_ITERATIONS = 200
 
@@ -192,13 +192,19 @@ def _coarse_guess(length_to_diameter: float, start: float, span: float, n: int, 
     return pf[:, :m] <= 0.0
 
 
-def _weights(theta: np.ndarray, m: int) -> np.ndarray:
-    """Trapezoidal weights on the solved half of the film (nodes x axial nodes)."""
+def trapezoid_weights(theta: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray]:
+    """The trapezoidal weights along the arc ``theta`` and along the half length (``m``
+    cells from the mid-plane to the edge), whose product integrates the pressure."""
     dth = theta[1] - theta[0]
     wt = np.full(theta.size, dth)
     wt[0] = wt[-1] = 0.5 * dth
     wz = np.full(m + 1, 1.0 / m)
     wz[0] = wz[-1] = 0.5 / m
+    return wt, wz
+
+
+def _weights(theta: np.ndarray, m: int) -> np.ndarray:
+    wt, wz = trapezoid_weights(theta, m)
     return wt[:, None] * wz[None, :]
 
 
