@@ -79,7 +79,7 @@ def test_force_is_the_papers_eqs_7_to_9(x: tuple[float, ...]) -> None:
 def test_analytic_jacobian_matches_central_differences(x: tuple[float, ...]) -> None:
     d, u = _state(*x)
     w = x[-1]
-    _fy, _fz, kd, bm = shell_force_jacobian(d[0], d[1], u[0], u[1], w, *film_scale(BEARING))
+    _fy, _fz, kd, bm = shell_force_jacobian(d[0], d[1], u[0], u[1], w, *film_scale(BEARING), 0)
     jac = np.hstack([kd, bm])
     z = np.r_[d, u]
     num = np.empty((2, 4))

@@ -244,11 +244,11 @@ def test_rotor_jacobian_with_the_reynolds_film(law: Controller) -> None:
 def test_reynolds_transient_against_scipy(law: Controller, literal_rotor_rhs) -> None:  # type: ignore[no-untyped-def]
     """The nonlinear transient at 1600 rad/s (above the Reynolds film's Hopf point) with
     the film force from oilwhirl.film_force, integrated by scipy apart from oilwhirl's
-    kernels, to 1e-6 c after 0.05 s. (The conftest equations solve a PD law's
-    acceleration from an affine force, so PD is checked by the Jacobian above and by
-    Floquet's Liouville check.)"""
+    kernels, to 1e-6 c after 0.02 s (five revolutions: scipy calls the Python force).
+    (The conftest equations solve a PD law's acceleration from an affine force, so PD
+    is checked by the Jacobian above and by Floquet's Liouville check.)"""
     case = PAPER_REYNOLDS.with_control(law)
-    speed, t_end = 1600.0, 0.05
+    speed, t_end = 1600.0, 0.02
     run = simulate(case, speed, t_end=t_end, rtol=1e-10, atol=1e-12)
     y0 = np.r_[run.journal_position[0], run.journal_velocity[0]]
     ref = solve_ivp(literal_rotor_rhs(case, speed, law.kp, law.kd), (0.0, t_end), y0,

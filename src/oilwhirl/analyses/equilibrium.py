@@ -127,7 +127,7 @@ def find_equilibrium(case: Case, speed: float, *, control: Controller | None = N
     residual = math.inf
     for iterations in range(max_iterations + 1):  # noqa: B007
         fy, fz, kd, _bm = shell_force_jacobian(d[0], d[1], 0.0, 0.0, speed, k0, c,
-                                                model)
+                                                model, 0)
         r = np.array([fy, fz]) - load
         residual = 2.0 * float(np.hypot(*r))
         if residual <= rtol * max(w, 1e-300) * 2.0 or w == 0.0:
@@ -187,14 +187,14 @@ def equilibrium_locus(case: Case, speeds: np.ndarray, *, control: Controller | N
 
 
 @njit(cache=True, error_model="numpy")
-def _start_kernel(ly, lz, speed, k0, c, model):
+def _start_kernel(ly, lz, speed, k0, c, model, at):
     """The closed-form start (see the module docstring), by bisection in log eps."""
     w = math.sqrt(ly * ly + lz * lz)
     target = w / (k0 * speed)
     lo, hi = -345.0, math.log(_EPS_MAX)  # eps from 1e-150 to 1 - 1e-12
     for _ in range(200):
         mid = 0.5 * (lo + hi)
-        alpha, beta = film_coefficients(model, 0, math.exp(mid))[:2]
+        alpha, beta = film_coefficients(model, at, math.exp(mid))[:2]
         if math.sqrt(alpha * alpha + beta * beta) < target:
             lo = mid
         else:
@@ -202,13 +202,13 @@ def _start_kernel(ly, lz, speed, k0, c, model):
         if hi - lo < 1e-15:
             break
     eps = math.exp(0.5 * (lo + hi))
-    alpha, beta = film_coefficients(model, 0, eps)[:2]
+    alpha, beta = film_coefficients(model, at, eps)[:2]
     gamma = math.atan2(lz, ly) - math.atan2(beta, alpha)
     return eps * c * math.cos(gamma), eps * c * math.sin(gamma)
 
 
 @njit(cache=True, error_model="numpy")
-def _equilibria_kernel(speeds, ly, lz, k0, c, model, rtol, out):
+def _equilibria_kernel(speeds, ly, lz, k0, c, model, at, rtol, out):
     """Newton for each speed from the previous speed's solution (or the closed-form start
     for the first, or after a failure); ``out[i] = (d_y, d_z, iterations)``, -1
     iterations where Newton failed (the caller redoes that speed on its own)."""
@@ -221,11 +221,11 @@ def _equilibria_kernel(speeds, ly, lz, k0, c, model, rtol, out):
             out[i, 0], out[i, 1], out[i, 2] = 0.0, 0.0, 0.0
             continue
         if not have:
-            dy, dz = _start_kernel(ly, lz, speed, k0, c, model)
+            dy, dz = _start_kernel(ly, lz, speed, k0, c, model, at)
         done = -1
         for it in range(50):
             fy, fz, k00, k01, k10, k11, _b0, _b1, _b2, _b3 = shell_force_jacobian_entries(
-                dy, dz, 0.0, 0.0, speed, k0, c, model, 0)
+                dy, dz, 0.0, 0.0, speed, k0, c, model, at)
             ry, rz = fy - ly, fz - lz
             if math.sqrt(ry * ry + rz * rz) <= rtol * w:
                 done = it
@@ -258,7 +258,7 @@ def equilibria_over_speeds(case: Case, speeds: np.ndarray, *, rtol: float = 1e-1
     k0, c, model = film_scale(case.bearing)
     ly, lz = case.static_load_per_bearing
     out = np.empty((speeds.size, 3))
-    _equilibria_kernel(speeds, float(ly), float(lz), k0, c, model, rtol, out)
+    _equilibria_kernel(speeds, float(ly), float(lz), k0, c, model, 0, rtol, out)
     d = out[:, :2].copy()
     for i in np.flatnonzero(out[:, 2] < 0):
         d[i] = find_equilibrium(case, float(speeds[i])).relative_position

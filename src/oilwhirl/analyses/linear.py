@@ -117,7 +117,8 @@ def eigenvalues_of(a: np.ndarray) -> np.ndarray:
 def _coefficients(case: Case, eq: Equilibrium) -> tuple[np.ndarray, ...]:
     b = case.bearing
     d = eq.relative_position
-    _fy, _fz, kf, cf = shell_force_jacobian(d[0], d[1], 0.0, 0.0, eq.speed, *film_scale(b))
+    _fy, _fz, kf, cf = shell_force_jacobian(d[0], d[1], 0.0, 0.0, eq.speed, *film_scale(b),
+                                            0)
     kp, kd = case.control.kp, case.control.kd
     stiffness = (1.0 + kp) * kf
     damping = kd * kf + (1.0 + kp) * cf
@@ -177,10 +178,10 @@ def unbalance_response_state(case: Case, speed: float, phase: float = 0.0) -> np
 
 
 @njit(cache=True, error_model="numpy")
-def _state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, out):
+def _state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, at, out):
     for i in range(speeds.size):
         (_fy, _fz, k00, k01, k10, k11, b00, b01, b10, b11) = shell_force_jacobian_entries(
-            d[i, 0], d[i, 1], 0.0, 0.0, speeds[i], k0, c, model, 0)
+            d[i, 0], d[i, 1], 0.0, 0.0, speeds[i], k0, c, model, at)
         g = 1.0 + kp
         # per bearing: K = g Kf, C = kd Kf + g Cf, M = kd Cf
         s00, s01, s10, s11 = g * k00, g * k01, g * k10, g * k11
@@ -212,5 +213,5 @@ def state_matrices_over_speeds(case: Case, speeds: np.ndarray) -> np.ndarray:
     k0, c, model = film_scale(case.bearing)
     out = np.empty((speeds.size, 4, 4))
     _state_matrices_kernel(speeds, d, case.rotor.mass, case.control.kp, case.control.kd,
-                           k0, c, model, out)
+                           k0, c, model, 0, out)
     return out

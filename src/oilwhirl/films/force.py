@@ -62,6 +62,10 @@ __all__ = [
 ]
 
 _TINY = 1e-300
+# Every compiled film function takes the array holding the film block and the block's
+# offset ``at`` in it. The offset must reach them as a run-time integer (from Python, or
+# read from the rotor's parameter vector): a constant in compiled code is a literal type
+# to numba, which compiles every film function again for each literal.
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -176,14 +180,14 @@ def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
 
 
 @njit(cache=True, error_model="numpy")
-def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film):
+def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at):
     """f_shell and its analytic Jacobians.
 
     Returns ``(fy, fz, Kd, B)`` with ``Kd[i, j] = d f_i / d d_j`` (2x2 array) and
     ``B[i, j] = d f_i / d u_j`` (2x2 array).
     """
     fy, fz, k00, k01, k10, k11, b00, b01, b10, b11 = shell_force_jacobian_entries(
-        dy, dz, uy, uz, omega, k0, c, film, 0)
+        dy, dz, uy, uz, omega, k0, c, film, at)
     kd = np.empty((2, 2))
     kd[0, 0], kd[0, 1], kd[1, 0], kd[1, 1] = k00, k01, k10, k11
     bm = np.empty((2, 2))
@@ -336,7 +340,7 @@ def film_force(bearing: Bearing, speed: float, relative_position: np.ndarray,
         # not affine in u: the force itself, and its damping at this velocity
         d = np.asarray(relative_position, dtype=float)
         fy, fz, _kd, b = shell_force_jacobian(d[0], d[1], u[0], u[1], float(speed),
-                                              *film_scale(bearing))
+                                              *film_scale(bearing), 0)
         return FilmForce(np.array([fy, fz]), a, b,
                          eccentricity_ratio(bearing, relative_position))
     return FilmForce(a + b @ u, a, b, eccentricity_ratio(bearing, relative_position))
@@ -353,5 +357,5 @@ def film_coefficients(bearing: Bearing, speed: float,
     d = np.asarray(relative_position, dtype=float)
     _require_film(bearing, d)
     _fy, _fz, kd, bm = shell_force_jacobian(d[0], d[1], 0.0, 0.0, float(speed),
-                                            *film_scale(bearing))
+                                            *film_scale(bearing), 0)
     return kd, bm

@@ -46,12 +46,10 @@ def _interval(film, at, v):
 
 
 @njit(cache=True, error_model="numpy")
-def _hermite(film, at, k, i, v):
-    """Ratio ``k`` and its v-derivative at ``v`` in node interval ``i``."""
-    n = int(film[at + 1])
-    nodes = at + HEADER
-    values = at + HEADER + n + k * n
-    slopes = at + HEADER + 6 * n + k * n
+def _hermite(film, nodes, values, slopes, i, v):
+    """A ratio and its v-derivative at ``v`` in node interval ``i``, from the offsets of
+    the nodes, of the ratio's values and of its slopes (run-time integers, computed by
+    the caller: a literal component index would compile this once per component)."""
     v0, v1 = film[nodes + i], film[nodes + i + 1]
     h = v1 - v0
     t = (v - v0) / h
@@ -71,11 +69,14 @@ def ratios(film, at, eps):
     """The five ratios (alpha, beta, a, b, cc) and their eps-derivatives at ``eps``."""
     v = math.sqrt(max(1.0 - eps * eps, 0.0))
     i = _interval(film, at, v)
-    ga, sa = _hermite(film, at, 0, i, v)
-    gb, sb = _hermite(film, at, 1, i, v)
-    gaa, saa = _hermite(film, at, 2, i, v)
-    gbb, sbb = _hermite(film, at, 3, i, v)
-    gc, sc = _hermite(film, at, 4, i, v)
+    n = int(film[at + 1])
+    nodes = at + HEADER
+    values, slopes = nodes + n, nodes + 6 * n
+    ga, sa = _hermite(film, nodes, values, slopes, i, v)
+    gb, sb = _hermite(film, nodes, values + n, slopes + n, i, v)
+    gaa, saa = _hermite(film, nodes, values + 2 * n, slopes + 2 * n, i, v)
+    gbb, sbb = _hermite(film, nodes, values + 3 * n, slopes + 3 * n, i, v)
+    gc, sc = _hermite(film, nodes, values + 4 * n, slopes + 4 * n, i, v)
     dv = -eps / v if v > 0.0 else 0.0  # dv/deps
     return ga, gb, gaa, gbb, gc, sa * dv, sb * dv, saa * dv, sbb * dv, sc * dv
 

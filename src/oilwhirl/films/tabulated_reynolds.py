@@ -48,8 +48,9 @@ def _basis(s):
 
 
 @njit(cache=True, error_model="numpy")
-def _patch(film, at, comp, w, psi):
-    """``(g, dg/dw, dg/dpsi)`` of component ``comp`` (0: n, 1: t) of ``v^3 G``."""
+def _patch(film, at, base, w, psi):
+    """``(g, dg/dw, dg/dpsi)`` of the component of ``v^3 G`` whose values start at
+    ``film[base]`` (a run-time offset: a literal component would compile this twice)."""
     nw, npsi, w_max = int(film[at + 1]), int(film[at + 2]), film[at + 3]
     hw = w_max / (nw - 1)
     hp = _TWO_PI / npsi
@@ -63,7 +64,6 @@ def _patch(film, at, comp, w, psi):
     j = j % npsi
     j1 = (j + 1) % npsi
     size = nw * npsi
-    base = at + HEADER + comp * size
     stride = 2 * size  # from f to f_w, f_psi, f_wpsi
     h0, h1, g0, g1, dh0, dh1, dg0, dg1 = _basis(s)
     k0, k1, l0, l1, dk0, dk1, dl0, dl1 = _basis(t)
@@ -94,8 +94,9 @@ def _g(film, at, eps, psi):
     root = math.sqrt(max(1.0 - eps, 1e-300))
     w = 1.0 - root
     v3 = (1.0 - eps * eps) * math.sqrt(max(1.0 - eps * eps, 1e-300))
-    gn, gnw, gnp = _patch(film, at, 0, w, psi)
-    gt, gtw, gtp = _patch(film, at, 1, w, psi)
+    size = int(film[at + 1]) * int(film[at + 2])
+    gn, gnw, gnp = _patch(film, at, at + HEADER, w, psi)
+    gt, gtw, gtp = _patch(film, at, at + HEADER + size, w, psi)
     inv3 = 1.0 / v3
     dw = 0.5 / root  # dw/deps
     dlog = 3.0 * eps / (1.0 - eps * eps)  # -d ln(v^3)/deps

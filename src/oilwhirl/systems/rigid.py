@@ -59,9 +59,11 @@ __all__ = [
 # P_FILM_MODEL holds the compiled index of the bearing's film (the film block's first
 # entry), P_PHASE0 the unbalance phase at t = 0; from P_FILM on, the film block
 # (oilwhirl.films.dispatch: the index again, then what the model needs, e.g. its table).
+# P_FILM_AT holds P_FILM: the kernels read the film block's offset at run time (a
+# constant would be a literal to numba and compile every film function once more).
 (P_MASS, P_ECCENTRICITY, P_GRAVITY, P_VISCOSITY, P_BORE_RADIUS, P_LENGTH, P_C, P_OMEGA,
- P_ALPHA, P_KP, P_KD, P_FILM_MODEL, P_PHASE0) = range(13)
-N_ROTOR_PARAMETERS = 13
+ P_ALPHA, P_KP, P_KD, P_FILM_MODEL, P_PHASE0, P_FILM_AT) = range(14)
+N_ROTOR_PARAMETERS = 14
 P_FILM = N_ROTOR_PARAMETERS
 
 
@@ -77,6 +79,7 @@ def rotor_parameters(case: Case, speed: float, control: Controller, *,
     film = film_block(b)
     p = np.empty(N_ROTOR_PARAMETERS + film.size)
     p[P_FILM:] = film
+    p[P_FILM_AT] = P_FILM
     p[P_MASS] = case.rotor.mass
     p[P_ECCENTRICITY] = case.rotor.unbalance_eccentricity
     p[P_GRAVITY] = case.gravity
@@ -196,7 +199,7 @@ def _acceleration_newton(t, y, p):
     for _ in range(30):
         uy, uz = kp1 * y[2] + kd * ay, kp1 * y[3] + kd * az
         (fy, fz, _k00, _k01, _k10, _k11, b00, b01, b10, b11, wy,
-         wz) = reynolds_entries(dy, dz, uy, uz, w, k0, c, p, P_FILM)
+         wz) = reynolds_entries(dy, dz, uy, uz, w, k0, c, p, int(p[P_FILM_AT]))
         ry, rz = m * ay + 2.0 * fy - ey, m * az + 2.0 * fz - ez
         m11, m12 = m + 2.0 * kd * b00, 2.0 * kd * b01
         m21, m22 = 2.0 * kd * b10, m + 2.0 * kd * b11
@@ -224,7 +227,7 @@ def _acceleration(t, y, p):
     w, _alpha, _ph = speed_at(t, p)
     dy, dz = _relative(y, p)
     a1y, a1z, byy, byz, bzz = shell_force_split(dy, dz, 1.0, _film_coefficient(p), c,
-                                                 p, P_FILM)
+                                                 p, int(p[P_FILM_AT]))
     fuy, fuz, _dfy, _dfz = unbalance_force(t, p)
     ry = -2.0 * w * a1y - 2.0 * kp1 * (byy * y[2] + byz * y[3]) + fuy
     rz = -2.0 * w * a1z - 2.0 * kp1 * (byz * y[2] + bzz * y[3]) + fuz - m * p[P_GRAVITY]
@@ -264,7 +267,7 @@ def rotor_jacobian(t, y, p, jac, dfdt):
     acc_y, acc_z, i11, i12, i21, i22, a1y, a1z = _acceleration(t, y, p)
     dy, dz, uy, uz = relative_motion(p[P_KP], kd, y[0], y[1], y[2], y[3], acc_y, acc_z)
     _fy, _fz, k00, k01, k10, k11, b00, b01, b10, b11 = shell_force_jacobian_entries(
-        dy, dz, uy, uz, w, _film_coefficient(p), c, p, P_FILM)
+        dy, dz, uy, uz, w, _film_coefficient(p), c, p, int(p[P_FILM_AT]))
     for i in range(4):
         for j in range(4):
             jac[i, j] = 0.0
