@@ -130,3 +130,36 @@ def literal_rotor_rhs() -> Callable[..., Callable[[float, np.ndarray], np.ndarra
     """:func:`_literal_rotor_rhs`: the rotor's equations written apart from its kernels,
     for scipy to integrate."""
     return _literal_rotor_rhs
+
+
+def _rotor_jacobian_and_differences(case, speed, law):  # type: ignore[no-untyped-def]
+    """The compiled rotor system's analytic Jacobian at a state off the equilibrium
+    (0.05 c away, moving at 0.1 c omega, all divided by 3), and central differences of
+    its right-hand side there (steps 1e-7 of the state's scale)."""
+    from oilwhirl import find_equilibrium  # noqa: PLC0415
+    from oilwhirl.systems.rigid import rotor_parameters, rotor_system  # noqa: PLC0415
+
+    c = case.bearing.radial_clearance
+    p = rotor_parameters(case, speed, law)
+    eq = find_equilibrium(case, speed)
+    y = np.r_[eq.journal_position + 0.05 * c, 0.1 * c * speed, -0.1 * c * speed] / 3
+    system = rotor_system()
+    jac, dfdt = np.empty((4, 4)), np.empty(4)
+    assert system.jacobian(0.01, y, p, jac, dfdt) == 0
+
+    def f(yy: np.ndarray) -> np.ndarray:
+        out = np.empty(4)
+        assert system.rhs(0.01, np.ascontiguousarray(yy), p, out) == 0
+        return out
+
+    scale = np.array([c, c, c * speed, c * speed]) * 1e-7
+    fd = np.column_stack([(f(y + scale[j] * np.eye(4)[j]) - f(y - scale[j] * np.eye(4)[j]))
+                          / (2 * scale[j]) for j in range(4)])
+    return jac, fd
+
+
+@pytest.fixture
+def rotor_jacobian_and_differences() -> Callable[..., tuple[np.ndarray, np.ndarray]]:
+    """:func:`_rotor_jacobian_and_differences`: a rotor's analytic Jacobian and the
+    central differences of its right-hand side, for any case, speed and law."""
+    return _rotor_jacobian_and_differences

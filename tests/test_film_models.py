@@ -29,7 +29,6 @@ from oilwhirl import (
 from oilwhirl.films import FILM_MODELS
 from oilwhirl.films.dispatch import film_coefficients as model_coefficients
 from oilwhirl.films.force import film_block
-from oilwhirl.systems.rigid import rotor_parameters, rotor_system
 
 LONG = Case(rotor=Rotor(mass=100.0, unbalance_eccentricity=20e-6),
             bearing=Bearing(journal_diameter=50e-3, length=120e-3, radial_clearance=100e-6,
@@ -165,27 +164,11 @@ def test_every_model_has_consistent_derivatives(model) -> None:  # type: ignore[
         assert c0[13] * eps == pytest.approx(c0[7], rel=1e-13)
 
 
-def test_rotor_jacobian_with_the_long_bearing() -> None:
+def test_rotor_jacobian_with_the_long_bearing(rotor_jacobian_and_differences) -> None:  # type: ignore[no-untyped-def]
     """The compiled rotor system's analytic Jacobian under PD control against central
     differences of its right-hand side, with the long film model."""
     law = Controller.pd(2.0, 1e-3)
-    case = LONG.with_control(law)
-    speed = 300.0
-    p = rotor_parameters(case, speed, law)
-    eq = find_equilibrium(case, speed)
-    y = np.r_[eq.journal_position + 0.05 * C, 0.1 * C * speed, -0.1 * C * speed] / 3
-    system = rotor_system()
-    jac, dfdt = np.empty((4, 4)), np.empty(4)
-    assert system.jacobian(0.01, y, p, jac, dfdt) == 0
-
-    def f(yy: np.ndarray) -> np.ndarray:
-        out = np.empty(4)
-        assert system.rhs(0.01, np.ascontiguousarray(yy), p, out) == 0
-        return out
-
-    scale = np.array([C, C, C * speed, C * speed]) * 1e-7
-    fd = np.column_stack([(f(y + scale[j] * np.eye(4)[j]) - f(y - scale[j] * np.eye(4)[j]))
-                          / (2 * scale[j]) for j in range(4)])
+    jac, fd = rotor_jacobian_and_differences(LONG.with_control(law), 300.0, law)
     assert_allclose(jac, fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())
 
 

@@ -32,7 +32,6 @@ from oilwhirl.films.finite import FilmGrid
 from oilwhirl.films.force import film_block
 from oilwhirl.films.modal import pi_film_coefficients
 from oilwhirl.model.case import Controller
-from oilwhirl.systems.rigid import rotor_parameters, rotor_system
 
 PAPER_FINITE = paper_case().replace_path("bearing.model", "finite")
 
@@ -101,29 +100,12 @@ def test_finite_statics_against_direct_solves() -> None:
         assert np.abs(mine - ref).max() < 1e-4 * np.abs(ref).max(), name
 
 
-def test_rotor_jacobian_with_the_finite_film() -> None:
+def test_rotor_jacobian_with_the_finite_film(rotor_jacobian_and_differences) -> None:  # type: ignore[no-untyped-def]
     """The compiled rotor system's analytic Jacobian under PD control against central
     differences of its right-hand side: the table's slopes are the derivatives of its
     values."""
     law = Controller.pd(2.0, 1e-3)
-    case = PAPER_FINITE.with_control(law)
-    c = case.bearing.radial_clearance
-    speed = 500.0
-    p = rotor_parameters(case, speed, law)
-    eq = find_equilibrium(case, speed)
-    y = np.r_[eq.journal_position + 0.05 * c, 0.1 * c * speed, -0.1 * c * speed] / 3
-    system = rotor_system()
-    jac, dfdt = np.empty((4, 4)), np.empty(4)
-    assert system.jacobian(0.01, y, p, jac, dfdt) == 0
-
-    def f(yy: np.ndarray) -> np.ndarray:
-        out = np.empty(4)
-        assert system.rhs(0.01, np.ascontiguousarray(yy), p, out) == 0
-        return out
-
-    scale = np.array([c, c, c * speed, c * speed]) * 1e-7
-    fd = np.column_stack([(f(y + scale[j] * np.eye(4)[j]) - f(y - scale[j] * np.eye(4)[j]))
-                          / (2 * scale[j]) for j in range(4)])
+    jac, fd = rotor_jacobian_and_differences(PAPER_FINITE.with_control(law), 500.0, law)
     assert_allclose(jac, fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())
 
 
@@ -211,29 +193,13 @@ def test_reynolds_statics_against_direct_solves() -> None:
 
 @pytest.mark.parametrize("law", [Controller.none(), Controller.pd(2.0, 1e-3)],
                          ids=["none", "pd"])
-def test_rotor_jacobian_with_the_reynolds_film(law: Controller) -> None:
+def test_rotor_jacobian_with_the_reynolds_film(law: Controller,  # type: ignore[no-untyped-def]
+                                               rotor_jacobian_and_differences) -> None:
     """Not affine in the velocity: under PD the acceleration comes from a Newton
     iteration in the right-hand side; the analytic Jacobian (the film's own dF/dd and
     dF/du at the actual velocity) against central differences of that right-hand
     side."""
-    case = PAPER_REYNOLDS.with_control(law)
-    c = case.bearing.radial_clearance
-    speed = 700.0
-    p = rotor_parameters(case, speed, law)
-    eq = find_equilibrium(case, speed)
-    y = np.r_[eq.journal_position + 0.05 * c, 0.1 * c * speed, -0.1 * c * speed] / 3
-    system = rotor_system()
-    jac, dfdt = np.empty((4, 4)), np.empty(4)
-    assert system.jacobian(0.01, y, p, jac, dfdt) == 0
-
-    def f(yy: np.ndarray) -> np.ndarray:
-        out = np.empty(4)
-        assert system.rhs(0.01, np.ascontiguousarray(yy), p, out) == 0
-        return out
-
-    scale = np.array([c, c, c * speed, c * speed]) * 1e-7
-    fd = np.column_stack([(f(y + scale[j] * np.eye(4)[j]) - f(y - scale[j] * np.eye(4)[j]))
-                          / (2 * scale[j]) for j in range(4)])
+    jac, fd = rotor_jacobian_and_differences(PAPER_REYNOLDS.with_control(law), 700.0, law)
     # the Jacobian's B is the table's symmetric part (the interpolated dF/du is not
     # exactly symmetric): 1e-3 of the largest entry
     assert np.abs(jac - fd).max() < 1e-3 * np.abs(fd).max()

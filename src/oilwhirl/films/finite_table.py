@@ -14,18 +14,15 @@ so a second run loads it in microseconds.
 from __future__ import annotations
 
 import functools
-import hashlib
-import io
 import math
 
 import numpy as np
 
-from oilwhirl._caches import data_cache_dir
 from oilwhirl.films import long, model_index
 from oilwhirl.films.finite import FilmGrid
 from oilwhirl.films.modal import pi_film_coefficients
+from oilwhirl.films.table_cache import cached_table, check_slenderness
 from oilwhirl.films.tabulated import HEADER
-from oilwhirl.results.atomic import write_atomic
 
 __all__ = ["CELLS", "MODES", "NODES", "V_MIN", "direct_coefficients", "film_block",
            "nodes"]
@@ -73,32 +70,14 @@ def _build(slenderness: float) -> np.ndarray:
                            slopes.ravel()])
 
 
-def _key(slenderness: float) -> str:
-    text = repr((_LAYOUT, round(slenderness, 12), NODES, V_MIN, CELLS, MODES))
-    return hashlib.sha256(text.encode()).hexdigest()[:20]
-
-
-@functools.lru_cache(maxsize=32)
+@functools.lru_cache(maxsize=16)
 def _cached(slenderness: float) -> np.ndarray:
-    path = data_cache_dir("films") / f"finite-pi-film-{_key(slenderness)}.npy"
-    if path.exists():
-        try:
-            block = np.load(path, allow_pickle=False)
-            if block.shape == (HEADER + 11 * NODES,) and np.all(np.isfinite(block)):
-                return block
-        except (OSError, ValueError):
-            pass  # a damaged file is rebuilt
-    block = _build(slenderness)
-    buf = io.BytesIO()
-    np.save(buf, block, allow_pickle=False)
-    write_atomic(path, buf.getvalue())
-    return block
+    key = (_LAYOUT, round(slenderness, 12), NODES, V_MIN, CELLS, MODES)
+    return cached_table("finite-pi-film", key, HEADER + 11 * NODES, lambda: _build(slenderness))
 
 
 def film_block(slenderness: float) -> np.ndarray:
     """The finite pi-film's block for ``slenderness`` (L over the bore's diameter)."""
-    if not (math.isfinite(slenderness) and slenderness > 0):
-        raise ValueError(f"slenderness must be positive, got {slenderness!r}")
-    block = _cached(float(slenderness))
+    block = _cached(check_slenderness(slenderness))
     block.setflags(write=False)
     return block

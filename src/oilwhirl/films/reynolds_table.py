@@ -12,16 +12,13 @@ against direct solves). Derivatives at the nodes come from cubic splines, period
 from __future__ import annotations
 
 import functools
-import hashlib
-import io
 import math
 
 import numpy as np
 
-from oilwhirl._caches import data_cache_dir
 from oilwhirl.films.finite import FilmGrid
+from oilwhirl.films.table_cache import cached_table, check_slenderness
 from oilwhirl.films.tabulated_reynolds import HEADER, REYNOLDS_INDEX
-from oilwhirl.results.atomic import write_atomic
 
 __all__ = ["GRID", "NPSI", "NW", "W_MAX", "film_block", "unit_squeeze_force"]
 
@@ -65,31 +62,14 @@ def _build(slenderness: float) -> np.ndarray:
                            *(a.ravel() for a in (g, g_w, g_psi, g_wpsi))])
 
 
-def _key(slenderness: float) -> str:
-    text = repr((_LAYOUT, round(slenderness, 12), NW, NPSI, W_MAX,
-                 (GRID.n_circumferential, GRID.n_axial)))
-    return hashlib.sha256(text.encode()).hexdigest()[:20]
-
-
 @functools.lru_cache(maxsize=16)
 def _cached(slenderness: float) -> np.ndarray:
-    path = data_cache_dir("films") / f"finite-reynolds-{_key(slenderness)}.npy"
-    if path.exists():
-        try:
-            block = np.load(path, allow_pickle=False)
-            if block.shape == (HEADER + 8 * NW * NPSI,) and np.all(np.isfinite(block)):
-                return block
-        except (OSError, ValueError):
-            pass  # a damaged file is rebuilt
-    block = _build(slenderness)
-    buf = io.BytesIO()
-    np.save(buf, block, allow_pickle=False)
-    write_atomic(path, buf.getvalue())
-    return block
+    key = (_LAYOUT, round(slenderness, 12), NW, NPSI, W_MAX,
+           (GRID.n_circumferential, GRID.n_axial))
+    return cached_table("finite-reynolds", key, HEADER + 8 * NW * NPSI,
+                        lambda: _build(slenderness))
 
 
 def film_block(slenderness: float) -> np.ndarray:
     """The Reynolds-condition block for ``slenderness`` (L over the bore's diameter)."""
-    if not (math.isfinite(slenderness) and slenderness > 0):
-        raise ValueError(f"slenderness must be positive, got {slenderness!r}")
-    return _cached(float(slenderness))
+    return _cached(check_slenderness(slenderness))
