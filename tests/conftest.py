@@ -137,13 +137,13 @@ def _rotor_jacobian_and_differences(case, speed, law):  # type: ignore[no-untype
     (0.05 c away, moving at 0.1 c omega, all divided by 3), and central differences of
     its right-hand side there (steps 1e-7 of the state's scale)."""
     from oilwhirl import find_equilibrium  # noqa: PLC0415
-    from oilwhirl.systems.rigid import rotor_parameters, rotor_system  # noqa: PLC0415
+    from oilwhirl.systems.rigid import rotor_parameters, system_for  # noqa: PLC0415
 
     c = case.bearing.radial_clearance
     p = rotor_parameters(case, speed, law)
     eq = find_equilibrium(case, speed)
     y = np.r_[eq.journal_position + 0.05 * c, 0.1 * c * speed, -0.1 * c * speed] / 3
-    system = rotor_system()
+    system = system_for(case, law).equations()
     jac, dfdt = np.empty((4, 4)), np.empty(4)
     assert system.jacobian(0.01, y, p, jac, dfdt) == 0
 

@@ -5,6 +5,9 @@ differences, with a speed ramp and under every shell law."""
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -193,3 +196,30 @@ def test_api_schedule_checks() -> None:
             simulate(paper_case(), 733.0, t_end=1.0, schedule=schedule)
     with pytest.raises(InputError, match="not both"):
         simulate(paper_case(), 733.0, t_end=1.0, schedule=[(0.0, p)], switch_off_at=0.5)
+
+
+_LINKED_FILMS = r"""
+import warnings
+from oilwhirl.systems import rigid
+warnings.simplefilter("ignore")
+closed = rigid.rotor_system("closed")
+variational = rigid.rotor_variational_system(False, "closed")
+for f in (closed.rhs, closed.jacobian, variational.rhs):
+    code = "".join(f.inspect_llvm().values())
+    assert len(code) > 10_000, "compiled here, not loaded from a cache"
+    assert "tabulated" not in code and "reynolds" not in code
+print("ok")
+"""
+
+
+@pytest.mark.slow
+def test_closed_form_kernels_link_no_table(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """The short and long films' kernels (the paper's) are compiled without the finite
+    films' tables: linked, their code made the paper's right-hand side a sixth slower
+    and every process that loads the kernels load it. Compiled afresh in a process of
+    its own with an empty numba cache, so that its code can be read."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    run = subprocess.run([sys.executable, "-c", _LINKED_FILMS], env=env, capture_output=True,
+                         text=True, timeout=600, check=False)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert run.stdout.strip() == "ok"

@@ -56,15 +56,15 @@ from oilwhirl.solvers.integrators import (
     Status,
     compile_kernels,
     integrate_chunk,
+    system_derivatives,
 )
 from oilwhirl.solvers.integrators import METHODS as INTEGRATORS
 from oilwhirl.systems.kinematics import relative_motion, shell_motion
 from oilwhirl.systems.rigid import (
-    rotor_derivatives,
     rotor_error_control,
     rotor_outputs,
     rotor_parameters,
-    rotor_system,
+    system_for,
 )
 
 __all__ = [
@@ -277,7 +277,7 @@ def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float
         t_out = np.concatenate([t_out[:i_out], *(st for st, _sy in step_parts)])
         y_out = np.concatenate([y_out[:i_out], *(sy for _st, sy in step_parts)])
         yp_out = np.empty_like(y_out)
-        rotor_derivatives(t_out, y_out, p, yp_out)
+        system_derivatives(system, t_out, y_out, p, yp_out)
         i_out = t_out.size
     wall = time.perf_counter() - wall
     name = ResultStatus.INTERRUPTED if interrupted else Status(status).label
@@ -431,7 +431,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     phases_spec = [(ta, tb, law) for (ta, law), (tb, _next) in
                    zip(events, [*events[1:], (t_end, events[-1][1])], strict=True)]
     compile_start = time.perf_counter()
-    system = rotor_system()
+    system = system_for(case).equations()
     compile_kernels()
     compile_time = time.perf_counter() - compile_start
 

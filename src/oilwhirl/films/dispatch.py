@@ -14,8 +14,8 @@ from numba import njit
 
 from oilwhirl.films import long, short, tabulated, tabulated_reynolds
 
-__all__ = ["film_coefficients", "film_force_coefficients", "film_prefactor",
-           "prefactor_of"]
+__all__ = ["closed_coefficients", "closed_force_coefficients", "film_coefficients",
+           "film_force_coefficients", "film_prefactor", "prefactor_of"]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -35,23 +35,36 @@ def film_prefactor(film, viscosity, bore_radius, length, clearance):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def film_force_coefficients(film, at, eps):
-    """``(alpha, beta, a, b, cc)`` at eccentricity ratio ``eps``: what the force needs.
-    The block starts at ``film[at]`` (the rotor passes its parameter vector and the
-    block's offset, so that no array view is made in the hot loop)."""
+def closed_force_coefficients(film, at, eps):
+    """``(alpha, beta, a, b, cc)`` at eccentricity ratio ``eps`` of the closed-form films
+    (short, long). The block starts at ``film[at]`` (the rotor passes its parameter
+    vector and the block's offset, so that no array view is made in the hot loop).
+
+    The rotor's kernels call each family of films apart (closed forms, the finite
+    pi-film's table, the Reynolds film), so that none links another's code: a branch to
+    a table costs the closed forms' right-hand side a sixth of its time, and every
+    process that loads the kernels loads what they link."""
     if film[at] == 1:
         return long.force_coefficients(eps)
-    if film[at] == 2:
-        return tabulated.force_coefficients(film, at, eps)
-    if film[at] == 3:  # not affine: only its rest, for the callers that ask at u = 0
-        alpha, beta = tabulated_reynolds.static_coefficients(film, at, eps)
-        return alpha, beta, 0.0, 0.0, 0.0
     return short.force_coefficients(eps)
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def film_force_coefficients(film, at, eps):
+    """:func:`closed_force_coefficients` of any model; for the Reynolds-condition film,
+    which is not affine in the velocity, only its rest (alpha, beta), for the callers
+    that ask at u = 0."""
+    if film[at] == 3:
+        alpha, beta = tabulated_reynolds.static_coefficients(film, at, eps)
+        return alpha, beta, 0.0, 0.0, 0.0
+    if film[at] == 2:
+        return tabulated.force_coefficients(film, at, eps)
+    return closed_force_coefficients(film, at, eps)
+
+
 @njit(cache=True, error_model="numpy")
-def film_coefficients(film, at, eps):
-    """The model's dimensionless coefficient functions at eccentricity ratio ``eps``.
+def closed_coefficients(film, at, eps):
+    """The closed-form films' coefficient functions at eccentricity ratio ``eps``.
 
     Returns ``(alpha, beta, dalpha, dbeta, alpha/eps, beta/eps, a, b, cc, da, db, dcc,
     (a - cc)/eps, b/eps)``, derivatives with respect to eps; the ratios are returned in a
@@ -62,10 +75,18 @@ def film_coefficients(film, at, eps):
     """
     if film[at] == 1:
         return long.coefficients(eps)
-    if film[at] == 2:
-        return tabulated.coefficients(film, at, eps)
-    if film[at] == 3:  # not affine: the equilibrium's start reads alpha and beta only
+    return short.coefficients(eps)
+
+
+@njit(cache=True, error_model="numpy")
+def film_coefficients(film, at, eps):
+    """:func:`closed_coefficients` of any model (the finite pi-film's from its table);
+    for the Reynolds-condition film, which is not affine, alpha and beta (all the
+    equilibrium's start reads) and zeros."""
+    if film[at] == 3:
         alpha, beta = tabulated_reynolds.static_coefficients(film, at, eps)
         return (alpha, beta, 0.0, 0.0, alpha / max(eps, 1e-300), beta / max(eps, 1e-300),
                 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    return short.coefficients(eps)
+    if film[at] == 2:
+        return tabulated.coefficients(film, at, eps)
+    return closed_coefficients(film, at, eps)

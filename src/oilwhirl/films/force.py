@@ -42,9 +42,12 @@ import numpy as np
 from numba import njit
 
 from oilwhirl.errors import ContactError
-from oilwhirl.films import model_index
+from oilwhirl.films import model_index, tabulated
+from oilwhirl.films.dispatch import (
+    closed_coefficients,
+    film_force_coefficients,
+)
 from oilwhirl.films.dispatch import film_coefficients as model_coefficients
-from oilwhirl.films.dispatch import film_force_coefficients
 from oilwhirl.films.tabulated_reynolds import REYNOLDS_INDEX, reynolds_force
 
 if TYPE_CHECKING:
@@ -114,20 +117,16 @@ def reynolds_entries(dy, dz, uy, uz, omega, k0, c, film, at):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def shell_force_split(dy, dz, omega, k0, c, film, at):
-    """A(d) and B(d) of ``f_shell = A + B u``: (ay, az, byy, byz, bzz); B is symmetric.
+def affine_force_split(dy, dz, omega, k0, c, film, at, force_coefficients):
+    """A(d) and B(d) of ``f_shell = A + B u`` for a film affine in ``u`` (every model but
+    the Reynolds-condition film): (ay, az, byy, byz, bzz); B is symmetric.
 
-    ``k0`` is the model's force scale K (:func:`oilwhirl.films.film_prefactor`) and
-    ``film[at:]`` its film block (:mod:`oilwhirl.films.dispatch`). For the
-    Reynolds-condition film, whose force is not affine in ``u``, its tangent at
-    ``u = 0``."""
-    if film[at] == REYNOLDS_INDEX:
-        (fy, fz, _k00, _k01, _k10, _k11, b00, b01, b10, b11, _wy,
-         _wz) = reynolds_entries(dy, dz, 0.0, 0.0, omega, k0, c, film, at)
-        return fy, fz, b00, 0.5 * (b01 + b10), b11
+    ``k0`` is the model's force scale K (:func:`oilwhirl.films.film_prefactor`),
+    ``film[at:]`` its film block and ``force_coefficients`` its family's
+    (:mod:`oilwhirl.films.dispatch`: the closed forms' or the table's)."""
     eps, _e, ny, nz = _frame(dy, dz, c)
     ty, tz = -nz, ny
-    alpha, beta, a, b, cc = film_force_coefficients(film, at, eps)
+    alpha, beta, a, b, cc = force_coefficients(film, at, eps)
     ay = k0 * omega * (alpha * ny + beta * ty)
     az = k0 * omega * (alpha * nz + beta * tz)
     g = k0 / c
@@ -135,6 +134,17 @@ def shell_force_split(dy, dz, omega, k0, c, film, at):
     byz = g * (a * ny * nz + b * (ny * tz + ty * nz) + cc * ty * tz)
     bzz = g * (a * nz * nz + 2.0 * b * nz * tz + cc * tz * tz)
     return ay, az, byy, byz, bzz
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def shell_force_split(dy, dz, omega, k0, c, film, at):
+    """:func:`affine_force_split` of any model; for the Reynolds-condition film, whose
+    force is not affine in ``u``, its tangent at ``u = 0`` (B symmetrised)."""
+    if film[at] == REYNOLDS_INDEX:
+        (fy, fz, _k00, _k01, _k10, _k11, b00, b01, b10, b11, _wy,
+         _wz) = reynolds_entries(dy, dz, 0.0, 0.0, omega, k0, c, film, at)
+        return fy, fz, b00, 0.5 * (b01 + b10), b11
+    return affine_force_split(dy, dz, omega, k0, c, film, at, film_force_coefficients)
 
 
 @njit(cache=True, error_model="numpy")
@@ -148,14 +158,42 @@ def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
     once a step.
     """
     if film[at] == REYNOLDS_INDEX:
-        (fy, fz, k00, k01, k10, k11, b00, b01, b10, b11, _wy,
-         _wz) = reynolds_entries(dy, dz, uy, uz, omega, k0, c, film, at)
-        return fy, fz, k00, k01, k10, k11, b00, b01, b10, b11
+        return reynolds_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at)
+    return affine_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at,
+                                   model_coefficients)
+
+
+@njit(cache=True, error_model="numpy")
+def closed_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
+    """:func:`shell_force_jacobian_entries` of the closed-form films (short, long)."""
+    return affine_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at,
+                                   closed_coefficients)
+
+
+@njit(cache=True, error_model="numpy")
+def tabulated_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
+    """:func:`shell_force_jacobian_entries` of the finite pi-film (its table)."""
+    return affine_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at,
+                                   tabulated.coefficients)
+
+
+@njit(cache=True, error_model="numpy")
+def reynolds_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
+    """:func:`shell_force_jacobian_entries` of the Reynolds-condition film."""
+    (fy, fz, k00, k01, k10, k11, b00, b01, b10, b11, _wy,
+     _wz) = reynolds_entries(dy, dz, uy, uz, omega, k0, c, film, at)
+    return fy, fz, k00, k01, k10, k11, b00, b01, b10, b11
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def affine_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at, coefficients):
+    """:func:`shell_force_jacobian_entries` of a film affine in ``u`` (B symmetric), from
+    its family's ``coefficients`` (:mod:`oilwhirl.films.dispatch`)."""
     eps, _e, ny, nz = _frame(dy, dz, c)
     ty, tz = -nz, ny
     # alpha/eps and beta/eps enter through dn/dd = t t'/e and dt/dd = -n t'/e.
     (alpha, beta, dalpha, dbeta, alpha_e, beta_e,
-     a, b, cc, da, db, dcc, amc_e, b_e) = model_coefficients(film, at, eps)
+     a, b, cc, da, db, dcc, amc_e, b_e) = coefficients(film, at, eps)
     un = ny * uy + nz * uz
     ut = ty * uy + tz * uz
     w = k0 * omega

@@ -44,7 +44,7 @@ from oilwhirl.systems.protocol import (
     System,
 )
 
-__all__ = ["METHODS", "Status", "compile_kernels", "integrate_chunk"]
+__all__ = ["METHODS", "Status", "compile_kernels", "integrate_chunk", "system_derivatives"]
 
 class Status(enum.IntEnum):
     """Why a compiled integrator returned (the kernels' return codes); ``label`` is the
@@ -659,6 +659,26 @@ def integrate_chunk(system: System, method: str, p: np.ndarray, t0: float, y0: n
                                    system.second_order, *common)
     status, t, y, h, i_out, i_step = result
     return int(status), float(t), y, float(h), int(i_out), int(i_step)
+
+
+def _derivatives(f, t, y, p, out):
+    for k in range(t.size):
+        f(t[k], y[k], p, out[k])
+
+
+@functools.cache
+def _derivatives_kernel() -> Any:
+    return njit(types.void(_RHS, _V, _M, _V, _M), cache=True, error_model="numpy")(
+        _derivatives)
+
+
+def system_derivatives(system: System, t: np.ndarray, y: np.ndarray, p: np.ndarray,
+                       out: np.ndarray) -> None:
+    """``system``'s right-hand side at each sample (rows of ``y``, times ``t``) into the
+    rows of ``out``: the derivative at the step points of a run kept step by step."""
+    _derivatives_kernel()(system.rhs, np.ascontiguousarray(t, dtype=float),
+                          np.ascontiguousarray(y, dtype=float),
+                          np.ascontiguousarray(p, dtype=float), out)
 
 
 @functools.cache

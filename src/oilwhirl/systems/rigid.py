@@ -29,21 +29,25 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from oilwhirl.films.dispatch import prefactor_of
+from oilwhirl.films import tabulated
+from oilwhirl.films.dispatch import closed_force_coefficients, prefactor_of
 from oilwhirl.films.force import (
+    affine_force_split,
+    closed_jacobian_entries,
     film_block,
     reynolds_entries,
-    shell_force_jacobian_entries,
-    shell_force_split,
+    reynolds_jacobian_entries,
+    tabulated_jacobian_entries,
 )
-from oilwhirl.films.tabulated_reynolds import REYNOLDS_INDEX
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.kinematics import relative_motion, shell_motion
 from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
 from oilwhirl.systems.variational import augmented_size, variational_jacobian, variational_rhs
 
 __all__ = [
+    "FILM_FAMILIES",
     "RigidRotor",
+    "film_family",
     "kinematic_gain",
     "rotor_error_control",
     "rotor_outputs",
@@ -182,11 +186,12 @@ def rotor_gap(y, p):
 
 
 @njit(cache=True, error_model="numpy")
-def _acceleration_newton(t, y, p):
-    """:func:`_acceleration` for a film whose force is not affine in the velocity (the
-    Reynolds condition): ``m a + 2 F(d, (1 + kp) v + kd a) = f`` solved for ``a`` by
+def _reynolds_acceleration(t, y, p):
+    """:func:`_affine_acceleration` for a film whose force is not affine in the velocity
+    (the Reynolds condition): ``m a + 2 F(d, (1 + kp) v + kd a) = f`` solved for ``a`` by
     Newton with the film's own ``dF/du`` (at once without a derivative gain). Returns
-    the same as :func:`_acceleration`, with ``dF/domega`` at the solution for ``A1``."""
+    the same as :func:`_affine_acceleration`, with ``dF/domega`` at the solution for
+    ``A1``."""
     m, c, k0 = p[P_MASS], p[P_C], _film_coefficient(p)
     kp1, kd = 1.0 + p[P_KP], p[P_KD]
     w, _alpha, _ph = speed_at(t, p)
@@ -215,19 +220,18 @@ def _acceleration_newton(t, y, p):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _acceleration(t, y, p):
+def _affine_acceleration(t, y, p, force_coefficients):
     """(ay, az), the entries (i11, i12, i21, i22) of (m I + 2 kd B)^-1, and A(d) at unit
-    speed (= dF/domega).
+    speed (= dF/domega), for a film affine in the velocity with the family's
+    ``force_coefficients``.
 
     The film's position part is linear in the speed, ``A(d, omega) = omega A1(d)``."""
-    if p[P_FILM_MODEL] == REYNOLDS_INDEX:
-        return _acceleration_newton(t, y, p)
     m, c = p[P_MASS], p[P_C]
     kp1, kd = 1.0 + p[P_KP], p[P_KD]
     w, _alpha, _ph = speed_at(t, p)
     dy, dz = _relative(y, p)
-    a1y, a1z, byy, byz, bzz = shell_force_split(dy, dz, 1.0, _film_coefficient(p), c,
-                                                 p, int(p[P_FILM_AT]))
+    a1y, a1z, byy, byz, bzz = affine_force_split(dy, dz, 1.0, _film_coefficient(p), c,
+                                                  p, int(p[P_FILM_AT]), force_coefficients)
     fuy, fuz, _dfy, _dfz = unbalance_force(t, p)
     ry = -2.0 * w * a1y - 2.0 * kp1 * (byy * y[2] + byz * y[3]) + fuy
     rz = -2.0 * w * a1z - 2.0 * kp1 * (byz * y[2] + bzz * y[3]) + fuz - m * p[P_GRAVITY]
@@ -243,12 +247,26 @@ def _acceleration(t, y, p):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def rotor_rhs(t, y, p, out):
-    """dy/dt into ``out``; returns 1 (and leaves ``out``) if the journal touches the shell."""
+def _closed_acceleration(t, y, p):
+    """:func:`_affine_acceleration` of the closed-form films (short, long)."""
+    return _affine_acceleration(t, y, p, closed_force_coefficients)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _tabulated_acceleration(t, y, p):
+    """:func:`_affine_acceleration` of the finite pi-film (its table)."""
+    return _affine_acceleration(t, y, p, tabulated.force_coefficients)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def rotor_rhs(t, y, p, out, acceleration):
+    """dy/dt into ``out``; returns 1 (and leaves ``out``) if the journal touches the shell.
+    ``acceleration`` is the film family's (:func:`_affine_acceleration` or
+    :func:`_reynolds_acceleration`)."""
     dy, dz = _relative(y, p)
     if dy * dy + dz * dz >= p[P_C] * p[P_C]:
         return 1
-    acc_y, acc_z, _i11, _i12, _i21, _i22, _a1y, _a1z = _acceleration(t, y, p)
+    acc_y, acc_z, _i11, _i12, _i21, _i22, _a1y, _a1z = acceleration(t, y, p)
     out[0] = y[2]
     out[1] = y[3]
     out[2] = acc_y
@@ -257,16 +275,17 @@ def rotor_rhs(t, y, p, out):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def rotor_jacobian(t, y, p, jac, dfdt):
-    """Analytic d(dy/dt)/dy into ``jac`` (4x4) and d(dy/dt)/dt into ``dfdt``."""
+def rotor_jacobian(t, y, p, jac, dfdt, acceleration, jacobian_entries):
+    """Analytic d(dy/dt)/dy into ``jac`` (4x4) and d(dy/dt)/dt into ``dfdt``, with the film
+    family's ``acceleration`` and force ``jacobian_entries``."""
     if rotor_gap(y, p) >= 1.0:
         return 1
     c = p[P_C]
     w, alpha, _ph = speed_at(t, p)
     kp1, kd = 1.0 + p[P_KP], p[P_KD]
-    acc_y, acc_z, i11, i12, i21, i22, a1y, a1z = _acceleration(t, y, p)
+    acc_y, acc_z, i11, i12, i21, i22, a1y, a1z = acceleration(t, y, p)
     dy, dz, uy, uz = relative_motion(p[P_KP], kd, y[0], y[1], y[2], y[3], acc_y, acc_z)
-    _fy, _fz, k00, k01, k10, k11, b00, b01, b10, b11 = shell_force_jacobian_entries(
+    _fy, _fz, k00, k01, k10, k11, b00, b01, b10, b11 = jacobian_entries(
         dy, dz, uy, uz, w, _film_coefficient(p), c, p, int(p[P_FILM_AT]))
     for i in range(4):
         for j in range(4):
@@ -292,13 +311,6 @@ def rotor_jacobian(t, y, p, jac, dfdt):
     dfdt[2] = i11 * gy + i12 * gz
     dfdt[3] = i21 * gy + i22 * gz
     return 0
-
-
-@njit(cache=True, error_model="numpy")
-def rotor_derivatives(t, y, p, out):
-    """dy/dt at each sample (rows of ``y``) into ``out``: the derivative at step points."""
-    for k in range(t.size):
-        rotor_rhs(t[k], y[k], p, out[k])
 
 
 @njit(cache=True, error_model="numpy")
@@ -335,66 +347,16 @@ def rotor_outputs(t, y, yp, params, phase):
     return d, force, shell, shell_v, eps
 
 
-@njit(cache=True, error_model="numpy")
-def _rhs_at(t, y, p, out):
-    return rotor_rhs(t, y, p, out)
-
-
-@njit(cache=True, error_model="numpy")
-def _jacobian_at(t, y, p, jac, dfdt):
-    """rotor_jacobian as an ordinary call: the variational Jacobian calls it ten times,
-    and inlining each copy made its compilation take half a minute."""
-    return rotor_jacobian(t, y, p, jac, dfdt)
-
-
-def _rhs(t, y, p, out):
-    return rotor_rhs(t, y, p, out)  # inlined: this is the hot loop
-
-
-def _jacobian(t, y, p, jac, dfdt):
-    # A call of the one compiled copy that the variational equations use as well; the
-    # Jacobian is evaluated once a step, so the call costs nothing measurable.
-    return _jacobian_at(t, y, p, jac, dfdt)
-
-
-def _gap(y, p):
-    return rotor_gap(y, p)
-
-
-@functools.cache
-def rotor_system() -> System:
-    """The rotor's equations of motion as a :class:`~oilwhirl.systems.protocol.System`.
-
-    Compiled for the fixed signatures on first use (and cached on disk by numba), not at
-    import, so that the command line can announce the compilation. The integrators get
-    dispatchers compiled for exactly those signatures: a lazily compiled dispatcher
-    passed as a first-class function is compiled again in every process, outside
-    numba's cache.
-    """
-    return System(name="rotor", size=4,
-                  rhs=njit(RHS_SIGNATURE, cache=True, error_model="numpy")(_rhs),
-                  jacobian=njit(JACOBIAN_SIGNATURE, cache=True, error_model="numpy")(_jacobian),
-                  gap=njit(GAP_SIGNATURE, cache=True, error_model="numpy")(_gap),
-                  second_order=True)
-
-
-# ----------------------------------------------------------------------------------------
-# Variational equations: the rotor's state with its sensitivities, by the generic kernels
-# of oilwhirl.systems.variational (any n) inlined into the rotor's own two wrappers.
-# ----------------------------------------------------------------------------------------
-_N = 4  # states: (q_y, q_z, v_y, v_z)
-N_VARIATIONAL = augmented_size(_N)
-
-
 @njit(cache=True, error_model="numpy", inline="always")
-def speed_sensitivity(t, y, p, out):
-    """d f / d omega0 of the rotor (the speed parameter; the phase moves by t per rad/s).
+def speed_sensitivity(t, y, p, out, acceleration):
+    """d f / d omega0 of the rotor (the speed parameter; the phase moves by t per rad/s),
+    with the film family's ``acceleration``.
 
     The film's position part is omega A1(d) and the unbalance force m e (omega^2 cos phi +
     alpha sin phi, ...) with phi = omega0 t + alpha t^2 / 2; the mass matrix
     m I + 2 kd B(d) does not depend on the speed.
     """
-    _ay, _az, i11, i12, i21, i22, a1y, a1z = _acceleration(t, y, p)
+    _ay, _az, i11, i12, i21, i22, a1y, a1z = acceleration(t, y, p)
     w, alpha, ph = speed_at(t, p)
     me = p[P_MASS] * p[P_ECCENTRICITY]
     c, s = math.cos(ph), math.sin(ph)
@@ -406,9 +368,77 @@ def speed_sensitivity(t, y, p, out):
     out[3] = i21 * gy + i22 * gz
 
 
+_N = 4  # states: (q_y, q_z, v_y, v_z)
+N_VARIATIONAL = augmented_size(_N)
+
+
+# ----------------------------------------------------------------------------------------
+# The compiled systems, one per family of films: the closed forms (short, long), the
+# finite pi-film's table (both affine in the velocity: the acceleration in closed form),
+# and the Reynolds-condition film (a Newton solve). Each family's kernels link only their
+# own film's code: one set of kernels branching to all of them made the paper's
+# right-hand side a sixth slower, and every process that loads the kernels paid for the
+# code of films it does not use.
+# ----------------------------------------------------------------------------------------
+FILM_FAMILIES = ("closed", "tabulated", "reynolds")
+
+
+def film_family(case: Case) -> str:
+    """The family of compiled kernels the case's film runs on (:data:`FILM_FAMILIES`)."""
+    b = case.bearing
+    if b.model != "finite":
+        return "closed"
+    return "reynolds" if b.cavitation == "reynolds" else "tabulated"
+
+
+# Each family's right-hand side, Jacobian and speed sensitivity as ordinary calls, for
+# the variational equations (the Jacobian is called ten times there, and inlining each
+# copy made its compilation take half a minute) and for the systems' Jacobians.
 @njit(cache=True, error_model="numpy")
-def _speed_sensitivity_at(t, y, p, out):
-    speed_sensitivity(t, y, p, out)
+def _closed_rhs_at(t, y, p, out):
+    return rotor_rhs(t, y, p, out, _closed_acceleration)
+
+
+@njit(cache=True, error_model="numpy")
+def _tabulated_rhs_at(t, y, p, out):
+    return rotor_rhs(t, y, p, out, _tabulated_acceleration)
+
+
+@njit(cache=True, error_model="numpy")
+def _reynolds_rhs_at(t, y, p, out):
+    return rotor_rhs(t, y, p, out, _reynolds_acceleration)
+
+
+@njit(cache=True, error_model="numpy")
+def _closed_jacobian_at(t, y, p, jac, dfdt):
+    return rotor_jacobian(t, y, p, jac, dfdt, _closed_acceleration, closed_jacobian_entries)
+
+
+@njit(cache=True, error_model="numpy")
+def _tabulated_jacobian_at(t, y, p, jac, dfdt):
+    return rotor_jacobian(t, y, p, jac, dfdt, _tabulated_acceleration,
+                          tabulated_jacobian_entries)
+
+
+@njit(cache=True, error_model="numpy")
+def _reynolds_jacobian_at(t, y, p, jac, dfdt):
+    return rotor_jacobian(t, y, p, jac, dfdt, _reynolds_acceleration,
+                          reynolds_jacobian_entries)
+
+
+@njit(cache=True, error_model="numpy")
+def _closed_speed_sensitivity_at(t, y, p, out):
+    speed_sensitivity(t, y, p, out, _closed_acceleration)
+
+
+@njit(cache=True, error_model="numpy")
+def _tabulated_speed_sensitivity_at(t, y, p, out):
+    speed_sensitivity(t, y, p, out, _tabulated_acceleration)
+
+
+@njit(cache=True, error_model="numpy")
+def _reynolds_speed_sensitivity_at(t, y, p, out):
+    speed_sensitivity(t, y, p, out, _reynolds_acceleration)
 
 
 @njit(cache=True, error_model="numpy")
@@ -423,37 +453,99 @@ def _state_sizes(p, out):
     return 1.0 / w
 
 
-def _variational_rhs(t, y, p, out):
-    # Calls, not inlined copies, of the rotor's kernels: inlining them made this the
-    # longest compilation of all (10 s) for a few per cent of speed.
-    return variational_rhs(_rhs_at, _jacobian_at, _speed_sensitivity_at, _N, t, y, p, out)
+def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
+    """The protocol's functions of one film family (its index in :data:`FILM_FAMILIES`):
+    right-hand side, Jacobian and gap of the rotor, and right-hand side and Jacobian of
+    its variational equations.
 
+    ``family`` is a closure constant: numba prunes the other families' branches before
+    typing them, so each family's kernels compile and link only its own film (and the
+    constant, unlike a function, keys numba's disk cache the same in every process).
+    The variational equations call, not inline, the rotor's kernels: inlining them made
+    theirs the longest compilation of all (10 s) for a few per cent of speed.
+    """
 
-def _variational_jacobian(t, y, p, jac, dfdt):
-    return variational_jacobian(_jacobian_at, _speed_sensitivity_at, _state_sizes, _N, t, y,
-                                p, jac, dfdt)
+    def rhs(t, y, p, out):
+        if family == 0:
+            return rotor_rhs(t, y, p, out, _closed_acceleration)  # inlined: the hot loop
+        if family == 1:
+            return rotor_rhs(t, y, p, out, _tabulated_acceleration)
+        return _reynolds_rhs_at(t, y, p, out)
+
+    def jacobian(t, y, p, jac, dfdt):
+        if family == 0:
+            return _closed_jacobian_at(t, y, p, jac, dfdt)
+        if family == 1:
+            return _tabulated_jacobian_at(t, y, p, jac, dfdt)
+        return _reynolds_jacobian_at(t, y, p, jac, dfdt)
+
+    def gap(y, p):
+        return rotor_gap(y, p)
+
+    def variational(t, y, p, out):
+        if family == 0:
+            return variational_rhs(_closed_rhs_at, _closed_jacobian_at,
+                                   _closed_speed_sensitivity_at, _N, t, y, p, out)
+        if family == 1:
+            return variational_rhs(_tabulated_rhs_at, _tabulated_jacobian_at,
+                                   _tabulated_speed_sensitivity_at, _N, t, y, p, out)
+        return variational_rhs(_reynolds_rhs_at, _reynolds_jacobian_at,
+                               _reynolds_speed_sensitivity_at, _N, t, y, p, out)
+
+    def variational_jac(t, y, p, jac, dfdt):
+        if family == 0:
+            return variational_jacobian(_closed_jacobian_at, _closed_speed_sensitivity_at,
+                                        _state_sizes, _N, t, y, p, jac, dfdt)
+        if family == 1:
+            return variational_jacobian(_tabulated_jacobian_at,
+                                        _tabulated_speed_sensitivity_at, _state_sizes, _N,
+                                        t, y, p, jac, dfdt)
+        return variational_jacobian(_reynolds_jacobian_at, _reynolds_speed_sensitivity_at,
+                                    _state_sizes, _N, t, y, p, jac, dfdt)
+
+    return rhs, jacobian, gap, variational, variational_jac
 
 
 def _variational_gap(y, p):
     return rotor_gap(y[:_N], p)
 
 
+def _compiled(signature: Any, function: Any) -> Any:
+    return njit(signature, cache=True, error_model="numpy")(function)
+
+
 @functools.cache
-def rotor_variational_system(with_jacobian: bool = True) -> System:
+def rotor_system(family: str = "closed") -> System:
+    """The rotor's equations of motion for a film ``family`` (:func:`film_family`) as a
+    :class:`~oilwhirl.systems.protocol.System`.
+
+    Compiled for the fixed signatures on first use (and cached on disk by numba), not at
+    import, so that the command line can announce the compilation. The integrators get
+    dispatchers compiled for exactly those signatures: a lazily compiled dispatcher
+    passed as a first-class function is compiled again in every process, outside
+    numba's cache.
+    """
+    rhs, jacobian, gap, _v, _vj = _family_functions(FILM_FAMILIES.index(family))
+    return System(name="rotor" if family == "closed" else f"rotor-{family}", size=_N,
+                  rhs=_compiled(RHS_SIGNATURE, rhs),
+                  jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian),
+                  gap=_compiled(GAP_SIGNATURE, gap), second_order=True)
+
+
+@functools.cache
+def rotor_variational_system(with_jacobian: bool = True, family: str = "closed") -> System:
     """The rotor with its variational equations (25 states: x, Phi, dx/d omega0, the
-    integral of tr J) as a :class:`~oilwhirl.systems.protocol.System`.
+    integral of tr J) for a film ``family`` as a
+    :class:`~oilwhirl.systems.protocol.System`.
 
     Its Jacobian, which only Rodas4 needs, takes most of the compiling (about 10 s on
     first use): ``with_jacobian=False`` leaves it out, for DP5.
     """
-    jacobian = (njit(JACOBIAN_SIGNATURE, cache=True, error_model="numpy")(
-        _variational_jacobian) if with_jacobian else None)
-    return System(name="rotor-variational", size=N_VARIATIONAL,
-                  rhs=njit(RHS_SIGNATURE, cache=True, error_model="numpy")(_variational_rhs),
-                  jacobian=jacobian,
-                  gap=njit(GAP_SIGNATURE, cache=True,
-                           error_model="numpy")(_variational_gap),
-                  second_order=False)
+    _r, _j, _g, rhs, jacobian = _family_functions(FILM_FAMILIES.index(family))
+    name = "rotor-variational" if family == "closed" else f"rotor-{family}-variational"
+    return System(name=name, size=N_VARIATIONAL, rhs=_compiled(RHS_SIGNATURE, rhs),
+                  jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian) if with_jacobian else None,
+                  gap=_compiled(GAP_SIGNATURE, _variational_gap), second_order=False)
 
 
 @dataclass(frozen=True)
@@ -477,12 +569,13 @@ class RigidRotor:
 
     def equations(self) -> System:
         """Right-hand side, Jacobian and gap, compiled for the integrators."""
-        return rotor_system()
+        return rotor_system(film_family(self.case))
 
     def variational(self, *, with_jacobian: bool) -> System:
         """The state with Phi, dx/d omega0 and the integral of tr J (any n: the generic
         kernels of :mod:`oilwhirl.systems.variational`)."""
-        return rotor_variational_system(with_jacobian=with_jacobian)
+        return rotor_variational_system(with_jacobian=with_jacobian,
+                                        family=film_family(self.case))
 
     def state_scale(self, speed: float) -> np.ndarray:
         """The size of each state under this system's law (:func:`state_scale`)."""
