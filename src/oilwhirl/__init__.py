@@ -60,6 +60,8 @@ _EXPORTS: dict[str, str] = {
     "find_equilibrium": "oilwhirl.analyses.equilibrium",
     "LinearModel": "oilwhirl.analyses.linear",
     "linearize": "oilwhirl.analyses.linear",
+    "ModalAnalysis": "oilwhirl.results.modes",
+    "modes": "oilwhirl.analyses.modes",
     "StabilityAnalysis": "oilwhirl.results.stability",
     "speed_grid": "oilwhirl.analyses.stability",
     "stability_vs_speed": "oilwhirl.analyses.stability",
@@ -118,6 +120,7 @@ __all__ = [
     "HopfPoint",
     "InputError",
     "LinearModel",
+    "ModalAnalysis",
     "NotFoundError",
     "OilwhirlError",
     "Rotor",
@@ -149,6 +152,7 @@ __all__ = [
     "integrate_variational",
     "linearize",
     "load_study",
+    "modes",
     "paper_case",
     "run_up",
     "simulate",
@@ -199,6 +203,7 @@ if TYPE_CHECKING:  # what static checkers and IDEs see
     from oilwhirl.analyses.floquet import FloquetResult, floquet
     from oilwhirl.analyses.hopf import HopfPoint, hopf_point
     from oilwhirl.analyses.linear import LinearModel, linearize
+    from oilwhirl.analyses.modes import modes
     from oilwhirl.analyses.runup import RunUp, run_up
     from oilwhirl.analyses.stability import StabilityAnalysis, speed_grid, stability_vs_speed
     from oilwhirl.analyses.transient import Simulation, simulate
@@ -227,6 +232,7 @@ if TYPE_CHECKING:  # what static checkers and IDEs see
     )
     from oilwhirl.model.case import Bearing, Case, Controller, Rotor, paper_case
     from oilwhirl.model.study import Study, load_study
+    from oilwhirl.results.modes import ModalAnalysis
     from oilwhirl.results.status import Status
     from oilwhirl.solvers.variational import Variational, integrate_variational
     from oilwhirl.sweeps.execution import sweep

@@ -28,6 +28,7 @@ from oilwhirl.analyses.equilibrium import Equilibrium, equilibria_over_speeds, f
 from oilwhirl.films.force import film_scale, shell_force_jacobian, shell_force_jacobian_entries
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.results.base import ComparableResult
+from oilwhirl.systems.rigid import require_rigid
 
 __all__ = ["LinearModel", "eigenvalues_of", "linearize", "state_matrices_over_speeds",
            "state_matrix", "unbalance_response_state"]
@@ -153,6 +154,7 @@ def linearize(case: Case, speed: float, *, control: Controller | None = None,
     (-26.5, 368.7)
     """
     case = case if control is None else case.with_control(control)
+    require_rigid(case)  # the others' linear models: oilwhirl.analyses.modes
     eq = equilibrium if equilibrium is not None else find_equilibrium(case, speed)
     stiffness, damping, added_mass, kf, cf = _coefficients(case, eq)
     lam = eigenvalues_of(state_matrix(case.rotor.mass, stiffness, damping, added_mass))
@@ -208,6 +210,7 @@ def _state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, at, out):
 def state_matrices_over_speeds(case: Case, speeds: np.ndarray) -> np.ndarray:
     """The state matrices (n, 4, 4) of :func:`linearize` at many speeds at once (batched
     equilibria and one compiled loop), for sweeps."""
+    require_rigid(case)
     speeds = np.ascontiguousarray(speeds, dtype=float)
     d = equilibria_over_speeds(case, speeds)
     k0, c, model = film_scale(case.bearing)

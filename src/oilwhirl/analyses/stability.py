@@ -21,12 +21,14 @@ import numpy as np
 from numba import njit
 
 from oilwhirl.analyses.linear import eigenvalues_of, state_matrices_over_speeds
+from oilwhirl.analyses.modes import system_state_matrix
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import check_speed_range
 from oilwhirl.resources import available_memory, format_bytes
 from oilwhirl.results.stability import StabilityAnalysis
 from oilwhirl.solvers.roots import brentq
+from oilwhirl.systems.rigid import system_for
 
 __all__ = ["StabilityAnalysis", "speed_grid", "stability_vs_speed"]
 
@@ -67,6 +69,15 @@ _CHUNK = 5000  # speeds per batch between progress reports
 
 def _state_matrices(case: Case, speeds: np.ndarray,
                     progress: Callable[[float, float], None] | None = None) -> np.ndarray:
+    """The state matrices at ``speeds``: the rigid rotor's by its batched closed form,
+    any other rotor's from its system's Jacobian, one speed at a time."""
+    if case.rotor.model != "rigid":
+        mats = np.empty((speeds.size, system_for(case).size, system_for(case).size))
+        for i, speed in enumerate(speeds):
+            mats[i] = system_state_matrix(case, float(speed))
+            if progress is not None and (i + 1) % 100 == 0 and i + 1 < speeds.size:
+                progress(i + 1, speeds.size)
+        return mats
     mats = np.empty((speeds.size, 4, 4))
     for start in range(0, speeds.size, _CHUNK):
         stop = min(start + _CHUNK, speeds.size)
@@ -77,7 +88,7 @@ def _state_matrices(case: Case, speeds: np.ndarray,
 
 
 def _eigenvalues_at(case: Case, speed: float) -> np.ndarray:
-    return eigenvalues_of(state_matrices_over_speeds(case, np.array([speed]))[0])
+    return eigenvalues_of(_state_matrices(case, np.array([speed]))[0])
 
 
 def _max_real(case: Case, speed: float) -> float:
@@ -90,8 +101,8 @@ def _discriminant_sign_function(case: Case, speed: float) -> float:
     scale = np.max(np.abs(lam))
     z = lam / scale
     prod = 1.0 + 0.0j
-    for i in range(4):
-        for j in range(i + 1, 4):
+    for i in range(z.size):
+        for j in range(i + 1, z.size):
             prod *= (z[i] - z[j]) ** 2
     return float(prod.real)
 
@@ -112,10 +123,21 @@ def _track_kernel(lam, permutations, out):
 
 
 def _track(lam: np.ndarray) -> np.ndarray:
-    """Reorder each row so that column k follows one branch (nearest continuation)."""
+    """Reorder each row so that column k follows one branch (nearest continuation): over
+    every permutation for the rigid rotor's four eigenvalues, by an optimal assignment
+    (scipy's) for more."""
     out = np.empty_like(lam)
-    if lam.shape[0]:
+    if not lam.shape[0]:
+        return out
+    if lam.shape[1] == 4:
         _track_kernel(np.ascontiguousarray(lam), _PERMUTATIONS, out)
+        return out
+    from scipy.optimize import linear_sum_assignment  # noqa: PLC0415
+
+    out[0] = lam[0]
+    for i in range(1, lam.shape[0]):
+        _rows, columns = linear_sum_assignment(np.abs(lam[i][None, :] - out[i - 1][:, None]))
+        out[i] = lam[i, columns]
     return out
 
 

@@ -22,6 +22,7 @@ from oilwhirl.cli import (
     continue_command,
     floquet_command,
     hopf_command,
+    modes_command,
     paper_command,
     runup_command,
     simulate,
@@ -54,9 +55,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="show the program's version number and exit")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                 parser_class=Parser)
-    for module in (statics, bearing_command, sweeps, paper_command, simulate, runup_command,
-                   floquet_command, continue_command, hopf_command, boundary_command,
-                   sweep_command):
+    for module in (statics, modes_command, bearing_command, sweeps, paper_command, simulate,
+                   runup_command, floquet_command, continue_command, hopf_command,
+                   boundary_command, sweep_command):
         module.register(sub)
     return parser
 

@@ -29,12 +29,14 @@ __all__ = [
     "MAX_SURFACE_SPEED",
     "MAX_UNBALANCE_CLEARANCES",
     "PARAMETERS",
+    "ROTOR_MODELS",
     "STANDARD_GRAVITY",
     "Bearing",
     "Case",
     "Controller",
     "Parameter",
     "Rotor",
+    "jeffcott_case",
     "paper_case",
     "parameter",
 ]
@@ -108,25 +110,55 @@ def _check_all(obj: object, owner: str) -> None:
             object.__setattr__(obj, f.name, value)  # frozen: store the plain float
 
 
+ROTOR_MODELS = ("rigid", "jeffcott")
+"""Rotor models: the paper's rigid rotor, and a disc on a flexible massless shaft."""
+
+
 @dataclass(frozen=True, kw_only=True)
 class Rotor:
-    """Rigid symmetric rotor.
+    """The rotor: rigid and symmetric (the paper's), or a Jeffcott rotor.
 
     Parameters
     ----------
+    model : {"rigid", "jeffcott"}
+        ``"rigid"``: one rigid body, each bearing carries half of it. ``"jeffcott"``: a
+        disc of ``mass`` at mid-span of a massless shaft of stiffness ``shaft_stiffness``
+        between two journals of ``journal_mass`` each, one in each bearing.
     mass : float
-        Total rotor mass m, kg. Each bearing carries half of it.
+        The rigid rotor's total mass, or the Jeffcott rotor's disc, kg.
     unbalance_eccentricity : float
-        Distance e_T of the centre of gravity from the axis of rotation, m (0 = balanced).
+        Distance e_T of the centre of gravity (of the disc) from the axis of rotation, m
+        (0 = balanced).
+    shaft_stiffness : float
+        Jeffcott rotor only: the force per deflection of the disc relative to the line
+        through the journals, N/m (48 E I / l^3 for a mid-span disc on a simply supported
+        shaft of length l).
+    journal_mass : float
+        Jeffcott rotor only: the mass of each journal, kg (> 0: the films act on it).
     """
 
-    mass: float = param(0.780, kind="mass", doc="total mass; each bearing carries half",
-                        display=(1.0, "kg"))
+    model: str = choice("rigid", choices=ROTOR_MODELS, doc=(
+        '"rigid" = the paper\'s rigid symmetric rotor; "jeffcott" = a disc on a flexible '
+        "massless shaft between two journals"))
+    mass: float = param(0.780, kind="mass",
+                        doc="rigid: the total mass, each bearing carries half; jeffcott: "
+                            "the disc's", display=(1.0, "kg"))
     unbalance_eccentricity: float = param(
-        16.5e-6, kind="length", doc="e_T, 0 = balanced", display=(1e6, "um"), zero_ok=True)
+        16.5e-6, kind="length", doc="e_T (of the disc), 0 = balanced", display=(1e6, "um"),
+        zero_ok=True)
+    shaft_stiffness: float = param(
+        1.0e6, kind="stiffness", doc="jeffcott only: the disc's stiffness relative to the "
+        "journals' line, 48 E I / l^3 at mid-span", display=(1e-6, "MN/m"))
+    journal_mass: float = param(0.05, kind="mass", doc="jeffcott only: each journal's mass",
+                                display=(1.0, "kg"))
 
     def __post_init__(self) -> None:
         _check_all(self, "rotor")
+
+    @property
+    def total_mass(self) -> float:
+        """The whole rotor's mass, kg: the disc and both journals of a Jeffcott rotor."""
+        return self.mass + (2.0 * self.journal_mass if self.model == "jeffcott" else 0.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -304,6 +336,12 @@ class Case:
                 raise InputError(f"case.{attr} must be a {cls.__name__}")
         if not isinstance(self.name, str):
             raise InputError(f"case name must be a string, got {self.name!r}")
+        if self.rotor.model == "jeffcott" and self.bearing.cavitation == "reynolds":
+            raise InputError(
+                "rotor.model = 'jeffcott' runs in the films whose force is affine in the "
+                "velocity: bearing.model 'short', 'long' or 'finite' with cavitation "
+                "'gumbel', not the Reynolds condition (only the rigid rotor solves its "
+                "journal's acceleration through that film)")
         e, c = self.rotor.unbalance_eccentricity, self.bearing.radial_clearance
         if e > MAX_UNBALANCE_CLEARANCES * c:
             raise InputError(
@@ -358,8 +396,11 @@ class Case:
 
     @property
     def static_load_per_bearing(self) -> tuple[float, float]:
-        """External static force on the journal at one bearing, (y, z) in N: (0, -m g / 2)."""
-        return (0.0, -0.5 * self.rotor.mass * self.gravity)
+        """External static force on the journal at one bearing, (y, z) in N: half the
+        rotor's weight, (0, -m g / 2) (for a Jeffcott rotor its disc's half and a
+        journal's weight: the massless shaft passes half the disc's weight to each
+        journal)."""
+        return (0.0, -0.5 * self.rotor.total_mass * self.gravity)
 
     def with_control(self, control: Controller) -> Case:
         """The same rotor under another shell law."""
@@ -369,6 +410,15 @@ class Case:
 def paper_case() -> Case:
     """The seed paper's rotor (Section 2), uncontrolled."""
     return Case()
+
+
+def jeffcott_case() -> Case:
+    """A Jeffcott rotor in the paper's bearings: the paper's 0.78 kg as a 0.68 kg disc
+    and two 0.05 kg journals, on a shaft of 1 MN/m (the disc alone on it would ring at
+    sqrt(k / m) = 1213 rad/s, below the rigid rotor's threshold of 1359 rad/s)."""
+    return Case(rotor=Rotor(model="jeffcott", mass=0.68, journal_mass=0.05,
+                            shaft_stiffness=1.0e6),
+                name="Jeffcott rotor in the paper's bearings")
 
 
 @dataclass(frozen=True)

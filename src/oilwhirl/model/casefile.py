@@ -131,7 +131,9 @@ def case_to_toml(case: Case) -> str:
     Generated from the model's parameter descriptions, so every parameter appears with
     its unit and meaning.
     """
-    lines = ["# oilwhirl case file: a rigid symmetric rotor in two identical journal bearings.",
+    rotor = ("a Jeffcott rotor (a disc on a flexible shaft)" if case.rotor.model == "jeffcott"
+             else "a rigid symmetric rotor")
+    lines = [f"# oilwhirl case file: {rotor} in two identical journal bearings.",
              '# Values are plain SI numbers or strings with units ("40.5 um", "0.004 Pa*s", '
              '"1 s").',
              "# A key left out takes the value of the seed paper's rotor, except the gains of",

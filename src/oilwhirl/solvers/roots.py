@@ -52,12 +52,16 @@ def brentq(f: Callable[[float], float], a: float, b: float, *, xtol: float = 2e-
             return x_cur
         if abs(s_pre) > delta and abs(f_cur) < abs(f_pre):
             if x_pre == x_blk:  # secant
-                s_try = -f_cur * (x_cur - x_pre) / (f_cur - f_pre)
+                denominator = f_cur - f_pre
+                numerator = -f_cur * (x_cur - x_pre)
             else:  # inverse quadratic extrapolation
                 d_pre = (f_pre - f_cur) / (x_pre - x_cur)
                 d_blk = (f_blk - f_cur) / (x_blk - x_cur)
-                s_try = (-f_cur * (f_blk * d_blk - f_pre * d_pre)
-                         / (d_blk * d_pre * (f_blk - f_pre)))
+                denominator = d_blk * d_pre * (f_blk - f_pre)
+                numerator = -f_cur * (f_blk * d_blk - f_pre * d_pre)
+            # a flat interpolant (equal values, or products that underflow) has no step:
+            # bisect, as scipy's C code does when its step comes out infinite
+            s_try = numerator / denominator if denominator != 0 else math.inf
             if 2 * abs(s_try) < min(abs(s_pre), 3 * abs(s_bis) - delta):
                 s_pre, s_cur = s_cur, s_try  # a good short step
             else:

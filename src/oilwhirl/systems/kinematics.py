@@ -8,9 +8,12 @@ kernels are compiled (they run inside the integrators) and callable from Python.
 
 from __future__ import annotations
 
+import math
+
 from numba import njit
 
-__all__ = ["relative_motion", "shell_motion"]
+__all__ = ["relative_motion", "shell_motion", "speed_and_phase", "unbalance_speed_sensitivity",
+           "unbalance_with_rate"]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -25,3 +28,36 @@ def shell_motion(kp, kd, qy, qz, vy, vz, ay, az):
     """``(q_By, q_Bz, v_By, v_Bz)``: where the actuators put the shells (eqs. 11–12)."""
     return (0.0 - kp * qy - kd * vy, 0.0 - kp * qz - kd * vz,  # 0.0 - x: no negative zeros
             0.0 - kp * vy - kd * ay, 0.0 - kp * vz - kd * az)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def speed_and_phase(t, w0, alpha, phase0):
+    """(omega, d omega / dt, phase) at time ``t`` of the speed ``w0 + alpha t``: the
+    speed, its rate and its integral from ``phase0``."""
+    return w0 + alpha * t, alpha, phase0 + (w0 + 0.5 * alpha * t) * t
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def unbalance_with_rate(w, alpha, ph, me):
+    """The unbalance force (y, z), N, of ``me`` (mass times eccentricity, kg m) at speed
+    ``w``, rate ``alpha`` and phase ``ph``, and its time derivative.
+
+    The centre of gravity sits at ``e (cos phi, sin phi)`` from the axis, so the rotor
+    feels ``m e (phi'^2 cos phi + phi'' sin phi, phi'^2 sin phi - phi'' cos phi)``: eq. (1)
+    at constant speed, with the angular-acceleration term during a ramp.
+    """
+    c, s = math.cos(ph), math.sin(ph)
+    fy = me * (w * w * c + alpha * s)
+    fz = me * (w * w * s - alpha * c)
+    dfy = me * (3.0 * alpha * w * c - w * w * w * s)
+    dfz = me * (3.0 * alpha * w * s + w * w * w * c)
+    return fy, fz, dfy, dfz
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def unbalance_speed_sensitivity(t, w, alpha, ph, me):
+    """d/d omega0 of the unbalance force (y, z) at time ``t`` (the phase moves by ``t``
+    per rad/s of the starting speed ``omega0``)."""
+    c, s = math.cos(ph), math.sin(ph)
+    return (me * (2.0 * w * c - w * w * t * s + alpha * t * c),
+            me * (2.0 * w * s + w * w * t * c + alpha * t * s))

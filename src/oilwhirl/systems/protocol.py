@@ -25,7 +25,8 @@ from typing import Any, ClassVar, Protocol, runtime_checkable
 import numpy as np
 from numba import types
 
-__all__ = ["GAP_SIGNATURE", "JACOBIAN_SIGNATURE", "RHS_SIGNATURE", "RotorSystem", "System"]
+__all__ = ["GAP_SIGNATURE", "JACOBIAN_SIGNATURE", "RHS_SIGNATURE", "ModalSystem", "RotorSystem",
+           "System"]
 
 _V = types.float64[::1]
 RHS_SIGNATURE = types.int64(types.float64, _V, _V, _V)
@@ -86,4 +87,19 @@ class RotorSystem(Protocol):
     def orbit_measures(self, states: np.ndarray) -> dict[str, Any]:
         """What the samples of a periodic orbit (one row per instant) measure, by name
         (the rotor: the film's largest eccentricity ratio, the journal's displacement)."""
+        ...
+
+
+@runtime_checkable
+class ModalSystem(RotorSystem, Protocol):
+    """A rotor system whose modes can be drawn (:mod:`oilwhirl.analyses.modes`): it names
+    its stations and builds its static state from its journals' equilibrium."""
+
+    stations: ClassVar[tuple[tuple[str, int], ...]]
+    """The rotor's stations (journals, discs): a name and the index of its y position in
+    the state (z follows; the velocities are the second half of the state)."""
+
+    def static_state(self, journal_position: np.ndarray) -> np.ndarray:
+        """The static positions (the state's first half) when the journals' films carry
+        their loads at ``journal_position`` (m)."""
         ...

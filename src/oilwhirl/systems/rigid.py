@@ -29,10 +29,10 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
+from oilwhirl.errors import InputError
 from oilwhirl.films import tabulated
 from oilwhirl.films.dispatch import closed_force_coefficients, prefactor_of
 from oilwhirl.films.force import (
-    affine_force_split,
     closed_jacobian_entries,
     film_block,
     reynolds_entries,
@@ -40,8 +40,21 @@ from oilwhirl.films.force import (
     tabulated_jacobian_entries,
 )
 from oilwhirl.model.case import Case, Controller
-from oilwhirl.systems.kinematics import relative_motion, shell_motion
-from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
+from oilwhirl.systems.journal import journal_acceleration, journal_jacobian_rows
+from oilwhirl.systems.kinematics import (
+    relative_motion,
+    shell_motion,
+    speed_and_phase,
+    unbalance_speed_sensitivity,
+    unbalance_with_rate,
+)
+from oilwhirl.systems.protocol import (
+    GAP_SIGNATURE,
+    JACOBIAN_SIGNATURE,
+    RHS_SIGNATURE,
+    ModalSystem,
+    System,
+)
 from oilwhirl.systems.variational import augmented_size, variational_jacobian, variational_rhs
 
 __all__ = [
@@ -49,6 +62,7 @@ __all__ = [
     "RigidRotor",
     "film_family",
     "kinematic_gain",
+    "require_rigid",
     "rotor_error_control",
     "rotor_outputs",
     "rotor_parameters",
@@ -71,6 +85,16 @@ N_ROTOR_PARAMETERS = 14
 P_FILM = N_ROTOR_PARAMETERS
 
 
+def require_rigid(case: Case) -> None:
+    """InputError unless the case's rotor is the rigid one: the analyses written for its
+    closed forms (all but the modes and the linear stability) do not run on another
+    model yet."""
+    if case.rotor.model != "rigid":
+        raise InputError(
+            f"this analysis runs on rotor.model = 'rigid' only so far, not on "
+            f"{case.rotor.model!r}; 'modes' and 'stability' run on every rotor model")
+
+
 def rotor_parameters(case: Case, speed: float, control: Controller, *,
                      acceleration: float = 0.0, phase: float = 0.0) -> np.ndarray:
     """Pack what the compiled right-hand side needs, SI units.
@@ -79,6 +103,7 @@ def rotor_parameters(case: Case, speed: float, control: Controller, *,
     phase its integral ``phase + speed t + acceleration t^2 / 2`` (rad): a run that
     continues another (a run-down after a run-up) starts at the phase the first reached.
     """
+    require_rigid(case)
     b = case.bearing
     film = film_block(b)
     p = np.empty(N_ROTOR_PARAMETERS + film.size)
@@ -111,26 +136,15 @@ def _film_coefficient(p):
 @njit(cache=True, error_model="numpy", inline="always")
 def speed_at(t, p):
     """(omega, d omega / dt, phase) at time ``t``: the speed, its rate and its integral."""
-    w0, alpha = p[P_OMEGA], p[P_ALPHA]
-    return w0 + alpha * t, alpha, p[P_PHASE0] + (w0 + 0.5 * alpha * t) * t
+    return speed_and_phase(t, p[P_OMEGA], p[P_ALPHA], p[P_PHASE0])
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def unbalance_force(t, p):
-    """The unbalance force on the rotor (y, z), N, and its time derivative.
-
-    The centre of gravity sits at ``e (cos phi, sin phi)`` from the axis, so the rotor
-    feels ``m e (phi'^2 cos phi + phi'' sin phi, phi'^2 sin phi - phi'' cos phi)``: eq. (1)
-    at constant speed, with the angular-acceleration term during a ramp.
-    """
+    """The unbalance force on the rotor (y, z), N, and its time derivative
+    (:func:`oilwhirl.systems.kinematics.unbalance_with_rate`)."""
     w, alpha, ph = speed_at(t, p)
-    me = p[P_MASS] * p[P_ECCENTRICITY]
-    c, s = math.cos(ph), math.sin(ph)
-    fy = me * (w * w * c + alpha * s)
-    fz = me * (w * w * s - alpha * c)
-    dfy = me * (3.0 * alpha * w * c - w * w * w * s)
-    dfz = me * (3.0 * alpha * w * s + w * w * w * c)
-    return fy, fz, dfy, dfz
+    return unbalance_with_rate(w, alpha, ph, p[P_MASS] * p[P_ECCENTRICITY])
 
 
 def kinematic_gain(control: Controller, speed: float) -> float:
@@ -223,27 +237,16 @@ def _reynolds_acceleration(t, y, p):
 def _affine_acceleration(t, y, p, force_coefficients):
     """(ay, az), the entries (i11, i12, i21, i22) of (m I + 2 kd B)^-1, and A(d) at unit
     speed (= dF/domega), for a film affine in the velocity with the family's
-    ``force_coefficients``.
+    ``force_coefficients``: the journal in its two identical films
+    (:func:`oilwhirl.systems.journal.journal_acceleration`).
 
     The film's position part is linear in the speed, ``A(d, omega) = omega A1(d)``."""
-    m, c = p[P_MASS], p[P_C]
-    kp1, kd = 1.0 + p[P_KP], p[P_KD]
+    m = p[P_MASS]
     w, _alpha, _ph = speed_at(t, p)
-    dy, dz = _relative(y, p)
-    a1y, a1z, byy, byz, bzz = affine_force_split(dy, dz, 1.0, _film_coefficient(p), c,
-                                                  p, int(p[P_FILM_AT]), force_coefficients)
     fuy, fuz, _dfy, _dfz = unbalance_force(t, p)
-    ry = -2.0 * w * a1y - 2.0 * kp1 * (byy * y[2] + byz * y[3]) + fuy
-    rz = -2.0 * w * a1z - 2.0 * kp1 * (byz * y[2] + bzz * y[3]) + fuz - m * p[P_GRAVITY]
-    if kd == 0.0:
-        inv_m = 1.0 / m
-        return ry * inv_m, rz * inv_m, inv_m, 0.0, 0.0, inv_m, a1y, a1z
-    m11 = m + 2.0 * kd * byy
-    m12 = 2.0 * kd * byz
-    m22 = m + 2.0 * kd * bzz
-    inv_det = 1.0 / (m11 * m22 - m12 * m12)
-    i11, i12, i22 = m22 * inv_det, -m12 * inv_det, m11 * inv_det
-    return i11 * ry + i12 * rz, i12 * ry + i22 * rz, i11, i12, i12, i22, a1y, a1z
+    return journal_acceleration(m, 2.0, fuy, fuz - m * p[P_GRAVITY], p[P_KP], p[P_KD],
+                                y[0], y[1], y[2], y[3], w, _film_coefficient(p), p[P_C], p,
+                                int(p[P_FILM_AT]), force_coefficients)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -292,17 +295,8 @@ def rotor_jacobian(t, y, p, jac, dfdt, acceleration, jacobian_entries):
             jac[i, j] = 0.0
     jac[0, 2] = 1.0
     jac[1, 3] = 1.0
-    for j in range(2):
-        k0j, k1j = (k00, k10) if j == 0 else (k01, k11)
-        b0j, b1j = (b00, b10) if j == 0 else (b01, b11)
-        gq0 = -2.0 * kp1 * k0j
-        gq1 = -2.0 * kp1 * k1j
-        gv0 = -2.0 * kd * k0j - 2.0 * kp1 * b0j
-        gv1 = -2.0 * kd * k1j - 2.0 * kp1 * b1j
-        jac[2, j] = i11 * gq0 + i12 * gq1
-        jac[3, j] = i21 * gq0 + i22 * gq1
-        jac[2, 2 + j] = i11 * gv0 + i12 * gv1
-        jac[3, 2 + j] = i21 * gv0 + i22 * gv1
+    journal_jacobian_rows(jac, 2, 0, 2, 2.0, kp1, kd, i11, i12, i21, i22, k00, k01, k10,
+                          k11, b00, b01, b10, b11)
     _fuy, _fuz, dfuy, dfuz = unbalance_force(t, p)
     gy = dfuy - 2.0 * alpha * a1y  # the film's A grows with the speed during a ramp
     gz = dfuz - 2.0 * alpha * a1z
@@ -358,10 +352,9 @@ def speed_sensitivity(t, y, p, out, acceleration):
     """
     _ay, _az, i11, i12, i21, i22, a1y, a1z = acceleration(t, y, p)
     w, alpha, ph = speed_at(t, p)
-    me = p[P_MASS] * p[P_ECCENTRICITY]
-    c, s = math.cos(ph), math.sin(ph)
-    gy = me * (2.0 * w * c - w * w * t * s + alpha * t * c) - 2.0 * a1y
-    gz = me * (2.0 * w * s + w * w * t * c + alpha * t * s) - 2.0 * a1z
+    uy, uz = unbalance_speed_sensitivity(t, w, alpha, ph, p[P_MASS] * p[P_ECCENTRICITY])
+    gy = uy - 2.0 * a1y
+    gz = uz - 2.0 * a1z
     out[0] = 0.0
     out[1] = 0.0
     out[2] = i11 * gy + i12 * gz
@@ -560,6 +553,7 @@ class RigidRotor:
     control: Controller
     size: ClassVar[int] = 4
     name: ClassVar[str] = "rigid"
+    stations: ClassVar[tuple[tuple[str, int], ...]] = (("journal", 0),)
 
     def parameters(self, speed: float, *, acceleration: float = 0.0,
                    phase: float = 0.0) -> np.ndarray:
@@ -600,9 +594,19 @@ class RigidRotor:
                 "amplitude": float(0.5 * np.ptp(q, axis=0).max()),
                 "orbit_position": q.copy()}
 
+    def static_state(self, journal_position: np.ndarray) -> np.ndarray:
+        """The static positions: the journal's equilibrium itself."""
+        return np.asarray(journal_position, dtype=float).copy()
 
-def system_for(case: Case, control: Controller | None = None) -> RigidRotor:
-    """The system that a case describes, under ``control`` (default: the case's law).
+
+def system_for(case: Case, control: Controller | None = None) -> ModalSystem:
+    """The system that a case describes (``[rotor] model``), under ``control`` (default:
+    the case's law).
 
     The one place an analysis learns which equations of motion it runs on."""
-    return RigidRotor(case=case, control=case.control if control is None else control)
+    law = case.control if control is None else control
+    if case.rotor.model == "jeffcott":
+        from oilwhirl.systems.jeffcott import JeffcottRotor  # noqa: PLC0415
+
+        return JeffcottRotor(case=case, control=law)
+    return RigidRotor(case=case, control=law)

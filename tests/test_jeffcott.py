@@ -1,0 +1,282 @@
+"""The Jeffcott rotor and the modal analysis that runs on every rotor model.
+
+References of the checks: the paper's closed-form linearisation (eqs. 16-21, in
+:mod:`oilwhirl.analyses.linear`) for the generic state matrix; central differences for
+the analytic Jacobian; the Jeffcott rotor's linear equations assembled by hand from the
+films' stiffness and damping (Friswell et al., *Dynamics of Rotating Machines*, 2010,
+Section 5.5) for its state matrix; and two exact limits (a stiff shaft is the rigid
+rotor, the journals' antisymmetric motion is a rigid rotor of the journals' mass).
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from oilwhirl import (
+    Bearing,
+    Case,
+    Controller,
+    Rotor,
+    find_equilibrium,
+    linearize,
+    modes,
+    stability_vs_speed,
+)
+from oilwhirl.analyses.linear import state_matrix
+from oilwhirl.analyses.modes import system_state_matrix
+from oilwhirl.errors import InputError
+from oilwhirl.systems.rigid import system_for
+
+JEFFCOTT_ROTORS = {
+    # The paper's rotor as a 0.68 kg disc and two 0.05 kg journals on a 1 MN/m shaft.
+    "jeffcott-paper": Case(rotor=Rotor(model="jeffcott", mass=0.68, journal_mass=0.05,
+                                       shaft_stiffness=1e6), name="jeffcott-paper"),
+    # The heavy rotor's bearings and oil, with most of its mass on a soft shaft.
+    "jeffcott-heavy": Case(rotor=Rotor(model="jeffcott", mass=36.0, journal_mass=2.0,
+                                       shaft_stiffness=2e7, unbalance_eccentricity=30e-6),
+                           bearing=Bearing(journal_diameter=60e-3, length=25e-3,
+                                           radial_clearance=80e-6, viscosity=0.03), gravity=11.0,
+                           name="jeffcott-heavy"),
+    # An L/D = 1 finite pi-film (its table) and a light disc.
+    "jeffcott-finite": Case(rotor=Rotor(model="jeffcott", mass=8.0, journal_mass=1.0,
+                                        shaft_stiffness=5e6, unbalance_eccentricity=15e-6),
+                            bearing=Bearing(journal_diameter=40e-3, length=40e-3,
+                                            radial_clearance=60e-6, viscosity=0.01,
+                                            model="finite"),
+                            name="jeffcott-finite"),
+}
+"""Jeffcott rotors (a disc on a flexible shaft): the paper's, and in the bearings of
+``conftest.OTHER_ROTORS``' heavy rotor and of an L/D = 1 finite pi-film."""
+
+LAWS = [Controller.none(), Controller.p(2.0), Controller.pd(5.0, 1.0),
+        Controller.pd(1.0, 1e-3)]
+LAW_IDS = ["none", "p2", "pd5-1", "pd1-1ms"]
+
+
+def _rigid_of(case: Case, *, mass: float | None = None, gravity: float | None = None
+              ) -> Case:
+    """The rigid rotor in the same bearings with the same load per bearing."""
+    r = case.rotor
+    rotor = replace(r, model="rigid", mass=r.total_mass if mass is None else mass)
+    return replace(case, rotor=rotor, gravity=case.gravity if gravity is None else gravity)
+
+
+@pytest.mark.parametrize("law", LAWS, ids=LAW_IDS)
+def test_state_matrix_of_the_system_is_the_closed_form(corpus, law) -> None:  # type: ignore[no-untyped-def]
+    """The generic derivation (the system's Jacobian at its equilibrium) against the
+    rigid rotor's closed form of eqs. (16)-(21), on every rotor of the corpus."""
+    for name, case in corpus.items():
+        c = case.with_control(law)
+        speed = 733.0
+        lm = linearize(c, speed)
+        closed = state_matrix(c.rotor.mass, lm.stiffness, lm.damping, lm.added_mass)
+        generic = system_state_matrix(c, speed, equilibrium=lm.equilibrium)
+        assert_allclose(generic, closed, rtol=1e-9, atol=1e-9 * np.abs(closed).max(),
+                        err_msg=name)
+
+
+@pytest.mark.parametrize("law", LAWS, ids=LAW_IDS)
+@pytest.mark.parametrize("name", sorted(JEFFCOTT_ROTORS))
+def test_jeffcott_jacobian_against_central_differences(name, law) -> None:  # type: ignore[no-untyped-def]
+    case = JEFFCOTT_ROTORS[name].with_control(law)
+    speed = 600.0
+    system = system_for(case)
+    p = system.parameters(speed, acceleration=30.0)
+    eq = find_equilibrium(case, speed)
+    size = system.state_scale(speed)  # c and c omega over the law's kinematic gain
+    x = system.static_state(eq.journal_position) + 0.03 * size[:6] * np.arange(1, 7) / 6
+    y = np.r_[x, 0.05 * size[6:] * np.cos(np.arange(6))]
+    equations = system.equations()
+    jac, dfdt = np.empty((12, 12)), np.empty(12)
+    assert equations.jacobian(0.01, y, p, jac, dfdt) == 0
+
+    def f(t: float, yy: np.ndarray) -> np.ndarray:
+        out = np.empty(12)
+        assert equations.rhs(t, np.ascontiguousarray(yy), p, out) == 0
+        return out
+
+    scale = size * 1e-7
+    fd = np.column_stack([(f(0.01, y + scale[j] * np.eye(12)[j])
+                           - f(0.01, y - scale[j] * np.eye(12)[j])) / (2 * scale[j])
+                          for j in range(12)])
+    col = np.abs(fd).max(axis=0) + 1e-300
+    assert np.max(np.abs(jac - fd) / col) < 1e-5
+    dt = 1e-7
+    assert_allclose(dfdt, (f(0.01 + dt, y) - f(0.01 - dt, y)) / (2 * dt), rtol=1e-5,
+                    atol=1e-6 * np.abs(f(0.01, y)).max())
+
+
+@pytest.mark.parametrize("law", LAWS, ids=LAW_IDS)
+@pytest.mark.parametrize("name", sorted(JEFFCOTT_ROTORS))
+def test_jeffcott_state_matrix_against_hand_assembly(name, law) -> None:  # type: ignore[no-untyped-def]
+    """M a + C v + K x = 0 written out: the disc on the shaft, each journal on the shaft
+    and its film under the law (stiffness (1 + kp) Kf, damping kd Kf + (1 + kp) Cf,
+    added mass kd Cf, eq. 20); the films' Kf and Cf from the rigid rotor of the same
+    load per bearing, whose equilibrium is the journals'."""
+    case = JEFFCOTT_ROTORS[name].with_control(law)
+    speed = 900.0
+    lm = linearize(_rigid_of(case), speed)
+    r, i2 = case.rotor, np.eye(2)
+    k = r.shaft_stiffness
+    mass = np.zeros((6, 6))
+    damping = np.zeros((6, 6))
+    stiffness = np.kron(np.array([[1.0, -0.5, -0.5], [-0.5, 0.25, 0.25],
+                                  [-0.5, 0.25, 0.25]]) * k, i2)
+    mass[:2, :2] = r.mass * i2
+    for j in (1, 2):
+        s = slice(2 * j, 2 * j + 2)
+        mass[s, s] = r.journal_mass * i2 + lm.added_mass
+        damping[s, s] = lm.damping
+        stiffness[s, s] += lm.stiffness
+    minv = np.linalg.inv(mass)
+    expected = np.block([[np.zeros((6, 6)), np.eye(6)], [-minv @ stiffness, -minv @ damping]])
+    got = system_state_matrix(case, speed)
+    assert_allclose(got, expected, rtol=1e-9, atol=1e-9 * np.abs(expected).max())
+
+
+@pytest.mark.parametrize("law", [Controller.none(), Controller.p(1.0)], ids=["none", "p1"])
+@pytest.mark.parametrize("name", ["jeffcott-paper", "jeffcott-heavy"])
+def test_stiff_shaft_reproduces_the_rigid_threshold(name, law) -> None:  # type: ignore[no-untyped-def]
+    """Issue 18's check: a Jeffcott rotor on a shaft 1e8 times stiffer than its films
+    loses stability where the rigid rotor of its mass does, to 1e-6."""
+    case = JEFFCOTT_ROTORS[name].with_control(law)
+    stiff = replace(case, rotor=replace(case.rotor, shaft_stiffness=1e14))
+    speeds = np.linspace(100.0, 8000.0, 80)
+    flexible = stability_vs_speed(stiff, speeds, xtol=1e-9)
+    rigid = stability_vs_speed(_rigid_of(case), speeds, xtol=1e-9)
+    assert rigid.threshold_speed is not None
+    assert flexible.threshold_speed == pytest.approx(rigid.threshold_speed, rel=1e-6)
+    assert flexible.whirl_ratio_at_threshold == pytest.approx(
+        rigid.whirl_ratio_at_threshold, rel=1e-6)
+
+
+def test_a_softer_shaft_loses_stability_sooner() -> None:
+    """Flexibility lowers the threshold (Friswell et al. 2010, Section 5.5; Muszynska,
+    *Rotordynamics*, 2005, ch. 5): monotonic in the shaft's stiffness."""
+    base = JEFFCOTT_ROTORS["jeffcott-paper"]
+    thresholds = []
+    for k in (1e8, 1e7, 1e6, 3e5):
+        case = replace(base, rotor=replace(base.rotor, shaft_stiffness=k))
+        sa = stability_vs_speed(case, np.linspace(100.0, 3000.0, 59))
+        assert sa.threshold_speed is not None
+        thresholds.append(sa.threshold_speed)
+    assert all(a > b for a, b in itertools.pairwise(thresholds))
+
+
+@pytest.mark.parametrize("name", sorted(JEFFCOTT_ROTORS))
+def test_antisymmetric_journal_motion_is_a_rigid_rotor_of_the_journals_mass(name) -> None:  # type: ignore[no-untyped-def]
+    """Journals moving opposite to each other leave the disc and the shaft at rest, so
+    each rides its film alone: the eigenvalues of a rigid rotor of mass 2 m_j whose
+    gravity gives it the Jeffcott journal's load, (m_d / 2 + m_j) g, are exact
+    eigenvalues of the Jeffcott rotor."""
+    case = JEFFCOTT_ROTORS[name]
+    r = case.rotor
+    gravity = case.gravity * (0.5 * r.mass + r.journal_mass) / r.journal_mass
+    rigid = linearize(_rigid_of(case, mass=2 * r.journal_mass, gravity=gravity), 700.0)
+    jeffcott = modes(case, 700.0).eigenvalues
+    for lam in rigid.eigenvalues:
+        assert np.min(np.abs(jeffcott - lam)) <= 1e-9 * abs(lam)
+
+
+def test_modes_of_the_paper_rotor() -> None:
+    """The rigid rotor's oscillating modes are eq. (21)'s complex pairs (one below the
+    merge at 1108 rad/s, two above it), and the mode that loses stability at 1359 rad/s,
+    the oil whirl, whirls forward (Muszynska 2005, ch. 5: in the sense of rotation)."""
+    from oilwhirl import paper_case  # noqa: PLC0415
+
+    for speed, count in ((733.0, 1), (1500.0, 2)):
+        ma = modes(paper_case(), speed)
+        lm = linearize(paper_case(), speed)
+        upper = np.sort(lm.eigenvalues.imag[lm.eigenvalues.imag > 0])
+        assert upper.size == count
+        assert_allclose(ma.natural_frequencies, upper, rtol=1e-12)
+        least_damped = int(np.argmin(ma.log_decrements))
+        assert ma.whirl_directions[least_damped] == "forward"
+        assert ma.is_stable == lm.is_stable == (speed < 1359.35)
+        assert (ma.log_decrements[least_damped] > 0) == (speed < 1359.35)
+        sizes = np.sqrt((abs(ma.mode_shapes) ** 2).sum(axis=2))
+        assert_allclose(sizes.max(axis=1), 1.0)
+
+
+def test_jeffcott_modes_hold_the_bending_mode() -> None:
+    """With films far stiffer than the shaft, the bending pair lies just below the disc's
+    own sqrt(k / m_d) on rigid supports (Jeffcott 1919), forward and backward, and moves
+    the disc most."""
+    case = JEFFCOTT_ROTORS["jeffcott-paper"]
+    ma = modes(case, 1000.0)
+    bending = math.sqrt(case.rotor.shaft_stiffness / case.rotor.mass)
+    near = np.flatnonzero(np.abs(ma.natural_frequencies / bending - 1) < 0.01)
+    assert near.size == 2
+    assert {ma.whirl_directions[k] for k in near} == {"forward", "backward"}
+    assert all(np.argmax(np.abs(ma.mode_shapes[k]).sum(axis=1)) == 0 for k in near)
+    assert ma.stations == ("disc", "bearing 1", "bearing 2")
+
+
+def test_the_reynolds_film_is_refused_for_a_jeffcott_rotor() -> None:
+    bearing = replace(JEFFCOTT_ROTORS["jeffcott-finite"].bearing, cavitation="reynolds")
+    with pytest.raises(InputError, match="Reynolds condition"):
+        replace(JEFFCOTT_ROTORS["jeffcott-finite"], bearing=bearing)
+
+
+def _oilwhirl(*argv: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "oilwhirl", *argv], cwd=cwd, text=True,
+                          capture_output=True, timeout=300, check=False)
+
+
+def test_modes_command_on_a_jeffcott_case_file(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """What a user does: write the example, read its modes as JSON."""
+    made = _oilwhirl("init", "--rotor", "jeffcott", "rotor.toml", cwd=tmp_path)
+    assert made.returncode == 0, made.stderr
+    run = _oilwhirl("modes", "--speed", "1000", "--case", "rotor.toml", "--json",
+                    cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    out = json.loads(run.stdout)
+    for key in ("natural_frequencies", "log_decrements", "whirl_directions", "mode_shapes",
+                "stations", "stable"):
+        assert key in out
+    assert out["natural_frequencies"] == sorted(out["natural_frequencies"])
+    assert out["rotor_model"] == "jeffcott"
+    assert set(out["whirl_directions"]) <= {"forward", "backward"}
+    assert set(out["mode_shapes"][0]) == {"disc", "bearing 1", "bearing 2"}
+    table = _oilwhirl("modes", "--speed", "1000", "--case", "rotor.toml", cwd=tmp_path)
+    assert table.returncode == 0
+    assert "forward" in table.stdout
+
+
+@pytest.mark.parametrize(("rotor", "argv", "message"), [
+    ('model = "flexible"', ["modes", "--speed", "500"], "rotor.model: expected one of"),
+    ('model = "jeffcott"\nshaft_stiffness = "-1 N/m"', ["modes", "--speed", "500"],
+     "rotor.shaft_stiffness must be a positive"),
+    ('model = "jeffcott"\nshaft_stiffness = "2 kg"', ["modes", "--speed", "500"],
+     "stiffness"),
+    ('model = "jeffcott"', ["floquet", "--speed", "500"], "rotor.model = 'rigid' only"),
+    ('model = "jeffcott"', ["simulate", "--speed", "500", "--t-end", "0.1"],
+     "rotor.model = 'rigid' only"),
+])
+def test_bad_rotor_input_is_one_line_and_exit_2(tmp_path, rotor, argv, message) -> None:  # type: ignore[no-untyped-def]
+    (tmp_path / "rotor.toml").write_text(f"[rotor]\n{rotor}\n")
+    run = _oilwhirl(*argv, "--case", "rotor.toml", cwd=tmp_path)
+    assert run.returncode == 2
+    lines = [line for line in run.stderr.splitlines() if "compiling" not in line]
+    assert len(lines) == 1, run.stderr
+    assert message in lines[0]
+
+
+def test_every_rotor_model_is_a_modal_system() -> None:
+    from oilwhirl import paper_case  # noqa: PLC0415
+    from oilwhirl.systems.protocol import ModalSystem  # noqa: PLC0415
+
+    for case in (paper_case(), *JEFFCOTT_ROTORS.values()):
+        system = system_for(case)
+        assert isinstance(system, ModalSystem)
+        assert system.size == 2 * 2 * len(system.stations)
