@@ -27,6 +27,7 @@ from oilwhirl import (
     Case,
     Controller,
     Rotor,
+    campbell,
     find_equilibrium,
     linearize,
     modes,
@@ -280,3 +281,41 @@ def test_every_rotor_model_is_a_modal_system() -> None:
         system = system_for(case)
         assert isinstance(system, ModalSystem)
         assert system.size == 2 * 2 * len(system.stations)
+
+
+def test_campbell_follows_the_modes_and_finds_the_critical_speed() -> None:
+    """Each speed's column set is that speed's modes; the forward bending mode crosses
+    1x within 0.1 % of the disc's own sqrt(k / m_d) on rigid supports (Jeffcott 1919:
+    the films are ten times stiffer than the shaft), and the first mode with a negative
+    log decrement appears where the linear threshold is."""
+    case = JEFFCOTT_ROTORS["jeffcott-paper"]
+    speeds = np.linspace(200.0, 2000.0, 37)
+    cd = campbell(case, speeds)
+    for i in (0, 18, 36):
+        present = np.sort(cd.natural_frequencies[i][~np.isnan(cd.natural_frequencies[i])])
+        assert_allclose(present, modes(case, speeds[i]).natural_frequencies, rtol=1e-12)
+    assert len(cd.critical_speeds) == 1
+    bending = math.sqrt(case.rotor.shaft_stiffness / case.rotor.mass)
+    assert cd.critical_speeds[0][0] == pytest.approx(bending, rel=1e-3)
+    sa = stability_vs_speed(case, speeds)
+    assert sa.threshold_speed is not None
+    growing = speeds[np.nanmin(cd.log_decrements, axis=1) < 0]
+    assert growing[0] >= sa.threshold_speed > growing[0] - (speeds[1] - speeds[0])
+    assert cd.as_dict()["critical_speeds"][0]["mode"] == cd.critical_speeds[0][1] + 1
+
+
+def test_campbell_command(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    made = _oilwhirl("init", "--rotor", "jeffcott", "rotor.toml", cwd=tmp_path)
+    assert made.returncode == 0, made.stderr
+    run = _oilwhirl("campbell", "--speed-min", "200", "--speed-max", "2000", "--points",
+                    "19", "--case", "rotor.toml", "--json", "--plot", "campbell.png",
+                    cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    out = json.loads(run.stdout)
+    assert len(out["speeds"]) == 19
+    assert len(out["natural_frequencies"]) == 19
+    assert [round(c["speed"]) for c in out["critical_speeds"]] == [1213]
+    assert (tmp_path / "campbell.png").stat().st_size > 10_000
+    bad = _oilwhirl("campbell", "--speed-min", "2000", "--speed-max", "200", cwd=tmp_path)
+    assert bad.returncode == 2
+    assert len(bad.stderr.strip().splitlines()) == 1

@@ -62,6 +62,9 @@ _EXPORTS: dict[str, str] = {
     "linearize": "oilwhirl.analyses.linear",
     "ModalAnalysis": "oilwhirl.results.modes",
     "modes": "oilwhirl.analyses.modes",
+    "CampbellDiagram": "oilwhirl.results.modes",
+    "campbell": "oilwhirl.analyses.modes",
+    "jeffcott_case": "oilwhirl.model.case",
     "StabilityAnalysis": "oilwhirl.results.stability",
     "speed_grid": "oilwhirl.analyses.stability",
     "stability_vs_speed": "oilwhirl.analyses.stability",
@@ -107,6 +110,7 @@ __all__ = [
     "Bearing",
     "Bifurcation",
     "Branch",
+    "CampbellDiagram",
     "Case",
     "ContactError",
     "Controller",
@@ -139,6 +143,7 @@ __all__ = [
     "WhirlBranch",
     "WindowSummary",
     "__version__",
+    "campbell",
     "continue_periodic",
     "continue_whirl",
     "eccentricity_ratio",
@@ -150,6 +155,7 @@ __all__ = [
     "floquet",
     "hopf_point",
     "integrate_variational",
+    "jeffcott_case",
     "linearize",
     "load_study",
     "modes",
@@ -203,7 +209,7 @@ if TYPE_CHECKING:  # what static checkers and IDEs see
     from oilwhirl.analyses.floquet import FloquetResult, floquet
     from oilwhirl.analyses.hopf import HopfPoint, hopf_point
     from oilwhirl.analyses.linear import LinearModel, linearize
-    from oilwhirl.analyses.modes import modes
+    from oilwhirl.analyses.modes import campbell, modes
     from oilwhirl.analyses.runup import RunUp, run_up
     from oilwhirl.analyses.stability import StabilityAnalysis, speed_grid, stability_vs_speed
     from oilwhirl.analyses.transient import Simulation, simulate
@@ -230,9 +236,9 @@ if TYPE_CHECKING:  # what static checkers and IDEs see
         film_force_split,
         sommerfeld_number,
     )
-    from oilwhirl.model.case import Bearing, Case, Controller, Rotor, paper_case
+    from oilwhirl.model.case import Bearing, Case, Controller, Rotor, jeffcott_case, paper_case
     from oilwhirl.model.study import Study, load_study
-    from oilwhirl.results.modes import ModalAnalysis
+    from oilwhirl.results.modes import CampbellDiagram, ModalAnalysis
     from oilwhirl.results.status import Status
     from oilwhirl.solvers.variational import Variational, integrate_variational
     from oilwhirl.sweeps.execution import sweep

@@ -19,18 +19,20 @@ References
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
 
 from oilwhirl.analyses.equilibrium import find_equilibrium
-from oilwhirl.errors import ContactError
+from oilwhirl.errors import ContactError, InputError
 from oilwhirl.model.case import Case, Controller
-from oilwhirl.results.modes import ModalAnalysis
+from oilwhirl.results.modes import CampbellDiagram, ModalAnalysis
 from oilwhirl.results.statics import Equilibrium
+from oilwhirl.solvers.roots import brentq
 from oilwhirl.systems.rigid import system_for
 
-__all__ = ["ModalAnalysis", "modes", "system_state_matrix"]
+__all__ = ["CampbellDiagram", "ModalAnalysis", "campbell", "modes", "system_state_matrix"]
 
 REAL_TOLERANCE = 1e-4
 """An eigenvalue with |Im| <= this times its modulus does not oscillate (damping ratio
@@ -99,3 +101,82 @@ def modes(case: Case, speed: float, *, control: Controller | None = None) -> Mod
                          damping_ratios=-sigma / np.abs(lam[picked]),
                          whirl_directions=tuple(directions), stations=names,
                          mode_shapes=shapes, overdamped=np.sort(lam[real].real))
+
+
+def _tracks(found: list[ModalAnalysis]) -> np.ndarray:
+    """The oscillating eigenvalues of each speed in columns that follow one mode each
+    (an optimal assignment to the previous speed's, by distance in the complex plane,
+    so that modes whose frequencies cross keep their columns); NaN where a mode is not
+    there (a real pair not yet merged). Columns in the order of their first frequency."""
+    from scipy.optimize import linear_sum_assignment  # noqa: PLC0415
+
+    columns: list[list[complex]] = []
+    last: list[complex] = []
+    n = len(found)
+    for i, ma in enumerate(found):
+        lam = ma.real_parts + 1j * ma.natural_frequencies
+        taken = np.zeros(lam.size, dtype=bool)
+        if last and lam.size:
+            cost = np.abs(np.asarray(last)[:, None] - lam[None, :])
+            rows, cols = linear_sum_assignment(cost)
+            for r, c in zip(rows, cols, strict=True):
+                columns[r][i] = lam[c]
+                last[r] = lam[c]
+                taken[c] = True
+        for c in np.flatnonzero(~taken):
+            columns.append([complex(np.nan, np.nan)] * n)
+            columns[-1][i] = lam[c]
+            last.append(lam[c])
+    if not columns:
+        return np.zeros((n, 0), dtype=complex)
+    out = np.array(columns, dtype=complex).T
+    first = [np.nan_to_num(out[np.flatnonzero(~np.isnan(out[:, k]))[0], k].imag)
+             for k in range(out.shape[1])]
+    return out[:, np.argsort(first, kind="stable")]
+
+
+def campbell(case: Case, speeds: np.ndarray, *, control: Controller | None = None,
+             xtol: float = 1e-6) -> CampbellDiagram:
+    """The Campbell diagram over ``speeds`` (rad/s, increasing): each speed's
+    :func:`modes`, followed from speed to speed, and the critical speeds where a
+    forward mode crosses 1x, refined by Brent's method to ``xtol`` rad/s.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from oilwhirl import campbell, jeffcott_case
+    >>> cd = campbell(jeffcott_case(), np.linspace(200.0, 2000.0, 19))
+    >>> [round(s) for s, _mode in cd.critical_speeds]
+    [1213]
+    """
+    case = case if control is None else case.with_control(control)
+    speeds = np.asarray(speeds, dtype=float)
+    if speeds.ndim != 1 or speeds.size < 2 or np.any(np.diff(speeds) <= 0):
+        raise InputError("speeds must be an increasing 1-D grid of at least 2 speeds")
+    found = [modes(case, float(w)) for w in speeds]
+    lam = _tracks(found)
+    whirl = np.full(lam.shape, "", dtype=object)
+    for i, ma in enumerate(found):
+        for k in np.flatnonzero(~np.isnan(lam[i])):
+            j = int(np.argmin(np.abs(ma.real_parts + 1j * ma.natural_frequencies - lam[i, k])))
+            whirl[i, k] = ma.whirl_directions[j]
+
+    def excess(w: float, guess: complex) -> float:
+        ma = modes(case, w)
+        if not ma.natural_frequencies.size:
+            return math.nan
+        j = int(np.argmin(np.abs(ma.real_parts + 1j * ma.natural_frequencies - guess)))
+        return float(ma.natural_frequencies[j] - w)
+
+    critical = []
+    for k in range(lam.shape[1]):
+        g = lam[:, k].imag - speeds
+        for i in np.flatnonzero((g[:-1] > 0) & (g[1:] <= 0)):
+            if whirl[i, k] == whirl[i + 1, k] == "forward":
+                a, b = speeds[i], speeds[i + 1]
+                guess = 0.5 * (lam[i, k] + lam[i + 1, k])
+                critical.append((float(brentq(lambda w, z=guess: excess(w, z), a, b,
+                                              xtol=xtol)), k))
+    return CampbellDiagram(case=case, speeds=speeds, natural_frequencies=lam.imag,
+                           log_decrements=-2.0 * np.pi * lam.real / lam.imag,
+                           whirl_directions=whirl, critical_speeds=tuple(sorted(critical)))

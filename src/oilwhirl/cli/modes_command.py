@@ -1,4 +1,5 @@
-"""``oilwhirl modes``: damped natural frequencies and mode shapes at one speed."""
+"""``oilwhirl modes`` and ``campbell``: damped natural frequencies and mode shapes at one
+speed, and against speed."""
 
 from __future__ import annotations
 
@@ -10,11 +11,14 @@ from oilwhirl.cli.common import (
     EXIT_OK,
     add_case_options,
     add_output_options,
+    add_range,
     add_speed,
     case_from_args,
     emit_json,
+    plot_target,
     start_work,
 )
+from oilwhirl.model.options import check_speed_range
 
 
 def register(sub: Any) -> None:
@@ -23,16 +27,29 @@ def register(sub: Any) -> None:
                        "directions and mode shapes at one speed, on every rotor model")
     add_speed(p)
     add_case_options(p)
-    add_output_options(p)
+    add_output_options(p, plot=True)
     p.set_defaults(handler=_cmd_modes)
+
+    p = sub.add_parser("campbell", help="Campbell diagram: damped natural frequencies and "
+                       "log decrements against speed, and the critical speeds")
+    add_range(p, None, None, 200)
+    add_case_options(p)
+    add_output_options(p, plot=True)
+    p.set_defaults(handler=_cmd_campbell)
 
 
 def _cmd_modes(args: argparse.Namespace) -> int:
     case = case_from_args(args)
+    target = plot_target(args.plot, args.command)
     start_work()
     from oilwhirl.analyses.modes import modes  # noqa: PLC0415
 
     ma = modes(case, args.speed)
+    if target is not None:
+        from oilwhirl.report.plot_modes import plot_mode_shapes  # noqa: PLC0415
+        from oilwhirl.report.style import save_figure  # noqa: PLC0415
+
+        save_figure(plot_mode_shapes(ma), target)
     if args.json:
         emit_json(ma.as_dict())
         return EXIT_OK
@@ -50,4 +67,40 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         print("  overdamped (real eigenvalues) [1/s]: "
               + ", ".join(f"{x:.6g}" for x in ma.overdamped))
     print("stable" if ma.is_stable else "UNSTABLE: a mode grows (negative log decrement)")
+    if target is not None:
+        print(f"  figure: {target}")
+    return EXIT_OK
+
+
+def _cmd_campbell(args: argparse.Namespace) -> int:
+    case = case_from_args(args)
+    target = plot_target(args.plot, args.command)
+    check_speed_range(args.speed_min, args.speed_max)
+    start_work()
+    import numpy as np  # noqa: PLC0415
+
+    from oilwhirl.analyses.modes import campbell  # noqa: PLC0415
+
+    cd = campbell(case, np.linspace(args.speed_min, args.speed_max, args.points))
+    if target is not None:
+        from oilwhirl.report.plot_modes import plot_campbell  # noqa: PLC0415
+        from oilwhirl.report.style import save_figure  # noqa: PLC0415
+
+        save_figure(plot_campbell(cd), target)
+    if args.json:
+        emit_json(cd.as_dict())
+        return EXIT_OK
+    print(f"{case.title}, {case.rotor.model} rotor, {case.control.label}, "
+          f"{args.speed_min:g}-{args.speed_max:g} rad/s, {args.points} speeds")
+    if cd.critical_speeds:
+        for s, k in cd.critical_speeds:
+            print(f"  critical speed {s:.6g} rad/s ({s * 30 / math.pi:.6g} rpm): mode {k + 1} "
+                  "(forward) crosses 1x")
+    else:
+        print("  no forward mode crosses 1x in the range")
+    unstable = np.flatnonzero(np.nanmin(cd.log_decrements, axis=1) < 0)
+    print("  every mode is damped over the range" if unstable.size == 0 else
+          f"  a mode grows from {cd.speeds[unstable[0]]:g} rad/s on (negative log decrement)")
+    if target is not None:
+        print(f"  figure: {target}")
     return EXIT_OK

@@ -13,7 +13,7 @@ import numpy as np
 from oilwhirl.model.case import Case
 from oilwhirl.results.base import ComparableResult
 
-__all__ = ["ModalAnalysis"]
+__all__ = ["CampbellDiagram", "ModalAnalysis"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -87,4 +87,51 @@ class ModalAnalysis(ComparableResult):
                             for shape in self.mode_shapes],
             "overdamped": self.overdamped.tolist(),
             "eigenvalues": [pair(z) for z in self.eigenvalues],
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class CampbellDiagram(ComparableResult):
+    """Damped natural frequencies and log decrements against speed.
+
+    Column k follows one oscillating mode from speed to speed (modes whose frequencies
+    cross keep their columns), in the order of their frequencies where they first
+    appear; NaN where a mode is not there (a real pair that has not merged yet).
+
+    Attributes
+    ----------
+    case : Case
+    speeds : ndarray, shape (n,)
+        rad/s.
+    natural_frequencies, log_decrements : ndarray, shape (n, m)
+        rad/s, and ``-2 pi Re(lambda) / Im(lambda)``.
+    whirl_directions : ndarray of str, shape (n, m)
+        ``"forward"``, ``"backward"`` or ``""`` where there is no mode.
+    critical_speeds : tuple of (float, int)
+        Speeds (rad/s, refined between grid speeds) where a forward mode's frequency
+        equals the speed, with the mode's column: the synchronous unbalance response
+        peaks near them.
+    """
+
+    case: Case
+    speeds: np.ndarray
+    natural_frequencies: np.ndarray
+    log_decrements: np.ndarray
+    whirl_directions: np.ndarray
+    critical_speeds: tuple[tuple[float, int], ...]
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready, SI units (the ``oilwhirl campbell --json`` keys); no mode is
+        ``null``."""
+        def listed(a: np.ndarray) -> list[list[float | None]]:
+            return [[None if np.isnan(x) else float(x) for x in row] for row in a]
+
+        return {
+            "rotor_model": self.case.rotor.model,
+            "control": self.case.control.as_dict(),
+            "speeds": self.speeds.tolist(),
+            "natural_frequencies": listed(self.natural_frequencies),
+            "log_decrements": listed(self.log_decrements),
+            "whirl_directions": [[d or None for d in row] for row in self.whirl_directions],
+            "critical_speeds": [{"speed": s, "mode": k + 1} for s, k in self.critical_speeds],
         }
