@@ -157,9 +157,9 @@ def campbell(case: Case, speeds: np.ndarray, *, control: Controller | None = Non
     lam = _tracks(found)
     whirl = np.full(lam.shape, "", dtype=object)
     for i, ma in enumerate(found):
-        for k in np.flatnonzero(~np.isnan(lam[i])):
-            j = int(np.argmin(np.abs(ma.real_parts + 1j * ma.natural_frequencies - lam[i, k])))
-            whirl[i, k] = ma.whirl_directions[j]
+        for column in np.flatnonzero(~np.isnan(lam[i])):
+            nearest = np.abs(ma.real_parts + 1j * ma.natural_frequencies - lam[i, column])
+            whirl[i, column] = ma.whirl_directions[int(np.argmin(nearest))]
 
     def excess(w: float, guess: complex) -> float:
         ma = modes(case, w)
@@ -168,15 +168,19 @@ def campbell(case: Case, speeds: np.ndarray, *, control: Controller | None = Non
         j = int(np.argmin(np.abs(ma.real_parts + 1j * ma.natural_frequencies - guess)))
         return float(ma.natural_frequencies[j] - w)
 
-    critical = []
+    critical: list[tuple[float, int]] = []
     for k in range(lam.shape[1]):
         g = lam[:, k].imag - speeds
-        for i in np.flatnonzero((g[:-1] > 0) & (g[1:] <= 0)):
-            if whirl[i, k] == whirl[i + 1, k] == "forward":
-                a, b = speeds[i], speeds[i + 1]
-                guess = 0.5 * (lam[i, k] + lam[i + 1, k])
-                critical.append((float(brentq(lambda w, z=guess: excess(w, z), a, b,
-                                              xtol=xtol)), k))
+        for step in np.flatnonzero((g[:-1] > 0) & (g[1:] <= 0)):
+            if whirl[step, k] == whirl[step + 1, k] == "forward":
+                guess = complex(0.5 * (lam[step, k] + lam[step + 1, k]))
+
+                def crossing(w: float, z: complex = guess) -> float:
+                    return excess(w, z)
+
+                speed = brentq(crossing, float(speeds[step]), float(speeds[step + 1]),
+                               xtol=xtol)
+                critical.append((float(speed), k))
     return CampbellDiagram(case=case, speeds=speeds, natural_frequencies=lam.imag,
                            log_decrements=-2.0 * np.pi * lam.real / lam.imag,
                            whirl_directions=whirl, critical_speeds=tuple(sorted(critical)))
