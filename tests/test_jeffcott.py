@@ -28,7 +28,10 @@ from oilwhirl import (
     Controller,
     Rotor,
     campbell,
+    continue_periodic,
+    film_force,
     find_equilibrium,
+    floquet,
     linearize,
     modes,
     stability_vs_speed,
@@ -260,7 +263,9 @@ def test_modes_command_on_a_jeffcott_case_file(tmp_path) -> None:  # type: ignor
      "rotor.shaft_stiffness must be a positive"),
     ('model = "jeffcott"\nshaft_stiffness = "2 kg"', ["modes", "--speed", "500"],
      "stiffness"),
-    ('model = "jeffcott"', ["floquet", "--speed", "500"], "rotor.model = 'rigid' only"),
+    ('model = "jeffcott"', ["hopf"], "rotor.model = 'rigid' only"),
+    ('model = "jeffcott"', ["boundary", "--y", "speed", "--y-range", "300:3000"],
+     "rotor.model = 'rigid' only"),
     ('model = "jeffcott"', ["simulate", "--speed", "500", "--t-end", "0.1"],
      "rotor.model = 'rigid' only"),
 ])
@@ -319,3 +324,119 @@ def test_campbell_command(tmp_path) -> None:  # type: ignore[no-untyped-def]
     bad = _oilwhirl("campbell", "--speed-min", "2000", "--speed-max", "200", cwd=tmp_path)
     assert bad.returncode == 2
     assert len(bad.stderr.strip().splitlines()) == 1
+
+
+def _literal_jeffcott_rhs(case: Case, w: float):  # type: ignore[no-untyped-def]
+    """The Jeffcott rotor's equations written apart from its kernels (the module
+    docstring of oilwhirl.systems.jeffcott), the films from oilwhirl.film_force, the
+    journals' accelerations solved from the films' affine dependence on them."""
+    r, law = case.rotor, case.control
+    kp1, kd = 1.0 + law.kp, law.kd
+    me = r.mass * r.unbalance_eccentricity * w * w
+
+    def rhs(t, y):  # type: ignore[no-untyped-def]
+        q, v = y[:6].reshape(3, 2), y[6:].reshape(3, 2)
+        s = r.shaft_stiffness * (q[0] - 0.5 * (q[1] + q[2]))
+        a = np.empty((3, 2))
+        a[0] = (np.array([me * math.cos(w * t), me * math.sin(w * t)]) - s) / r.mass
+        a[0, 1] -= case.gravity
+        for j in (1, 2):
+            d = kp1 * q[j] + kd * v[j]
+            f0 = film_force(case.bearing, w, d, kp1 * v[j]).on_journal
+            dfdu = np.column_stack([film_force(case.bearing, w, d, kp1 * v[j] + e).on_journal
+                                    - f0 for e in np.eye(2)])
+            ext = 0.5 * s + f0 - np.array([0.0, r.journal_mass * case.gravity])
+            a[j] = np.linalg.solve(r.journal_mass * np.eye(2) - kd * dfdu, ext)
+        return np.r_[y[6:], a.ravel()]
+
+    return rhs
+
+
+@pytest.mark.parametrize("law", LAWS, ids=LAW_IDS)
+def test_jeffcott_kernels_are_the_literal_equations(law) -> None:  # type: ignore[no-untyped-def]
+    """The compiled right-hand side against the equations written out above, at states
+    around the equilibrium, for every law."""
+    case = JEFFCOTT_ROTORS["jeffcott-paper"].with_control(law)
+    speed = 800.0
+    system = system_for(case)
+    p = system.parameters(speed)
+    size = system.state_scale(speed)
+    literal = _literal_jeffcott_rhs(case, speed)
+    base = np.r_[system.static_state(find_equilibrium(case, speed).journal_position),
+                 np.zeros(6)]
+    rng = np.random.default_rng(18)
+    for _ in range(5):
+        y = base + 0.2 * size * rng.uniform(-1, 1, 12)
+        t = float(rng.uniform(0, 0.01))
+        out = np.empty(12)
+        assert system.equations().rhs(t, np.ascontiguousarray(y), p, out) == 0
+        assert_allclose(out, literal(t, y), rtol=1e-10, atol=1e-12 * np.abs(out).max())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law", [Controller.none(), Controller.pd(5.0, 1.0)],
+                         ids=["none", "pd5-1"])
+def test_jeffcott_floquet_against_scipy(law) -> None:  # type: ignore[no-untyped-def]
+    """The shooting's orbit is periodic and its multipliers (oilwhirl's variational
+    equations, 12 + 144 + 12 + 1 states, by its own integrators) agree with the
+    monodromy matrix of central differences of trajectories that scipy's DOP853
+    integrates at rtol 1e-12 (its right-hand side the compiled one, checked against the
+    literal equations above), to 1e-6."""
+    from scipy.integrate import solve_ivp  # noqa: PLC0415
+
+    case = JEFFCOTT_ROTORS["jeffcott-paper"].with_control(law)
+    speed = 500.0
+    result = floquet(case, speed)
+    system = system_for(case)
+    p, equations = system.parameters(speed), system.equations()
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        out = np.empty(12)
+        assert equations.rhs(t, np.ascontiguousarray(y), p, out) == 0
+        return out
+
+    scale = system.state_scale(speed)
+    x0, period = result.initial_state, result.period
+
+    def flow(y0: np.ndarray) -> np.ndarray:
+        sol = solve_ivp(rhs, (0.0, period), y0, method="DOP853", rtol=1e-12,
+                        atol=1e-14 * scale, max_step=period / 2000)
+        assert sol.success
+        return sol.y[:, -1]
+
+    assert np.abs((flow(x0) - x0) / scale).max() < 1e-8
+    phi = np.column_stack([(flow(x0 + 1e-5 * scale[j] * np.eye(12)[j])
+                            - flow(x0 - 1e-5 * scale[j] * np.eye(12)[j]))
+                           / (2e-5 * scale[j]) for j in range(12)])
+    ref = np.linalg.eigvals(phi)
+    for mu in result.multipliers[np.abs(result.multipliers) > 1e-3]:
+        assert np.min(np.abs(ref - mu)) < 1e-6, (mu, ref)
+
+
+def test_jeffcott_floquet_on_a_stiff_shaft_is_the_rigid_rotors() -> None:
+    """On a shaft of 1e10 N/m (its own frequency 160 times the speed) the rigid rotor's
+    multipliers, with the same unbalance force, are among the Jeffcott rotor's to
+    (speed / shaft frequency)^2 = 4e-5 (measured 1.8e-5)."""
+    base = JEFFCOTT_ROTORS["jeffcott-paper"]
+    r = base.rotor
+    stiff = replace(base, rotor=replace(r, shaft_stiffness=1e10))
+    rigid = replace(base, rotor=replace(r, model="rigid", mass=r.total_mass,
+                                        unbalance_eccentricity=r.unbalance_eccentricity
+                                        * r.mass / r.total_mass))
+    flexible = floquet(stiff, 733.0).multipliers
+    for mu in floquet(rigid, 733.0).multipliers[:2]:
+        assert np.min(np.abs(flexible - mu)) < 4e-5 * abs(mu)
+
+
+def test_continue_runs_on_a_jeffcott_rotor() -> None:
+    """The forced branch of a Jeffcott rotor, followed from 300 to 700 rad/s: its first
+    period doubling is where one shooting's largest multiplier passes -1."""
+    case = JEFFCOTT_ROTORS["jeffcott-paper"]
+    branch = continue_periodic(case, 300.0, 700.0)
+    assert branch.status == "ok"
+    doublings = [b for b in branch.bifurcations if b.kind == "period_doubling"]
+    assert doublings
+    first = doublings[0].speed
+    below, above = floquet(case, first - 2.0), floquet(case, first + 2.0)
+    assert below.stable
+    assert not above.stable

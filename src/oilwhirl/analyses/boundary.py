@@ -49,6 +49,7 @@ from oilwhirl.solvers.arclength import correct, tangent
 from oilwhirl.solvers.continuation import FAILURES, Step, StepControl, follow
 from oilwhirl.solvers.multipliers import crossing_kind
 from oilwhirl.solvers.roots import brentq
+from oilwhirl.systems.rigid import require_rigid
 
 __all__ = ["BOUNDARY_KINDS", "BoundaryCurve", "StabilityBoundary", "stability_boundary"]
 
@@ -289,6 +290,7 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
         Residual of G at every point.
     """
     case = case if control is None else case.with_control(control)
+    require_rigid(case)  # its Hopf curves and tests of the plane are the rigid rotor's
     _check_plane(case, x, y, x_range, y_range, kinds, speed, log_x, log_y)
     curves: list[BoundaryCurve] = []
     messages: list[str] = []

@@ -32,7 +32,8 @@ from oilwhirl.results.statics import Equilibrium
 from oilwhirl.solvers.roots import brentq
 from oilwhirl.systems.rigid import system_for
 
-__all__ = ["CampbellDiagram", "ModalAnalysis", "campbell", "modes", "system_state_matrix"]
+__all__ = ["CampbellDiagram", "ModalAnalysis", "campbell", "linear_unbalance_response", "modes",
+           "system_state_matrix"]
 
 REAL_TOLERANCE = 1e-4
 """An eigenvalue with |Im| <= this times its modulus does not oscillate (damping ratio
@@ -58,6 +59,37 @@ def system_state_matrix(case: Case, speed: float, *, control: Controller | None 
     if system.equations().jacobian(0.0, y, system.parameters(speed), jac, dfdt) != 0:
         raise ContactError(f"the static equilibrium at {speed:g} rad/s touches the shell")
     return jac
+
+
+def linear_unbalance_response(case: Case, speed: float, phase: float = 0.0) -> np.ndarray:
+    """The state of the linearised rotor's steady unbalance response when the unbalance
+    is at angle ``phase`` (rad), for every rotor model: where a periodic orbit is best
+    started.
+
+    About the static state ``y0`` the equations are ``y' = A (y - y0) + b(t)``, the
+    unbalance's part ``b`` exactly linear in its force (the films are affine in the
+    velocity), so ``b = Re(B e^(j phi))`` with ``B = b(0) - j b(pi/2)`` read off the
+    system's own right-hand side, and the response is ``Re((j w I - A)^-1 B e^(j phase))``.
+    """
+    eq = find_equilibrium(case, speed)
+    a = system_state_matrix(case, speed, equilibrium=eq)
+    system = system_for(case)
+    balanced = system_for(replace(case, rotor=replace(case.rotor, unbalance_eccentricity=0.0)))
+    x = system.static_state(eq.journal_position)
+    y0 = np.ascontiguousarray(np.r_[x, np.zeros_like(x)])
+    rhs = system.equations().rhs
+
+    def f(p: np.ndarray) -> np.ndarray:
+        out = np.empty(y0.size)
+        if rhs(0.0, y0, p, out) != 0:
+            raise ContactError(f"the static equilibrium at {speed:g} rad/s touches the shell")
+        return out
+
+    rest = f(balanced.parameters(speed))
+    b0 = f(system.parameters(speed, phase=0.0)) - rest
+    b90 = f(system.parameters(speed, phase=0.5 * math.pi)) - rest
+    response = np.linalg.solve(1j * speed * np.eye(y0.size) - a, b0 - 1j * b90)
+    return y0 + (response * np.exp(1j * phase)).real
 
 
 def modes(case: Case, speed: float, *, control: Controller | None = None) -> ModalAnalysis:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from oilwhirl.analyses.equilibrium import find_equilibrium
-from oilwhirl.analyses.linear import unbalance_response_state
+from oilwhirl.analyses.modes import linear_unbalance_response
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.protocol import RotorSystem
@@ -47,7 +47,7 @@ def periodic_start(system: RotorSystem, case: Case | None, speed: float, phase: 
     unbalance response of a case's rotor, or the system's own ``periodic_start``."""
     if case is not None:
         return _inside_the_clearance(system, case, speed,
-                                     unbalance_response_state(case, speed, phase=phase))
+                                     linear_unbalance_response(case, speed, phase=phase))
     start = getattr(system, "periodic_start", None)
     if start is None:
         raise InputError(f"the {system.name} system has no periodic_start: give a start")
@@ -62,7 +62,8 @@ def _inside_the_clearance(system: RotorSystem, case: Case, speed: float, x: np.n
     gap, p = system.equations().gap, system.parameters(speed)
     if gap(np.ascontiguousarray(x), p) < START_ECCENTRICITY:
         return x
-    eq = np.r_[find_equilibrium(case, speed).journal_position, 0.0, 0.0]
+    x = system.static_state(find_equilibrium(case, speed).journal_position)  # type: ignore[attr-defined]
+    eq = np.r_[x, np.zeros_like(x)]
     lo, hi = 0.0, 1.0
     for _ in range(40):
         mid = 0.5 * (lo + hi)
