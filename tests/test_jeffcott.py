@@ -34,7 +34,9 @@ from oilwhirl import (
     floquet,
     linearize,
     modes,
+    simulate,
     stability_vs_speed,
+    summarize,
 )
 from oilwhirl.analyses.linear import state_matrix
 from oilwhirl.analyses.modes import system_state_matrix
@@ -266,8 +268,8 @@ def test_modes_command_on_a_jeffcott_case_file(tmp_path) -> None:  # type: ignor
     ('model = "jeffcott"', ["hopf"], "rotor.model = 'rigid' only"),
     ('model = "jeffcott"', ["boundary", "--y", "speed", "--y-range", "300:3000"],
      "rotor.model = 'rigid' only"),
-    ('model = "jeffcott"', ["simulate", "--speed", "500", "--t-end", "0.1"],
-     "rotor.model = 'rigid' only"),
+    ('model = "jeffcott"', ["runup", "--speed-min", "300", "--speed-max", "600", "--rate",
+                            "5"], "rotor.model = 'rigid' only"),
 ])
 def test_bad_rotor_input_is_one_line_and_exit_2(tmp_path, rotor, argv, message) -> None:  # type: ignore[no-untyped-def]
     (tmp_path / "rotor.toml").write_text(f"[rotor]\n{rotor}\n")
@@ -440,3 +442,40 @@ def test_continue_runs_on_a_jeffcott_rotor() -> None:
     below, above = floquet(case, first - 2.0), floquet(case, first + 2.0)
     assert below.stable
     assert not above.stable
+
+
+def test_oil_whip_locks_onto_the_bending_mode() -> None:
+    """Muszynska (*Rotordynamics*, 2005, ch. 5; Phys. 1986): below twice the shaft's
+    natural frequency the film drives a whirl at half the speed; above it the whirl
+    locks onto that frequency, sqrt(k / m_d) = 1212.7 rad/s here, while the speed goes
+    on rising (oil whip), and the disc's deflection takes the film forces to kN."""
+    case = JEFFCOTT_ROTORS["jeffcott-paper"]
+    bending = math.sqrt(case.rotor.shaft_stiffness / case.rotor.mass)
+    whirl = summarize(simulate(case, 2000.0, t_end=1.5)).windows[-1]
+    assert whirl.frequency_ratio == pytest.approx(0.5, abs=0.005)
+    run = simulate(case, 3200.0, t_end=1.5)
+    whip = summarize(run).windows[-1]
+    assert 2 * math.pi * whip.dominant_frequency_hz == pytest.approx(bending, rel=0.01)
+    assert whip.frequency_ratio < 0.4
+    assert run.stations == ("disc", "bearing 1", "bearing 2")
+    assert run.station_position is not None
+    assert run.station_position.shape == (run.t.size, 3, 2)
+    assert_allclose(run.station_position[:, 1], run.journal_position)
+
+
+def test_jeffcott_transient_film_force_is_the_film_model() -> None:
+    """The film force a Jeffcott run reports (from the journal's equation of motion, as
+    the rigid rotor's) is the film model's own force at the run's relative position
+    and velocity (oilwhirl.film_force), to 1e-4 of its size."""
+    case = JEFFCOTT_ROTORS["jeffcott-paper"]
+    run = simulate(case, 1000.0, t_end=0.2)
+    assert run.status == "ok"
+    for k in np.linspace(run.t.size // 2, run.t.size - 1, 7).astype(int):
+        expected = film_force(case.bearing, 1000.0, run.relative_position[k],
+                              run.journal_velocity[k]).on_journal
+        assert_allclose(run.film_force[k], expected, atol=1e-4 * np.abs(expected).max())
+
+
+def test_a_wrong_initial_state_for_a_jeffcott_rotor() -> None:
+    with pytest.raises(InputError, match="12 finite numbers"):
+        simulate(JEFFCOTT_ROTORS["jeffcott-paper"], 500.0, t_end=0.1, initial=np.zeros(4))

@@ -59,13 +59,8 @@ from oilwhirl.solvers.integrators import (
     system_derivatives,
 )
 from oilwhirl.solvers.integrators import METHODS as INTEGRATORS
-from oilwhirl.systems.kinematics import relative_motion, shell_motion
-from oilwhirl.systems.rigid import (
-    rotor_error_control,
-    rotor_outputs,
-    rotor_parameters,
-    system_for,
-)
+from oilwhirl.systems.kinematics import shell_motion
+from oilwhirl.systems.rigid import system_for
 
 __all__ = [
     "DEFAULT_ATOL",
@@ -183,12 +178,16 @@ def _check_schedule(case: Case, t_end: float, control: Controller | None,
 
 def _initial_state(case: Case, speed: float, control: Controller,
                    initial: np.ndarray | None) -> np.ndarray:
+    model = system_for(case, control)
     if initial is None:
         eq = find_equilibrium(case.with_control(control), speed)
-        return np.r_[eq.journal_position, 0.0, 0.0]
-    y0 = np.asarray(initial, dtype=float).reshape(4)
-    if not np.all(np.isfinite(y0)):
-        raise InputError("initial state must be 4 finite numbers (q_y, q_z, v_y, v_z)")
+        x = model.static_state(eq.journal_position)
+        return np.r_[x, np.zeros_like(x)]
+    y0 = np.asarray(initial, dtype=float).ravel()
+    if y0.size != model.size or not np.all(np.isfinite(y0)):
+        what = ("(q_y, q_z, v_y, v_z)" if model.size == 4 else
+                "(the stations' positions, then their velocities)")
+        raise InputError(f"initial state must be {model.size} finite numbers {what}")
     return y0
 
 
@@ -236,12 +235,13 @@ def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float
     i_out, h, t = 0, 0.0, ta
     status = DONE
     wall = time.perf_counter()
+    n = y.size
     if output == "steps":
         t_out = np.array([ta])  # the phase's first state, then every accepted step
-        y_out, yp_out = np.empty((1, 4)), np.empty((1, 4))
-        step_t, step_y = np.empty(65_536), np.empty((65_536, 4))
+        y_out, yp_out = np.empty((1, n)), np.empty((1, n))
+        step_t, step_y = np.empty(65_536), np.empty((65_536, n))
     else:
-        step_t, step_y = np.zeros(0), np.zeros((0, 4))
+        step_t, step_y = np.zeros(0), np.zeros((0, n))
     step_parts: list[tuple[np.ndarray, np.ndarray]] = []
     i_step = 0
     interrupted = False
@@ -291,16 +291,20 @@ def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float
                      status=status, interrupted=interrupted, stats=phase_stats)
 
 
-def _eccentricity(law: Controller, y: np.ndarray, c: float) -> float:
-    dy, dz, _uy, _uz = relative_motion(law.kp, law.kd, y[0], y[1], y[2], y[3], 0.0, 0.0)
-    return math.hypot(dy, dz) / c
+def _eccentricity(equations: Any, y: np.ndarray, p: np.ndarray) -> float:
+    """The films' largest eccentricity ratio at state ``y`` (the system's gap)."""
+    return float(equations.gap(np.ascontiguousarray(y), p))
 
 
-def _switch_on_contact(law: Controller, ta: float, y: np.ndarray, c: float) -> str:
-    qy, qz, _vy, _vz = shell_motion(law.kp, law.kd, y[0], y[1], y[2], y[3], 0.0, 0.0)
+def _switch_on_contact(model: Any, law: Controller, ta: float, y: np.ndarray,
+                       p: np.ndarray) -> str:
+    j, half = model.journals[0], y.size // 2
+    qy, qz, _vy, _vz = shell_motion(law.kp, law.kd, y[j], y[j + 1], y[half + j],
+                                    y[half + j + 1], 0.0, 0.0)
+    eps = _eccentricity(model.equations(), y, p)
     return (f"switching {law.label} on at t = {ta:.9g} s would move the shells by "
             f"{math.hypot(qy, qz) * 1e6:.4g} um, further than the clearance allows: the "
-            f"journal would be on the shell (eccentricity ratio {_eccentricity(law, y, c):.4g});"
+            f"journal would be on the shell (eccentricity ratio {eps:.4g});"
             " results up to that time are kept")
 
 
@@ -432,6 +436,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
                    zip(events, [*events[1:], (t_end, events[-1][1])], strict=True)]
     compile_start = time.perf_counter()
     system = system_for(case).equations()
+    n_states = system.size
     compile_kernels()
     compile_time = time.perf_counter() - compile_start
 
@@ -444,19 +449,18 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     status_name, message = "ok", f"reached t = {t_end:g} s"
     y = y0
     t_reached = 0.0
-    c = case.bearing.radial_clearance
     # Grid output: the phases fill consecutive rows of one set of arrays (no copies).
-    ys, yps = np.empty((t_grid.size, 4)), np.empty((t_grid.size, 4))
+    ys, yps = np.empty((t_grid.size, n_states)), np.empty((t_grid.size, n_states))
     with deferred_interrupt() as sigint:
         for k, (ta, tb, law) in enumerate(phases_spec):
             last_phase = k == len(phases_spec) - 1
             i0 = int(np.searchsorted(t_grid, ta, side="left"))
             i1 = int(np.searchsorted(t_grid, tb, side="right" if last_phase else "left"))
-            p = rotor_parameters(case, speed, law, acceleration=acceleration,
-                                 phase=initial_phase)
+            model = system_for(case, law)
+            p = model.parameters(speed, acceleration=acceleration, phase=initial_phase)
             run = _run_phase(
                 system, p, law, ta, tb, y, (t_grid[i0:i1], ys[i0:i1], yps[i0:i1]),
-                error_control=rotor_error_control(case, top_speed, law, atol),
+                error_control=model.error_control(top_speed, atol),
                 method=method if method != "auto" else auto_method(law, top_speed),
                 output=output, rtol=rtol, chunk=chunk, max_steps=max_steps,
                 contact=contact, sigint=sigint, progress=progress, t_end=t_end)
@@ -475,9 +479,10 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
             if run.status != DONE:
                 status_name = Status(run.status).label
                 message = _stop_message(run.status, t_reached, run.h,
-                                        _eccentricity(law, y, c), max_steps, run.stats.method)
+                                        _eccentricity(system, y, p), max_steps,
+                                        run.stats.method)
                 if run.status == CONTACT and k > 0 and t_reached == ta and law.law != "none":
-                    message = _switch_on_contact(law, ta, y, c)
+                    message = _switch_on_contact(model, law, ta, y, p)
                 break
     if output == "grid":  # the filled rows are a prefix of the preallocated arrays
         n = sum(part.shape[0] for part in t_parts)
@@ -486,15 +491,12 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         t_all, y_all = np.concatenate(t_parts), np.concatenate(y_parts)
         yp_all = np.concatenate(yp_parts)
     phase = np.concatenate(phase_ids)
-    d, film, shell, shell_v, ecc = rotor_outputs(t_all, y_all, yp_all, np.array(out_params),
-                                                 phase)
+    rotor = system_for(case)
+    shown = rotor.transient_outputs(t_all, y_all, yp_all, np.array(out_params), phase)
     return Simulation(
         case=case, speed=speed, control=control, switch_off_at=switch_off_at, t_end=t_end,
-        schedule=tuple(events),
-        t=t_all, journal_position=y_all[:, :2], journal_velocity=y_all[:, 2:],
-        journal_acceleration=yp_all[:, 2:], shell_position=shell, shell_velocity=shell_v,
-        relative_position=d, film_force=film, transmitted_force=-film,
-        eccentricity_ratio=ecc, phase=phase, status=status_name, message=message,
-        t_reached=t_reached, rtol=rtol, atol=atol,
-        phases=tuple(stats_list), compile_time_s=compile_time, acceleration=acceleration,
-        initial_phase=initial_phase)
+        schedule=tuple(events), t=t_all, **shown, transmitted_force=-shown["film_force"],
+        phase=phase, status=status_name, message=message, t_reached=t_reached, rtol=rtol,
+        atol=atol, phases=tuple(stats_list), compile_time_s=compile_time,
+        acceleration=acceleration, initial_phase=initial_phase,
+        stations=tuple(name for name, _index in rotor.stations))

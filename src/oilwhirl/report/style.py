@@ -7,6 +7,7 @@ from __future__ import annotations
 import functools
 import io
 import os
+import textwrap
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, ParamSpec, TypeVar
@@ -49,8 +50,20 @@ def figure_title(what: str, case_name: str, paper_figure: str | None) -> str:
     return f"{what} ({paper_figure})" if paper_figure else f"{what}: {case_name}"
 
 
+def _wrap_title(fig: Figure) -> None:
+    """Break a figure title that is wider than the figure into lines (a long case name
+    would otherwise run off both edges)."""
+    title = getattr(fig, "_suptitle", None)  # matplotlib keeps no public setter
+    if title is None or not title.get_text():
+        return
+    width = int(fig.get_figwidth() * 72 / (0.55 * title.get_fontsize()))
+    lines = [textwrap.fill(line, width) for line in title.get_text().split("\n")]
+    title.set_text("\n".join(lines))
+
+
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
     """Write ``fig`` to ``path`` atomically; the format follows the suffix (png, pdf, svg)."""
+    _wrap_title(fig)
     target = Path(path)
     buf = io.BytesIO()
     fig.savefig(buf, format=target.suffix.lstrip(".") or "png")

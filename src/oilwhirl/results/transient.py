@@ -101,6 +101,12 @@ class Simulation(ComparableResult):
         d omega / dt, rad/s^2: the speed is ``speed + acceleration t`` (0: constant).
     initial_phase : float
         Unbalance phase at t = 0, rad.
+    stations : tuple of str
+        The rotor's stations (the rigid rotor's journal; a Jeffcott rotor's disc and
+        bearings): the journal, shell, film and eccentricity histories above are those
+        of its first bearing, the eccentricity ratio the larger of its bearings'.
+    station_position : ndarray, shape (n, stations, 2), or None
+        Every station's position, m.
     """
 
     case: Case
@@ -129,6 +135,8 @@ class Simulation(ComparableResult):
     compile_time_s: float = field(default=0.0, compare=False)
     acceleration: float = 0.0
     initial_phase: float = 0.0
+    stations: tuple[str, ...] = ("journal",)
+    station_position: np.ndarray | None = None
 
     @property
     def speeds(self) -> np.ndarray:

@@ -42,6 +42,7 @@ from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.journal import journal_acceleration, journal_jacobian_rows
 from oilwhirl.systems.kinematics import (
     relative_motion,
+    shell_motion,
     speed_and_phase,
     unbalance_speed_sensitivity,
     unbalance_with_rate,
@@ -49,7 +50,7 @@ from oilwhirl.systems.kinematics import (
 from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
 from oilwhirl.systems.variational import augmented_size, variational_jacobian, variational_rhs
 
-__all__ = ["JeffcottRotor", "jeffcott_parameters", "jeffcott_system",
+__all__ = ["JeffcottRotor", "jeffcott_outputs", "jeffcott_parameters", "jeffcott_system",
            "jeffcott_variational_system"]
 
 # Parameter vector: the rotor's slots, then one block of _BEARING_SLOTS per bearing, then
@@ -333,6 +334,7 @@ class JeffcottRotor:
     size: ClassVar[int] = _N
     name: ClassVar[str] = "jeffcott"
     stations: ClassVar[tuple[tuple[str, int], ...]] = STATIONS
+    journals: ClassVar[tuple[int, ...]] = (2, 4)
 
     @property
     def _family(self) -> str:
@@ -403,3 +405,51 @@ class JeffcottRotor:
         sag = np.array([0.0, -r.mass * self.case.gravity / r.shaft_stiffness])
         q = np.asarray(journal_position, dtype=float)
         return np.r_[q + sag, q, q]
+
+    def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,
+                          params: np.ndarray, phase: np.ndarray) -> dict[str, np.ndarray]:
+        """What a transient's samples show, by the names of
+        :class:`~oilwhirl.results.transient.Simulation`'s fields: the first bearing's
+        journal, shell and film (:func:`jeffcott_outputs`), the larger eccentricity
+        ratio of the two, and every station's position."""
+        d, film, shell, shell_v, eps = jeffcott_outputs(t, y, yp, params, phase)
+        return {"journal_position": y[:, 2:4], "journal_velocity": y[:, 8:10],
+                "journal_acceleration": yp[:, 8:10], "shell_position": shell[:, 0],
+                "shell_velocity": shell_v[:, 0], "relative_position": d[:, 0],
+                "film_force": film[:, 0], "eccentricity_ratio": eps.max(axis=1),
+                "station_position": y[:, :6].reshape(-1, 3, 2)}
+
+
+@njit(cache=True, error_model="numpy")
+def jeffcott_outputs(t, y, yp, params, phase):
+    """Per sample and bearing, from the dense output ``y`` and its derivative ``yp``:
+    relative position, the film's force on the journal, shell position and velocity,
+    eccentricity ratio; sample k uses the parameter row ``params[phase[k]]``.
+
+    The film force is taken from the journal's equation of motion,
+    ``F = m_j a - s / 2 + m_j g e_z``, with the smooth dense output's acceleration (as
+    :func:`oilwhirl.systems.rigid.rotor_outputs` does, for the same reason)."""
+    n = t.size
+    d = np.empty((n, N_BEARINGS, 2))
+    force = np.empty((n, N_BEARINGS, 2))
+    shell = np.empty((n, N_BEARINGS, 2))
+    shell_v = np.empty((n, N_BEARINGS, 2))
+    eps = np.empty((n, N_BEARINGS))
+    for k in range(n):
+        p = params[phase[k]]
+        mj = p[P_JOURNAL_MASS]
+        sy, sz = _shaft_force(y[k], p)
+        for i in range(N_BEARINGS):
+            b = P_BEARINGS + i * _BEARING_SLOTS
+            kp, kd = p[b + B_KP], p[b + B_KD]
+            qy, qz = y[k, 2 + 2 * i], y[k, 3 + 2 * i]
+            vy, vz = y[k, 8 + 2 * i], y[k, 9 + 2 * i]
+            ay, az = yp[k, 8 + 2 * i], yp[k, 9 + 2 * i]
+            dy, dz, _uy, _uz = relative_motion(kp, kd, qy, qz, vy, vz, ay, az)
+            d[k, i, 0], d[k, i, 1] = dy, dz
+            eps[k, i] = np.sqrt(dy * dy + dz * dz) / p[b + B_C]
+            force[k, i, 0] = mj * ay - 0.5 * sy
+            force[k, i, 1] = mj * az - 0.5 * sz + mj * p[P_GRAVITY]
+            shell[k, i, 0], shell[k, i, 1], shell_v[k, i, 0], shell_v[k, i, 1] = (
+                shell_motion(kp, kd, qy, qz, vy, vz, ay, az))
+    return d, force, shell, shell_v, eps

@@ -92,14 +92,25 @@ class RotorSystem(Protocol):
 
 @runtime_checkable
 class ModalSystem(RotorSystem, Protocol):
-    """A rotor system whose modes can be drawn (:mod:`oilwhirl.analyses.modes`): it names
-    its stations and builds its static state from its journals' equilibrium."""
+    """A rotor described by a case (:func:`oilwhirl.systems.rigid.system_for`): it names
+    its stations and journals, builds its static state from its journals' equilibrium
+    (for the modes, :mod:`oilwhirl.analyses.modes`) and says what a transient shows."""
 
     stations: ClassVar[tuple[tuple[str, int], ...]]
     """The rotor's stations (journals, discs): a name and the index of its y position in
     the state (z follows; the velocities are the second half of the state)."""
 
+    journals: ClassVar[tuple[int, ...]]
+    """The index of each journal's y position in the state, bearing by bearing."""
+
     def static_state(self, journal_position: np.ndarray) -> np.ndarray:
         """The static positions (the state's first half) when the journals' films carry
         their loads at ``journal_position`` (m)."""
+        ...
+
+    def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,
+                          params: np.ndarray, phase: np.ndarray) -> dict[str, np.ndarray]:
+        """A transient's histories by the names of the fields of
+        :class:`~oilwhirl.results.transient.Simulation` (sample k under the parameter
+        row ``params[phase[k]]``)."""
         ...

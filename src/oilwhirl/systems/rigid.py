@@ -555,6 +555,7 @@ class RigidRotor:
     size: ClassVar[int] = 4
     name: ClassVar[str] = "rigid"
     stations: ClassVar[tuple[tuple[str, int], ...]] = (("journal", 0),)
+    journals: ClassVar[tuple[int, ...]] = (0,)
 
     def parameters(self, speed: float, *, acceleration: float = 0.0,
                    phase: float = 0.0) -> np.ndarray:
@@ -598,6 +599,16 @@ class RigidRotor:
     def static_state(self, journal_position: np.ndarray) -> np.ndarray:
         """The static positions: the journal's equilibrium itself."""
         return np.asarray(journal_position, dtype=float).copy()
+
+    def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,
+                          params: np.ndarray, phase: np.ndarray) -> dict[str, np.ndarray]:
+        """What a transient's samples show (:func:`rotor_outputs`), by the names of
+        :class:`~oilwhirl.results.transient.Simulation`'s fields."""
+        d, film, shell, shell_v, eps = rotor_outputs(t, y, yp, params, phase)
+        return {"journal_position": y[:, :2], "journal_velocity": y[:, 2:],
+                "journal_acceleration": yp[:, 2:], "shell_position": shell,
+                "shell_velocity": shell_v, "relative_position": d, "film_force": film,
+                "eccentricity_ratio": eps, "station_position": y[:, None, :2]}
 
 
 def system_for(case: Case, control: Controller | None = None) -> ModalSystem:
