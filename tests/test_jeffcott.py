@@ -34,6 +34,7 @@ from oilwhirl import (
     floquet,
     linearize,
     modes,
+    run_up,
     simulate,
     stability_vs_speed,
     summarize,
@@ -268,8 +269,8 @@ def test_modes_command_on_a_jeffcott_case_file(tmp_path) -> None:  # type: ignor
     ('model = "jeffcott"', ["hopf"], "rotor.model = 'rigid' only"),
     ('model = "jeffcott"', ["boundary", "--y", "speed", "--y-range", "300:3000"],
      "rotor.model = 'rigid' only"),
-    ('model = "jeffcott"', ["runup", "--speed-min", "300", "--speed-max", "600", "--rate",
-                            "5"], "rotor.model = 'rigid' only"),
+    ('model = "jeffcott"', ["continue", "--orbit", "whirl", "--speed-min", "1000",
+                            "--speed-max", "1500"], "rotor.model = 'rigid' only"),
 ])
 def test_bad_rotor_input_is_one_line_and_exit_2(tmp_path, rotor, argv, message) -> None:  # type: ignore[no-untyped-def]
     (tmp_path / "rotor.toml").write_text(f"[rotor]\n{rotor}\n")
@@ -479,3 +480,21 @@ def test_jeffcott_transient_film_force_is_the_film_model() -> None:
 def test_a_wrong_initial_state_for_a_jeffcott_rotor() -> None:
     with pytest.raises(InputError, match="12 finite numbers"):
         simulate(JEFFCOTT_ROTORS["jeffcott-paper"], 500.0, t_end=0.1, initial=np.zeros(4))
+
+
+@pytest.mark.slow
+def test_run_up_shows_whirl_then_whip() -> None:
+    """Issue 18's check, the waterfall engineers draw: through a run-up from 1000 to
+    3200 rad/s the subsynchronous vibration runs at half the speed and then, above
+    twice the bending frequency (2425 rad/s), stays locked near it (Muszynska 2005,
+    ch. 5) while the speed goes on rising."""
+    case = JEFFCOTT_ROTORS["jeffcott-paper"]
+    bending = math.sqrt(case.rotor.shaft_stiffness / case.rotor.mass)
+    ru = run_up(case, 1000.0, 3200.0, 200.0)
+    up = ru.up
+    assert up is not None
+    whirl = (up.speeds > 1500) & (up.speeds < 2200)
+    assert_allclose(up.subsynchronous_ratio[whirl], 0.5, atol=0.01)
+    whip = up.speeds > 2800
+    assert_allclose(up.subsynchronous_ratio[whip] * up.speeds[whip], bending, rtol=0.02)
+    assert up.subsynchronous_ratio[-1] < 0.4

@@ -47,7 +47,7 @@ from scipy.fft import next_fast_len, rfft
 from scipy.interpolate import CubicHermiteSpline
 from scipy.signal import get_window
 
-from oilwhirl.analyses.linear import unbalance_response_state
+from oilwhirl.analyses.modes import linear_unbalance_response
 from oilwhirl.analyses.transient import Simulation, check_memory, output_samples, simulate
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import Case, Controller
@@ -270,8 +270,8 @@ def _ramp(case: Case, start: float, end: float, rate: float, events: list[tuple[
     duration = abs(end - start) / rate
     schedule = _shift(events, t_offset, t_offset + duration)
     if initial is None:
-        initial = unbalance_response_state(case.with_control(schedule[0][1]), start,
-                                           initial_phase)
+        initial = linear_unbalance_response(case.with_control(schedule[0][1]), start,
+                                            initial_phase)
     sim = simulate(case, start, t_end=duration, schedule=schedule, initial=initial,
                    acceleration=math.copysign(rate, end - start), initial_phase=initial_phase,
                    progress=progress, **solver)
@@ -384,7 +384,7 @@ def run_up(case: Case, speed_min: float, speed_max: float, rate: float, *,
         last = down.simulation
     if direction == "both" and up is not None and up.simulation.complete:
         sim = up.simulation
-        state = np.r_[sim.journal_position[-1], sim.journal_velocity[-1]]
+        state = sim.final_state
         down = _ramp(case, speed_max, speed_min, rate, events, duration, state,
                      float(sim.unbalance_phase[-1]), bins, onset_threshold,
                      scaled(duration), **solver)

@@ -499,4 +499,4 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
         phase=phase, status=status_name, message=message, t_reached=t_reached, rtol=rtol,
         atol=atol, phases=tuple(stats_list), compile_time_s=compile_time,
         acceleration=acceleration, initial_phase=initial_phase,
-        stations=tuple(name for name, _index in rotor.stations))
+        stations=tuple(name for name, _index in rotor.stations), final_state=y.copy())

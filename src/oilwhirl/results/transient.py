@@ -107,6 +107,9 @@ class Simulation(ComparableResult):
         of its first bearing, the eccentricity ratio the larger of its bearings'.
     station_position : ndarray, shape (n, stations, 2), or None
         Every station's position, m.
+    final_state : ndarray or None
+        The system's whole state where the run stopped (a run that goes on from here
+        starts from it).
     """
 
     case: Case
@@ -137,6 +140,7 @@ class Simulation(ComparableResult):
     initial_phase: float = 0.0
     stations: tuple[str, ...] = ("journal",)
     station_position: np.ndarray | None = None
+    final_state: np.ndarray | None = field(default=None, compare=False)
 
     @property
     def speeds(self) -> np.ndarray:
@@ -177,7 +181,8 @@ class Simulation(ComparableResult):
         n = self.t.size
         keep = np.unique(np.r_[np.arange(0, n, every), n - 1]) if n else np.arange(0)
         sliced = {name: value[keep] for name, value in vars(self).items()
-                  if isinstance(value, np.ndarray) and value.shape[:1] == (n,)}
+                  if isinstance(value, np.ndarray) and value.shape[:1] == (n,)
+                  and name != "final_state"}
         return replace(self, **sliced)
 
     def totals(self) -> dict[str, int]:
