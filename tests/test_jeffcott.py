@@ -498,3 +498,17 @@ def test_run_up_shows_whirl_then_whip() -> None:
     whip = up.speeds > 2800
     assert_allclose(up.subsynchronous_ratio[whip] * up.speeds[whip], bending, rtol=0.02)
     assert up.subsynchronous_ratio[-1] < 0.4
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law", [Controller.none(), Controller.pd(5.0, 1.0)],
+                         ids=["none", "pd5-1"])
+@pytest.mark.parametrize("name", sorted(JEFFCOTT_ROTORS))
+def test_shooting_converges_on_every_jeffcott_rotor(name, law) -> None:  # type: ignore[no-untyped-def]
+    """Issue 17's corpus goal on the Jeffcott rotors: every shooting on a speed grid from
+    300 to 1500 rad/s converges, uncontrolled and under PD, to an orbit inside the
+    clearance."""
+    case = JEFFCOTT_ROTORS[name].with_control(law)
+    for speed in np.linspace(300.0, 1500.0, 7):
+        result = floquet(case, float(speed))
+        assert result.max_eccentricity_ratio < 1.0
