@@ -32,6 +32,7 @@ from oilwhirl import (
     film_force,
     find_equilibrium,
     floquet,
+    hopf_point,
     linearize,
     modes,
     run_up,
@@ -266,7 +267,6 @@ def test_modes_command_on_a_jeffcott_case_file(tmp_path) -> None:  # type: ignor
      "rotor.shaft_stiffness must be a positive"),
     ('model = "jeffcott"\nshaft_stiffness = "2 kg"', ["modes", "--speed", "500"],
      "stiffness"),
-    ('model = "jeffcott"', ["hopf"], "rotor.model = 'rigid' only"),
     ('model = "jeffcott"', ["boundary", "--y", "speed", "--y-range", "300:3000"],
      "rotor.model = 'rigid' only"),
     ('model = "jeffcott"', ["continue", "--orbit", "whirl", "--speed-min", "1000",
@@ -512,3 +512,23 @@ def test_shooting_converges_on_every_jeffcott_rotor(name, law) -> None:  # type:
     for speed in np.linspace(300.0, 1500.0, 7):
         result = floquet(case, float(speed))
         assert result.max_eccentricity_ratio < 1.0
+
+
+def test_hopf_point_of_a_jeffcott_rotor() -> None:
+    """The Hopf point of the balanced Jeffcott rotor is where `stability_vs_speed` finds
+    its threshold, and on a stiff shaft it is the rigid rotor's, subcritical as the
+    rigid rotor's is (l1 = +13.0 there; l1's size depends on the eigenvector's
+    normalisation in 12 states, its sign does not)."""
+    case = JEFFCOTT_ROTORS["jeffcott-paper"]
+    hp = hopf_point(case)
+    sa = stability_vs_speed(replace(case, rotor=replace(case.rotor,
+                                                        unbalance_eccentricity=0.0)),
+                            np.linspace(100.0, 3000.0, 59), xtol=1e-9)
+    assert hp.hopf_speed == pytest.approx(sa.threshold_speed, rel=1e-9)
+    assert hp.hopf_type == "subcritical"
+    assert hp.lyapunov_accuracy < 1e-3 * abs(hp.first_lyapunov_coefficient)
+    stiff = replace(case, rotor=replace(case.rotor, shaft_stiffness=1e10))
+    rigid = _rigid_of(case)
+    hs, hr = hopf_point(stiff), hopf_point(rigid)
+    assert hs.hopf_speed == pytest.approx(hr.hopf_speed, rel=1e-4)
+    assert hs.hopf_type == hr.hopf_type == "subcritical"

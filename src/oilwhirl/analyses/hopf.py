@@ -37,7 +37,8 @@ from typing import Any
 import numpy as np
 
 from oilwhirl.analyses.equilibrium import find_equilibrium
-from oilwhirl.analyses.linear import linearize
+from oilwhirl.analyses.linear import eigenvalues_of, linearize
+from oilwhirl.analyses.modes import system_state_matrix
 from oilwhirl.errors import EquilibriumError, InputError, NotFoundError
 from oilwhirl.interrupt import check_interrupt
 from oilwhirl.model.case import Case, Controller
@@ -96,8 +97,8 @@ class HopfPoint(ComparableResult):
 
     @property
     def scale(self) -> np.ndarray:
-        """The state scaling (c, c, c omega_H, c omega_H)."""
-        return state_scale(self.case, self.hopf_speed)
+        """The state scaling (c, c, c omega_H, c omega_H for the rigid rotor)."""
+        return _scale(self.case, self.hopf_speed)
 
     def cycle_speed_offset(self, amplitude: float) -> float:
         """omega - omega_H (rad/s) of the normal form's cycle whose scaled state has
@@ -125,8 +126,20 @@ def balanced(case: Case) -> Case:
     return case.replace_path("rotor.unbalance_eccentricity", 0.0)
 
 
+def _scale(case: Case, speed: float) -> np.ndarray:
+    """The state's scale: the rigid rotor's (c, c, c w, c w) as it always was, any other
+    rotor's from its system."""
+    if case.rotor.model == "rigid":
+        return state_scale(case, speed)
+    return system_for(case).state_scale(speed)
+
+
 def _max_real(case: Case, speed: float) -> float:
-    return float(linearize(case, speed).eigenvalues[0].real)
+    """The largest real part of the linearised eigenvalues: the rigid rotor's by its
+    closed form (eqs. 16-21), any other's from its system's state matrix."""
+    if case.rotor.model == "rigid":
+        return float(linearize(case, speed).eigenvalues[0].real)
+    return float(eigenvalues_of(system_state_matrix(case, speed))[0].real)
 
 
 def find_hopf(case: Case, speed_min: float = 10.0, speed_max: float = 1e5, *,
@@ -162,7 +175,7 @@ class _ScaledField:
         system = system_for(case)
         self.system = system.equations()
         self.p = system.parameters(speed)
-        self.scale = state_scale(case, speed)
+        self.scale = _scale(case, speed)
         self._jac = np.empty((system.size, system.size))
         self._dfdt = np.empty(system.size)
 
@@ -275,7 +288,8 @@ def hopf_point(case: Case, *, control: Controller | None = None,
         raise InputError(f"step must be in (0, 0.1), got {step!r}")
     w_h = find_hopf(case, speed_min, speed_max) if speed is None else float(speed)
     eq = find_equilibrium(case, w_h)
-    x_eq = np.r_[eq.journal_position, 0.0, 0.0]
+    rest = system_for(case).static_state(eq.journal_position)
+    x_eq = np.r_[rest, np.zeros_like(rest)]
     field = _ScaledField(case, w_h)
     xi = x_eq / field.scale
     a = field.jacobian(xi)

@@ -54,7 +54,7 @@ from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
 from oilwhirl.solvers.variational import Variational, monodromy
-from oilwhirl.systems.rigid import state_scale, system_for
+from oilwhirl.systems.rigid import require_rigid, state_scale, system_for
 
 __all__ = ["WhirlBifurcation", "WhirlBranch", "continue_whirl"]
 
@@ -181,6 +181,7 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
     if not (0 < max_eccentricity_ratio < 1):
         raise InputError("max_eccentricity_ratio must be in (0, 1)")
     law = case.control if control is None else control
+    require_rigid(case)  # its cycles' measures are the rigid rotor's journal
     hp = hopf if hopf is not None else hopf_point(case, control=law)
     w_h = hp.hopf_speed
     lo = 0.05 * w_h if speed_min is None else float(speed_min)

@@ -87,14 +87,14 @@ P_FILM = N_ROTOR_PARAMETERS
 
 def require_rigid(case: Case) -> None:
     """InputError unless the case's rotor is the rigid one: the analyses written for its
-    closed forms (the Hopf point, the whirl cycle, the boundaries, the closed-form
-    linearisation) do not run on another model yet."""
+    closed forms (the whirl cycle, the boundaries, the closed-form linearisation) do
+    not run on another model yet."""
     if case.rotor.model != "rigid":
         raise InputError(
             f"this analysis runs on rotor.model = 'rigid' only so far, not on "
             f"{case.rotor.model!r}; 'modes', 'campbell', 'stability', 'simulate', "
-            "'runup', 'floquet' and 'continue' (the forced orbit) run on every rotor "
-            "model")
+            "'runup', 'floquet', 'hopf' and 'continue' (the forced orbit) run on every "
+            "rotor model")
 
 
 def rotor_parameters(case: Case, speed: float, control: Controller, *,
