@@ -161,7 +161,10 @@ def test_switching_on_into_a_whirl_reports_the_contact(capsys) -> None:  # type:
     assert [ph["control"]["law"] for ph in d["phases"]] == ["pd", "none", "pd"]
     assert [s["t_start"] for s in d["schedule"]] == [0.0, 1.0, 2.0]
     assert d["t_reached"] == 2.0
-    assert len(err.strip().splitlines()) == 1
+    # one line on stderr for the stop; the notice that kernels are being compiled comes
+    # first when this test is the first in its process to need them
+    said = [line for line in err.strip().splitlines() if "compiling" not in line]
+    assert len(said) == 1
 
 
 @pytest.mark.parametrize(("argv", "message"), [

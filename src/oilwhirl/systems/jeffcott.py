@@ -41,6 +41,7 @@ from oilwhirl.films.force import (
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.journal import journal_acceleration, journal_jacobian_rows
 from oilwhirl.systems.kinematics import (
+    kinematic_gain,
     relative_motion,
     shell_motion,
     speed_and_phase,
@@ -357,8 +358,6 @@ class JeffcottRotor:
     def state_scale(self, speed: float) -> np.ndarray:
         """``c`` for every position and ``c omega`` for every velocity; the journals'
         divided by the shell law's kinematic gain, as the rigid rotor's."""
-        from oilwhirl.systems.rigid import kinematic_gain  # noqa: PLC0415
-
         c = self.case.bearing.radial_clearance
         g = kinematic_gain(self.control, speed)
         position = np.array([c, c, c / g, c / g, c / g, c / g])

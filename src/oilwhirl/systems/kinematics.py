@@ -9,11 +9,15 @@ kernels are compiled (they run inside the integrators) and callable from Python.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 from numba import njit
 
-__all__ = ["relative_motion", "shell_motion", "speed_and_phase", "unbalance_speed_sensitivity",
-           "unbalance_with_rate"]
+if TYPE_CHECKING:
+    from oilwhirl.model.case import Controller
+
+__all__ = ["kinematic_gain", "relative_motion", "shell_motion", "speed_and_phase",
+           "unbalance_speed_sensitivity", "unbalance_with_rate"]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -61,3 +65,10 @@ def unbalance_speed_sensitivity(t, w, alpha, ph, me):
     c, s = math.cos(ph), math.sin(ph)
     return (me * (2.0 * w * c - w * w * t * s + alpha * t * c),
             me * (2.0 * w * s + w * w * t * c + alpha * t * s))
+
+
+def kinematic_gain(control: Controller, speed: float) -> float:
+    """``G = |(1 + kp) + j kd omega|``: under a shell law the film sees
+    ``d = (1 + kp) q + kd v``, so a journal in harmonic motion at the rotor speed moves G
+    times less than the film (G = 1 for fixed shells)."""
+    return math.hypot(1.0 + control.kp, control.kd * speed)

@@ -42,6 +42,7 @@ from oilwhirl.films.force import (
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.journal import journal_acceleration, journal_jacobian_rows
 from oilwhirl.systems.kinematics import (
+    kinematic_gain,
     relative_motion,
     shell_motion,
     speed_and_phase,
@@ -147,13 +148,6 @@ def unbalance_force(t, p):
     (:func:`oilwhirl.systems.kinematics.unbalance_with_rate`)."""
     w, alpha, ph = speed_at(t, p)
     return unbalance_with_rate(w, alpha, ph, p[P_MASS] * p[P_ECCENTRICITY])
-
-
-def kinematic_gain(control: Controller, speed: float) -> float:
-    """``G = |(1 + kp) + j kd omega|``: under a shell law the film sees
-    ``d = (1 + kp) q + kd v``, so a journal in harmonic motion at the rotor speed moves G
-    times less than the film (G = 1 for fixed shells)."""
-    return math.hypot(1.0 + control.kp, control.kd * speed)
 
 
 def state_scale(case: Case, speed: float, control: Controller | None = None) -> np.ndarray:
