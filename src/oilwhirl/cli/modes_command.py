@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 from typing import Any
 
 from oilwhirl.cli.common import (
@@ -38,6 +39,17 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=_cmd_campbell)
 
 
+def _draw(target: Path | None, drawing: str, result: Any) -> None:
+    """Draw ``result`` with :mod:`oilwhirl.report.plot_modes`' ``drawing`` into
+    ``target`` (loading matplotlib only when a figure is asked for)."""
+    if target is None:
+        return
+    from oilwhirl.report import plot_modes  # noqa: PLC0415
+    from oilwhirl.report.style import save_figure  # noqa: PLC0415
+
+    save_figure(getattr(plot_modes, drawing)(result), target)
+
+
 def _cmd_modes(args: argparse.Namespace) -> int:
     case = case_from_args(args)
     target = plot_target(args.plot, args.command)
@@ -45,11 +57,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     from oilwhirl.analyses.modes import modes  # noqa: PLC0415
 
     ma = modes(case, args.speed)
-    if target is not None:
-        from oilwhirl.report.plot_modes import plot_mode_shapes  # noqa: PLC0415
-        from oilwhirl.report.style import save_figure  # noqa: PLC0415
-
-        save_figure(plot_mode_shapes(ma), target)
+    _draw(target, "plot_mode_shapes", ma)
     if args.json:
         emit_json(ma.as_dict())
         return EXIT_OK
@@ -57,9 +65,8 @@ def _cmd_modes(args: argparse.Namespace) -> int:
           f"{ma.speed:g} rad/s ({ma.speed * 30 / math.pi:g} rpm)")
     print(f"  {'mode':>4}  {'frequency [rad/s]':>17}  {'[Hz]':>9}  {'/ speed':>8}  "
           f"{'log dec':>9}  whirl     moves most at")
-    for k, freq in enumerate(ma.natural_frequencies):
-        sizes = abs(ma.mode_shapes[k]).sum(axis=1)
-        station = ma.stations[int(sizes.argmax())]
+    for k, (freq, station) in enumerate(zip(ma.natural_frequencies, ma.dominant_stations,
+                                            strict=True)):
         print(f"  {k + 1:>4}  {freq:>17.6g}  {freq / (2 * math.pi):>9.5g}  "
               f"{freq / ma.speed:>8.4f}  {ma.log_decrements[k]:>9.4g}  "
               f"{ma.whirl_directions[k]:<8}  {station}")
@@ -82,11 +89,7 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     from oilwhirl.analyses.modes import campbell  # noqa: PLC0415
 
     cd = campbell(case, np.linspace(args.speed_min, args.speed_max, args.points))
-    if target is not None:
-        from oilwhirl.report.plot_modes import plot_campbell  # noqa: PLC0415
-        from oilwhirl.report.style import save_figure  # noqa: PLC0415
-
-        save_figure(plot_campbell(cd), target)
+    _draw(target, "plot_campbell", cd)
     if args.json:
         emit_json(cd.as_dict())
         return EXIT_OK

@@ -65,6 +65,13 @@ class ModalAnalysis(ComparableResult):
         """Whether every eigenvalue has a negative real part."""
         return bool(np.all(self.eigenvalues.real < 0))
 
+    @property
+    def dominant_stations(self) -> tuple[str, ...]:
+        """The station that moves most in each mode (where its whirl direction is read):
+        the largest ``sqrt(|Y|^2 + |Z|^2)``."""
+        sizes = np.sqrt((np.abs(self.mode_shapes) ** 2).sum(axis=2))
+        return tuple(self.stations[int(k)] for k in sizes.argmax(axis=1))
+
     def as_dict(self) -> dict[str, object]:
         """JSON-ready, SI units (the ``oilwhirl modes --json`` keys); complex numbers as
         ``[re, im]``."""
