@@ -102,7 +102,7 @@ def test_jeffcott_jacobian_against_central_differences(name, law) -> None:  # ty
     p = system.parameters(speed, acceleration=30.0)
     eq = find_equilibrium(case, speed)
     size = system.state_scale(speed)  # c and c omega over the law's kinematic gain
-    x = system.static_state(eq.journal_position) + 0.03 * size[:6] * np.arange(1, 7) / 6
+    x = system.static_state(eq) + 0.03 * size[:6] * np.arange(1, 7) / 6
     y = np.r_[x, 0.05 * size[6:] * np.cos(np.arange(6))]
     equations = system.equations()
     jac, dfdt = np.empty((12, 12)), np.empty(12)
@@ -365,7 +365,7 @@ def test_jeffcott_kernels_are_the_literal_equations(law) -> None:  # type: ignor
     p = system.parameters(speed)
     size = system.state_scale(speed)
     literal = _literal_jeffcott_rhs(case, speed)
-    base = np.r_[system.static_state(find_equilibrium(case, speed).journal_position),
+    base = np.r_[system.static_state(find_equilibrium(case, speed)),
                  np.zeros(6)]
     rng = np.random.default_rng(18)
     for _ in range(5):

@@ -20,18 +20,24 @@ from oilwhirl import (
     simulate,
     stability_vs_speed,
 )
-from oilwhirl.model.case import PARAMETERS, parameter
+from oilwhirl.model.beam import Disc, ShaftSection
+from oilwhirl.model.case import PARAMETERS, PART_PARAMETERS, parameter
 from oilwhirl.model.casefile import SCHEMA, case_from_dict, case_to_toml
 
 
 def test_every_numeric_field_is_described_once() -> None:
     described = {p.path for p in PARAMETERS}
     expected = ({f"rotor.{f.name}" for f in fields(Rotor)}
-                | {f"bearing.{f.name}" for f in fields(Bearing)}
+                | {f"bearing.{f.name}" for f in fields(Bearing) if f.name != "node"}
                 | {f"control.{f.name}" for f in fields(Controller)}
                 | {"environment.gravity"})
     assert described == expected
     assert len(described) == len(PARAMETERS)
+    # a beam rotor's parts: every field but the node they sit at
+    parts = {p.path for p in PART_PARAMETERS}
+    assert parts == ({f"shaft.{f.name}" for f in fields(ShaftSection)}
+                     | {f"disc.{f.name}" for f in fields(Disc) if f.name != "node"})
+    assert parameter("shaft[3].young_modulus").unit == "Pa"
     assert parameter("bearing.radial_clearance").unit == "m"
     assert parameter("control.kd").unit == "s"
     assert parameter("bearing.viscosity").unit == "Pa*s"

@@ -29,13 +29,13 @@ from numba import njit
 from oilwhirl.errors import EquilibriumError, InputError
 from oilwhirl.films.dispatch import film_coefficients
 from oilwhirl.films.force import film_scale, shell_force_jacobian, shell_force_jacobian_entries
-from oilwhirl.model.case import Case, Controller
+from oilwhirl.model.case import Bearing, Case, Controller
 from oilwhirl.results.statics import Equilibrium, EquilibriumLocus
 from oilwhirl.results.status import Status
 from oilwhirl.solvers.roots import brentq
 
 __all__ = ["Equilibrium", "EquilibriumLocus", "equilibria_over_speeds", "equilibrium_locus",
-           "find_equilibrium"]
+           "film_equilibrium", "find_equilibrium"]
 
 _EPS_MAX = 1.0 - 1e-12
 
@@ -76,6 +76,47 @@ def _check_speed(speed: float) -> float:
     return float(speed)
 
 
+def _film_newton(k0: float, c: float, model: np.ndarray, load: np.ndarray, speed: float,
+                 d: np.ndarray, rtol: float, max_iterations: int
+                 ) -> tuple[np.ndarray, int, float]:
+    """Newton-Raphson on ``f_shell(d, 0) = load`` from ``d``, its steps damped to stay
+    inside the clearance: ``(d, iterations, residual)``, the residual (N) counted for
+    two bearings as eq. (14) does."""
+    w = float(np.hypot(*load))
+    iterations = 0
+    residual = math.inf
+    for iterations in range(max_iterations + 1):  # noqa: B007
+        fy, fz, kd, _bm = shell_force_jacobian(d[0], d[1], 0.0, 0.0, speed, k0, c,
+                                                model, 0)
+        r = np.array([fy, fz]) - load
+        residual = 2.0 * float(np.hypot(*r))
+        if residual <= rtol * max(w, 1e-300) * 2.0 or w == 0.0:
+            break
+        step = np.linalg.solve(kd, r)
+        if np.hypot(*step) <= 8 * np.finfo(float).eps * np.hypot(*d):
+            break  # converged to round-off (ill-conditioned as eps -> 1)
+        # Damped step: never let a Newton iterate leave the clearance circle.
+        lam = 1.0
+        while np.hypot(*(d - lam * step)) >= _EPS_MAX * c and lam > 1e-12:
+            lam *= 0.5
+        d = d - lam * step
+    else:
+        raise EquilibriumError(
+            f"Newton-Raphson did not converge at {speed:g} rad/s in {max_iterations} "
+            f"iterations (force residual {residual:.3g} N)", partial=d, residual=residual)
+    return d, iterations, residual
+
+
+def film_equilibrium(bearing: Bearing, load: np.ndarray, speed: float, *,
+                     rtol: float = 1e-13, max_iterations: int = 50) -> np.ndarray:
+    """The relative position ``d`` (m) at which one bearing's film at rest carries
+    ``load`` (N, y and z: the force the journal puts on the film) at ``speed``."""
+    k0, c, model = film_scale(bearing)
+    load = np.asarray(load, dtype=float)
+    d0 = _closed_form_start(load, speed, k0, c, model)
+    return _film_newton(k0, c, model, load, speed, d0, rtol, max_iterations)[0]
+
+
 def find_equilibrium(case: Case, speed: float, *, control: Controller | None = None,
                      initial: np.ndarray | None = None, rtol: float = 1e-13,
                      max_iterations: int = 50) -> Equilibrium:
@@ -112,6 +153,10 @@ def find_equilibrium(case: Case, speed: float, *, control: Controller | None = N
     """
     speed = _check_speed(speed)
     case = case if control is None else case.with_control(control)
+    if case.rotor.model == "beam":
+        from oilwhirl.analyses.beam_statics import beam_equilibrium  # noqa: PLC0415
+
+        return beam_equilibrium(case, speed, rtol=rtol, max_iterations=max_iterations)
     b = case.bearing
     k0, c, model = film_scale(b)
     # Eq. (14): 2 f_B,journal + f_G = 0 with f_B,journal = -f_shell, so f_shell = W.
@@ -123,27 +168,8 @@ def find_equilibrium(case: Case, speed: float, *, control: Controller | None = N
         d = np.array(initial, dtype=float).reshape(2)
         if not np.hypot(*d) < _EPS_MAX * c:
             raise InputError("initial relative position must lie inside the clearance")
-    iterations = 0
-    residual = math.inf
-    for iterations in range(max_iterations + 1):  # noqa: B007
-        fy, fz, kd, _bm = shell_force_jacobian(d[0], d[1], 0.0, 0.0, speed, k0, c,
-                                                model, 0)
-        r = np.array([fy, fz]) - load
-        residual = 2.0 * float(np.hypot(*r))
-        if residual <= rtol * max(w, 1e-300) * 2.0 or w == 0.0:
-            break
-        step = np.linalg.solve(kd, r)
-        if np.hypot(*step) <= 8 * np.finfo(float).eps * np.hypot(*d):
-            break  # converged to round-off (ill-conditioned as eps -> 1)
-        # Damped step: never let a Newton iterate leave the clearance circle.
-        lam = 1.0
-        while np.hypot(*(d - lam * step)) >= _EPS_MAX * c and lam > 1e-12:
-            lam *= 0.5
-        d = d - lam * step
-    else:
-        raise EquilibriumError(
-            f"Newton-Raphson did not converge at {speed:g} rad/s in {max_iterations} "
-            f"iterations (force residual {residual:.3g} N)", partial=d, residual=residual)
+    d, iterations, residual = _film_newton(k0, c, model, load, speed, d, rtol,
+                                           max_iterations)
     kp = case.control.kp
     q_j = d / (1.0 + kp)
     q_b = -kp * q_j + 0.0  # + 0.0 turns -0.0 into 0.0

@@ -288,7 +288,7 @@ def hopf_point(case: Case, *, control: Controller | None = None,
         raise InputError(f"step must be in (0, 0.1), got {step!r}")
     w_h = find_hopf(case, speed_min, speed_max) if speed is None else float(speed)
     eq = find_equilibrium(case, w_h)
-    rest = system_for(case).static_state(eq.journal_position)
+    rest = system_for(case).static_state(eq)
     x_eq = np.r_[rest, np.zeros_like(rest)]
     field = _ScaledField(case, w_h)
     xi = x_eq / field.scale

@@ -52,7 +52,7 @@ def system_state_matrix(case: Case, speed: float, *, control: Controller | None 
     # would accelerate the journal, and under PD the film would be linearised at that
     # acceleration's relative velocity instead of at rest
     system = system_for(replace(case, rotor=replace(case.rotor, unbalance_eccentricity=0.0)))
-    x = system.static_state(eq.journal_position)
+    x = system.static_state(eq)
     y = np.ascontiguousarray(np.r_[x, np.zeros_like(x)])
     n = y.size
     jac, dfdt = np.empty((n, n)), np.empty(n)
@@ -75,7 +75,7 @@ def linear_unbalance_response(case: Case, speed: float, phase: float = 0.0) -> n
     a = system_state_matrix(case, speed, equilibrium=eq)
     system = system_for(case)
     balanced = system_for(replace(case, rotor=replace(case.rotor, unbalance_eccentricity=0.0)))
-    x = system.static_state(eq.journal_position)
+    x = system.static_state(eq)
     y0 = np.ascontiguousarray(np.r_[x, np.zeros_like(x)])
     rhs = system.equations().rhs
 
@@ -114,11 +114,11 @@ def modes(case: Case, speed: float, *, control: Controller | None = None) -> Mod
     picked = np.flatnonzero(oscillating)
     picked = picked[np.argsort(lam[picked].imag, kind="stable")]
     names = tuple(name for name, _index in system.stations)
-    rows = np.array([[index, index + 1] for _name, index in system.stations])
+    half = vectors.shape[0] // 2
     shapes = np.empty((picked.size, len(names), 2), dtype=complex)
     directions = []
     for k, j in enumerate(picked):
-        shape = vectors[rows, j]  # (stations, 2): (Y, Z) at each station
+        shape = system.station_motion(vectors[:half, j])  # (stations, 2): (Y, Z) at each
         size = np.sqrt(np.sum(np.abs(shape) ** 2, axis=1))
         top = int(np.argmax(size))
         y_top = shape[top, 0]

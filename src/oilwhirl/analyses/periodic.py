@@ -62,8 +62,7 @@ def _inside_the_clearance(system: RotorSystem, case: Case, speed: float, x: np.n
     gap, p = system.equations().gap, system.parameters(speed)
     if gap(np.ascontiguousarray(x), p) < START_ECCENTRICITY:
         return x
-    rest = system.static_state(  # type: ignore[attr-defined]
-        find_equilibrium(case, speed).journal_position)
+    rest = system.static_state(find_equilibrium(case, speed))  # type: ignore[attr-defined]
     eq = np.r_[rest, np.zeros_like(rest)]
     lo, hi = 0.0, 1.0
     for _ in range(40):

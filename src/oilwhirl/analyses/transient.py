@@ -181,7 +181,7 @@ def _initial_state(case: Case, speed: float, control: Controller,
     model = system_for(case, control)
     if initial is None:
         eq = find_equilibrium(case.with_control(control), speed)
-        x = model.static_state(eq.journal_position)
+        x = model.static_state(eq)
         return np.r_[x, np.zeros_like(x)]
     y0 = np.asarray(initial, dtype=float).ravel()
     if y0.size != model.size or not np.all(np.isfinite(y0)):

@@ -18,7 +18,7 @@ from oilwhirl.cli.common import (
     start_work,
 )
 from oilwhirl.errors import InputError
-from oilwhirl.model.case import ROTOR_MODELS, jeffcott_case, paper_case
+from oilwhirl.model.case import ROTOR_MODELS, beam_case, jeffcott_case, paper_case
 from oilwhirl.model.casefile import case_to_toml
 from oilwhirl.results.atomic import write_atomic
 from oilwhirl.results.paths import check_writable_dir
@@ -30,11 +30,12 @@ if TYPE_CHECKING:
 def register(sub: Any) -> None:
     """Add the subcommands of this module to the ``oilwhirl`` parser."""
     p = sub.add_parser("init", help="write a commented case file of the paper's rotor "
-                       "(or, with --rotor jeffcott, of a Jeffcott rotor)")
+                       "(or, with --rotor jeffcott|beam, of a Jeffcott or a beam rotor)")
     p.add_argument("file", metavar="FILE")
     p.add_argument("--rotor", choices=ROTOR_MODELS, default="rigid",
                    help="the rotor model of the example: the paper's rigid rotor "
-                   "(default) or a disc on a flexible shaft in the paper's bearings")
+                   "(default), a disc on a flexible massless shaft, or a shaft of beam "
+                   "elements with a disc, each in the paper's bearings")
     p.add_argument("--force", action="store_true", help="overwrite an existing file")
     p.set_defaults(handler=_cmd_init)
 
@@ -59,9 +60,10 @@ def _cmd_init(args: argparse.Namespace) -> int:
                          "rotor.toml")
     if p.exists() and not args.force:
         raise InputError(f"{args.file!r} exists; use --force to overwrite it")
-    case = jeffcott_case() if args.rotor == "jeffcott" else paper_case()
+    case = {"jeffcott": jeffcott_case, "beam": beam_case}.get(args.rotor, paper_case)()
     write_atomic(p, case_to_toml(case).encode("utf-8"))
-    what = "a Jeffcott rotor" if args.rotor == "jeffcott" else "the paper's rotor"
+    what = {"jeffcott": "a Jeffcott rotor", "beam": "a beam rotor"}.get(args.rotor,
+                                                                       "the paper's rotor")
     print(f"wrote {p}: {what}; edit it and pass it with --case {p}")
     return EXIT_OK
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 import warnings
 from dataclasses import dataclass, field, fields, replace
 from typing import Any, Literal
@@ -19,7 +20,8 @@ from typing import Any, Literal
 from oilwhirl.errors import FilmModelRangeWarning, InputError
 from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODEL_RANGES, FILM_MODELS, model_index
 from oilwhirl.films.finite import CONDITIONS as CAVITATION_CONDITIONS
-from oilwhirl.model.options import is_real_number
+from oilwhirl.model.beam import Disc, ShaftSection, check_node
+from oilwhirl.model.fields import check_all, check_choice, choice, param
 from oilwhirl.model.units import KINDS, parse_quantity
 
 __all__ = [
@@ -29,6 +31,7 @@ __all__ = [
     "MAX_SURFACE_SPEED",
     "MAX_UNBALANCE_CLEARANCES",
     "PARAMETERS",
+    "PART_PARAMETERS",
     "ROTOR_MODELS",
     "STANDARD_GRAVITY",
     "Bearing",
@@ -36,9 +39,11 @@ __all__ = [
     "Controller",
     "Parameter",
     "Rotor",
+    "beam_case",
     "jeffcott_case",
     "paper_case",
     "parameter",
+    "split_path",
 ]
 
 STANDARD_GRAVITY = 9.81
@@ -58,60 +63,9 @@ CONTROL_LAWS = ("none", "p", "pd")
 ControlLaw = Literal["none", "p", "pd"]
 
 
-def _check(owner: str, name: str, value: object, unit: str, *, allow_zero: bool = False
-           ) -> float:
-    """``value`` as a float if it is a finite (positive or non-negative) real number.
-
-    numpy scalars are numbers too (``numbers.Real``); booleans are not."""
-    number = float(value) if is_real_number(value) else math.nan
-    ok = math.isfinite(number) and (number >= 0 if allow_zero else number > 0)
-    if not ok:
-        need = "a non-negative" if allow_zero else "a positive"
-        raise InputError(f"{owner}.{name} must be {need} finite number in {unit}, got {value!r}")
-    return number
-
-
-def param(default: float, *, kind: str, doc: str, display: tuple[float, str] | None = None,
-          zero_ok: bool = False) -> Any:
-    """A case parameter: a dataclass field whose metadata is the one description of it.
-
-    ``kind`` is a quantity kind of :data:`oilwhirl.model.units.KINDS` (its SI unit is the
-    field's unit); ``display`` the scale and unit a person reads it in (``(1e6, "um")``);
-    ``zero_ok`` whether 0 is allowed. The case-file schema, the ``init`` template, the
-    run metadata and :meth:`Case.replace_path` are all derived from these fields.
-    """
-    return field(default=default, metadata={"kind": kind, "doc": doc, "display": display,
-                                            "zero_ok": zero_ok})
-
-
-def choice(default: str, *, choices: tuple[str, ...], doc: str) -> Any:
-    """A case parameter that is one of a few names (a control law, a film model)."""
-    return field(default=default, metadata={"kind": "choice", "choices": choices,
-                                            "doc": doc, "display": None, "zero_ok": False})
-
-
-def check_choice(path: str, value: object, choices: tuple[str, ...]) -> str:
-    """``value`` lower-cased if it names one of ``choices``, else InputError naming them."""
-    if not isinstance(value, str) or value.lower() not in choices:
-        raise InputError(f"{path}: expected one of {', '.join(map(repr, choices))}, "
-                         f"got {value!r}")
-    return value.lower()
-
-
-def _check_all(obj: object, owner: str) -> None:
-    for f in fields(obj):  # type: ignore[arg-type]
-        if f.metadata.get("kind") == "choice":
-            object.__setattr__(obj, f.name, check_choice(f"{owner}.{f.name}",
-                                                         getattr(obj, f.name),
-                                                         f.metadata["choices"]))
-        elif "kind" in f.metadata:
-            value = _check(owner, f.name, getattr(obj, f.name), KINDS[f.metadata["kind"]][0],
-                           allow_zero=f.metadata["zero_ok"])
-            object.__setattr__(obj, f.name, value)  # frozen: store the plain float
-
-
-ROTOR_MODELS = ("rigid", "jeffcott")
-"""Rotor models: the paper's rigid rotor, and a disc on a flexible massless shaft."""
+ROTOR_MODELS = ("rigid", "jeffcott", "beam")
+"""Rotor models: the paper's rigid rotor, a disc on a flexible massless shaft, and a
+shaft of Timoshenko beam elements with discs in several bearings."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -120,10 +74,12 @@ class Rotor:
 
     Parameters
     ----------
-    model : {"rigid", "jeffcott"}
+    model : {"rigid", "jeffcott", "beam"}
         ``"rigid"``: one rigid body, each bearing carries half of it. ``"jeffcott"``: a
         disc of ``mass`` at mid-span of a massless shaft of stiffness ``shaft_stiffness``
-        between two journals of ``journal_mass`` each, one in each bearing.
+        between two journals of ``journal_mass`` each, one in each bearing. ``"beam"``:
+        the case's ``shafts``, ``discs`` and ``bearings`` (:class:`Case`); ``mass``,
+        ``unbalance_eccentricity``, ``shaft_stiffness`` and ``journal_mass`` are unused.
     mass : float
         The rigid rotor's total mass, or the Jeffcott rotor's disc, kg.
     unbalance_eccentricity : float
@@ -135,11 +91,16 @@ class Rotor:
         shaft of length l).
     journal_mass : float
         Jeffcott rotor only: the mass of each journal, kg (> 0: the films act on it).
+    retained_modes : int
+        Beam rotor only: the shaft's fixed-interface modes kept beside the journals'
+        displacements (Craig-Bampton, :mod:`oilwhirl.systems.beam_matrices`); 0 keeps every
+        degree of freedom.
     """
 
     model: str = choice("rigid", choices=ROTOR_MODELS, doc=(
         '"rigid" = the paper\'s rigid symmetric rotor; "jeffcott" = a disc on a flexible '
-        "massless shaft between two journals"))
+        'massless shaft between two journals; "beam" = Timoshenko beam elements, '
+        "[[shaft]], [[disc]] and [[bearing]] tables"))
     mass: float = param(0.780, kind="mass",
                         doc="rigid: the total mass, each bearing carries half; jeffcott: "
                             "the disc's", display=(1.0, "kg"))
@@ -151,9 +112,16 @@ class Rotor:
         "journals' line, 48 E I / l^3 at mid-span", display=(1e-6, "MN/m"))
     journal_mass: float = param(0.05, kind="mass", doc="jeffcott only: each journal's mass",
                                 display=(1.0, "kg"))
+    retained_modes: float = param(
+        8.0, kind="dimensionless", doc="beam only: the shaft's modes kept beside the "
+        "journals (Craig-Bampton), 0 = every degree of freedom", display=(1.0, ""),
+        zero_ok=True)
 
     def __post_init__(self) -> None:
-        _check_all(self, "rotor")
+        check_all(self, "rotor")
+        if not float(self.retained_modes).is_integer():
+            raise InputError("rotor.retained_modes must be a whole number (0 = no "
+                             f"reduction), got {self.retained_modes!r}")
 
     @property
     def total_mass(self) -> float:
@@ -198,9 +166,13 @@ class Bearing:
         'cavitation condition: "gumbel" = the pi-film (the paper\'s, and the only one '
         'of the short and long models); "reynolds" = Swift-Stieber, for the finite '
         "film"))
+    node: int | None = None
+    """Beam rotor only: the shaft's node the bearing sits at (0 = the left end)."""
 
     def __post_init__(self) -> None:
-        _check_all(self, "bearing")
+        check_all(self, "bearing")
+        if self.node is not None:
+            object.__setattr__(self, "node", check_node("bearing", self.node))
         if self.cavitation != "gumbel" and self.model != "finite":
             raise InputError(f"bearing.cavitation = {self.cavitation!r} needs model = "
                              f"'finite': the {self.model} film is a pi-film (cavitation "
@@ -274,7 +246,7 @@ class Controller:
                       display=(1.0, "s"), zero_ok=True)
 
     def __post_init__(self) -> None:
-        _check_all(self, "control")
+        check_all(self, "control")
         if self.law == "none" and (self.kp or self.kd):
             raise InputError("control.kp and control.kd need law = 'p' or 'pd', "
                              "but law is 'none'")
@@ -317,9 +289,12 @@ class Controller:
 
 @dataclass(frozen=True, kw_only=True)
 class Case:
-    """A rotor in two identical bearings, under gravity, with a shell controller.
+    """A rotor in its bearings, under gravity, with a shell controller.
 
-    Use :func:`dataclasses.replace` (or :meth:`with_control`) to make variants.
+    The rigid and the Jeffcott rotor run in two identical bearings (``bearing``); a beam
+    rotor (``rotor.model = "beam"``) is ``shafts`` and ``discs`` in ``bearings``, each at
+    its own node, and its ``bearing`` is the first of them (the scale its results are
+    drawn in). Use :func:`dataclasses.replace` (or :meth:`with_control`) to make variants.
     """
 
     rotor: Rotor = field(default_factory=Rotor)
@@ -328,50 +303,139 @@ class Case:
                            display=(1.0, "m/s^2"), zero_ok=True)
     control: Controller = field(default_factory=Controller)
     name: str = "paper rotor"
+    shafts: tuple[ShaftSection, ...] = ()
+    """Beam rotor: the shaft's sections from left to right."""
+    discs: tuple[Disc, ...] = ()
+    """Beam rotor: its rigid discs."""
+    bearings: tuple[Bearing, ...] = ()
+    """Beam rotor: its bearings, each at its ``node``."""
 
     def __post_init__(self) -> None:
-        _check_all(self, "environment")
+        check_all(self, "environment")
         for attr, cls in (("rotor", Rotor), ("bearing", Bearing), ("control", Controller)):
             if not isinstance(getattr(self, attr), cls):
                 raise InputError(f"case.{attr} must be a {cls.__name__}")
         if not isinstance(self.name, str):
             raise InputError(f"case name must be a string, got {self.name!r}")
+        kinds: tuple[tuple[str, type], ...] = (("shafts", ShaftSection), ("discs", Disc),
+                                               ("bearings", Bearing))
+        for attr, kind in kinds:
+            parts = tuple(getattr(self, attr))
+            object.__setattr__(self, attr, parts)
+            if not all(isinstance(part, kind) for part in parts):
+                raise InputError(f"case.{attr} must hold {kind.__name__} objects")
+        if self.rotor.model == "beam":
+            self._check_beam()
+        else:
+            self._check_two_bearings()
+
+    def _check_two_bearings(self) -> None:
+        if self.shafts or self.discs:
+            raise InputError("[[shaft]] and [[disc]] tables need rotor.model = 'beam'; a "
+                             f"{self.rotor.model} rotor is described in [rotor]")
+        if self.bearings or self.bearing.node is not None:
+            raise InputError("bearings at nodes ([[bearing]] tables, bearing.node) need "
+                             "rotor.model = 'beam'; a rigid or Jeffcott rotor takes one "
+                             "[bearing] table, for its two identical bearings")
         if self.rotor.model == "jeffcott" and self.bearing.cavitation == "reynolds":
             raise InputError(
                 "rotor.model = 'jeffcott' runs in the films whose force is affine in the "
                 "velocity: bearing.model 'short', 'long' or 'finite' with cavitation "
                 "'gumbel', not the Reynolds condition (only the rigid rotor solves its "
                 "journal's acceleration through that film)")
-        e, c = self.rotor.unbalance_eccentricity, self.bearing.radial_clearance
+        self._check_unbalance("rotor", self.rotor.unbalance_eccentricity,
+                              self.bearing.radial_clearance)
+
+    def _check_beam(self) -> None:
+        if not self.shafts:
+            raise InputError("rotor.model = 'beam' needs [[shaft]] tables: its sections from "
+                             "left to right, each with length, outer_diameter, ...")
+        nodes = self.nodes
+        if nodes < 3:
+            raise InputError("a beam rotor needs at least 2 elements, got 1: give its "
+                             "[[shaft]] elements = 2 or more, or add a section")
+        if len(self.bearings) < 2:
+            raise InputError(f"a beam rotor needs at least two [[bearing]] tables, each at a "
+                             f"node, got {len(self.bearings)}: a rotor in fewer bearings is "
+                             "not supported")
+        seen: dict[int, int] = {}
+        for i, b in enumerate(self.bearings):
+            if b.node is None:
+                raise InputError(f"bearing[{i}].node is missing: say which node (0 to "
+                                 f"{nodes - 1}) the bearing sits at")
+            if b.node >= nodes:
+                raise InputError(f"bearing[{i}].node = {b.node} does not exist: the shaft "
+                                 f"has nodes 0 to {nodes - 1}")
+            if b.node in seen:
+                raise InputError(f"bearing[{seen[b.node]}] and bearing[{i}] are both at node "
+                                 f"{b.node}: one bearing per node")
+            seen[b.node] = i
+            if b.cavitation == "reynolds":
+                raise InputError(f"bearing[{i}].cavitation = 'reynolds': a beam rotor runs in "
+                                 "films affine in the velocity (cavitation 'gumbel')")
+        for i, disc in enumerate(self.discs):
+            if disc.node >= nodes:
+                raise InputError(f"disc[{i}].node = {disc.node} does not exist: the shaft "
+                                 f"has nodes 0 to {nodes - 1}")
+            self._check_unbalance(f"disc[{i}]", disc.unbalance_eccentricity,
+                                  min(b.radial_clearance for b in self.bearings))
+        object.__setattr__(self, "bearing", self.bearings[0])
+
+    @staticmethod
+    def _check_unbalance(owner: str, e: float, c: float) -> None:
         if e > MAX_UNBALANCE_CLEARANCES * c:
             raise InputError(
-                f"rotor.unbalance_eccentricity = {e:g} m is {e / c:.3g} radial clearances "
+                f"{owner}.unbalance_eccentricity = {e:g} m is {e / c:.3g} radial clearances "
                 f"({c:g} m); more than {MAX_UNBALANCE_CLEARANCES:g} is no rotor that runs "
                 f"in this bearing (bare numbers are SI: m; write '{e:g} um' for "
                 "micrometres)")
 
+    @property
+    def nodes(self) -> int:
+        """A beam rotor's number of nodes (0 for the others)."""
+        return sum(s.elements for s in self.shafts) + 1 if self.shafts else 0
+
     def as_dict(self) -> dict[str, Any]:
         """``{"name", "rotor", "bearing", "environment", "control"}`` in SI units: the case
-        file's sections, as the run metadata and JSON outputs carry it."""
+        file's sections, as the run metadata and JSON outputs carry it; a beam rotor adds
+        ``"shafts"``, ``"discs"`` and ``"bearings"``, lists of its tables."""
         out: dict[str, Any] = {"name": self.name}
         for spec in PARAMETERS:
             section, key = spec.path.split(".")
             out.setdefault(section, {})[key] = self.get_path(spec.path)
+        if self.rotor.model == "beam":
+            for name, parts in (("shafts", self.shafts), ("discs", self.discs),
+                                ("bearings", self.bearings)):
+                out[name] = [{f.name: getattr(part, f.name) for f in fields(part)}
+                             for part in parts]
         return out
 
     def get_path(self, path: str) -> Any:
-        """The value of a dotted case path, e.g. ``"bearing.radial_clearance"`` (SI)."""
-        spec = parameter(path)
-        section, key = spec.path.split(".")
+        """The value of a dotted case path, e.g. ``"bearing.radial_clearance"`` (SI), or
+        of one part of a beam rotor, ``"shaft[2].outer_diameter"``, ``"bearing[1].viscosity"``."""
+        section, index, key = split_path(path)
+        if index is not None:
+            return getattr(self._parts(section, path)[index], key)
         return getattr(self if section == "environment" else getattr(self, section), key)
+
+    def _parts(self, section: str, path: str) -> tuple[Any, ...]:
+        parts = {"shaft": self.shafts, "disc": self.discs, "bearing": self.bearings}[section]
+        index = split_path(path)[1]
+        if index is None or not 0 <= index < len(parts):
+            raise InputError(f"{path!r}: this case has {len(parts)} {section} table(s), "
+                             f"numbered from 0" if parts else
+                             f"{path!r}: this case has no [[{section}]] tables")
+        return parts
 
     def replace_path(self, path: str, value: object) -> Case:
         """A new, validated case with one parameter changed.
 
         ``path`` is dotted as in a case file (``"bearing.radial_clearance"``,
-        ``"control.kd"``, ``"environment.gravity"``); ``value`` a number in SI or a string
-        with a unit (``"30 um"``). Raises InputError for an unknown path, a wrong unit or
-        an invalid value.
+        ``"control.kd"``, ``"environment.gravity"``), or names one part of a beam rotor
+        (``"shaft[2].outer_diameter"``, ``"disc[0].mass"``, ``"bearing[1].viscosity"``;
+        ``"bearing.viscosity"`` changes every bearing of a beam rotor); ``value`` a number
+        in SI or a string with a unit (``"30 um"``). Raises InputError for an unknown
+        path, a wrong unit or an invalid value.
 
         Examples
         --------
@@ -379,13 +443,22 @@ class Case:
         3e-05
         """
         spec = parameter(path)
-        section, key = spec.path.split(".")
+        section, index, key = split_path(path)
         if spec.kind == "choice":
             new: Any = check_choice(path, value, spec.choices)
         else:
             new = parse_quantity(value, spec.kind, path)
+        if key == "elements":
+            new = int(new) if float(new).is_integer() else new
+        if index is not None:
+            parts = list(self._parts(section, path))
+            parts[index] = replace(parts[index], **{key: new})
+            return replace(self, **{f"{section}s": tuple(parts)})  # type: ignore[arg-type]
         if section == "environment":
             return replace(self, **{key: new})
+        if section == "bearing" and self.bearings:
+            return replace(self, bearings=tuple(replace(b, **{key: new})
+                                                for b in self.bearings))
         return replace(self, **{section: replace(getattr(self, section), **{key: new})})
 
     @property
@@ -399,7 +472,8 @@ class Case:
         """External static force on the journal at one bearing, (y, z) in N: half the
         rotor's weight, (0, -m g / 2) (for a Jeffcott rotor its disc's half and a
         journal's weight: the massless shaft passes half the disc's weight to each
-        journal)."""
+        journal). A beam rotor's bearings carry what its statics gives them
+        (:func:`oilwhirl.analyses.equilibrium.find_equilibrium`)."""
         return (0.0, -0.5 * self.rotor.total_mass * self.gravity)
 
     def with_control(self, control: Controller) -> Case:
@@ -421,6 +495,22 @@ def jeffcott_case() -> Case:
                 name="Jeffcott rotor in the paper's bearings")
 
 
+def beam_case() -> Case:
+    """A flexible beam rotor in the paper's bearings: a 0.5 m steel shaft of 25 mm in ten
+    Timoshenko elements, a 2 kg disc at mid-span with 10 um of unbalance, a journal
+    bearing at each end. Its first bending mode (about 700 rad/s) lies far below the
+    rigid rotor's threshold, so its oil whip locks onto that mode."""
+    journal = Bearing()
+    return Case(rotor=Rotor(model="beam"),
+                shafts=(ShaftSection(length=0.5, outer_diameter=0.025, density=7850.0,
+                                     young_modulus=211e9, shear_modulus=81.2e9,
+                                     elements=10),),
+                discs=(Disc(node=5, mass=2.0, polar_inertia=3.6e-3,
+                            diametral_inertia=1.8e-3, unbalance_eccentricity=10e-6),),
+                bearings=(replace(journal, node=0), replace(journal, node=10)),
+                name="beam rotor in the paper's bearings")
+
+
 @dataclass(frozen=True)
 class Parameter:
     """The description of one case parameter, read off the model's field metadata."""
@@ -439,32 +529,66 @@ class Parameter:
     choices: tuple[str, ...] = ()
 
 
-def _parameters() -> tuple[Parameter, ...]:
+def _specs(section: str, owner: type) -> list[Parameter]:
     out = []
-    for section, owner in (("rotor", Rotor), ("bearing", Bearing), ("environment", Case),
-                           ("control", Controller)):
-        for f in fields(owner):
-            if "kind" not in f.metadata:
-                continue
-            kind = f.metadata["kind"]
-            out.append(Parameter(
-                path=f"{section}.{f.name}", kind=kind,
-                unit="" if kind == "choice" else KINDS[kind][0], doc=f.metadata["doc"],
-                default=f.default, display=f.metadata["display"],
-                zero_ok=f.metadata["zero_ok"], choices=f.metadata.get("choices", ())))
-    return tuple(out)
+    for f in fields(owner):
+        if "kind" not in f.metadata:
+            continue
+        kind = f.metadata["kind"]
+        out.append(Parameter(
+            path=f"{section}.{f.name}", kind=kind,
+            unit="" if kind == "choice" else KINDS[kind][0], doc=f.metadata["doc"],
+            default=f.default, display=f.metadata["display"],
+            zero_ok=f.metadata["zero_ok"], choices=f.metadata.get("choices", ())))
+    return out
+
+
+def _parameters() -> tuple[Parameter, ...]:
+    return tuple(spec for section, owner in (("rotor", Rotor), ("bearing", Bearing),
+                                             ("environment", Case), ("control", Controller))
+                 for spec in _specs(section, owner))
 
 
 PARAMETERS: tuple[Parameter, ...] = _parameters()
 """Every parameter of a case, in case-file order."""
 
+PART_PARAMETERS: tuple[Parameter, ...] = (
+    *_specs("shaft", ShaftSection),
+    Parameter(path="shaft.elements", kind="dimensionless", unit="1",
+              doc="how many equal beam elements the section is cut into", default=1,
+              display=(1.0, ""), zero_ok=False),
+    *_specs("disc", Disc))
+"""The parameters of a beam rotor's ``[[shaft]]`` and ``[[disc]]`` tables, paths without
+their index (``"shaft.outer_diameter"`` for ``"shaft[2].outer_diameter"``)."""
+
+_PATH = re.compile(r"^([a-z_]+)(?:\[(\d+)\])?\.([a-z_]+)$")
+
+
+def split_path(path: str) -> tuple[str, int | None, str]:
+    """``(section, index, key)`` of a case path: ``"shaft[2].length"`` is
+    ``("shaft", 2, "length")``, ``"bearing.viscosity"`` ``("bearing", None, "viscosity")``."""
+    match = _PATH.match(str(path))
+    if match is None:
+        return str(path), None, ""
+    section, index, key = match.groups()
+    return section, None if index is None else int(index), key
+
 
 def parameter(path: str) -> Parameter:
-    """The :class:`Parameter` at a dotted path; InputError naming the closest valid one."""
-    for spec in PARAMETERS:
-        if spec.path == path:
+    """The :class:`Parameter` at a dotted path (one part of a beam rotor by its index,
+    ``"shaft[2].outer_diameter"``); InputError naming the closest valid one."""
+    section, index, key = split_path(path)
+    base = f"{section}.{key}"
+    if index is not None and section not in ("shaft", "disc", "bearing"):
+        raise InputError(f"{path!r}: only shaft, disc and bearing tables are numbered")
+    if section in ("shaft", "disc") and index is None and key:
+        raise InputError(f"{path!r}: say which {section} table, numbered from 0, e.g. "
+                         f"'{section}[0].{key}'")
+    for spec in (*PARAMETERS, *PART_PARAMETERS):
+        if spec.path == base:
             return spec
-    valid = [p.path for p in PARAMETERS]
+    valid = [p.path for p in PARAMETERS] + [p.path.replace(".", "[0].", 1)
+                                            for p in PART_PARAMETERS]
     hint = difflib.get_close_matches(str(path), valid, n=1)
     raise InputError(f"unknown case parameter {path!r}"
                      + (f" (did you mean {hint[0]!r}?)" if hint else "")

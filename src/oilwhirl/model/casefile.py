@@ -14,8 +14,10 @@ from pathlib import Path
 from typing import Any
 
 from oilwhirl.errors import InputError
+from oilwhirl.model.beam import Disc, ShaftSection
 from oilwhirl.model.case import (
     PARAMETERS,
+    PART_PARAMETERS,
     Bearing,
     Case,
     Controller,
@@ -40,6 +42,8 @@ SCHEMA: dict[str, dict[str, str]] = _schema()
 """section -> key -> quantity kind (see oilwhirl.model.units.KINDS; "choice" is a name), derived
 from the model's field metadata."""
 _TOP_LEVEL = ("name",)
+_LISTS = ("shaft", "disc")
+"""A beam rotor's lists of tables ([[shaft]], [[disc]]; [[bearing]] is a list too)."""
 
 
 def _unknown(what: str, key: str, valid: list[str]) -> InputError:
@@ -48,13 +52,80 @@ def _unknown(what: str, key: str, valid: list[str]) -> InputError:
     return InputError(f"unknown {what} {key!r}{suggestion}; valid: {', '.join(valid)}")
 
 
+def _parse_table(table: dict[str, Any], section: str, label: str, source: str,
+                 specs: dict[str, Parameter], extra: tuple[str, ...] = ()) -> dict[str, Any]:
+    """The values of one table, units parsed; ``label`` names it in errors
+    (``"bearing[1]"``), ``extra`` its keys that are whole numbers (``node``)."""
+    if not isinstance(table, dict):
+        raise InputError(f"{source}: [{label}] must be a table of keys, got {table!r}")
+    valid = [*specs, *extra]
+    out: dict[str, Any] = {}
+    for key, raw in table.items():
+        if key not in valid:
+            raise _unknown(f"key in {source} [{label}]:", key, valid)
+        name = f"{label}.{key}"
+        if key in extra:
+            if isinstance(raw, bool) or not isinstance(raw, int):
+                raise InputError(f"{source}: {name} must be a whole number, got {raw!r}")
+            out[key] = raw
+        elif specs[key].kind == "choice":
+            out[key] = check_choice(name, raw, specs[key].choices)
+        else:
+            out[key] = parse_quantity(raw, specs[key].kind, name)
+    return out
+
+
+def _specs(section: str) -> dict[str, Parameter]:
+    return {spec.path.split(".")[1]: spec for spec in (*PARAMETERS, *PART_PARAMETERS)
+            if spec.path.split(".")[0] == section}
+
+
+def _list(data: dict[str, Any], section: str, source: str) -> list[dict[str, Any]]:
+    tables = data.get(section, [])
+    if not isinstance(tables, list):
+        raise InputError(f"{source}: {section} must be a list of tables, written "
+                         f"[[{section}]] (one per {section}), not [{section}]")
+    return tables
+
+
+def _parts(data: dict[str, Any], source: str
+           ) -> tuple[tuple[ShaftSection, ...], tuple[Disc, ...], tuple[Bearing, ...]]:
+    """A beam rotor's [[shaft]], [[disc]] and [[bearing]] tables, checked key by key."""
+    shafts = []
+    for i, table in enumerate(_list(data, "shaft", source)):
+        values = _parse_table(table, "shaft", f"shaft[{i}]", source, _specs("shaft"))
+        if "elements" in values:
+            n = values["elements"]
+            values["elements"] = int(n) if float(n).is_integer() else n
+        shafts.append(_built(ShaftSection, values, f"shaft[{i}]"))
+    discs = [_built(Disc, _parse_table(table, "disc", f"disc[{i}]", source, _specs("disc"),
+                                       ("node",)), f"disc[{i}]")
+             for i, table in enumerate(_list(data, "disc", source))]
+    bearings = []
+    if isinstance(data.get("bearing"), list):
+        bearings = [_built(Bearing, _parse_table(table, "bearing", f"bearing[{i}]", source,
+                                                 _specs("bearing"), ("node",)),
+                           f"bearing[{i}]")
+                    for i, table in enumerate(data["bearing"])]
+    return tuple(shafts), tuple(discs), tuple(bearings)
+
+
+def _built(cls: type, values: dict[str, Any], label: str) -> Any:
+    """``cls(**values)``, its errors naming the table (``shaft.length`` -> ``shaft[1].length``)."""
+    section = label.split("[", maxsplit=1)[0]
+    try:
+        return cls(**values)
+    except InputError as exc:
+        raise InputError(str(exc).replace(f"{section}.", f"{label}.", 1)) from None
+
+
 def case_from_dict(data: dict[str, Any], *, source: str = "case") -> Case:
     """Build a :class:`Case` from a parsed TOML mapping, checking every key and unit."""
     for key, value in data.items():
-        if key in _TOP_LEVEL:
+        if key in _TOP_LEVEL or key in _LISTS or (key == "bearing" and isinstance(value, list)):
             continue
         if key not in SCHEMA:
-            raise _unknown(f"section in {source}:", key, [*SCHEMA, *_TOP_LEVEL])
+            raise _unknown(f"section in {source}:", key, [*SCHEMA, *_LISTS, *_TOP_LEVEL])
         if not isinstance(value, dict):
             raise InputError(f"{source}: [{key}] must be a table of keys, got {value!r}")
         for sub in value:
@@ -64,6 +135,8 @@ def case_from_dict(data: dict[str, Any], *, source: str = "case") -> Case:
     for section, keys in SCHEMA.items():
         table = data.get(section, {})
         values[section] = {}
+        if not isinstance(table, dict):
+            continue
         for key, kind in keys.items():
             if key not in table:
                 continue
@@ -84,11 +157,12 @@ def case_from_dict(data: dict[str, Any], *, source: str = "case") -> Case:
     if not isinstance(name, str):
         raise InputError(f"{source}: name must be a string, got {name!r}")
     env = values["environment"]
+    shafts, discs, bearings = _parts(data, source)
     return Case(
         rotor=Rotor(**values["rotor"]),
-        bearing=Bearing(**values["bearing"]),
+        bearing=bearings[0] if bearings else Bearing(**values["bearing"]),
         control=Controller(law=law, kp=ctl.get("kp", 0.0), kd=ctl.get("kd", 0.0)),
-        name=name,
+        name=name, shafts=shafts, discs=discs, bearings=bearings,
         **({"gravity": env["gravity"]} if "gravity" in env else {}),
     )
 
@@ -125,24 +199,60 @@ def _value(spec: Parameter, value: float) -> str:
     return _num(value * scale) if not unit else f'"{_num(value * scale)} {unit}"'
 
 
+_BEAM_ROTOR_KEYS = ("model", "retained_modes")
+"""The [rotor] keys a beam rotor uses (its masses are in its [[shaft]] and [[disc]] tables)."""
+
+
+def _part_lines(section: str, part: object, specs: dict[str, Parameter]) -> list[str]:
+    lines = ["", f"[[{section}]]"]
+    node = getattr(part, "node", None)
+    if node is not None:
+        lines.append(f"node = {node}   # the shaft's node it sits at, 0 = the left end")
+    for key, spec in specs.items():
+        value = getattr(part, key)
+        if key == "elements":
+            lines.append(f"elements = {value}   # {spec.doc}")
+        elif spec.kind == "choice":
+            lines.append(f'{key} = "{value}"   # {spec.doc}')
+        else:
+            lines.append(f"{key} = {_value(spec, value)}   # {spec.doc}")
+    return lines
+
+
 def case_to_toml(case: Case) -> str:
     """A commented TOML case file describing ``case`` (what ``oilwhirl init`` writes).
 
     Generated from the model's parameter descriptions, so every parameter appears with
     its unit and meaning.
     """
-    rotor = ("a Jeffcott rotor (a disc on a flexible shaft)" if case.rotor.model == "jeffcott"
-             else "a rigid symmetric rotor")
-    lines = [f"# oilwhirl case file: {rotor} in two identical journal bearings.",
+    beam = case.rotor.model == "beam"
+    rotor = {"jeffcott": "a Jeffcott rotor (a disc on a flexible shaft) in two identical "
+                         "journal bearings",
+             "beam": "a beam rotor (shaft sections, discs and bearings at nodes)"}.get(
+        case.rotor.model, "a rigid symmetric rotor in two identical journal bearings")
+    lines = [f"# oilwhirl case file: {rotor}.",
              '# Values are plain SI numbers or strings with units ("40.5 um", "0.004 Pa*s", '
              '"1 s").',
              "# A key left out takes the value of the seed paper's rotor, except the gains of",
              '# a control law: law = "p" needs kp, law = "pd" needs kp and kd.',
              f"name = {json.dumps(case.name)}"]
+    if beam:
+        lines += ["# Nodes are numbered from 0 at the left end; a [[shaft]] section of "
+                  "`elements` elements", "# adds that many nodes."]
     section = ""
     law = case.control.law
     for spec in PARAMETERS:
         sec, key = spec.path.split(".")
+        if beam and sec == "rotor" and key not in _BEAM_ROTOR_KEYS:
+            continue
+        if beam and sec == "bearing":
+            if section != "bearing":
+                for name, parts in (("shaft", case.shafts), ("disc", case.discs),
+                                    ("bearing", case.bearings)):
+                    for part in parts:
+                        lines += _part_lines(name, part, _specs(name))
+                section = "bearing"
+            continue
         if sec != section:
             lines += ["", f"[{sec}]"]
             section = sec

@@ -29,6 +29,8 @@ KINDS: dict[str, tuple[str, str, str, str]] = {
     "pressure": ("Pa", "[mass] / [length] / [time] ** 2", "a pressure", "'0.1 MPa' or '2 bar'"),
     "dimensionless": ("1", "dimensionless", "a plain number", "'5'"),
     "angle": ("rad", "dimensionless", "an angle", "'20 deg'"),
+    "density": ("kg/m^3", "[mass] / [length] ** 3", "a density", "'7850 kg/m^3'"),
+    "inertia": ("kg*m^2", "[mass] * [length] ** 2", "a moment of inertia", "'0.02 kg*m^2'"),
 }
 
 
@@ -55,7 +57,9 @@ COMMON_UNITS: dict[str, tuple[str, float]] = {
     "N/m": ("stiffness", 1.0), "kN/m": ("stiffness", 1e3), "MN/m": ("stiffness", 1e6),
     "N/um": ("stiffness", 1e6),
     "Pa": ("pressure", 1.0), "kPa": ("pressure", 1e3), "MPa": ("pressure", 1e6),
-    "bar": ("pressure", 1e5),
+    "bar": ("pressure", 1e5), "GPa": ("pressure", 1e9),
+    "kg/m^3": ("density", 1.0), "kg/m**3": ("density", 1.0), "g/cm^3": ("density", 1e3),
+    "kg*m^2": ("inertia", 1.0), "kg*m**2": ("inertia", 1.0), "kg m^2": ("inertia", 1.0),
     "deg": ("angle", math.pi / 180), "rad": ("angle", 1.0),
 }
 _NUMBER_AND_UNIT = re.compile(

@@ -44,6 +44,13 @@ class Equilibrium(ComparableResult):
         Newton–Raphson iterations after the closed-form start.
     residual : float
         Norm of the force balance 2 f_B + f_G at the solution, N.
+    static_positions : ndarray or None
+        A beam rotor's static coordinates (:mod:`oilwhirl.systems.beam`); None for the
+        rigid and the Jeffcott rotor, whose static state follows from ``journal_position``.
+    bearings : tuple of dict
+        Each bearing's statics (``node``, ``journal_position``, ``relative_position``,
+        ``eccentricity_ratio``, ``attitude_angle_deg``, ``load`` (N, y and z, the force
+        the journal puts on its film)); the first bearing is also the fields above.
     """
 
     case: Case
@@ -55,6 +62,8 @@ class Equilibrium(ComparableResult):
     attitude_angle_deg: float | None
     iterations: int
     residual: float
+    static_positions: np.ndarray | None = None
+    bearings: tuple[dict[str, object], ...] = ()
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready summary in SI units (the ``oilwhirl equilibrium --json`` keys)."""
@@ -68,6 +77,7 @@ class Equilibrium(ComparableResult):
             "newton_iterations": self.iterations,
             "residual_N": self.residual,
             "control": self.case.control.as_dict(),
+            **({"bearings": [dict(b) for b in self.bearings]} if self.bearings else {}),
         }
 
 

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from numba import njit
@@ -50,6 +50,9 @@ from oilwhirl.systems.kinematics import (
 )
 from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
 from oilwhirl.systems.variational import augmented_size, variational_jacobian, variational_rhs
+
+if TYPE_CHECKING:
+    from oilwhirl.results.statics import Equilibrium
 
 __all__ = ["JeffcottRotor", "jeffcott_outputs", "jeffcott_parameters", "jeffcott_system",
            "jeffcott_variational_system"]
@@ -396,13 +399,18 @@ class JeffcottRotor:
                 "amplitude": float(0.5 * np.ptp(q, axis=0).max()),
                 "orbit_position": q.copy()}
 
-    def static_state(self, journal_position: np.ndarray) -> np.ndarray:
+    def station_motion(self, positions: np.ndarray) -> np.ndarray:
+        """Each station's (y, z) from the positions (..., 6): shape (..., 3, 2)."""
+        positions = np.asarray(positions)
+        return positions[..., :6].reshape(*positions.shape[:-1], 3, 2)
+
+    def static_state(self, equilibrium: Equilibrium) -> np.ndarray:
         """The static positions (12 states' first 6) with both journals at
         ``journal_position`` (each film carries half the disc and its journal): the disc
         sags by its weight over the shaft's stiffness."""
         r = self.case.rotor
         sag = np.array([0.0, -r.mass * self.case.gravity / r.shaft_stiffness])
-        q = np.asarray(journal_position, dtype=float)
+        q = np.asarray(equilibrium.journal_position, dtype=float)
         return np.r_[q + sag, q, q]
 
     def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,

@@ -20,10 +20,13 @@ the functions are numba dispatchers compiled for exactly them.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 from numba import types
+
+if TYPE_CHECKING:
+    from oilwhirl.results.statics import Equilibrium
 
 __all__ = ["GAP_SIGNATURE", "JACOBIAN_SIGNATURE", "RHS_SIGNATURE", "ModalSystem", "RotorSystem",
            "System"]
@@ -55,9 +58,15 @@ class RotorSystem(Protocol):
     one implementation.
     """
 
-    size: ClassVar[int]
-    """Number of states."""
-    name: ClassVar[str]
+    @property
+    def size(self) -> int:
+        """Number of states."""
+        ...
+
+    @property
+    def name(self) -> str:
+        """The model's name (``"rigid"``, ``"jeffcott"``, ``"beam"``)."""
+        ...
 
     def parameters(self, speed: float, *, acceleration: float = 0.0,
                    phase: float = 0.0) -> np.ndarray:
@@ -96,16 +105,26 @@ class ModalSystem(RotorSystem, Protocol):
     its stations and journals, builds its static state from its journals' equilibrium
     (for the modes, :mod:`oilwhirl.analyses.modes`) and says what a transient shows."""
 
-    stations: ClassVar[tuple[tuple[str, int], ...]]
-    """The rotor's stations (journals, discs): a name and the index of its y position in
-    the state (z follows; the velocities are the second half of the state)."""
+    @property
+    def stations(self) -> tuple[tuple[str, int], ...]:
+        """The rotor's stations (journals, discs, a beam's nodes): a name and a number
+        (the index of its y position in the state, or a beam's node); where each is,
+        :meth:`station_motion` says."""
+        ...
 
-    journals: ClassVar[tuple[int, ...]]
-    """The index of each journal's y position in the state, bearing by bearing."""
+    @property
+    def journals(self) -> tuple[int, ...]:
+        """The index of each journal's y position in the state, bearing by bearing."""
+        ...
 
-    def static_state(self, journal_position: np.ndarray) -> np.ndarray:
-        """The static positions (the state's first half) when the journals' films carry
-        their loads at ``journal_position`` (m)."""
+    def static_state(self, equilibrium: Equilibrium) -> np.ndarray:
+        """The static positions (the state's first half) at ``equilibrium``
+        (:func:`oilwhirl.analyses.equilibrium.find_equilibrium` of the same case)."""
+        ...
+
+    def station_motion(self, positions: np.ndarray) -> np.ndarray:
+        """Each station's (y, z) from the state's first half ``positions`` (..., n):
+        shape (..., stations, 2)."""
         ...
 
     def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,

@@ -24,7 +24,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from numba import njit
@@ -57,6 +57,9 @@ from oilwhirl.systems.protocol import (
     System,
 )
 from oilwhirl.systems.variational import augmented_size, variational_jacobian, variational_rhs
+
+if TYPE_CHECKING:
+    from oilwhirl.results.statics import Equilibrium
 
 __all__ = [
     "FILM_FAMILIES",
@@ -591,9 +594,13 @@ class RigidRotor:
                 "amplitude": float(0.5 * np.ptp(q, axis=0).max()),
                 "orbit_position": q.copy()}
 
-    def static_state(self, journal_position: np.ndarray) -> np.ndarray:
+    def static_state(self, equilibrium: Equilibrium) -> np.ndarray:
         """The static positions: the journal's equilibrium itself."""
-        return np.asarray(journal_position, dtype=float).copy()
+        return np.asarray(equilibrium.journal_position, dtype=float).copy()
+
+    def station_motion(self, positions: np.ndarray) -> np.ndarray:
+        """The journal's (y, z) from the positions (..., 2): shape (..., 1, 2)."""
+        return np.asarray(positions)[..., None, :2]
 
     def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,
                           params: np.ndarray, phase: np.ndarray) -> dict[str, np.ndarray]:
@@ -612,6 +619,10 @@ def system_for(case: Case, control: Controller | None = None) -> ModalSystem:
 
     The one place an analysis learns which equations of motion it runs on."""
     law = case.control if control is None else control
+    if case.rotor.model == "beam":
+        from oilwhirl.systems.beam import BeamRotor  # noqa: PLC0415
+
+        return BeamRotor(case=case, control=law)
     if case.rotor.model == "jeffcott":
         from oilwhirl.systems.jeffcott import JeffcottRotor  # noqa: PLC0415
 

@@ -1,0 +1,124 @@
+"""Static equilibrium of a beam rotor in several bearings, by Newton-Raphson.
+
+The weight ``f_g`` (:attr:`oilwhirl.systems.beam.BeamRotor.static_force`) is carried by
+the shaft's stiffness and the films: with ``d_i = (1 + kp) q_i`` the film of bearing
+``i`` at rest pushes back with ``f_i(d_i)`` (eq. 14 for each bearing), so::
+
+    R(x) = K x + sum_i U_i f_i((1 + kp) U_i' x) - f_g = 0,
+    dR/dx = K + (1 + kp) sum_i U_i K_i U_i'
+
+The start needs no guess. On rigid supports the bearings' reactions follow from a linear
+solve of ``[[K, U], [U', 0]]``; each film's own equilibrium under its reaction
+(:func:`oilwhirl.analyses.equilibrium.film_equilibrium`) places its journal, and the
+same solve with those journal positions places the shaft. For two bearings the rotor is
+statically determinate and that start is the answer; with more, Newton moves the loads
+between the films until the shaft and the films agree.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from oilwhirl.errors import EquilibriumError
+from oilwhirl.films.force import film_scale, shell_force_jacobian
+from oilwhirl.model.case import Case
+from oilwhirl.results.statics import Equilibrium
+from oilwhirl.results.status import Status
+
+__all__ = ["beam_equilibrium"]
+
+_EPS_MAX = 1.0 - 1e-12
+
+
+def _saddle(k: np.ndarray, selection: np.ndarray, force: np.ndarray,
+            positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(x, r)`` with ``K x + U r = force`` and ``U' x = positions``."""
+    n, m = k.shape[0], selection.shape[1]
+    a = np.block([[k, selection], [selection.T, np.zeros((m, m))]])
+    sol = np.linalg.solve(a, np.r_[force, positions])
+    return sol[:n], sol[n:]
+
+
+def _attitude(d: np.ndarray, load: np.ndarray) -> float | None:
+    if not np.hypot(*load) > 0.0:
+        return None
+    ang = math.atan2(d[1], d[0]) - math.atan2(load[1], load[0])
+    return math.degrees((ang + math.pi) % (2 * math.pi) - math.pi)
+
+
+def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
+                     max_iterations: int = 50) -> Equilibrium:
+    """The static equilibrium of a beam rotor at ``speed`` (rad/s) under its case's law.
+
+    Raises
+    ------
+    EquilibriumError
+        A film cannot carry its load, or Newton does not converge (with the residual).
+    """
+    from oilwhirl.analyses.equilibrium import film_equilibrium  # noqa: PLC0415
+    from oilwhirl.systems.beam import BeamRotor  # noqa: PLC0415
+
+    rotor = BeamRotor(case=case, control=case.control)
+    bm = rotor.model
+    n, journals = bm.size, rotor.journals
+    kp1 = 1.0 + case.control.kp
+    selection = np.zeros((n, 2 * len(journals)))
+    for i, j in enumerate(journals):
+        selection[j, 2 * i] = selection[j + 1, 2 * i + 1] = 1.0
+    k, f_g = bm.stiffness, rotor.static_force
+    films = [film_scale(b) for b in case.bearings]
+    _x, reactions = _saddle(k, selection, f_g, np.zeros(2 * len(journals)))
+    d = np.array([film_equilibrium(b, reactions[2 * i:2 * i + 2], speed)
+                  for i, b in enumerate(case.bearings)])
+    x, _r = _saddle(k, selection, f_g, d.ravel() / kp1)
+    scale = max(float(np.abs(f_g).max()), 1e-300)
+    residual, iterations = math.inf, 0
+    for iterations in range(max_iterations + 1):  # noqa: B007
+        r = k @ x - f_g
+        jac = k.copy()
+        for j, (k0, c, film) in zip(journals, films, strict=True):
+            fy, fz, kf, _b = shell_force_jacobian(kp1 * x[j], kp1 * x[j + 1], 0.0, 0.0,
+                                                   speed, k0, c, film, 0)
+            r[j] += fy
+            r[j + 1] += fz
+            jac[j:j + 2, j:j + 2] += kp1 * kf
+        residual = float(np.linalg.norm(r))
+        if residual <= rtol * scale:
+            break
+        step = np.linalg.solve(jac, r)
+        lam = 1.0
+        while lam > 1e-12 and any(
+                np.hypot(*(kp1 * (x - lam * step)[j:j + 2])) >= _EPS_MAX * c
+                for j, (_k0, c, _f) in zip(journals, films, strict=True)):
+            lam *= 0.5
+        if np.linalg.norm(lam * step) <= 8 * np.finfo(float).eps * np.linalg.norm(x):
+            break  # converged to round-off
+        x = x - lam * step
+    else:
+        raise EquilibriumError(
+            f"Newton-Raphson did not converge at {speed:g} rad/s in {max_iterations} "
+            f"iterations (force residual {residual:.3g} N)", partial=x, residual=residual)
+    states = []
+    for i, (j, b) in enumerate(zip(journals, case.bearings, strict=True)):
+        q = x[j:j + 2].copy()
+        rel = kp1 * q
+        load = -(k @ x - f_g)[j:j + 2]  # what the shaft puts on this film
+        states.append({"bearing": i, "node": b.node, "journal_position": q.tolist(),
+                       "relative_position": rel.tolist(),
+                       "eccentricity_ratio": float(np.hypot(*rel) / b.radial_clearance),
+                       "attitude_angle_deg": _attitude(rel, load),
+                       "load": load.tolist()})
+    first = states[0]
+    q0 = np.array(first["journal_position"])
+    eps_all = [s["eccentricity_ratio"] for s in states]
+    if max(eps_all) >= 1.0:  # pragma: no cover - the damped steps stay inside
+        raise EquilibriumError("a journal touches its shell", status=Status.CONTACT)
+    return Equilibrium(case=case, speed=speed, journal_position=q0,
+                       shell_position=-case.control.kp * q0 + 0.0,
+                       relative_position=kp1 * q0,
+                       eccentricity_ratio=float(first["eccentricity_ratio"]),
+                       attitude_angle_deg=first["attitude_angle_deg"],
+                       iterations=iterations, residual=residual, static_positions=x,
+                       bearings=tuple(states))

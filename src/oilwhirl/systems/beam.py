@@ -1,0 +1,251 @@
+"""A beam rotor (``[rotor] model = "beam"``) as a system that every analysis consumes.
+
+The shaft's matrices (:mod:`oilwhirl.systems.beam_matrices`) go into the equations of a
+linear structure in nonlinear bearings (:mod:`oilwhirl.systems.structure`); the bearings,
+each at its node with its own film, geometry and oil, act on the journals' physical
+displacements, the first coordinates of the reduced model.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+from numba import njit
+
+from oilwhirl.films.dispatch import film_force_coefficients
+from oilwhirl.films.force import affine_force_split, film_block
+from oilwhirl.model.beam import Disc, ShaftSection
+from oilwhirl.model.case import Case, Controller
+from oilwhirl.systems.beam_matrices import DOF_PER_NODE, BeamModel, Y, Z, assemble, reduce
+from oilwhirl.systems.kinematics import kinematic_gain, relative_motion, shell_motion
+from oilwhirl.systems.protocol import System
+from oilwhirl.systems.structure import (
+    H_ALPHA,
+    H_N,
+    H_NB,
+    H_OMEGA,
+    bearing_entries,
+    structure_parameters,
+    structure_system,
+    structure_variational_system,
+)
+
+if TYPE_CHECKING:
+    from oilwhirl.results.statics import Equilibrium
+
+__all__ = ["BeamRotor", "beam_model"]
+
+
+@functools.lru_cache(maxsize=16)
+def beam_model(shafts: tuple[ShaftSection, ...], discs: tuple[Disc, ...],
+               bearing_nodes: tuple[int, ...], retained_modes: int) -> BeamModel:
+    """The reduced matrices of a beam rotor (cached: every analysis of a case asks)."""
+    m, k, g, positions = assemble(shafts, discs)
+    return reduce(m, k, g, positions, bearing_nodes, retained_modes)
+
+
+def _station_names(case: Case) -> tuple[str, ...]:
+    names = [f"node {k}" for k in range(case.nodes)]
+    for i, disc in enumerate(case.discs):
+        names[disc.node] = f"disc {i + 1} (node {disc.node})"
+    for i, b in enumerate(case.bearings):
+        names[b.node] = f"bearing {i + 1} (node {b.node})"  # type: ignore[index]
+    return tuple(names)
+
+
+@dataclass(frozen=True)
+class BeamRotor:
+    """A beam rotor in its bearings under one shell law (:class:`ModalSystem`).
+
+    Its stations are the shaft's nodes; its journals the first ``2 x bearings``
+    coordinates."""
+
+    case: Case
+    control: Controller
+    name: ClassVar[str] = "beam"
+
+    @functools.cached_property
+    def model(self) -> BeamModel:
+        """The shaft's reduced matrices."""
+        c = self.case
+        return beam_model(c.shafts, c.discs, tuple(int(b.node) for b in c.bearings),  # type: ignore[arg-type]
+                          int(c.rotor.retained_modes))
+
+    @property
+    def size(self) -> int:
+        return 2 * self.model.size
+
+    @property
+    def stations(self) -> tuple[tuple[str, int], ...]:
+        """Every node, named by what sits on it; the index is the node's."""
+        return tuple((name, k) for k, name in enumerate(_station_names(self.case)))
+
+    @property
+    def journals(self) -> tuple[int, ...]:
+        return self.model.journals
+
+    @property
+    def _family(self) -> str:
+        closed = all(b.model in ("short", "long") for b in self.case.bearings)
+        return "closed" if closed else "mixed"
+
+    def station_motion(self, positions: np.ndarray) -> np.ndarray:
+        """Each node's (y, z) from the coordinates ``positions`` (..., n): shape
+        (..., nodes, 2)."""
+        rows = self.model.basis.reshape(self.model.nodes, DOF_PER_NODE, -1)[:, [Y, Z]]
+        return np.einsum("ndk,...k->...nd", rows, positions)
+
+    @functools.cached_property
+    def static_force(self) -> np.ndarray:
+        """The weight's generalized force (N): ``-g T' M_full e_z``, exact for the
+        consistent mass matrix."""
+        m, _k, _g, _x = assemble(self.case.shafts, self.case.discs)
+        ez = np.zeros(m.shape[0])
+        ez[Z::DOF_PER_NODE] = 1.0
+        return -self.case.gravity * self.model.basis.T @ (m @ ez)
+
+    @functools.cached_property
+    def _scale(self) -> np.ndarray:
+        """Each coordinate's size: the clearance for journals and modes (scaled to a
+        largest translation of 1 m), a clearance over the shaft's length times pi for a
+        rotation kept as a coordinate."""
+        c = min(b.radial_clearance for b in self.case.bearings)
+        basis = self.model.basis
+        translations = basis.reshape(self.model.nodes, DOF_PER_NODE, -1)[:, [Y, Z]]
+        moves = np.abs(translations).max(axis=(0, 1))
+        span = float(self.model.node_positions[-1])
+        return np.where(moves > 1e-12, c / np.maximum(moves, 1e-12), c * math.pi / span)
+
+    def parameters(self, speed: float, *, acceleration: float = 0.0,
+                   phase: float = 0.0) -> np.ndarray:
+        """The compiled functions' parameter vector
+        (:func:`oilwhirl.systems.structure.structure_parameters`)."""
+        bm = self.model
+        n = bm.size
+        unbalances = []
+        for disc in self.case.discs:
+            if disc.unbalance_eccentricity == 0.0:
+                continue
+            rows = bm.node_rows(disc.node)
+            unbalances.append((disc.mass * disc.unbalance_eccentricity, disc.unbalance_phase,
+                               bm.basis[rows[0]].copy(), bm.basis[rows[1]].copy()))
+        law = self.control
+        bearings = [((b.viscosity, b.bore_radius, b.length, b.radial_clearance, law.kp,
+                      law.kd, float(j)), film_block(b))
+                    for b, j in zip(self.case.bearings, bm.journals, strict=True)]
+        return structure_parameters(bm.mass, np.zeros((n, n)), bm.gyroscopic, bm.stiffness,
+                                    self.static_force, unbalances, bearings, self._scale,
+                                    speed, acceleration, phase)
+
+    def equations(self) -> System:
+        """Right-hand side, Jacobian and gap, compiled for the integrators."""
+        return dataclasses.replace(structure_system(self._family), size=self.size)
+
+    def variational(self, *, with_jacobian: bool) -> System:
+        """The state with Phi, dx/d omega0 and the integral of tr J."""
+        system = structure_variational_system(with_jacobian=with_jacobian,
+                                              family=self._family)
+        return dataclasses.replace(system, size=(self.size + 1) ** 2)
+
+    def state_scale(self, speed: float) -> np.ndarray:
+        """Each coordinate's size (the journals' divided by the shell law's kinematic
+        gain), then times the speed for the velocities."""
+        scale = self._scale.copy()
+        journals = np.array([[j, j + 1] for j in self.journals]).ravel()
+        scale[journals] /= kinematic_gain(self.control, speed)
+        return np.r_[scale, scale * speed]
+
+    def error_control(self, speed: float, atol: float
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Absolute tolerances of the state and, under a law, of each film's ``d``."""
+        atol_state = atol * self.state_scale(speed)
+        if self.control.law == "none":
+            return atol_state, np.zeros((0, self.size)), np.zeros(0)
+        kp1, kd, n = 1.0 + self.control.kp, self.control.kd, self.model.size
+        weights = np.zeros((2 * len(self.journals), self.size))
+        for i, j in enumerate(self.journals):
+            for d in range(2):
+                weights[2 * i + d, j + d] = kp1
+                weights[2 * i + d, n + j + d] = kd
+        c = np.repeat([b.radial_clearance for b in self.case.bearings], 2)
+        return atol_state, weights, atol * c
+
+    @property
+    def _shown_node(self) -> int:
+        """The node whose orbit stands for the rotor's: the first disc's, else the
+        middle node."""
+        return self.case.discs[0].node if self.case.discs else self.model.nodes // 2
+
+    def orbit_measures(self, states: np.ndarray) -> dict[str, Any]:
+        """The films' largest eccentricity ratio, the journals' largest displacement (m),
+        ``amplitude`` (half the larger peak-to-peak at the first disc, m) and that disc's
+        path ``orbit_position``."""
+        kp1, kd, n = 1.0 + self.control.kp, self.control.kd, self.model.size
+        eps = max(float(np.hypot(*(kp1 * states[:, j:j + 2]
+                                   + kd * states[:, n + j:n + j + 2]).T).max())
+                  / b.radial_clearance
+                  for j, b in zip(self.journals, self.case.bearings, strict=True))
+        q = self.station_motion(states[:, :n])[:, self._shown_node]
+        return {"max_eccentricity_ratio": eps,
+                "max_journal_displacement": float(max(np.hypot(*states[:, j:j + 2].T).max()
+                                                      for j in self.journals)),
+                "amplitude": float(0.5 * np.ptp(q, axis=0).max()),
+                "orbit_position": q.copy()}
+
+    def static_state(self, equilibrium: Equilibrium) -> np.ndarray:
+        """The static coordinates, as the equilibrium solved them."""
+        if equilibrium.static_positions is None:
+            raise ValueError("a beam rotor's equilibrium carries its static_positions")
+        return np.asarray(equilibrium.static_positions, dtype=float).copy()
+
+    def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,
+                          params: np.ndarray, phase: np.ndarray) -> dict[str, np.ndarray]:
+        """The first bearing's journal, shell and film (:func:`structure_outputs`), the
+        largest eccentricity ratio, and every node's position."""
+        n = self.model.size
+        d, film, shell, shell_v, eps = structure_outputs(t, y, yp, params, phase)
+        j = self.journals[0]
+        return {"journal_position": y[:, j:j + 2], "journal_velocity": y[:, n + j:n + j + 2],
+                "journal_acceleration": yp[:, n + j:n + j + 2],
+                "shell_position": shell[:, 0], "shell_velocity": shell_v[:, 0],
+                "relative_position": d[:, 0], "film_force": film[:, 0],
+                "eccentricity_ratio": eps.max(axis=1),
+                "station_position": self.station_motion(y[:, :n])}
+
+
+@njit(cache=True, error_model="numpy")
+def structure_outputs(t, y, yp, params, phase):
+    """Per sample and bearing: relative position, the film's force on the journal
+    ``-(w A1 + B u)`` at the dense output's acceleration, shell position and velocity,
+    eccentricity ratio; sample k under the parameter row ``params[phase[k]]``."""
+    samples = t.size
+    p0 = params[0]
+    n, nb = int(p0[H_N]), int(p0[H_NB])
+    d = np.empty((samples, nb, 2))
+    force = np.empty((samples, nb, 2))
+    shell = np.empty((samples, nb, 2))
+    shell_v = np.empty((samples, nb, 2))
+    eps = np.empty((samples, nb))
+    for k in range(samples):
+        p = params[phase[k]]
+        w = p[H_OMEGA] + p[H_ALPHA] * t[k]
+        for i in range(nb):
+            k0, c, kp, kd, film_at, j = bearing_entries(p, i)
+            qy, qz, vy, vz = y[k, j], y[k, j + 1], y[k, n + j], y[k, n + j + 1]
+            ay, az = yp[k, n + j], yp[k, n + j + 1]
+            dy, dz, uy, uz = relative_motion(kp, kd, qy, qz, vy, vz, ay, az)
+            a1y, a1z, byy, byz, bzz = affine_force_split(dy, dz, 1.0, k0, c, p, film_at,
+                                                         film_force_coefficients)
+            d[k, i, 0], d[k, i, 1] = dy, dz
+            eps[k, i] = math.sqrt(dy * dy + dz * dz) / c
+            force[k, i, 0] = -(w * a1y + byy * uy + byz * uz)
+            force[k, i, 1] = -(w * a1z + byz * uy + bzz * uz)
+            shell[k, i, 0], shell[k, i, 1], shell_v[k, i, 0], shell_v[k, i, 1] = (
+                shell_motion(kp, kd, qy, qz, vy, vz, ay, az))
+    return d, force, shell, shell_v, eps
+

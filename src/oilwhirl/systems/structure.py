@@ -1,0 +1,426 @@
+"""A linear structure in nonlinear journal bearings: the equations of any beam rotor.
+
+The rotor is ``n`` generalized coordinates ``x`` (:mod:`oilwhirl.systems.beam_matrices`:
+the journals' displacements, then modal amplitudes) with constant mass, damping,
+gyroscopic and stiffness matrices; bearing ``i`` acts on the journal at coordinates
+``(j_i, j_i + 1)`` under its own shell law and film::
+
+    M a + (C + Omega G) v + Omega' G x + K x = f_g + f_U(t) - sum_i U_i f_i(d_i, u_i)
+
+with ``d_i = (1 + kp_i) q_i + kd_i v_i``, ``u_i = (1 + kp_i) v_i + kd_i a_i`` (eqs. 11-12)
+and ``f_i = w A1_i + B_i u_i`` (:mod:`oilwhirl.films.force`). Under a PD law the films'
+``B`` moves to the left, ``(M + sum_i kd_i U_i B_i U_i') a = r``: with ``M^-1`` known once,
+that is ``a = M^-1 (r - U z)`` with ``(I + D S) z = D U' M^-1 r``, ``D = diag(kd_i B_i)``
+and ``S = U' M^-1 U`` the journals' block of ``M^-1`` (2 per bearing: a 4x4 solve for two
+bearings instead of an n x n one). The Jacobian follows by differentiating that identity,
+as :mod:`oilwhirl.systems.journal` does for one journal.
+
+State ``(x, v)``, 2n values. One compiled kernel serves every size: ``n``, the number of
+bearings and the offsets of the matrices are read from the parameter vector.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from oilwhirl.films.dispatch import closed_force_coefficients, film_force_coefficients, prefactor_of
+from oilwhirl.films.force import (
+    affine_force_split,
+    closed_jacobian_entries,
+    shell_force_jacobian_entries,
+)
+from oilwhirl.systems.kinematics import (
+    relative_motion,
+    speed_and_phase,
+    unbalance_speed_sensitivity,
+    unbalance_with_rate,
+)
+from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
+from oilwhirl.systems.variational import variational_jacobian, variational_rhs
+
+__all__ = ["FAMILIES", "bearing_entries", "structure_parameters", "structure_system",
+           "structure_variational_system"]
+
+# Header of the parameter vector; the blocks follow at the offsets it holds.
+(H_N, H_NB, H_NU, H_OMEGA, H_ALPHA, H_PHASE0, H_MINV, H_AK, H_AC, H_AG, H_G0, H_UNB,
+ H_BEARINGS, H_SCALE) = range(14)
+_HEADER = 14
+(B_VISCOSITY, B_BORE_RADIUS, B_LENGTH, B_C, B_KP, B_KD, B_FILM_MODEL, B_FILM_AT,
+ B_INDEX) = range(9)
+BEARING_SLOTS = 9
+FAMILIES = ("closed", "mixed")
+"""The closed-form films only (short, long), or any film affine in the velocity."""
+
+
+def structure_parameters(mass: np.ndarray, damping: np.ndarray, gyroscopic: np.ndarray,
+                         stiffness: np.ndarray, static_force: np.ndarray,
+                         unbalances: Sequence[tuple[float, float, np.ndarray, np.ndarray]],
+                         bearings: Sequence[tuple[tuple[float, ...], np.ndarray]],
+                         scale: np.ndarray, speed: float, acceleration: float,
+                         phase: float) -> np.ndarray:
+    """Pack a structure for the kernels (module docstring).
+
+    ``unbalances``: ``(m e, angle at t = 0, f_y, f_z)`` with ``f_y``, ``f_z`` the
+    generalized forces of a unit force along y and z at its node; ``bearings``:
+    ``((viscosity, R, L, c, kp, kd, journal's coordinate), film block)``; ``scale``: the
+    size of each coordinate (for the variational equations' difference steps)."""
+    n = mass.shape[0]
+    minv = np.linalg.inv(mass)
+    blocks = [minv.ravel(), (minv @ stiffness).ravel(), (minv @ damping).ravel(),
+              (minv @ gyroscopic).ravel(), minv @ static_force]
+    unbalance = [np.r_[me, angle, minv @ fy, minv @ fz] for me, angle, fy, fz in unbalances]
+    header = np.zeros(_HEADER)
+    header[H_N], header[H_NB], header[H_NU] = n, len(bearings), len(unbalances)
+    header[H_OMEGA], header[H_ALPHA], header[H_PHASE0] = speed, acceleration, phase
+    at = _HEADER
+    for slot, block in zip((H_MINV, H_AK, H_AC, H_AG, H_G0), blocks, strict=True):
+        header[slot] = at
+        at += block.size
+    header[H_UNB] = at
+    at += sum(u.size for u in unbalance)
+    header[H_BEARINGS] = at
+    at += BEARING_SLOTS * len(bearings)
+    header[H_SCALE] = at
+    at += n
+    rows = []
+    for (viscosity, radius, length, c, kp, kd, index), film in bearings:
+        rows.append(np.array([viscosity, radius, length, c, kp, kd, film[0], at, index]))
+        at += film.size
+    return np.concatenate([header, *blocks, *unbalance, *rows, scale,
+                           *(film for _b, film in bearings)])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def bearing_entries(p, i):
+    """Bearing ``i``'s (k0, c, kp, kd, film offset, journal's coordinate)."""
+    b = int(p[H_BEARINGS]) + i * BEARING_SLOTS
+    k0 = prefactor_of(p[b + B_FILM_MODEL], p[b + B_VISCOSITY], p[b + B_BORE_RADIUS],
+                      p[b + B_LENGTH], p[b + B_C])
+    return k0, p[b + B_C], p[b + B_KP], p[b + B_KD], int(p[b + B_FILM_AT]), int(p[b + B_INDEX])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def structure_gap(y, p):
+    """The largest of the films' eccentricity ratios |d_i| / c_i."""
+    n = int(p[H_N])
+    gap = 0.0
+    for i in range(int(p[H_NB])):
+        b = int(p[H_BEARINGS]) + i * BEARING_SLOTS
+        kp1, kd, j = 1.0 + p[b + B_KP], p[b + B_KD], int(p[b + B_INDEX])
+        dy = kp1 * y[j] + kd * y[n + j]
+        dz = kp1 * y[j + 1] + kd * y[n + j + 1]
+        gap = max(gap, np.sqrt(dy * dy + dz * dz) / p[b + B_C])
+    return gap
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _free_acceleration(t, y, p, a, films, force_coefficients):
+    """``M^-1 r`` into ``a`` (r: every force but the films' ``kd B a``) and, per bearing,
+    ``(a1y, a1z, byy, byz, bzz)`` into ``films``; ``(w, alpha)``."""
+    n, nb = int(p[H_N]), int(p[H_NB])
+    w, alpha, ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
+    minv, ak, ac, ag = int(p[H_MINV]), int(p[H_AK]), int(p[H_AC]), int(p[H_AG])
+    g0 = int(p[H_G0])
+    for r in range(n):
+        acc = p[g0 + r]
+        row = r * n
+        for k in range(n):
+            acc -= (p[ak + row + k] * y[k] + (p[ac + row + k] + w * p[ag + row + k]) * y[n + k]
+                    + alpha * p[ag + row + k] * y[k])
+        a[r] = acc
+    at = int(p[H_UNB])
+    for _u in range(int(p[H_NU])):
+        fy, fz, _dy, _dz = unbalance_with_rate(w, alpha, ph + p[at + 1], p[at])
+        for r in range(n):
+            a[r] += fy * p[at + 2 + r] + fz * p[at + 2 + n + r]
+        at += 2 + 2 * n
+    for i in range(nb):
+        k0, c, kp, kd, film_at, j = bearing_entries(p, i)
+        kp1 = 1.0 + kp
+        dy, dz = kp1 * y[j] + kd * y[n + j], kp1 * y[j + 1] + kd * y[n + j + 1]
+        a1y, a1z, byy, byz, bzz = affine_force_split(dy, dz, 1.0, k0, c, p, film_at,
+                                                     force_coefficients)
+        vy, vz = y[n + j], y[n + j + 1]
+        ey = -(w * a1y + kp1 * (byy * vy + byz * vz))
+        ez = -(w * a1z + kp1 * (byz * vy + bzz * vz))
+        for r in range(n):
+            a[r] += p[minv + r * n + j] * ey + p[minv + r * n + j + 1] * ez
+        films[i, 0], films[i, 1], films[i, 2], films[i, 3], films[i, 4] = a1y, a1z, byy, byz, bzz
+    return w, alpha
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _coupling(p, films):
+    """The inverse of ``I + D S`` (2 nb square), ``D = diag(kd_i B_i)`` and ``S`` the
+    journals' block of ``M^-1``; empty when no bearing has a derivative gain."""
+    n, nb = int(p[H_N]), int(p[H_NB])
+    mat = np.eye(2 * nb)
+    any_kd = False
+    minv = int(p[H_MINV])
+    for i in range(nb):
+        _k0, _c, _kp, kd, _at, ji = bearing_entries(p, i)
+        if kd == 0.0:
+            continue
+        any_kd = True
+        byy, byz, bzz = films[i, 2], films[i, 3], films[i, 4]
+        for col in range(nb):
+            jc = bearing_entries(p, col)[5]
+            for dc in range(2):
+                s_y = p[minv + ji * n + jc + dc]
+                s_z = p[minv + (ji + 1) * n + jc + dc]
+                mat[2 * i, 2 * col + dc] += kd * (byy * s_y + byz * s_z)
+                mat[2 * i + 1, 2 * col + dc] += kd * (byz * s_y + bzz * s_z)
+    if not any_kd:
+        return np.empty((0, 0))
+    return np.linalg.inv(mat)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _correct(p, films, inv, x, stride, columns):
+    """``x <- x - M^-1 U z`` with ``z = inv D U' x``, column by column of ``x`` (n x
+    ``columns``, row stride ``stride``): the PD law's films' ``kd B a`` moved to the left."""
+    if inv.shape[0] == 0:
+        return
+    n, nb = int(p[H_N]), int(p[H_NB])
+    minv = int(p[H_MINV])
+    dx = np.empty(2 * nb)
+    z = np.empty(2 * nb)
+    for col in range(columns):
+        for i in range(nb):
+            _k0, _c, _kp, kd, _at, j = bearing_entries(p, i)
+            xy, xz = x[j * stride + col], x[(j + 1) * stride + col]
+            dx[2 * i] = kd * (films[i, 2] * xy + films[i, 3] * xz)
+            dx[2 * i + 1] = kd * (films[i, 3] * xy + films[i, 4] * xz)
+        for r in range(2 * nb):
+            acc = 0.0
+            for k in range(2 * nb):
+                acc += inv[r, k] * dx[k]
+            z[r] = acc
+        for r in range(n):
+            acc = 0.0
+            for i in range(nb):
+                j = bearing_entries(p, i)[5]
+                acc += p[minv + r * n + j] * z[2 * i] + p[minv + r * n + j + 1] * z[2 * i + 1]
+            x[r * stride + col] -= acc
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def structure_rhs(t, y, p, out, force_coefficients):
+    """dy/dt into ``out``; 1 (``out`` untouched) if a journal touches its shell."""
+    if structure_gap(y, p) >= 1.0:
+        return 1
+    n, nb = int(p[H_N]), int(p[H_NB])
+    a = np.empty(n)
+    films = np.empty((nb, 5))
+    _free_acceleration(t, y, p, a, films, force_coefficients)
+    _correct(p, films, _coupling(p, films), a, 1, 1)
+    for r in range(n):
+        out[r] = y[n + r]
+        out[n + r] = a[r]
+    return 0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def structure_jacobian(t, y, p, jac, dfdt, force_coefficients, jacobian_entries):
+    """Analytic d(dy/dt)/dy into ``jac`` (2n x 2n) and d(dy/dt)/dt into ``dfdt``."""
+    if structure_gap(y, p) >= 1.0:
+        return 1
+    n, nb = int(p[H_N]), int(p[H_NB])
+    a = np.empty(n)
+    films = np.empty((nb, 5))
+    w, alpha = _free_acceleration(t, y, p, a, films, force_coefficients)
+    inv = _coupling(p, films)
+    _correct(p, films, inv, a, 1, 1)
+    ak, ac, ag, minv = int(p[H_AK]), int(p[H_AC]), int(p[H_AG]), int(p[H_MINV])
+    _w, _alpha, ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
+    # the lower half of jac, before M_eff^-1's correction: M^-1 (dr/dx, dr/dv)
+    m = 2 * n
+    low = np.empty(n * m)  # row-major n x 2n
+    rate = np.empty(n)
+    for r in range(n):
+        row = r * n
+        acc = 0.0
+        for k in range(n):
+            low[r * m + k] = -(p[ak + row + k] + alpha * p[ag + row + k])
+            low[r * m + n + k] = -(p[ac + row + k] + w * p[ag + row + k])
+            acc -= alpha * p[ag + row + k] * y[n + k]
+        rate[r] = acc
+    at = int(p[H_UNB])
+    for _u in range(int(p[H_NU])):
+        _fy, _fz, dfy, dfz = unbalance_with_rate(w, alpha, ph + p[at + 1], p[at])
+        for r in range(n):
+            rate[r] += dfy * p[at + 2 + r] + dfz * p[at + 2 + n + r]
+        at += 2 + 2 * n
+    for i in range(nb):
+        k0, c, kp, kd, film_at, j = bearing_entries(p, i)
+        kp1 = 1.0 + kp
+        dy, dz, uy, uz = relative_motion(kp, kd, y[j], y[j + 1], y[n + j], y[n + j + 1],
+                                         a[j], a[j + 1])
+        _f0, _f1, k00, k01, k10, k11, b00, b01, b10, b11 = jacobian_entries(
+            dy, dz, uy, uz, w, k0, c, p, film_at)
+        gq = ((kp1 * k00, kp1 * k01), (kp1 * k10, kp1 * k11))
+        gv = ((kd * k00 + kp1 * b00, kd * k01 + kp1 * b01),
+              (kd * k10 + kp1 * b10, kd * k11 + kp1 * b11))
+        for r in range(n):
+            my, mz = p[minv + r * n + j], p[minv + r * n + j + 1]
+            for d in range(2):
+                low[r * m + j + d] -= my * gq[0][d] + mz * gq[1][d]
+                low[r * m + n + j + d] -= my * gv[0][d] + mz * gv[1][d]
+            rate[r] -= alpha * (my * films[i, 0] + mz * films[i, 1])
+    _correct(p, films, inv, low, m, m)
+    _correct(p, films, inv, rate, 1, 1)
+    for r in range(m):
+        for k in range(m):
+            jac[r, k] = 0.0
+    for r in range(n):
+        jac[r, n + r] = 1.0
+        dfdt[r] = 0.0
+        dfdt[n + r] = rate[r]
+        for k in range(m):
+            jac[n + r, k] = low[r * m + k]
+    return 0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def structure_speed_sensitivity(t, y, p, out, force_coefficients):
+    """d f / d omega0: the unbalances', the gyroscopic moments' ``-G v`` and each film's
+    ``-A1``, through ``M_eff^-1``."""
+    n, nb = int(p[H_N]), int(p[H_NB])
+    a = np.empty(n)
+    films = np.empty((nb, 5))
+    w, alpha = _free_acceleration(t, y, p, a, films, force_coefficients)
+    _w, _alpha, ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
+    ag, minv = int(p[H_AG]), int(p[H_MINV])
+    s = np.empty(n)
+    for r in range(n):
+        acc = 0.0
+        for k in range(n):
+            acc -= p[ag + r * n + k] * y[n + k]
+        s[r] = acc
+    at = int(p[H_UNB])
+    for _u in range(int(p[H_NU])):
+        uy, uz = unbalance_speed_sensitivity(t, w, alpha, ph + p[at + 1], p[at])
+        for r in range(n):
+            s[r] += uy * p[at + 2 + r] + uz * p[at + 2 + n + r]
+        at += 2 + 2 * n
+    for i in range(nb):
+        j = bearing_entries(p, i)[5]
+        for r in range(n):
+            s[r] -= p[minv + r * n + j] * films[i, 0] + p[minv + r * n + j + 1] * films[i, 1]
+    _correct(p, films, _coupling(p, films), s, 1, 1)
+    for r in range(n):
+        out[r] = 0.0
+        out[n + r] = s[r]
+
+
+@njit(cache=True, error_model="numpy")
+def _state_sizes(p, out):
+    """Each coordinate's size, then times w, and 1/w (w = max(|omega0|, 1 rad/s))."""
+    n, w = int(p[H_N]), max(abs(p[H_OMEGA]), 1.0)
+    at = int(p[H_SCALE])
+    for r in range(n):
+        out[r] = p[at + r]
+        out[n + r] = p[at + r] * w
+    return 1.0 / w
+
+
+@njit(cache=True, error_model="numpy")
+def _closed_rhs_at(t, y, p, out):
+    return structure_rhs(t, y, p, out, closed_force_coefficients)
+
+
+@njit(cache=True, error_model="numpy")
+def _mixed_rhs_at(t, y, p, out):
+    return structure_rhs(t, y, p, out, film_force_coefficients)
+
+
+@njit(cache=True, error_model="numpy")
+def _closed_jacobian_at(t, y, p, jac, dfdt):
+    return structure_jacobian(t, y, p, jac, dfdt, closed_force_coefficients,
+                              closed_jacobian_entries)
+
+
+@njit(cache=True, error_model="numpy")
+def _mixed_jacobian_at(t, y, p, jac, dfdt):
+    return structure_jacobian(t, y, p, jac, dfdt, film_force_coefficients,
+                              shell_force_jacobian_entries)
+
+
+@njit(cache=True, error_model="numpy")
+def _closed_sensitivity_at(t, y, p, out):
+    structure_speed_sensitivity(t, y, p, out, closed_force_coefficients)
+
+
+@njit(cache=True, error_model="numpy")
+def _mixed_sensitivity_at(t, y, p, out):
+    structure_speed_sensitivity(t, y, p, out, film_force_coefficients)
+
+
+def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
+    """The protocol's functions of one film family, as in
+    :func:`oilwhirl.systems.rigid._family_functions`."""
+
+    def rhs(t, y, p, out):
+        if family == 0:
+            return _closed_rhs_at(t, y, p, out)
+        return _mixed_rhs_at(t, y, p, out)
+
+    def jacobian(t, y, p, jac, dfdt):
+        if family == 0:
+            return _closed_jacobian_at(t, y, p, jac, dfdt)
+        return _mixed_jacobian_at(t, y, p, jac, dfdt)
+
+    def gap(y, p):
+        return structure_gap(y, p)
+
+    def variational(t, y, p, out):
+        n = 2 * int(p[H_N])
+        if family == 0:
+            return variational_rhs(_closed_rhs_at, _closed_jacobian_at,
+                                   _closed_sensitivity_at, n, t, y, p, out)
+        return variational_rhs(_mixed_rhs_at, _mixed_jacobian_at, _mixed_sensitivity_at,
+                               n, t, y, p, out)
+
+    def variational_jac(t, y, p, jac, dfdt):
+        n = 2 * int(p[H_N])
+        if family == 0:
+            return variational_jacobian(_closed_jacobian_at, _closed_sensitivity_at,
+                                        _state_sizes, n, t, y, p, jac, dfdt)
+        return variational_jacobian(_mixed_jacobian_at, _mixed_sensitivity_at,
+                                    _state_sizes, n, t, y, p, jac, dfdt)
+
+    return rhs, jacobian, gap, variational, variational_jac
+
+
+def _variational_gap(y, p):
+    return structure_gap(y[:2 * int(p[H_N])], p)
+
+
+def _compiled(signature: Any, function: Any) -> Any:
+    return njit(signature, cache=True, error_model="numpy")(function)
+
+
+@functools.cache
+def structure_system(family: str = "closed") -> System:
+    """The structure's equations of motion for a film ``family`` (:data:`FAMILIES`), for
+    any size (``System.size`` is set by the rotor that uses it)."""
+    rhs, jacobian, gap, _v, _vj = _family_functions(FAMILIES.index(family))
+    return System(name=f"structure-{family}", size=0, rhs=_compiled(RHS_SIGNATURE, rhs),
+                  jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian),
+                  gap=_compiled(GAP_SIGNATURE, gap), second_order=True)
+
+
+@functools.cache
+def structure_variational_system(with_jacobian: bool = True,
+                                 family: str = "closed") -> System:
+    """The structure with its variational equations (``size`` set by the rotor)."""
+    _r, _j, _g, rhs, jacobian = _family_functions(FAMILIES.index(family))
+    return System(name=f"structure-{family}-variational", size=0,
+                  rhs=_compiled(RHS_SIGNATURE, rhs),
+                  jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian) if with_jacobian else None,
+                  gap=_compiled(GAP_SIGNATURE, _variational_gap), second_order=False)
