@@ -497,7 +497,7 @@ def jeffcott_case() -> Case:
 
 def beam_case() -> Case:
     """A flexible beam rotor in the paper's bearings: a 0.5 m steel shaft of 25 mm in ten
-    Timoshenko elements, a 2 kg disc at mid-span with 10 um of unbalance, a journal
+    Timoshenko elements, a 2 kg disc at mid-span with 3 um of unbalance, a journal
     bearing at each end. Its first bending mode (about 700 rad/s) lies far below the
     rigid rotor's threshold, so its oil whip locks onto that mode."""
     journal = Bearing()
@@ -506,7 +506,7 @@ def beam_case() -> Case:
                                      young_modulus=211e9, shear_modulus=81.2e9,
                                      elements=10),),
                 discs=(Disc(node=5, mass=2.0, polar_inertia=3.6e-3,
-                            diametral_inertia=1.8e-3, unbalance_eccentricity=10e-6),),
+                            diametral_inertia=1.8e-3, unbalance_eccentricity=3e-6),),
                 bearings=(replace(journal, node=0), replace(journal, node=10)),
                 name="beam rotor in the paper's bearings")
 
