@@ -41,7 +41,7 @@ from oilwhirl import find_equilibrium, modes
 from oilwhirl.films.force import film_scale, shell_force_jacobian
 from oilwhirl.model.beam import Disc, ShaftSection
 from oilwhirl.model.case import beam_case
-from oilwhirl.systems.beam_matrices import assemble, reduce
+from oilwhirl.systems.beam_matrices import assemble
 
 ROSS_PYTHON = os.environ.get("ROSS_PYTHON", "/tmp/rossenv/bin/python")
 TOLERANCE = 1e-6

@@ -132,7 +132,8 @@ def modes(case: Case, speed: float, *, control: Controller | None = None) -> Mod
                          log_decrements=-2.0 * np.pi * sigma / omega,
                          damping_ratios=-sigma / np.abs(lam[picked]),
                          whirl_directions=tuple(directions), stations=names,
-                         mode_shapes=shapes, overdamped=np.sort(lam[real].real))
+                         mode_shapes=shapes, overdamped=np.sort(lam[real].real),
+                         axial_positions=getattr(system, "axial_positions", None))
 
 
 def _tracks(found: list[ModalAnalysis]) -> np.ndarray:

@@ -59,7 +59,8 @@ def register(sub: Any) -> None:
     add_output_options(p)
     p.add_argument("--plot", metavar="PREFIX",
                    help="write PREFIX_orbits.png, PREFIX_z.png, PREFIX_spectra.png, "
-                   "PREFIX_force_y.png, PREFIX_force_z.png")
+                   "PREFIX_force_y.png, PREFIX_force_z.png (and, for a flexible rotor, "
+                   "PREFIX_stations.png: every journal's and disc's orbit)")
     p.set_defaults(handler=_cmd_simulate)
 
 

@@ -11,7 +11,13 @@ from matplotlib.figure import Figure
 
 from oilwhirl.analyses.transient import Simulation
 from oilwhirl.analyses.windows import spectrum
-from oilwhirl.report.plotting import plot_orbits, plot_spectra, plot_time_history, window_label
+from oilwhirl.report.plotting import (
+    plot_orbits,
+    plot_spectra,
+    plot_station_orbits,
+    plot_time_history,
+    window_label,
+)
 
 __all__ = ["simulation_figures"]
 
@@ -19,7 +25,9 @@ __all__ = ["simulation_figures"]
 def simulation_figures(sim: Simulation, windows: Sequence[tuple[float, float]], *,
                        details: Mapping[str, Sequence[float]] | Sequence[float] | None = None,
                        subject: str | None = None) -> dict[str, Figure]:
-    """``{"orbits", "z", "force_y", "force_z"[, "spectra"]}`` for ``sim``.
+    """``{"orbits", "z", "force_y", "force_z"[, "spectra"][, "stations"]}`` for ``sim``;
+    ``"stations"`` (every journal's and disc's orbit in the last window) for a rotor with
+    more than one.
 
     ``details`` are the times of the zoomed panels: one sequence for every history, or a
     mapping with ``"z"`` and ``"force"`` entries; by default each switch of the schedule
@@ -35,6 +43,8 @@ def simulation_figures(sim: Simulation, windows: Sequence[tuple[float, float]], 
         "force_y": plot_time_history(sim, quantity="force_y", details=per.get("force", ())),
         "force_z": plot_time_history(sim, quantity="force_z", details=per.get("force", ())),
     }
+    if sim.station_position is not None and len(sim.stations) > 1 and windows:
+        figs["stations"] = plot_station_orbits(sim, windows[-1])
     dt = sim.t[1:] - sim.t[:-1] if sim.t.size > 1 else sim.t
     if dt.size and float(dt.max() - dt.min()) <= 1e-6 * float(dt.mean()):
         figs["spectra"] = plot_spectra(

@@ -28,6 +28,7 @@ __all__ = [
     "plot_max_real_part",
     "plot_orbits",
     "plot_spectra",
+    "plot_station_orbits",
     "plot_time_history",
     "save_figure",
     "window_label",
@@ -297,6 +298,59 @@ def plot_orbits(sim: Simulation, *, windows: Sequence[tuple[float, float]]) -> F
     fig.legend(loc="outside lower center", ncols=min(3, len(orbits) + 1), fontsize=8,
                handles=ax.get_legend_handles_labels()[0])
     fig.suptitle(f"Orbits of the journal centre, {_speed_tag(sim)}", fontsize=10)
+    return fig
+
+
+def _named_stations(sim: Simulation) -> list[int]:
+    """The stations an orbit figure shows: journals and discs (a beam's plain nodes
+    only fill the shape between them)."""
+    return [k for k, name in enumerate(sim.stations) if not name.startswith("node ")]
+
+
+@styled
+def plot_station_orbits(sim: Simulation, window: tuple[float, float]) -> Figure:
+    """The orbit of every journal and disc of a flexible rotor over one window, each in
+    its own panel at one scale (µm); a journal's in its bearing's clearance circle."""
+    if sim.station_position is None:
+        raise ValueError("this simulation has no station positions")
+    picked = _named_stations(sim)
+    m = _window_mask(sim, *window)
+    q = sim.station_position[m][:, picked] * 1e6
+    centre = 0.5 * (q.min(axis=0) + q.max(axis=0))
+    half = max(0.55 * float(np.ptp(q, axis=0).max()), 1e-3)
+    bearings = list(sim.case.bearings) or [sim.case.bearing, sim.case.bearing]
+    cols = min(len(picked), 4)
+    rows = -(-len(picked) // cols)
+    fig = new_figure(3.4 * cols + 0.4, 3.5 * rows + 0.9)
+    axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
+    journal = 0
+    for ax, k, j in zip(axes, picked, range(len(picked)), strict=False):
+        name = sim.stations[k]
+        col = COLORS[j % len(COLORS)]
+        ax.plot(q[:, j, 0], q[:, j, 1], color=col, lw=1.2)
+        ax.plot(*q[0, j], "o", color=col, ms=4)
+        if name.startswith("bearing") and journal < len(bearings):
+            c_um = bearings[journal].radial_clearance * 1e6
+            journal += 1
+            phi = np.linspace(0.0, 2.0 * np.pi, 361)
+            ax.plot(c_um * np.cos(phi), c_um * np.sin(phi), color="0.75", lw=2.0,
+                    zorder=0, label="clearance circle")
+            lim = max(1.1 * c_um, half)
+            ax.set_xlim(-lim, lim)
+            ax.set_ylim(-lim, lim)
+        else:
+            ax.set_xlim(centre[j, 0] - half, centre[j, 0] + half)
+            ax.set_ylim(centre[j, 1] - half, centre[j, 1] + half)
+        ax.set_aspect("equal")
+        ax.set_title(name, fontsize=9)
+        ax.set_xlabel("y [µm]")
+        ax.set_ylabel("z [µm]")
+    for ax in axes[len(picked):]:
+        ax.set_visible(False)
+    fig.supxlabel("dot: the position at the window's start; a journal in its bearing's "
+                  "clearance circle, a disc about the middle of its orbit", fontsize=8)
+    fig.suptitle(f"Orbits of the journals and discs, {window_label(sim, *window)}, "
+                 f"{_speed_tag(sim)}", fontsize=10)
     return fig
 
 

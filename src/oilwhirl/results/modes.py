@@ -46,6 +46,8 @@ class ModalAnalysis(ComparableResult):
         station amplitude is 1 with zero phase in y.
     overdamped : ndarray, shape (k,)
         The real eigenvalues (modes that do not oscillate), 1/s.
+    axial_positions : ndarray, shape (stations,), or None
+        A beam rotor's stations (its nodes) along the shaft from its left end, m.
     """
 
     case: Case
@@ -59,6 +61,7 @@ class ModalAnalysis(ComparableResult):
     stations: tuple[str, ...]
     mode_shapes: np.ndarray
     overdamped: np.ndarray
+    axial_positions: np.ndarray | None = None
 
     @property
     def is_stable(self) -> bool:
@@ -94,6 +97,8 @@ class ModalAnalysis(ComparableResult):
                             for shape in self.mode_shapes],
             "overdamped": self.overdamped.tolist(),
             "eigenvalues": [pair(z) for z in self.eigenvalues],
+            **({} if self.axial_positions is None else
+               {"station_axial_positions": self.axial_positions.tolist()}),
         }
 
 

@@ -86,6 +86,11 @@ class BeamRotor:
         return tuple((name, k) for k, name in enumerate(_station_names(self.case)))
 
     @property
+    def axial_positions(self) -> np.ndarray:
+        """Each node's distance from the shaft's left end, m."""
+        return self.model.node_positions
+
+    @property
     def journals(self) -> tuple[int, ...]:
         return self.model.journals
 
