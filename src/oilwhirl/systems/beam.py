@@ -29,6 +29,7 @@ from oilwhirl.systems.structure import (
     H_N,
     H_NB,
     H_OMEGA,
+    H_PHASE0,
     bearing_entries,
     structure_parameters,
     structure_system,
@@ -56,6 +57,30 @@ def _station_names(case: Case) -> tuple[str, ...]:
     for i, b in enumerate(case.bearings):
         names[b.node] = f"bearing {i + 1} (node {b.node})"  # type: ignore[index]
     return tuple(names)
+
+
+@functools.lru_cache(maxsize=64)
+def _parameter_template(case: Case, control: Controller) -> np.ndarray:
+    """The parameter vector at rest (its matrices' inverse and products are the costly
+    part, the same at every speed)."""
+    rotor = BeamRotor(case=case, control=control)
+    bm = rotor.model
+    n = bm.size
+    unbalances = []
+    for disc in case.discs:
+        if disc.unbalance_eccentricity == 0.0:
+            continue
+        rows = bm.node_rows(disc.node)
+        unbalances.append((disc.mass * disc.unbalance_eccentricity, disc.unbalance_phase,
+                           bm.basis[rows[0]].copy(), bm.basis[rows[1]].copy()))
+    bearings = [((b.viscosity, b.bore_radius, b.length, b.radial_clearance, control.kp,
+                  control.kd, float(j)), film_block(b))
+                for b, j in zip(case.bearings, bm.journals, strict=True)]
+    p = structure_parameters(bm.mass, np.zeros((n, n)), bm.gyroscopic, bm.stiffness,
+                             rotor.static_force, unbalances, bearings, rotor._scale,
+                             0.0, 0.0, 0.0)
+    p.flags.writeable = False
+    return p
 
 
 @dataclass(frozen=True)
@@ -105,14 +130,11 @@ class BeamRotor:
         rows = self.model.basis.reshape(self.model.nodes, DOF_PER_NODE, -1)[:, [Y, Z]]
         return np.einsum("ndk,...k->...nd", rows, positions)
 
-    @functools.cached_property
+    @property
     def static_force(self) -> np.ndarray:
         """The weight's generalized force (N): ``-g T' M_full e_z``, exact for the
         consistent mass matrix."""
-        m, _k, _g, _x = assemble(self.case.shafts, self.case.discs)
-        ez = np.zeros(m.shape[0])
-        ez[Z::DOF_PER_NODE] = 1.0
-        return -self.case.gravity * self.model.basis.T @ (m @ ez)
+        return self.case.gravity * self.model.unit_weight
 
     @functools.cached_property
     def _scale(self) -> np.ndarray:
@@ -129,23 +151,11 @@ class BeamRotor:
     def parameters(self, speed: float, *, acceleration: float = 0.0,
                    phase: float = 0.0) -> np.ndarray:
         """The compiled functions' parameter vector
-        (:func:`oilwhirl.systems.structure.structure_parameters`)."""
-        bm = self.model
-        n = bm.size
-        unbalances = []
-        for disc in self.case.discs:
-            if disc.unbalance_eccentricity == 0.0:
-                continue
-            rows = bm.node_rows(disc.node)
-            unbalances.append((disc.mass * disc.unbalance_eccentricity, disc.unbalance_phase,
-                               bm.basis[rows[0]].copy(), bm.basis[rows[1]].copy()))
-        law = self.control
-        bearings = [((b.viscosity, b.bore_radius, b.length, b.radial_clearance, law.kp,
-                      law.kd, float(j)), film_block(b))
-                    for b, j in zip(self.case.bearings, bm.journals, strict=True)]
-        return structure_parameters(bm.mass, np.zeros((n, n)), bm.gyroscopic, bm.stiffness,
-                                    self.static_force, unbalances, bearings, self._scale,
-                                    speed, acceleration, phase)
+        (:func:`oilwhirl.systems.structure.structure_parameters`): the rotor's blocks,
+        built once per case and law, with this speed, rate and phase."""
+        p = _parameter_template(self.case, self.control).copy()
+        p[H_OMEGA], p[H_ALPHA], p[H_PHASE0] = speed, acceleration, phase
+        return p
 
     def equations(self) -> System:
         """Right-hand side, Jacobian and gap, compiled for the integrators."""

@@ -121,6 +121,9 @@ class BeamModel:
     """Axial position of each node from the left end, m."""
     journals: tuple[int, ...]
     """The reduced coordinate of each bearing's journal y (z follows)."""
+    unit_weight: np.ndarray
+    """The generalized force of the rotor's weight per m/s^2 of gravity along -z,
+    ``-T' M_full e_z`` (exact for the consistent mass matrix), N s^2/m."""
 
     @property
     def size(self) -> int:
@@ -182,7 +185,9 @@ def reduce(m: np.ndarray, k: np.ndarray, g: np.ndarray, node_positions: np.ndarr
         basis[interior, :nb] = constraint
         basis[interior, nb:] = shapes
     mr, kr, gr = (basis.T @ a @ basis for a in (m, k, g))
+    ez = np.zeros(n)
+    ez[Z::DOF_PER_NODE] = 1.0
     return BeamModel(mass=0.5 * (mr + mr.T), stiffness=0.5 * (kr + kr.T),
                      gyroscopic=0.5 * (gr - gr.T), basis=basis,
                      nodes=n // DOF_PER_NODE, node_positions=node_positions,
-                     journals=tuple(range(0, nb, 2)))
+                     journals=tuple(range(0, nb, 2)), unit_weight=-basis.T @ (m @ ez))
