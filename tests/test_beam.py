@@ -414,6 +414,19 @@ def test_three_bearings_share_the_weight_as_an_independent_root_finder_finds() -
     assert len({round(state["eccentricity_ratio"], 6) for state in eq.bearings}) == 3
 
 
+@pytest.mark.parametrize("speed", [10.0, 300.0, 3000.0])
+def test_statics_converge_without_reduction_at_any_speed(speed: float) -> None:
+    """Every degree of freedom kept (44 coordinates): the shaft's elastic forces are
+    1e4 times the weight, which Newton's test allows for."""
+    base = beam_case()
+    case = replace(base, rotor=replace(base.rotor, retained_modes=0))
+    eq = find_equilibrium(case, speed)
+    weight, _m = _weight(case)
+    assert sum(state["load"][1] for state in eq.bearings) == pytest.approx(-weight,
+                                                                            rel=1e-10)
+    assert eq.iterations <= 6
+
+
 def test_static_state_is_at_rest_in_the_dynamics() -> None:
     """The balanced equations of motion have zero acceleration at the static state."""
     for case in BEAM_ROTORS.values():

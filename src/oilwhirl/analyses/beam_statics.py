@@ -73,7 +73,7 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
     d = np.array([film_equilibrium(b, reactions[2 * i:2 * i + 2], speed)
                   for i, b in enumerate(case.bearings)])
     x, _r = _saddle(k, selection, f_g, d.ravel() / kp1)
-    scale = max(float(np.abs(f_g).max()), 1e-300)
+    scale = max(float(np.linalg.norm(f_g)), 1e-300)
     residual, iterations = math.inf, 0
     for iterations in range(max_iterations + 1):  # noqa: B007
         r = k @ x - f_g
@@ -85,7 +85,9 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
             r[j + 1] += fz
             jac[j:j + 2, j:j + 2] += kp1 * kf
         residual = float(np.linalg.norm(r))
-        if residual <= rtol * scale:
+        # the shaft's elastic forces cancel each other to the weight: their own size
+        # sets how small the residual can get in floating point
+        if residual <= rtol * (scale + float(np.linalg.norm(np.abs(k) @ np.abs(x)))):
             break
         step = np.linalg.solve(jac, r)
         lam = 1.0

@@ -80,6 +80,19 @@ def _cmd_equilibrium(args: argparse.Namespace) -> int:
     att = "n/a" if eq.attitude_angle_deg is None else f"{eq.attitude_angle_deg:.3f} deg"
     print(f"{case.title}, {case.control.label}, speed {eq.speed:g} rad/s "
           f"({eq.speed * 30 / math.pi:g} rpm)")
+    if eq.bearings:
+        print("  bearing  node  journal (y, z) [um]      e/c        attitude [deg]  load "
+              "(y, z) [N]")
+        for b in eq.bearings:
+            angle = b["attitude_angle_deg"]
+            load = b["load"]
+            print(f"  {b['bearing'] + 1:>7}  {b['node']:>4}  "  # type: ignore[operator]
+                  f"{fmt_vec(b['journal_position']):<22}  "  # type: ignore[arg-type]
+                  f"{b['eccentricity_ratio']:.6f}  "
+                  f"{'n/a' if angle is None else f'{angle:.3f}':>14}  "
+                  f"({load[0]:+.4g}, {load[1]:+.4g})")  # type: ignore[index]
+        print(f"  Newton iterations        {eq.iterations} (residual {eq.residual:.2e} N)")
+        return EXIT_OK
     print(f"  journal position (y, z)  {fmt_vec(eq.journal_position)} um")
     print(f"  shell position (y, z)    {fmt_vec(eq.shell_position)} um")
     print(f"  eccentricity ratio e/c   {eq.eccentricity_ratio:.6f}")
