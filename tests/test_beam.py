@@ -98,6 +98,22 @@ BEAM_ROTORS = {
 }
 LAWS = {"none": Controller.none(), "p": Controller.p(2.0), "pd": Controller.pd(4.0, 2e-4)}
 
+_ROD = 0.78 * 0.06**2 / 2  # a diametral inertia below m a^2: the conical whirl is stiffer
+TILTING_ROTORS = {
+    # the paper's rotor on bearings 60 mm either side of its centre of mass
+    "tilting-symmetric": Case(rotor=Rotor(polar_inertia=2e-4, diametral_inertia=_ROD),
+                              bearings=(replace(Bearing(), position=-0.06),
+                                        replace(Bearing(), position=0.06)),
+                              name="tilting-symmetric"),
+    # its centre of mass a third of the way along, bearings that differ
+    "tilting-offset": Case(rotor=Rotor(polar_inertia=2e-4, diametral_inertia=_ROD,
+                                       unbalance_eccentricity=8e-6),
+                           bearings=(replace(Bearing(), position=-0.04),
+                                     Bearing(length=0.02, radial_clearance=50e-6,
+                                             viscosity=0.006, position=0.08)),
+                           name="tilting-offset"),
+}
+
 
 # ----------------------------------------------------------------------------------------
 # the shaft's matrices
@@ -282,10 +298,10 @@ def _central_jacobian(rhs, t, y, p, scale):  # type: ignore[no-untyped-def]
 
 
 @pytest.mark.parametrize("law", list(LAWS))
-@pytest.mark.parametrize("name", list(BEAM_ROTORS))
+@pytest.mark.parametrize("name", [*BEAM_ROTORS, *TILTING_ROTORS])
 def test_beam_jacobian_against_central_differences(name: str, law: str) -> None:
     """Off the equilibrium, in a run-up (the speed's rate enters G and the films' A)."""
-    case = BEAM_ROTORS[name].with_control(LAWS[law])
+    case = {**BEAM_ROTORS, **TILTING_ROTORS}[name].with_control(LAWS[law])
     system = system_for(case)
     speed = 700.0
     eq = find_equilibrium(case, speed)
@@ -534,6 +550,80 @@ def test_oil_whip_locks_onto_the_first_bending_mode() -> None:
     whirl = ramp.subsynchronous_ratio[late] * ramp.speeds[late]
     assert np.all(ramp.subsynchronous_ratio[late] < 0.43)  # no longer half the speed
     assert_allclose(whirl, pinned, rtol=0.03)  # locked onto the bending mode
+
+
+# ----------------------------------------------------------------------------------------
+# the rigid rotor that tilts
+
+
+def test_a_symmetric_tilting_rotor_is_the_papers_rotor() -> None:
+    """Its cylindrical whirl is the paper's rotor exactly: the same equilibrium, Hopf
+    speed, modes among its own, transient and Floquet multipliers among its own."""
+    case, paper = TILTING_ROTORS["tilting-symmetric"], paper_case()
+    assert hopf_point(case).hopf_speed == pytest.approx(hopf_point(paper).hopf_speed,
+                                                        rel=1e-12)
+    eq, eq_p = find_equilibrium(case, 500.0), find_equilibrium(paper, 500.0)
+    for state in eq.bearings:
+        assert_allclose(state["journal_position"], eq_p.journal_position, rtol=1e-12)
+    own = modes(case, 733.0).natural_frequencies
+    for f in modes(paper, 733.0).natural_frequencies:
+        assert np.min(np.abs(own - f)) < 1e-9 * f
+    sim, sim_p = simulate(case, 733.0, t_end=0.2), simulate(paper, 733.0, t_end=0.2)
+    assert np.abs(sim.journal_position - sim_p.journal_position).max() < 1e-7 * 40.5e-6
+    mu = np.asarray(floquet(case, 500.0).multipliers)
+    for m in np.asarray(floquet(paper, 500.0).multipliers):
+        if abs(m) > 1e-6:
+            assert np.min(np.abs(mu - m)) < 1e-7
+
+
+def test_an_offset_centre_of_mass_loads_the_nearer_bearing_more() -> None:
+    case = TILTING_ROTORS["tilting-offset"]
+    eq = find_equilibrium(case, 600.0)
+    w = 0.78 * case.gravity
+    loads = [state["load"][1] for state in eq.bearings]
+    assert_allclose(loads, [-w * 0.08 / 0.12, -w * 0.04 / 0.12], rtol=1e-11)
+    assert system_for(case).stations == (("bearing 1", 0), ("centre of mass", 1),
+                                         ("bearing 2", 2))
+    # the heavier-loaded bearing's film is stiffer: a threshold above the paper's
+    assert hopf_point(case).hopf_speed != pytest.approx(hopf_point(paper_case()).hopf_speed,
+                                                        rel=1e-3)
+
+
+_TILT = '[rotor]\ndiametral_inertia = "0.0014 kg*m^2"\n'
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    (_TILT + '[[bearing]]\nposition = "-60 mm"\n', "needs exactly two bearings, got 1"),
+    (_TILT + '[[bearing]]\nposition = "-60 mm"\n[[bearing]]\n', "bearing[1].position is "
+     "missing"),
+    ('[[bearing]]\nposition = "-60 mm"\n[[bearing]]\nposition = "60 mm"\n',
+     "give rotor.diametral_inertia"),
+    (_TILT + '[[bearing]]\nposition = "6 cm"\n[[bearing]]\nposition = "60 mm"\n',
+     "both at position 0.06 m"),
+    (_TILT + '[[bearing]]\nnode = 0\n[[bearing]]\nnode = 3\n', "bearing[0].node needs "
+     "rotor.model = 'beam'"),
+    (_TILT + '[[bearing]]\nposition = "-60 kg"\n[[bearing]]\nposition = "60 mm"\n',
+     "bearing[0].position"),
+])
+def test_bad_tilting_input_is_one_line_and_exit_2(tmp_path: Path, text: str,
+                                                  message: str) -> None:
+    (tmp_path / "rotor.toml").write_text(text)
+    run = _oilwhirl("modes", "--speed", "500", "--case", "rotor.toml", cwd=tmp_path)
+    assert run.returncode == 2, run.stderr
+    lines = [line for line in run.stderr.splitlines() if "compiling" not in line]
+    assert len(lines) == 1, run.stderr
+    assert message in lines[0]
+
+
+def test_a_tilting_case_file_reads_back_and_runs(tmp_path: Path) -> None:
+    case = TILTING_ROTORS["tilting-offset"]
+    (tmp_path / "rotor.toml").write_text(case_to_toml(case))
+    assert case_from_dict(tomllib.loads((tmp_path / "rotor.toml").read_text())) == case
+    run = _oilwhirl("equilibrium", "--speed", "600", "--case", "rotor.toml", "--json",
+                    cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    out = json.loads(run.stdout)
+    assert [b["position"] for b in out["bearings"]] == [-0.04, 0.08]
 
 
 # ----------------------------------------------------------------------------------------

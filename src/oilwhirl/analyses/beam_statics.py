@@ -18,6 +18,7 @@ between the films until the shaft and the films agree.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -58,9 +59,9 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
         A film cannot carry its load, or Newton does not converge (with the residual).
     """
     from oilwhirl.analyses.equilibrium import film_equilibrium  # noqa: PLC0415
-    from oilwhirl.systems.beam import BeamRotor  # noqa: PLC0415
+    from oilwhirl.systems.rigid import system_for  # noqa: PLC0415
 
-    rotor = BeamRotor(case=case, control=case.control)
+    rotor: Any = system_for(case)
     bm = rotor.model
     n, journals = bm.size, rotor.journals
     kp1 = 1.0 + case.control.kp
@@ -107,7 +108,8 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
         q = x[j:j + 2].copy()
         rel = kp1 * q
         load = -(k @ x - f_g)[j:j + 2]  # what the shaft puts on this film
-        states.append({"bearing": i, "node": b.node, "journal_position": q.tolist(),
+        states.append({"bearing": i, "node": b.node, "position": b.position,
+                       "journal_position": q.tolist(),
                        "relative_position": rel.tolist(),
                        "eccentricity_ratio": float(np.hypot(*rel) / b.radial_clearance),
                        "attitude_angle_deg": _attitude(rel, load),

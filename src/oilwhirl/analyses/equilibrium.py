@@ -153,7 +153,7 @@ def find_equilibrium(case: Case, speed: float, *, control: Controller | None = N
     """
     speed = _check_speed(speed)
     case = case if control is None else case.with_control(control)
-    if case.rotor.model == "beam":
+    if case.rotor.model == "beam" or case.tilting:
         from oilwhirl.analyses.beam_statics import beam_equilibrium  # noqa: PLC0415
 
         return beam_equilibrium(case, speed, rtol=rtol, max_iterations=max_iterations)

@@ -129,7 +129,7 @@ def balanced(case: Case) -> Case:
 def _scale(case: Case, speed: float) -> np.ndarray:
     """The state's scale: the rigid rotor's (c, c, c w, c w) as it always was, any other
     rotor's from its system."""
-    if case.rotor.model == "rigid":
+    if case.symmetric_rigid:
         return state_scale(case, speed)
     return system_for(case).state_scale(speed)
 
@@ -137,7 +137,7 @@ def _scale(case: Case, speed: float) -> np.ndarray:
 def _max_real(case: Case, speed: float) -> float:
     """The largest real part of the linearised eigenvalues: the rigid rotor's by its
     closed form (eqs. 16-21), any other's from its system's state matrix."""
-    if case.rotor.model == "rigid":
+    if case.symmetric_rigid:
         return float(linearize(case, speed).eigenvalues[0].real)
     return float(eigenvalues_of(system_state_matrix(case, speed))[0].real)
 

@@ -71,7 +71,7 @@ def _state_matrices(case: Case, speeds: np.ndarray,
                     progress: Callable[[float, float], None] | None = None) -> np.ndarray:
     """The state matrices at ``speeds``: the rigid rotor's by its batched closed form,
     any other rotor's from its system's Jacobian, one speed at a time."""
-    if case.rotor.model != "rigid":
+    if not case.symmetric_rigid:
         mats = np.empty((speeds.size, system_for(case).size, system_for(case).size))
         for i, speed in enumerate(speeds):
             mats[i] = system_state_matrix(case, float(speed))

@@ -61,7 +61,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(ma.as_dict())
         return EXIT_OK
-    print(f"{case.title}, {case.rotor.model} rotor, {case.control.label}, speed "
+    print(f"{case.title}, {case.rotor_label} rotor, {case.control.label}, speed "
           f"{ma.speed:g} rad/s ({ma.speed * 30 / math.pi:g} rpm)")
     print(f"  {'mode':>4}  {'frequency [rad/s]':>17}  {'[Hz]':>9}  {'/ speed':>8}  "
           f"{'log dec':>9}  whirl     moves most at")
@@ -93,7 +93,7 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(cd.as_dict())
         return EXIT_OK
-    print(f"{case.title}, {case.rotor.model} rotor, {case.control.label}, "
+    print(f"{case.title}, {case.rotor_label} rotor, {case.control.label}, "
           f"{args.speed_min:g}-{args.speed_max:g} rad/s, {args.points} speeds")
     if cd.critical_speeds:
         for s, k in cd.critical_speeds:

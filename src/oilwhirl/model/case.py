@@ -22,6 +22,7 @@ from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODEL_RANGES, FILM_MODELS, mode
 from oilwhirl.films.finite import CONDITIONS as CAVITATION_CONDITIONS
 from oilwhirl.model.beam import Disc, ShaftSection, check_node
 from oilwhirl.model.fields import check_all, check_choice, choice, param
+from oilwhirl.model.options import is_real_number
 from oilwhirl.model.units import KINDS, parse_quantity
 
 __all__ = [
@@ -95,6 +96,10 @@ class Rotor:
         Beam rotor only: the shaft's fixed-interface modes kept beside the journals'
         displacements (Craig-Bampton, :mod:`oilwhirl.systems.beam_matrices`); 0 keeps every
         degree of freedom.
+    polar_inertia, diametral_inertia : float
+        A rigid rotor on two ``[[bearing]]`` tables at axial positions: its moments of
+        inertia about its axis and about a diameter through its centre of mass, kg m^2
+        (it tilts; :mod:`oilwhirl.systems.tilting`).
     """
 
     model: str = choice("rigid", choices=ROTOR_MODELS, doc=(
@@ -116,6 +121,12 @@ class Rotor:
         8.0, kind="dimensionless", doc="beam only: the shaft's modes kept beside the "
         "journals (Craig-Bampton), 0 = every degree of freedom", display=(1.0, ""),
         zero_ok=True)
+    polar_inertia: float = param(
+        0.0, kind="inertia", doc="rigid on [[bearing]] positions only: I_p about the "
+        "axis", display=(1.0, "kg*m^2"), zero_ok=True)
+    diametral_inertia: float = param(
+        0.0, kind="inertia", doc="rigid on [[bearing]] positions only: I_d about a "
+        "diameter through the centre of mass", display=(1.0, "kg*m^2"), zero_ok=True)
 
     def __post_init__(self) -> None:
         check_all(self, "rotor")
@@ -168,11 +179,20 @@ class Bearing:
         "film"))
     node: int | None = None
     """Beam rotor only: the shaft's node the bearing sits at (0 = the left end)."""
+    position: float | None = None
+    """Tilting rigid rotor only: the bearing's axial position from the rotor's centre of
+    mass, m (signed: one bearing on each side, or both on one for an overhung rotor)."""
 
     def __post_init__(self) -> None:
         check_all(self, "bearing")
         if self.node is not None:
             object.__setattr__(self, "node", check_node("bearing", self.node))
+        if self.position is not None:
+            x = float(self.position) if is_real_number(self.position) else math.nan
+            if not math.isfinite(x):
+                raise InputError("bearing.position must be a finite axial position in m "
+                                 f"from the centre of mass, got {self.position!r}")
+            object.__setattr__(self, "position", x)
         if self.cavitation != "gumbel" and self.model != "finite":
             raise InputError(f"bearing.cavitation = {self.cavitation!r} needs model = "
                              f"'finite': the {self.model} film is a pi-film (cavitation "
@@ -326,6 +346,8 @@ class Case:
                 raise InputError(f"case.{attr} must hold {kind.__name__} objects")
         if self.rotor.model == "beam":
             self._check_beam()
+        elif self.rotor.model == "rigid" and self.bearings:
+            self._check_tilting()
         else:
             self._check_two_bearings()
 
@@ -333,9 +355,9 @@ class Case:
         if self.shafts or self.discs:
             raise InputError("[[shaft]] and [[disc]] tables need rotor.model = 'beam'; a "
                              f"{self.rotor.model} rotor is described in [rotor]")
-        if self.bearings or self.bearing.node is not None:
-            raise InputError("bearings at nodes ([[bearing]] tables, bearing.node) need "
-                             "rotor.model = 'beam'; a rigid or Jeffcott rotor takes one "
+        if self.bearings or self.bearing.node is not None or self.bearing.position is not None:
+            raise InputError("[[bearing]] tables (bearing.node, bearing.position) need "
+                             "rotor.model = 'beam' or 'rigid'; a Jeffcott rotor takes one "
                              "[bearing] table, for its two identical bearings")
         if self.rotor.model == "jeffcott" and self.bearing.cavitation == "reynolds":
             raise InputError(
@@ -345,6 +367,34 @@ class Case:
                 "journal's acceleration through that film)")
         self._check_unbalance("rotor", self.rotor.unbalance_eccentricity,
                               self.bearing.radial_clearance)
+
+    def _check_tilting(self) -> None:
+        if self.shafts or self.discs:
+            raise InputError("[[shaft]] and [[disc]] tables need rotor.model = 'beam'")
+        if len(self.bearings) != 2:
+            raise InputError(f"a rigid rotor on [[bearing]] positions needs exactly two "
+                             f"bearings, got {len(self.bearings)} (a rigid body on three "
+                             "is statically indeterminate: describe it as a beam)")
+        for i, b in enumerate(self.bearings):
+            if b.node is not None:
+                raise InputError(f"bearing[{i}].node needs rotor.model = 'beam'; a rigid "
+                                 "rotor's bearings take a position")
+            if b.position is None:
+                raise InputError(f"bearing[{i}].position is missing: the axial position "
+                                 "from the rigid rotor's centre of mass, m")
+            if b.cavitation == "reynolds":
+                raise InputError(f"bearing[{i}].cavitation = 'reynolds': a tilting rotor "
+                                 "runs in films affine in the velocity (cavitation 'gumbel')")
+        x0, x1 = (float(bb.position) for bb in self.bearings)  # type: ignore[arg-type]
+        if x0 == x1:
+            raise InputError(f"bearing[0] and bearing[1] are both at position {x0:g} m: a "
+                             "rigid rotor needs them apart")
+        if not self.rotor.diametral_inertia > 0:
+            raise InputError("a rigid rotor on [[bearing]] positions tilts: give "
+                             "rotor.diametral_inertia (kg*m^2, > 0) and rotor.polar_inertia")
+        self._check_unbalance("rotor", self.rotor.unbalance_eccentricity,
+                              min(bb.radial_clearance for bb in self.bearings))
+        object.__setattr__(self, "bearing", self.bearings[0])
 
     def _check_beam(self) -> None:
         if not self.shafts:
@@ -360,6 +410,9 @@ class Case:
                              "not supported")
         seen: dict[int, int] = {}
         for i, b in enumerate(self.bearings):
+            if b.position is not None:
+                raise InputError(f"bearing[{i}].position is a rigid rotor's; a beam "
+                                 "rotor's bearings sit at a node")
             if b.node is None:
                 raise InputError(f"bearing[{i}].node is missing: say which node (0 to "
                                  f"{nodes - 1}) the bearing sits at")
@@ -403,7 +456,7 @@ class Case:
         for spec in PARAMETERS:
             section, key = spec.path.split(".")
             out.setdefault(section, {})[key] = self.get_path(spec.path)
-        if self.rotor.model == "beam":
+        if self.bearings:
             for name, parts in (("shafts", self.shafts), ("discs", self.discs),
                                 ("bearings", self.bearings)):
                 out[name] = [{f.name: getattr(part, f.name) for f in fields(part)}
@@ -417,6 +470,23 @@ class Case:
         if index is not None:
             return getattr(self._parts(section, path)[index], key)
         return getattr(self if section == "environment" else getattr(self, section), key)
+
+    @property
+    def tilting(self) -> bool:
+        """A rigid rotor on two bearings at axial positions: it tilts."""
+        return self.rotor.model == "rigid" and bool(self.bearings)
+
+    @property
+    def symmetric_rigid(self) -> bool:
+        """The paper's rotor model: rigid, symmetric, in two identical bearings (the one
+        with the closed forms of eqs. 16-21)."""
+        return self.rotor.model == "rigid" and not self.bearings
+
+    @property
+    def rotor_label(self) -> str:
+        """The rotor model as results name it: ``"rigid"``, ``"tilting rigid"``,
+        ``"jeffcott"``, ``"beam"``."""
+        return "tilting rigid" if self.tilting else self.rotor.model
 
     def _parts(self, section: str, path: str) -> tuple[Any, ...]:
         parts = {"shaft": self.shafts, "disc": self.discs, "bearing": self.bearings}[section]

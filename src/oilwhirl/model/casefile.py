@@ -53,18 +53,22 @@ def _unknown(what: str, key: str, valid: list[str]) -> InputError:
 
 
 def _parse_table(table: dict[str, Any], section: str, label: str, source: str,
-                 specs: dict[str, Parameter], extra: tuple[str, ...] = ()) -> dict[str, Any]:
+                 specs: dict[str, Parameter], extra: tuple[str, ...] = (),
+                 positions: tuple[str, ...] = ()) -> dict[str, Any]:
     """The values of one table, units parsed; ``label`` names it in errors
-    (``"bearing[1]"``), ``extra`` its keys that are whole numbers (``node``)."""
+    (``"bearing[1]"``), ``extra`` its keys that are whole numbers (``node``),
+    ``positions`` its signed lengths (``position``)."""
     if not isinstance(table, dict):
         raise InputError(f"{source}: [{label}] must be a table of keys, got {table!r}")
-    valid = [*specs, *extra]
+    valid = [*specs, *extra, *positions]
     out: dict[str, Any] = {}
     for key, raw in table.items():
         if key not in valid:
             raise _unknown(f"key in {source} [{label}]:", key, valid)
         name = f"{label}.{key}"
-        if key in extra:
+        if key in positions:
+            out[key] = parse_quantity(raw, "length", name)
+        elif key in extra:
             if isinstance(raw, bool) or not isinstance(raw, int):
                 raise InputError(f"{source}: {name} must be a whole number, got {raw!r}")
             out[key] = raw
@@ -104,7 +108,7 @@ def _parts(data: dict[str, Any], source: str
     bearings = []
     if isinstance(data.get("bearing"), list):
         bearings = [_built(Bearing, _parse_table(table, "bearing", f"bearing[{i}]", source,
-                                                 _specs("bearing"), ("node",)),
+                                                 _specs("bearing"), ("node",), ("position",)),
                            f"bearing[{i}]")
                     for i, table in enumerate(data["bearing"])]
     return tuple(shafts), tuple(discs), tuple(bearings)
@@ -208,6 +212,10 @@ def _part_lines(section: str, part: object, specs: dict[str, Parameter]) -> list
     node = getattr(part, "node", None)
     if node is not None:
         lines.append(f"node = {node}   # the shaft's node it sits at, 0 = the left end")
+    position = getattr(part, "position", None)
+    if position is not None:
+        lines.append(f'position = "{_num(position * 1e3)} mm"   # axial position from the '
+                     "rotor's centre of mass (signed)")
     for key, spec in specs.items():
         value = getattr(part, key)
         if key == "elements":
@@ -226,10 +234,12 @@ def case_to_toml(case: Case) -> str:
     its unit and meaning.
     """
     beam = case.rotor.model == "beam"
+    listed = bool(case.bearings)
     rotor = {"jeffcott": "a Jeffcott rotor (a disc on a flexible shaft) in two identical "
                          "journal bearings",
              "beam": "a beam rotor (shaft sections, discs and bearings at nodes)"}.get(
-        case.rotor.model, "a rigid symmetric rotor in two identical journal bearings")
+        case.rotor.model, "a rigid rotor that tilts, on two bearings at axial positions"
+        if listed else "a rigid symmetric rotor in two identical journal bearings")
     lines = [f"# oilwhirl case file: {rotor}.",
              '# Values are plain SI numbers or strings with units ("40.5 um", "0.004 Pa*s", '
              '"1 s").',
@@ -245,7 +255,7 @@ def case_to_toml(case: Case) -> str:
         sec, key = spec.path.split(".")
         if beam and sec == "rotor" and key not in _BEAM_ROTOR_KEYS:
             continue
-        if beam and sec == "bearing":
+        if listed and sec == "bearing":
             if section != "bearing":
                 for name, parts in (("shaft", case.shafts), ("disc", case.discs),
                                     ("bearing", case.bearings)):

@@ -63,7 +63,7 @@ def plot_campbell(cd: CampbellDiagram) -> Figure:
         f" ({left_out} modes above {CAMPBELL_REACH:g}x the top speed left out)"
         if left_out else ""))
     ax_d.set_title("(b) log decrements (below zero: the mode grows)")
-    fig.suptitle(figure_title(f"Campbell diagram, {cd.case.rotor.model} rotor, "
+    fig.suptitle(figure_title(f"Campbell diagram, {cd.case.rotor_label} rotor, "
                               f"{cd.case.control.label}", cd.case.title, None))
     return fig
 
@@ -158,6 +158,6 @@ def plot_mode_shapes(ma: ModalAnalysis) -> Figure:
         ax.set_visible(False)
     fig.supxlabel("dot: the station at t = 0; arrow: its sense of whirl (forward = y "
                   "towards z, the sense of rotation)", fontsize=8)
-    fig.suptitle(figure_title(f"mode shapes at {ma.speed:g} rad/s, {ma.case.rotor.model} "
+    fig.suptitle(figure_title(f"mode shapes at {ma.speed:g} rad/s, {ma.case.rotor_label} "
                               f"rotor, {ma.case.control.label}", ma.case.title, None))
     return fig

@@ -60,19 +60,18 @@ def _station_names(case: Case) -> tuple[str, ...]:
 
 
 @functools.lru_cache(maxsize=64)
-def _parameter_template(case: Case, control: Controller) -> np.ndarray:
+def _parameter_template(kind: type[BeamRotor], case: Case, control: Controller) -> np.ndarray:
     """The parameter vector at rest (its matrices' inverse and products are the costly
     part, the same at every speed)."""
-    rotor = BeamRotor(case=case, control=control)
+    rotor = kind(case=case, control=control)
     bm = rotor.model
     n = bm.size
     unbalances = []
-    for disc in case.discs:
-        if disc.unbalance_eccentricity == 0.0:
+    for node, me, angle in rotor.unbalances():
+        if me == 0.0:
             continue
-        rows = bm.node_rows(disc.node)
-        unbalances.append((disc.mass * disc.unbalance_eccentricity, disc.unbalance_phase,
-                           bm.basis[rows[0]].copy(), bm.basis[rows[1]].copy()))
+        rows = bm.node_rows(node)
+        unbalances.append((me, angle, bm.basis[rows[0]].copy(), bm.basis[rows[1]].copy()))
     bearings = [((b.viscosity, b.bore_radius, b.length, b.radial_clearance, control.kp,
                   control.kd, float(j)), film_block(b))
                 for b, j in zip(case.bearings, bm.journals, strict=True)]
@@ -108,7 +107,16 @@ class BeamRotor:
     @property
     def stations(self) -> tuple[tuple[str, int], ...]:
         """Every node, named by what sits on it; the index is the node's."""
-        return tuple((name, k) for k, name in enumerate(_station_names(self.case)))
+        return tuple((name, k) for k, name in enumerate(self.station_names()))
+
+    def station_names(self) -> tuple[str, ...]:
+        """Each node's name: what sits on it."""
+        return _station_names(self.case)
+
+    def unbalances(self) -> list[tuple[int, float, float]]:
+        """Each unbalance: its node, mass times eccentricity (kg m) and angle at t = 0."""
+        return [(d.node, d.mass * d.unbalance_eccentricity, d.unbalance_phase)
+                for d in self.case.discs]
 
     @property
     def axial_positions(self) -> np.ndarray:
@@ -153,7 +161,7 @@ class BeamRotor:
         """The compiled functions' parameter vector
         (:func:`oilwhirl.systems.structure.structure_parameters`): the rotor's blocks,
         built once per case and law, with this speed, rate and phase."""
-        p = _parameter_template(self.case, self.control).copy()
+        p = _parameter_template(type(self), self.case, self.control).copy()  # type: ignore[arg-type]
         p[H_OMEGA], p[H_ALPHA], p[H_PHASE0] = speed, acceleration, phase
         return p
 

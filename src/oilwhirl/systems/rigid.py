@@ -93,10 +93,12 @@ def require_rigid(case: Case) -> None:
     """InputError unless the case's rotor is the rigid one: the analyses written for its
     closed forms (the whirl cycle, the boundaries, the closed-form linearisation) do
     not run on another model yet."""
-    if case.rotor.model != "rigid":
+    if not case.symmetric_rigid:
+        what = "a rigid rotor on [[bearing]] positions" if case.tilting else repr(
+            case.rotor.model)
         raise InputError(
             f"this analysis runs on rotor.model = 'rigid' only so far, not on "
-            f"{case.rotor.model!r}; 'modes', 'campbell', 'stability', 'simulate', "
+            f"{what}; 'modes', 'campbell', 'stability', 'simulate', "
             "'runup', 'floquet', 'hopf' and 'continue' (the forced orbit) run on every "
             "rotor model")
 
@@ -623,6 +625,10 @@ def system_for(case: Case, control: Controller | None = None) -> ModalSystem:
         from oilwhirl.systems.beam import BeamRotor  # noqa: PLC0415
 
         return BeamRotor(case=case, control=law)
+    if case.tilting:
+        from oilwhirl.systems.tilting import TiltingRotor  # noqa: PLC0415
+
+        return TiltingRotor(case=case, control=law)
     if case.rotor.model == "jeffcott":
         from oilwhirl.systems.jeffcott import JeffcottRotor  # noqa: PLC0415
 
