@@ -28,7 +28,8 @@ from oilwhirl.model.casefile import SCHEMA, case_from_dict, case_to_toml
 def test_every_numeric_field_is_described_once() -> None:
     described = {p.path for p in PARAMETERS}
     expected = ({f"rotor.{f.name}" for f in fields(Rotor)}
-                | {f"bearing.{f.name}" for f in fields(Bearing) if f.name != "node"}
+                | {f"bearing.{f.name}" for f in fields(Bearing)
+                   if f.name not in ("node", "position")}
                 | {f"control.{f.name}" for f in fields(Controller)}
                 | {"environment.gravity"})
     assert described == expected
