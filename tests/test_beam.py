@@ -95,6 +95,11 @@ BEAM_ROTORS = {
         name="overhung"),
     # three different bearings (short, short, finite), two discs, hollow middle
     "beam-three-bearings": _stepped(),
+    # the example with an actuator under its right bearing only (its own PD law)
+    "beam-one-actuator": replace(beam_case(), bearings=(
+        beam_case().bearings[0],
+        replace(beam_case().bearings[1], control=Controller.pd(4.0, 2e-4))),
+        name="one actuator"),
 }
 LAWS = {"none": Controller.none(), "p": Controller.p(2.0), "pd": Controller.pd(4.0, 2e-4)}
 
@@ -552,6 +557,26 @@ def test_oil_whip_locks_onto_the_first_bending_mode() -> None:
     assert_allclose(whirl, pinned, rtol=0.03)  # locked onto the bending mode
 
 
+def test_each_bearing_under_its_own_law() -> None:
+    """The case's law given to every bearing as its own is the case's law, exactly; an
+    actuator under one bearing only puts the threshold between none and both; the
+    command line's law leaves a bearing's own alone."""
+    base, pd = beam_case(), Controller.pd(4.0, 2e-4)
+    own = replace(base, bearings=tuple(replace(b, control=pd) for b in base.bearings))
+    assert_allclose(modes(own, 800.0).eigenvalues, modes(base.with_control(pd), 800.0)
+                    .eigenvalues, rtol=0, atol=0)
+    one = BEAM_ROTORS["beam-one-actuator"]
+    none, both = hopf_point(base).hopf_speed, hopf_point(own).hopf_speed
+    assert none < hopf_point(one).hopf_speed < both
+    assert hopf_point(one.with_control(pd)).hopf_speed == pytest.approx(both, rel=1e-12)
+    eq = find_equilibrium(one, 800.0)
+    assert eq.bearings[0]["control"]["law"] == "none"
+    assert eq.bearings[1]["control"] == pd.as_dict()
+    q = np.asarray(eq.bearings[1]["journal_position"])
+    assert_allclose(eq.bearings[1]["shell_position"], -4.0 * q, rtol=1e-15)
+    assert_allclose(eq.bearings[1]["relative_position"], 5.0 * q, rtol=1e-15)
+
+
 # ----------------------------------------------------------------------------------------
 # the rigid rotor that tilts
 
@@ -634,8 +659,9 @@ def test_the_beam_example_reads_back_from_its_template() -> None:
     case = beam_case()
     assert case_from_dict(tomllib.loads(case_to_toml(case)), source="beam.toml") == replace(
         case, name=case.name)
-    three = BEAM_ROTORS["beam-three-bearings"]
-    assert case_from_dict(tomllib.loads(case_to_toml(three))) == three
+    for name in ("beam-three-bearings", "beam-one-actuator", "beam-overhung"):
+        other = BEAM_ROTORS[name]
+        assert case_from_dict(tomllib.loads(case_to_toml(other))) == other
 
 
 def test_paths_reach_each_part() -> None:

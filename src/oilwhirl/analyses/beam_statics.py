@@ -64,7 +64,7 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
     rotor: Any = system_for(case)
     bm = rotor.model
     n, journals = bm.size, rotor.journals
-    kp1 = 1.0 + case.control.kp
+    gains = [1.0 + law.kp for law in rotor.laws]  # eq. (15) at each bearing: d = (1 + kp) q
     selection = np.zeros((n, 2 * len(journals)))
     for i, j in enumerate(journals):
         selection[j, 2 * i] = selection[j + 1, 2 * i + 1] = 1.0
@@ -73,18 +73,18 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
     _x, reactions = _saddle(k, selection, f_g, np.zeros(2 * len(journals)))
     d = np.array([film_equilibrium(b, reactions[2 * i:2 * i + 2], speed)
                   for i, b in enumerate(case.bearings)])
-    x, _r = _saddle(k, selection, f_g, d.ravel() / kp1)
+    x, _r = _saddle(k, selection, f_g, (d / np.array(gains)[:, None]).ravel())
     scale = max(float(np.linalg.norm(f_g)), 1e-300)
     residual, iterations = math.inf, 0
     for iterations in range(max_iterations + 1):  # noqa: B007
         r = k @ x - f_g
         jac = k.copy()
-        for j, (k0, c, film) in zip(journals, films, strict=True):
-            fy, fz, kf, _b = shell_force_jacobian(kp1 * x[j], kp1 * x[j + 1], 0.0, 0.0,
+        for j, g, (k0, c, film) in zip(journals, gains, films, strict=True):
+            fy, fz, kf, _b = shell_force_jacobian(g * x[j], g * x[j + 1], 0.0, 0.0,
                                                    speed, k0, c, film, 0)
             r[j] += fy
             r[j + 1] += fz
-            jac[j:j + 2, j:j + 2] += kp1 * kf
+            jac[j:j + 2, j:j + 2] += g * kf
         residual = float(np.linalg.norm(r))
         # the shaft's elastic forces cancel each other to the weight: their own size
         # sets how small the residual can get in floating point
@@ -93,8 +93,8 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
         step = np.linalg.solve(jac, r)
         lam = 1.0
         while lam > 1e-12 and any(
-                np.hypot(*(kp1 * (x - lam * step)[j:j + 2])) >= _EPS_MAX * c
-                for j, (_k0, c, _f) in zip(journals, films, strict=True)):
+                np.hypot(*(g * (x - lam * step)[j:j + 2])) >= _EPS_MAX * c
+                for j, g, (_k0, c, _f) in zip(journals, gains, films, strict=True)):
             lam *= 0.5
         if np.linalg.norm(lam * step) <= 8 * np.finfo(float).eps * np.linalg.norm(x):
             break  # converged to round-off
@@ -104,13 +104,14 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
             f"Newton-Raphson did not converge at {speed:g} rad/s in {max_iterations} "
             f"iterations (force residual {residual:.3g} N)", partial=x, residual=residual)
     states = []
-    for i, (j, b) in enumerate(zip(journals, case.bearings, strict=True)):
+    for i, (j, b, law) in enumerate(zip(journals, case.bearings, rotor.laws, strict=True)):
         q = x[j:j + 2].copy()
-        rel = kp1 * q
+        rel = (1.0 + law.kp) * q
         load = -(k @ x - f_g)[j:j + 2]  # what the shaft puts on this film
         states.append({"bearing": i, "node": b.node, "position": b.position,
                        "journal_position": q.tolist(),
-                       "relative_position": rel.tolist(),
+                       "shell_position": (-law.kp * q + 0.0).tolist(),
+                       "relative_position": rel.tolist(), "control": law.as_dict(),
                        "eccentricity_ratio": float(np.hypot(*rel) / b.radial_clearance),
                        "attitude_angle_deg": _attitude(rel, load),
                        "load": load.tolist()})
@@ -120,8 +121,8 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
     if max(eps_all) >= 1.0:  # pragma: no cover - the damped steps stay inside
         raise EquilibriumError("a journal touches its shell", status=Status.CONTACT)
     return Equilibrium(case=case, speed=speed, journal_position=q0,
-                       shell_position=-case.control.kp * q0 + 0.0,
-                       relative_position=kp1 * q0,
+                       shell_position=np.array(first["shell_position"]),
+                       relative_position=np.array(first["relative_position"]),
                        eccentricity_ratio=float(first["eccentricity_ratio"]),
                        attitude_angle_deg=first["attitude_angle_deg"],
                        iterations=iterations, residual=residual, static_positions=x,

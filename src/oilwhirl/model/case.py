@@ -182,11 +182,16 @@ class Bearing:
     position: float | None = None
     """Tilting rigid rotor only: the bearing's axial position from the rotor's centre of
     mass, m (signed: one bearing on each side, or both on one for an overhung rotor)."""
+    control: Controller | None = None
+    """A bearing of a beam or tilting rotor under its own shell law (``law``, ``kp``,
+    ``kd`` in its ``[[bearing]]`` table); None: the case's law."""
 
     def __post_init__(self) -> None:
         check_all(self, "bearing")
         if self.node is not None:
             object.__setattr__(self, "node", check_node("bearing", self.node))
+        if self.control is not None and not isinstance(self.control, Controller):
+            raise InputError(f"bearing.control must be a Controller, got {self.control!r}")
         if self.position is not None:
             x = float(self.position) if is_real_number(self.position) else math.nan
             if not math.isfinite(x):
@@ -355,7 +360,8 @@ class Case:
         if self.shafts or self.discs:
             raise InputError("[[shaft]] and [[disc]] tables need rotor.model = 'beam'; a "
                              f"{self.rotor.model} rotor is described in [rotor]")
-        if self.bearings or self.bearing.node is not None or self.bearing.position is not None:
+        if (self.bearings or self.bearing.node is not None or self.bearing.position is not None
+                or self.bearing.control is not None):
             raise InputError("[[bearing]] tables (bearing.node, bearing.position) need "
                              "rotor.model = 'beam' or 'rigid'; a Jeffcott rotor takes one "
                              "[bearing] table, for its two identical bearings")

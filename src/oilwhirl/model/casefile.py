@@ -107,10 +107,16 @@ def _parts(data: dict[str, Any], source: str
              for i, table in enumerate(_list(data, "disc", source))]
     bearings = []
     if isinstance(data.get("bearing"), list):
-        bearings = [_built(Bearing, _parse_table(table, "bearing", f"bearing[{i}]", source,
-                                                 _specs("bearing"), ("node",), ("position",)),
-                           f"bearing[{i}]")
-                    for i, table in enumerate(data["bearing"])]
+        specs = {**_specs("bearing"), **_specs("control")}
+        for i, table in enumerate(data["bearing"]):
+            label = f"bearing[{i}]"
+            values = _parse_table(table, "bearing", label, source, specs, ("node",),
+                                  ("position",))
+            gains: dict[str, Any] = {key: values.pop(key) for key in ("law", "kp", "kd")
+                                     if key in values}
+            if gains:
+                values["control"] = _controller(gains, f"{source}: [{label}]")
+            bearings.append(_built(Bearing, values, label))
     return tuple(shafts), tuple(discs), tuple(bearings)
 
 
@@ -121,6 +127,18 @@ def _built(cls: type, values: dict[str, Any], label: str) -> Any:
         return cls(**values)
     except InputError as exc:
         raise InputError(str(exc).replace(f"{section}.", f"{label}.", 1)) from None
+
+
+def _controller(ctl: dict[str, Any], where: str) -> Controller:
+    """A shell law from a table's ``law``, ``kp`` and ``kd`` (the law inferred from the
+    gains given; a law's gains are never assumed to be 0)."""
+    law = ctl.get("law", "pd" if "kd" in ctl else "p" if "kp" in ctl else "none")
+    needed = {"none": (), "p": ("kp",), "pd": ("kp", "kd")}[law]
+    missing = [k for k in needed if k not in ctl]
+    if missing:
+        raise InputError(f"{where} law = {law!r} needs {' and '.join(missing)} (its gains "
+                         "are not assumed to be 0)")
+    return Controller(law=law, kp=ctl.get("kp", 0.0), kd=ctl.get("kd", 0.0))
 
 
 def case_from_dict(data: dict[str, Any], *, source: str = "case") -> Case:
@@ -150,13 +168,7 @@ def case_from_dict(data: dict[str, Any], *, source: str = "case") -> Case:
                 values[section][key] = check_choice(name, raw, parameter(name).choices)
             else:
                 values[section][key] = parse_quantity(raw, kind, name)
-    ctl = values["control"]
-    law = ctl.get("law", "pd" if "kd" in ctl else "p" if "kp" in ctl else "none")
-    needed = {"none": (), "p": ("kp",), "pd": ("kp", "kd")}[law]
-    missing = [k for k in needed if k not in ctl]
-    if missing:
-        raise InputError(f"{source}: [control] law = {law!r} needs "
-                         f"{' and '.join(missing)} (its gains are not assumed to be 0)")
+    control = _controller(values["control"], f"{source}: [control]")
     name = data.get("name", Path(source).stem if source != "case" else "case")
     if not isinstance(name, str):
         raise InputError(f"{source}: name must be a string, got {name!r}")
@@ -165,7 +177,7 @@ def case_from_dict(data: dict[str, Any], *, source: str = "case") -> Case:
     return Case(
         rotor=Rotor(**values["rotor"]),
         bearing=bearings[0] if bearings else Bearing(**values["bearing"]),
-        control=Controller(law=law, kp=ctl.get("kp", 0.0), kd=ctl.get("kd", 0.0)),
+        control=control,
         name=name, shafts=shafts, discs=discs, bearings=bearings,
         **({"gravity": env["gravity"]} if "gravity" in env else {}),
     )
@@ -212,6 +224,13 @@ def _part_lines(section: str, part: object, specs: dict[str, Parameter]) -> list
     node = getattr(part, "node", None)
     if node is not None:
         lines.append(f"node = {node}   # the shaft's node it sits at, 0 = the left end")
+    law = getattr(part, "control", None)
+    if law is not None:
+        lines.append(f'law = "{law.law}"   # this bearing\'s own shell law (else [control])')
+        if law.law != "none":
+            lines.append(f"kp = {_num(law.kp)}   # its proportional gain")
+        if law.law == "pd":
+            lines.append(f'kd = "{_num(law.kd)} s"   # its derivative gain')
     position = getattr(part, "position", None)
     if position is not None:
         lines.append(f'position = "{_num(position * 1e3)} mm"   # axial position from the '

@@ -72,9 +72,9 @@ def _parameter_template(kind: type[BeamRotor], case: Case, control: Controller) 
             continue
         rows = bm.node_rows(node)
         unbalances.append((me, angle, bm.basis[rows[0]].copy(), bm.basis[rows[1]].copy()))
-    bearings = [((b.viscosity, b.bore_radius, b.length, b.radial_clearance, control.kp,
-                  control.kd, float(j)), film_block(b))
-                for b, j in zip(case.bearings, bm.journals, strict=True)]
+    bearings = [((b.viscosity, b.bore_radius, b.length, b.radial_clearance, law.kp,
+                  law.kd, float(j)), film_block(b))
+                for b, j, law in zip(case.bearings, bm.journals, rotor.laws, strict=True)]
     p = structure_parameters(bm.mass, np.zeros((n, n)), bm.gyroscopic, bm.stiffness,
                              rotor.static_force, unbalances, bearings, rotor._scale,
                              0.0, 0.0, 0.0)
@@ -175,28 +175,43 @@ class BeamRotor:
                                               family=self._family)
         return dataclasses.replace(system, size=(self.size + 1) ** 2)
 
+    @property
+    def laws(self) -> tuple[Controller, ...]:
+        """Each bearing's shell law: its own (``[[bearing]]`` ``law``, ``kp``, ``kd``), or
+        the one this system runs under."""
+        return tuple(b.control or self.control for b in self.case.bearings)
+
     def state_scale(self, speed: float) -> np.ndarray:
-        """Each coordinate's size (the journals' divided by the shell law's kinematic
+        """Each coordinate's size (each journal's divided by its shell law's kinematic
         gain), then times the speed for the velocities."""
         scale = self._scale.copy()
-        journals = np.array([[j, j + 1] for j in self.journals]).ravel()
-        scale[journals] /= kinematic_gain(self.control, speed)
+        for j, law in zip(self.journals, self.laws, strict=True):
+            scale[j:j + 2] /= kinematic_gain(law, speed)
         return np.r_[scale, scale * speed]
 
     def error_control(self, speed: float, atol: float
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Absolute tolerances of the state and, under a law, of each film's ``d``."""
+        """Absolute tolerances of the state and, for each bearing under a law, of its
+        film's ``d``."""
         atol_state = atol * self.state_scale(speed)
-        if self.control.law == "none":
-            return atol_state, np.zeros((0, self.size)), np.zeros(0)
-        kp1, kd, n = 1.0 + self.control.kp, self.control.kd, self.model.size
-        weights = np.zeros((2 * len(self.journals), self.size))
-        for i, j in enumerate(self.journals):
+        n = self.model.size
+        rows, limits = [], []
+        for j, law, b in zip(self.journals, self.laws, self.case.bearings, strict=True):
+            if law.law == "none":
+                continue
             for d in range(2):
-                weights[2 * i + d, j + d] = kp1
-                weights[2 * i + d, n + j + d] = kd
-        c = np.repeat([b.radial_clearance for b in self.case.bearings], 2)
-        return atol_state, weights, atol * c
+                row = np.zeros(self.size)
+                row[j + d], row[n + j + d] = 1.0 + law.kp, law.kd
+                rows.append(row)
+                limits.append(atol * b.radial_clearance)
+        if not rows:
+            return atol_state, np.zeros((0, self.size)), np.zeros(0)
+        return atol_state, np.array(rows), np.array(limits)
+
+    def _relative(self, states: np.ndarray, i: int) -> np.ndarray:
+        """Bearing ``i``'s film's ``d`` along the rows of ``states``."""
+        j, law, n = self.journals[i], self.laws[i], self.model.size
+        return (1.0 + law.kp) * states[:, j:j + 2] + law.kd * states[:, n + j:n + j + 2]
 
     @property
     def _shown_node(self) -> int:
@@ -208,11 +223,9 @@ class BeamRotor:
         """The films' largest eccentricity ratio, the journals' largest displacement (m),
         ``amplitude`` (half the larger peak-to-peak at the first disc, m) and that disc's
         path ``orbit_position``."""
-        kp1, kd, n = 1.0 + self.control.kp, self.control.kd, self.model.size
-        eps = max(float(np.hypot(*(kp1 * states[:, j:j + 2]
-                                   + kd * states[:, n + j:n + j + 2]).T).max())
-                  / b.radial_clearance
-                  for j, b in zip(self.journals, self.case.bearings, strict=True))
+        n = self.model.size
+        eps = max(float(np.hypot(*self._relative(states, i).T).max()) / b.radial_clearance
+                  for i, b in enumerate(self.case.bearings))
         q = self.station_motion(states[:, :n])[:, self._shown_node]
         return {"max_eccentricity_ratio": eps,
                 "max_journal_displacement": float(max(np.hypot(*states[:, j:j + 2].T).max()
