@@ -95,6 +95,11 @@ BEAM_ROTORS = {
         name="overhung"),
     # three different bearings (short, short, finite), two discs, hollow middle
     "beam-three-bearings": _stepped(),
+    # the example with its right bearing a linear support (a squeeze-film damper)
+    "beam-linear-support": replace(beam_case(), bearings=(
+        beam_case().bearings[0],
+        Bearing(node=10, model="linear", kyy=5e6, kzz=4e6, kyz=1e5, kzy=-1e5, cyy=200.0,
+                czz=150.0)), name="linear support"),
     # the example with an actuator under its right bearing only (its own PD law)
     "beam-one-actuator": replace(beam_case(), bearings=(
         beam_case().bearings[0],
@@ -557,6 +562,25 @@ def test_oil_whip_locks_onto_the_first_bending_mode() -> None:
     assert_allclose(whirl, pinned, rtol=0.03)  # locked onto the bending mode
 
 
+@pytest.mark.parametrize("speed", [1e-6, 400.0])
+def test_linear_supports_through_the_whole_pipeline_against_ross(speed: float) -> None:
+    """The two-disc rotor of ROSS's check as a case on two linear bearings: its statics,
+    the structure's Jacobian and ``modes`` give ROSS's frequencies (at 1e-6 rad/s the
+    gyroscopic moments are below the comparison's digits)."""
+    rig = ShaftSection(length=1.5, outer_diameter=0.05, elements=6, **STEEL)
+    discs = (Disc(node=2, mass=32.59, diametral_inertia=0.178, polar_inertia=0.329),
+             Disc(node=4, mass=32.59, diametral_inertia=0.178, polar_inertia=0.329))
+    support = {"model": "linear", "kyy": 1e6, "kzz": 0.8e6}
+    case = Case(rotor=Rotor(model="beam", retained_modes=0), shafts=(rig,), discs=discs,
+                bearings=(Bearing(node=0, **support), Bearing(node=6, **support)))
+    found = modes(case, speed).natural_frequencies[:6]
+    assert_allclose(found, ROSS_TWO_DISCS[0.0 if speed < 1.0 else 400.0], rtol=1e-9)
+    weight, _m = _weight(case)
+    eq = find_equilibrium(case, speed)
+    assert_allclose([b["load"][1] for b in eq.bearings], [-weight / 2] * 2, rtol=1e-12)
+    assert eq.bearings[0]["model"] == "linear"
+
+
 def test_each_bearing_under_its_own_law() -> None:
     """The case's law given to every bearing as its own is the case's law, exactly; an
     actuator under one bearing only puts the threshold between none and both; the
@@ -726,6 +750,14 @@ def _bearing_tables(*nodes: int) -> str:
      "unknown key in rotor.toml [bearing[0]]: 'nod'"),
     (_SHAFT + _bearing_tables(0) + '[[bearing]]\n', "bearing[1].node is missing"),
     (_SHAFT + '[[disc]]\nnode = 2\nmass = "2 m"\n' + _bearing_tables(0, 4), "disc[0].mass"),
+    (_SHAFT + '[[bearing]]\nnode = 0\nmodel = "linear"\n' + _bearing_tables(4),
+     "needs its stiffness or damping"),
+    (_SHAFT + '[[bearing]]\nnode = 0\nkyy = "1 MN/m"\n' + _bearing_tables(4),
+     "bearing[0].kyy ... czz need model = 'linear'"),
+    (_SHAFT + '[[bearing]]\nnode = 0\nmodel = "linear"\nkyy = "1 MN/m"\nlaw = "p"\n'
+     'kp = 2\n' + _bearing_tables(4), "a linear bearing has no shell to move"),
+    (_SHAFT + '[[bearing]]\nnode = 0\nkyy = "1 MN/s"\n' + _bearing_tables(4),
+     "bearing[0].kyy"),
 ])
 def test_bad_beam_input_is_one_line_and_exit_2(tmp_path: Path, text: str, message: str) -> None:
     (tmp_path / "rotor.toml").write_text('[rotor]\nmodel = "beam"\n' + text)

@@ -63,17 +63,18 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
 
     rotor: Any = system_for(case)
     bm = rotor.model
-    n, journals = bm.size, rotor.journals
-    gains = [1.0 + law.kp for law in rotor.laws]  # eq. (15) at each bearing: d = (1 + kp) q
+    n = bm.size
+    journals = [j for _i, j, _b, _law in rotor.films]  # the films'; linear supports are in K
+    gains = [1.0 + law.kp for _i, _j, _b, law in rotor.films]  # eq. (15): d = (1 + kp) q
     selection = np.zeros((n, 2 * len(journals)))
     for i, j in enumerate(journals):
         selection[j, 2 * i] = selection[j + 1, 2 * i + 1] = 1.0
-    k, f_g = bm.stiffness, rotor.static_force
-    films = [film_scale(b) for b in case.bearings]
+    k, f_g = bm.stiffness + rotor.supports[0], rotor.static_force
+    films = [film_scale(b) for _i, _j, b, _law in rotor.films]
     _x, reactions = _saddle(k, selection, f_g, np.zeros(2 * len(journals)))
     d = np.array([film_equilibrium(b, reactions[2 * i:2 * i + 2], speed)
-                  for i, b in enumerate(case.bearings)])
-    x, _r = _saddle(k, selection, f_g, (d / np.array(gains)[:, None]).ravel())
+                  for i, (_k, _j, b, _law) in enumerate(rotor.films)]).reshape(-1, 2)
+    x, _r = _saddle(k, selection, f_g, (d / np.array(gains).reshape(-1, 1)).ravel())
     scale = max(float(np.linalg.norm(f_g)), 1e-300)
     residual, iterations = math.inf, 0
     for iterations in range(max_iterations + 1):  # noqa: B007
@@ -104,20 +105,35 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
             f"Newton-Raphson did not converge at {speed:g} rad/s in {max_iterations} "
             f"iterations (force residual {residual:.3g} N)", partial=x, residual=residual)
     states = []
-    for i, (j, b, law) in enumerate(zip(journals, case.bearings, rotor.laws, strict=True)):
+    shaft = bm.stiffness @ x - f_g  # minus what the shaft puts on each journal
+    for i, (j, b, law) in enumerate(zip(rotor.journals, case.bearings, rotor.laws,
+                                        strict=True)):
         q = x[j:j + 2].copy()
+        load = -shaft[j:j + 2]
+        if not b.is_film:
+            states.append({"bearing": i, "node": b.node, "position": b.position,
+                           "model": "linear", "journal_position": q.tolist(),
+                           "load": load.tolist()})
+            continue
         rel = (1.0 + law.kp) * q
-        load = -(k @ x - f_g)[j:j + 2]  # what the shaft puts on this film
         states.append({"bearing": i, "node": b.node, "position": b.position,
-                       "journal_position": q.tolist(),
+                       "model": b.model, "journal_position": q.tolist(),
                        "shell_position": (-law.kp * q + 0.0).tolist(),
                        "relative_position": rel.tolist(), "control": law.as_dict(),
                        "eccentricity_ratio": float(np.hypot(*rel) / b.radial_clearance),
                        "attitude_angle_deg": _attitude(rel, load),
                        "load": load.tolist()})
-    first = states[0]
+    films_states = [s for s in states if "eccentricity_ratio" in s]
+    if not films_states:  # linear supports only: the first journal, no film
+        q0 = np.array(states[0]["journal_position"])
+        return Equilibrium(case=case, speed=speed, journal_position=q0,
+                           shell_position=np.zeros(2), relative_position=q0.copy(),
+                           eccentricity_ratio=0.0, attitude_angle_deg=None,
+                           iterations=iterations, residual=residual, static_positions=x,
+                           bearings=tuple(states))
+    first = films_states[0]
     q0 = np.array(first["journal_position"])
-    eps_all = [s["eccentricity_ratio"] for s in states]
+    eps_all = [s["eccentricity_ratio"] for s in films_states]
     if max(eps_all) >= 1.0:  # pragma: no cover - the damped steps stay inside
         raise EquilibriumError("a journal touches its shell", status=Status.CONTACT)
     return Equilibrium(case=case, speed=speed, journal_position=q0,

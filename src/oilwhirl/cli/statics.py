@@ -84,8 +84,13 @@ def _cmd_equilibrium(args: argparse.Namespace) -> int:
         print("  bearing  node  journal (y, z) [um]      e/c        attitude [deg]  load "
               "(y, z) [N]")
         for b in eq.bearings:
-            angle = b["attitude_angle_deg"]
             load = b["load"]
+            if "eccentricity_ratio" not in b:
+                print(f"  {b['bearing'] + 1:>7}  {b['node']:>4}  "  # type: ignore[operator]
+                      f"{fmt_vec(b['journal_position']):<22}  "  # type: ignore[arg-type]
+                      f"{'linear support':>31}  ({load[0]:+.4g}, {load[1]:+.4g})")  # type: ignore[index]
+                continue
+            angle = b["attitude_angle_deg"]
             print(f"  {b['bearing'] + 1:>7}  {b['node']:>4}  "  # type: ignore[operator]
                   f"{fmt_vec(b['journal_position']):<22}  "  # type: ignore[arg-type]
                   f"{b['eccentricity_ratio']:.6f}  "

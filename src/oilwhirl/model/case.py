@@ -60,6 +60,9 @@ MAX_SURFACE_SPEED = 500.0
 """Largest journal surface speed omega R accepted for a computed speed, m/s: plain journal
 bearings run below about 150 m/s, so more is a speed typed in the wrong unit."""
 
+BEARING_MODELS = (*FILM_MODELS, "linear")
+"""A bearing's models: the films, and a linear support (beam and tilting rotors only)."""
+
 CONTROL_LAWS = ("none", "p", "pd")
 ControlLaw = Literal["none", "p", "pd"]
 
@@ -154,9 +157,12 @@ class Bearing:
         c = R - r_J, m (eq. 3).
     viscosity : float
         Dynamic viscosity eta of the oil, Pa s.
-    model : {"short", "long", "finite"}
+    model : {"short", "long", "finite", "linear"}
         Film model (:mod:`oilwhirl.films`): the paper's short bearing (default), the
-        infinitely long bearing or the finite-length film of the Reynolds equation.
+        infinitely long bearing or the finite-length film of the Reynolds equation; or
+        ``"linear"``, a support of constant stiffness ``kyy`` ... ``kzz`` and damping
+        ``cyy`` ... ``czz`` (a seal, a squeeze-film damper, a check against a linear
+        code), for the bearings of a beam or a tilting rotor.
     cavitation : {"gumbel", "reynolds"}
         The film's cavitation condition: the pi-film (default; the short and long
         models' only one) or, for the finite film, Swift-Stieber.
@@ -171,12 +177,30 @@ class Bearing:
                                     display=(1e6, "um"))
     viscosity: float = param(0.004, kind="viscosity", doc="dynamic viscosity of the oil",
                              display=(1.0, "Pa*s"))
-    model: str = choice("short", choices=FILM_MODELS, doc="film model: " + "; ".join(
-        f'"{name}" = {FILM_MODEL_DOCS[name]}' for name in FILM_MODELS))
+    model: str = choice("short", choices=BEARING_MODELS, doc="film model: " + "; ".join(
+        f'"{name}" = {FILM_MODEL_DOCS[name]}' for name in FILM_MODELS) + '; "linear" = '
+        "constant kyy ... czz ([[bearing]] tables only)")
     cavitation: str = choice("gumbel", choices=CAVITATION_CONDITIONS, doc=(
         'cavitation condition: "gumbel" = the pi-film (the paper\'s, and the only one '
         'of the short and long models); "reynolds" = Swift-Stieber, for the finite '
         "film"))
+    kyy: float = param(0.0, kind="stiffness", doc='model = "linear" only: force in y per '
+                       "displacement in y (the support's force on the journal is -K q - C v)",
+                       display=(1e-6, "MN/m"), signed=True)
+    kyz: float = param(0.0, kind="stiffness", doc='"linear": force in y per displacement '
+                       "in z", display=(1e-6, "MN/m"), signed=True)
+    kzy: float = param(0.0, kind="stiffness", doc='"linear": force in z per displacement '
+                       "in y", display=(1e-6, "MN/m"), signed=True)
+    kzz: float = param(0.0, kind="stiffness", doc='"linear": force in z per displacement '
+                       "in z", display=(1e-6, "MN/m"), signed=True)
+    cyy: float = param(0.0, kind="damping", doc='"linear": force in y per velocity in y',
+                       display=(1.0, "N*s/m"), signed=True)
+    cyz: float = param(0.0, kind="damping", doc='"linear": force in y per velocity in z',
+                       display=(1.0, "N*s/m"), signed=True)
+    czy: float = param(0.0, kind="damping", doc='"linear": force in z per velocity in y',
+                       display=(1.0, "N*s/m"), signed=True)
+    czz: float = param(0.0, kind="damping", doc='"linear": force in z per velocity in z',
+                       display=(1.0, "N*s/m"), signed=True)
     node: int | None = None
     """Beam rotor only: the shaft's node the bearing sits at (0 = the left end)."""
     position: float | None = None
@@ -202,6 +226,17 @@ class Bearing:
             raise InputError(f"bearing.cavitation = {self.cavitation!r} needs model = "
                              f"'finite': the {self.model} film is a pi-film (cavitation "
                              "'gumbel')")
+        if self.model == "linear":
+            if self.control is not None:
+                raise InputError("a linear bearing has no shell to move: its [[bearing]] "
+                                 "table takes no law, kp or kd")
+            if not (self.stiffness_matrix.any() or self.damping_matrix.any()):
+                raise InputError("bearing.model = 'linear' needs its stiffness or damping: "
+                                 "kyy, kyz, kzy, kzz (N/m) and cyy, cyz, czy, czz (N*s/m)")
+            return
+        if self.stiffness_matrix.any() or self.damping_matrix.any():
+            raise InputError(f"bearing.kyy ... czz need model = 'linear'; a {self.model} "
+                             "film's stiffness and damping come from the film")
         lo, hi = FILM_MODEL_RANGES[self.model]
         if not lo <= self.slenderness <= hi:
             # Python shows a warning once per message: a sweep says it once, not per point
@@ -218,6 +253,25 @@ class Bearing:
                 f"about {MAX_CLEARANCE_RATIO:g}), got {self.radial_clearance:g} m, "
                 f"c/R = {ratio:.3g} (bare numbers are SI: m; write '{self.radial_clearance:g} "
                 "um' for micrometres)")
+
+    @property
+    def is_film(self) -> bool:
+        """Whether an oil film carries the journal (every model but ``"linear"``)."""
+        return self.model != "linear"
+
+    @property
+    def stiffness_matrix(self) -> Any:
+        """A linear support's ``[[kyy, kyz], [kzy, kzz]]``, N/m (zeros for a film)."""
+        import numpy as np  # noqa: PLC0415
+
+        return np.array([[self.kyy, self.kyz], [self.kzy, self.kzz]])
+
+    @property
+    def damping_matrix(self) -> Any:
+        """A linear support's ``[[cyy, cyz], [czy, czz]]``, N s/m (zeros for a film)."""
+        import numpy as np  # noqa: PLC0415
+
+        return np.array([[self.cyy, self.cyz], [self.czy, self.czz]])
 
     @property
     def journal_radius(self) -> float:
@@ -365,6 +419,10 @@ class Case:
             raise InputError("[[bearing]] tables (bearing.node, bearing.position) need "
                              "rotor.model = 'beam' or 'rigid'; a Jeffcott rotor takes one "
                              "[bearing] table, for its two identical bearings")
+        if not self.bearing.is_film:
+            raise InputError("bearing.model = 'linear' is for the [[bearing]] tables of a "
+                             "beam or a tilting rotor; the paper's rotor and the Jeffcott "
+                             "rotor run in films")
         if self.rotor.model == "jeffcott" and self.bearing.cavitation == "reynolds":
             raise InputError(
                 "rotor.model = 'jeffcott' runs in the films whose force is affine in the "
@@ -400,7 +458,13 @@ class Case:
                              "rotor.diametral_inertia (kg*m^2, > 0) and rotor.polar_inertia")
         self._check_unbalance("rotor", self.rotor.unbalance_eccentricity,
                               min(bb.radial_clearance for bb in self.bearings))
-        object.__setattr__(self, "bearing", self.bearings[0])
+        self._pick_bearing()
+
+    def _pick_bearing(self) -> None:
+        """``bearing``: the first film's (the scale results are drawn in), or the first
+        bearing's when every one is linear."""
+        films = [b for b in self.bearings if b.is_film]
+        object.__setattr__(self, "bearing", (films or list(self.bearings))[0])
 
     def _check_beam(self) -> None:
         if not self.shafts:
@@ -438,7 +502,7 @@ class Case:
                                  f"has nodes 0 to {nodes - 1}")
             self._check_unbalance(f"disc[{i}]", disc.unbalance_eccentricity,
                                   min(b.radial_clearance for b in self.bearings))
-        object.__setattr__(self, "bearing", self.bearings[0])
+        self._pick_bearing()
 
     @staticmethod
     def _check_unbalance(owner: str, e: float, c: float) -> None:

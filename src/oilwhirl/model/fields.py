@@ -18,30 +18,32 @@ from oilwhirl.model.units import KINDS
 __all__ = ["check_all", "check_choice", "choice", "param"]
 
 
-def _check(owner: str, name: str, value: object, unit: str, *, allow_zero: bool = False
-           ) -> float:
-    """``value`` as a float if it is a finite (positive or non-negative) real number.
+def _check(owner: str, name: str, value: object, unit: str, *, allow_zero: bool = False,
+           signed: bool = False) -> float:
+    """``value`` as a float if it is a finite (positive, non-negative, or with
+    ``signed`` any) real number.
 
     numpy scalars are numbers too (``numbers.Real``); booleans are not."""
     number = float(value) if is_real_number(value) else math.nan
-    ok = math.isfinite(number) and (number >= 0 if allow_zero else number > 0)
+    ok = math.isfinite(number) and (signed or (number >= 0 if allow_zero else number > 0))
     if not ok:
-        need = "a non-negative" if allow_zero else "a positive"
+        need = "a" if signed else "a non-negative" if allow_zero else "a positive"
         raise InputError(f"{owner}.{name} must be {need} finite number in {unit}, got {value!r}")
     return number
 
 
 def param(default: float, *, kind: str, doc: str, display: tuple[float, str] | None = None,
-          zero_ok: bool = False) -> Any:
+          zero_ok: bool = False, signed: bool = False) -> Any:
     """A case parameter: a dataclass field whose metadata is the one description of it.
 
     ``kind`` is a quantity kind of :data:`oilwhirl.model.units.KINDS` (its SI unit is the
     field's unit); ``display`` the scale and unit a person reads it in (``(1e6, "um")``);
-    ``zero_ok`` whether 0 is allowed. The case-file schema, the ``init`` template, the
-    run metadata and :meth:`Case.replace_path` are all derived from these fields.
+    ``zero_ok`` whether 0 is allowed, ``signed`` whether any sign is (a cross-coupled
+    stiffness). The case-file schema, the ``init`` template, the run metadata and
+    :meth:`Case.replace_path` are all derived from these fields.
     """
     return field(default=default, metadata={"kind": kind, "doc": doc, "display": display,
-                                            "zero_ok": zero_ok})
+                                            "zero_ok": zero_ok or signed, "signed": signed})
 
 
 def choice(default: str, *, choices: tuple[str, ...], doc: str) -> Any:
@@ -66,5 +68,6 @@ def check_all(obj: object, owner: str) -> None:
                                                          f.metadata["choices"]))
         elif "kind" in f.metadata:
             value = _check(owner, f.name, getattr(obj, f.name), KINDS[f.metadata["kind"]][0],
-                           allow_zero=f.metadata["zero_ok"])
+                           allow_zero=f.metadata["zero_ok"],
+                           signed=f.metadata.get("signed", False))
             object.__setattr__(obj, f.name, value)  # frozen: store the plain float

@@ -31,6 +31,7 @@ KINDS: dict[str, tuple[str, str, str, str]] = {
     "angle": ("rad", "dimensionless", "an angle", "'20 deg'"),
     "density": ("kg/m^3", "[mass] / [length] ** 3", "a density", "'7850 kg/m^3'"),
     "inertia": ("kg*m^2", "[mass] * [length] ** 2", "a moment of inertia", "'0.02 kg*m^2'"),
+    "damping": ("N*s/m", "[mass] / [time]", "a damping coefficient", "'500 N*s/m'"),
 }
 
 
@@ -60,6 +61,7 @@ COMMON_UNITS: dict[str, tuple[str, float]] = {
     "bar": ("pressure", 1e5), "GPa": ("pressure", 1e9),
     "kg/m^3": ("density", 1.0), "kg/m**3": ("density", 1.0), "g/cm^3": ("density", 1e3),
     "kg*m^2": ("inertia", 1.0), "kg*m**2": ("inertia", 1.0), "kg m^2": ("inertia", 1.0),
+    "N*s/m": ("damping", 1.0), "N s/m": ("damping", 1.0), "kN*s/m": ("damping", 1e3),
     "deg": ("angle", math.pi / 180), "rad": ("angle", 1.0),
 }
 _NUMBER_AND_UNIT = re.compile(

@@ -20,7 +20,7 @@ from numba import njit
 from oilwhirl.films.dispatch import film_force_coefficients
 from oilwhirl.films.force import affine_force_split, film_block
 from oilwhirl.model.beam import Disc, ShaftSection
-from oilwhirl.model.case import Case, Controller
+from oilwhirl.model.case import Bearing, Case, Controller
 from oilwhirl.systems.beam_matrices import DOF_PER_NODE, BeamModel, Y, Z, assemble, reduce
 from oilwhirl.systems.kinematics import kinematic_gain, relative_motion, shell_motion
 from oilwhirl.systems.protocol import System
@@ -40,6 +40,9 @@ if TYPE_CHECKING:
     from oilwhirl.results.statics import Equilibrium
 
 __all__ = ["BeamRotor", "beam_model"]
+
+LINEAR_SCALE = 1e-5
+"""The size of a coordinate (m) of a rotor with no film, only linear supports."""
 
 
 @functools.lru_cache(maxsize=16)
@@ -65,7 +68,6 @@ def _parameter_template(kind: type[BeamRotor], case: Case, control: Controller) 
     part, the same at every speed)."""
     rotor = kind(case=case, control=control)
     bm = rotor.model
-    n = bm.size
     unbalances = []
     for node, me, angle in rotor.unbalances():
         if me == 0.0:
@@ -74,8 +76,9 @@ def _parameter_template(kind: type[BeamRotor], case: Case, control: Controller) 
         unbalances.append((me, angle, bm.basis[rows[0]].copy(), bm.basis[rows[1]].copy()))
     bearings = [((b.viscosity, b.bore_radius, b.length, b.radial_clearance, law.kp,
                   law.kd, float(j)), film_block(b))
-                for b, j, law in zip(case.bearings, bm.journals, rotor.laws, strict=True)]
-    p = structure_parameters(bm.mass, np.zeros((n, n)), bm.gyroscopic, bm.stiffness,
+                for _i, j, b, law in rotor.films]
+    stiffness, damping = rotor.supports
+    p = structure_parameters(bm.mass, damping, bm.gyroscopic, bm.stiffness + stiffness,
                              rotor.static_force, unbalances, bearings, rotor._scale,
                              0.0, 0.0, 0.0)
     p.flags.writeable = False
@@ -128,8 +131,26 @@ class BeamRotor:
         return self.model.journals
 
     @property
+    def films(self) -> list[tuple[int, int, Bearing, Controller]]:
+        """The bearings with an oil film: (index, journal's coordinate, bearing, law)."""
+        return [(i, j, b, law) for i, (j, b, law) in
+                enumerate(zip(self.journals, self.case.bearings, self.laws, strict=True))
+                if b.is_film]
+
+    @functools.cached_property
+    def supports(self) -> tuple[np.ndarray, np.ndarray]:
+        """The linear bearings' stiffness and damping in the coordinates (K, C)."""
+        n = self.model.size
+        k, c = np.zeros((n, n)), np.zeros((n, n))
+        for j, b in zip(self.journals, self.case.bearings, strict=True):
+            if not b.is_film:
+                k[j:j + 2, j:j + 2] += b.stiffness_matrix
+                c[j:j + 2, j:j + 2] += b.damping_matrix
+        return k, c
+
+    @property
     def _family(self) -> str:
-        closed = all(b.model in ("short", "long") for b in self.case.bearings)
+        closed = all(b.model in ("short", "long", "linear") for b in self.case.bearings)
         return "closed" if closed else "mixed"
 
     def station_motion(self, positions: np.ndarray) -> np.ndarray:
@@ -149,7 +170,7 @@ class BeamRotor:
         """Each coordinate's size: the clearance for journals and modes (scaled to a
         largest translation of 1 m), a clearance over the shaft's length times pi for a
         rotation kept as a coordinate."""
-        c = min(b.radial_clearance for b in self.case.bearings)
+        c = min((b.radial_clearance for _i, _j, b, _law in self.films), default=LINEAR_SCALE)
         basis = self.model.basis
         translations = basis.reshape(self.model.nodes, DOF_PER_NODE, -1)[:, [Y, Z]]
         moves = np.abs(translations).max(axis=(0, 1))
@@ -196,7 +217,7 @@ class BeamRotor:
         atol_state = atol * self.state_scale(speed)
         n = self.model.size
         rows, limits = [], []
-        for j, law, b in zip(self.journals, self.laws, self.case.bearings, strict=True):
+        for _i, j, b, law in self.films:
             if law.law == "none":
                 continue
             for d in range(2):
@@ -224,8 +245,8 @@ class BeamRotor:
         ``amplitude`` (half the larger peak-to-peak at the first disc, m) and that disc's
         path ``orbit_position``."""
         n = self.model.size
-        eps = max(float(np.hypot(*self._relative(states, i).T).max()) / b.radial_clearance
-                  for i, b in enumerate(self.case.bearings))
+        eps = max((float(np.hypot(*self._relative(states, i).T).max()) / b.radial_clearance
+                   for i, _j, b, _law in self.films), default=0.0)
         q = self.station_motion(states[:, :n])[:, self._shown_node]
         return {"max_eccentricity_ratio": eps,
                 "max_journal_displacement": float(max(np.hypot(*states[:, j:j + 2].T).max()
@@ -241,11 +262,16 @@ class BeamRotor:
 
     def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,
                           params: np.ndarray, phase: np.ndarray) -> dict[str, np.ndarray]:
-        """The first bearing's journal, shell and film (:func:`structure_outputs`), the
-        largest eccentricity ratio, and every node's position."""
+        """The first film bearing's journal, shell and film (:func:`structure_outputs`),
+        the largest eccentricity ratio, and every node's position (a rotor on linear
+        supports only: the first bearing's journal, no film)."""
         n = self.model.size
         d, film, shell, shell_v, eps = structure_outputs(t, y, yp, params, phase)
-        j = self.journals[0]
+        j = self.films[0][1] if self.films else self.journals[0]
+        if not self.films:
+            zero = np.zeros((t.size, 2))
+            d, film, shell, shell_v = (zero[:, None] for _ in range(4))
+            eps = np.zeros((t.size, 1))
         return {"journal_position": y[:, j:j + 2], "journal_velocity": y[:, n + j:n + j + 2],
                 "journal_acceleration": yp[:, n + j:n + j + 2],
                 "shell_position": shell[:, 0], "shell_velocity": shell_v[:, 0],
