@@ -29,12 +29,13 @@ def test_every_numeric_field_is_described_once() -> None:
     described = {p.path for p in PARAMETERS}
     expected = ({f"rotor.{f.name}" for f in fields(Rotor)}
                 | {f"bearing.{f.name}" for f in fields(Bearing)
-                   if f.name not in ("node", "position")}
+                   if f.name not in ("node", "position", "control")}
                 | {f"control.{f.name}" for f in fields(Controller)}
                 | {"environment.gravity"})
     assert described == expected
     assert len(described) == len(PARAMETERS)
-    # a beam rotor's parts: every field but the node they sit at
+    # a beam rotor's parts: every field but the node they sit at (a bearing's node,
+    # position and own law place and drive it: no parameters either)
     parts = {p.path for p in PART_PARAMETERS}
     assert parts == ({f"shaft.{f.name}" for f in fields(ShaftSection)}
                      | {f"disc.{f.name}" for f in fields(Disc) if f.name != "node"})

@@ -216,6 +216,8 @@ def _value(spec: Parameter, value: float) -> str:
 
 
 _BEAM_ROTOR_KEYS = ("model", "retained_modes")
+_LINEAR_KEYS = ("kyy", "kyz", "kzy", "kzz", "cyy", "cyz", "czy", "czz")
+"""A linear bearing's keys: written commented out for a film."""
 """The [rotor] keys a beam rotor uses (its masses are in its [[shaft]] and [[disc]] tables)."""
 
 
@@ -237,7 +239,9 @@ def _part_lines(section: str, part: object, specs: dict[str, Parameter]) -> list
                      "rotor's centre of mass (signed)")
     for key, spec in specs.items():
         value = getattr(part, key)
-        if key == "elements":
+        if key in _LINEAR_KEYS and getattr(part, "model", "") != "linear":
+            lines.append(f"# {key} = {_value(spec, value)}   # {spec.doc}")
+        elif key == "elements":
             lines.append(f"elements = {value}   # {spec.doc}")
         elif spec.kind == "choice":
             lines.append(f'{key} = "{value}"   # {spec.doc}')
@@ -289,6 +293,9 @@ def case_to_toml(case: Case) -> str:
             lines.append(f'{key} = "{case.get_path(spec.path)}"   # {spec.doc}')
             continue
         value = case.get_path(spec.path)
+        if sec == "bearing" and key in _LINEAR_KEYS:  # the paper's rotor runs in films
+            lines.append(f"# {key} = {_value(spec, value)}   # {spec.doc}")
+            continue
         used = sec != "control" or (key == "kp" and law in ("p", "pd")) or (
             key == "kd" and law == "pd")
         if not used:  # the paper's gains, ready to switch on
