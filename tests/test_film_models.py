@@ -242,7 +242,7 @@ def test_case_file_and_command_line_select_the_model(tmp_path) -> None:  # type:
     bad = _oilwhirl("equilibrium", "--speed", "300", "--case", str(case))
     assert bad.returncode == 2, bad.stderr
     assert bad.stderr.count("\n") == 1, bad.stderr
-    assert ("bearing.model: expected one of 'short', 'long', 'finite', got 'finte'"
+    assert ("bearing.model: expected one of 'short', 'long', 'finite', 'linear', got 'finte'"
             in bad.stderr)
 
 

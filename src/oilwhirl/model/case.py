@@ -61,6 +61,8 @@ MAX_SURFACE_SPEED = 500.0
 bearings run below about 150 m/s, so more is a speed typed in the wrong unit."""
 
 BEARING_MODELS = (*FILM_MODELS, "linear")
+LINEAR_COEFFICIENTS = ("kyy", "kyz", "kzy", "kzz", "cyy", "cyz", "czy", "czz")
+"""A linear bearing's stiffness (N/m) and damping (N s/m) keys."""
 """A bearing's models: the films, and a linear support (beam and tilting rotors only)."""
 
 CONTROL_LAWS = ("none", "p", "pd")
@@ -226,15 +228,16 @@ class Bearing:
             raise InputError(f"bearing.cavitation = {self.cavitation!r} needs model = "
                              f"'finite': the {self.model} film is a pi-film (cavitation "
                              "'gumbel')")
+        linear_given = any(getattr(self, key) for key in LINEAR_COEFFICIENTS)
         if self.model == "linear":
             if self.control is not None:
                 raise InputError("a linear bearing has no shell to move: its [[bearing]] "
                                  "table takes no law, kp or kd")
-            if not (self.stiffness_matrix.any() or self.damping_matrix.any()):
+            if not linear_given:
                 raise InputError("bearing.model = 'linear' needs its stiffness or damping: "
                                  "kyy, kyz, kzy, kzz (N/m) and cyy, cyz, czy, czz (N*s/m)")
             return
-        if self.stiffness_matrix.any() or self.damping_matrix.any():
+        if linear_given:
             raise InputError(f"bearing.kyy ... czz need model = 'linear'; a {self.model} "
                              "film's stiffness and damping come from the film")
         lo, hi = FILM_MODEL_RANGES[self.model]
