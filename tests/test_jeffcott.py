@@ -66,6 +66,17 @@ JEFFCOTT_ROTORS = {
 """Jeffcott rotors (a disc on a flexible shaft): the paper's, and in the bearings of
 ``conftest.OTHER_ROTORS``' heavy rotor and of an L/D = 1 finite pi-film."""
 
+TWO_BEARINGS = {
+    # the paper's Jeffcott rotor with its right journal in a longer, tighter bearing
+    # under its own P law
+    "jeffcott-two-bearings": Case(
+        rotor=Rotor(model="jeffcott", mass=0.68, journal_mass=0.05, shaft_stiffness=1e6),
+        bearings=(Bearing(), Bearing(length=20e-3, radial_clearance=35e-6, viscosity=0.006,
+                                     control=Controller.p(1.5))),
+        name="jeffcott-two-bearings"),
+}
+"""A Jeffcott rotor in two different ``[[bearing]]`` tables."""
+
 LAWS = [Controller.none(), Controller.p(2.0), Controller.pd(5.0, 1.0),
         Controller.pd(1.0, 1e-3)]
 LAW_IDS = ["none", "p2", "pd5-1", "pd1-1ms"]
@@ -94,9 +105,9 @@ def test_state_matrix_of_the_system_is_the_closed_form(corpus, law) -> None:  # 
 
 
 @pytest.mark.parametrize("law", LAWS, ids=LAW_IDS)
-@pytest.mark.parametrize("name", sorted(JEFFCOTT_ROTORS))
+@pytest.mark.parametrize("name", [*sorted(JEFFCOTT_ROTORS), *TWO_BEARINGS])
 def test_jeffcott_jacobian_against_central_differences(name, law) -> None:  # type: ignore[no-untyped-def]
-    case = JEFFCOTT_ROTORS[name].with_control(law)
+    case = {**JEFFCOTT_ROTORS, **TWO_BEARINGS}[name].with_control(law)
     speed = 600.0
     system = system_for(case)
     p = system.parameters(speed, acceleration=30.0)
@@ -230,6 +241,48 @@ def test_jeffcott_modes_hold_the_bending_mode() -> None:
     assert ma.stations == ("disc", "bearing 1", "bearing 2")
 
 
+def test_two_bearing_tables_alike_are_the_one_bearing_table() -> None:
+    """The paper's bearing given twice as [[bearing]] tables: the same eigenvalues and
+    static state, bit for bit."""
+    one = JEFFCOTT_ROTORS["jeffcott-paper"]
+    two = replace(one, bearings=(one.bearing, one.bearing))
+    assert_allclose(modes(two, 900.0).eigenvalues, modes(one, 900.0).eigenvalues, rtol=0,
+                    atol=0)
+    s_one, s_two = system_for(one), system_for(two)
+    assert_allclose(s_two.static_state(find_equilibrium(two, 900.0)),
+                    s_one.static_state(find_equilibrium(one, 900.0)), rtol=1e-15)
+
+
+def test_two_different_bearings_each_carry_half_the_disc() -> None:
+    """Statically determinate (a massless shaft, the disc at mid-span): each film carries
+    half the disc and its journal whatever the films; the journals sit where their own
+    films do under that load (the rigid rotor's statics per bearing), the disc below the
+    line through them by m_d g / k."""
+    case = TWO_BEARINGS["jeffcott-two-bearings"]
+    eq = find_equilibrium(case, 800.0)
+    r = case.rotor
+    load = (0.5 * r.mass + r.journal_mass) * case.gravity
+    for state, bearing in zip(eq.bearings, case.bearings, strict=True):
+        assert state["load"][1] == pytest.approx(-load, rel=1e-15)
+        law = bearing.control or case.control
+        alone = find_equilibrium(Case(rotor=Rotor(mass=2 * load / case.gravity),
+                                      bearing=replace(bearing, control=None), control=law),
+                                 800.0)
+        assert_allclose(state["journal_position"], alone.journal_position, rtol=1e-12)
+    x = system_for(case).static_state(eq)
+    assert_allclose(x[:2], 0.5 * (x[2:4] + x[4:6]) + [0.0, -r.mass * case.gravity
+                                                       / r.shaft_stiffness], rtol=1e-12)
+    assert eq.bearings[0]["eccentricity_ratio"] != pytest.approx(
+        eq.bearings[1]["eccentricity_ratio"], rel=1e-3)
+    # its balanced dynamics are at rest there
+    balanced = case.replace_path("rotor.unbalance_eccentricity", 0.0)
+    system = system_for(balanced)
+    y = np.r_[system.static_state(find_equilibrium(balanced, 800.0)), np.zeros(6)]
+    out = np.empty(12)
+    assert system.equations().rhs(0.0, y, system.parameters(800.0), out) == 0
+    assert np.abs(out[6:]).max() < 1e-9
+
+
 def test_the_reynolds_film_is_refused_for_a_jeffcott_rotor() -> None:
     bearing = replace(JEFFCOTT_ROTORS["jeffcott-finite"].bearing, cavitation="reynolds")
     with pytest.raises(InputError, match="Reynolds condition"):
@@ -279,6 +332,37 @@ def test_bad_rotor_input_is_one_line_and_exit_2(tmp_path, rotor, argv, message) 
     lines = [line for line in run.stderr.splitlines() if "compiling" not in line]
     assert len(lines) == 1, run.stderr
     assert message in lines[0]
+
+
+_JEFF = '[rotor]\nmodel = "jeffcott"\n'
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    (_JEFF + "[[bearing]]\n" * 3, "takes two [[bearing]] tables"),
+    (_JEFF + '[[bearing]]\n[[bearing]]\nmodel = "finite"\nlength = "30 mm"\n',
+     "both closed-form films (short, long) or both finite"),
+    (_JEFF + "[[bearing]]\nnode = 1\n[[bearing]]\n", "without node or position"),
+    (_JEFF + '[bearing]\nkyy = "1 MN/m"\n', "need model = 'linear'"),
+])
+def test_bad_jeffcott_bearings_are_one_line_and_exit_2(tmp_path, text, message) -> None:  # type: ignore[no-untyped-def]
+    (tmp_path / "rotor.toml").write_text(text)
+    run = _oilwhirl("modes", "--speed", "500", "--case", "rotor.toml", cwd=tmp_path)
+    assert run.returncode == 2, run.stderr
+    lines = [line for line in run.stderr.splitlines() if "compiling" not in line]
+    assert len(lines) == 1, run.stderr
+    assert message in lines[0]
+
+
+def test_a_jeffcott_case_in_two_bearing_tables_runs_from_its_file(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from oilwhirl.model.casefile import case_to_toml  # noqa: PLC0415
+
+    case = TWO_BEARINGS["jeffcott-two-bearings"]
+    (tmp_path / "rotor.toml").write_text(case_to_toml(case))
+    run = _oilwhirl("equilibrium", "--speed", "800", "--case", "rotor.toml", "--json",
+                    cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    out = json.loads(run.stdout)
+    assert [b["control"]["law"] for b in out["bearings"]] == ["none", "p"]
 
 
 def test_every_rotor_model_is_a_modal_system() -> None:

@@ -157,6 +157,8 @@ def find_equilibrium(case: Case, speed: float, *, control: Controller | None = N
         from oilwhirl.analyses.beam_statics import beam_equilibrium  # noqa: PLC0415
 
         return beam_equilibrium(case, speed, rtol=rtol, max_iterations=max_iterations)
+    if case.bearings:  # a Jeffcott rotor in two different bearings
+        return _jeffcott_equilibrium(case, speed, rtol, max_iterations)
     b = case.bearing
     k0, c, model = film_scale(b)
     # Eq. (14): 2 f_B,journal + f_G = 0 with f_B,journal = -f_shell, so f_shell = W.
@@ -183,6 +185,47 @@ def find_equilibrium(case: Case, speed: float, *, control: Controller | None = N
                        relative_position=d, eccentricity_ratio=eps,
                        attitude_angle_deg=attitude, iterations=iterations,
                        residual=residual)
+
+
+def _jeffcott_equilibrium(case: Case, speed: float, rtol: float, max_iterations: int
+                          ) -> Equilibrium:
+    """A Jeffcott rotor in two different bearings: the massless shaft passes half the
+    disc's weight to each journal whatever the films (statically determinate), so each
+    film carries that and its journal's weight (eq. 14 per bearing); the disc sags below
+    the line through the journals by its weight over the shaft's stiffness."""
+    from oilwhirl.systems.jeffcott import jeffcott_bearings  # noqa: PLC0415
+
+    r = case.rotor
+    load = np.array([0.0, -(0.5 * r.mass + r.journal_mass) * case.gravity])
+    states, journals, total, residual = [], [], 0, 0.0
+    for i, (b, law) in enumerate(jeffcott_bearings(case, case.control)):
+        k0, c, model = film_scale(b)
+        d, iterations, res = _film_newton(k0, c, model, load, speed,
+                                          _closed_form_start(load, speed, k0, c, model),
+                                          rtol, max_iterations)
+        q = d / (1.0 + law.kp)
+        journals.append(q)
+        total, residual = total + iterations, max(residual, res)
+        ang = math.atan2(d[1], d[0]) - math.atan2(load[1], load[0])
+        states.append({"bearing": i, "node": None, "position": None, "model": b.model,
+                       "journal_position": q.tolist(),
+                       "shell_position": (-law.kp * q + 0.0).tolist(),
+                       "relative_position": d.tolist(), "control": law.as_dict(),
+                       "eccentricity_ratio": float(np.hypot(*d) / c),
+                       "attitude_angle_deg": math.degrees((ang + math.pi) % (2 * math.pi)
+                                                          - math.pi),
+                       "load": load.tolist()})
+    sag = np.array([0.0, -r.mass * case.gravity / r.shaft_stiffness])
+    first = states[0]
+    return Equilibrium(case=case, speed=speed, journal_position=journals[0],
+                       shell_position=np.array(first["shell_position"]),
+                       relative_position=np.array(first["relative_position"]),
+                       eccentricity_ratio=float(first["eccentricity_ratio"]),
+                       attitude_angle_deg=float(first["attitude_angle_deg"]),
+                       iterations=total, residual=residual,
+                       static_positions=np.r_[0.5 * (journals[0] + journals[1]) + sag,
+                                              journals[0], journals[1]],
+                       bearings=tuple(states))
 
 
 def equilibrium_locus(case: Case, speeds: np.ndarray, *, control: Controller | None = None

@@ -410,6 +410,8 @@ class Case:
             self._check_beam()
         elif self.rotor.model == "rigid" and self.bearings:
             self._check_tilting()
+        elif self.rotor.model == "jeffcott" and self.bearings:
+            self._check_jeffcott_bearings()
         else:
             self._check_two_bearings()
 
@@ -419,9 +421,9 @@ class Case:
                              f"{self.rotor.model} rotor is described in [rotor]")
         if (self.bearings or self.bearing.node is not None or self.bearing.position is not None
                 or self.bearing.control is not None):
-            raise InputError("[[bearing]] tables (bearing.node, bearing.position) need "
-                             "rotor.model = 'beam' or 'rigid'; a Jeffcott rotor takes one "
-                             "[bearing] table, for its two identical bearings")
+            raise InputError("bearing.node, bearing.position and a bearing's own law belong "
+                             "in [[bearing]] tables (of a beam, a tilting rigid or a "
+                             "Jeffcott rotor)")
         if not self.bearing.is_film:
             raise InputError("bearing.model = 'linear' is for the [[bearing]] tables of a "
                              "beam or a tilting rotor; the paper's rotor and the Jeffcott "
@@ -434,6 +436,29 @@ class Case:
                 "journal's acceleration through that film)")
         self._check_unbalance("rotor", self.rotor.unbalance_eccentricity,
                               self.bearing.radial_clearance)
+
+    def _check_jeffcott_bearings(self) -> None:
+        """A Jeffcott rotor's two [[bearing]] tables: its left and its right journal's."""
+        if self.shafts or self.discs:
+            raise InputError("[[shaft]] and [[disc]] tables need rotor.model = 'beam'")
+        if len(self.bearings) != 2:
+            raise InputError(f"a Jeffcott rotor takes two [[bearing]] tables (its left and "
+                             f"its right journal's), got {len(self.bearings)}")
+        for i, b in enumerate(self.bearings):
+            if b.node is not None or b.position is not None:
+                raise InputError(f"bearing[{i}]: a Jeffcott rotor's bearings are its left "
+                                 "and right journals' in table order, without node or "
+                                 "position")
+            if not b.is_film or b.cavitation == "reynolds":
+                raise InputError(f"bearing[{i}]: a Jeffcott rotor runs in films affine in "
+                                 "the velocity (short, long or finite with cavitation "
+                                 "'gumbel')")
+        if len({b.model == "finite" for b in self.bearings}) > 1:
+            raise InputError("a Jeffcott rotor's two bearings are both closed-form films "
+                             "(short, long) or both finite: a beam rotor mixes them")
+        self._check_unbalance("rotor", self.rotor.unbalance_eccentricity,
+                              min(b.radial_clearance for b in self.bearings))
+        self._pick_bearing()
 
     def _check_tilting(self) -> None:
         if self.shafts or self.discs:

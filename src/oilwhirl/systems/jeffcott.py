@@ -38,7 +38,7 @@ from oilwhirl.films.force import (
     film_block,
     tabulated_jacobian_entries,
 )
-from oilwhirl.model.case import Case, Controller
+from oilwhirl.model.case import Bearing, Case, Controller
 from oilwhirl.systems.journal import journal_acceleration, journal_jacobian_rows
 from oilwhirl.systems.kinematics import (
     kinematic_gain,
@@ -72,24 +72,34 @@ STATIONS = (("disc", 0), ("bearing 1", 2), ("bearing 2", 4))
 """The rotor's stations: name and the index of its y position in the state."""
 
 
+def jeffcott_bearings(case: Case, control: Controller) -> list[tuple[Bearing, Controller]]:
+    """The left and the right journal's bearing and shell law: the case's two
+    ``[[bearing]]`` tables (each its own law, or ``control``), or its one ``[bearing]``
+    table twice under ``control``."""
+    if case.bearings:
+        return [(b, b.control or control) for b in case.bearings]
+    return [(case.bearing, control)] * N_BEARINGS
+
+
 def jeffcott_parameters(case: Case, speed: float, control: Controller, *,
                         acceleration: float = 0.0, phase: float = 0.0) -> np.ndarray:
     """Pack what the compiled right-hand side needs, SI units; the speed, its rate and
     the unbalance phase at t = 0 as for the rigid rotor
     (:func:`oilwhirl.systems.rigid.rotor_parameters`)."""
-    r, b = case.rotor, case.bearing
-    film = film_block(b)
+    r = case.rotor
+    pairs = jeffcott_bearings(case, control)
+    films = [film_block(b) for b, _law in pairs]
     header = P_BEARINGS + N_BEARINGS * _BEARING_SLOTS
-    p = np.empty(header + N_BEARINGS * film.size)
+    p = np.empty(header + sum(f.size for f in films))
     p[:P_BEARINGS] = (r.mass, r.journal_mass, r.shaft_stiffness, r.unbalance_eccentricity,
                       case.gravity, speed, acceleration, phase)
-    for i in range(N_BEARINGS):  # one [bearing] table: two identical bearings
-        at = header + i * film.size
+    at = header
+    for i, ((b, law), film) in enumerate(zip(pairs, films, strict=True)):
         p[at:at + film.size] = film
         start = P_BEARINGS + i * _BEARING_SLOTS
         p[start:start + _BEARING_SLOTS] = (b.viscosity, b.bore_radius, b.length,
-                                           b.radial_clearance, control.kp, control.kd,
-                                           film[0], at)
+                                           b.radial_clearance, law.kp, law.kd, film[0], at)
+        at += film.size
     return p
 
 
@@ -330,8 +340,9 @@ def jeffcott_variational_system(with_jacobian: bool = True,
 @dataclass(frozen=True)
 class JeffcottRotor:
     """A Jeffcott rotor (:mod:`oilwhirl.systems.jeffcott`) as a system
-    (:class:`~oilwhirl.systems.protocol.RotorSystem`), in the case's two identical
-    bearings under one shell law."""
+    (:class:`~oilwhirl.systems.protocol.RotorSystem`): in the case's two identical
+    bearings under one shell law, or in its two ``[[bearing]]`` tables, each with its own
+    film, geometry, oil and (optionally) law."""
 
     case: Case
     control: Controller
@@ -343,6 +354,10 @@ class JeffcottRotor:
     @property
     def _family(self) -> str:
         return "closed" if self.case.bearing.model != "finite" else "tabulated"
+
+    @property
+    def _pairs(self) -> list[tuple[Bearing, Controller]]:
+        return jeffcott_bearings(self.case, self.control)
 
     def parameters(self, speed: float, *, acceleration: float = 0.0,
                    phase: float = 0.0) -> np.ndarray:
@@ -359,38 +374,39 @@ class JeffcottRotor:
         return jeffcott_variational_system(with_jacobian=with_jacobian, family=self._family)
 
     def state_scale(self, speed: float) -> np.ndarray:
-        """``c`` for every position and ``c omega`` for every velocity; the journals'
-        divided by the shell law's kinematic gain, as the rigid rotor's."""
-        c = self.case.bearing.radial_clearance
-        g = kinematic_gain(self.control, speed)
-        position = np.array([c, c, c / g, c / g, c / g, c / g])
+        """``c`` for every position and ``c omega`` for every velocity; each journal's
+        divided by its shell law's kinematic gain, as the rigid rotor's."""
+        pairs = self._pairs
+        c = min(b.radial_clearance for b, _law in pairs)
+        journals = [b.radial_clearance / kinematic_gain(law, speed) for b, law in pairs]
+        position = np.array([c, c, journals[0], journals[0], journals[1], journals[1]])
         return np.r_[position, position * speed]
 
     def error_control(self, speed: float, atol: float
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Absolute tolerances of the state and, under a law, of each film's ``d``
-        (as :func:`oilwhirl.systems.rigid.rotor_error_control`)."""
+        """Absolute tolerances of the state and, for each journal under a law, of its
+        film's ``d`` (as :func:`oilwhirl.systems.rigid.rotor_error_control`)."""
         atol_state = atol * self.state_scale(speed)
-        if self.control.law == "none":
-            return atol_state, np.zeros((0, _N)), np.zeros(0)
-        kp1, kd = 1.0 + self.control.kp, self.control.kd
-        weights = np.zeros((2 * N_BEARINGS, _N))
-        for i in range(N_BEARINGS):
+        rows, limits = [], []
+        for i, (b, law) in enumerate(self._pairs):
+            if law.law == "none":
+                continue
             for d in range(2):
-                weights[2 * i + d, 2 + 2 * i + d] = kp1
-                weights[2 * i + d, 8 + 2 * i + d] = kd
-        c = self.case.bearing.radial_clearance
-        return atol_state, weights, np.full(2 * N_BEARINGS, atol * c)
+                row = np.zeros(_N)
+                row[2 + 2 * i + d], row[8 + 2 * i + d] = 1.0 + law.kp, law.kd
+                rows.append(row)
+                limits.append(atol * b.radial_clearance)
+        if not rows:
+            return atol_state, np.zeros((0, _N)), np.zeros(0)
+        return atol_state, np.array(rows), np.array(limits)
 
     def orbit_measures(self, states: np.ndarray) -> dict[str, Any]:
         """What a periodic orbit's samples say: the films' largest eccentricity ratio, the
-        disc's largest displacement (m), ``amplitude`` (half the disc's larger
+        journals' largest displacement (m), ``amplitude`` (half the disc's larger
         peak-to-peak, m) and the disc's path ``orbit_position``."""
-        kp1, kd = 1.0 + self.control.kp, self.control.kd
-        c = self.case.bearing.radial_clearance
-        eps = max(float(np.hypot(*(kp1 * states[:, 2 + 2 * i:4 + 2 * i]
-                                   + kd * states[:, 8 + 2 * i:10 + 2 * i]).T).max()) / c
-                  for i in range(N_BEARINGS))
+        eps = max(float(np.hypot(*((1.0 + law.kp) * states[:, 2 + 2 * i:4 + 2 * i]
+                                   + law.kd * states[:, 8 + 2 * i:10 + 2 * i]).T).max())
+                  / b.radial_clearance for i, (b, law) in enumerate(self._pairs))
         q = states[:, :2]
         return {"max_eccentricity_ratio": eps,
                 "max_journal_displacement": float(max(
@@ -405,9 +421,11 @@ class JeffcottRotor:
         return positions[..., :6].reshape(*positions.shape[:-1], 3, 2)
 
     def static_state(self, equilibrium: Equilibrium) -> np.ndarray:
-        """The static positions (12 states' first 6) with both journals at
-        ``journal_position`` (each film carries half the disc and its journal): the disc
-        sags by its weight over the shaft's stiffness."""
+        """The static positions (12 states' first 6): the journals where their films
+        carry half the disc and a journal each, the disc sagging by its weight over the
+        shaft's stiffness below the line through them."""
+        if equilibrium.static_positions is not None:
+            return np.asarray(equilibrium.static_positions, dtype=float).copy()
         r = self.case.rotor
         sag = np.array([0.0, -r.mass * self.case.gravity / r.shaft_stiffness])
         q = np.asarray(equilibrium.journal_position, dtype=float)
