@@ -11,6 +11,9 @@ from oilwhirl.results.modes import CampbellDiagram, ModalAnalysis
 __all__ = ["plot_campbell", "plot_mode_shapes"]
 
 _MARKERS = {"forward": ("^", "forward whirl"), "backward": ("v", "backward whirl")}
+LOG_DECREMENT_TOP = 10.0
+"""The Campbell diagram's log decrements are drawn up to this (a mode born from a real
+pair starts far above the ones that matter, near zero)."""
 CAMPBELL_REACH = 1.5
 """The Campbell diagram draws the modes that come below this many times the top speed
 (a beam rotor's high bending modes would flatten the rest)."""
@@ -52,6 +55,13 @@ def plot_campbell(cd: CampbellDiagram) -> Figure:
         ax_f.annotate(f"critical {s:.0f} rad/s", (s, s), xytext=(6, -14),
                       textcoords="offset points", fontsize=8)
     ax_d.axhline(0.0, color="k", lw=0.8)
+    decrements = cd.log_decrements[:, shown]
+    cut = ""
+    if np.isfinite(decrements).any() and np.nanmax(decrements) > LOG_DECREMENT_TOP:
+        # a pair just born from two real eigenvalues starts at huge log decrements
+        low = float(np.nanmin(decrements))
+        ax_d.set_ylim(min(low, 0.0) - 0.05 * LOG_DECREMENT_TOP, LOG_DECREMENT_TOP)
+        cut = f"; above {LOG_DECREMENT_TOP:g} cut off"
     ax_f.set_ylabel("damped natural frequency [rad/s]")
     ax_d.set_ylabel("log decrement [-]")
     ax_d.set_xlabel("rotor speed ω [rad/s]")
@@ -62,7 +72,7 @@ def plot_campbell(cd: CampbellDiagram) -> Figure:
     ax_f.set_title("(a) damped natural frequencies" + (
         f" ({left_out} modes above {CAMPBELL_REACH:g}x the top speed left out)"
         if left_out else ""))
-    ax_d.set_title("(b) log decrements (below zero: the mode grows)")
+    ax_d.set_title(f"(b) log decrements (below zero: the mode grows{cut})")
     fig.suptitle(figure_title(f"Campbell diagram, {cd.case.rotor_label} rotor, "
                               f"{cd.case.control.label}", cd.case.title, None))
     return fig
@@ -85,6 +95,7 @@ def _plot_along_the_shaft(ma: ModalAnalysis) -> Figure:
     axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False, sharex=True)).ravel()
     bearings = [k for k, name in enumerate(ma.stations) if name.startswith("bearing")]
     discs = [k for k, name in enumerate(ma.stations) if name.startswith("disc")]
+    centres = [k for k, name in enumerate(ma.stations) if name == "centre of mass"]
     for k in range(m):
         ax = axes[k]
         shape = ma.mode_shapes[k]
@@ -101,6 +112,8 @@ def _plot_along_the_shaft(ma: ModalAnalysis) -> Figure:
         for j in discs:
             ax.axvline(x[j], color=COLORS[3], lw=2.0, alpha=0.5,
                        label="disc" if j == discs[0] else None)
+        for j in centres:
+            ax.axvline(x[j], color="k", lw=1.0, ls=":", label="centre of mass")
         ax.set_ylim(-1.2, 1.2)
         ax.set_ylabel("deflection / largest [-]")
         ax.set_title(f"mode {k + 1}: {ma.natural_frequencies[k]:.4g} rad/s, "
@@ -114,8 +127,9 @@ def _plot_along_the_shaft(ma: ModalAnalysis) -> Figure:
         ax.xaxis.set_tick_params(labelbottom=True)
     shown = (f"the lowest {m} of {ma.natural_frequencies.size} modes"
              if m < ma.natural_frequencies.size else f"{m} modes")
-    fig.suptitle(figure_title(f"mode shapes at {ma.speed:g} rad/s, beam rotor, "
-                              f"{ma.case.control.label}, {shown}", ma.case.title, None))
+    fig.suptitle(figure_title(f"mode shapes at {ma.speed:g} rad/s, {ma.case.rotor_label} "
+                              f"rotor, {ma.case.control.label}, {shown}", ma.case.title,
+                              None))
     return fig
 
 
