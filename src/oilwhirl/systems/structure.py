@@ -154,7 +154,7 @@ def _free_acceleration(t, y, p, a, films, force_coefficients):
     return w, alpha
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _coupling(p, films):
     """The inverse of ``I + D S`` (2 nb square), ``D = diag(kd_i B_i)`` and ``S`` the
     journals' block of ``M^-1``; empty when no bearing has a derivative gain."""
@@ -180,7 +180,7 @@ def _coupling(p, films):
     return np.linalg.inv(mat)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _correct(p, films, inv, x, stride, columns):
     """``x <- x - M^-1 U z`` with ``z = inv D U' x``, column by column of ``x`` (n x
     ``columns``, row stride ``stride``): the PD law's films' ``kd B a`` moved to the left."""
@@ -210,14 +210,14 @@ def _correct(p, films, inv, x, stride, columns):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def structure_rhs(t, y, p, out, force_coefficients):
+def structure_rhs(t, y, p, out, free_acceleration):
     """dy/dt into ``out``; 1 (``out`` untouched) if a journal touches its shell."""
     if structure_gap(y, p) >= 1.0:
         return 1
     n, nb = int(p[H_N]), int(p[H_NB])
     a = np.empty(n)
     films = np.empty((nb, 5))
-    _free_acceleration(t, y, p, a, films, force_coefficients)
+    free_acceleration(t, y, p, a, films)
     _correct(p, films, _coupling(p, films), a, 1, 1)
     for r in range(n):
         out[r] = y[n + r]
@@ -226,14 +226,14 @@ def structure_rhs(t, y, p, out, force_coefficients):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def structure_jacobian(t, y, p, jac, dfdt, force_coefficients, jacobian_entries):
+def structure_jacobian(t, y, p, jac, dfdt, free_acceleration, jacobian_entries):
     """Analytic d(dy/dt)/dy into ``jac`` (2n x 2n) and d(dy/dt)/dt into ``dfdt``."""
     if structure_gap(y, p) >= 1.0:
         return 1
     n, nb = int(p[H_N]), int(p[H_NB])
     a = np.empty(n)
     films = np.empty((nb, 5))
-    w, alpha = _free_acceleration(t, y, p, a, films, force_coefficients)
+    w, alpha = free_acceleration(t, y, p, a, films)
     inv = _coupling(p, films)
     _correct(p, films, inv, a, 1, 1)
     ak, ac, ag, minv = int(p[H_AK]), int(p[H_AC]), int(p[H_AG]), int(p[H_MINV])
@@ -287,13 +287,13 @@ def structure_jacobian(t, y, p, jac, dfdt, force_coefficients, jacobian_entries)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def structure_speed_sensitivity(t, y, p, out, force_coefficients):
+def structure_speed_sensitivity(t, y, p, out, free_acceleration):
     """d f / d omega0: the unbalances', the gyroscopic moments' ``-G v`` and each film's
     ``-A1``, through ``M_eff^-1``."""
     n, nb = int(p[H_N]), int(p[H_NB])
     a = np.empty(n)
     films = np.empty((nb, 5))
-    w, alpha = _free_acceleration(t, y, p, a, films, force_coefficients)
+    w, alpha = free_acceleration(t, y, p, a, films)
     _w, _alpha, ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
     ag, minv = int(p[H_AG]), int(p[H_MINV])
     s = np.empty(n)
@@ -329,36 +329,46 @@ def _state_sizes(p, out):
     return 1.0 / w
 
 
+# Each family's kernels as ordinary calls: compiled once each and called by the rest
+# (inlined into every kernel they were compiled three times, 6 s more per family).
+@njit(cache=True, error_model="numpy")
+def _closed_free(t, y, p, a, films):
+    return _free_acceleration(t, y, p, a, films, closed_force_coefficients)
+
+
+@njit(cache=True, error_model="numpy")
+def _mixed_free(t, y, p, a, films):
+    return _free_acceleration(t, y, p, a, films, film_force_coefficients)
+
+
 @njit(cache=True, error_model="numpy")
 def _closed_rhs_at(t, y, p, out):
-    return structure_rhs(t, y, p, out, closed_force_coefficients)
+    return structure_rhs(t, y, p, out, _closed_free)
 
 
 @njit(cache=True, error_model="numpy")
 def _mixed_rhs_at(t, y, p, out):
-    return structure_rhs(t, y, p, out, film_force_coefficients)
+    return structure_rhs(t, y, p, out, _mixed_free)
 
 
 @njit(cache=True, error_model="numpy")
 def _closed_jacobian_at(t, y, p, jac, dfdt):
-    return structure_jacobian(t, y, p, jac, dfdt, closed_force_coefficients,
-                              closed_jacobian_entries)
+    return structure_jacobian(t, y, p, jac, dfdt, _closed_free, closed_jacobian_entries)
 
 
 @njit(cache=True, error_model="numpy")
 def _mixed_jacobian_at(t, y, p, jac, dfdt):
-    return structure_jacobian(t, y, p, jac, dfdt, film_force_coefficients,
-                              shell_force_jacobian_entries)
+    return structure_jacobian(t, y, p, jac, dfdt, _mixed_free, shell_force_jacobian_entries)
 
 
 @njit(cache=True, error_model="numpy")
 def _closed_sensitivity_at(t, y, p, out):
-    structure_speed_sensitivity(t, y, p, out, closed_force_coefficients)
+    structure_speed_sensitivity(t, y, p, out, _closed_free)
 
 
 @njit(cache=True, error_model="numpy")
 def _mixed_sensitivity_at(t, y, p, out):
-    structure_speed_sensitivity(t, y, p, out, film_force_coefficients)
+    structure_speed_sensitivity(t, y, p, out, _mixed_free)
 
 
 def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
