@@ -582,6 +582,17 @@ def test_linear_supports_through_the_whole_pipeline_against_ross(speed: float) -
     assert eq.bearings[0]["model"] == "linear"
 
 
+def test_the_linear_analyses_leave_the_discs_unbalance_out() -> None:
+    """Modes and the Hopf point are the balanced rotor's: under a PD law the films would
+    otherwise be linearised at the acceleration the discs' unbalance gives at t = 0."""
+    case = BEAM_ROTORS["beam-three-bearings"].with_control(Controller.pd(4.0, 2e-4))
+    assert any(d.unbalance_eccentricity for d in case.discs)
+    assert_allclose(modes(case, 800.0).eigenvalues, modes(case.balanced(), 800.0).eigenvalues,
+                    rtol=0, atol=0)
+    assert (hopf_point(case).first_lyapunov_coefficient
+            == hopf_point(case.balanced()).first_lyapunov_coefficient)
+
+
 def test_each_bearing_under_its_own_law() -> None:
     """The case's law given to every bearing as its own is the case's law, exactly; an
     actuator under one bearing only puts the threshold between none and both; the

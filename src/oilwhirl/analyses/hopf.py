@@ -123,7 +123,7 @@ class HopfPoint(ComparableResult):
 
 def balanced(case: Case) -> Case:
     """The same rotor without unbalance."""
-    return case.replace_path("rotor.unbalance_eccentricity", 0.0)
+    return case.balanced()
 
 
 def _scale(case: Case, speed: float) -> np.ndarray:

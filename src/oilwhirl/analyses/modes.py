@@ -20,7 +20,6 @@ References
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 
@@ -51,7 +50,7 @@ def system_state_matrix(case: Case, speed: float, *, control: Controller | None 
     # balanced: the unbalance force does not enter the state matrix, but at t = 0 it
     # would accelerate the journal, and under PD the film would be linearised at that
     # acceleration's relative velocity instead of at rest
-    system = system_for(replace(case, rotor=replace(case.rotor, unbalance_eccentricity=0.0)))
+    system = system_for(case.balanced())
     x = system.static_state(eq)
     y = np.ascontiguousarray(np.r_[x, np.zeros_like(x)])
     n = y.size
@@ -74,7 +73,7 @@ def linear_unbalance_response(case: Case, speed: float, phase: float = 0.0) -> n
     eq = find_equilibrium(case, speed)
     a = system_state_matrix(case, speed, equilibrium=eq)
     system = system_for(case)
-    balanced = system_for(replace(case, rotor=replace(case.rotor, unbalance_eccentricity=0.0)))
+    balanced = system_for(case.balanced())
     x = system.static_state(eq)
     y0 = np.ascontiguousarray(np.r_[x, np.zeros_like(x)])
     rhs = system.equations().rhs

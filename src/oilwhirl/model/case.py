@@ -648,6 +648,12 @@ class Case:
         """The same rotor under another shell law."""
         return replace(self, control=control)
 
+    def balanced(self) -> Case:
+        """The same rotor without unbalance: its own and every disc's."""
+        return replace(self, rotor=replace(self.rotor, unbalance_eccentricity=0.0),
+                       discs=tuple(replace(d, unbalance_eccentricity=0.0)
+                                   for d in self.discs))
+
 
 def paper_case() -> Case:
     """The seed paper's rotor (Section 2), uncontrolled."""
