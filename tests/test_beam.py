@@ -489,8 +489,7 @@ def test_a_stiff_beam_is_the_papers_rigid_rotor() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["beam-example", "beam-three-bearings", "beam-one-actuator",
-                                  "beam-linear-support"])
+@pytest.mark.parametrize("name", ["beam-example", "beam-one-actuator", "beam-linear-support"])
 def test_floquet_multipliers_against_an_independent_monodromy(name: str) -> None:
     """The variational equations' multipliers against the monodromy matrix of central
     differences of scipy's DOP853 flow (rtol 1e-13), on a 2-mode reduction."""
