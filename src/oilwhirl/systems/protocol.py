@@ -54,8 +54,11 @@ class RotorSystem(Protocol):
     """What every analysis is given: a system that knows its own equations.
 
     The analyses size everything from ``size`` and never read the case's rotor or
-    bearings themselves; the rigid rotor (:class:`oilwhirl.systems.rigid.RigidRotor`) is
-    one implementation.
+    bearings themselves. Implementations: the paper's rigid rotor
+    (:class:`oilwhirl.systems.rigid.RigidRotor`), the Jeffcott rotor
+    (:class:`oilwhirl.systems.jeffcott.JeffcottRotor`), beam rotors
+    (:class:`oilwhirl.systems.beam.BeamRotor`) and the tilting rigid rotor
+    (:class:`oilwhirl.systems.tilting.TiltingRotor`).
     """
 
     @property

@@ -1,4 +1,5 @@
-"""A linear structure in nonlinear journal bearings: the equations of any beam rotor.
+"""A linear structure in nonlinear journal bearings: the equations of a beam rotor and of
+a rigid rotor that tilts.
 
 The rotor is ``n`` generalized coordinates ``x`` (:mod:`oilwhirl.systems.beam_matrices`:
 the journals' displacements, then modal amplitudes) with constant mass, damping,
@@ -15,8 +16,10 @@ and ``S = U' M^-1 U`` the journals' block of ``M^-1`` (2 per bearing: a 4x4 solv
 bearings instead of an n x n one). The Jacobian follows by differentiating that identity,
 as :mod:`oilwhirl.systems.journal` does for one journal.
 
-State ``(x, v)``, 2n values. One compiled kernel serves every size: ``n``, the number of
-bearings and the offsets of the matrices are read from the parameter vector.
+Linear bearings (``model = "linear"``) are part of ``K`` and ``C``; the films' bearings
+are the ones in the parameter vector. State ``(x, v)``, 2n values. One compiled kernel
+serves every size: ``n``, the number of films and the offsets of the matrices are read
+from the parameter vector.
 """
 
 from __future__ import annotations
