@@ -9,6 +9,7 @@ import pty
 import select
 import signal
 import subprocess
+import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -163,3 +164,25 @@ def rotor_jacobian_and_differences() -> Callable[..., tuple[np.ndarray, np.ndarr
     """:func:`_rotor_jacobian_and_differences`: a rotor's analytic Jacobian and the
     central differences of its right-hand side, for any case, speed and law."""
     return _rotor_jacobian_and_differences
+
+
+def _case_file_error(directory: Path, text: str,
+                     argv: tuple[str, ...] = ("modes", "--speed", "500")) -> str:
+    """Write ``text`` as ``rotor.toml`` in ``directory``, run ``oilwhirl ARGV --case
+    rotor.toml`` in a real process, check it exits 2 with one line on stderr (a compile
+    notice aside) and return that line."""
+    (directory / "rotor.toml").write_text(text)
+    run = subprocess.run([sys.executable, "-m", "oilwhirl", *argv, "--case", "rotor.toml"],
+                         cwd=directory, text=True, capture_output=True, timeout=300,
+                         check=False)
+    assert run.returncode == 2, run.stderr
+    lines = [line for line in run.stderr.splitlines() if "compiling" not in line]
+    assert len(lines) == 1, run.stderr
+    return lines[0]
+
+
+@pytest.fixture
+def case_file_error(tmp_path: Path) -> Callable[..., str]:
+    """:func:`_case_file_error` in the test's own directory."""
+    return lambda text, argv=("modes", "--speed", "500"): _case_file_error(tmp_path, text,
+                                                                           tuple(argv))

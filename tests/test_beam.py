@@ -665,14 +665,9 @@ _TILT = '[rotor]\ndiametral_inertia = "0.0014 kg*m^2"\n'
     (_TILT + '[[bearing]]\nposition = "-60 kg"\n[[bearing]]\nposition = "60 mm"\n',
      "bearing[0].position"),
 ])
-def test_bad_tilting_input_is_one_line_and_exit_2(tmp_path: Path, text: str,
+def test_bad_tilting_input_is_one_line_and_exit_2(case_file_error, text: str,  # type: ignore[no-untyped-def]
                                                   message: str) -> None:
-    (tmp_path / "rotor.toml").write_text(text)
-    run = _oilwhirl("modes", "--speed", "500", "--case", "rotor.toml", cwd=tmp_path)
-    assert run.returncode == 2, run.stderr
-    lines = [line for line in run.stderr.splitlines() if "compiling" not in line]
-    assert len(lines) == 1, run.stderr
-    assert message in lines[0]
+    assert message in case_file_error(text)
 
 
 def test_a_tilting_case_file_reads_back_and_runs(tmp_path: Path) -> None:
@@ -770,10 +765,5 @@ def _bearing_tables(*nodes: int) -> str:
     (_SHAFT + '[[bearing]]\nnode = 0\nkyy = "1 MN/s"\n' + _bearing_tables(4),
      "bearing[0].kyy"),
 ])
-def test_bad_beam_input_is_one_line_and_exit_2(tmp_path: Path, text: str, message: str) -> None:
-    (tmp_path / "rotor.toml").write_text('[rotor]\nmodel = "beam"\n' + text)
-    run = _oilwhirl("modes", "--speed", "500", "--case", "rotor.toml", cwd=tmp_path)
-    assert run.returncode == 2, run.stderr
-    lines = [line for line in run.stderr.splitlines() if "compiling" not in line]
-    assert len(lines) == 1, run.stderr
-    assert message in lines[0]
+def test_bad_beam_input_is_one_line_and_exit_2(case_file_error, text: str, message: str) -> None:  # type: ignore[no-untyped-def]
+    assert message in case_file_error('[rotor]\nmodel = "beam"\n' + text)

@@ -325,13 +325,8 @@ def test_modes_command_on_a_jeffcott_case_file(tmp_path) -> None:  # type: ignor
     ('model = "jeffcott"', ["continue", "--orbit", "whirl", "--speed-min", "1000",
                             "--speed-max", "1500"], "rotor.model = 'rigid' only"),
 ])
-def test_bad_rotor_input_is_one_line_and_exit_2(tmp_path, rotor, argv, message) -> None:  # type: ignore[no-untyped-def]
-    (tmp_path / "rotor.toml").write_text(f"[rotor]\n{rotor}\n")
-    run = _oilwhirl(*argv, "--case", "rotor.toml", cwd=tmp_path)
-    assert run.returncode == 2
-    lines = [line for line in run.stderr.splitlines() if "compiling" not in line]
-    assert len(lines) == 1, run.stderr
-    assert message in lines[0]
+def test_bad_rotor_input_is_one_line_and_exit_2(case_file_error, rotor, argv, message) -> None:  # type: ignore[no-untyped-def]
+    assert message in case_file_error(f"[rotor]\n{rotor}\n", argv)
 
 
 _JEFF = '[rotor]\nmodel = "jeffcott"\n'
@@ -344,13 +339,8 @@ _JEFF = '[rotor]\nmodel = "jeffcott"\n'
     (_JEFF + "[[bearing]]\nnode = 1\n[[bearing]]\n", "without node or position"),
     (_JEFF + '[bearing]\nkyy = "1 MN/m"\n', "need model = 'linear'"),
 ])
-def test_bad_jeffcott_bearings_are_one_line_and_exit_2(tmp_path, text, message) -> None:  # type: ignore[no-untyped-def]
-    (tmp_path / "rotor.toml").write_text(text)
-    run = _oilwhirl("modes", "--speed", "500", "--case", "rotor.toml", cwd=tmp_path)
-    assert run.returncode == 2, run.stderr
-    lines = [line for line in run.stderr.splitlines() if "compiling" not in line]
-    assert len(lines) == 1, run.stderr
-    assert message in lines[0]
+def test_bad_jeffcott_bearings_are_one_line_and_exit_2(case_file_error, text, message) -> None:  # type: ignore[no-untyped-def]
+    assert message in case_file_error(text)
 
 
 def test_a_jeffcott_case_in_two_bearing_tables_runs_from_its_file(tmp_path) -> None:  # type: ignore[no-untyped-def]
