@@ -122,6 +122,15 @@ def structure_gap(y, p):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _add_unbalance(p, n, at, fy, fz, out):
+    """``out += M^-1 (T_y fy + T_z fz)``: one unbalance's force (or its rate, or its
+    speed sensitivity) through its block at ``at``; the offset of the next block."""
+    for r in range(n):
+        out[r] += fy * p[at + 2 + r] + fz * p[at + 2 + n + r]
+    return at + 2 + 2 * n
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _free_acceleration(t, y, p, a, films, force_coefficients):
     """``M^-1 r`` into ``a`` (r: every force but the films' ``kd B a``) and, per bearing,
     ``(a1y, a1z, byy, byz, bzz)`` into ``films``; ``(w, alpha)``."""
@@ -139,9 +148,7 @@ def _free_acceleration(t, y, p, a, films, force_coefficients):
     at = int(p[H_UNB])
     for _u in range(int(p[H_NU])):
         fy, fz, _dy, _dz = unbalance_with_rate(w, alpha, ph + p[at + 1], p[at])
-        for r in range(n):
-            a[r] += fy * p[at + 2 + r] + fz * p[at + 2 + n + r]
-        at += 2 + 2 * n
+        at = _add_unbalance(p, n, at, fy, fz, a)
     for i in range(nb):
         k0, c, kp, kd, film_at, j = bearing_entries(p, i)
         kp1 = 1.0 + kp
@@ -256,9 +263,7 @@ def structure_jacobian(t, y, p, jac, dfdt, free_acceleration, jacobian_entries):
     at = int(p[H_UNB])
     for _u in range(int(p[H_NU])):
         _fy, _fz, dfy, dfz = unbalance_with_rate(w, alpha, ph + p[at + 1], p[at])
-        for r in range(n):
-            rate[r] += dfy * p[at + 2 + r] + dfz * p[at + 2 + n + r]
-        at += 2 + 2 * n
+        at = _add_unbalance(p, n, at, dfy, dfz, rate)
     for i in range(nb):
         k0, c, kp, kd, film_at, j = bearing_entries(p, i)
         kp1 = 1.0 + kp
@@ -308,9 +313,7 @@ def structure_speed_sensitivity(t, y, p, out, free_acceleration):
     at = int(p[H_UNB])
     for _u in range(int(p[H_NU])):
         uy, uz = unbalance_speed_sensitivity(t, w, alpha, ph + p[at + 1], p[at])
-        for r in range(n):
-            s[r] += uy * p[at + 2 + r] + uz * p[at + 2 + n + r]
-        at += 2 + 2 * n
+        at = _add_unbalance(p, n, at, uy, uz, s)
     for i in range(nb):
         j = bearing_entries(p, i)[5]
         for r in range(n):
