@@ -14,12 +14,13 @@ from typing import Any, ClassVar
 import numpy as np
 import pytest
 from numba import njit
-from numpy.testing import assert_allclose
+from numpy.testing import assert_allclose, assert_array_equal
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from oilwhirl import continue_periodic, floquet
 from oilwhirl.solvers.continuation import StepControl
+from oilwhirl.solvers.variational import monodromy
 from oilwhirl.systems.protocol import (
     GAP_SIGNATURE,
     JACOBIAN_SIGNATURE,
@@ -95,7 +96,8 @@ def _compiled(kind: str) -> System:
             jac = (njit(JACOBIAN_SIGNATURE, cache=False)(_var_jacobian)
                    if kind == "variational-jacobian" else None)
             _COMPILED[kind] = System("duffing-variational", augmented_size(_N),
-                                     njit(RHS_SIGNATURE, cache=False)(_var_rhs), jac, gap)
+                                     njit(RHS_SIGNATURE, cache=False)(_var_rhs), jac, gap,
+                                     variational_of=_N)
     return _COMPILED[kind]
 
 
@@ -261,3 +263,30 @@ def test_the_step_grows_after_easy_corrections_and_shrinks_after_hard_ones() -> 
     assert control.next(0.04, 2) == 0.05  # capped
     assert control.next(0.02, 4) == 0.02
     assert control.next(0.02, 6) == pytest.approx(0.014)
+
+
+def test_the_compact_variational_jacobian_is_the_full_ones_first_columns() -> None:
+    """Rodas4 asks a variational system for its Jacobian's first n columns only; they
+    are the whole matrix's, and the rest is J's diagonal blocks and zeros."""
+    system = _compiled("variational-jacobian")
+    p = HARDENING.parameters(1.3)
+    rng = np.random.default_rng(3)
+    y = rng.normal(size=augmented_size(_N))
+    full, compact = np.empty((y.size, y.size)), np.empty((y.size, _N))
+    dfdt_full, dfdt_compact = np.empty(y.size), np.empty(y.size)
+    assert system.jacobian(0.4, y, p, full, dfdt_full) == 0
+    assert system.jacobian(0.4, y, p, compact, dfdt_compact) == 0
+    assert_array_equal(compact, full[:, :_N])
+    assert_array_equal(dfdt_compact, dfdt_full)
+    j = full[:_N, :_N]
+    assert_array_equal(full[_N:_N + _N * _N, _N:_N + _N * _N], np.kron(j, np.eye(_N)))
+
+
+def test_rodas4_monodromy_by_blocks_is_the_dp5_one() -> None:
+    """The stiff integrator's monodromy (solved by blocks) against DOP853's in scipy."""
+    speed = 1.3
+    result = floquet(HARDENING, speed)
+    v = monodromy(HARDENING, speed, result.initial_state, 2 * math.pi / speed, "rodas4",
+                  1e-10, 1e-13)
+    assert_allclose(v.phi, _independent_monodromy(HARDENING, speed, result.initial_state),
+                    rtol=1e-7, atol=1e-8)

@@ -240,3 +240,37 @@ def test_second_order_solve_of_rodas4_equals_a_dense_solve() -> None:
         _schur_solve(jac, a, s00, s01, s10, s11, x)
         w = a * np.eye(4) - jac
         assert_allclose(w @ x, b, rtol=0, atol=1e-9 * np.abs(w).max() * np.abs(x).max())
+
+
+def test_block_solve_of_rodas4_equals_a_dense_solve() -> None:
+    """The variational system's solve by blocks (one n x n LU for a (n + 1)^2 system)
+    against numpy's dense solve of the whole W = a I - J_aug, on random J and couplings
+    laid out as :func:`oilwhirl.systems.variational.variational_jacobian` lays them."""
+    from oilwhirl.solvers.integrators import _lu_factor, _variational_solve  # noqa: PLC0415
+
+    rng = np.random.default_rng(11)
+    for n in (2, 4, 7):
+        size = (n + 1) ** 2
+        phi0, sens0, tau = n, n + n * n, 2 * n + n * n
+        for _ in range(10):
+            j = rng.normal(scale=10.0 ** rng.uniform(0, 5), size=(n, n))
+            full = np.zeros((size, size))
+            full[:, :n] = rng.normal(size=(size, n))  # the couplings d(...)/dx
+            full[:n, :n] = j
+            for i in range(n):
+                for k in range(n):
+                    full[phi0 + n * i:phi0 + n * i + n, phi0 + n * k:phi0 + n * k + n] += (
+                        j[i, k] * np.eye(n))
+            full[sens0:sens0 + n, sens0:sens0 + n] = j
+            full[tau, n:] = 0.0  # tr J's rate depends on x only
+            a = 10.0 ** rng.uniform(0, 6)
+            b = rng.normal(size=size)
+            e = a * np.eye(n) - j
+            piv = np.empty(n, dtype=np.int64)
+            assert _lu_factor(e, piv)
+            x = b.copy()
+            _variational_solve(e, piv, n, np.ascontiguousarray(full[:, :n]), a, x,
+                               np.empty(n))
+            w = a * np.eye(size) - full
+            assert_allclose(x, np.linalg.solve(w, b), rtol=1e-9,
+                            atol=1e-12 * np.abs(x).max())

@@ -208,11 +208,48 @@ def _schur_solve(jac, a, s00, s01, s10, s11, b):
 
 
 @njit(cache=True, error_model="numpy")
-def _w_solve(second_order, e, piv, jac, a, s00, s01, s10, s11, b):
+def _variational_solve(eb, piv, nb, jac, a, b, tmp):
+    """Solve W x = b in place for the variational system of an ``nb``-state system
+    (state x, Phi row by row, dx/d omega, the integral of tr J: size (nb + 1)^2), given
+    the LU factors ``eb`` of its diagonal block ``a I - J`` alone and the Jacobian in
+    compact form (its first ``nb`` columns).
+
+    W = a I - J_aug is block lower triangular: every block on its diagonal is that
+    ``nb x nb`` matrix (``a`` for the integral) and the only couplings are the
+    derivatives with respect to x, in the first ``nb`` columns
+    (:func:`oilwhirl.systems.variational.variational_jacobian`). Forward substitution
+    by blocks is the same solve for one ``nb x nb`` factorisation instead of one of
+    size (nb + 1)^2: O(nb^3) instead of O(nb^6)."""
+    phi0, sens0, tau = nb, nb + nb * nb, 2 * nb + nb * nb
+    for i in range(nb):
+        tmp[i] = b[i]
+    _lu_solve(eb, piv, tmp)
+    for i in range(nb):
+        b[i] = tmp[i]
+    for col in range(nb + 1):  # the columns of Phi, then dx/d omega
+        for i in range(nb):
+            r = phi0 + nb * i + col if col < nb else sens0 + i
+            acc = b[r]
+            for m in range(nb):
+                acc += jac[r, m] * b[m]
+            tmp[i] = acc
+        _lu_solve(eb, piv, tmp)
+        for i in range(nb):
+            b[phi0 + nb * i + col if col < nb else sens0 + i] = tmp[i]
+    acc = b[tau]
+    for m in range(nb):
+        acc += jac[tau, m] * b[m]
+    b[tau] = acc / a  # the integral of tr J does not enter its own rate
+
+
+@njit(cache=True, error_model="numpy")
+def _w_solve(second_order, nb, e, piv, jac, a, s00, s01, s10, s11, b, tmp):
     # An ordinary call, not inlined: Rodas4 solves six times a step, and six inlined
     # copies of both solvers took 8 s of its compilation for no measurable speed.
     if second_order:
         _schur_solve(jac, a, s00, s01, s10, s11, b)
+    elif nb > 0:
+        _variational_solve(e, piv, nb, jac, a, b, tmp)
     else:
         _lu_solve(e, piv, b)
 
@@ -428,17 +465,20 @@ _RD31, _RD32, _RD33 = -0.6762803392801253e00, 0.6087714651680015e01, 0.164308432
 _RD34, _RD35 = 0.2476722511418386e02, -0.6594389125716872e01
 
 
-def _rodas4(f, jac_fn, gap, second_order, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol,
+def _rodas4(f, jac_fn, gap, second_order, nb, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol,
             t_out, y_out, yp_out, i_out, step_t, step_y, i_step, max_steps, contact_ratio,
             stats):
     n = y.size
     f0 = np.empty(n)
     fs = np.empty(n)
     ft = np.empty(n)
-    jac = np.empty((n, n))
-    e = np.empty((n, n))
-    piv = np.empty(n, dtype=np.int64)
     second_order = second_order and n == 4
+    nb = nb if (nb > 0 and (nb + 1) * (nb + 1) == n) else 0
+    m = nb if nb > 0 else n  # the matrix that is factored: W's diagonal block, or W
+    jac = np.empty((n, m))  # a variational system's in compact form: its first nb columns
+    e = np.empty((m, m))
+    piv = np.empty(m, dtype=np.int64)
+    tmp = np.empty(m)
     s00 = s01 = s10 = s11 = 0.0
     k1 = np.empty(n)
     k2 = np.empty(n)
@@ -480,8 +520,8 @@ def _rodas4(f, jac_fn, gap, second_order, p, t, y, t_end, h, hmax, rtol, atol, e
         if second_order:
             ok, s00, s01, s10, s11 = _schur_factor(jac, fac_e)
         else:
-            for i in range(n):
-                for j in range(n):
+            for i in range(m):
+                for j in range(m):
                     e[i, j] = -jac[i, j]
                 e[i, i] += fac_e
             ok = _lu_factor(e, piv)
@@ -491,21 +531,21 @@ def _rodas4(f, jac_fn, gap, second_order, p, t, y, t_end, h, hmax, rtol, atol, e
             continue
         for i in range(n):
             k1[i] = f0[i] + h * _RD1 * ft[i]
-        _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k1)
+        _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k1, tmp)
         for i in range(n):
             ys[i] = y[i] + _RA21 * k1[i]
         bad = f(t + _RC2 * h, ys, p, fs)
         if bad == 0:
             for i in range(n):
                 k2[i] = fs[i] + _RC21 * k1[i] / h + h * _RD2 * ft[i]
-            _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k2)
+            _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k2, tmp)
             for i in range(n):
                 ys[i] = y[i] + _RA31 * k1[i] + _RA32 * k2[i]
             bad = f(t + _RC3 * h, ys, p, fs)
         if bad == 0:
             for i in range(n):
                 k3[i] = fs[i] + (_RC31 * k1[i] + _RC32 * k2[i]) / h + h * _RD3 * ft[i]
-            _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k3)
+            _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k3, tmp)
             for i in range(n):
                 ys[i] = y[i] + _RA41 * k1[i] + _RA42 * k2[i] + _RA43 * k3[i]
             bad = f(t + _RC4 * h, ys, p, fs)
@@ -513,7 +553,7 @@ def _rodas4(f, jac_fn, gap, second_order, p, t, y, t_end, h, hmax, rtol, atol, e
             for i in range(n):
                 k4[i] = (fs[i] + (_RC41 * k1[i] + _RC42 * k2[i] + _RC43 * k3[i]) / h
                          + h * _RD4 * ft[i])
-            _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k4)
+            _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k4, tmp)
             for i in range(n):
                 ys[i] = y[i] + _RA51 * k1[i] + _RA52 * k2[i] + _RA53 * k3[i] + _RA54 * k4[i]
             bad = f(t + h, ys, p, fs)
@@ -521,7 +561,7 @@ def _rodas4(f, jac_fn, gap, second_order, p, t, y, t_end, h, hmax, rtol, atol, e
             for i in range(n):
                 k5[i] = fs[i] + (_RC51 * k1[i] + _RC52 * k2[i] + _RC53 * k3[i]
                                  + _RC54 * k4[i]) / h
-            _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k5)
+            _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k5, tmp)
             for i in range(n):
                 ys[i] += k5[i]
             bad = f(t + h, ys, p, fs)
@@ -529,7 +569,7 @@ def _rodas4(f, jac_fn, gap, second_order, p, t, y, t_end, h, hmax, rtol, atol, e
             for i in range(n):
                 k6[i] = fs[i] + (_RC61 * k1[i] + _RC62 * k2[i] + _RC63 * k3[i]
                                  + _RC64 * k4[i] + _RC65 * k5[i]) / h
-            _w_solve(second_order, e, piv, jac, fac_e, s00, s01, s10, s11, k6)
+            _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k6, tmp)
             for i in range(n):
                 y_new[i] = ys[i] + k6[i]
             bad = f(t + h, y_new, p, f_new)
@@ -627,7 +667,7 @@ def _kernel(method: str) -> Any:
     if method == "dp5":
         sig = _RESULT(_RHS, _GAP, *_COMMON)
         return njit(sig, cache=True, error_model="numpy")(_dp5)
-    sig = _RESULT(_RHS, _JAC, _GAP, types.boolean, *_COMMON)
+    sig = _RESULT(_RHS, _JAC, _GAP, types.boolean, _I8, *_COMMON)
     return njit(sig, cache=True, error_model="numpy")(_rodas4)
 
 
@@ -656,7 +696,7 @@ def integrate_chunk(system: System, method: str, p: np.ndarray, t0: float, y0: n
         result = _kernel("dp5")(system.rhs, system.gap, *common)
     else:
         result = _kernel("rodas4")(system.rhs, system.jacobian, system.gap,
-                                   system.second_order, *common)
+                                   system.second_order, system.variational_of, *common)
     status, t, y, h, i_out, i_step = result
     return int(status), float(t), y, float(h), int(i_out), int(i_step)
 

@@ -169,7 +169,16 @@ def integrate_system(system: RotorSystem, speed: float, initial: np.ndarray, t_e
 
 
 _DP5_STEPS_PER_PERIOD = 20_000
-"""Above this many dp5 steps in one period the orbit is stiff: "auto" takes rodas4."""
+"""Above this many dp5 steps in one period of a 4-state system the orbit is stiff:
+"auto" takes rodas4. For n states the limit is n / 4 times as many: a Rodas4 step of the
+variational equations costs about n / 4 times what it costs the rigid rotor relative to
+a dp5 step (the Jacobian's n + 1 directions), and a flexible rotor's orbit near the
+shell takes ~20 000 steps per period with either method (its bending and local modes
+must be followed, not only damped), where dp5 is 10 times cheaper (24 states)."""
+
+
+def _dp5_step_limit(n: int) -> int:
+    return _DP5_STEPS_PER_PERIOD * max(1, n // 4)
 
 
 def monodromy(system: RotorSystem, speed: float, x0: np.ndarray, period: float, method: str,
@@ -182,7 +191,7 @@ def monodromy(system: RotorSystem, speed: float, x0: np.ndarray, period: float, 
                                 atol=atol, phase=phase, samples=samples)
     try:
         return integrate_system(system, speed, x0, period, method="dp5", rtol=rtol,
-                                atol=atol, max_steps=_DP5_STEPS_PER_PERIOD, phase=phase,
+                                atol=atol, max_steps=_dp5_step_limit(system.size), phase=phase,
                                 samples=samples)
     except StepLimitError:
         return integrate_system(system, speed, x0, period, method="rodas4", rtol=rtol,

@@ -194,7 +194,8 @@ class BeamRotor:
         """The state with Phi, dx/d omega0 and the integral of tr J."""
         system = structure_variational_system(with_jacobian=with_jacobian,
                                               family=self._family)
-        return dataclasses.replace(system, size=(self.size + 1) ** 2)
+        return dataclasses.replace(system, size=(self.size + 1) ** 2,
+                                   variational_of=self.size)
 
     @property
     def laws(self) -> tuple[Controller, ...]:

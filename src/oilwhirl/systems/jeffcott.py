@@ -334,7 +334,8 @@ def jeffcott_variational_system(with_jacobian: bool = True,
     return System(name=f"jeffcott-{family}-variational", size=N_VARIATIONAL,
                   rhs=_compiled(RHS_SIGNATURE, rhs),
                   jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian) if with_jacobian else None,
-                  gap=_compiled(GAP_SIGNATURE, _variational_gap), second_order=False)
+                  gap=_compiled(GAP_SIGNATURE, _variational_gap), second_order=False,
+                  variational_of=_N)
 
 
 @dataclass(frozen=True)

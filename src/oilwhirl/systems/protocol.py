@@ -11,7 +11,10 @@ The integrators (:mod:`oilwhirl.solvers.integrators`) know no physics. A system 
 - ``gap(y, p) -> float``: how far into its domain boundary ``y`` is (for the rotor the
   film's eccentricity ratio; >= the contact ratio stops the run);
 - ``second_order``: ``y = (x, x')`` with ``dx/dt`` the second half of ``y``, so that
-  Rodas4 may solve through a half-size Schur complement.
+  Rodas4 may solve through a half-size Schur complement;
+- ``variational_of``: for the variational equations of an ``n``-state system (size
+  ``(n + 1)^2``, :mod:`oilwhirl.systems.variational`), that ``n``, so that Rodas4 factors
+  one ``n x n`` block instead of the whole matrix (0: any other system).
 
 ``p`` is the system's parameter vector (float64). The signatures below are the contract;
 the functions are numba dispatchers compiled for exactly them.
@@ -47,6 +50,7 @@ class System:
     jacobian: Any
     gap: Any
     second_order: bool = False
+    variational_of: int = 0
 
 
 @runtime_checkable

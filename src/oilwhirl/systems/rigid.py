@@ -539,7 +539,8 @@ def rotor_variational_system(with_jacobian: bool = True, family: str = "closed")
     name = "rotor-variational" if family == "closed" else f"rotor-{family}-variational"
     return System(name=name, size=N_VARIATIONAL, rhs=_compiled(RHS_SIGNATURE, rhs),
                   jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian) if with_jacobian else None,
-                  gap=_compiled(GAP_SIGNATURE, _variational_gap), second_order=False)
+                  gap=_compiled(GAP_SIGNATURE, _variational_gap), second_order=False,
+                  variational_of=_N)
 
 
 @dataclass(frozen=True)

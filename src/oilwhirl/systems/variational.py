@@ -119,6 +119,12 @@ def variational_rhs(rhs, jacobian, sensitivity, n, t, y, p, out):
 def variational_jacobian(jacobian, sensitivity, scale, n, t, y, p, jac, dfdt):
     """The augmented system's Jacobian into ``jac`` and its time derivative into ``dfdt``.
 
+    ``jac`` is either the whole (size x size) matrix or, with shape (size, n), only its
+    first n columns: J and the couplings, all that is not implied by J (the diagonal
+    blocks are J, I (x) J, J and 0, every other entry is zero). Rodas4 asks for the
+    compact form (:func:`oilwhirl.solvers.integrators._variational_solve`), which spares
+    it (n + 1)^4 entries to write at every step.
+
     The diagonal blocks (J, I (x) J, J) are exact; the couplings d(J Phi)/dx,
     d(J s + f_w)/dx, d tr J/dx and the time derivatives are central differences of the
     analytic J and f_w (no second derivatives by hand; the error is O(delta^2) ~ 1e-12
@@ -130,16 +136,23 @@ def variational_jacobian(jacobian, sensitivity, scale, n, t, y, p, jac, dfdt):
     if jacobian(t, x, p, j0, f_t) != 0:
         return 1
     size = y.size
-    for a in range(size):
-        for b in range(size):
-            jac[a, b] = 0.0
-    for i in range(n):
-        for k in range(n):
-            jac[i, k] = j0[i, k]
-            for j in range(n):
-                jac[phi0 + n * i + j, phi0 + n * k + j] = j0[i, k]
-            jac[sens0 + i, sens0 + k] = j0[i, k]
-        dfdt[i] = f_t[i]
+    compact = jac.shape[1] == n < size
+    if compact:
+        for i in range(n):
+            for k in range(n):
+                jac[i, k] = j0[i, k]
+            dfdt[i] = f_t[i]
+    else:
+        for a in range(size):
+            for b in range(size):
+                jac[a, b] = 0.0
+        for i in range(n):
+            for k in range(n):
+                jac[i, k] = j0[i, k]
+                for j in range(n):
+                    jac[phi0 + n * i + j, phi0 + n * k + j] = j0[i, k]
+                jac[sens0 + i, sens0 + k] = j0[i, k]
+            dfdt[i] = f_t[i]
     sizes = np.empty(n)
     time_scale = scale(p, sizes)
     jp = np.empty((n, n))
@@ -148,6 +161,7 @@ def variational_jacobian(jacobian, sensitivity, scale, n, t, y, p, jac, dfdt):
     fwm = np.empty(n)
     scratch = np.empty(n)
     xp = np.empty(n)
+    row = np.empty(n)
     for m in range(n + 1):  # the n state directions, then time
         if m < n:
             delta = 1e-6 * max(abs(x[m]), sizes[m])
@@ -170,21 +184,31 @@ def variational_jacobian(jacobian, sensitivity, scale, n, t, y, p, jac, dfdt):
         inv = 0.5 / delta
         trace = 0.0
         for i in range(n):
-            trace += (jp[i, i] - jm[i, i]) * inv
+            for k in range(n):
+                jp[i, k] = (jp[i, k] - jm[i, k]) * inv  # dJ/dx_m (or dJ/dt), in place
+            trace += jp[i, i]
+        for i in range(n):
+            # Row i of dJ/dx_m times Phi and s. A film moves only its journal's rows and
+            # columns of J, so most of dJ/dx_m is exactly zero: skipping those terms
+            # makes this O(n^3 + nonzeros n) instead of O(n^4) per direction.
             for j in range(n):
-                acc = 0.0
-                for k in range(n):
-                    acc += (jp[i, k] - jm[i, k]) * inv * y[phi0 + n * k + j]
-                if m < n:
-                    jac[phi0 + n * i + j, m] = acc
-                else:
-                    dfdt[phi0 + n * i + j] = acc
+                row[j] = 0.0
             acc = (fwp[i] - fwm[i]) * inv
             for k in range(n):
-                acc += (jp[i, k] - jm[i, k]) * inv * y[sens0 + k]
+                d = jp[i, k]
+                if d == 0.0:
+                    continue
+                col = phi0 + n * k
+                for j in range(n):
+                    row[j] += d * y[col + j]
+                acc += d * y[sens0 + k]
             if m < n:
+                for j in range(n):
+                    jac[phi0 + n * i + j, m] = row[j]
                 jac[sens0 + i, m] = acc
             else:
+                for j in range(n):
+                    dfdt[phi0 + n * i + j] = row[j]
                 dfdt[sens0 + i] = acc
         if m < n:
             jac[tau, m] = trace
