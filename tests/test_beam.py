@@ -54,76 +54,7 @@ from oilwhirl.systems.beam_matrices import assemble, element_matrices, reduce
 from oilwhirl.systems.protocol import ModalSystem
 from oilwhirl.systems.rigid import system_for
 from oilwhirl.systems.structure import structure_parameters, structure_system
-
-STEEL = {"density": 7810.0, "young_modulus": 211e9, "shear_modulus": 81.2e9}
-
-
-def _stepped(**changes: object) -> Case:
-    """A stepped hollow shaft in three bearings of different films and oils."""
-    shafts = (ShaftSection(length=0.15, outer_diameter=0.03, elements=3, **STEEL),
-              ShaftSection(length=0.3, outer_diameter=0.04, inner_diameter=0.015,
-                           elements=6, **STEEL),
-              ShaftSection(length=0.15, outer_diameter=0.03, elements=3, **STEEL))
-    bearings = (Bearing(journal_diameter=0.03, length=0.012, radial_clearance=50e-6,
-                        viscosity=0.01, node=0),
-                Bearing(journal_diameter=0.04, length=0.02, radial_clearance=60e-6,
-                        viscosity=0.006, node=6),
-                Bearing(journal_diameter=0.03, length=0.03, radial_clearance=45e-6,
-                        viscosity=0.01, model="finite", node=12))
-    discs = (Disc(node=3, mass=3.0, polar_inertia=6e-3, diametral_inertia=3e-3,
-                  unbalance_eccentricity=8e-6),
-             Disc(node=9, mass=1.5, polar_inertia=2e-3, diametral_inertia=1e-3,
-                  unbalance_eccentricity=5e-6, unbalance_phase=math.pi / 2))
-    case = Case(rotor=Rotor(model="beam", retained_modes=6), shafts=shafts, discs=discs,
-                bearings=bearings, name="stepped, three bearings")
-    return replace(case, **changes)  # type: ignore[arg-type]
-
-
-BEAM_ROTORS = {
-    # oilwhirl init --rotor beam: 2 kg disc at mid-span, paper's bearings at the ends
-    "beam-example": beam_case(),
-    # heavy and overhung: a 12 kg disc beyond the right bearing, large clearance
-    "beam-overhung": Case(
-        rotor=Rotor(model="beam", retained_modes=8),
-        shafts=(ShaftSection(length=0.6, outer_diameter=0.05, elements=8, **STEEL),),
-        discs=(Disc(node=8, mass=12.0, polar_inertia=0.06, diametral_inertia=0.03,
-                    unbalance_eccentricity=20e-6),),
-        bearings=(Bearing(journal_diameter=0.05, length=0.025, radial_clearance=120e-6,
-                          viscosity=0.01, node=0),
-                  Bearing(journal_diameter=0.05, length=0.025, radial_clearance=120e-6,
-                          viscosity=0.01, node=6)),
-        name="overhung"),
-    # three different bearings (short, short, finite), two discs, hollow middle
-    "beam-three-bearings": _stepped(),
-    # the example with its right bearing a linear support (a squeeze-film damper)
-    "beam-linear-support": replace(beam_case(), bearings=(
-        beam_case().bearings[0],
-        Bearing(node=10, model="linear", kyy=5e6, kzz=4e6, kyz=1e5, kzy=-1e5, cyy=200.0,
-                czz=150.0)), name="linear support"),
-    # the example with an actuator under its right bearing only (its own PD law)
-    "beam-one-actuator": replace(beam_case(), bearings=(
-        beam_case().bearings[0],
-        replace(beam_case().bearings[1], control=Controller.pd(4.0, 2e-4))),
-        name="one actuator"),
-}
-LAWS = {"none": Controller.none(), "p": Controller.p(2.0), "pd": Controller.pd(4.0, 2e-4)}
-
-_ROD = 0.78 * 0.06**2 / 2  # a diametral inertia below m a^2: the conical whirl is stiffer
-TILTING_ROTORS = {
-    # the paper's rotor on bearings 60 mm either side of its centre of mass
-    "tilting-symmetric": Case(rotor=Rotor(polar_inertia=2e-4, diametral_inertia=_ROD),
-                              bearings=(replace(Bearing(), position=-0.06),
-                                        replace(Bearing(), position=0.06)),
-                              name="tilting-symmetric"),
-    # its centre of mass a third of the way along, bearings that differ
-    "tilting-offset": Case(rotor=Rotor(polar_inertia=2e-4, diametral_inertia=_ROD,
-                                       unbalance_eccentricity=8e-6),
-                           bearings=(replace(Bearing(), position=-0.04),
-                                     Bearing(length=0.02, radial_clearance=50e-6,
-                                             viscosity=0.006, position=0.08)),
-                           name="tilting-offset"),
-}
-
+from real_rotors import BEAM_ROTORS, LAWS, STEEL, TILTING_ROTORS
 
 # ----------------------------------------------------------------------------------------
 # the shaft's matrices

@@ -23,7 +23,6 @@ import pytest
 from numpy.testing import assert_allclose
 
 from oilwhirl import (
-    Bearing,
     Case,
     Controller,
     Rotor,
@@ -40,42 +39,10 @@ from oilwhirl import (
     stability_vs_speed,
     summarize,
 )
-from oilwhirl.analyses.linear import state_matrix
-from oilwhirl.analyses.modes import system_state_matrix
+from oilwhirl.analyses.linear import state_matrix, system_state_matrix
 from oilwhirl.errors import InputError
 from oilwhirl.systems.rigid import system_for
-
-JEFFCOTT_ROTORS = {
-    # The paper's rotor as a 0.68 kg disc and two 0.05 kg journals on a 1 MN/m shaft.
-    "jeffcott-paper": Case(rotor=Rotor(model="jeffcott", mass=0.68, journal_mass=0.05,
-                                       shaft_stiffness=1e6), name="jeffcott-paper"),
-    # The heavy rotor's bearings and oil, with most of its mass on a soft shaft.
-    "jeffcott-heavy": Case(rotor=Rotor(model="jeffcott", mass=36.0, journal_mass=2.0,
-                                       shaft_stiffness=2e7, unbalance_eccentricity=30e-6),
-                           bearing=Bearing(journal_diameter=60e-3, length=25e-3,
-                                           radial_clearance=80e-6, viscosity=0.03), gravity=11.0,
-                           name="jeffcott-heavy"),
-    # An L/D = 1 finite pi-film (its table) and a light disc.
-    "jeffcott-finite": Case(rotor=Rotor(model="jeffcott", mass=8.0, journal_mass=1.0,
-                                        shaft_stiffness=5e6, unbalance_eccentricity=15e-6),
-                            bearing=Bearing(journal_diameter=40e-3, length=40e-3,
-                                            radial_clearance=60e-6, viscosity=0.01,
-                                            model="finite"),
-                            name="jeffcott-finite"),
-}
-"""Jeffcott rotors (a disc on a flexible shaft): the paper's, and in the bearings of
-``conftest.OTHER_ROTORS``' heavy rotor and of an L/D = 1 finite pi-film."""
-
-TWO_BEARINGS = {
-    # the paper's Jeffcott rotor with its right journal in a longer, tighter bearing
-    # under its own P law
-    "jeffcott-two-bearings": Case(
-        rotor=Rotor(model="jeffcott", mass=0.68, journal_mass=0.05, shaft_stiffness=1e6),
-        bearings=(Bearing(), Bearing(length=20e-3, radial_clearance=35e-6, viscosity=0.006,
-                                     control=Controller.p(1.5))),
-        name="jeffcott-two-bearings"),
-}
-"""A Jeffcott rotor in two different ``[[bearing]]`` tables."""
+from real_rotors import JEFFCOTT_ROTORS, TWO_BEARINGS
 
 LAWS = [Controller.none(), Controller.p(2.0), Controller.pd(5.0, 1.0),
         Controller.pd(1.0, 1e-3)]
@@ -320,10 +287,8 @@ def test_modes_command_on_a_jeffcott_case_file(tmp_path) -> None:  # type: ignor
      "rotor.shaft_stiffness must be a positive"),
     ('model = "jeffcott"\nshaft_stiffness = "2 kg"', ["modes", "--speed", "500"],
      "stiffness"),
-    ('model = "jeffcott"', ["boundary", "--y", "speed", "--y-range", "300:3000"],
-     "rotor.model = 'rigid' only"),
-    ('model = "jeffcott"', ["continue", "--orbit", "whirl", "--speed-min", "1000",
-                            "--speed-max", "1500"], "rotor.model = 'rigid' only"),
+    ('model = "jeffcott"\njournal_mass = "-1 kg"', ["linearize", "--speed", "500"],
+     "rotor.journal_mass"),
 ])
 def test_bad_rotor_input_is_one_line_and_exit_2(case_file_error, rotor, argv, message) -> None:  # type: ignore[no-untyped-def]
     assert message in case_file_error(f"[rotor]\n{rotor}\n", argv)

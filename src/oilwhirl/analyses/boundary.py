@@ -49,7 +49,6 @@ from oilwhirl.solvers.arclength import correct, tangent
 from oilwhirl.solvers.continuation import FAILURES, Step, StepControl, follow
 from oilwhirl.solvers.multipliers import crossing_kind
 from oilwhirl.solvers.roots import brentq
-from oilwhirl.systems.rigid import require_rigid
 
 __all__ = ["BOUNDARY_KINDS", "BoundaryCurve", "StabilityBoundary", "stability_boundary"]
 
@@ -108,8 +107,7 @@ class _Plane:
         except InputError as exc:  # the curve ran out of the parameter's domain
             raise ConvergenceError(f"the curve left the parameter's domain: {exc}") from exc
         if self.kind == "hopf":
-            lam = linearize(case.replace_path("rotor.unbalance_eccentricity", 0.0),
-                            speed).eigenvalues[0]
+            lam = linearize(case.balanced(), speed).eigenvalues[0]
             return float(lam.real / speed), complex(lam)
         result = floquet(case, speed, initial=self.initial)
         self.initial = result.initial_state
@@ -290,7 +288,6 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
         Residual of G at every point.
     """
     case = case if control is None else case.with_control(control)
-    require_rigid(case)  # its Hopf curves and tests of the plane are the rigid rotor's
     _check_plane(case, x, y, x_range, y_range, kinds, speed, log_x, log_y)
     curves: list[BoundaryCurve] = []
     messages: list[str] = []

@@ -37,8 +37,7 @@ from typing import Any
 import numpy as np
 
 from oilwhirl.analyses.equilibrium import find_equilibrium
-from oilwhirl.analyses.linear import eigenvalues_of, linearize
-from oilwhirl.analyses.modes import system_state_matrix
+from oilwhirl.analyses.linear import linearize
 from oilwhirl.errors import EquilibriumError, InputError, NotFoundError
 from oilwhirl.interrupt import check_interrupt
 from oilwhirl.model.case import Case, Controller
@@ -65,12 +64,12 @@ class HopfPoint(ComparableResult):
         omega_0, the imaginary part of the critical pair there, rad/s.
     whirl_ratio : float
         omega_0 / hopf_speed.
-    equilibrium_state : ndarray, shape (4,)
-        (q_y, q_z, 0, 0) at the Hopf point.
-    eigenvector : ndarray of complex, shape (4,)
+    equilibrium_state : ndarray, shape (n,)
+        The static state at the Hopf point (the rigid rotor's ``(q_y, q_z, 0, 0)``).
+    eigenvector : ndarray of complex, shape (n,)
         q, scaled state, ``|q| = 1``, phase such that ``Re q . Im q = 0`` and
         ``|Re q| >= |Im q|``.
-    adjoint : ndarray of complex, shape (4,)
+    adjoint : ndarray of complex, shape (n,)
         p with ``<p, q> = 1``.
     first_lyapunov_coefficient : float
         l1, dimensionless (see the module docstring).
@@ -117,8 +116,16 @@ class HopfPoint(ComparableResult):
             "lyapunov_accuracy": self.lyapunov_accuracy,
             "hopf_type": self.hopf_type,
             "growth_rate_derivative": self.growth_rate_derivative,
-            "equilibrium_position": self.equilibrium_state[:2].tolist(),
+            "equilibrium_position": self.equilibrium_position.tolist(),
         }
+
+    @property
+    def equilibrium_position(self) -> np.ndarray:
+        """(y, z) of the station that stands for the rotor (the rigid rotor's journal, a
+        Jeffcott or beam rotor's first disc) at the Hopf point's equilibrium, m."""
+        x = self.equilibrium_state
+        measures = system_for(self.case).orbit_measures(x[None, :])
+        return np.asarray(measures["orbit_position"][0], dtype=float)
 
 
 def balanced(case: Case) -> Case:
@@ -137,9 +144,7 @@ def _scale(case: Case, speed: float) -> np.ndarray:
 def _max_real(case: Case, speed: float) -> float:
     """The largest real part of the linearised eigenvalues: the rigid rotor's by its
     closed form (eqs. 16-21), any other's from its system's state matrix."""
-    if case.symmetric_rigid:
-        return float(linearize(case, speed).eigenvalues[0].real)
-    return float(eigenvalues_of(system_state_matrix(case, speed))[0].real)
+    return float(linearize(case, speed).eigenvalues[0].real)
 
 
 def find_hopf(case: Case, speed_min: float = 10.0, speed_max: float = 1e5, *,

@@ -9,8 +9,11 @@ coefficients ``K_f = d f_shell / d d`` and ``C_f = d f_shell / d u`` at the equi
     damping    = -D_B = kd K_f + (1 + kp) C_f
     added_mass = -D_M = kd C_f
 
-per bearing, and the linearised equation of motion of the rotor is
-``(m I + 2 M_a) a + 2 C v + 2 K q = 0``, whose eigenvalues are those of eq. (21).
+per bearing, and the linearised equation of motion of the paper's rotor is
+``(m I + 2 M_a) a + 2 C v + 2 K q = 0``, whose eigenvalues are those of eq. (21). Any
+other rotor (a tilting, Jeffcott or beam rotor, bearings that differ) is linearised
+from its own compiled equations of motion, whose Jacobian at the static state is its
+state matrix; its bearings' coefficients are each bearing's own, as above.
 
 References
 ----------
@@ -19,81 +22,21 @@ References
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
 
 import numpy as np
 from numba import njit
 
-from oilwhirl.analyses.equilibrium import Equilibrium, equilibria_over_speeds, find_equilibrium
+from oilwhirl.analyses.equilibrium import equilibria_over_speeds, find_equilibrium
+from oilwhirl.errors import ContactError
 from oilwhirl.films.force import film_scale, shell_force_jacobian, shell_force_jacobian_entries
-from oilwhirl.model.case import Case, Controller
-from oilwhirl.results.base import ComparableResult
-from oilwhirl.systems.rigid import require_rigid
+from oilwhirl.model.case import Bearing, Case, Controller
+from oilwhirl.results.statics import BearingCoefficients, Equilibrium, LinearModel
+from oilwhirl.systems.rigid import require_rigid, system_for
 
-__all__ = ["LinearModel", "eigenvalues_of", "linearize", "state_matrices_over_speeds",
-           "state_matrix", "unbalance_response_state"]
-
-
-@dataclass(frozen=True, eq=False)
-class LinearModel(ComparableResult):
-    """Linearised rotor–bearing system at one speed.
-
-    Attributes
-    ----------
-    equilibrium : Equilibrium
-        The operating point.
-    stiffness : ndarray, shape (2, 2)
-        ``-D_K`` of one bearing, N/m, rows and columns (y, z).
-    damping : ndarray, shape (2, 2)
-        ``-D_B`` of one bearing, N s/m.
-    added_mass : ndarray, shape (2, 2)
-        ``-D_M`` of one bearing, kg (zero unless kd > 0).
-    film_stiffness : ndarray, shape (2, 2)
-        The film's own stiffness at the relative position (no controller), N/m.
-    film_damping : ndarray, shape (2, 2)
-        The film's own damping at the relative position, N s/m.
-    eigenvalues : ndarray, shape (4,)
-        Roots of eq. (21), 1/s, largest real part first.
-    """
-
-    equilibrium: Equilibrium
-    stiffness: np.ndarray
-    damping: np.ndarray
-    added_mass: np.ndarray
-    film_stiffness: np.ndarray
-    film_damping: np.ndarray
-    eigenvalues: np.ndarray
-
-    @property
-    def speed(self) -> float:
-        """rad/s."""
-        return self.equilibrium.speed
-
-    @property
-    def state_matrix(self) -> np.ndarray:
-        """The 4x4 first-order matrix A of the linearised motion, state (q, v): the
-        eigenvalues of eq. (21) are its eigenvalues."""
-        return state_matrix(self.equilibrium.case.rotor.mass, self.stiffness, self.damping,
-                            self.added_mass)
-
-    @property
-    def is_stable(self) -> bool:
-        """True if every eigenvalue has a negative real part."""
-        return bool(np.max(self.eigenvalues.real) < 0.0)
-
-    def as_dict(self) -> dict[str, object]:
-        """JSON-ready summary, SI units (the ``oilwhirl linearize --json`` keys)."""
-        out = self.equilibrium.as_dict()
-        out.update({
-            "stiffness": self.stiffness.tolist(),
-            "damping": self.damping.tolist(),
-            "added_mass": self.added_mass.tolist(),
-            "film_stiffness": self.film_stiffness.tolist(),
-            "film_damping": self.film_damping.tolist(),
-            "eigenvalues": [[float(z.real), float(z.imag)] for z in self.eigenvalues],
-            "stable": self.is_stable,
-        })
-        return out
+__all__ = ["BearingCoefficients", "LinearModel", "eigenvalues_of", "linear_unbalance_response",
+           "linearize", "state_matrices_over_speeds", "state_matrix", "system_state_matrix",
+           "unbalance_response_state"]
 
 
 def state_matrix(mass: float, stiffness: np.ndarray, damping: np.ndarray,
@@ -115,21 +58,43 @@ def eigenvalues_of(a: np.ndarray) -> np.ndarray:
     return np.take_along_axis(lam, order, axis=-1)
 
 
-def _coefficients(case: Case, eq: Equilibrium) -> tuple[np.ndarray, ...]:
-    b = case.bearing
-    d = eq.relative_position
-    _fy, _fz, kf, cf = shell_force_jacobian(d[0], d[1], 0.0, 0.0, eq.speed, *film_scale(b),
-                                            0)
-    kp, kd = case.control.kp, case.control.kd
-    stiffness = (1.0 + kp) * kf
-    damping = kd * kf + (1.0 + kp) * cf
-    added_mass = kd * cf
-    return stiffness, damping, added_mass, kf, cf
+def _bearing_coefficients(index: int, bearing: Bearing, law: Controller,
+                          relative_position: np.ndarray, speed: float
+                          ) -> BearingCoefficients:
+    """One bearing's coefficients with respect to its journal's motion (eq. 20): with
+    ``d = (1 + kp) q + kd v`` and ``u = (1 + kp) v + kd a`` the film's ``K_f`` and
+    ``C_f`` become ``(1 + kp) K_f``, ``kd K_f + (1 + kp) C_f`` and ``kd C_f``."""
+    if not bearing.is_film:
+        k, c = bearing.stiffness_matrix, bearing.damping_matrix
+        return BearingCoefficients(index, bearing.node, "linear", k, c, np.zeros((2, 2)),
+                                   k, c)
+    d = relative_position
+    _fy, _fz, kf, cf = shell_force_jacobian(d[0], d[1], 0.0, 0.0, speed,
+                                            *film_scale(bearing), 0)
+    kp, kd = law.kp, law.kd
+    return BearingCoefficients(index, bearing.node, bearing.model, (1.0 + kp) * kf,
+                               kd * kf + (1.0 + kp) * cf, kd * cf, kf, cf)
+
+
+def _bearings_and_laws(case: Case) -> list[tuple[Bearing, Controller]]:
+    """Each bearing with the law its shell follows: its own, else the case's; the single
+    ``[bearing]`` table is two identical bearings."""
+    if case.bearings:
+        return [(b, b.control or case.control) for b in case.bearings]
+    return [(case.bearing, case.control)] * 2
 
 
 def linearize(case: Case, speed: float, *, control: Controller | None = None,
               equilibrium: Equilibrium | None = None) -> LinearModel:
-    """Linearise ``case`` about its static equilibrium at ``speed`` (eqs. 16–21).
+    """Linearise ``case`` about its static equilibrium at ``speed`` (eqs. 16–21), any
+    rotor model.
+
+    Every bearing's stiffness, damping and added mass are the film's analytic Jacobians
+    at its own static relative position, transformed by its own shell law (eq. 20). The
+    eigenvalues are those of the whole rotor: for the paper's rotor the closed form of
+    eq. (21), ``(m I + 2 M_a) a + 2 C v + 2 K q = 0``; for any other the Jacobian of its
+    compiled equations of motion at the static state (:func:`system_state_matrix`),
+    which the tests check against the same matrices assembled from these coefficients.
 
     Parameters
     ----------
@@ -154,13 +119,72 @@ def linearize(case: Case, speed: float, *, control: Controller | None = None,
     (-26.5, 368.7)
     """
     case = case if control is None else case.with_control(control)
-    require_rigid(case)  # the others' linear models: oilwhirl.analyses.modes
     eq = equilibrium if equilibrium is not None else find_equilibrium(case, speed)
-    stiffness, damping, added_mass, kf, cf = _coefficients(case, eq)
-    lam = eigenvalues_of(state_matrix(case.rotor.mass, stiffness, damping, added_mass))
-    return LinearModel(equilibrium=eq, stiffness=stiffness, damping=damping,
-                       added_mass=added_mass, film_stiffness=kf, film_damping=cf,
-                       eigenvalues=lam)
+    # each film's static relative position (a linear bearing has none: its own K, C)
+    where = ([s.get("relative_position", (0.0, 0.0)) for s in eq.bearings] if eq.bearings
+             else [eq.relative_position] * 2)
+    bearings = tuple(
+        _bearing_coefficients(i, b, law, np.asarray(d, dtype=float), eq.speed)
+        for i, ((b, law), d) in enumerate(zip(_bearings_and_laws(case), where, strict=True)))
+    first = next((b for b in bearings if b.model != "linear"), bearings[0])
+    if case.symmetric_rigid:
+        a = state_matrix(case.rotor.mass, first.stiffness, first.damping, first.added_mass)
+    else:
+        a = system_state_matrix(case, eq.speed, equilibrium=eq)
+    return LinearModel(equilibrium=eq, stiffness=first.stiffness, damping=first.damping,
+                       added_mass=first.added_mass, film_stiffness=first.film_stiffness,
+                       film_damping=first.film_damping, eigenvalues=eigenvalues_of(a),
+                       state_matrix=a, bearings=bearings)
+
+
+def system_state_matrix(case: Case, speed: float, *, control: Controller | None = None,
+                        equilibrium: Equilibrium | None = None) -> np.ndarray:
+    """The state matrix (n x n) of the case's rotor about its static equilibrium at
+    ``speed`` (rad/s): the Jacobian of its equations of motion there."""
+    case = case if control is None else case.with_control(control)
+    eq = equilibrium if equilibrium is not None else find_equilibrium(case, speed)
+    # balanced: the unbalance force does not enter the state matrix, but at t = 0 it
+    # would accelerate the journal, and under PD the film would be linearised at that
+    # acceleration's relative velocity instead of at rest
+    system = system_for(case.balanced())
+    x = system.static_state(eq)
+    y = np.ascontiguousarray(np.r_[x, np.zeros_like(x)])
+    n = y.size
+    jac, dfdt = np.empty((n, n)), np.empty(n)
+    if system.equations().jacobian(0.0, y, system.parameters(speed), jac, dfdt) != 0:
+        raise ContactError(f"the static equilibrium at {speed:g} rad/s touches the shell")
+    return jac
+
+
+def linear_unbalance_response(case: Case, speed: float, phase: float = 0.0) -> np.ndarray:
+    """The state of the linearised rotor's steady unbalance response when the unbalance
+    is at angle ``phase`` (rad), for every rotor model: where a periodic orbit is best
+    started.
+
+    About the static state ``y0`` the equations are ``y' = A (y - y0) + b(t)``, the
+    unbalance's part ``b`` exactly linear in its force (the films are affine in the
+    velocity), so ``b = Re(B e^(j phi))`` with ``B = b(0) - j b(pi/2)`` read off the
+    system's own right-hand side, and the response is ``Re((j w I - A)^-1 B e^(j phase))``.
+    """
+    eq = find_equilibrium(case, speed)
+    a = system_state_matrix(case, speed, equilibrium=eq)
+    system = system_for(case)
+    balanced = system_for(case.balanced())
+    x = system.static_state(eq)
+    y0 = np.ascontiguousarray(np.r_[x, np.zeros_like(x)])
+    rhs = system.equations().rhs
+
+    def f(p: np.ndarray) -> np.ndarray:
+        out = np.empty(y0.size)
+        if rhs(0.0, y0, p, out) != 0:
+            raise ContactError(f"the static equilibrium at {speed:g} rad/s touches the shell")
+        return out
+
+    rest = f(balanced.parameters(speed))
+    b0 = f(system.parameters(speed, phase=0.0)) - rest
+    b90 = f(system.parameters(speed, phase=0.5 * math.pi)) - rest
+    response = np.linalg.solve(1j * speed * np.eye(y0.size) - a, b0 - 1j * b90)
+    return y0 + (response * np.exp(1j * phase)).real
 
 
 def unbalance_response_state(case: Case, speed: float, phase: float = 0.0) -> np.ndarray:

@@ -23,72 +23,20 @@ import math
 
 import numpy as np
 
-from oilwhirl.analyses.equilibrium import find_equilibrium
-from oilwhirl.errors import ContactError, InputError
+from oilwhirl.analyses.linear import system_state_matrix
+from oilwhirl.errors import InputError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.results.modes import CampbellDiagram, ModalAnalysis
-from oilwhirl.results.statics import Equilibrium
 from oilwhirl.solvers.roots import brentq
 from oilwhirl.systems.rigid import system_for
 
-__all__ = ["CampbellDiagram", "ModalAnalysis", "campbell", "linear_unbalance_response", "modes",
-           "system_state_matrix"]
+__all__ = ["CampbellDiagram", "ModalAnalysis", "campbell", "modes"]
 
 REAL_TOLERANCE = 1e-4
 """An eigenvalue with |Im| <= this times its modulus does not oscillate (damping ratio
 above 1 - 5e-9): under a PD law the actuator's pole -(1 + kp)/kd is double, and rounding
 splits it into a "pair" with |Im| about sqrt(machine epsilon times the state matrix's
 norm), 1e-6 of its modulus on the paper's rotor, which is no mode."""
-
-
-def system_state_matrix(case: Case, speed: float, *, control: Controller | None = None,
-                        equilibrium: Equilibrium | None = None) -> np.ndarray:
-    """The state matrix (n x n) of the case's rotor about its static equilibrium at
-    ``speed`` (rad/s): the Jacobian of its equations of motion there."""
-    case = case if control is None else case.with_control(control)
-    eq = equilibrium if equilibrium is not None else find_equilibrium(case, speed)
-    # balanced: the unbalance force does not enter the state matrix, but at t = 0 it
-    # would accelerate the journal, and under PD the film would be linearised at that
-    # acceleration's relative velocity instead of at rest
-    system = system_for(case.balanced())
-    x = system.static_state(eq)
-    y = np.ascontiguousarray(np.r_[x, np.zeros_like(x)])
-    n = y.size
-    jac, dfdt = np.empty((n, n)), np.empty(n)
-    if system.equations().jacobian(0.0, y, system.parameters(speed), jac, dfdt) != 0:
-        raise ContactError(f"the static equilibrium at {speed:g} rad/s touches the shell")
-    return jac
-
-
-def linear_unbalance_response(case: Case, speed: float, phase: float = 0.0) -> np.ndarray:
-    """The state of the linearised rotor's steady unbalance response when the unbalance
-    is at angle ``phase`` (rad), for every rotor model: where a periodic orbit is best
-    started.
-
-    About the static state ``y0`` the equations are ``y' = A (y - y0) + b(t)``, the
-    unbalance's part ``b`` exactly linear in its force (the films are affine in the
-    velocity), so ``b = Re(B e^(j phi))`` with ``B = b(0) - j b(pi/2)`` read off the
-    system's own right-hand side, and the response is ``Re((j w I - A)^-1 B e^(j phase))``.
-    """
-    eq = find_equilibrium(case, speed)
-    a = system_state_matrix(case, speed, equilibrium=eq)
-    system = system_for(case)
-    balanced = system_for(case.balanced())
-    x = system.static_state(eq)
-    y0 = np.ascontiguousarray(np.r_[x, np.zeros_like(x)])
-    rhs = system.equations().rhs
-
-    def f(p: np.ndarray) -> np.ndarray:
-        out = np.empty(y0.size)
-        if rhs(0.0, y0, p, out) != 0:
-            raise ContactError(f"the static equilibrium at {speed:g} rad/s touches the shell")
-        return out
-
-    rest = f(balanced.parameters(speed))
-    b0 = f(system.parameters(speed, phase=0.0)) - rest
-    b90 = f(system.parameters(speed, phase=0.5 * math.pi)) - rest
-    response = np.linalg.solve(1j * speed * np.eye(y0.size) - a, b0 - 1j * b90)
-    return y0 + (response * np.exp(1j * phase)).real
 
 
 def modes(case: Case, speed: float, *, control: Controller | None = None) -> ModalAnalysis:

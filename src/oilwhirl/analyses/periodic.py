@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from oilwhirl.analyses.equilibrium import find_equilibrium
-from oilwhirl.analyses.modes import linear_unbalance_response
+from oilwhirl.analyses.linear import linear_unbalance_response
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.protocol import RotorSystem

@@ -47,7 +47,7 @@ from scipy.fft import next_fast_len, rfft
 from scipy.interpolate import CubicHermiteSpline
 from scipy.signal import get_window
 
-from oilwhirl.analyses.modes import linear_unbalance_response
+from oilwhirl.analyses.linear import linear_unbalance_response
 from oilwhirl.analyses.transient import Simulation, check_memory, output_samples, simulate
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import Case, Controller

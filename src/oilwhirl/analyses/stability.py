@@ -20,8 +20,7 @@ from collections.abc import Callable
 import numpy as np
 from numba import njit
 
-from oilwhirl.analyses.linear import eigenvalues_of, state_matrices_over_speeds
-from oilwhirl.analyses.modes import system_state_matrix
+from oilwhirl.analyses.linear import eigenvalues_of, state_matrices_over_speeds, system_state_matrix
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import check_speed_range

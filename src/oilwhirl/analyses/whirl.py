@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -54,7 +55,7 @@ from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
 from oilwhirl.solvers.variational import Variational, monodromy
-from oilwhirl.systems.rigid import require_rigid, state_scale, system_for
+from oilwhirl.systems.rigid import system_for
 
 __all__ = ["WhirlBifurcation", "WhirlBranch", "continue_whirl"]
 
@@ -76,7 +77,7 @@ class _CycleProblem:
         self.system = system_for(self.case)
         self.n = n = self.system.size
         # the Hopf point's own measure: clearances and c w_H, whatever the law
-        self.scale = state_scale(self.case, self.w_ref)
+        self.scale = self.system.state_scale(self.w_ref)
         self.method, self.rtol, self.atol = method, rtol, atol
         self.equations = self.system.equations()
         self.phase_normal = np.zeros(n)
@@ -122,14 +123,19 @@ class _CycleProblem:
         return r, jac, _Point(v, by_modulus(rest), float(abs(mu[k] - 1.0)))
 
 
-def _centre_note(hp: HopfPoint) -> str:
+def _at_rest(problem: _CycleProblem, positions: np.ndarray) -> dict[str, Any]:
+    """The orbit measures of the rotor held at ``positions`` (the state's first half)."""
+    return problem.system.orbit_measures(np.r_[positions, np.zeros_like(positions)][None, :])
+
+
+def _centre_note(problem: _CycleProblem, hp: HopfPoint) -> str:
     """Why a film whose force is not smooth at the bearing centre may have no cycle to
     start from: the equilibrium at the Hopf point lies closer to the centre than the
     smallest cycle tried."""
     b = hp.case.bearing
     if b.model not in NOT_SMOOTH_AT_CENTRE:
         return ""
-    e = float(np.hypot(*hp.equilibrium_state[:2])) / b.radial_clearance
+    e = _at_rest(problem, hp.equilibrium_state[:problem.n // 2])["max_eccentricity_ratio"]
     return (f"; the equilibrium lies {e:.3g} c from the bearing centre, where the {b.model} "
             f"film's force is not smooth ({NOT_SMOOTH_AT_CENTRE[b.model]}), so cycles "
             "around it follow no normal form")
@@ -181,7 +187,6 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
     if not (0 < max_eccentricity_ratio < 1):
         raise InputError("max_eccentricity_ratio must be in (0, 1)")
     law = case.control if control is None else control
-    require_rigid(case)  # its cycles' measures are the rigid rotor's journal
     hp = hopf if hopf is not None else hopf_point(case, control=law)
     w_h = hp.hopf_speed
     lo = 0.05 * w_h if speed_min is None else float(speed_min)
@@ -213,7 +218,7 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
     else:
         raise ConvergenceError(f"no whirl cycle found next to the Hopf point at {w_h:.6g} "
                                f"rad/s (started at amplitudes {'; '.join(failures)})"
-                               + _centre_note(hp))
+                               + _centre_note(problem, hp))
     # The branch grows away from the Hopf point: amplitude (along Re q) increasing.
     along = tangent(jac, None, 1.0)
     if along[:n] @ hold[:n] < 0:
@@ -226,8 +231,8 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
     mus = [by_modulus(np.delete(mu_hopf, k))]
     trivial, residuals = [float(abs(mu_hopf[k] - 1.0))], [0.0]
     bifurcations = [WhirlBifurcation("hopf", w_h, complex(mu_hopf[k]), 0.0)]
-    c = case.bearing.radial_clearance
-    sizes = [(0.0, float(np.hypot(*hp.equilibrium_state[:2]) / c), 0.0)]
+    at_hopf = _at_rest(problem, hp.equilibrium_state[:n // 2])
+    sizes = [(0.0, float(at_hopf["max_eccentricity_ratio"]), 0.0)]
 
     def measure(u_: np.ndarray, p_: _Point) -> tuple[float, float, float]:
         return _orbit_sizes(problem, problem.unpack(u_)[2], p_)
@@ -319,9 +324,13 @@ def _jacobian_at_equilibrium(problem: _CycleProblem, hp: HopfPoint) -> np.ndarra
 def _orbit_sizes(problem: _CycleProblem, w: float, point: _Point
                  ) -> tuple[float, float, float]:
     """Amplitude (half p-p, larger axis), max e/c and basin radius of one orbit, read
-    off the samples of the shooting that corrected it."""
-    eq = find_equilibrium(problem.case, w).journal_position
-    measures = problem.system.orbit_measures(point.v.samples)
+    off the samples of the shooting that corrected it: the rotor's shown station's
+    (the rigid rotor's journal, a Jeffcott or beam rotor's disc), its basin radius its
+    least distance from the same station at equilibrium."""
+    system = problem.system
+    at_rest = system.static_state(find_equilibrium(problem.case, w))
+    eq = _at_rest(problem, at_rest)["orbit_position"][0]
+    measures = system.orbit_measures(point.v.samples)
     pos = measures["orbit_position"]
     return (float(measures["amplitude"]), float(measures["max_eccentricity_ratio"]),
             float(np.hypot(*(pos - eq).T).min()))

@@ -87,12 +87,10 @@ def _cmd_hopf(args: argparse.Namespace) -> int:
     print(f"  whirl frequency {hp.whirl_frequency:.4f} rad/s, whirl ratio {hp.whirl_ratio:.5f}")
     print(f"  first Lyapunov coefficient {hp.first_lyapunov_coefficient:+.6g} "
           f"(+- {hp.lyapunov_accuracy:.1g}): {hp.hopf_type}")
-    follow = case.symmetric_rigid  # the whirl cycle is the rigid rotor's so far
     if hp.hopf_type == "subcritical":
         print("  an unstable whirl cycle exists below this speed: a large enough "
-              "disturbance starts whirl there"
-              + (" (oilwhirl continue --orbit whirl)" if follow else ""))
+              "disturbance starts whirl there (oilwhirl continue --orbit whirl)")
     else:
         print("  a small stable whirl grows from this speed on"
-              + (" (oilwhirl continue --orbit whirl follows it)" if follow else ""))
+              " (oilwhirl continue --orbit whirl follows it)")
     return EXIT_OK

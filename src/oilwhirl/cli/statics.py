@@ -111,6 +111,9 @@ def _matrix_lines(name: str, m: np.ndarray, unit: str) -> list[str]:
             f"  {'':<12} [{m[1, 0]:+.6e} {m[1, 1]:+.6e}]"]
 
 
+_EIGENVALUES_SHOWN = 12
+
+
 def _cmd_linearize(args: argparse.Namespace) -> int:
     case = case_from_args(args)
     start_work()
@@ -123,15 +126,24 @@ def _cmd_linearize(args: argparse.Namespace) -> int:
     eq = lm.equilibrium
     print(f"{case.title}, {case.control.label}, speed {eq.speed:g} rad/s, "
           f"eccentricity ratio {eq.eccentricity_ratio:.6f}")
-    print("per bearing, rows/columns (y, z), derivatives w.r.t. the journal's own motion:")
-    lines = (_matrix_lines("stiffness", lm.stiffness, "N/m")
-             + _matrix_lines("damping", lm.damping, "N s/m")
-             + _matrix_lines("added mass", lm.added_mass, "kg")
-             + _matrix_lines("film K", lm.film_stiffness, "N/m (film alone)")
-             + _matrix_lines("film C", lm.film_damping, "N s/m (film alone)"))
-    print("\n".join(lines))
-    print("eigenvalues [1/s]:")
-    for z in lm.eigenvalues:
+    print("rows/columns (y, z), derivatives w.r.t. each journal's own motion:")
+    shown = lm.bearings[:1] if case.symmetric_rigid else lm.bearings
+    for b in shown:
+        where = "each of the two identical bearings" if case.symmetric_rigid else (
+            f"bearing {b.bearing}" + ("" if b.node is None else f" at node {b.node}")
+            + f" ({b.model})")
+        print(f" {where}:")
+        lines = (_matrix_lines("stiffness", b.stiffness, "N/m")
+                 + _matrix_lines("damping", b.damping, "N s/m")
+                 + _matrix_lines("added mass", b.added_mass, "kg")
+                 + _matrix_lines("film K", b.film_stiffness, "N/m (film alone)")
+                 + _matrix_lines("film C", b.film_damping, "N s/m (film alone)"))
+        print("\n".join(lines))
+    shown_eigenvalues = lm.eigenvalues[:_EIGENVALUES_SHOWN]
+    rest = lm.eigenvalues.size - shown_eigenvalues.size
+    print("eigenvalues [1/s]" + (f", the {shown_eigenvalues.size} of largest real part "
+                                 f"({rest} more with --json)" if rest else "") + ":")
+    for z in shown_eigenvalues:
         print(f"  {z.real:+.6e} {z.imag:+.6e}j")
     print("stable" if lm.is_stable else "UNSTABLE")
     return EXIT_OK

@@ -1,4 +1,5 @@
-"""Results of statics: the equilibrium and its locus against speed.
+"""Results of statics: the equilibrium, its locus against speed, and the linearisation
+about it.
 
 Frozen result types only: the analyses (:mod:`oilwhirl.analyses`) compute them, drawing
 and files read them.
@@ -17,7 +18,7 @@ from oilwhirl.results.base import ComparableResult
 if TYPE_CHECKING:
     pass
 
-__all__ = ["Equilibrium", "EquilibriumLocus"]
+__all__ = ["BearingCoefficients", "Equilibrium", "EquilibriumLocus", "LinearModel"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -115,3 +116,99 @@ class EquilibriumLocus(ComparableResult):
             "eccentricity_ratios": self.eccentricity_ratios.tolist(),
             "attitude_angles_deg": self.attitude_angles_deg.tolist(),
         }
+
+
+@dataclass(frozen=True, eq=False)
+class BearingCoefficients(ComparableResult):
+    """One bearing's linear coefficients at the static equilibrium, rows and columns
+    (y, z), as derivatives of the force the journal puts on the bearing with respect to
+    the journal's own motion (eq. 20: under a shell law they include the controller).
+
+    Attributes
+    ----------
+    bearing : int
+        Its place in the case's list (0 for the first).
+    node : int or None
+        A beam rotor's node, else None.
+    model : str
+        Its film model, or ``"linear"``.
+    stiffness, damping, added_mass : ndarray, shape (2, 2)
+        ``-D_K`` (N/m), ``-D_B`` (N s/m) and ``-D_M`` (kg, zero unless kd > 0).
+    film_stiffness, film_damping : ndarray, shape (2, 2)
+        The film's own coefficients at the relative position (no controller); a linear
+        bearing's given ones.
+    """
+
+    bearing: int
+    node: int | None
+    model: str
+    stiffness: np.ndarray
+    damping: np.ndarray
+    added_mass: np.ndarray
+    film_stiffness: np.ndarray
+    film_damping: np.ndarray
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready, SI units."""
+        return {"bearing": self.bearing, "node": self.node, "model": self.model,
+                "stiffness": self.stiffness.tolist(), "damping": self.damping.tolist(),
+                "added_mass": self.added_mass.tolist(),
+                "film_stiffness": self.film_stiffness.tolist(),
+                "film_damping": self.film_damping.tolist()}
+
+
+@dataclass(frozen=True, eq=False)
+class LinearModel(ComparableResult):
+    """The rotor linearised about its static equilibrium at one speed.
+
+    Attributes
+    ----------
+    equilibrium : Equilibrium
+        The operating point.
+    stiffness, damping, added_mass, film_stiffness, film_damping : ndarray, shape (2, 2)
+        The first film bearing's coefficients (:class:`BearingCoefficients`): the
+        paper's rotor's bearing, one of its two identical ones.
+    eigenvalues : ndarray
+        The linearised system's, 1/s, largest real part first (eq. 21 for the paper's
+        rotor: 4 of them; 2n for a rotor of n coordinates).
+    state_matrix : ndarray, shape (2n, 2n)
+        The first-order matrix of the linearised motion, state (positions, velocities);
+        its eigenvalues are ``eigenvalues``.
+    bearings : tuple of BearingCoefficients
+        Every bearing's, in the case's order (the paper's rotor: its bearing twice).
+    """
+
+    equilibrium: Equilibrium
+    stiffness: np.ndarray
+    damping: np.ndarray
+    added_mass: np.ndarray
+    film_stiffness: np.ndarray
+    film_damping: np.ndarray
+    eigenvalues: np.ndarray
+    state_matrix: np.ndarray
+    bearings: tuple[BearingCoefficients, ...] = ()
+
+    @property
+    def speed(self) -> float:
+        """rad/s."""
+        return self.equilibrium.speed
+
+    @property
+    def is_stable(self) -> bool:
+        """True if every eigenvalue has a negative real part."""
+        return bool(np.max(self.eigenvalues.real) < 0.0)
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready summary, SI units (the ``oilwhirl linearize --json`` keys)."""
+        out = self.equilibrium.as_dict()
+        out.update({
+            "stiffness": self.stiffness.tolist(),
+            "damping": self.damping.tolist(),
+            "added_mass": self.added_mass.tolist(),
+            "film_stiffness": self.film_stiffness.tolist(),
+            "film_damping": self.film_damping.tolist(),
+            "eigenvalues": [[float(z.real), float(z.imag)] for z in self.eigenvalues],
+            "stable": self.is_stable,
+            "bearing_coefficients": [b.as_dict() for b in self.bearings],
+        })
+        return out
