@@ -231,10 +231,22 @@ def test_dask_cluster_on_loopback_gives_the_local_results(tmp_path) -> None:  # 
     assert time.monotonic() - start < 30
 
 
+def _group_ends(group: int, within: float) -> bool:
+    deadline = time.monotonic() + within
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(group, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
 @pytest.mark.slow
 def test_ctrl_c_to_the_process_group_keeps_the_finished_points(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """SIGINT to the whole process group, as a terminal's Ctrl-C sends it to the command
-    and its two worker processes: exit 130 within seconds, one line naming the store and
+    and its two worker processes: exit 130 within seconds, no worker left running, one
+    line naming the store and
     no traceback; the same command then finishes from the store (1200 points, several
     seconds' work, so that the signal comes mid-way)."""
     study = _write(tmp_path / "s.toml", 'analysis = "floquet"\n[grid]\n'
@@ -253,8 +265,11 @@ def test_ctrl_c_to_the_process_group_keeps_the_finished_points(tmp_path) -> None
     os.killpg(proc.pid, signal.SIGINT)
     start = time.monotonic()
     _stdout, stderr = proc.communicate(timeout=60)
-    assert time.monotonic() - start < 20
+    # Not after the workers' running batches (64 points each, which under CI's load took
+    # more than a minute): the workers are ended at once.
+    assert time.monotonic() - start < 10
     assert proc.returncode == 130, stderr
+    assert _group_ends(proc.pid, within=10), "worker processes outlived the command"
     text = stderr.decode()
     assert "Traceback" not in text
     assert len(_own_lines(text)) == 1, text

@@ -334,25 +334,37 @@ def run_sweep(study: Study, store: ResultStore, *, workers: int | None = None,
     # the kernels in the initializer.
     single = threading.active_count() == 1
     context = get_context("fork" if sys.platform == "linux" and single else "spawn")
-    with ProcessPoolExecutor(max_workers=n_workers, mp_context=context,
-                             initializer=warm_up, initargs=(study,)) as pool:
-        pending: set[Future[list[dict[str, Any]]]] = set()
-        queue = list(batches)
-        try:
-            while queue or pending:
-                while queue and len(pending) < 2 * n_workers:
-                    pending.add(pool.submit(run_batch, study, queue.pop(0)))
-                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for future in finished:
-                    records = future.result()
-                    store.append(records)
-                    done += len(records)
-                    if progress is not None:
-                        progress(done, total)
-        except BaseException:
-            for future in pending:
-                future.cancel()
-            raise
+    pool = ProcessPoolExecutor(max_workers=n_workers, mp_context=context,
+                               initializer=warm_up, initargs=(study,))
+    pending: set[Future[list[dict[str, Any]]]] = set()
+    queue = list(batches)
+    try:
+        while queue or pending:
+            while queue and len(pending) < 2 * n_workers:
+                pending.add(pool.submit(run_batch, study, queue.pop(0)))
+            finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in finished:
+                records = future.result()
+                store.append(records)
+                done += len(records)
+                if progress is not None:
+                    progress(done, total)
+    except BaseException:
+        _stop_at_once(pool)
+        raise
+    pool.shutdown()
+
+
+def _stop_at_once(pool: ProcessPoolExecutor) -> None:
+    """Ctrl-C or a failure: end the workers now. ``shutdown`` alone waits for the batches
+    the workers are running (up to 64 points each, a minute's work on a loaded machine),
+    and the workers ignore SIGINT; what they had not finished is not in the store, so
+    nothing finished is lost. The executor has no public way to kill its processes
+    before Python 3.14 (``terminate_workers``), hence its private process table."""
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
+        if process.is_alive():
+            process.terminate()
+    pool.shutdown(wait=True, cancel_futures=True)
 
 
 def to_dataset(study: Study, records: dict[int, dict[str, Any]]) -> Any:
