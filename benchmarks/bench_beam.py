@@ -12,7 +12,8 @@ Baselines, measured in the same run:
   process, the films' coefficients handed to it precomputed);
 - the transient: scipy's LSODA with oilwhirl's compiled right-hand side and Jacobian,
   over the first second of the same run at the same tolerances;
-- the Floquet analysis: the same on the paper's rigid rotor (4 states).
+- the Floquet analysis: the same on the paper's rigid rotor (4 states), and the same
+  rotor with dp5 instead of the DOP853 that "auto" takes on a beam rotor.
 Medians of repeated runs; the ratios are what to quote (the machine is shared).
 
 Run: ``python benchmarks/bench_beam.py`` (``--quick``: one round each).
@@ -147,6 +148,8 @@ def main() -> None:
     t_sim1 = _median(lambda: simulate(case, 800.0, t_end=1.0), rounds)
     t_lsoda = lsoda_seconds(case, 800.0, 1.0)
     t_floquet = _median(lambda: floquet(case, 800.0), max(rounds, 5))
+    floquet(case, 800.0, method="dp5")
+    t_floquet_dp5 = _median(lambda: floquet(case, 800.0, method="dp5"), max(rounds, 5))
     t_paper = _median(lambda: floquet(paper_case(), 800.0), max(rounds, 5))
     t_runup = _median(lambda: run_up(case, 700.0, 1900.0, 50.0, bins=40), 1)
     print(f"{case.name}: {n} states (journals and 8 modes), medians of {rounds}")
@@ -158,7 +161,9 @@ def main() -> None:
           f"against scipy LSODA (compiled f and J) {t_lsoda:.2f} s, ratio "
           f"{t_sim1 / t_lsoda:.3f}")
     print(f"  Floquet at 800 rad/s          {1e3 * t_floquet:8.1f} ms  goal < 50 ms; the "
-          f"paper's rotor {1e3 * t_paper:.1f} ms, ratio {t_floquet / t_paper:.1f}")
+          f"paper's rotor {1e3 * t_paper:.1f} ms, ratio {t_floquet / t_paper:.1f}; "
+          f"dp5 instead of auto's DOP853 {1e3 * t_floquet_dp5:.1f} ms, ratio "
+          f"{t_floquet / t_floquet_dp5:.2f}")
     print(f"  24 s run-up 700-1900 rad/s    {t_runup:8.2f} s   goal < 10 s (oil whip from "
           "about 1050 rad/s on, e/c up to 0.996)")
 

@@ -26,7 +26,8 @@ from oilwhirl.solvers.integrators import (
 from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
 from oilwhirl.systems.rigid import rotor_parameters, rotor_system
 
-METHODS = ["dp5", "rodas4"]
+METHODS = ["dp5", "dop853", "rodas4"]
+EXPLICIT = ["dp5", "dop853"]
 
 
 # The verification problem y' = A y + b cos(W t), a system of the integrators' own kind:
@@ -129,6 +130,31 @@ def test_observed_order_of_convergence(method, order) -> None:  # type: ignore[n
     assert slope == pytest.approx(order, abs=0.25)
 
 
+def test_dop853_is_of_order_8_on_the_rotor() -> None:
+    """DOP853 in fixed steps h = T/N on the paper's (nonlinear) rotor under a PD law, 10 ms
+    from a displaced start, against dp5 at rtol 1e-13: the error falls as h^8 (Hairer et
+    al. I, Section II.10). On a linear problem it falls faster (as h^9 on the oscillator
+    above: a linear problem meets fewer order conditions), so the order is checked here."""
+    case = paper_case()
+    w, c, law = 733.0, case.bearing.radial_clearance, Controller.pd(0.5, 0.05)
+    q0 = find_equilibrium(case.with_control(law), w).journal_position
+    y0 = np.r_[q0 + np.array([0.2 * c, 0.1 * c]) / (1 + law.kp), 0.0, 0.0]
+    p = rotor_parameters(case, w, law)
+    t_end = 0.01
+    _s, _t, exact, *_ = run(ROTOR, "dp5", p, y0, t_end, rtol=1e-13, atol=1e-13 * c)
+    hs, errs = [], []
+    for n in (5, 7, 10, 14):
+        h = t_end / n
+        status, _t, y, _yo, _yp, stats = run(ROTOR, "dop853", p, y0, t_end, rtol=1e3,
+                                            atol=1e3, h0=h, hmax=h)
+        assert status == DONE
+        assert stats[S_ACCEPTED] in (n, n + 1)
+        hs.append(h)
+        errs.append(np.abs(y[:2] - exact[:2]).max() / c)
+    slope = np.polyfit(np.log(hs), np.log(errs), 1)[0]
+    assert slope == pytest.approx(8.0, abs=0.3)
+
+
 @pytest.mark.parametrize("method", METHODS)
 def test_linear_closed_form_and_dense_output(method) -> None:  # type: ignore[no-untyped-def]
     """Adaptive run at rtol 1e-10 against the matrix exponential, at 500 output times
@@ -162,6 +188,8 @@ def test_stiff_linear_system_favours_rodas4() -> None:
         assert np.abs(y - exact).max() < 1e-4
     assert res["rodas4"][5][S_ACCEPTED] < 1000
     assert res["dp5"][5][S_ACCEPTED] > 3.3e5 * 0.9 / 3.3
+    # DOP853's stability interval on the negative axis is about [-6, 0]
+    assert res["dop853"][5][S_ACCEPTED] > 1e6 / 6.2 * 0.9
 
 
 @pytest.mark.parametrize(("law", "scipy_method"), [
@@ -218,7 +246,7 @@ def test_trial_stages_on_the_shell_are_rejected_not_nan() -> None:
         assert np.hypot(*y[:2]) < c
         assert 0 < t <= 1e-3
         assert stats[S_REJECTED] > 0
-        if method == "dp5":  # the explicit stages overshoot; Rodas4's implicit ones do not
+        if method in EXPLICIT:  # the explicit stages overshoot; Rodas4's implicit ones do not
             assert stats[S_CONTACT_REJECTS] > 0
 
 

@@ -41,7 +41,7 @@ from oilwhirl.results.periodic import Bifurcation, Branch
 from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
-from oilwhirl.solvers.variational import Variational, integrate_system
+from oilwhirl.solvers.variational import Variational, explicit_method, integrate_system
 from oilwhirl.systems.protocol import RotorSystem
 
 __all__ = ["Bifurcation", "Branch", "already_followed", "continue_periodic",
@@ -72,7 +72,7 @@ class _Problem:
         """Its periods from ``x0`` with the variational equations, the orbit sampled by
         the same integration (:data:`ORBIT_SAMPLES` per period) for its measures."""
         return integrate_system(self.system, w, x0, self.periods * 2 * math.pi / w,
-                                method="dp5", rtol=self.rtol, atol=self.atol,
+                                method=explicit_method(self.system), rtol=self.rtol, atol=self.atol,
                                 max_steps=200_000 * self.periods,
                                 samples=ORBIT_SAMPLES * self.periods)
 

@@ -69,11 +69,13 @@ def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | No
     initial : array_like, shape (n,), optional
         A state near the orbit at t = 0 (default: the linearised steady response of a
         case, or the system's ``periodic_start``).
-    method : {"auto", "dp5", "rodas4"}
-        Integrator of the variational equations. "auto" takes dp5, 5-8 times faster on
-        the paper's forced responses (e/c about 0.1, measured: the same multipliers to 6
-        digits), and switches to rodas4 when dp5 runs out of steps on a stiff orbit near
-        the shell.
+    method : {"auto", "dp5", "dop853", "rodas4"}
+        Integrator of the variational equations. "auto" takes the system's explicit
+        method (:func:`~oilwhirl.solvers.variational.explicit_method`: dp5 on rigid and
+        Jeffcott rotors, 5-8 times faster than rodas4 on the paper's forced responses at
+        e/c about 0.1, the same multipliers to 6 digits; DOP853 on beam rotors, 1.4-2.1
+        times faster than dp5 there), and switches to rodas4 when it runs out of steps on
+        a stiff orbit near the shell.
     rtol, atol
         Their tolerances (tighter than a transient's: the multipliers need Phi).
     tol : float

@@ -197,9 +197,9 @@ def _stop_message(status: int, t: float, h: float, eps: float, max_steps: int,
         return (f"journal touches the shell at t = {t:.9g} s (eccentricity ratio "
                 f"{eps:.10f}); results up to that time are kept")
     if status == MAX_STEPS:
-        hint = ("; dp5 is limited by stability where the film is stiff: method 'auto' "
-                "(the default) or 'rodas4' is the method for this"
-                if method == "dp5" else "")
+        hint = (f"; {method} is limited by stability where the film is stiff: method "
+                "'auto' (the default) or 'rodas4' is the method for this"
+                if method in ("dp5", "dop853") else "")
         return (f"step limit of {max_steps} steps per phase reached at t = {t:.9g} s "
                 f"(raise it with --max-steps / max_steps){hint}")
     return (f"step size collapsed to {h:.3g} s at t = {t:.9g} s (eccentricity ratio "
@@ -360,9 +360,10 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     initial : array_like, shape (4,), optional
         (q_y, q_z, v_y, v_z) at t = 0 in m and m/s. Default: the static equilibrium of the
         law in force at t = 0, at rest.
-    method : {"auto", "dp5", "rodas4"}
-        "dp5" is the paper's Dormand–Prince 5(4); "rodas4" the L-stable Rosenbrock
-        method. "auto" chooses per phase (:func:`auto_method`): dp5 while a derivative
+    method : {"auto", "dp5", "dop853", "rodas4"}
+        "dp5" is the paper's Dormand–Prince 5(4); "dop853" Hairer's Dormand–Prince
+        8(5,3), fewer steps at tight tolerances where the film is not stiff; "rodas4" the
+        L-stable Rosenbrock method. "auto" chooses per phase (:func:`auto_method`): dp5 while a derivative
         gain keeps the film modes slow, rodas4 otherwise.
     rtol : float
         Relative tolerance of the local error, in [1e-13, 1e-2].

@@ -76,10 +76,11 @@ def add_schedule_options(p: argparse.ArgumentParser) -> None:
 
 def add_solver_options(p: argparse.ArgumentParser) -> None:
     """The integrator's options, shared by every command that integrates the rotor."""
-    p.add_argument("--method", choices=("auto", "dp5", "rodas4"), default="auto",
-                   help="integrator: dp5 (Dormand-Prince 5(4), the paper's), rodas4 "
-                   "(L-stable Rosenbrock), auto = dp5 under control, rodas4 after "
-                   "(default)")
+    p.add_argument("--method", choices=("auto", "dp5", "dop853", "rodas4"), default="auto",
+                   help="integrator: dp5 (Dormand-Prince 5(4), the paper's), dop853 "
+                   "(Dormand-Prince 8(5,3), for tight tolerances where the film is not "
+                   "stiff), rodas4 (L-stable Rosenbrock), auto = dp5 under control, rodas4 "
+                   "after (default)")
     lo, hi = TOLERANCE_RANGE
     p.add_argument("--rtol", type=tolerance("--rtol"), default=DEFAULT_RTOL, metavar="R",
                    help=f"relative tolerance, {lo:g} to {hi:g} (default {DEFAULT_RTOL:g})")

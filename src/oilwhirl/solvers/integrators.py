@@ -1,16 +1,21 @@
-"""Compiled adaptive integrators: Dormand–Prince 5(4) and the Rosenbrock method Rodas4.
+"""Compiled adaptive integrators: Dormand–Prince 5(4) and 8(5,3), and the Rosenbrock
+method Rodas4.
 
-Both are written here by hand, compiled with numba, because scipy's integrators call a
+All three are written here by hand, compiled with numba, because scipy's integrators call a
 Python right-hand side at every stage (microseconds each) while the rotor's state has four
 components: the overhead, not the arithmetic, would dominate. The kernels:
 
 - ``dp5``: the explicit Dormand–Prince 5(4) pair (the paper's method) with the PI step
   size control and the 4th-order dense output of Hairer's DOPRI5.
+- ``dop853``: the explicit Dormand–Prince 8(5,3) of Hairer's DOP853 (12 stages, an error
+  estimate from embedded 5th- and 3rd-order solutions, 7th-order dense output from three
+  more stages in the steps that hold an output instant): at tight tolerances it takes
+  several times fewer steps than dp5 for the same accuracy on a non-stiff orbit.
 - ``rodas4``: the L-stable, stiffly accurate Rosenbrock method of Hairer & Wanner
   (order 4, embedded order 3) with an analytic Jacobian and time derivative, the
   predictive (Gustafsson) step size control of RODAS, and its stiff-aware dense output.
 
-Both output on a given time grid (dense output) and/or at every accepted step, stop
+All three output on a given time grid (dense output) and/or at every accepted step, stop
 exactly at ``t_end``, reject a step whose trial stage puts the journal on the shell and
 retry smaller, and stop with a status when the accepted solution comes within
 ``1 - contact_ratio`` of the shell or the step size collapses. They never return NaN.
@@ -23,6 +28,8 @@ References
    Springer 1996, Section IV.7 (RODAS; coefficients as in rodas.f, METH = 1).
 .. [3] J. R. Dormand, P. J. Prince, "A family of embedded Runge-Kutta formulae",
    J. Comput. Appl. Math. 6 (1980) 19-26.
+.. [4] Hairer et al. (ref. 1), Section II.10 (DOP853); the tableau is in
+   :mod:`oilwhirl.solvers.dop853_tableau`.
 """
 
 from __future__ import annotations
@@ -37,6 +44,12 @@ import numpy as np
 from numba import njit, types
 
 from oilwhirl.results.status import Status as ResultStatus
+from oilwhirl.solvers.dop853_tableau import E3 as _E8_3
+from oilwhirl.solvers.dop853_tableau import E5 as _E8_5
+from oilwhirl.solvers.dop853_tableau import A as _A8
+from oilwhirl.solvers.dop853_tableau import B as _B8
+from oilwhirl.solvers.dop853_tableau import C as _C8
+from oilwhirl.solvers.dop853_tableau import D as _D8
 from oilwhirl.systems.protocol import (
     GAP_SIGNATURE,
     JACOBIAN_SIGNATURE,
@@ -69,7 +82,7 @@ DONE, CONTACT, COLLAPSE, MAX_STEPS, STEP_BUFFER_FULL = (int(s) for s in Status)
 # stats layout
 S_ACCEPTED, S_REJECTED, S_NFEV, S_NJEV, S_NLU, S_CONTACT_REJECTS = range(6)
 N_STATS = 6
-METHODS = ("dp5", "rodas4")
+METHODS = ("dp5", "dop853", "rodas4")
 
 
 @njit(cache=True, error_model="numpy")
@@ -440,6 +453,152 @@ def _dp5(f, gap, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, y
             reject = True
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _accumulate(out, h, coef, k, count):
+    """``out += h sum_j coef[j] k[j]`` over the first ``count`` stages, skipping the
+    tableau's zeros, stage by stage (contiguous rows: the variational system's stages
+    have hundreds of components)."""
+    n = out.size
+    for j in range(count):
+        a = h * coef[j]
+        if a != 0.0:
+            for i in range(n):
+                out[i] += a * k[j, i]
+
+
+@njit(cache=True, error_model="numpy")
+def _dop853_stages(f, p, t, y, h, k, first, last, ys):
+    """Stages ``first`` to ``last - 1`` of DOP853 into the rows of ``k``; returns the
+    first nonzero code of the right-hand side (a stage on the shell), else 0."""
+    for s in range(first, last):
+        ys[:] = y
+        _accumulate(ys, h, _A8[s], k, s)
+        if f(t + _C8[s] * h, ys, p, k[s]) != 0:
+            return 1
+    return 0
+
+
+def _dop853(f, gap, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, yp_out,
+            i_out, step_t, step_y, i_step, max_steps, contact_ratio, stats):
+    n = y.size
+    k = np.empty((16, n))
+    ys = np.empty(n)
+    y_new = np.empty(n)
+    err5 = np.empty(n)
+    err3 = np.empty(n)
+    poly = np.empty((7, n))
+    y = y.copy()
+    ok, i_out = _begin(f, gap, p, t, y, k[0], t_out, y_out, yp_out, i_out, contact_ratio,
+                       stats)
+    if not ok:
+        return CONTACT, t, y, h, i_out, i_step
+    if h <= 0.0:
+        h = _initial_step(f, p, t, y, k[0], rtol, atol, 8.0, hmax, ys, k[1])
+        stats[S_NFEV] += 1
+    # Hairer's DOP853 defaults: no PI term (beta = 0, measured: fewer evaluations than 0.04
+    # on the rotor), step ratio in [1/6, 3].
+    reject = False
+    last_contact = False
+    steps = 0
+    while True:
+        if steps >= max_steps:
+            return MAX_STEPS, t, y, h, i_out, i_step
+        h, last, collapsed = _next_step(t, h, hmax, t_end)
+        if collapsed:
+            return (CONTACT if last_contact else COLLAPSE), t, y, h, i_out, i_step
+        steps += 1
+        bad = _dop853_stages(f, p, t, y, h, k, 1, 12, ys)
+        if bad == 0:
+            y_new[:] = y
+            _accumulate(y_new, h, _B8, k, 12)
+            bad = f(t + h, y_new, p, k[12])
+        if bad != 0:
+            stats[S_REJECTED] += 1
+            stats[S_CONTACT_REJECTS] += 1
+            last_contact = True
+            reject = True
+            h *= 0.25
+            continue
+        stats[S_NFEV] += 12
+        err5[:] = 0.0
+        _accumulate(err5, h, _E8_5, k, 13)
+        err3[:] = 0.0
+        _accumulate(err3, h, _E8_3, k, 13)
+        r5 = _err_norm(err5, y, y_new, rtol, atol, ew, eatol)
+        r3 = _err_norm(err3, y, y_new, rtol, atol, ew, eatol)
+        # Hairer's estimate: the 5th-order error, damped where the 3rd-order one is larger
+        errn = 0.0 if r5 == 0.0 else r5 * r5 / math.sqrt(r5 * r5 + 0.01 * r3 * r3)
+        fac11 = errn**0.125
+        if errn <= 1.0:
+            t_new = t_end if last else t + h
+            j_out = i_out
+            outside = False
+            if j_out < t_out.size and t_out[j_out] <= t_new:
+                # dense output of order 7 (Hairer's CONTD8): three more stages
+                if _dop853_stages(f, p, t, y, h, k, 13, 16, ys) != 0:
+                    outside = True
+                else:
+                    stats[S_NFEV] += 3
+                    for i in range(n):
+                        dy = y_new[i] - y[i]
+                        poly[0, i] = dy
+                        poly[1, i] = h * k[0, i] - dy
+                        poly[2, i] = 2.0 * dy - h * (k[12, i] + k[0, i])
+                    for r in range(4):
+                        poly[3 + r, :] = 0.0
+                        _accumulate(poly[3 + r], h, _D8[r], k, 16)
+            while not outside and j_out < t_out.size and t_out[j_out] <= t_new:
+                th = (t_out[j_out] - t) / h
+                th1 = 1.0 - th
+                for i in range(n):
+                    # y + th (p0 + th1 (p1 + th (p2 + th1 (p3 + ...)))), by Horner, with
+                    # its derivative in th alongside
+                    v = 0.0
+                    dv = 0.0
+                    for r in range(6, -1, -1):
+                        g = th if (6 - r) % 2 == 0 else th1
+                        dg = 1.0 if (6 - r) % 2 == 0 else -1.0
+                        dv = dv * g + (v + poly[r, i]) * dg
+                        v = (v + poly[r, i]) * g
+                    y_out[j_out, i] = y[i] + v
+                    yp_out[j_out, i] = dv / h
+                if gap(y_out[j_out], p) >= contact_ratio:
+                    outside = True
+                    break
+                j_out += 1
+            if outside:
+                stats[S_REJECTED] += 1
+                stats[S_CONTACT_REJECTS] += 1
+                last_contact = True
+                reject = True
+                h *= 0.5
+                continue
+            i_out = j_out
+            fac = max(1.0 / 6.0, min(1.0 / 0.333, fac11 / 0.9))
+            h_new = h / fac
+            if reject:
+                h_new = min(h_new, h)
+            stats[S_ACCEPTED] += 1
+            t = t_new
+            for i in range(n):
+                y[i] = y_new[i]
+                k[0, i] = k[12, i]
+            i_step = _record_step(t, y, step_t, step_y, i_step)
+            reject = False
+            last_contact = False
+            if gap(y, p) >= contact_ratio:
+                return CONTACT, t, y, h_new, i_out, i_step
+            if last:
+                return DONE, t, y, h_new, i_out, i_step
+            h = h_new
+            if step_t.size > 0 and i_step >= step_t.size:
+                return STEP_BUFFER_FULL, t, y, h, i_out, i_step
+        else:
+            stats[S_REJECTED] += 1
+            h = h / min(1.0 / 0.333, fac11 / 0.9)
+            reject = True
+
+
 # Rodas4 (Hairer & Wanner, rodas.f METH = 1), transformed form:
 # (I/(h g) - J) k_i = f(t + c_i h, y + sum a_ij k_j) + sum (c_ij / h) k_j + h d_i f_t
 _GAMMA = 0.25
@@ -664,9 +823,9 @@ def _kernel(method: str) -> Any:
     the integrators are compiled once for every system, and numba's cache can hold them
     (a function specialised on another dispatcher's type is recompiled in each process).
     """
-    if method == "dp5":
+    if method in ("dp5", "dop853"):
         sig = _RESULT(_RHS, _GAP, *_COMMON)
-        return njit(sig, cache=True, error_model="numpy")(_dp5)
+        return njit(sig, cache=True, error_model="numpy")(_dp5 if method == "dp5" else _dop853)
     sig = _RESULT(_RHS, _JAC, _GAP, types.boolean, _I8, *_COMMON)
     return njit(sig, cache=True, error_model="numpy")(_rodas4)
 
@@ -692,8 +851,8 @@ def integrate_chunk(system: System, method: str, p: np.ndarray, t0: float, y0: n
               np.ascontiguousarray(error_atol, dtype=float), t_out, y_out, yp_out,
               int(i_out), step_t, step_y, int(i_step), int(max_steps), float(contact_ratio),
               stats)
-    if method == "dp5":
-        result = _kernel("dp5")(system.rhs, system.gap, *common)
+    if method in ("dp5", "dop853"):
+        result = _kernel(method)(system.rhs, system.gap, *common)
     else:
         result = _kernel("rodas4")(system.rhs, system.jacobian, system.gap,
                                    system.second_order, system.variational_of, *common)

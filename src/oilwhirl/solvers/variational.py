@@ -37,6 +37,7 @@ from oilwhirl.solvers.integrators import (
     CONTACT,
     DONE,
     MAX_STEPS,
+    METHODS,
     N_STATS,
     S_ACCEPTED,
     S_REJECTED,
@@ -51,7 +52,8 @@ from oilwhirl.systems.variational import (
     split_augmented_state,
 )
 
-__all__ = ["Variational", "integrate_system", "integrate_variational", "monodromy"]
+__all__ = ["Variational", "explicit_method", "integrate_system", "integrate_variational",
+           "monodromy"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,8 +112,8 @@ def integrate_variational(case: Case, speed: float, initial: np.ndarray, t_end: 
     SimulationError
         The journal reaches the shell, the step size collapses or the steps run out.
     """
-    if method not in ("dp5", "rodas4"):
-        raise InputError(f"method must be 'dp5' or 'rodas4', got {method!r}")
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     if not (math.isfinite(t_end) and t_end > 0):
         raise InputError(f"t_end must be a positive finite time, got {t_end!r}")
     rtol = check_tolerance("rtol", rtol)
@@ -168,31 +170,48 @@ def integrate_system(system: RotorSystem, speed: float, initial: np.ndarray, t_e
         sample_times=t_out, samples=y_out[:, :n].copy())
 
 
-_DP5_STEPS_PER_PERIOD = 20_000
-"""Above this many dp5 steps in one period of a 4-state system the orbit is stiff:
-"auto" takes rodas4. For n states the limit is n / 4 times as many: a Rodas4 step of the
-variational equations costs about n / 4 times what it costs the rigid rotor relative to
-a dp5 step (the Jacobian's n + 1 directions), and a flexible rotor's orbit near the
-shell takes ~20 000 steps per period with either method (its bending and local modes
-must be followed, not only damped), where dp5 is 10 times cheaper (24 states)."""
+_EXPLICIT_EVALUATIONS_PER_PERIOD = 120_000
+"""Above this many right-hand-side evaluations of an explicit method in one period of a
+4-state system the orbit is stiff (dp5's 20 000 steps, DOP853's 10 000): "auto" takes
+rodas4. For n states the limit is n / 4 times as many: a Rodas4 step of the variational
+equations costs about n / 4 times what it costs the rigid rotor relative to an explicit
+step (the Jacobian's n + 1 directions), and a flexible rotor's orbit near the shell takes
+~20 000 dp5 steps per period with either method (its bending and local modes must be
+followed, not only damped), where dp5 is 10 times cheaper (24 states)."""
+
+_STAGES = {"dp5": 6, "dop853": 12}
 
 
-def _dp5_step_limit(n: int) -> int:
-    return _DP5_STEPS_PER_PERIOD * max(1, n // 4)
+def _explicit_step_limit(method: str, n: int) -> int:
+    return _EXPLICIT_EVALUATIONS_PER_PERIOD // _STAGES[method] * max(1, n // 4)
+
+
+def explicit_method(system: RotorSystem) -> str:
+    """The explicit integrator "auto" tries first on ``system``: its ``explicit_method``
+    if it names one, else dp5. Measured per rotor model (the corpus of
+    ``tests/real_rotors.py``, one Floquet shooting at 400 and 800 rad/s): a beam rotor's
+    orbit is accuracy-bound (its bending modes must be followed), where DOP853 takes 4-5
+    times fewer steps than dp5 at the shooting's 1e-9 and 1.4-2.1 times less time; the
+    rigid, tilting and Jeffcott rotors' are bound by the film's stiffness, where dp5's
+    cheaper step does as well or up to 1.2 times better."""
+    method = getattr(system, "explicit_method", "dp5")
+    return method if method in _STAGES else "dp5"
 
 
 def monodromy(system: RotorSystem, speed: float, x0: np.ndarray, period: float, method: str,
               rtol: float, atol: float, phase: float = 0.0, samples: int = 0) -> Variational:
     """The variational equations of ``system`` over one period (or one arc of it,
     starting at the unbalance angle ``phase``), sampled at ``samples`` instants; "auto"
-    tries dp5 and falls back on rodas4 when dp5 runs out of steps on a stiff orbit."""
+    tries :func:`explicit_method` and falls back on rodas4 when it runs out of steps on a
+    stiff orbit."""
     if method != "auto":
         return integrate_system(system, speed, x0, period, method=method, rtol=rtol,
                                 atol=atol, phase=phase, samples=samples)
+    explicit = explicit_method(system)
     try:
-        return integrate_system(system, speed, x0, period, method="dp5", rtol=rtol,
-                                atol=atol, max_steps=_dp5_step_limit(system.size), phase=phase,
-                                samples=samples)
+        return integrate_system(system, speed, x0, period, method=explicit, rtol=rtol,
+                                atol=atol, max_steps=_explicit_step_limit(explicit, system.size),
+                                phase=phase, samples=samples)
     except StepLimitError:
         return integrate_system(system, speed, x0, period, method="rodas4", rtol=rtol,
                                 atol=atol, phase=phase, samples=samples)

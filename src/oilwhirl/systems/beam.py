@@ -95,6 +95,7 @@ class BeamRotor:
     case: Case
     control: Controller
     name: ClassVar[str] = "beam"
+    explicit_method: ClassVar[str] = "dop853"  # its bending modes bind the step, not the film
 
     @functools.cached_property
     def model(self) -> BeamModel:

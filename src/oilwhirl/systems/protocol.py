@@ -63,6 +63,10 @@ class RotorSystem(Protocol):
     (:class:`oilwhirl.systems.jeffcott.JeffcottRotor`), beam rotors
     (:class:`oilwhirl.systems.beam.BeamRotor`) and the tilting rigid rotor
     (:class:`oilwhirl.systems.tilting.TiltingRotor`).
+
+    Optionally a system names ``explicit_method`` (``"dp5"`` or ``"dop853"``), the
+    explicit integrator that the periodic-orbit analyses' ``"auto"`` tries first
+    (:func:`oilwhirl.solvers.variational.explicit_method`; dp5 if it names none).
     """
 
     @property

@@ -80,6 +80,7 @@ class TiltingRotor(BeamRotor):
     centre of mass."""
 
     name: ClassVar[str] = "rigid"
+    explicit_method: ClassVar[str] = "dp5"  # a rigid body: bound by the film's stiffness
 
     @functools.cached_property
     def model(self) -> BeamModel:
