@@ -92,6 +92,11 @@ BEAM_ROTORS = {
         beam_case().bearings[0],
         Bearing(node=10, model="linear", kyy=5e6, kzz=4e6, kyz=1e5, kzy=-1e5, cyy=200.0,
                 czz=150.0)), name="linear support"),
+    # the stepped shaft with its finite bearing under the Reynolds condition (a film not
+    # affine in the velocity: the journals' accelerations by Newton) beside two short ones
+    "beam-reynolds": _stepped(bearings=(
+        *_stepped().bearings[:2], replace(_stepped().bearings[2], cavitation="reynolds")),
+        name="stepped, Reynolds film"),
     # the example with an actuator under its right bearing only (its own PD law)
     "beam-one-actuator": replace(beam_case(), bearings=(
         beam_case().bearings[0],
@@ -114,6 +119,15 @@ TILTING_ROTORS = {
                                      Bearing(length=0.02, radial_clearance=50e-6,
                                              viscosity=0.006, position=0.08)),
                            name="tilting-offset"),
+    # the same with its right bearing a finite film (L/D = 1) under the Reynolds condition
+    "tilting-reynolds": Case(rotor=Rotor(polar_inertia=2e-4, diametral_inertia=_ROD,
+                                         unbalance_eccentricity=8e-6),
+                             bearings=(replace(Bearing(), position=-0.04),
+                                       Bearing(journal_diameter=0.02, length=0.02,
+                                               radial_clearance=50e-6, viscosity=0.006,
+                                               model="finite", cavitation="reynolds",
+                                               position=0.08)),
+                             name="tilting-reynolds"),
 }
 
 REAL_ROTORS = {**JEFFCOTT_ROTORS, **TWO_BEARINGS, **BEAM_ROTORS, **TILTING_ROTORS}

@@ -567,6 +567,35 @@ def test_a_symmetric_tilting_rotor_is_the_papers_rotor() -> None:
             assert np.min(np.abs(mu - m)) < 1e-7
 
 
+@pytest.mark.slow
+def test_a_symmetric_tilting_rotor_in_reynolds_films_is_the_papers_rotor_in_them() -> None:
+    """The Reynolds condition's film is not affine in the velocity: the structure solves
+    its journals' accelerations by Newton (``systems/structure.py``), the paper's rigid
+    rotor by its own one-journal Newton (``systems/rigid.py``), written apart. On the
+    symmetric tilting rotor the two agree: transients under no law, P and PD to 1e-9 c
+    (the integrators' tolerance, 1e-7, on different state vectors), Floquet multipliers
+    to 1e-7 (the shootings' 1e-9 tolerance times 100 for their different variational
+    systems), the Hopf speed to 1e-10."""
+    film = replace(Bearing(), model="finite", cavitation="reynolds")
+    paper = replace(paper_case(), bearing=film)
+    tilting = replace(TILTING_ROTORS["tilting-symmetric"],
+                      bearings=tuple(replace(film, position=b.position)
+                                     for b in TILTING_ROTORS["tilting-symmetric"].bearings))
+    c = film.radial_clearance
+    for law in LAWS.values():
+        a = simulate(paper.with_control(law), 733.0, t_end=0.05)
+        b = simulate(tilting.with_control(law), 733.0, t_end=0.05)
+        assert a.status == b.status == "ok"
+        assert np.abs(a.journal_position - b.journal_position).max() < 1e-9 * c
+    for law in (LAWS["none"], LAWS["pd"]):
+        mu = np.asarray(floquet(tilting.with_control(law), 500.0).multipliers)
+        for m in np.asarray(floquet(paper.with_control(law), 500.0).multipliers):
+            if abs(m) > 1e-6:
+                assert np.min(np.abs(mu - m)) < 1e-7
+    assert hopf_point(tilting).hopf_speed == pytest.approx(hopf_point(paper).hopf_speed,
+                                                           rel=1e-10)
+
+
 def test_an_offset_centre_of_mass_loads_the_nearer_bearing_more() -> None:
     case = TILTING_ROTORS["tilting-offset"]
     eq = find_equilibrium(case, 600.0)

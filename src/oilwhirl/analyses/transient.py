@@ -363,8 +363,8 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     method : {"auto", "dp5", "dop853", "rodas4"}
         "dp5" is the paper's Dormand–Prince 5(4); "dop853" Hairer's Dormand–Prince
         8(5,3), fewer steps at tight tolerances where the film is not stiff; "rodas4" the
-        L-stable Rosenbrock method. "auto" chooses per phase (:func:`auto_method`): dp5 while a derivative
-        gain keeps the film modes slow, rodas4 otherwise.
+        L-stable Rosenbrock method. "auto" chooses per phase (:func:`auto_method`): dp5
+        while a derivative gain keeps the film modes slow, rodas4 otherwise.
     rtol : float
         Relative tolerance of the local error, in [1e-13, 1e-2].
     atol : float

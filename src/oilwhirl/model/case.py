@@ -432,8 +432,9 @@ class Case:
             raise InputError(
                 "rotor.model = 'jeffcott' runs in the films whose force is affine in the "
                 "velocity: bearing.model 'short', 'long' or 'finite' with cavitation "
-                "'gumbel', not the Reynolds condition (only the rigid rotor solves its "
-                "journal's acceleration through that film)")
+                "'gumbel', not the Reynolds condition (the rigid, tilting and beam rotors "
+                "solve their journals' accelerations through that film: a beam rotor of "
+                "one element with a disc is a Jeffcott rotor with a shaft of mass)")
         self._check_unbalance("rotor", self.rotor.unbalance_eccentricity,
                               self.bearing.radial_clearance)
 
@@ -452,7 +453,7 @@ class Case:
             if not b.is_film or b.cavitation == "reynolds":
                 raise InputError(f"bearing[{i}]: a Jeffcott rotor runs in films affine in "
                                  "the velocity (short, long or finite with cavitation "
-                                 "'gumbel')")
+                                 "'gumbel'); a beam rotor takes the Reynolds condition's")
         if len({b.model == "finite" for b in self.bearings}) > 1:
             raise InputError("a Jeffcott rotor's two bearings are both closed-form films "
                              "(short, long) or both finite: a beam rotor mixes them")
@@ -474,9 +475,6 @@ class Case:
             if b.position is None:
                 raise InputError(f"bearing[{i}].position is missing: the axial position "
                                  "from the rigid rotor's centre of mass, m")
-            if b.cavitation == "reynolds":
-                raise InputError(f"bearing[{i}].cavitation = 'reynolds': a tilting rotor "
-                                 "runs in films affine in the velocity (cavitation 'gumbel')")
         x0, x1 = (float(bb.position) for bb in self.bearings)  # type: ignore[arg-type]
         if x0 == x1:
             raise InputError(f"bearing[0] and bearing[1] are both at position {x0:g} m: a "
@@ -521,9 +519,6 @@ class Case:
                 raise InputError(f"bearing[{seen[b.node]}] and bearing[{i}] are both at node "
                                  f"{b.node}: one bearing per node")
             seen[b.node] = i
-            if b.cavitation == "reynolds":
-                raise InputError(f"bearing[{i}].cavitation = 'reynolds': a beam rotor runs in "
-                                 "films affine in the velocity (cavitation 'gumbel')")
         for i, disc in enumerate(self.discs):
             if disc.node >= nodes:
                 raise InputError(f"disc[{i}].node = {disc.node} does not exist: the shaft "

@@ -151,6 +151,8 @@ class BeamRotor:
 
     @property
     def _family(self) -> str:
+        if any(b.is_film and b.cavitation == "reynolds" for b in self.case.bearings):
+            return "reynolds"
         closed = all(b.model in ("short", "long", "linear") for b in self.case.bearings)
         return "closed" if closed else "mixed"
 

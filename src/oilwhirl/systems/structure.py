@@ -16,6 +16,11 @@ and ``S = U' M^-1 U`` the journals' block of ``M^-1`` (2 per bearing: a 4x4 solv
 bearings instead of an n x n one). The Jacobian follows by differentiating that identity,
 as :mod:`oilwhirl.systems.journal` does for one journal.
 
+The Reynolds condition's film is not affine in ``u``: with it the journals'
+accelerations are found by Newton on ``M a = r - sum_i U_i f_i(d_i, u_i)`` (the
+``reynolds`` family, which takes any film), and ``B_i = df_i/du`` at the solution
+(not symmetric) serves the Jacobian in the same identity.
+
 Linear bearings (``model = "linear"``) are part of ``K`` and ``C``; the films' bearings
 are the ones in the parameter vector. State ``(x, v)``, 2n values. One compiled kernel
 serves every size: ``n``, the number of films and the offsets of the matrices are read
@@ -35,8 +40,10 @@ from oilwhirl.films.dispatch import closed_force_coefficients, film_force_coeffi
 from oilwhirl.films.force import (
     affine_force_split,
     closed_jacobian_entries,
+    reynolds_entries,
     shell_force_jacobian_entries,
 )
+from oilwhirl.films.tabulated_reynolds import REYNOLDS_INDEX
 from oilwhirl.systems.kinematics import (
     relative_motion,
     speed_and_phase,
@@ -56,8 +63,9 @@ _HEADER = 14
 (B_VISCOSITY, B_BORE_RADIUS, B_LENGTH, B_C, B_KP, B_KD, B_FILM_MODEL, B_FILM_AT,
  B_INDEX) = range(9)
 BEARING_SLOTS = 9
-FAMILIES = ("closed", "mixed")
-"""The closed-form films only (short, long), or any film affine in the velocity."""
+FAMILIES = ("closed", "mixed", "reynolds")
+"""The closed-form films only (short, long), any film affine in the velocity, or any
+film (the Reynolds condition's too, by a Newton solve of the journals' accelerations)."""
 
 
 def structure_parameters(mass: np.ndarray, damping: np.ndarray, gyroscopic: np.ndarray,
@@ -131,12 +139,11 @@ def _add_unbalance(p, n, at, fy, fz, out):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _free_acceleration(t, y, p, a, films, force_coefficients):
-    """``M^-1 r`` into ``a`` (r: every force but the films' ``kd B a``) and, per bearing,
-    ``(a1y, a1z, byy, byz, bzz)`` into ``films``; ``(w, alpha)``."""
-    n, nb = int(p[H_N]), int(p[H_NB])
+def _structural_acceleration(t, y, p, a):
+    """``M^-1`` times every force but the films' into ``a``; ``(w, alpha)``."""
+    n = int(p[H_N])
     w, alpha, ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
-    minv, ak, ac, ag = int(p[H_MINV]), int(p[H_AK]), int(p[H_AC]), int(p[H_AG])
+    ak, ac, ag = int(p[H_AK]), int(p[H_AC]), int(p[H_AG])
     g0 = int(p[H_G0])
     for r in range(n):
         acc = p[g0 + r]
@@ -149,6 +156,17 @@ def _free_acceleration(t, y, p, a, films, force_coefficients):
     for _u in range(int(p[H_NU])):
         fy, fz, _dy, _dz = unbalance_with_rate(w, alpha, ph + p[at + 1], p[at])
         at = _add_unbalance(p, n, at, fy, fz, a)
+    return w, alpha
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _free_acceleration(t, y, p, a, films, force_coefficients):
+    """``M^-1 r`` into ``a`` (r: every force but the films' ``kd B a``) and, per bearing,
+    ``(a1y, a1z, byy, byz, bzy, bzz)`` into ``films``; ``(w, alpha)``. For films affine
+    in the velocity, with their family's ``force_coefficients``."""
+    n, nb = int(p[H_N]), int(p[H_NB])
+    w, alpha = _structural_acceleration(t, y, p, a)
+    minv = int(p[H_MINV])
     for i in range(nb):
         k0, c, kp, kd, film_at, j = bearing_entries(p, i)
         kp1 = 1.0 + kp
@@ -160,7 +178,101 @@ def _free_acceleration(t, y, p, a, films, force_coefficients):
         ez = -(w * a1z + kp1 * (byz * vy + bzz * vz))
         for r in range(n):
             a[r] += p[minv + r * n + j] * ey + p[minv + r * n + j + 1] * ez
-        films[i, 0], films[i, 1], films[i, 2], films[i, 3], films[i, 4] = a1y, a1z, byy, byz, bzz
+        films[i, 0], films[i, 1], films[i, 2] = a1y, a1z, byy
+        films[i, 3], films[i, 4], films[i, 5] = byz, byz, bzz
+    return w, alpha
+
+
+@njit(cache=True, error_model="numpy")
+def _any_film(dy, dz, uy, uz, w, k0, c, p, at):
+    """Any film at ``(d, u)``: ``(fy, fz, b00, b01, b10, b11, wy, wz)``, the force on the
+    shell, ``B = df/du`` and ``df/domega``, at the actual velocity (exact for the
+    Reynolds condition's film, which is not affine in it)."""
+    if p[at] == REYNOLDS_INDEX:
+        (fy, fz, _k00, _k01, _k10, _k11, b00, b01, b10, b11, wy,
+         wz) = reynolds_entries(dy, dz, uy, uz, w, k0, c, p, at)
+        return fy, fz, b00, b01, b10, b11, wy, wz
+    a1y, a1z, byy, byz, bzz = affine_force_split(dy, dz, 1.0, k0, c, p, at,
+                                                 film_force_coefficients)
+    return (w * a1y + byy * uy + byz * uz, w * a1z + byz * uy + bzz * uz, byy, byz, byz,
+            bzz, a1y, a1z)
+
+
+@njit(cache=True, error_model="numpy")
+def _reynolds_free(t, y, p, a, films):
+    """:func:`_free_acceleration` for films that need not be affine in the velocity:
+    ``M a = r - sum_i U_i f_i(d_i, (1 + kp_i) v_i + kd_i a_i)`` solved for the journals'
+    accelerations by Newton (its matrix ``I + S diag(kd_i B_i)``, ``S`` the journals'
+    block of ``M^-1``; at once without a derivative gain), as the rigid rotor's
+    :func:`oilwhirl.systems.rigid._reynolds_acceleration` does for one journal. ``a`` is
+    returned in :func:`_free_acceleration`'s convention, so that :func:`_correct` with
+    the films' ``B`` at the solution gives the solution back; ``films`` holds
+    ``df/domega`` for ``A1``."""
+    n, nb = int(p[H_N]), int(p[H_NB])
+    w, alpha = _structural_acceleration(t, y, p, a)
+    minv = int(p[H_MINV])
+    m = 2 * nb
+    index = np.empty(m, dtype=np.int64)
+    any_kd = False
+    for i in range(nb):
+        j = bearing_entries(p, i)[5]
+        index[2 * i], index[2 * i + 1] = j, j + 1
+        any_kd = any_kd or bearing_entries(p, i)[3] != 0.0
+    s = np.empty((m, m))
+    for r in range(m):
+        for k in range(m):
+            s[r, k] = p[minv + index[r] * n + index[k]]
+    free = np.empty(m)
+    for r in range(m):
+        free[r] = a[index[r]]
+    aj = free.copy()
+    f = np.empty(m)
+    newton = np.empty((m, m))
+    residual = np.empty(m)
+    for _iteration in range(30):
+        for i in range(nb):
+            k0, c, kp, kd, film_at, j = bearing_entries(p, i)
+            kp1 = 1.0 + kp
+            dy, dz = kp1 * y[j] + kd * y[n + j], kp1 * y[j + 1] + kd * y[n + j + 1]
+            uy = kp1 * y[n + j] + kd * aj[2 * i]
+            uz = kp1 * y[n + j + 1] + kd * aj[2 * i + 1]
+            (f[2 * i], f[2 * i + 1], b00, b01, b10, b11, films[i, 0],
+             films[i, 1]) = _any_film(dy, dz, uy, uz, w, k0, c, p, film_at)
+            films[i, 2], films[i, 3], films[i, 4], films[i, 5] = b00, b01, b10, b11
+        if not any_kd:
+            for r in range(m):
+                acc = free[r]
+                for k in range(m):
+                    acc -= s[r, k] * f[k]
+                aj[r] = acc
+            break
+        for r in range(m):
+            acc = aj[r] - free[r]
+            for k in range(m):
+                acc += s[r, k] * f[k]
+            residual[r] = acc
+            for col in range(nb):
+                kd = bearing_entries(p, col)[3]
+                s_y, s_z = s[r, 2 * col], s[r, 2 * col + 1]
+                newton[r, 2 * col] = kd * (s_y * films[col, 2] + s_z * films[col, 4])
+                newton[r, 2 * col + 1] = kd * (s_y * films[col, 3] + s_z * films[col, 5])
+            newton[r, r] += 1.0
+        step = np.linalg.solve(newton, residual)
+        size = 0.0
+        scale = 0.0
+        for r in range(m):
+            aj[r] -= step[r]
+            size += abs(step[r])
+            scale += abs(aj[r])
+        if size <= 1e-13 * scale + 1e-300:
+            break
+    # every film's force on the structure, then the convention's kd B a back in
+    for i in range(nb):
+        _k0, _c, _kp, kd, _at, j = bearing_entries(p, i)
+        ey = -f[2 * i] + kd * (films[i, 2] * aj[2 * i] + films[i, 3] * aj[2 * i + 1])
+        ez = -f[2 * i + 1] + kd * (films[i, 4] * aj[2 * i] + films[i, 5] * aj[2 * i + 1])
+        for r in range(n):
+            a[r] += p[minv + r * n + j] * ey + p[minv + r * n + j + 1] * ez
     return w, alpha
 
 
@@ -177,14 +289,14 @@ def _coupling(p, films):
         if kd == 0.0:
             continue
         any_kd = True
-        byy, byz, bzz = films[i, 2], films[i, 3], films[i, 4]
+        b00, b01, b10, b11 = films[i, 2], films[i, 3], films[i, 4], films[i, 5]
         for col in range(nb):
             jc = bearing_entries(p, col)[5]
             for dc in range(2):
                 s_y = p[minv + ji * n + jc + dc]
                 s_z = p[minv + (ji + 1) * n + jc + dc]
-                mat[2 * i, 2 * col + dc] += kd * (byy * s_y + byz * s_z)
-                mat[2 * i + 1, 2 * col + dc] += kd * (byz * s_y + bzz * s_z)
+                mat[2 * i, 2 * col + dc] += kd * (b00 * s_y + b01 * s_z)
+                mat[2 * i + 1, 2 * col + dc] += kd * (b10 * s_y + b11 * s_z)
     if not any_kd:
         return np.empty((0, 0))
     return np.linalg.inv(mat)
@@ -205,7 +317,7 @@ def _correct(p, films, inv, x, stride, columns):
             _k0, _c, _kp, kd, _at, j = bearing_entries(p, i)
             xy, xz = x[j * stride + col], x[(j + 1) * stride + col]
             dx[2 * i] = kd * (films[i, 2] * xy + films[i, 3] * xz)
-            dx[2 * i + 1] = kd * (films[i, 3] * xy + films[i, 4] * xz)
+            dx[2 * i + 1] = kd * (films[i, 4] * xy + films[i, 5] * xz)
         for r in range(2 * nb):
             acc = 0.0
             for k in range(2 * nb):
@@ -226,7 +338,7 @@ def structure_rhs(t, y, p, out, free_acceleration):
         return 1
     n, nb = int(p[H_N]), int(p[H_NB])
     a = np.empty(n)
-    films = np.empty((nb, 5))
+    films = np.empty((nb, 6))
     free_acceleration(t, y, p, a, films)
     _correct(p, films, _coupling(p, films), a, 1, 1)
     for r in range(n):
@@ -242,7 +354,7 @@ def structure_jacobian(t, y, p, jac, dfdt, free_acceleration, jacobian_entries):
         return 1
     n, nb = int(p[H_N]), int(p[H_NB])
     a = np.empty(n)
-    films = np.empty((nb, 5))
+    films = np.empty((nb, 6))
     w, alpha = free_acceleration(t, y, p, a, films)
     inv = _coupling(p, films)
     _correct(p, films, inv, a, 1, 1)
@@ -300,7 +412,7 @@ def structure_speed_sensitivity(t, y, p, out, free_acceleration):
     ``-A1``, through ``M_eff^-1``."""
     n, nb = int(p[H_N]), int(p[H_NB])
     a = np.empty(n)
-    films = np.empty((nb, 5))
+    films = np.empty((nb, 6))
     w, alpha = free_acceleration(t, y, p, a, films)
     _w, _alpha, ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
     ag, minv = int(p[H_AG]), int(p[H_MINV])
@@ -377,6 +489,22 @@ def _mixed_sensitivity_at(t, y, p, out):
     structure_speed_sensitivity(t, y, p, out, _mixed_free)
 
 
+@njit(cache=True, error_model="numpy")
+def _reynolds_rhs_at(t, y, p, out):
+    return structure_rhs(t, y, p, out, _reynolds_free)
+
+
+@njit(cache=True, error_model="numpy")
+def _reynolds_jacobian_at(t, y, p, jac, dfdt):
+    return structure_jacobian(t, y, p, jac, dfdt, _reynolds_free,
+                              shell_force_jacobian_entries)
+
+
+@njit(cache=True, error_model="numpy")
+def _reynolds_sensitivity_at(t, y, p, out):
+    structure_speed_sensitivity(t, y, p, out, _reynolds_free)
+
+
 def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
     """The protocol's functions of one film family, as in
     :func:`oilwhirl.systems.rigid._family_functions`."""
@@ -384,12 +512,16 @@ def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
     def rhs(t, y, p, out):
         if family == 0:
             return _closed_rhs_at(t, y, p, out)
-        return _mixed_rhs_at(t, y, p, out)
+        if family == 1:
+            return _mixed_rhs_at(t, y, p, out)
+        return _reynolds_rhs_at(t, y, p, out)
 
     def jacobian(t, y, p, jac, dfdt):
         if family == 0:
             return _closed_jacobian_at(t, y, p, jac, dfdt)
-        return _mixed_jacobian_at(t, y, p, jac, dfdt)
+        if family == 1:
+            return _mixed_jacobian_at(t, y, p, jac, dfdt)
+        return _reynolds_jacobian_at(t, y, p, jac, dfdt)
 
     def gap(y, p):
         return structure_gap(y, p)
@@ -399,15 +531,21 @@ def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
         if family == 0:
             return variational_rhs(_closed_rhs_at, _closed_jacobian_at,
                                    _closed_sensitivity_at, n, t, y, p, out)
-        return variational_rhs(_mixed_rhs_at, _mixed_jacobian_at, _mixed_sensitivity_at,
-                               n, t, y, p, out)
+        if family == 1:
+            return variational_rhs(_mixed_rhs_at, _mixed_jacobian_at, _mixed_sensitivity_at,
+                                   n, t, y, p, out)
+        return variational_rhs(_reynolds_rhs_at, _reynolds_jacobian_at,
+                               _reynolds_sensitivity_at, n, t, y, p, out)
 
     def variational_jac(t, y, p, jac, dfdt):
         n = 2 * int(p[H_N])
         if family == 0:
             return variational_jacobian(_closed_jacobian_at, _closed_sensitivity_at,
                                         _state_sizes, n, t, y, p, jac, dfdt)
-        return variational_jacobian(_mixed_jacobian_at, _mixed_sensitivity_at,
+        if family == 1:
+            return variational_jacobian(_mixed_jacobian_at, _mixed_sensitivity_at,
+                                        _state_sizes, n, t, y, p, jac, dfdt)
+        return variational_jacobian(_reynolds_jacobian_at, _reynolds_sensitivity_at,
                                     _state_sizes, n, t, y, p, jac, dfdt)
 
     return rhs, jacobian, gap, variational, variational_jac
