@@ -205,14 +205,16 @@ def window_label(sim: Simulation, t_start: float, t_end: float) -> str:
     return f"{_phase_label(sim, k)}, {t_start:g}-{t_end:g} s"
 
 
-def _speed_tag(sim: Simulation) -> str:
-    """The run in words: rotor (and film model), speed and law, for every title."""
+def _speed_tag(sim: Simulation, *, law: bool = True) -> str:
+    """The run in words: rotor (and film model), speed and law, for every title (the
+    law left out with ``law=False`` where the title names it already, unless it
+    switches)."""
     tag = f"{sim.case.title}, ω = {sim.speed:g} rad/s"
-    switches = [f"{'off' if law.law == 'none' else 'on'} at {t:g} s"
-                for t, law in sim.schedule[1:]]
+    switches = [f"{'off' if step.law == 'none' else 'on'} at {t:g} s"
+                for t, step in sim.schedule[1:]]
     if switches:
         tag += f", {sim.control.label} " + ", ".join(switches)
-    elif sim.schedule[0][1].law != "none":
+    elif law and sim.schedule[0][1].law != "none":
         tag += f", {sim.control.label}"
     return tag
 
@@ -338,6 +340,9 @@ def plot_station_orbits(sim: Simulation, window: tuple[float, float]) -> Figure:
             lim = max(1.1 * c_um, half)
             ax.set_xlim(-lim, lim)
             ax.set_ylim(-lim, lim)
+            size = float(np.ptp(q[:, j], axis=0).max())
+            if size < 0.1 * c_um:  # too small to see in the clearance: a zoomed inset
+                _orbit_inset(ax, q[:, j], size, col)
         else:
             ax.set_xlim(centre[j, 0] - half, centre[j, 0] + half)
             ax.set_ylim(centre[j, 1] - half, centre[j, 1] + half)
@@ -350,8 +355,22 @@ def plot_station_orbits(sim: Simulation, window: tuple[float, float]) -> Figure:
     fig.supxlabel("dot: the position at the window's start; a journal in its bearing's "
                   "clearance circle, a disc about the middle of its orbit", fontsize=8)
     fig.suptitle(f"Orbits of the journals and discs, {window_label(sim, *window)}, "
-                 f"{_speed_tag(sim)}", fontsize=10)
+                 f"{_speed_tag(sim, law=False)}", fontsize=10)
     return fig
+
+
+def _orbit_inset(ax: Any, q: np.ndarray, size: float, color: str) -> None:
+    """The orbit ``q`` (µm) magnified in a corner of ``ax``, its own scale in µm."""
+    inset = ax.inset_axes((0.6, 0.56, 0.37, 0.37))
+    inset.plot(q[:, 0], q[:, 1], color=color, lw=0.9)
+    centre = 0.5 * (q.min(axis=0) + q.max(axis=0))
+    half = max(0.6 * size, 1e-4)
+    inset.set_xlim(centre[0] - half, centre[0] + half)
+    inset.set_ylim(centre[1] - half, centre[1] + half)
+    inset.set_aspect("equal")
+    inset.tick_params(labelsize=6, length=2, pad=1)
+    inset.set_title("zoom [µm]", fontsize=6, pad=2)
+    inset.set_facecolor("white")
 
 
 def _detail_windows(sim: Simulation, details: Sequence[float], periods: float
