@@ -438,7 +438,8 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     compile_start = time.perf_counter()
     system = system_for(case).equations()
     n_states = system.size
-    compile_kernels()
+    compile_kernels(tuple(sorted({method if method != "auto" else auto_method(law, top_speed)
+                                  for _ta, _tb, law in phases_spec})))
     compile_time = time.perf_counter() - compile_start
 
     t_parts: list[np.ndarray] = []

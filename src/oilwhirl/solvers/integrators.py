@@ -453,12 +453,15 @@ def _dp5(f, gap, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, y
             reject = True
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _accumulate(out, h, coef, k, count):
-    """``out += h sum_j coef[j] k[j]`` over the first ``count`` stages, skipping the
-    tableau's zeros, stage by stage (contiguous rows: the variational system's stages
-    have hundreds of components)."""
+@njit(cache=True, error_model="numpy")
+def _accumulate(out, base, h, coef, k, count):
+    """``out = base + h sum_j coef[j] k[j]`` over the first ``count`` stages (``base``
+    None: from zero), skipping the tableau's zeros, stage by stage (contiguous rows: the
+    variational system's stages have hundreds of components). Loops, not slice
+    assignments, which compile a shape check with string formatting (seconds, once)."""
     n = out.size
+    for i in range(n):
+        out[i] = 0.0 if base is None else base[i]
     for j in range(count):
         a = h * coef[j]
         if a != 0.0:
@@ -471,8 +474,7 @@ def _dop853_stages(f, p, t, y, h, k, first, last, ys):
     """Stages ``first`` to ``last - 1`` of DOP853 into the rows of ``k``; returns the
     first nonzero code of the right-hand side (a stage on the shell), else 0."""
     for s in range(first, last):
-        ys[:] = y
-        _accumulate(ys, h, _A8[s], k, s)
+        _accumulate(ys, y, h, _A8[s], k, s)
         if f(t + _C8[s] * h, ys, p, k[s]) != 0:
             return 1
     return 0
@@ -509,8 +511,7 @@ def _dop853(f, gap, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out
         steps += 1
         bad = _dop853_stages(f, p, t, y, h, k, 1, 12, ys)
         if bad == 0:
-            y_new[:] = y
-            _accumulate(y_new, h, _B8, k, 12)
+            _accumulate(y_new, y, h, _B8, k, 12)
             bad = f(t + h, y_new, p, k[12])
         if bad != 0:
             stats[S_REJECTED] += 1
@@ -520,10 +521,8 @@ def _dop853(f, gap, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out
             h *= 0.25
             continue
         stats[S_NFEV] += 12
-        err5[:] = 0.0
-        _accumulate(err5, h, _E8_5, k, 13)
-        err3[:] = 0.0
-        _accumulate(err3, h, _E8_3, k, 13)
+        _accumulate(err5, None, h, _E8_5, k, 13)
+        _accumulate(err3, None, h, _E8_3, k, 13)
         r5 = _err_norm(err5, y, y_new, rtol, atol, ew, eatol)
         r3 = _err_norm(err3, y, y_new, rtol, atol, ew, eatol)
         # Hairer's estimate: the 5th-order error, damped where the 3rd-order one is larger
@@ -545,8 +544,7 @@ def _dop853(f, gap, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out
                         poly[1, i] = h * k[0, i] - dy
                         poly[2, i] = 2.0 * dy - h * (k[12, i] + k[0, i])
                     for r in range(4):
-                        poly[3 + r, :] = 0.0
-                        _accumulate(poly[3 + r], h, _D8[r], k, 16)
+                        _accumulate(poly[3 + r], None, h, _D8[r], k, 16)
             while not outside and j_out < t_out.size and t_out[j_out] <= t_new:
                 th = (t_out[j_out] - t) / h
                 th1 = 1.0 - th
@@ -880,11 +878,12 @@ def system_derivatives(system: System, t: np.ndarray, y: np.ndarray, p: np.ndarr
                           np.ascontiguousarray(p, dtype=float), out)
 
 
-@functools.cache
-def compile_kernels() -> float:
-    """Compile (or load from numba's disk cache) both integrators; returns the seconds it
-    took. Called before timing a run so that its wall time is integration only."""
+def compile_kernels(methods: tuple[str, ...] = METHODS) -> float:
+    """Compile (or load from numba's disk cache) the integrators ``methods``, only once
+    each in a process; returns the seconds it took. Called before timing a run so that
+    its wall time is integration only; a run compiles only the methods it uses (each
+    takes 4-7 s to compile on first use)."""
     start = time.perf_counter()
-    for method in METHODS:
+    for method in methods:
         _kernel(method)
     return time.perf_counter() - start

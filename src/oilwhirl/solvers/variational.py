@@ -141,7 +141,7 @@ def integrate_system(system: RotorSystem, speed: float, initial: np.ndarray, t_e
     weights[:, :n] = w_x
     y0 = initial_augmented_state(x0)
     stats = np.zeros(N_STATS, dtype=np.int64)
-    compile_kernels()
+    compile_kernels((method,))
     t_out = np.arange(samples) * (float(t_end) / samples) if samples else np.zeros(0)
     y_out = np.empty((t_out.size, size))
     status, t, y, h, _i, _j = integrate_chunk(
