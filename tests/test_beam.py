@@ -453,6 +453,8 @@ def test_floquet_multipliers_against_an_independent_monodromy(name: str) -> None
     found = np.asarray(fl.multipliers)
     for mu in found[np.abs(found) > 1e-3]:
         assert np.min(np.abs(reference - mu)) < 1e-6 * max(1.0, abs(mu))
+    # its orbit is its first disc's, and says so
+    assert fl.station == fl.as_dict()["station"] == f"disc 1 (node {base.discs[0].node})"
 
 
 def test_simulate_shows_every_node_and_names_them() -> None:

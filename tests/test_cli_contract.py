@@ -159,7 +159,8 @@ def test_a_clearance_typed_in_metres_is_refused(tmp_path: Path) -> None:
 def test_results_are_saved_as_json_and_netcdf(argv: list[str], tmp_path: Path) -> None:
     """Issue 17, item 6: floquet, hopf, continue and boundary save their result with
     --out: the JSON file is the --json object, and the NetCDF file holds the same numbers
-    (the per-point arrays as variables, the scalars as attributes)."""
+    (the per-point arrays as variables, the scalars as attributes); floquet and continue
+    name the station whose orbit they measure ("journal" on the paper's rotor)."""
     import xarray as xr  # noqa: PLC0415
 
     printed = _run([*argv, "--json", "--out", str(tmp_path / "r.json")], tmp_path)
@@ -173,9 +174,11 @@ def test_results_are_saved_as_json_and_netcdf(argv: list[str], tmp_path: Path) -
     ds = xr.load_dataset(tmp_path / "r.nc", engine="scipy")
     if "speeds" in report:
         np.testing.assert_array_equal(ds["speeds"].values, report["speeds"])
-    for key in ("speed", "hopf_speed", "max_multiplier_modulus", "status"):
+    for key in ("speed", "hopf_speed", "max_multiplier_modulus", "status", "station"):
         if report.get(key) is not None and not isinstance(report[key], list):
             assert ds.attrs[key] == report[key]
+    if argv[0] in ("floquet", "continue"):
+        assert report["station"] == "journal"
     again = _run([*argv, "--out", str(tmp_path / "r.nc")], tmp_path)
     assert again.returncode == 2
     assert "use --force" in again.stderr

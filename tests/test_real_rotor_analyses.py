@@ -168,6 +168,11 @@ def test_whirl_cycles_of_real_rotors_are_periodic_orbits(name: str) -> None:
         assert gap < 1e-6
         assert branch.trivial_multiplier_error[k] < 1e-5
     assert np.all(branch.amplitudes[1:] > 0)
+    # the sizes name the station they are the rotor's at (README: the journal, a
+    # Jeffcott or beam rotor's first disc, a tilting rotor's centre of mass)
+    expected = {"jeffcott-two-bearings": "disc", "tilting-offset": "centre of mass",
+                "beam-example": "disc 1 (node 5)"}[name]
+    assert branch.station == branch.as_dict()["station"] == expected
 
 
 def test_a_hopf_curve_of_a_jeffcott_rotor_is_its_hopf_points() -> None:

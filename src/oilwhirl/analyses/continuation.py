@@ -42,7 +42,7 @@ from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
 from oilwhirl.solvers.variational import Variational, explicit_method, integrate_system
-from oilwhirl.systems.protocol import RotorSystem
+from oilwhirl.systems.protocol import RotorSystem, orbit_station
 
 __all__ = ["Bifurcation", "Branch", "already_followed", "continue_periodic",
            "switch_at_period_doubling",
@@ -309,7 +309,8 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
                                                               for m in mus]),
                   residuals=np.array(residuals), max_eccentricity_ratios=ecc,
                   amplitudes=amp, bifurcations=tuple(bifurcations), status=status,
-                  message=message, period_multiple=problem.periods)
+                  message=message, period_multiple=problem.periods,
+                  station=orbit_station(problem.system))
 
 
 def _first_point(problem: _Problem, system: RotorSystem, case: Case | None, speed: float,

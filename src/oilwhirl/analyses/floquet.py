@@ -39,7 +39,7 @@ from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
 from oilwhirl.results.periodic import FloquetResult
 from oilwhirl.solvers.multipliers import by_modulus
 from oilwhirl.solvers.variational import Variational, monodromy
-from oilwhirl.systems.protocol import RotorSystem
+from oilwhirl.systems.protocol import RotorSystem, orbit_station
 
 __all__ = ["FloquetResult", "floquet"]
 
@@ -223,7 +223,8 @@ def _result(system: RotorSystem, case: Case | None, speed: float, x0: np.ndarray
         newton_iterations=iterations,
         orbit_position=np.asarray(measures.get("orbit_position", samples)),
         orbit_states=samples, measures={k: v for k, v in measures.items()
-                                        if np.ndim(v) == 0})
+                                        if np.ndim(v) == 0},
+        station=orbit_station(system))
 
 
 def _multiple_shooting(system: RotorSystem, case: Case | None, speed: float,

@@ -55,6 +55,7 @@ from oilwhirl.solvers.arclength import correct, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
 from oilwhirl.solvers.variational import Variational, monodromy
+from oilwhirl.systems.protocol import orbit_station
 from oilwhirl.systems.rigid import system_for
 
 __all__ = ["WhirlBifurcation", "WhirlBranch", "continue_whirl"]
@@ -311,7 +312,7 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
         max_eccentricity_ratios=np.array([s[1] for s in sizes]),
         basin_radius=np.array([s[2] for s in sizes]), residuals=np.array(residuals),
         bifurcations=tuple(bifurcations), fold_speed=min(folds) if folds else None,
-        status=status, message=message)
+        status=status, message=message, station=orbit_station(problem.system))
 
 
 def _jacobian_at_equilibrium(problem: _CycleProblem, hp: HopfPoint) -> np.ndarray:

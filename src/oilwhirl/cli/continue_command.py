@@ -269,7 +269,7 @@ def _continue_whirl(args: argparse.Namespace, case: Any, target: Any, out: Any) 
                  else "stable in parts")
         print(f"  the cycle is {state}; at the last point {branch.speeds[-1]:.4g} rad/s, "
               f"e/c {branch.max_eccentricity_ratios[-1]:.4f}, amplitude "
-              f"{branch.amplitudes[-1] / c:.4f} c")
+              f"{branch.amplitudes[-1] / c:.4f} c (amplitudes at the {branch.station})")
         if target is not None:
             print(f"  figure: {target}")
     return run_exit_status("continue", branch.status, branch.message, report["figures"])

@@ -90,7 +90,7 @@ def plot_branch(branch: Any, threshold: float | None = None,
                   + ("" if inside else " (beyond this range)"))
     ax_a.set_ylim(bottom=0.0, top=1.25 * float(np.nanmax(np.concatenate(
         [amp, *[s.amplitudes / c for s in switched]]))))
-    ax_a.set_ylabel("orbit half peak-to-peak / c [-]")
+    ax_a.set_ylabel(f"{_station_of(branch)}'s orbit, half peak-to-peak / c [-]")
     ax_a.legend(fontsize=8, loc="upper right" if switched else "upper left")
     ax_a.set_title("(a) amplitude of the periodic unbalance response", fontsize=10)
     mods = np.abs(branch.multipliers)
@@ -142,7 +142,8 @@ def plot_whirl_branch(branch: Any) -> Figure:
         ax_a.annotate(text, (b.speed, y), xytext=(-70, 20) if i % 2 == 0 else (10, 16),
                       textcoords="offset points", fontsize=8,
                       arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6})
-    ax_a.set_ylabel("size / c [-]: cycle's half peak-to-peak,\nequilibrium's basin radius")
+    ax_a.set_ylabel(f"size / c [-] at the {_station_of(branch)}: cycle's half\n"
+                    "peak-to-peak, equilibrium's basin radius")
     ax_a.set_ylim(bottom=0)
     ax_a.legend(fontsize=8, loc="best")
     ax_a.set_title(f"(a) whirl limit cycle of the balanced rotor "
@@ -159,6 +160,11 @@ def plot_whirl_branch(branch: Any) -> Figure:
     fig.suptitle(f"Whirl limit cycle from the Hopf point: {hp.case.control.label}, "
                  f"{hp.case.title}{_partial(branch.status)}", fontsize=11)
     return fig
+
+
+def _station_of(branch: Any) -> str:
+    """The station a branch's sizes are measured at (older results: the journal)."""
+    return str(getattr(branch, "station", "journal"))
 
 
 def _partial(status: str) -> str:

@@ -59,6 +59,9 @@ class FloquetResult(ComparableResult):
         The state at those samples, from the converged shooting's own integration.
     measures : dict
         Every scalar measure the system reads off the orbit, by name.
+    station : str
+        The station ``orbit_position`` follows (the rigid rotor's journal, a Jeffcott
+        rotor's disc, a beam rotor's first disc, a tilting rotor's centre of mass).
     """
 
     case: Case | None
@@ -77,11 +80,12 @@ class FloquetResult(ComparableResult):
     orbit_position: np.ndarray
     orbit_states: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     measures: dict[str, float] = field(default_factory=dict)
+    station: str = "journal"
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready (the ``oilwhirl floquet --json`` keys)."""
         return {
-            "speed": self.speed, "period": self.period,
+            "speed": self.speed, "period": self.period, "station": self.station,
             "control": None if self.case is None else self.case.control.as_dict(),
             "multipliers": [[float(z.real), float(z.imag)] for z in self.multipliers],
             "max_multiplier_modulus": self.max_multiplier_modulus, "stable": self.stable,
@@ -166,7 +170,7 @@ class Branch(ComparableResult):
     max_eccentricity_ratios : ndarray, shape (n,)
         Largest |d|/c of the film over each point's orbit.
     amplitudes : ndarray, shape (n,)
-        Half the peak-to-peak of the journal's larger axis over each orbit, m (the
+        Half the peak-to-peak of the larger axis of the ``station``'s orbit, m (the
         system's ``amplitude`` measure), read off the orbit's samples from the same
         integration that corrected it.
     bifurcations : tuple of Bifurcation
@@ -178,6 +182,10 @@ class Branch(ComparableResult):
         that many periods.
     system : RotorSystem
         The system the branch was followed on.
+    station : str
+        The station whose orbit ``amplitudes`` measure (the rigid rotor's journal, a
+        Jeffcott rotor's disc, a beam rotor's first disc, a tilting rotor's centre of
+        mass).
     """
 
     case: Case | None
@@ -193,12 +201,13 @@ class Branch(ComparableResult):
     message: str
     period_multiple: int = 1
     system: RotorSystem | None = field(default=None, compare=False)
+    station: str = "journal"
 
     def as_dict(self) -> dict[str, Any]:
         """What ``oilwhirl continue --json`` prints (SI units)."""
         return {
             "control": None if self.case is None else self.case.control.as_dict(),
-            "period_multiple": self.period_multiple,
+            "period_multiple": self.period_multiple, "station": self.station,
             "status": self.status, "complete": self.status == "ok", "message": self.message,
             "speeds": self.speeds.tolist(),
             "max_multiplier_modulus": np.abs(self.multipliers).max(axis=1).tolist(),
@@ -263,13 +272,14 @@ class WhirlBranch(ComparableResult):
         All non-trivial multipliers inside the unit circle (False at the Hopf point, which
         is neutral).
     amplitudes : ndarray, shape (n,)
-        Half the peak-to-peak of the journal's larger axis, m.
+        Half the peak-to-peak of the larger axis of the ``station``'s orbit, m.
     max_eccentricity_ratios : ndarray, shape (n,)
         Largest |d|/c of the film over each orbit.
     basin_radius : ndarray, shape (n,)
-        The smallest distance of the orbit's journal position from the equilibrium's, m:
-        where the cycle is unstable it bounds the equilibrium's basin, and a displacement
-        of the journal about this large (at the right phase and velocity) starts whirl.
+        The smallest distance of the ``station`` on the orbit from its position at
+        equilibrium, m: where the cycle is unstable it bounds the equilibrium's basin,
+        and a displacement about this large (at the right phase and velocity) starts
+        whirl.
     residuals : ndarray, shape (n,)
     bifurcations : tuple of WhirlBifurcation
     fold_speed : float or None
@@ -278,6 +288,9 @@ class WhirlBranch(ComparableResult):
         branch exists below it: the lowest speed at which self-excited whirl can persist.
     status : {"ok", "contact", "no_convergence"}
     message : str
+    station : str
+        The station the sizes are the rotor's at (the rigid rotor's journal, a Jeffcott
+        rotor's disc, a beam rotor's first disc, a tilting rotor's centre of mass).
     """
 
     hopf: HopfPoint
@@ -295,6 +308,7 @@ class WhirlBranch(ComparableResult):
     fold_speed: float | None
     status: str
     message: str
+    station: str = "journal"
 
     @property
     def whirl_ratios(self) -> np.ndarray:
@@ -305,6 +319,7 @@ class WhirlBranch(ComparableResult):
         """What ``oilwhirl continue --orbit whirl --json`` prints (SI units)."""
         return {
             "orbit": "whirl", "control": self.hopf.case.control.as_dict(),
+            "station": self.station,
             "status": self.status, "complete": self.status == "ok", "message": self.message,
             "hopf_speed": self.hopf.hopf_speed, "hopf_type": self.hopf.hopf_type,
             "first_lyapunov_coefficient": self.hopf.first_lyapunov_coefficient,

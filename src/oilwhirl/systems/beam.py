@@ -244,6 +244,11 @@ class BeamRotor:
         middle node."""
         return self.case.discs[0].node if self.case.discs else self.model.nodes // 2
 
+    @property
+    def orbit_station(self) -> str:
+        """The name of the station :meth:`orbit_measures` shows."""
+        return self.station_names()[self._shown_node]
+
     def orbit_measures(self, states: np.ndarray) -> dict[str, Any]:
         """The films' largest eccentricity ratio, the journals' largest displacement (m),
         ``amplitude`` (half the larger peak-to-peak at the first disc, m) and that disc's

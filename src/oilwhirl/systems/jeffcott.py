@@ -401,6 +401,8 @@ class JeffcottRotor:
             return atol_state, np.zeros((0, _N)), np.zeros(0)
         return atol_state, np.array(rows), np.array(limits)
 
+    orbit_station: ClassVar[str] = "disc"
+
     def orbit_measures(self, states: np.ndarray) -> dict[str, Any]:
         """What a periodic orbit's samples say: the films' largest eccentricity ratio, the
         journals' largest displacement (m), ``amplitude`` (half the disc's larger

@@ -64,9 +64,12 @@ class RotorSystem(Protocol):
     (:class:`oilwhirl.systems.beam.BeamRotor`) and the tilting rigid rotor
     (:class:`oilwhirl.systems.tilting.TiltingRotor`).
 
-    Optionally a system names ``explicit_method`` (``"dp5"`` or ``"dop853"``), the
-    explicit integrator that the periodic-orbit analyses' ``"auto"`` tries first
-    (:func:`oilwhirl.solvers.variational.explicit_method`; dp5 if it names none).
+    Optionally a system names ``orbit_station``, the station whose path
+    :meth:`orbit_measures` gives as ``amplitude`` and ``orbit_position`` (results and
+    figures name it; :func:`orbit_station`), and ``explicit_method`` (``"dp5"`` or
+    ``"dop853"``), the explicit integrator that the periodic-orbit analyses' ``"auto"``
+    tries first (:func:`oilwhirl.solvers.variational.explicit_method`; dp5 if it names
+    none).
     """
 
     @property
@@ -108,6 +111,12 @@ class RotorSystem(Protocol):
         """What the samples of a periodic orbit (one row per instant) measure, by name
         (the rotor: the film's largest eccentricity ratio, the journal's displacement)."""
         ...
+
+
+def orbit_station(system: object) -> str:
+    """The station whose orbit a system's periodic-orbit measures show (its
+    ``orbit_station``; "orbit" for a system that names none)."""
+    return str(getattr(system, "orbit_station", "orbit"))
 
 
 @runtime_checkable

@@ -584,6 +584,8 @@ class RigidRotor:
         (:func:`rotor_error_control`)."""
         return rotor_error_control(self.case, speed, self.control, atol)
 
+    orbit_station: ClassVar[str] = "journal"
+
     def orbit_measures(self, states: np.ndarray) -> dict[str, Any]:
         """What a periodic orbit's samples (rows of ``states``) say about the rotor: the
         film's largest eccentricity ratio ``|d| / c`` (``d = (1 + kp) q + kd v``, eqs.
