@@ -31,6 +31,7 @@ from oilwhirl.interrupt import deferred_interrupt
 from oilwhirl.model.case import Controller, paper_case
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
 from oilwhirl.report.document import Figure, Heading, Paragraph, Table, to_html, to_markdown
+from oilwhirl.report.figure_writer import FigureWriter
 from oilwhirl.report.figures import simulation_figures
 from oilwhirl.report.paper_bifurcations import (
     BIFURCATION_FIGURES,
@@ -45,7 +46,6 @@ from oilwhirl.report.plotting import (
     plot_equilibrium_locus,
     plot_max_real_part,
     plot_time_history,
-    save_figure,
 )
 from oilwhirl.results.atomic import write_atomic
 from oilwhirl.solvers.roots import brentq
@@ -165,16 +165,26 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
         if progress is not None:
             progress(f"[{time.perf_counter() - start:6.1f} s] {msg}")
 
+    def finished(name: str) -> None:
+        written.append(name)
+        say(f"wrote {name}")
+
     with deferred_interrupt() as sigint:
+        writer = FigureWriter(finished)
+
         def fig(name: str, figure: Any) -> None:
-            save_figure(figure, out / name)
-            written.append(name)
-            say(f"wrote {name}")
-            if sigint.requested:  # Ctrl-C: stop after the figure that was being drawn
+            writer.submit(figure, out / name, name)
+            if sigint.requested:  # Ctrl-C: stop after the figure that was handed over
                 raise KeyboardInterrupt
 
         try:
-            return _reproduce(out, st, numbers, fig, say, start)
+            try:
+                summary = _reproduce(out, st, numbers, fig, writer.drain, say, start)
+            except BaseException:
+                writer.close(failing=True)  # the figures handed over are finished, kept
+                raise
+            writer.close()
+            return summary
         except BaseException as exc:
             # A Ctrl-C ends the piece that runs, which may then fail on its partial result
             if not (isinstance(exc, KeyboardInterrupt) or sigint.requested):
@@ -189,11 +199,14 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
 
 
 def _reproduce(out: Path, st: PaperSettings, numbers: dict[str, Any],
-               fig: Callable[[str, Any], None], say: Callable[[str], None],
-               start: float) -> dict[str, Any]:
+               fig: Callable[[str, Any], None], figures_written: Callable[[], None],
+               say: Callable[[str], None], start: float) -> dict[str, Any]:
     case = paper_case()
     numbers["equilibrium"] = _statics_section(case, st, fig)
     free, p_family, pd_family, numbers["stability"] = _stability_section(case, st, fig)
+    # The transients' ten figures before the analyses beyond the paper: they are drawn
+    # in the background (FigureWriter) while those compute, instead of after them all.
+    summaries = _transient_section(case, st, numbers, fig, say)
     # --- beyond the paper: where the unbalance response loses stability -----------
     numbers["floquet"] = _floquet_numbers(case)
     say(f"the unbalance response loses stability at "
@@ -201,7 +214,6 @@ def _reproduce(out: Path, st: PaperSettings, numbers: dict[str, Any],
     # --- beyond the paper: continuation, Hopf point, whirl cycle, stability maps -----
     numbers["bifurcations"] = bifurcation_numbers(case, st.quick, fig, say)
     numbers["runup"] = _runup_section(case, st, fig, say)
-    summaries = _transient_section(case, st, numbers, fig, say)
     # --- report --------------------------------------------------------------------
     comparison = _comparison(numbers, summaries, free, p_family, pd_family,
                              case.bearing.radial_clearance, st.quick)
@@ -219,6 +231,7 @@ def _reproduce(out: Path, st: PaperSettings, numbers: dict[str, Any],
         "wall_time_s": time.perf_counter() - start,
     }
     blocks = _report_blocks(summary, comparison, numbers, st)
+    figures_written()  # the HTML embeds them
     write_atomic(out / "report.md", to_markdown(blocks).encode())
     say("wrote report.md")
     write_atomic(out / "report.html",

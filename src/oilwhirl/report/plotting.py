@@ -180,7 +180,7 @@ def plot_max_real_part(families: Sequence[Sequence[StabilityAnalysis]], *,
         ax.set_title(title)
         ax.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=2,
                   frameon=False)
-        ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _p: f"{v:g}"))
+        ax.yaxis.set_major_formatter(FuncFormatter(_plain_number))
     fig.suptitle(figure_title("Largest real part of the eigenvalues with shell control",
                               families[0][0].case.title, paper_figure), fontsize=11)
     return fig
@@ -196,6 +196,12 @@ def _phase_label(sim: Simulation, k: int) -> str:
         return sim.control.label
     law = sim.schedule[min(k, len(sim.schedule) - 1)][1]
     return "controller off" if law.law == "none" else f"controller on ({law.label})"
+
+
+def _plain_number(value: float, _position: int) -> str:
+    """A tick label as a plain number (a module-level function: a figure that holds a
+    lambda cannot be pickled to be drawn in another process)."""
+    return f"{value:g}"
 
 
 def window_label(sim: Simulation, t_start: float, t_end: float) -> str:
