@@ -4,6 +4,7 @@ differences, with a speed ramp and under every shell law."""
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import subprocess
@@ -213,6 +214,47 @@ for f in (closed.rhs, closed.jacobian, variational.rhs):
     assert "tabulated" not in code and "reynolds" not in code
 print("ok")
 """
+
+
+_STATICS_COMPILED = r"""
+import json
+from numba.core import event
+from oilwhirl import find_equilibrium, film_force, linearize, paper_case
+from oilwhirl.analyses.equilibrium import equilibria_over_speeds
+from oilwhirl.analyses.linear import state_matrices_over_speeds
+import numpy as np
+names = []
+class Names(event.Listener):
+    def on_start(self, ev):
+        names.append(str(ev.data.get("dispatcher", "")).split(" at ")[0])
+    def on_end(self, ev):
+        pass
+event.register("numba:compile", Names())
+case = paper_case()
+find_equilibrium(case, 314.0)
+equilibria_over_speeds(case, np.linspace(100.0, 2000.0, 5))
+state_matrices_over_speeds(case, np.linspace(100.0, 2000.0, 5))
+linearize(case, 733.0)
+film_force(case.bearing, 314.0, [1e-6, -4e-6], [1e-4, 0.0])
+print(json.dumps(names))
+"""
+
+
+@pytest.mark.slow
+def test_the_papers_statics_compile_no_table(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Called from Python on a closed-form film, the equilibrium, the batched equilibria
+    and state matrices, linearize and film_force compile the closed forms only: kernels
+    that took any model compiled the tables' and the Reynolds film's code on the
+    paper's first run (3-4 s of its compiling). An empty numba cache, a process of its
+    own, numba's compile events."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    run = subprocess.run([sys.executable, "-c", _STATICS_COMPILED], env=env,
+                         capture_output=True, text=True, timeout=600, check=False)
+    assert run.returncode == 0, run.stderr[-2000:]
+    names = json.loads(run.stdout.strip().splitlines()[-1])
+    assert any("closed" in n for n in names)  # it compiled, it did not load
+    for word in ("reynolds", "tabulated", "_patch", "static_coefficients", "_any_"):
+        assert not [n for n in names if word in n], (word, names)
 
 
 @pytest.mark.slow

@@ -27,8 +27,13 @@ import numpy as np
 from numba import njit
 
 from oilwhirl.errors import EquilibriumError, InputError
-from oilwhirl.films.dispatch import film_coefficients
-from oilwhirl.films.force import film_scale, shell_force_jacobian, shell_force_jacobian_entries
+from oilwhirl.films.dispatch import closed_coefficients, film_coefficients
+from oilwhirl.films.force import (
+    closed_jacobian_entries,
+    film_scale,
+    shell_force_jacobian,
+    shell_force_jacobian_entries,
+)
 from oilwhirl.model.case import Bearing, Case, Controller
 from oilwhirl.results.statics import Equilibrium, EquilibriumLocus
 from oilwhirl.results.status import Status
@@ -40,11 +45,18 @@ __all__ = ["Equilibrium", "EquilibriumLocus", "equilibria_over_speeds", "equilib
 _EPS_MAX = 1.0 - 1e-12
 
 
+def _coefficients(model: np.ndarray, eps: float) -> tuple[float, float]:
+    """(alpha, beta) at ``eps``, through the closed forms' kernel for a closed-form film
+    (the one of every model would compile the tables' code on the paper's first run)."""
+    family = closed_coefficients if model[0] <= 1 else film_coefficients
+    alpha, beta = family(model, 0, eps)[:2]
+    return float(alpha), float(beta)
+
+
 def _load_function(model: np.ndarray, eps: float) -> float:
     """|A(d)| / (K omega) as a function of eps, e.g. eps sqrt(16 eps^2 + pi^2 s) / (4 s^2)
     for the short bearing."""
-    alpha, beta = film_coefficients(model, 0, eps)[:2]
-    return math.hypot(alpha, beta)
+    return math.hypot(*_coefficients(model, eps))
 
 
 def _closed_form_start(load: np.ndarray, speed: float, k0: float, c: float,
@@ -62,7 +74,7 @@ def _closed_form_start(load: np.ndarray, speed: float, k0: float, c: float,
                  xtol=1e-16, rtol=4 * np.finfo(float).eps) if target > 1e-150 else 0.0
     # The film force at zero velocity points at attitude angle phi behind the line of
     # centres: f = |f| (cos(-phi') n + ...); rotate the load direction back by it.
-    alpha, beta = film_coefficients(model, 0, eps)[:2]
+    alpha, beta = _coefficients(model, eps)
     angle_f_from_n = math.atan2(beta, alpha)
     gamma = math.atan2(load[1], load[0]) - angle_f_from_n
     return eps * c * np.array([math.cos(gamma), math.sin(gamma)])
@@ -255,15 +267,16 @@ def equilibrium_locus(case: Case, speeds: np.ndarray, *, control: Controller | N
     )
 
 
-@njit(cache=True, error_model="numpy")
-def _start_kernel(ly, lz, speed, k0, c, model, at):
-    """The closed-form start (see the module docstring), by bisection in log eps."""
+@njit(cache=True, error_model="numpy", inline="always")
+def _start_kernel(ly, lz, speed, k0, c, model, at, coefficients):
+    """The closed-form start (see the module docstring), by bisection in log eps, with
+    the film family's ``coefficients``."""
     w = math.sqrt(ly * ly + lz * lz)
     target = w / (k0 * speed)
     lo, hi = -345.0, math.log(_EPS_MAX)  # eps from 1e-150 to 1 - 1e-12
     for _ in range(200):
         mid = 0.5 * (lo + hi)
-        alpha, beta = film_coefficients(model, at, math.exp(mid))[:2]
+        alpha, beta = coefficients(model, at, math.exp(mid))[:2]
         if math.sqrt(alpha * alpha + beta * beta) < target:
             lo = mid
         else:
@@ -271,16 +284,17 @@ def _start_kernel(ly, lz, speed, k0, c, model, at):
         if hi - lo < 1e-15:
             break
     eps = math.exp(0.5 * (lo + hi))
-    alpha, beta = film_coefficients(model, at, eps)[:2]
+    alpha, beta = coefficients(model, at, eps)[:2]
     gamma = math.atan2(lz, ly) - math.atan2(beta, alpha)
     return eps * c * math.cos(gamma), eps * c * math.sin(gamma)
 
 
-@njit(cache=True, error_model="numpy")
-def _equilibria_kernel(speeds, ly, lz, k0, c, model, at, rtol, out):
+@njit(cache=True, error_model="numpy", inline="always")
+def _equilibria(speeds, ly, lz, k0, c, model, at, rtol, out, coefficients, entries):
     """Newton for each speed from the previous speed's solution (or the closed-form start
     for the first, or after a failure); ``out[i] = (d_y, d_z, iterations)``, -1
-    iterations where Newton failed (the caller redoes that speed on its own)."""
+    iterations where Newton failed (the caller redoes that speed on its own). The film
+    family's ``coefficients`` and force ``entries``."""
     w = math.sqrt(ly * ly + lz * lz)
     have = False
     dy, dz = 0.0, 0.0
@@ -290,10 +304,10 @@ def _equilibria_kernel(speeds, ly, lz, k0, c, model, at, rtol, out):
             out[i, 0], out[i, 1], out[i, 2] = 0.0, 0.0, 0.0
             continue
         if not have:
-            dy, dz = _start_kernel(ly, lz, speed, k0, c, model, at)
+            dy, dz = _start_kernel(ly, lz, speed, k0, c, model, at, coefficients)
         done = -1
         for it in range(50):
-            fy, fz, k00, k01, k10, k11, _b0, _b1, _b2, _b3 = shell_force_jacobian_entries(
+            fy, fz, k00, k01, k10, k11, _b0, _b1, _b2, _b3 = entries(
                 dy, dz, 0.0, 0.0, speed, k0, c, model, at)
             ry, rz = fy - ly, fz - lz
             if math.sqrt(ry * ry + rz * rz) <= rtol * w:
@@ -312,6 +326,18 @@ def _equilibria_kernel(speeds, ly, lz, k0, c, model, at, rtol, out):
         have = done >= 0
 
 
+@njit(cache=True, error_model="numpy")
+def _closed_equilibria_kernel(speeds, ly, lz, k0, c, model, at, rtol, out):
+    _equilibria(speeds, ly, lz, k0, c, model, at, rtol, out, closed_coefficients,
+                closed_jacobian_entries)
+
+
+@njit(cache=True, error_model="numpy")
+def _any_equilibria_kernel(speeds, ly, lz, k0, c, model, at, rtol, out):
+    _equilibria(speeds, ly, lz, k0, c, model, at, rtol, out, film_coefficients,
+                shell_force_jacobian_entries)
+
+
 def equilibria_over_speeds(case: Case, speeds: np.ndarray, *, rtol: float = 1e-13
                            ) -> np.ndarray:
     """Relative positions ``d`` (m, shape (n, 2)) of the equilibria at many speeds at
@@ -327,7 +353,8 @@ def equilibria_over_speeds(case: Case, speeds: np.ndarray, *, rtol: float = 1e-1
     k0, c, model = film_scale(case.bearing)
     ly, lz = case.static_load_per_bearing
     out = np.empty((speeds.size, 3))
-    _equilibria_kernel(speeds, float(ly), float(lz), k0, c, model, 0, rtol, out)
+    kernel = _closed_equilibria_kernel if model[0] <= 1 else _any_equilibria_kernel
+    kernel(speeds, float(ly), float(lz), k0, c, model, 0, rtol, out)
     d = out[:, :2].copy()
     for i in np.flatnonzero(out[:, 2] < 0):
         d[i] = find_equilibrium(case, float(speeds[i])).relative_position

@@ -29,7 +29,12 @@ from numba import njit
 
 from oilwhirl.analyses.equilibrium import equilibria_over_speeds, find_equilibrium
 from oilwhirl.errors import ContactError
-from oilwhirl.films.force import film_scale, shell_force_jacobian, shell_force_jacobian_entries
+from oilwhirl.films.force import (
+    closed_jacobian_entries,
+    film_scale,
+    shell_force_jacobian,
+    shell_force_jacobian_entries,
+)
 from oilwhirl.model.case import Bearing, Case, Controller
 from oilwhirl.results.statics import BearingCoefficients, Equilibrium, LinearModel
 from oilwhirl.systems.rigid import require_rigid, system_for
@@ -203,10 +208,10 @@ def unbalance_response_state(case: Case, speed: float, phase: float = 0.0) -> np
     return np.r_[lm.equilibrium.journal_position + x.real, (1j * speed * x).real]
 
 
-@njit(cache=True, error_model="numpy")
-def _state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, at, out):
+@njit(cache=True, error_model="numpy", inline="always")
+def _state_matrices(speeds, d, mass, kp, kd, k0, c, model, at, out, entries):
     for i in range(speeds.size):
-        (_fy, _fz, k00, k01, k10, k11, b00, b01, b10, b11) = shell_force_jacobian_entries(
+        (_fy, _fz, k00, k01, k10, k11, b00, b01, b10, b11) = entries(
             d[i, 0], d[i, 1], 0.0, 0.0, speeds[i], k0, c, model, at)
         g = 1.0 + kp
         # per bearing: K = g Kf, C = kd Kf + g Cf, M = kd Cf
@@ -231,6 +236,19 @@ def _state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, at, out):
         a[3, 3] = -2.0 * (i10 * c01 + i11 * c11)
 
 
+# One kernel for the closed-form films, one for any film: the closed forms' links no
+# table's code (the paper's first run would compile it).
+@njit(cache=True, error_model="numpy")
+def _closed_state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, at, out):
+    _state_matrices(speeds, d, mass, kp, kd, k0, c, model, at, out, closed_jacobian_entries)
+
+
+@njit(cache=True, error_model="numpy")
+def _any_state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, at, out):
+    _state_matrices(speeds, d, mass, kp, kd, k0, c, model, at, out,
+                    shell_force_jacobian_entries)
+
+
 def state_matrices_over_speeds(case: Case, speeds: np.ndarray) -> np.ndarray:
     """The state matrices (n, 4, 4) of :func:`linearize` at many speeds at once (batched
     equilibria and one compiled loop), for sweeps."""
@@ -239,6 +257,8 @@ def state_matrices_over_speeds(case: Case, speeds: np.ndarray) -> np.ndarray:
     d = equilibria_over_speeds(case, speeds)
     k0, c, model = film_scale(case.bearing)
     out = np.empty((speeds.size, 4, 4))
-    _state_matrices_kernel(speeds, d, case.rotor.mass, case.control.kp, case.control.kd,
-                           k0, c, model, 0, out)
+    kernel = (_closed_state_matrices_kernel if model[0] <= 1
+              else _any_state_matrices_kernel)
+    kernel(speeds, d, case.rotor.mass, case.control.kp, case.control.kd, k0, c, model, 0,
+           out)
     return out

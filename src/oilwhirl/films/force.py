@@ -45,6 +45,7 @@ from oilwhirl.errors import ContactError
 from oilwhirl.films import model_index, tabulated
 from oilwhirl.films.dispatch import (
     closed_coefficients,
+    closed_force_coefficients,
     film_force_coefficients,
 )
 from oilwhirl.films.dispatch import film_coefficients as model_coefficients
@@ -217,20 +218,43 @@ def affine_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at, coefficients
     return fy, fz, k00, k01, k10, k11, b00, b01, b01, b11
 
 
-@njit(cache=True, error_model="numpy")
-def shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at):
-    """f_shell and its analytic Jacobians.
-
-    Returns ``(fy, fz, Kd, B)`` with ``Kd[i, j] = d f_i / d d_j`` (2x2 array) and
-    ``B[i, j] = d f_i / d u_j`` (2x2 array).
-    """
-    fy, fz, k00, k01, k10, k11, b00, b01, b10, b11 = shell_force_jacobian_entries(
-        dy, dz, uy, uz, omega, k0, c, film, at)
+def _as_matrices(entries):
+    fy, fz, k00, k01, k10, k11, b00, b01, b10, b11 = entries
     kd = np.empty((2, 2))
     kd[0, 0], kd[0, 1], kd[1, 0], kd[1, 1] = k00, k01, k10, k11
     bm = np.empty((2, 2))
     bm[0, 0], bm[0, 1], bm[1, 0], bm[1, 1] = b00, b01, b10, b11
     return fy, fz, kd, bm
+
+
+_as_matrices_compiled = njit(cache=True, error_model="numpy", inline="always")(_as_matrices)
+
+
+@njit(cache=True, error_model="numpy")
+def _closed_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at):
+    return _as_matrices_compiled(closed_jacobian_entries(dy, dz, uy, uz, omega, k0, c,
+                                                         film, at))
+
+
+@njit(cache=True, error_model="numpy")
+def _any_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at):
+    return _as_matrices_compiled(shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c,
+                                                              film, at))
+
+
+def shell_force_jacobian(dy: float, dz: float, uy: float, uz: float, omega: float,
+                         k0: float, c: float, film: np.ndarray, at: int
+                         ) -> tuple[float, float, np.ndarray, np.ndarray]:
+    """f_shell and its analytic Jacobians.
+
+    Returns ``(fy, fz, Kd, B)`` with ``Kd[i, j] = d f_i / d d_j`` (2x2 array) and
+    ``B[i, j] = d f_i / d u_j`` (2x2 array). A closed-form film (short, long) goes to a
+    kernel that links only the closed forms: one that links every model made the
+    paper's first run compile the tables' and the Reynolds film's code too (3-4 s).
+    """
+    if film[at] <= 1:
+        return _closed_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at)
+    return _any_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at)
 
 
 # ----------------------------------------------------------------------------------------
@@ -338,9 +362,22 @@ def film_force_split(bearing: Bearing, speed: float,
     """
     d = np.asarray(relative_position, dtype=float)
     _require_film(bearing, d)
-    ay, az, byy, byz, bzz = shell_force_split(d[0], d[1], float(speed),
-                                              *film_scale(bearing), 0)
+    k0, c, film = film_scale(bearing)
+    split = _closed_force_split if film[0] <= 1 else _any_force_split
+    ay, az, byy, byz, bzz = split(d[0], d[1], float(speed), k0, c, film, 0)
     return np.array([ay, az]), np.array([[byy, byz], [byz, bzz]])
+
+
+# Called from Python, a closed-form film goes to a kernel that links only the closed
+# forms (as in shell_force_jacobian): the paper's first run compiles no table's code.
+@njit(cache=True, error_model="numpy")
+def _closed_force_split(dy, dz, omega, k0, c, film, at):
+    return affine_force_split(dy, dz, omega, k0, c, film, at, closed_force_coefficients)
+
+
+@njit(cache=True, error_model="numpy")
+def _any_force_split(dy, dz, omega, k0, c, film, at):
+    return shell_force_split(dy, dz, omega, k0, c, film, at)
 
 
 def film_force(bearing: Bearing, speed: float, relative_position: np.ndarray,
