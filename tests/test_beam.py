@@ -690,6 +690,26 @@ def test_a_user_writes_the_beam_example_and_reads_its_statics(tmp_path: Path) ->
     shapes = json.loads(table.stdout)["mode_shapes"][0]
     assert "disc 1 (node 5)" in shapes
     assert "bearing 2 (node 10)" in shapes
+    sim = _oilwhirl("simulate", "--speed", "600", "--t-end", "0.02", "--case", "rotor.toml",
+                    "--out", "run.csv", cwd=tmp_path)
+    assert sim.returncode == 0, sim.stderr
+    meta = json.loads((tmp_path / "run.csv.json").read_text())
+    assert meta["bearings"] == ["bearing 1 (node 0)", "bearing 2 (node 10)"]
+    assert meta["stations"][5] == "disc 1 (node 5)"
+    header = (tmp_path / "run.csv").read_text().split("\n", 1)[0].split(",")
+    assert header[:2] == ["t [s]", "journal_y [m]"]  # the old columns keep their places
+    assert list(meta["columns"]) == [h.split(" [")[0] for h in header]
+    for name in ("station5_z [m]", "bearing2_film_force_z [N]", "bearing2_shell_vy [m/s]",
+                 "bearing1_eccentricity_ratio [1]"):
+        assert name in header
+    data = np.loadtxt(tmp_path / "run.csv", delimiter=",", skiprows=1)
+    col = {h.split(" [")[0]: data[:, k] for k, h in enumerate(header)}
+    # the first bearing's columns are the old single-bearing ones
+    assert_allclose(col["bearing1_film_force_y"], col["film_force_y"], rtol=1e-12)
+    # the run starts at the static equilibrium, where the films carry the weight
+    weight, _m = _weight(beam_case())
+    carried = col["bearing1_film_force_z"] + col["bearing2_film_force_z"]
+    assert carried[0] == pytest.approx(weight, rel=1e-8)
 
 
 _SHAFT = '[[shaft]]\nlength = "0.4 m"\nouter_diameter = "25 mm"\nelements = 4\n'

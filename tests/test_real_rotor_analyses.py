@@ -29,7 +29,7 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
-from oilwhirl import Bearing, Case, film_force, hopf_point, linearize, modes
+from oilwhirl import Bearing, Case, Controller, film_force, hopf_point, linearize, modes, simulate
 from oilwhirl.analyses.boundary import stability_boundary
 from oilwhirl.analyses.whirl import continue_whirl
 from oilwhirl.model.case import jeffcott_case
@@ -116,6 +116,52 @@ def test_the_eigenvalues_are_the_rotors_on_linear_bearings_of_those_coefficients
     ref = np.sort_complex(lm.eigenvalues)
     found = np.sort_complex(linear[key])
     assert_allclose(found, ref, rtol=1e-8, atol=1e-8 * np.abs(ref).max())
+
+
+ALL_REYNOLDS = replace(
+    BEAM_ROTORS["beam-example"], name="beam, two Reynolds films",
+    bearings=tuple(replace(b, model="finite", cavitation="reynolds")
+                   for b in BEAM_ROTORS["beam-example"].bearings))
+"""The beam example with both its bearings finite films under the Reynolds condition (the
+corpus's Reynolds rotors have it at a later bearing than the first)."""
+
+
+@pytest.mark.parametrize("law", ["none", "pd"])
+@pytest.mark.parametrize("name", [*sorted(REAL_ROTORS), ALL_REYNOLDS.name])
+def test_each_bearings_transient_history_is_its_film_force(name: str, law: str) -> None:
+    """Every bearing's sampled force on its journal is the public film force at its
+    sampled (d, u), a linear support's -K q - C v. Tolerance: the beam and tilting rotors
+    evaluate the film at (d, u), so to rounding (1e-12); the Jeffcott rotor takes the
+    force from its journal's equation of motion with the dense output's acceleration
+    (:func:`oilwhirl.systems.jeffcott.jeffcott_outputs`), which is accurate to the
+    integration's tolerance (rtol 1e-6 here, so 1e-4 of the force)."""
+    case = REAL_ROTORS.get(name, ALL_REYNOLDS)
+    if law == "pd":
+        case = case.with_control(Controller.pd(2.0, 1e-4))
+    sim = simulate(case, 800.0, t_end=0.02)
+    assert sim.complete
+    bearings = case.bearings or (case.bearing, case.bearing)  # a Jeffcott's one [bearing]
+    assert len(sim.bearings) == len(bearings) == sim.bearing_film_force.shape[1]
+    tol = 1e-4 if case.rotor.model == "jeffcott" else 1e-12
+    samples = range(0, sim.t.size, max(1, sim.t.size // 12))
+    for i, b in enumerate(bearings):
+        assert sim.bearings[i].startswith(f"bearing {i + 1}")
+        d, u = sim.bearing_relative_position[:, i], sim.bearing_relative_velocity[:, i]
+        if not b.is_film:
+            expected = -(d @ b.stiffness_matrix.T + u @ b.damping_matrix.T)
+            assert_allclose(sim.bearing_film_force[:, i], expected, rtol=1e-13)
+            assert np.isnan(sim.bearing_eccentricity_ratio[:, i]).all()
+            continue
+        for k in samples:
+            f = film_force(b, 800.0, d[k], u[k])
+            assert_allclose(sim.bearing_film_force[k, i], f.on_journal, rtol=0,
+                            atol=tol * np.abs(f.on_journal).max())
+            assert sim.bearing_eccentricity_ratio[k, i] == pytest.approx(
+                f.eccentricity_ratio, rel=1e-12)
+    first = next(i for i, b in enumerate(bearings) if b.is_film)
+    assert_allclose(sim.film_force, sim.bearing_film_force[:, first], rtol=1e-15)
+    assert_allclose(sim.eccentricity_ratio, np.nanmax(sim.bearing_eccentricity_ratio, axis=1),
+                    rtol=1e-15)
 
 
 def test_the_papers_rotor_linearises_as_before(paper: Case) -> None:

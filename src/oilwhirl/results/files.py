@@ -20,7 +20,8 @@ from oilwhirl.results.dataset import report_dataset
 from oilwhirl.results.paths import check_output_path
 from oilwhirl.results.transient import Simulation
 
-__all__ = ["COLUMNS", "check_output_path", "metadata", "write_report", "write_simulation"]
+__all__ = ["COLUMNS", "check_output_path", "columns", "metadata", "write_report",
+           "write_simulation"]
 
 # column name -> (attribute, index or None, unit)
 COLUMNS: dict[str, tuple[str, int | None, str]] = {
@@ -45,6 +46,33 @@ COLUMNS: dict[str, tuple[str, int | None, str]] = {
 }
 
 
+_BEARING_COLUMNS = (("relative_", "bearing_relative_position", "m"),
+                    ("relative_v", "bearing_relative_velocity", "m/s"),
+                    ("shell_", "bearing_shell_position", "m"),
+                    ("shell_v", "bearing_shell_velocity", "m/s"),
+                    ("film_force_", "bearing_film_force", "N"))
+
+
+def columns(sim: Simulation) -> dict[str, tuple[np.ndarray, str]]:
+    """Every column of ``sim``'s file, name -> (values, unit): :data:`COLUMNS`, then for
+    a rotor of several stations each station's position (``station<k>_y``, k as in
+    ``metadata["stations"]``) and each bearing's histories (``bearing<i>_...``, i from
+    1 as in ``metadata["bearings"]``)."""
+    out = {name: (_column(sim, a, i), unit) for name, (a, i, unit) in COLUMNS.items()}
+    if sim.station_position is not None and len(sim.stations) > 1:
+        for k in range(len(sim.stations)):
+            for axis, label in enumerate("yz"):
+                out[f"station{k}_{label}"] = (sim.station_position[:, k, axis], "m")
+    for i in range(len(sim.bearings)):
+        for prefix, attr, unit in _BEARING_COLUMNS:
+            values = getattr(sim, attr)
+            for axis, label in enumerate("yz"):
+                out[f"bearing{i + 1}_{prefix}{label}"] = (values[:, i, axis], unit)
+        out[f"bearing{i + 1}_eccentricity_ratio"] = (sim.bearing_eccentricity_ratio[:, i],  # type: ignore[index]
+                                                     "1")
+    return out
+
+
 def metadata(sim: Simulation, summary: dict[str, Any] | None = None) -> dict[str, Any]:
     """Everything needed to interpret (and reproduce) the stored arrays."""
     ctl = sim.control
@@ -65,12 +93,19 @@ def metadata(sim: Simulation, summary: dict[str, Any] | None = None) -> dict[str
         "rtol": sim.rtol,
         "atol_in_clearances": sim.atol,
         "case": sim.case.as_dict(),
-        "columns": {name: unit for name, (_a, _i, unit) in COLUMNS.items()},
+        "columns": {name: unit for name, (_v, unit) in columns(sim).items()},
+        "stations": list(sim.stations),
+        "bearings": list(sim.bearings),
         "notes": ("SI units. Vectors (y, z): y horizontal, z vertical up. film_force is the "
                   "oil film's force on one journal; transmitted_force is what one bearing "
                   "passes to the stationary part. phase k = interval k of the schedule "
                   "(0 = before the switch-off, 1 = after, with one switch-off); samples at a "
-                  "switch time belong to the interval that starts there."),
+                  "switch time belong to the interval that starts there. A rotor of "
+                  "several stations adds station<k>_y/z (k indexes 'stations'), and "
+                  "bearing<i>_relative_y/z, _relative_vy/vz (d and u), _shell_y/z, "
+                  "_shell_vy/vz, _film_force_y/z (the force on that journal) and "
+                  "_eccentricity_ratio for each bearing i of 'bearings' (from 1; NaN "
+                  "eccentricity for a linear support)."),
         "phases": [ph.as_dict() for ph in sim.phases],
     }
     if summary is not None:
@@ -91,14 +126,15 @@ def write_simulation(sim: Simulation, path: Path,
     """
     meta = metadata(sim, summary)
     text = json.dumps(meta, indent=2, allow_nan=False)
+    table_columns = columns(sim)
     if path.suffix.lower() == ".npz":
         buf = io.BytesIO()
-        arrays = {name: _column(sim, a, i) for name, (a, i, _u) in COLUMNS.items()}
+        arrays = {name: values for name, (values, _u) in table_columns.items()}
         np.savez_compressed(buf, metadata=np.array(text), **arrays)  # type: ignore[arg-type]
         write_atomic(path, buf.getvalue())
         return [path]
-    header = ",".join(f"{n} [{u}]" for n, (_a, _i, u) in COLUMNS.items())
-    table = np.column_stack([_column(sim, a, i) for a, i, _u in COLUMNS.values()])
+    header = ",".join(f"{n} [{u}]" for n, (_v, u) in table_columns.items())
+    table = np.column_stack([values for values, _u in table_columns.values()])
     buf = io.BytesIO()
     np.savetxt(buf, table, delimiter=",", header=header, comments="", fmt="%.12e")
     sidecar = path.with_name(path.name + ".json")

@@ -107,6 +107,16 @@ class Simulation(ComparableResult):
         of its first bearing, the eccentricity ratio the larger of its bearings'.
     station_position : ndarray, shape (n, stations, 2), or None
         Every station's position, m.
+    bearings : tuple of str
+        The names of the bearings whose own histories follow (empty for the paper's
+        symmetric rotor, whose two bearings do the same: the histories above).
+    bearing_relative_position, bearing_relative_velocity, bearing_shell_position,
+    bearing_shell_velocity, bearing_film_force : ndarray, shape (n, bearings, 2), or None
+        Each bearing's ``d`` (m), ``u`` (m/s), shell position (m) and velocity (m/s) and
+        the force on its journal (N): a film's at its ``(d, u)``, a linear support's
+        ``-K q - C v`` (its shell does not move).
+    bearing_eccentricity_ratio : ndarray, shape (n, bearings), or None
+        Each film's ``|d| / c``; NaN for a linear support, which has no clearance.
     final_state : ndarray or None
         The system's whole state where the run stopped (a run that goes on from here
         starts from it).
@@ -140,6 +150,13 @@ class Simulation(ComparableResult):
     initial_phase: float = 0.0
     stations: tuple[str, ...] = ("journal",)
     station_position: np.ndarray | None = None
+    bearings: tuple[str, ...] = ()
+    bearing_relative_position: np.ndarray | None = None
+    bearing_relative_velocity: np.ndarray | None = None
+    bearing_shell_position: np.ndarray | None = None
+    bearing_shell_velocity: np.ndarray | None = None
+    bearing_film_force: np.ndarray | None = None
+    bearing_eccentricity_ratio: np.ndarray | None = None
     final_state: np.ndarray | None = field(default=None, compare=False)
 
     @property

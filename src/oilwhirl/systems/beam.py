@@ -17,8 +17,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 from numba import njit
 
-from oilwhirl.films.dispatch import film_force_coefficients
-from oilwhirl.films.force import affine_force_split, film_block
+from oilwhirl.films.force import film_block, shell_force_jacobian_entries
 from oilwhirl.model.beam import Disc, ShaftSection
 from oilwhirl.model.case import Bearing, Case, Controller
 from oilwhirl.systems.beam_matrices import DOF_PER_NODE, BeamModel, Y, Z, assemble, reduce
@@ -271,33 +270,65 @@ class BeamRotor:
 
     def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,
                           params: np.ndarray, phase: np.ndarray) -> dict[str, np.ndarray]:
-        """The first film bearing's journal, shell and film (:func:`structure_outputs`),
-        the largest eccentricity ratio, and every node's position (a rotor on linear
-        supports only: the first bearing's journal, no film)."""
+        """The first film bearing's journal, shell and film (:func:`structure_outputs`;
+        a rotor on linear supports only: its first support's), the largest eccentricity
+        ratio, every node's position and each bearing's histories."""
         n = self.model.size
-        d, film, shell, shell_v, eps = structure_outputs(t, y, yp, params, phase)
+        d, u, film, shell, shell_v, eps = structure_outputs(t, y, yp, params, phase)
         j = self.films[0][1] if self.films else self.journals[0]
-        if not self.films:
-            zero = np.zeros((t.size, 2))
-            d, film, shell, shell_v = (zero[:, None] for _ in range(4))
-            eps = np.zeros((t.size, 1))
+        histories = self._bearing_histories(y, (d, u, film, shell, shell_v), eps)
+        first = self.films[0][0] if self.films else 0
         return {"journal_position": y[:, j:j + 2], "journal_velocity": y[:, n + j:n + j + 2],
                 "journal_acceleration": yp[:, n + j:n + j + 2],
-                "shell_position": shell[:, 0], "shell_velocity": shell_v[:, 0],
-                "relative_position": d[:, 0], "film_force": film[:, 0],
-                "eccentricity_ratio": eps.max(axis=1),
-                "station_position": self.station_motion(y[:, :n])}
+                **{name: histories[f"bearing_{name}"][:, first]
+                   for name in ("shell_position", "shell_velocity", "relative_position",
+                                "film_force")},
+                "eccentricity_ratio": eps.max(axis=1) if self.films else np.zeros(t.size),
+                "station_position": self.station_motion(y[:, :n]), **histories}
+
+    _HISTORIES = ("relative_position", "relative_velocity", "film_force", "shell_position",
+                  "shell_velocity")
+
+    def _bearing_histories(self, y: np.ndarray, films: tuple[np.ndarray, ...],
+                           eps: np.ndarray) -> dict[str, Any]:
+        """Every bearing's histories in the case's order: the films' from
+        :func:`structure_outputs` (``films`` = its d, u, force, shell position and
+        velocity, ``eps``, by film), a linear support's from its matrices (its shell
+        still)."""
+        n, names = self.model.size, self.station_names()
+        samples, count = y.shape[0], len(self.case.bearings)
+        out = {name: np.zeros((samples, count, 2)) for name in self._HISTORIES}
+        ratio = np.full((samples, count), np.nan)
+        by_bearing = {i: k for k, (i, _j, _b, _law) in enumerate(self.films)}
+        for i, (j, b) in enumerate(zip(self.journals, self.case.bearings, strict=True)):
+            if i in by_bearing:
+                k = by_bearing[i]
+                for name, values in zip(self._HISTORIES, films, strict=True):
+                    out[name][:, i] = values[:, k]
+                ratio[:, i] = eps[:, k]
+            else:
+                q, v = y[:, j:j + 2], y[:, n + j:n + j + 2]
+                out["relative_position"][:, i], out["relative_velocity"][:, i] = q, v
+                out["film_force"][:, i] = -(q @ b.stiffness_matrix.T + v @ b.damping_matrix.T)
+        return {"bearings": tuple(names[self._bearing_station(i)] for i in range(count)),
+                **{f"bearing_{name}": values for name, values in out.items()},
+                "bearing_eccentricity_ratio": ratio}
+
+    def _bearing_station(self, i: int) -> int:
+        """The station that bearing ``i`` sits at."""
+        return int(self.case.bearings[i].node)  # type: ignore[arg-type]
 
 
 @njit(cache=True, error_model="numpy")
 def structure_outputs(t, y, yp, params, phase):
-    """Per sample and bearing: relative position, the film's force on the journal
-    ``-(w A1 + B u)`` at the dense output's acceleration, shell position and velocity,
-    eccentricity ratio; sample k under the parameter row ``params[phase[k]]``."""
+    """Per sample and film bearing: relative position and velocity, the film's force on
+    the journal ``-f(d, u)`` at the dense output's acceleration, shell position and
+    velocity, eccentricity ratio; sample k under the parameter row ``params[phase[k]]``."""
     samples = t.size
     p0 = params[0]
     n, nb = int(p0[H_N]), int(p0[H_NB])
     d = np.empty((samples, nb, 2))
+    u = np.empty((samples, nb, 2))
     force = np.empty((samples, nb, 2))
     shell = np.empty((samples, nb, 2))
     shell_v = np.empty((samples, nb, 2))
@@ -310,13 +341,12 @@ def structure_outputs(t, y, yp, params, phase):
             qy, qz, vy, vz = y[k, j], y[k, j + 1], y[k, n + j], y[k, n + j + 1]
             ay, az = yp[k, n + j], yp[k, n + j + 1]
             dy, dz, uy, uz = relative_motion(kp, kd, qy, qz, vy, vz, ay, az)
-            a1y, a1z, byy, byz, bzz = affine_force_split(dy, dz, 1.0, k0, c, p, film_at,
-                                                         film_force_coefficients)
-            d[k, i, 0], d[k, i, 1] = dy, dz
+            # any film, the Reynolds condition's too (not affine in u): at the actual u
+            entries = shell_force_jacobian_entries(dy, dz, uy, uz, w, k0, c, p, film_at)
+            d[k, i, 0], d[k, i, 1], u[k, i, 0], u[k, i, 1] = dy, dz, uy, uz
             eps[k, i] = math.sqrt(dy * dy + dz * dz) / c
-            force[k, i, 0] = -(w * a1y + byy * uy + byz * uz)
-            force[k, i, 1] = -(w * a1z + byz * uy + bzz * uz)
+            force[k, i, 0], force[k, i, 1] = -entries[0], -entries[1]
             shell[k, i, 0], shell[k, i, 1], shell_v[k, i, 0], shell_v[k, i, 1] = (
                 shell_motion(kp, kd, qy, qz, vy, vz, ay, az))
-    return d, force, shell, shell_v, eps
+    return d, u, force, shell, shell_v, eps
 

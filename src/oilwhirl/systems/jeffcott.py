@@ -439,26 +439,31 @@ class JeffcottRotor:
         """What a transient's samples show, by the names of
         :class:`~oilwhirl.results.transient.Simulation`'s fields: the first bearing's
         journal, shell and film (:func:`jeffcott_outputs`), the larger eccentricity
-        ratio of the two, and every station's position."""
-        d, film, shell, shell_v, eps = jeffcott_outputs(t, y, yp, params, phase)
+        ratio of the two, every station's position and each bearing's histories."""
+        d, u, film, shell, shell_v, eps = jeffcott_outputs(t, y, yp, params, phase)
         return {"journal_position": y[:, 2:4], "journal_velocity": y[:, 8:10],
                 "journal_acceleration": yp[:, 8:10], "shell_position": shell[:, 0],
                 "shell_velocity": shell_v[:, 0], "relative_position": d[:, 0],
                 "film_force": film[:, 0], "eccentricity_ratio": eps.max(axis=1),
-                "station_position": y[:, :6].reshape(-1, 3, 2)}
+                "station_position": y[:, :6].reshape(-1, 3, 2),
+                "bearings": tuple(name for name, _i in STATIONS[1:]),
+                "bearing_relative_position": d, "bearing_relative_velocity": u,
+                "bearing_shell_position": shell, "bearing_shell_velocity": shell_v,
+                "bearing_film_force": film, "bearing_eccentricity_ratio": eps}
 
 
 @njit(cache=True, error_model="numpy")
 def jeffcott_outputs(t, y, yp, params, phase):
     """Per sample and bearing, from the dense output ``y`` and its derivative ``yp``:
-    relative position, the film's force on the journal, shell position and velocity,
-    eccentricity ratio; sample k uses the parameter row ``params[phase[k]]``.
+    relative position and velocity, the film's force on the journal, shell position and
+    velocity, eccentricity ratio; sample k uses the parameter row ``params[phase[k]]``.
 
     The film force is taken from the journal's equation of motion,
     ``F = m_j a - s / 2 + m_j g e_z``, with the smooth dense output's acceleration (as
     :func:`oilwhirl.systems.rigid.rotor_outputs` does, for the same reason)."""
     n = t.size
     d = np.empty((n, N_BEARINGS, 2))
+    u = np.empty((n, N_BEARINGS, 2))
     force = np.empty((n, N_BEARINGS, 2))
     shell = np.empty((n, N_BEARINGS, 2))
     shell_v = np.empty((n, N_BEARINGS, 2))
@@ -473,11 +478,11 @@ def jeffcott_outputs(t, y, yp, params, phase):
             qy, qz = y[k, 2 + 2 * i], y[k, 3 + 2 * i]
             vy, vz = y[k, 8 + 2 * i], y[k, 9 + 2 * i]
             ay, az = yp[k, 8 + 2 * i], yp[k, 9 + 2 * i]
-            dy, dz, _uy, _uz = relative_motion(kp, kd, qy, qz, vy, vz, ay, az)
+            dy, dz, u[k, i, 0], u[k, i, 1] = relative_motion(kp, kd, qy, qz, vy, vz, ay, az)
             d[k, i, 0], d[k, i, 1] = dy, dz
             eps[k, i] = np.sqrt(dy * dy + dz * dz) / p[b + B_C]
             force[k, i, 0] = mj * ay - 0.5 * sy
             force[k, i, 1] = mj * az - 0.5 * sz + mj * p[P_GRAVITY]
             shell[k, i, 0], shell[k, i, 1], shell_v[k, i, 0], shell_v[k, i, 1] = (
                 shell_motion(kp, kd, qy, qz, vy, vz, ay, az))
-    return d, force, shell, shell_v, eps
+    return d, u, force, shell, shell_v, eps

@@ -95,6 +95,9 @@ class TiltingRotor(BeamRotor):
         r = self.case.rotor
         return [(self._centre, r.mass * r.unbalance_eccentricity, 0.0)]
 
+    def _bearing_station(self, i: int) -> int:
+        return self.station_names().index(f"bearing {i + 1}")
+
     @property
     def _centre(self) -> int:
         return self.station_names().index("centre of mass")
