@@ -43,8 +43,17 @@ TWO_BEARINGS = {
         bearings=(Bearing(), Bearing(length=20e-3, radial_clearance=35e-6, viscosity=0.006,
                                      control=Controller.p(1.5))),
         name="jeffcott-two-bearings"),
+    # the same with its right journal in a finite film (L/D = 1) under the Reynolds
+    # condition: two film families, one not affine in the velocity (the structure's
+    # equations, systems/jeffcott_structure.py)
+    "jeffcott-reynolds": Case(
+        rotor=Rotor(model="jeffcott", mass=0.68, journal_mass=0.05, shaft_stiffness=1e6),
+        bearings=(Bearing(), Bearing(length=20e-3, radial_clearance=35e-6, viscosity=0.006,
+                                     model="finite", cavitation="reynolds",
+                                     control=Controller.p(1.5))),
+        name="jeffcott-reynolds"),
 }
-"""A Jeffcott rotor in two different ``[[bearing]]`` tables."""
+"""Jeffcott rotors in two different ``[[bearing]]`` tables."""
 
 
 STEEL = {"density": 7810.0, "young_modulus": 211e9, "shear_modulus": 81.2e9}

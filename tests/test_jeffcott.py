@@ -23,6 +23,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from oilwhirl import (
+    Bearing,
     Case,
     Controller,
     Rotor,
@@ -41,6 +42,8 @@ from oilwhirl import (
 )
 from oilwhirl.analyses.linear import state_matrix, system_state_matrix
 from oilwhirl.errors import InputError
+from oilwhirl.systems.jeffcott import JeffcottRotor
+from oilwhirl.systems.jeffcott_structure import JeffcottStructure
 from oilwhirl.systems.rigid import system_for
 from real_rotors import JEFFCOTT_ROTORS, TWO_BEARINGS
 
@@ -250,10 +253,61 @@ def test_two_different_bearings_each_carry_half_the_disc() -> None:
     assert np.abs(out[6:]).max() < 1e-9
 
 
-def test_the_reynolds_film_is_refused_for_a_jeffcott_rotor() -> None:
-    bearing = replace(JEFFCOTT_ROTORS["jeffcott-finite"].bearing, cavitation="reynolds")
-    with pytest.raises(InputError, match="Reynolds condition"):
-        replace(JEFFCOTT_ROTORS["jeffcott-finite"], bearing=bearing)
+@pytest.mark.parametrize("law", LAWS, ids=LAW_IDS)
+@pytest.mark.parametrize("name", [*sorted(JEFFCOTT_ROTORS), "jeffcott-two-bearings"])
+def test_the_jeffcott_structure_is_the_jeffcott_kernel(name, law) -> None:  # type: ignore[no-untyped-def]
+    """The Jeffcott rotor on the structure's equations (what runs a Reynolds film,
+    ``systems/jeffcott_structure.py``) against its own kernel, written apart, in films
+    both take: right-hand side and Jacobian at a state off equilibrium to rounding, the
+    static state, and the eigenvalues at it to 1e-9."""
+    case = {**JEFFCOTT_ROTORS, **TWO_BEARINGS}[name].with_control(law)
+    kernel = system_for(case)
+    structure = JeffcottStructure(case=case, control=case.control)
+    assert isinstance(kernel, JeffcottRotor)
+    order = np.r_[[2, 3, 4, 5, 0, 1], np.array([2, 3, 4, 5, 0, 1]) + 6]  # journals first
+    speed = 700.0
+    eq = find_equilibrium(case, speed)
+    assert_allclose(structure.static_state(eq), kernel.static_state(eq)[order[:6]],
+                    rtol=1e-15)
+    rng = np.random.default_rng(5)
+    yk = np.r_[kernel.static_state(eq), np.zeros(6)] + rng.standard_normal(12) * 0.1 * (
+        kernel.state_scale(speed))
+    ys = yk[order]
+    pk = kernel.parameters(speed, acceleration=20.0, phase=0.3)
+    ps = structure.parameters(speed, acceleration=20.0, phase=0.3)
+    out_k, out_s = np.empty(12), np.empty(12)
+    assert kernel.equations().rhs(0.01, yk, pk, out_k) == 0
+    assert structure.equations().rhs(0.01, ys, ps, out_s) == 0
+    assert_allclose(out_s, out_k[order], rtol=1e-12, atol=1e-12 * np.abs(out_k).max())
+    jk, js, dk, ds = np.empty((12, 12)), np.empty((12, 12)), np.empty(12), np.empty(12)
+    kernel.equations().jacobian(0.01, yk, pk, jk, dk)
+    structure.equations().jacobian(0.01, ys, ps, js, ds)
+    assert_allclose(js, jk[np.ix_(order, order)], rtol=1e-11, atol=1e-11 * np.abs(jk).max())
+    ek = np.sort_complex(np.linalg.eigvals(_jacobian_at_rest(kernel, eq, speed)))
+    es = np.sort_complex(np.linalg.eigvals(_jacobian_at_rest(structure, eq, speed)))
+    assert_allclose(es, ek, rtol=1e-9, atol=1e-9 * np.abs(ek).max())
+
+
+def _jacobian_at_rest(system, eq, speed: float) -> np.ndarray:  # type: ignore[no-untyped-def]
+    y = np.r_[system.static_state(eq), np.zeros(6)]
+    jac, dfdt = np.empty((12, 12)), np.empty(12)
+    system.equations().jacobian(0.0, y, system.parameters(speed), jac, dfdt)
+    return jac
+
+
+def test_a_stiff_jeffcott_rotor_in_reynolds_films_is_the_rigid_rotor_in_them() -> None:
+    """The Reynolds condition's film takes the structure's Newton on the journals'
+    accelerations; the paper's rigid rotor has its own one-journal Newton
+    (``systems/rigid.py``). On a shaft 1e8 times stiffer than the films the Jeffcott
+    rotor's Hopf speed is the rigid rotor's of its total mass (the limit, as for the
+    affine films above) to 1e-8; on its own 1 MN/m shaft it is lower."""
+    film = replace(Bearing(), model="finite", cavitation="reynolds")
+    case = replace(JEFFCOTT_ROTORS["jeffcott-paper"], bearing=film)
+    assert isinstance(system_for(case), JeffcottStructure)
+    stiff = replace(case, rotor=replace(case.rotor, shaft_stiffness=1e14))
+    rigid = hopf_point(_rigid_of(case)).hopf_speed
+    assert hopf_point(stiff).hopf_speed == pytest.approx(rigid, rel=1e-8)
+    assert hopf_point(case).hopf_speed < 0.9 * rigid
 
 
 def _oilwhirl(*argv: str, cwd: Path) -> subprocess.CompletedProcess[str]:
@@ -299,8 +353,8 @@ _JEFF = '[rotor]\nmodel = "jeffcott"\n'
 
 @pytest.mark.parametrize(("text", "message"), [
     (_JEFF + "[[bearing]]\n" * 3, "takes two [[bearing]] tables"),
-    (_JEFF + '[[bearing]]\n[[bearing]]\nmodel = "finite"\nlength = "30 mm"\n',
-     "both closed-form films (short, long) or both finite"),
+    (_JEFF + '[[bearing]]\n[[bearing]]\nmodel = "linear"\nkyy = "1 MN/m"\n',
+     "bearing[1]: a Jeffcott rotor runs in oil films"),
     (_JEFF + "[[bearing]]\nnode = 1\n[[bearing]]\n", "without node or position"),
     (_JEFF + '[bearing]\nkyy = "1 MN/m"\n', "need model = 'linear'"),
 ])

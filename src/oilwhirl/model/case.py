@@ -428,13 +428,6 @@ class Case:
             raise InputError("bearing.model = 'linear' is for the [[bearing]] tables of a "
                              "beam or a tilting rotor; the paper's rotor and the Jeffcott "
                              "rotor run in films")
-        if self.rotor.model == "jeffcott" and self.bearing.cavitation == "reynolds":
-            raise InputError(
-                "rotor.model = 'jeffcott' runs in the films whose force is affine in the "
-                "velocity: bearing.model 'short', 'long' or 'finite' with cavitation "
-                "'gumbel', not the Reynolds condition (the rigid, tilting and beam rotors "
-                "solve their journals' accelerations through that film: a beam rotor of "
-                "one element with a disc is a Jeffcott rotor with a shaft of mass)")
         self._check_unbalance("rotor", self.rotor.unbalance_eccentricity,
                               self.bearing.radial_clearance)
 
@@ -450,13 +443,10 @@ class Case:
                 raise InputError(f"bearing[{i}]: a Jeffcott rotor's bearings are its left "
                                  "and right journals' in table order, without node or "
                                  "position")
-            if not b.is_film or b.cavitation == "reynolds":
-                raise InputError(f"bearing[{i}]: a Jeffcott rotor runs in films affine in "
-                                 "the velocity (short, long or finite with cavitation "
-                                 "'gumbel'); a beam rotor takes the Reynolds condition's")
-        if len({b.model == "finite" for b in self.bearings}) > 1:
-            raise InputError("a Jeffcott rotor's two bearings are both closed-form films "
-                             "(short, long) or both finite: a beam rotor mixes them")
+            if not b.is_film:
+                raise InputError(f"bearing[{i}]: a Jeffcott rotor runs in oil films (model "
+                                 "'short', 'long' or 'finite'); a beam rotor takes linear "
+                                 "supports")
         self._check_unbalance("rotor", self.rotor.unbalance_eccentricity,
                               min(b.radial_clearance for b in self.bearings))
         self._pick_bearing()

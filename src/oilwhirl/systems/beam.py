@@ -122,7 +122,7 @@ class BeamRotor:
                 for d in self.case.discs]
 
     @property
-    def axial_positions(self) -> np.ndarray:
+    def axial_positions(self) -> np.ndarray | None:
         """Each node's distance from the shaft's left end, m."""
         return self.model.node_positions
 
@@ -131,10 +131,15 @@ class BeamRotor:
         return self.model.journals
 
     @property
+    def bearings(self) -> tuple[Bearing, ...]:
+        """The bearings, in the order of :attr:`journals`."""
+        return self.case.bearings
+
+    @property
     def films(self) -> list[tuple[int, int, Bearing, Controller]]:
         """The bearings with an oil film: (index, journal's coordinate, bearing, law)."""
         return [(i, j, b, law) for i, (j, b, law) in
-                enumerate(zip(self.journals, self.case.bearings, self.laws, strict=True))
+                enumerate(zip(self.journals, self.bearings, self.laws, strict=True))
                 if b.is_film]
 
     @functools.cached_property
@@ -142,7 +147,7 @@ class BeamRotor:
         """The linear bearings' stiffness and damping in the coordinates (K, C)."""
         n = self.model.size
         k, c = np.zeros((n, n)), np.zeros((n, n))
-        for j, b in zip(self.journals, self.case.bearings, strict=True):
+        for j, b in zip(self.journals, self.bearings, strict=True):
             if not b.is_film:
                 k[j:j + 2, j:j + 2] += b.stiffness_matrix
                 c[j:j + 2, j:j + 2] += b.damping_matrix
@@ -150,9 +155,9 @@ class BeamRotor:
 
     @property
     def _family(self) -> str:
-        if any(b.is_film and b.cavitation == "reynolds" for b in self.case.bearings):
+        if any(b.is_film and b.cavitation == "reynolds" for b in self.bearings):
             return "reynolds"
-        closed = all(b.model in ("short", "long", "linear") for b in self.case.bearings)
+        closed = all(b.model in ("short", "long", "linear") for b in self.bearings)
         return "closed" if closed else "mixed"
 
     def station_motion(self, positions: np.ndarray) -> np.ndarray:
@@ -203,7 +208,7 @@ class BeamRotor:
     def laws(self) -> tuple[Controller, ...]:
         """Each bearing's shell law: its own (``[[bearing]]`` ``law``, ``kp``, ``kd``), or
         the one this system runs under."""
-        return tuple(b.control or self.control for b in self.case.bearings)
+        return tuple(b.control or self.control for b in self.bearings)
 
     def state_scale(self, speed: float) -> np.ndarray:
         """Each coordinate's size (each journal's divided by its shell law's kinematic
@@ -296,11 +301,11 @@ class BeamRotor:
         velocity, ``eps``, by film), a linear support's from its matrices (its shell
         still)."""
         n, names = self.model.size, self.station_names()
-        samples, count = y.shape[0], len(self.case.bearings)
+        samples, count = y.shape[0], len(self.bearings)
         out = {name: np.zeros((samples, count, 2)) for name in self._HISTORIES}
         ratio = np.full((samples, count), np.nan)
         by_bearing = {i: k for k, (i, _j, _b, _law) in enumerate(self.films)}
-        for i, (j, b) in enumerate(zip(self.journals, self.case.bearings, strict=True)):
+        for i, (j, b) in enumerate(zip(self.journals, self.bearings, strict=True)):
             if i in by_bearing:
                 k = by_bearing[i]
                 for name, values in zip(self._HISTORIES, films, strict=True):

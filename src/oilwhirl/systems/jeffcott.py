@@ -54,8 +54,8 @@ from oilwhirl.systems.variational import augmented_size, variational_jacobian, v
 if TYPE_CHECKING:
     from oilwhirl.results.statics import Equilibrium
 
-__all__ = ["JeffcottRotor", "jeffcott_outputs", "jeffcott_parameters", "jeffcott_system",
-           "jeffcott_variational_system"]
+__all__ = ["JeffcottRotor", "jeffcott_kernel_takes", "jeffcott_outputs", "jeffcott_parameters",
+           "jeffcott_system", "jeffcott_variational_system"]
 
 # Parameter vector: the rotor's slots, then one block of _BEARING_SLOTS per bearing, then
 # the bearings' film blocks (each bearing's slot B_FILM_AT holds its block's offset).
@@ -79,6 +79,15 @@ def jeffcott_bearings(case: Case, control: Controller) -> list[tuple[Bearing, Co
     if case.bearings:
         return [(b, b.control or control) for b in case.bearings]
     return [(case.bearing, control)] * N_BEARINGS
+
+
+def jeffcott_kernel_takes(case: Case) -> bool:
+    """Whether this module's kernel runs ``case``'s films: all of one family and affine
+    in the velocity. Otherwise the Jeffcott rotor runs on the structure's equations
+    (:mod:`oilwhirl.systems.jeffcott_structure`)."""
+    bearings = case.bearings or (case.bearing,)
+    return (all(b.cavitation != "reynolds" for b in bearings)
+            and len({b.model == "finite" for b in bearings}) == 1)
 
 
 def jeffcott_parameters(case: Case, speed: float, control: Controller, *,

@@ -633,7 +633,11 @@ def system_for(case: Case, control: Controller | None = None) -> ModalSystem:
 
         return TiltingRotor(case=case, control=law)
     if case.rotor.model == "jeffcott":
-        from oilwhirl.systems.jeffcott import JeffcottRotor  # noqa: PLC0415
+        from oilwhirl.systems.jeffcott import JeffcottRotor, jeffcott_kernel_takes  # noqa: PLC0415
 
-        return JeffcottRotor(case=case, control=law)
+        if jeffcott_kernel_takes(case):
+            return JeffcottRotor(case=case, control=law)
+        from oilwhirl.systems.jeffcott_structure import JeffcottStructure  # noqa: PLC0415
+
+        return JeffcottStructure(case=case, control=law)
     return RigidRotor(case=case, control=law)
