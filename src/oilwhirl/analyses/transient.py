@@ -21,7 +21,7 @@ import math
 import numbers
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -411,20 +411,8 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
     top_speed = max(speed, speed + acceleration * t_end)
     rtol = check_tolerance("rtol", rtol)
     atol = check_tolerance("atol", atol)
-    if output not in ("grid", "steps"):
-        raise InputError(f"output must be 'grid' or 'steps', got {output!r}")
-    if method not in METHODS:
-        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-    if not (isinstance(samples_per_period, numbers.Integral) and samples_per_period >= 4):
-        raise InputError("samples_per_period must be an integer >= 4")
-    if not (isinstance(max_steps, numbers.Integral) and max_steps >= 1):
-        raise InputError(f"max_steps must be a positive integer, got {max_steps!r}")
-    if output_dt is not None:
-        output_dt = _check_positive("output_dt", output_dt)
-    chunk = _check_positive("chunk", chunk)
-    contact = CONTACT_RATIO if contact_ratio is None else float(contact_ratio)
-    if not 0.0 < contact <= 1.0:
-        raise InputError(f"contact_ratio must lie in (0, 1], got {contact_ratio!r}")
+    output_dt, chunk, contact = _check_options(output, method, samples_per_period,
+                                               max_steps, output_dt, chunk, contact_ratio)
     events = _check_schedule(case, t_end, control, switch_off_at, schedule)
     control = next((law for _t, law in events if law.law != "none"), events[0][1])
     switch_off_at = next((t for t, law in events[1:] if law.law == "none"), None)
@@ -437,68 +425,108 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
                    zip(events, [*events[1:], (t_end, events[-1][1])], strict=True)]
     compile_start = time.perf_counter()
     system = system_for(case).equations()
-    n_states = system.size
     compile_kernels(tuple(sorted({method if method != "auto" else auto_method(law, top_speed)
                                   for _ta, _tb, law in phases_spec})))
     compile_time = time.perf_counter() - compile_start
-
-    t_parts: list[np.ndarray] = []
-    y_parts: list[np.ndarray] = []
-    yp_parts: list[np.ndarray] = []
-    phase_ids: list[np.ndarray] = []
-    out_params: list[np.ndarray] = []
-    stats_list: list[PhaseStats] = []
-    status_name, message = "ok", f"reached t = {t_end:g} s"
-    y = y0
-    t_reached = 0.0
-    # Grid output: the phases fill consecutive rows of one set of arrays (no copies).
-    ys, yps = np.empty((t_grid.size, n_states)), np.empty((t_grid.size, n_states))
+    run = _Phases(t_grid=t_grid, ys=np.empty((t_grid.size, system.size)),
+                  yps=np.empty((t_grid.size, system.size)), y=y0,
+                  message=f"reached t = {t_end:g} s")
     with deferred_interrupt() as sigint:
         for k, (ta, tb, law) in enumerate(phases_spec):
-            last_phase = k == len(phases_spec) - 1
             i0 = int(np.searchsorted(t_grid, ta, side="left"))
+            last_phase = k == len(phases_spec) - 1
             i1 = int(np.searchsorted(t_grid, tb, side="right" if last_phase else "left"))
             model = system_for(case, law)
             p = model.parameters(speed, acceleration=acceleration, phase=initial_phase)
-            run = _run_phase(
-                system, p, law, ta, tb, y, (t_grid[i0:i1], ys[i0:i1], yps[i0:i1]),
+            phase_run = _run_phase(
+                system, p, law, ta, tb, run.y, (t_grid[i0:i1], run.ys[i0:i1], run.yps[i0:i1]),
                 error_control=model.error_control(top_speed, atol),
                 method=method if method != "auto" else auto_method(law, top_speed),
                 output=output, rtol=rtol, chunk=chunk, max_steps=max_steps,
                 contact=contact, sigint=sigint, progress=progress, t_end=t_end)
-            y, t_reached = run.y, run.stats.t_end
-            stats_list.append(run.stats)
-            t_parts.append(run.t)
-            y_parts.append(run.y_out)
-            yp_parts.append(run.yp_out)
-            phase_ids.append(np.full(run.t.size, k, dtype=np.int64))
-            out_params.append(p)
-            if run.interrupted:
-                status_name = ResultStatus.INTERRUPTED
-                message = (f"interrupted at t = {t_reached:.9g} s; results up to that time "
-                           "are kept")
+            if not run.record(phase_run, k, p, ta, law, model, system, max_steps):
                 break
-            if run.status != DONE:
-                status_name = Status(run.status).label
-                message = _stop_message(run.status, t_reached, run.h,
-                                        _eccentricity(system, y, p), max_steps,
-                                        run.stats.method)
-                if run.status == CONTACT and k > 0 and t_reached == ta and law.law != "none":
-                    message = _switch_on_contact(model, law, ta, y, p)
-                break
-    if output == "grid":  # the filled rows are a prefix of the preallocated arrays
-        n = sum(part.shape[0] for part in t_parts)
-        t_all, y_all, yp_all = t_grid[:n], ys[:n], yps[:n]
-    else:
-        t_all, y_all = np.concatenate(t_parts), np.concatenate(y_parts)
-        yp_all = np.concatenate(yp_parts)
-    phase = np.concatenate(phase_ids)
+    t_all, y_all, yp_all, phase, params = run.samples(output)
     rotor = system_for(case)
-    shown = rotor.transient_outputs(t_all, y_all, yp_all, np.array(out_params), phase)
+    shown = rotor.transient_outputs(t_all, y_all, yp_all, params, phase)
     return Simulation(
         case=case, speed=speed, control=control, switch_off_at=switch_off_at, t_end=t_end,
         schedule=tuple(events), t=t_all, **shown, transmitted_force=-shown["film_force"],
-        phase=phase, status=status_name, message=message, t_reached=t_reached, rtol=rtol,
-        atol=atol, phases=tuple(stats_list), compile_time_s=compile_time,
+        phase=phase, status=run.status, message=run.message, t_reached=run.t_reached,
+        rtol=rtol, atol=atol, phases=tuple(run.stats), compile_time_s=compile_time,
         acceleration=acceleration, initial_phase=initial_phase,
-        stations=tuple(name for name, _index in rotor.stations), final_state=y.copy())
+        stations=tuple(name for name, _index in rotor.stations), final_state=run.y.copy())
+
+
+def _check_options(output: str, method: str, samples_per_period: int, max_steps: int,
+                   output_dt: float | None, chunk: float, contact_ratio: float | None
+                   ) -> tuple[float | None, float, float]:
+    """:func:`simulate`'s sampling and solver options checked: the output interval,
+    the chunk and the contact ratio as numbers."""
+    if output not in ("grid", "steps"):
+        raise InputError(f"output must be 'grid' or 'steps', got {output!r}")
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if not (isinstance(samples_per_period, numbers.Integral) and samples_per_period >= 4):
+        raise InputError("samples_per_period must be an integer >= 4")
+    if not (isinstance(max_steps, numbers.Integral) and max_steps >= 1):
+        raise InputError(f"max_steps must be a positive integer, got {max_steps!r}")
+    if output_dt is not None:
+        output_dt = _check_positive("output_dt", output_dt)
+    contact = CONTACT_RATIO if contact_ratio is None else float(contact_ratio)
+    if not 0.0 < contact <= 1.0:
+        raise InputError(f"contact_ratio must lie in (0, 1], got {contact_ratio!r}")
+    return output_dt, _check_positive("chunk", chunk), contact
+
+
+@dataclass
+class _Phases:
+    """What :func:`simulate`'s phases produced so far. Grid output: the phases fill
+    consecutive rows of one set of arrays ``ys``, ``yps`` (no copies)."""
+
+    t_grid: np.ndarray
+    ys: np.ndarray
+    yps: np.ndarray
+    y: np.ndarray
+    message: str
+    status: str = "ok"
+    t_reached: float = 0.0
+    parts: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = field(
+        default_factory=list)
+    params: list[np.ndarray] = field(default_factory=list)
+    stats: list[PhaseStats] = field(default_factory=list)
+
+    def record(self, run: _PhaseRun, k: int, p: np.ndarray, ta: float, law: Controller,
+               model: Any, system: Any, max_steps: int) -> bool:
+        """Keep phase ``k``'s run; False if the run stops there (interrupted, contact,
+        a step-size collapse or the step limit), with its status and message."""
+        self.y, self.t_reached = run.y, run.stats.t_end
+        self.stats.append(run.stats)
+        self.parts.append((run.t, run.y_out, run.yp_out,
+                           np.full(run.t.size, k, dtype=np.int64)))
+        self.params.append(p)
+        if run.interrupted:
+            self.status = ResultStatus.INTERRUPTED
+            self.message = (f"interrupted at t = {self.t_reached:.9g} s; results up to "
+                            "that time are kept")
+            return False
+        if run.status != DONE:
+            self.status = Status(run.status).label
+            self.message = _stop_message(run.status, self.t_reached, run.h,
+                                         _eccentricity(system, self.y, p), max_steps,
+                                         run.stats.method)
+            if run.status == CONTACT and k > 0 and self.t_reached == ta and law.law != "none":
+                self.message = _switch_on_contact(model, law, ta, self.y, p)
+            return False
+        return True
+
+    def samples(self, output: str
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Times, states, derivatives, phase of each sample and the phases' parameter
+        rows."""
+        phase = np.concatenate([part[3] for part in self.parts])
+        if output == "grid":  # the filled rows are a prefix of the preallocated arrays
+            n = phase.size
+            return self.t_grid[:n], self.ys[:n], self.yps[:n], phase, np.array(self.params)
+        t, y, yp = (np.concatenate([part[i] for part in self.parts]) for i in range(3))
+        return t, y, yp, phase, np.array(self.params)

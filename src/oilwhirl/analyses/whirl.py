@@ -196,123 +196,185 @@ def continue_whirl(case: Case, *, control: Controller | None = None,
         raise InputError(f"the speed range {lo:g}-{hi:g} rad/s must contain the Hopf "
                          f"speed {w_h:.6g} rad/s")
     problem = _CycleProblem(hp, method, rtol, atol)
-    # The normal form's cycle of amplitude a: x = x_eq + a (Re q cos w0 t - Im q sin w0 t)
-    # in scaled state; it starts where the flow is along -Im q, held there by the
-    # amplitude (the projection on Re q) for its first correction.
-    q = hp.eigenvector
+    u, jac, point, res, hold = _first_cycle(problem, hp, start_amplitude, tol)
+    # The branch grows away from the Hopf point: amplitude (along Re q) increasing.
+    along = tangent(jac, None, 1.0)
+    if along[:problem.n] @ hold[:problem.n] < 0:
+        along = -along
+    points = _WhirlPoints.at_hopf(problem, hp)
+
+    def measure(u_: np.ndarray, p_: _Point) -> tuple[float, float, float]:
+        return _orbit_sizes(problem, problem.unpack(u_)[2], p_)
+
+    points.record(problem, u, point, res, measure(u, point))
+    problem.set_phase(u)
+    steps = _WhirlSteps(problem=problem, points=points, point=point,
+                        eccentricity=points.sizes[-1][1], tol=tol, speed_tol=speed_tol,
+                        speed_range=(lo, hi), max_eccentricity_ratio=max_eccentricity_ratio,
+                        stop_at_fold=stop_at_fold, progress=progress)
+    ended = follow(problem.evaluate, u, along,
+                   StepControl(step=step, max_step=max_step, min_step=1e-4, tol=tol,
+                               shrink=0.6),
+                   on_step=steps, points=lambda: len(points.speeds), max_points=max_points,
+                   describe=lambda _u: (f"{points.speeds[-1]:.6g} rad/s, "
+                                        f"e/c {steps.eccentricity:.4f}"),
+                   measure=measure)
+    return points.branch(hp, ended.status, ended.message, orbit_station(problem.system))
+
+
+def _first_cycle(problem: _CycleProblem, hp: HopfPoint, start_amplitude: float, tol: float
+                 ) -> tuple[np.ndarray, np.ndarray, _Point, float, np.ndarray]:
+    """The first whirl cycle next to the Hopf point: its unknowns, their Jacobian, the
+    point, its residual and the amplitude's hold (the row that fixed it).
+
+    The normal form's cycle of amplitude a is ``x = x_eq + a (Re q cos w0 t - Im q sin w0
+    t)`` in scaled state; it starts where the flow is along -Im q, held there by the
+    amplitude (the projection on Re q) for its first correction. The normal form holds
+    for small cycles: if the first correction fails, smaller ones are tried before the
+    branch is given up."""
+    q, w_h = hp.eigenvector, hp.hopf_speed
     xi_eq = hp.equilibrium_state / problem.scale
     problem.phase_normal = -q.imag / np.linalg.norm(q.imag)
     n = problem.n
     hold = np.zeros(n + 2)
     hold[:n] = q.real / np.linalg.norm(q.real)
-    # The normal form holds for small cycles: if the first correction fails, smaller
-    # ones are tried before the branch is given up.
     failures = []
     for a in (start_amplitude, start_amplitude / 4, start_amplitude / 16):
         u = np.r_[xi_eq + a * q.real, 1.0, 1.0 + hp.cycle_speed_offset(a) / w_h]
         problem.phase_origin = u[:n].copy()
         try:
             u, jac, point, _n, res = correct(problem.evaluate, u, hold, tol, 30)
-            break
+            return u, jac, point, res, hold
         except (ConvergenceError, SimulationError, np.linalg.LinAlgError) as exc:
             failures.append(f"{a:g} c: {exc}")
-    else:
-        raise ConvergenceError(f"no whirl cycle found next to the Hopf point at {w_h:.6g} "
-                               f"rad/s (started at amplitudes {'; '.join(failures)})"
-                               + _centre_note(problem, hp))
-    # The branch grows away from the Hopf point: amplitude (along Re q) increasing.
-    along = tangent(jac, None, 1.0)
-    if along[:n] @ hold[:n] < 0:
-        along = -along
+    raise ConvergenceError(f"no whirl cycle found next to the Hopf point at {w_h:.6g} "
+                           f"rad/s (started at amplitudes {'; '.join(failures)})"
+                           + _centre_note(problem, hp))
 
-    speeds, periods, states = [w_h], [problem.t_ref], [hp.equilibrium_state.copy()]
-    mu_hopf = np.exp(np.linalg.eigvals(_jacobian_at_equilibrium(problem, hp))
-                     * problem.t_ref)
-    k = int(np.argmin(np.abs(mu_hopf - 1.0)))
-    mus = [by_modulus(np.delete(mu_hopf, k))]
-    trivial, residuals = [float(abs(mu_hopf[k] - 1.0))], [0.0]
-    bifurcations = [WhirlBifurcation("hopf", w_h, complex(mu_hopf[k]), 0.0)]
-    at_hopf = _at_rest(problem, hp.equilibrium_state[:n // 2])
-    sizes = [(0.0, float(at_hopf["max_eccentricity_ratio"]), 0.0)]
 
-    def measure(u_: np.ndarray, p_: _Point) -> tuple[float, float, float]:
-        return _orbit_sizes(problem, problem.unpack(u_)[2], p_)
+@dataclass
+class _WhirlPoints:
+    """The branch's points so far, the Hopf point first, and its bifurcations."""
 
-    def record(u_: np.ndarray, p_: _Point, res_: float,
+    speeds: list[float]
+    periods: list[float]
+    states: list[np.ndarray]
+    mus: list[np.ndarray]
+    trivial: list[float]
+    residuals: list[float]
+    sizes: list[tuple[float, float, float]]
+    bifurcations: list[WhirlBifurcation]
+
+    @classmethod
+    def at_hopf(cls, problem: _CycleProblem, hp: HopfPoint) -> _WhirlPoints:
+        """The branch's first point: the Hopf point, its multipliers those of the
+        linearisation over the Hopf period (the trivial one, nearest 1, kept apart)."""
+        w_h = hp.hopf_speed
+        mu_hopf = np.exp(np.linalg.eigvals(_jacobian_at_equilibrium(problem, hp))
+                         * problem.t_ref)
+        k = int(np.argmin(np.abs(mu_hopf - 1.0)))
+        at_hopf = _at_rest(problem, hp.equilibrium_state[:problem.n // 2])
+        return cls(speeds=[w_h], periods=[problem.t_ref],
+                   states=[hp.equilibrium_state.copy()],
+                   mus=[by_modulus(np.delete(mu_hopf, k))],
+                   trivial=[float(abs(mu_hopf[k] - 1.0))], residuals=[0.0],
+                   sizes=[(0.0, float(at_hopf["max_eccentricity_ratio"]), 0.0)],
+                   bifurcations=[WhirlBifurcation("hopf", w_h, complex(mu_hopf[k]), 0.0)])
+
+    def record(self, problem: _CycleProblem, u: np.ndarray, point: _Point, residual: float,
                size: tuple[float, float, float]) -> None:
-        x0, period, w = problem.unpack(u_)
-        sizes.append(size)
-        speeds.append(w)
-        periods.append(period)
-        states.append(x0)
-        mus.append(p_.multipliers)
-        trivial.append(p_.trivial_error)
-        residuals.append(res_)
+        x0, period, w = problem.unpack(u)
+        self.sizes.append(size)
+        self.speeds.append(w)
+        self.periods.append(period)
+        self.states.append(x0)
+        self.mus.append(point.multipliers)
+        self.trivial.append(point.trivial_error)
+        self.residuals.append(residual)
 
-    record(u, point, res, measure(u, point))
-    problem.set_phase(u)
-    eccentricity = sizes[-1][1]
-    speed_row = problem.n + 1  # the speed's place in the unknowns
+    def branch(self, hp: HopfPoint, status: str, message: str, station: str) -> WhirlBranch:
+        folds = [b.speed for b in self.bifurcations if b.kind == "fold"]
+        mu_arr = np.array(self.mus)
+        return WhirlBranch(
+            hopf=hp, speeds=np.array(self.speeds), periods=np.array(self.periods),
+            states=np.array(self.states), multipliers=mu_arr,
+            trivial_multiplier_error=np.array(self.trivial),
+            stable=np.r_[False, np.abs(mu_arr[1:]).max(axis=1) < 1.0],
+            amplitudes=np.array([s[0] for s in self.sizes]),
+            max_eccentricity_ratios=np.array([s[1] for s in self.sizes]),
+            basin_radius=np.array([s[2] for s in self.sizes]),
+            residuals=np.array(self.residuals), bifurcations=tuple(self.bifurcations),
+            fold_speed=min(folds) if folds else None, status=status, message=message,
+            station=station)
 
-    def on_step(taken: Step) -> str | None:
-        nonlocal point, eccentricity
+
+@dataclass
+class _WhirlSteps:
+    """What the continuation driver calls after each step of the whirl branch: locate the
+    folds and the multipliers' crossings in it, record its points, say why the branch
+    ends (the shell, the speed range, a fold when asked)."""
+
+    problem: _CycleProblem
+    points: _WhirlPoints
+    point: _Point
+    eccentricity: float
+    tol: float
+    speed_tol: float
+    speed_range: tuple[float, float]
+    max_eccentricity_ratio: float
+    stop_at_fold: bool
+    progress: Callable[[float, float], None] | None
+
+    def __call__(self, taken: Step) -> str | None:
+        problem, points = self.problem, self.points
         p_new, size_new = taken.extra_new
-        along, along_new = taken.along, taken.along_new
-        found: list[WhirlBifurcation] = []
-        fold_point: tuple[np.ndarray, _Point, tuple[float, float, float]] | None = None
-        if along_new[speed_row] * along[speed_row] < 0:
-            fold, u_fold, p_fold, size_fold = _locate_fold(
-                problem, taken.u, along, taken.h, along[speed_row], along_new[speed_row], tol)
-            found.append(fold)
-            fold_point = (u_fold, p_fold, size_fold)
-        n_prev = outside_unit_circle(point.multipliers)
-        n_new = outside_unit_circle(p_new.multipliers)
-        j = min(n_prev, n_new)
-        while j < max(n_prev, n_new):
-            crossing = _locate_crossing(problem, taken.u, along, taken.h, point.multipliers,
-                                        p_new.multipliers, j, tol, speed_tol)
-            if crossing.kind != "fold":  # folds are located by the tangent above
-                found.append(crossing)
-            j += 2 if crossing.kind == "neimark_sacker" else 1
-        bifurcations.extend(found)
-        point, eccentricity = p_new, size_new[1]
+        found, fold_point = self._bifurcations(taken, p_new)
+        points.bifurcations.extend(found)
+        self.point, self.eccentricity = p_new, size_new[1]
         if fold_point is not None:  # the fold itself is a point of the branch
             x_f = problem.unpack(fold_point[0])[0]
             res_f = float(np.abs((fold_point[1].v.state - x_f) / problem.scale).max())
-            record(*fold_point[:2], res_f, fold_point[2])
-        record(taken.u_new, point, taken.residual, size_new)
+            points.record(problem, *fold_point[:2], res_f, fold_point[2])
+        points.record(problem, taken.u_new, p_new, taken.residual, size_new)
         problem.set_phase(taken.u_new)
-        w = speeds[-1]
-        if progress is not None:
-            progress(min(eccentricity, max_eccentricity_ratio), max_eccentricity_ratio)
-        if eccentricity > max_eccentricity_ratio:
-            return (f"the orbit reached e/c {eccentricity:.4f} (limit "
-                    f"{max_eccentricity_ratio:g}) at {w:.6g} rad/s")
+        w, (lo, hi), limit = points.speeds[-1], self.speed_range, self.max_eccentricity_ratio
+        if self.progress is not None:
+            self.progress(min(self.eccentricity, limit), limit)
+        if self.eccentricity > limit:
+            return (f"the orbit reached e/c {self.eccentricity:.4f} (limit {limit:g}) at "
+                    f"{w:.6g} rad/s")
         if not lo <= w <= hi:
             return f"the branch left {lo:.6g}-{hi:.6g} rad/s at {w:.6g} rad/s"
-        if stop_at_fold and any(b.kind == "fold" for b in bifurcations):
+        if self.stop_at_fold and any(b.kind == "fold" for b in points.bifurcations):
             return f"stopped after the fold of cycles, at {w:.6g} rad/s"
         return None
 
-    ended = follow(problem.evaluate, u, along,
-                   StepControl(step=step, max_step=max_step, min_step=1e-4, tol=tol,
-                               shrink=0.6),
-                   on_step=on_step, points=lambda: len(speeds), max_points=max_points,
-                   describe=lambda _u: f"{speeds[-1]:.6g} rad/s, e/c {eccentricity:.4f}",
-                   measure=measure)
-    status, message = ended.status, ended.message
-    folds = [b.speed for b in bifurcations if b.kind == "fold"]
-    mu_arr = np.array(mus)
-    return WhirlBranch(
-        hopf=hp, speeds=np.array(speeds), periods=np.array(periods),
-        states=np.array(states), multipliers=mu_arr,
-        trivial_multiplier_error=np.array(trivial),
-        stable=np.r_[False, np.abs(mu_arr[1:]).max(axis=1) < 1.0],
-        amplitudes=np.array([s[0] for s in sizes]),
-        max_eccentricity_ratios=np.array([s[1] for s in sizes]),
-        basin_radius=np.array([s[2] for s in sizes]), residuals=np.array(residuals),
-        bifurcations=tuple(bifurcations), fold_speed=min(folds) if folds else None,
-        status=status, message=message, station=orbit_station(problem.system))
+    def _bifurcations(self, taken: Step, p_new: _Point
+                      ) -> tuple[list[WhirlBifurcation],
+                                 tuple[np.ndarray, _Point, tuple[float, float, float]] | None]:
+        """The step's fold (where the speed's tangent turns, with its point) and its
+        crossings of the unit circle (a fold's crossing is the fold above)."""
+        problem, along, along_new = self.problem, taken.along, taken.along_new
+        speed_row = problem.n + 1  # the speed's place in the unknowns
+        found: list[WhirlBifurcation] = []
+        fold_point = None
+        if along_new[speed_row] * along[speed_row] < 0:
+            fold, u_fold, p_fold, size_fold = _locate_fold(
+                problem, taken.u, along, taken.h, along[speed_row], along_new[speed_row],
+                self.tol)
+            found.append(fold)
+            fold_point = (u_fold, p_fold, size_fold)
+        n_prev = outside_unit_circle(self.point.multipliers)
+        n_new = outside_unit_circle(p_new.multipliers)
+        j = min(n_prev, n_new)
+        while j < max(n_prev, n_new):
+            crossing = _locate_crossing(problem, taken.u, along, taken.h,
+                                        self.point.multipliers, p_new.multipliers, j,
+                                        self.tol, self.speed_tol)
+            if crossing.kind != "fold":
+                found.append(crossing)
+            j += 2 if crossing.kind == "neimark_sacker" else 1
+        return found, fold_point
 
 
 def _jacobian_at_equilibrium(problem: _CycleProblem, hp: HopfPoint) -> np.ndarray:

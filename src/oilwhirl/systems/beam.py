@@ -274,7 +274,7 @@ class BeamRotor:
         return np.asarray(equilibrium.static_positions, dtype=float).copy()
 
     def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,
-                          params: np.ndarray, phase: np.ndarray) -> dict[str, np.ndarray]:
+                          params: np.ndarray, phase: np.ndarray) -> dict[str, Any]:
         """The first film bearing's journal, shell and film (:func:`structure_outputs`;
         a rotor on linear supports only: its first support's), the largest eccentricity
         ratio, every node's position and each bearing's histories."""

@@ -444,7 +444,7 @@ class JeffcottRotor:
         return np.r_[q + sag, q, q]
 
     def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,
-                          params: np.ndarray, phase: np.ndarray) -> dict[str, np.ndarray]:
+                          params: np.ndarray, phase: np.ndarray) -> dict[str, Any]:
         """What a transient's samples show, by the names of
         :class:`~oilwhirl.results.transient.Simulation`'s fields: the first bearing's
         journal, shell and film (:func:`jeffcott_outputs`), the larger eccentricity

@@ -148,7 +148,7 @@ class ModalSystem(RotorSystem, Protocol):
         ...
 
     def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,
-                          params: np.ndarray, phase: np.ndarray) -> dict[str, np.ndarray]:
+                          params: np.ndarray, phase: np.ndarray) -> dict[str, Any]:
         """A transient's histories by the names of the fields of
         :class:`~oilwhirl.results.transient.Simulation` (sample k under the parameter
         row ``params[phase[k]]``)."""

@@ -608,7 +608,7 @@ class RigidRotor:
         return np.asarray(positions)[..., None, :2]
 
     def transient_outputs(self, t: np.ndarray, y: np.ndarray, yp: np.ndarray,
-                          params: np.ndarray, phase: np.ndarray) -> dict[str, np.ndarray]:
+                          params: np.ndarray, phase: np.ndarray) -> dict[str, Any]:
         """What a transient's samples show (:func:`rotor_outputs`), by the names of
         :class:`~oilwhirl.results.transient.Simulation`'s fields."""
         d, film, shell, shell_v, eps = rotor_outputs(t, y, yp, params, phase)
