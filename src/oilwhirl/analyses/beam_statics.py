@@ -75,54 +75,9 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
     d = np.array([film_equilibrium(b, reactions[2 * i:2 * i + 2], speed)
                   for i, (_k, _j, b, _law) in enumerate(rotor.films)]).reshape(-1, 2)
     x, _r = _saddle(k, selection, f_g, (d / np.array(gains).reshape(-1, 1)).ravel())
-    scale = max(float(np.linalg.norm(f_g)), 1e-300)
-    residual, iterations = math.inf, 0
-    for iterations in range(max_iterations + 1):  # noqa: B007
-        r = k @ x - f_g
-        jac = k.copy()
-        for j, g, (k0, c, film) in zip(journals, gains, films, strict=True):
-            fy, fz, kf, _b = shell_force_jacobian(g * x[j], g * x[j + 1], 0.0, 0.0,
-                                                   speed, k0, c, film, 0)
-            r[j] += fy
-            r[j + 1] += fz
-            jac[j:j + 2, j:j + 2] += g * kf
-        residual = float(np.linalg.norm(r))
-        # the shaft's elastic forces cancel each other to the weight: their own size
-        # sets how small the residual can get in floating point
-        if residual <= rtol * (scale + float(np.linalg.norm(np.abs(k) @ np.abs(x)))):
-            break
-        step = np.linalg.solve(jac, r)
-        lam = 1.0
-        while lam > 1e-12 and any(
-                np.hypot(*(g * (x - lam * step)[j:j + 2])) >= _EPS_MAX * c
-                for j, g, (_k0, c, _f) in zip(journals, gains, films, strict=True)):
-            lam *= 0.5
-        if np.linalg.norm(lam * step) <= 8 * np.finfo(float).eps * np.linalg.norm(x):
-            break  # converged to round-off
-        x = x - lam * step
-    else:
-        raise EquilibriumError(
-            f"Newton-Raphson did not converge at {speed:g} rad/s in {max_iterations} "
-            f"iterations (force residual {residual:.3g} N)", partial=x, residual=residual)
-    states = []
-    shaft = bm.stiffness @ x - f_g  # minus what the shaft puts on each journal
-    for i, (j, b, law) in enumerate(zip(rotor.journals, case.bearings, rotor.laws,
-                                        strict=True)):
-        q = x[j:j + 2].copy()
-        load = -shaft[j:j + 2]
-        if not b.is_film:
-            states.append({"bearing": i, "node": b.node, "position": b.position,
-                           "model": "linear", "journal_position": q.tolist(),
-                           "load": load.tolist()})
-            continue
-        rel = (1.0 + law.kp) * q
-        states.append({"bearing": i, "node": b.node, "position": b.position,
-                       "model": b.model, "journal_position": q.tolist(),
-                       "shell_position": (-law.kp * q + 0.0).tolist(),
-                       "relative_position": rel.tolist(), "control": law.as_dict(),
-                       "eccentricity_ratio": float(np.hypot(*rel) / b.radial_clearance),
-                       "attitude_angle_deg": _attitude(rel, load),
-                       "load": load.tolist()})
+    x, iterations, residual = _newton(k, f_g, x, list(zip(journals, gains, films, strict=True)),
+                                      speed, rtol, max_iterations)
+    states = _bearing_states(rotor, x, bm.stiffness @ x - f_g)
     films_states = [s for s in states if "eccentricity_ratio" in s]
     if not films_states:  # linear supports only: the first journal, no film
         q0 = np.array(states[0]["journal_position"])
@@ -143,3 +98,62 @@ def beam_equilibrium(case: Case, speed: float, *, rtol: float = 1e-13,
                        attitude_angle_deg=first["attitude_angle_deg"],
                        iterations=iterations, residual=residual, static_positions=x,
                        bearings=tuple(states))
+
+
+def _newton(k: np.ndarray, f_g: np.ndarray, x: np.ndarray, films: list[tuple[int, float, Any]],
+            speed: float, rtol: float, max_iterations: int) -> tuple[np.ndarray, int, float]:
+    """Newton on ``K x + sum_i f_i((1 + kp_i) x_i) = f_g`` from ``x``, its steps halved
+    while a film would leave its clearance; ``films`` holds each film's journal
+    coordinate, gain ``1 + kp`` and (K, c, film block). Returns x, the iterations and
+    the force residual (N)."""
+    scale = max(float(np.linalg.norm(f_g)), 1e-300)
+    residual = math.inf
+    for iterations in range(max_iterations + 1):
+        r = k @ x - f_g
+        jac = k.copy()
+        for j, g, (k0, c, film) in films:
+            fy, fz, kf, _b = shell_force_jacobian(g * x[j], g * x[j + 1], 0.0, 0.0,
+                                                   speed, k0, c, film, 0)
+            r[j] += fy
+            r[j + 1] += fz
+            jac[j:j + 2, j:j + 2] += g * kf
+        residual = float(np.linalg.norm(r))
+        # the shaft's elastic forces cancel each other to the weight: their own size
+        # sets how small the residual can get in floating point
+        if residual <= rtol * (scale + float(np.linalg.norm(np.abs(k) @ np.abs(x)))):
+            return x, iterations, residual
+        step = np.linalg.solve(jac, r)
+        lam = 1.0
+        while lam > 1e-12 and any(np.hypot(*(g * (x - lam * step)[j:j + 2])) >= _EPS_MAX * c
+                                  for j, g, (_k0, c, _f) in films):
+            lam *= 0.5
+        if np.linalg.norm(lam * step) <= 8 * np.finfo(float).eps * np.linalg.norm(x):
+            return x, iterations, residual  # converged to round-off
+        x = x - lam * step
+    raise EquilibriumError(
+        f"Newton-Raphson did not converge at {speed:g} rad/s in {max_iterations} "
+        f"iterations (force residual {residual:.3g} N)", partial=x, residual=residual)
+
+
+def _bearing_states(rotor: Any, x: np.ndarray, shaft: np.ndarray) -> list[dict[str, Any]]:
+    """Each bearing's static state at the coordinates ``x``: journal, shell, relative
+    position, e/c, attitude and load (what the shaft puts on it, ``-shaft``)."""
+    states = []
+    for i, (j, b, law) in enumerate(zip(rotor.journals, rotor.bearings, rotor.laws,
+                                        strict=True)):
+        q = x[j:j + 2].copy()
+        load = -shaft[j:j + 2]
+        if not b.is_film:
+            states.append({"bearing": i, "node": b.node, "position": b.position,
+                           "model": "linear", "journal_position": q.tolist(),
+                           "load": load.tolist()})
+            continue
+        rel = (1.0 + law.kp) * q
+        states.append({"bearing": i, "node": b.node, "position": b.position,
+                       "model": b.model, "journal_position": q.tolist(),
+                       "shell_position": (-law.kp * q + 0.0).tolist(),
+                       "relative_position": rel.tolist(), "control": law.as_dict(),
+                       "eccentricity_ratio": float(np.hypot(*rel) / b.radial_clearance),
+                       "attitude_angle_deg": _attitude(rel, load),
+                       "load": load.tolist()})
+    return states
