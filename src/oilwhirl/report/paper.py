@@ -419,98 +419,125 @@ def _runup_numbers(ru: RunUp) -> dict[str, Any]:
     }
 
 
+class _Rows(list[dict[str, Any]]):
+    """The comparison table's rows: each a quantity the paper states, its source, the
+    paper's and oilwhirl's value and a verdict."""
+
+    def row(self, quantity: str, source: str, paper: Any, ours: Any, rel: str, verdict: str,
+            note: str = "") -> None:
+        self.append({"quantity": quantity, "source": source, "paper": paper,
+                     "oilwhirl": ours, "relative_difference": rel, "verdict": verdict,
+                     "note": note})
+
+    def numeric(self, key: str, ours: float | None, digits: int, note: str = "") -> None:
+        """A row of :data:`PAPER_VALUES`' value ``key``, judged by its tolerance."""
+        ref = PAPER_VALUES[key]
+        unit = f" [{ref.unit}]" if ref.unit else ""
+        self.row(ref.quantity + unit, ref.source, f"{ref.value:g}",
+                 None if ours is None else round(ours, digits),
+                 "n/a" if ours is None else _rel(ours, ref.value),
+                 "agrees" if ref.agrees(ours) else "disagrees",
+                 note or f"within {ref.tolerance:g}{' ' + ref.unit if ref.unit else ''} of "
+                 "the paper's value agrees (what its digits support)")
+
+
 def _comparison(numbers: dict[str, Any], summaries: dict[int, RunSummary],
                 free: StabilityAnalysis, p_family: list[StabilityAnalysis],
                 pd_family: list[StabilityAnalysis], c: float, quick: bool
                 ) -> list[dict[str, Any]]:
     """Every number the paper states, with its source, oilwhirl's value and a verdict."""
-    rows: list[dict[str, Any]] = []
-
-    def row(quantity: str, source: str, paper: Any, ours: Any, rel: str, verdict: str,
-            note: str = "") -> None:
-        rows.append({"quantity": quantity, "source": source, "paper": paper,
-                     "oilwhirl": ours, "relative_difference": rel, "verdict": verdict,
-                     "note": note})
-
-    def numeric(key: str, ours: float | None, digits: int, note: str = "") -> None:
-        ref = PAPER_VALUES[key]
-        unit = f" [{ref.unit}]" if ref.unit else ""
-        row(ref.quantity + unit, ref.source, f"{ref.value:g}",
-            None if ours is None else round(ours, digits),
-            "n/a" if ours is None else _rel(ours, ref.value),
-            "agrees" if ref.agrees(ours) else "disagrees",
-            note or f"within {ref.tolerance:g}{' ' + ref.unit if ref.unit else ''} of the "
-            "paper's value agrees (what its digits support)")
-
+    rows = _Rows()
     merge, threshold = free.real_pair_merge_speed, free.threshold_speed
-    numeric("real_pair_merge_speed", merge, 2)
-    numeric("threshold_speed", threshold, 2)
+    rows.numeric("real_pair_merge_speed", merge, 2)
+    rows.numeric("threshold_speed", threshold, 2)
+    f733 = _transient_rows(rows, summaries, c, quick)
+    _control_rows(rows, p_family, pd_family)
+    _equilibrium_rows(rows, numbers, threshold, f733)
+    return rows
+
+
+def _transient_rows(rows: _Rows, summaries: dict[int, RunSummary], c: float, quick: bool
+                    ) -> float:
+    """The rows of the transients (Figs. 5-14); returns the whirl's frequency ratio at
+    733 rad/s after the switch-off."""
     b314, a314 = summaries[314].windows
     b733, a733 = summaries[733].windows
     ry, rz = summaries[733].force_amplitude_ratio or (float("nan"), float("nan"))
     f733 = a733.frequency_ratio if a733.frequency_ratio is not None else float("nan")
     f314 = a314.frequency_ratio if a314.frequency_ratio is not None else float("nan")
     q_note = " (quick run: 5 s, not the paper's 40 s)" if quick else ""
-    row("rise of the film-force amplitudes after switch-off at 733 rad/s",
-        "Section 5, Figs. 13-14", "about +70 %",
-        f"y {100 * (ry - 1):+.1f} %, z {100 * (rz - 1):+.1f} %", "n/a (a reading)",
-        "agrees in kind, not in size" if min(ry, rz) > 1.1 else "disagrees",
-        "half the peak-to-peak force on one journal, last quarter of the time after the "
-        "switch-off over the settled controlled window; the paper reads its figures and "
-        "does not say which measure it used. No reading of oilwhirl's force histories "
-        "(peak magnitude, RMS, detail at 15.7 s) gives +70 %; the linear results above "
-        "agree to 0.03 %, so the difference lies in the large-orbit nonlinear response" + q_note)
+    rows.row("rise of the film-force amplitudes after switch-off at 733 rad/s",
+             "Section 5, Figs. 13-14", "about +70 %",
+             f"y {100 * (ry - 1):+.1f} %, z {100 * (rz - 1):+.1f} %", "n/a (a reading)",
+             "agrees in kind, not in size" if min(ry, rz) > 1.1 else "disagrees",
+             "half the peak-to-peak force on one journal, last quarter of the time after the "
+             "switch-off over the settled controlled window; the paper reads its figures and "
+             "does not say which measure it used. No reading of oilwhirl's force histories "
+             "(peak magnitude, RMS, detail at 15.7 s) gives +70 %; the linear results above "
+             "agree to 0.03 %, so the difference lies in the large-orbit nonlinear "
+             "response" + q_note)
     r314y, r314z = summaries[314].force_amplitude_ratio or (float("nan"), float("nan"))
-    row("change of the film forces after switch-off at 314 rad/s",
-        "Section 5, Figs. 11-12", "negligible",
-        f"y {100 * (r314y - 1):+.2f} %, z {100 * (r314z - 1):+.2f} %", "n/a (a reading)",
-        "agrees" if max(abs(r314y - 1), abs(r314z - 1)) < 0.05 else "disagrees", q_note)
-    numeric("frequency_ratio_733_off", f733, 5, q_note)
-    numeric("frequency_ratio_314_off", f314, 5, q_note)
-    row("orbit after switch-off at 733 rad/s (max e/c)", "Section 5, Fig. 7 (fills the gap)",
-        "fills the whole bearing gap", round(a733.max_eccentricity_ratio, 5), "n/a",
-        "agrees" if a733.max_eccentricity_ratio > 0.95 else "disagrees", q_note)
-    row("controlled orbits (peak-to-peak z / clearance)", "Section 5, Figs. 5, 7 (points)",
-        "appear as points",
-        f"314: {b314.peak_to_peak_z / c:.1e}, 733: {b733.peak_to_peak_z / c:.1e}", "n/a",
-        "agrees" if max(b314.peak_to_peak_z, b733.peak_to_peak_z) < 1e-2 * c
-        else "disagrees")
+    rows.row("change of the film forces after switch-off at 314 rad/s",
+             "Section 5, Figs. 11-12", "negligible",
+             f"y {100 * (r314y - 1):+.2f} %, z {100 * (r314z - 1):+.2f} %", "n/a (a reading)",
+             "agrees" if max(abs(r314y - 1), abs(r314z - 1)) < 0.05 else "disagrees", q_note)
+    rows.numeric("frequency_ratio_733_off", f733, 5, q_note)
+    rows.numeric("frequency_ratio_314_off", f314, 5, q_note)
+    rows.row("orbit after switch-off at 733 rad/s (max e/c)", "Section 5, Fig. 7 (fills the gap)",
+             "fills the whole bearing gap", round(a733.max_eccentricity_ratio, 5), "n/a",
+             "agrees" if a733.max_eccentricity_ratio > 0.95 else "disagrees", q_note)
+    rows.row("controlled orbits (peak-to-peak z / clearance)", "Section 5, Figs. 5, 7 (points)",
+             "appear as points",
+             f"314: {b314.peak_to_peak_z / c:.1e}, 733: {b733.peak_to_peak_z / c:.1e}", "n/a",
+             "agrees" if max(b314.peak_to_peak_z, b733.peak_to_peak_z) < 1e-2 * c
+             else "disagrees")
+    return f733
+
+
+def _control_rows(rows: _Rows, p_family: list[StabilityAnalysis],
+                  pd_family: list[StabilityAnalysis]) -> None:
+    """The rows of the P and PD stability maps (Fig. 16)."""
     p_thr = [sa.threshold_speed for sa in p_family]
-    row("P control: threshold vs kp = 0, 1, 2, 5 [rad/s]", "Section 5, Fig. 16a",
-        "rises with kp", ", ".join("none" if t is None else f"{t:.0f}" for t in p_thr),
-        "n/a", "agrees" if all(t is not None for t in p_thr)
-        and bool(np.all(np.diff(np.array(p_thr, dtype=float)) > 0)) else "disagrees",
-        "close to sqrt(1 + kp) times 1359 rad/s: P multiplies the film stiffness seen by "
-        "the journal by 1 + kp")
+    rows.row("P control: threshold vs kp = 0, 1, 2, 5 [rad/s]", "Section 5, Fig. 16a",
+             "rises with kp", ", ".join("none" if t is None else f"{t:.0f}" for t in p_thr),
+             "n/a", "agrees" if all(t is not None for t in p_thr)
+             and bool(np.all(np.diff(np.array(p_thr, dtype=float)) > 0)) else "disagrees",
+             "close to sqrt(1 + kp) times 1359 rad/s: P multiplies the film stiffness seen by "
+             "the journal by 1 + kp")
     pd_thr = [sa.threshold_speed for sa in pd_family]
-    row("PD control (kd = 1 s, kp = 0, 1, 2, 5): threshold", "Section 5, Fig. 16b",
-        "stable at all investigated speeds", ", ".join("none" if t is None else f"{t:.0f}"
-                                                     for t in pd_thr)
-        + f" over {pd_family[0].speeds[0]:g}-{pd_family[0].speeds[-1]:g} rad/s", "n/a",
-        "agrees" if all(t is None and sa.stable_at_start for t, sa in
-                        zip(pd_thr, pd_family, strict=True)) else "disagrees",
-        "largest real parts " + ", ".join(f"{sa.max_real_part.max():.3g}" for sa in pd_family)
-        + " 1/s: the controller pole -(1 + kp)/kd, at every speed")
+    rows.row("PD control (kd = 1 s, kp = 0, 1, 2, 5): threshold", "Section 5, Fig. 16b",
+             "stable at all investigated speeds", ", ".join("none" if t is None else f"{t:.0f}"
+                                                          for t in pd_thr)
+             + f" over {pd_family[0].speeds[0]:g}-{pd_family[0].speeds[-1]:g} rad/s", "n/a",
+             "agrees" if all(t is None and sa.stable_at_start for t, sa in
+                             zip(pd_thr, pd_family, strict=True)) else "disagrees",
+             "largest real parts " + ", ".join(f"{sa.max_real_part.max():.3g}" for sa in pd_family)
+             + " 1/s: the controller pole -(1 + kp)/kd, at every speed")
+
+
+def _equilibrium_rows(rows: _Rows, numbers: dict[str, Any], threshold: float | None,
+                      f733: float) -> None:
+    """The rows of the equilibrium's locus (Fig. 4) and of the threshold's meaning."""
     eq = numbers["equilibrium"]
-    row("equilibrium vs speed, uncontrolled and P", "Section 5, Fig. 4",
-        "approaches the shell centre, reached only at infinite speed",
-        f"e/c = {eq['eccentricity_ratio']['10']:.4f} at 10 rad/s, "
-        f"{eq['eccentricity_ratio']['10000']:.5f} at 10000 rad/s; under P the journal's "
-        "equilibrium is the uncontrolled one divided by 1 + kp (eq. 15; largest "
-        f"deviation {eq['p_scaling_max_deviation_in_clearances']:.1e} c, rounding)", "n/a",
-        "agrees" if eq["approaches_centre_monotonically"] else "disagrees")
-    row("self-excited vibration below the linear threshold", "Section 5, last paragraph",
-        "can start 'something lower' than the threshold",
-        f"at 733 rad/s, {733 / threshold:.2f} of the threshold" if threshold else "n/a",
-        "n/a", "agrees in kind, far larger than stated" if threshold and f733 < 0.6
-        else "disagrees",
-        "the paper's own Figs. 7-10 show it at 0.54 of the threshold; the stability of the "
-        "unbalance response, not of the equilibrium, decides it: its Floquet multiplier "
-        f"leaves the unit circle through -1 at {numbers['floquet']['period_doubling_speed']:.1f}"
-        f" rad/s, {numbers['floquet']['period_doubling_speed'] / threshold:.2f} of the "
-        "threshold (a period doubling: the half-frequency response of Figs. 9-10)"
-        if threshold else "")
-    return rows
+    doubling = numbers["floquet"]["period_doubling_speed"]
+    rows.row("equilibrium vs speed, uncontrolled and P", "Section 5, Fig. 4",
+             "approaches the shell centre, reached only at infinite speed",
+             f"e/c = {eq['eccentricity_ratio']['10']:.4f} at 10 rad/s, "
+             f"{eq['eccentricity_ratio']['10000']:.5f} at 10000 rad/s; under P the journal's "
+             "equilibrium is the uncontrolled one divided by 1 + kp (eq. 15; largest "
+             f"deviation {eq['p_scaling_max_deviation_in_clearances']:.1e} c, rounding)", "n/a",
+             "agrees" if eq["approaches_centre_monotonically"] else "disagrees")
+    rows.row("self-excited vibration below the linear threshold", "Section 5, last paragraph",
+             "can start 'something lower' than the threshold",
+             f"at 733 rad/s, {733 / threshold:.2f} of the threshold" if threshold else "n/a",
+             "n/a", "agrees in kind, far larger than stated" if threshold and f733 < 0.6
+             else "disagrees",
+             "the paper's own Figs. 7-10 show it at 0.54 of the threshold; the stability of the "
+             "unbalance response, not of the equilibrium, decides it: its Floquet multiplier "
+             f"leaves the unit circle through -1 at {doubling:.1f} rad/s, "
+             f"{doubling / threshold:.2f} of the "
+             "threshold (a period doubling: the half-frequency response of Figs. 9-10)"
+             if threshold else "")
 
 
 def _runup_blocks(numbers: dict[str, Any], threshold: float, st: PaperSettings
@@ -589,6 +616,8 @@ def _runup_blocks(numbers: dict[str, Any], threshold: float, st: PaperSettings
 
 def _report_blocks(summary: dict[str, Any], comparison: list[dict[str, Any]],
                    numbers: dict[str, Any], st: PaperSettings) -> list[Any]:
+    """The report: the comparison, the paper's sections with their figures, the
+    sections beyond the paper."""
     v = summary["versions"]
     stab = numbers["stability"]
     blocks: list[Any] = [
@@ -607,6 +636,36 @@ def _report_blocks(summary: dict[str, Any], comparison: list[dict[str, Any]],
                "note"),
               tuple((r["quantity"], r["source"], str(r["paper"]), str(r["oilwhirl"]),
                      r["relative_difference"], r["verdict"], r["note"]) for r in comparison)),
+        *_model_blocks(st),
+    ]
+    for name, caption in _TRANSIENT_FIGURES:
+        blocks.append(Figure(name, caption if not st.quick else
+                             caption + " (quick run: times scaled into 0-5 s)"))
+    blocks += [
+        Heading("5. Stability of the equilibrium (Figs. 15-16)"),
+        Paragraph(f"Threshold {stab['threshold_speed']:.2f} rad/s and real-pair merge "
+                  f"{stab['real_pair_merge_speed']:.2f} rad/s, both refined by Brent's method "
+                  "between grid speeds; whirl frequency ratio at the threshold "
+                  f"{stab['whirl_ratio_at_threshold']:.4f}."),
+        Figure("fig15_eigenvalues.png", "Fig. 15: real (a) and imaginary (b) parts of the four "
+                                        "eigenvalues of the uncontrolled system."),
+        Figure("fig16_pd_stability.png", "Fig. 16: largest real part with the P controller "
+                                         "(a, kp = 0, 1, 2, 5) and the PD controller "
+                                         "(b, kd = 1 s, kp = 0, 1, 2, 5)."),
+        *bifurcation_blocks(numbers["bifurcations"]),
+        *_runup_blocks(numbers, stab["threshold_speed"], st),
+        Heading("Reproduce"),
+        Paragraph("`oilwhirl paper --out DIR` (add `--quick` for the smoke version). Every "
+                  "number above is in `summary.json`; the figures are the PNGs beside this "
+                  f"report. Total wall time of this run: {summary['wall_time_s']:.1f} s."),
+    ]
+    return blocks
+
+
+def _model_blocks(st: PaperSettings) -> list[Any]:
+    """Sections 2 to 5 of the paper up to its transients' figures: the rotor, the model,
+    the equilibrium and how the transients are integrated."""
+    return [
         Heading("2. The investigated rotor system"),
         Paragraph("Rotor mass 0.780 kg, journal diameter 29.94 mm, bearing length 15 mm, "
                   "radial clearance 40.5 um, oil viscosity 0.004 Pa s, unbalance "
@@ -635,44 +694,26 @@ def _report_blocks(summary: dict[str, Any], comparison: list[dict[str, Any]],
                   "of the controlled phase, and the last quarter of the time after the "
                   "switch-off."),
     ]
-    for name, caption in (
-        ("fig05_orbits_314.png", "Fig. 5: orbits, controlled (a point) and uncontrolled, "
-                                 "314 rad/s."),
-        ("fig06_z_314.png", "Fig. 6: time history of z and its detail at 15 s, 314 rad/s."),
-        ("fig07_orbits_733.png", "Fig. 7: orbits at 733 rad/s: after switch-off the orbit "
-                                 "fills the bearing gap."),
-        ("fig08_z_733.png", "Fig. 8: time history of z at 733 rad/s."),
-        ("fig09_z_details_733.png", "Fig. 9: details at 10 s (switch-off) and 38 s (double "
-                                    "period), 733 rad/s."),
-        ("fig10_spectra_733.png", "Fig. 10: spectra of z with the controller on (a) and off "
-                                  "(b), 733 rad/s: the response moves from 1x to 0.5x."),
-        ("fig11_force_y_314.png", "Fig. 11: y component of the hydraulic force, detail at 15 s, "
-                                  "314 rad/s."),
-        ("fig12_force_z_314.png", "Fig. 12: z component of the hydraulic force, detail at 15 s, "
-                                  "314 rad/s."),
-        ("fig13_force_y_733.png", "Fig. 13: y component of the hydraulic force, detail at "
-                                  "15.7 s, 733 rad/s."),
-        ("fig14_force_z_733.png", "Fig. 14: z component of the hydraulic force, detail at "
-                                  "15.7 s, 733 rad/s."),
-    ):
-        blocks.append(Figure(name, caption if not st.quick else
-                             caption + " (quick run: times scaled into 0-5 s)"))
-    blocks += [
-        Heading("5. Stability of the equilibrium (Figs. 15-16)"),
-        Paragraph(f"Threshold {stab['threshold_speed']:.2f} rad/s and real-pair merge "
-                  f"{stab['real_pair_merge_speed']:.2f} rad/s, both refined by Brent's method "
-                  "between grid speeds; whirl frequency ratio at the threshold "
-                  f"{stab['whirl_ratio_at_threshold']:.4f}."),
-        Figure("fig15_eigenvalues.png", "Fig. 15: real (a) and imaginary (b) parts of the four "
-                                        "eigenvalues of the uncontrolled system."),
-        Figure("fig16_pd_stability.png", "Fig. 16: largest real part with the P controller "
-                                         "(a, kp = 0, 1, 2, 5) and the PD controller "
-                                         "(b, kd = 1 s, kp = 0, 1, 2, 5)."),
-        *bifurcation_blocks(numbers["bifurcations"]),
-        *_runup_blocks(numbers, stab["threshold_speed"], st),
-        Heading("Reproduce"),
-        Paragraph("`oilwhirl paper --out DIR` (add `--quick` for the smoke version). Every "
-                  "number above is in `summary.json`; the figures are the PNGs beside this "
-                  f"report. Total wall time of this run: {summary['wall_time_s']:.1f} s."),
-    ]
-    return blocks
+
+
+_TRANSIENT_FIGURES = (
+    ("fig05_orbits_314.png", "Fig. 5: orbits, controlled (a point) and uncontrolled, "
+                             "314 rad/s."),
+    ("fig06_z_314.png", "Fig. 6: time history of z and its detail at 15 s, 314 rad/s."),
+    ("fig07_orbits_733.png", "Fig. 7: orbits at 733 rad/s: after switch-off the orbit "
+                             "fills the bearing gap."),
+    ("fig08_z_733.png", "Fig. 8: time history of z at 733 rad/s."),
+    ("fig09_z_details_733.png", "Fig. 9: details at 10 s (switch-off) and 38 s (double "
+                                "period), 733 rad/s."),
+    ("fig10_spectra_733.png", "Fig. 10: spectra of z with the controller on (a) and off "
+                              "(b), 733 rad/s: the response moves from 1x to 0.5x."),
+    ("fig11_force_y_314.png", "Fig. 11: y component of the hydraulic force, detail at 15 s, "
+                              "314 rad/s."),
+    ("fig12_force_z_314.png", "Fig. 12: z component of the hydraulic force, detail at 15 s, "
+                              "314 rad/s."),
+    ("fig13_force_y_733.png", "Fig. 13: y component of the hydraulic force, detail at "
+                              "15.7 s, 733 rad/s."),
+    ("fig14_force_z_733.png", "Fig. 14: z component of the hydraulic force, detail at "
+                              "15.7 s, 733 rad/s."),
+)
+"""The transients' figures (Figs. 5-14) and their captions."""

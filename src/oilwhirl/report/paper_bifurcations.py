@@ -160,69 +160,12 @@ def _speed(entry: dict[str, Any] | None) -> str:
 
 def bifurcation_blocks(n: dict[str, Any], transient_speed: float = 733.0) -> list[Any]:
     """The report's section from the numbers of :func:`bifurcation_numbers`."""
-    forced = n["forced"]
-    first = forced["bifurcations"][0]
-    w_pd = first["speed"]
-    two = forced["period_two"]
-    p2 = two[0] if two else None
-    if p2 and p2["leaves_below"] and not p2["stable_anywhere"]:
-        rejoin = ("rejoins the unbalance response at its second period doubling, "
-                  f"{p2['to_speed']:.2f} rad/s, which it also leaves backwards"
-                  if p2["message"].startswith("rejoined") else p2["message"])
-        turn = (f"folds at {p2['folds'][0]:.2f} rad/s with "
-                f"{p2['largest_amplitude_in_clearances']:.2f} of the clearance and "
-                if p2["folds"] else "")
-        kind_text = (
-            "The period-2 orbit born there (branch switching, `oilwhirl continue "
-            f"--switch`) exists only below {w_pd:.2f} rad/s and is unstable all along: it "
-            f"{turn}{rejoin}. Both doublings are subcritical. There is no small, stable "
-            f"half-frequency response above {w_pd:.1f} rad/s for the rotor to settle on; "
-            "a disturbed rotor jumps to the large half-frequency whip near the shell, an "
-            "attractor that is on none of these branches (direct integration finds it at "
-            "e/c 0.94). That is Figs. 7-10 at 733 rad/s: once the controller is off the "
-            "orbit fills the bearing gap at half the rotor frequency. Below the doubling "
-            "the unstable period-2 orbit is the edge of the 1x response's basin (a test "
-            "integrates on both sides of it).")
-    else:
-        kind_text = "The period-2 branch born there is not plainly subcritical: see the figure."
+    w_pd = n["forced"]["bifurcations"][0]["speed"]
     w = n["whirl"]
-    basin = w["basin_radius_733"]
-    whirl_text = (
-        f"Without unbalance the equilibrium loses stability at {w['hopf_speed']:.2f} rad/s "
-        f"(whirl ratio {w['whirl_ratio']:.5f}), the paper's threshold, and the first "
-        f"Lyapunov coefficient there is {w['first_lyapunov_coefficient']:+.3g}: the Hopf "
-        f"bifurcation is {w['hopf_type']}. The whirl cycle born there "
-        + ("is unstable and exists below the threshold; followed down in speed it grows "
-           "and creeps towards the shell "
-           f"(e/c {w['max_eccentricity_ratio_at_end']:.2f} at {w['lowest_speed']:.0f} "
-           "rad/s) without a fold. So there is no lowest whirl speed for the pi-film: the "
-           "unstable cycle bounds the equilibrium's basin, and a disturbance that reaches "
-           "it starts whirl "
-           + (f"(at 733 rad/s the cycle passes within {basin * 1e6:.1f} um of the "
-              "equilibrium). " if basin is not None else ". ")
-           if w["hopf_type"] == "subcritical" and w["fold_speed"] is None
-           else f"folds at {w['fold_speed']}. ")
-        + "This is the same mechanism as the run-down's hysteresis below.")
-    h = n["whirl_heavy"]
-    fold = h["folds"][0] if h["folds"] else None
-    heavy_text = (
-        f"The picture depends on the load: the same bearings under a {h['mass']:g} kg rotor "
-        f"(e/c 0.54 at its threshold) have a {h['hopf_type']} Hopf point at "
-        f"{h['hopf_speed']:.2f} rad/s (l1 = {h['first_lyapunov_coefficient']:+.3g}), a "
-        "small stable whirl that grows with speed"
-        + (f" and folds at {fold['speed']:.2f} rad/s, above which the rotor jumps to whip"
-           if fold else "") + ".")
-    rows = []
-    for name, e in n["laws"].items():
-        hopf = e["hopf"]
-        hopf_text = ("no Hopf point up to 1e5 rad/s" if hopf["speed"] is None else
-                     f"Hopf {hopf['speed']:.1f} rad/s, {hopf['type']} (l1 = "
-                     f"{hopf['first_lyapunov_coefficient']:+.3g})")
-        loss = e["forced_loss"]
-        loss_text = ("the unbalance response stays stable to 2500 rad/s" if loss is None
-                     else f"the unbalance response loses stability at {loss['speed']:.2f} "
-                     f"rad/s ({loss['type'].replace('_', ' ')})")
-        rows.append(f"{name}: {loss_text}; {hopf_text}")
+    kind_text = _period_two_text(n["forced"]["period_two"], w_pd)
+    whirl_text = _whirl_text(w)
+    heavy_text = _heavy_text(n["whirl_heavy"])
+    rows = [_law_text(name, e) for name, e in n["laws"].items()]
     return [
         Heading("Beyond the paper: where self-excited vibration really starts"),
         Paragraph(
@@ -254,3 +197,73 @@ def bifurcation_blocks(n: dict[str, Any], transient_speed: float = 733.0) -> lis
                "the speed below the balanced rotor's Hopf point. Less unbalance moves the "
                "loss of stability up towards the Hopf speed."),
     ]
+
+
+def _period_two_text(two: list[dict[str, Any]], w_pd: float) -> str:
+    """What the period-2 branch born at the first doubling ``w_pd`` does."""
+    p2 = two[0] if two else None
+    if not (p2 and p2["leaves_below"] and not p2["stable_anywhere"]):
+        return "The period-2 branch born there is not plainly subcritical: see the figure."
+    rejoin = ("rejoins the unbalance response at its second period doubling, "
+              f"{p2['to_speed']:.2f} rad/s, which it also leaves backwards"
+              if p2["message"].startswith("rejoined") else p2["message"])
+    turn = (f"folds at {p2['folds'][0]:.2f} rad/s with "
+            f"{p2['largest_amplitude_in_clearances']:.2f} of the clearance and "
+            if p2["folds"] else "")
+    return (
+        "The period-2 orbit born there (branch switching, `oilwhirl continue "
+        f"--switch`) exists only below {w_pd:.2f} rad/s and is unstable all along: it "
+        f"{turn}{rejoin}. Both doublings are subcritical. There is no small, stable "
+        f"half-frequency response above {w_pd:.1f} rad/s for the rotor to settle on; "
+        "a disturbed rotor jumps to the large half-frequency whip near the shell, an "
+        "attractor that is on none of these branches (direct integration finds it at "
+        "e/c 0.94). That is Figs. 7-10 at 733 rad/s: once the controller is off the "
+        "orbit fills the bearing gap at half the rotor frequency. Below the doubling "
+        "the unstable period-2 orbit is the edge of the 1x response's basin (a test "
+        "integrates on both sides of it).")
+
+
+def _whirl_text(w: dict[str, Any]) -> str:
+    """The paper rotor's Hopf point and the whirl cycle born there."""
+    basin = w["basin_radius_733"]
+    return (
+        f"Without unbalance the equilibrium loses stability at {w['hopf_speed']:.2f} rad/s "
+        f"(whirl ratio {w['whirl_ratio']:.5f}), the paper's threshold, and the first "
+        f"Lyapunov coefficient there is {w['first_lyapunov_coefficient']:+.3g}: the Hopf "
+        f"bifurcation is {w['hopf_type']}. The whirl cycle born there "
+        + ("is unstable and exists below the threshold; followed down in speed it grows "
+           "and creeps towards the shell "
+           f"(e/c {w['max_eccentricity_ratio_at_end']:.2f} at {w['lowest_speed']:.0f} "
+           "rad/s) without a fold. So there is no lowest whirl speed for the pi-film: the "
+           "unstable cycle bounds the equilibrium's basin, and a disturbance that reaches "
+           "it starts whirl "
+           + (f"(at 733 rad/s the cycle passes within {basin * 1e6:.1f} um of the "
+              "equilibrium). " if basin is not None else ". ")
+           if w["hopf_type"] == "subcritical" and w["fold_speed"] is None
+           else f"folds at {w['fold_speed']}. ")
+        + "This is the same mechanism as the run-down's hysteresis below.")
+
+
+def _heavy_text(h: dict[str, Any]) -> str:
+    """The heavy rotor's Hopf point and its fold of cycles."""
+    fold = h["folds"][0] if h["folds"] else None
+    return (
+        f"The picture depends on the load: the same bearings under a {h['mass']:g} kg rotor "
+        f"(e/c 0.54 at its threshold) have a {h['hopf_type']} Hopf point at "
+        f"{h['hopf_speed']:.2f} rad/s (l1 = {h['first_lyapunov_coefficient']:+.3g}), a "
+        "small stable whirl that grows with speed"
+        + (f" and folds at {fold['speed']:.2f} rad/s, above which the rotor jumps to whip"
+           if fold else "") + ".")
+
+
+def _law_text(name: str, e: dict[str, Any]) -> str:
+    """Where a law's unbalance response loses stability, and its Hopf point."""
+    hopf = e["hopf"]
+    hopf_text = ("no Hopf point up to 1e5 rad/s" if hopf["speed"] is None else
+                 f"Hopf {hopf['speed']:.1f} rad/s, {hopf['type']} (l1 = "
+                 f"{hopf['first_lyapunov_coefficient']:+.3g})")
+    loss = e["forced_loss"]
+    loss_text = ("the unbalance response stays stable to 2500 rad/s" if loss is None
+                 else f"the unbalance response loses stability at {loss['speed']:.2f} "
+                 f"rad/s ({loss['type'].replace('_', ' ')})")
+    return f"{name}: {loss_text}; {hopf_text}"
