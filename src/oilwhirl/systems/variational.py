@@ -116,6 +116,31 @@ def variational_rhs(rhs, jacobian, sensitivity, n, t, y, p, out):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _diagonal_blocks(j0, f_t, n, jac, dfdt):
+    """J and df/dt of the state into the augmented ``jac`` and ``dfdt``; for the whole
+    matrix (not its first n columns) also the zeros and the blocks I (x) J and J of Phi
+    and s (:func:`variational_jacobian`)."""
+    size = dfdt.size
+    if jac.shape[1] == n < size:  # compact: the first n columns only
+        for i in range(n):
+            for k in range(n):
+                jac[i, k] = j0[i, k]
+            dfdt[i] = f_t[i]
+        return
+    phi0, sens0 = n, n + n * n
+    for a in range(size):
+        for b in range(size):
+            jac[a, b] = 0.0
+    for i in range(n):
+        for k in range(n):
+            jac[i, k] = j0[i, k]
+            for j in range(n):
+                jac[phi0 + n * i + j, phi0 + n * k + j] = j0[i, k]
+            jac[sens0 + i, sens0 + k] = j0[i, k]
+        dfdt[i] = f_t[i]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def variational_jacobian(jacobian, sensitivity, scale, n, t, y, p, jac, dfdt):
     """The augmented system's Jacobian into ``jac`` and its time derivative into ``dfdt``.
 
@@ -135,24 +160,7 @@ def variational_jacobian(jacobian, sensitivity, scale, n, t, y, p, jac, dfdt):
     f_t = np.empty(n)
     if jacobian(t, x, p, j0, f_t) != 0:
         return 1
-    size = y.size
-    compact = jac.shape[1] == n < size
-    if compact:
-        for i in range(n):
-            for k in range(n):
-                jac[i, k] = j0[i, k]
-            dfdt[i] = f_t[i]
-    else:
-        for a in range(size):
-            for b in range(size):
-                jac[a, b] = 0.0
-        for i in range(n):
-            for k in range(n):
-                jac[i, k] = j0[i, k]
-                for j in range(n):
-                    jac[phi0 + n * i + j, phi0 + n * k + j] = j0[i, k]
-                jac[sens0 + i, sens0 + k] = j0[i, k]
-            dfdt[i] = f_t[i]
+    _diagonal_blocks(j0, f_t, n, jac, dfdt)
     sizes = np.empty(n)
     time_scale = scale(p, sizes)
     jp = np.empty((n, n))
