@@ -25,16 +25,17 @@ PD = Controller.pd(5.0, 1.0)
 
 
 def test_branch_points_are_the_fixed_speed_periodic_responses() -> None:
-    """Every third point of the branch, shot again at its own speed from the linear
-    response: the same state (to 1e-7 of the clearance) and multipliers (1e-6)."""
+    """Every third point of the branch and its last, shot again at its own speed from
+    the linear response: the same state (to 1e-7 of the clearance) and multipliers
+    (1e-6). The branch ends on the range's end, not past it."""
     branch = continue_periodic(CASE, 400.0, 800.0)
     assert branch.status == "ok"
     assert branch.speeds[0] == 400.0
-    assert branch.speeds[-1] >= 800.0
+    assert branch.speeds[-1] == pytest.approx(800.0, rel=1e-14)
     assert np.all(np.diff(branch.speeds) > 0)  # no fold on this branch
     assert branch.residuals.max() < 1e-9
     c = CASE.bearing.radial_clearance
-    for k in range(0, branch.speeds.size, 3):
+    for k in [*range(0, branch.speeds.size, 3), branch.speeds.size - 1]:
         ref = floquet(CASE, float(branch.speeds[k]))
         assert_allclose(branch.states[k, :2], ref.initial_state[:2], atol=1e-7 * c)
         assert_allclose(branch.multipliers[k], ref.multipliers, atol=1e-6)

@@ -38,7 +38,7 @@ from oilwhirl.errors import ConvergenceError, InputError, SimulationError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, MAX_POINTS_FORCED, SPEED_TOL
 from oilwhirl.results.periodic import Bifurcation, Branch
-from oilwhirl.solvers.arclength import correct, locate_zero, tangent
+from oilwhirl.solvers.arclength import correct, correct_at, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
 from oilwhirl.solvers.variational import Variational, explicit_method, integrate_system
@@ -277,16 +277,21 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
                             speed_tol)
             crossed.append(found)
             k += 2 if found.kind == "neimark_sacker" else 1
-        bifurcations.extend(_counted(crossed, n_prev, n_new, problem.state(taken.u)[1],
-                                     speed_tol))
+        w_from, w = problem.state(taken.u)[1], problem.state(taken.u_new)[1]
+        if w >= hi or w <= lo:
+            reached = hi if w >= hi else lo
+            if reached != w_start:  # the last point lands on the range's end
+                _land(problem, taken, reached, tol, crossed, record, bifurcations,
+                      (n_prev, n_new), speed_tol)
+                if progress is not None:
+                    progress(total, total)
+                return f"reached {reached:g} rad/s"
+        bifurcations.extend(_counted(crossed, n_prev, n_new, w_from, speed_tol))
         mu_prev = record(taken.u_new, taken.extra_new, taken.residual)
-        w = speeds[-1]
         if progress is not None:
             progress(min(abs(w - w_start), total), total)
         if w >= hi or w <= lo:
-            reached = hi if w >= hi else lo
-            return (f"reached {reached:g} rad/s" if reached != w_start
-                    else f"the branch turned back past the start ({w:.6g} rad/s)")
+            return f"the branch turned back past the start ({w:.6g} rad/s)"
         near = [k for k, t in enumerate(targets)
                 if np.linalg.norm(taken.u_new - t) < 1.5 * taken.h]
         if near:
@@ -311,6 +316,28 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
                   amplitudes=amp, bifurcations=tuple(bifurcations), status=status,
                   message=message, period_multiple=problem.periods,
                   station=orbit_station(problem.system))
+
+
+def _land(problem: _Problem, taken: Step, end: float, tol: float,
+          crossed: list[Bifurcation], record: Callable[..., np.ndarray],
+          bifurcations: list[Bifurcation], counts: tuple[int, int],
+          speed_tol: float) -> None:
+    """Record the step's point at the speed ``end`` of the range it crossed (corrected
+    at that speed) and the step's crossings that lie before it; where that correction
+    fails, the step's own last point past the end."""
+    w_from = problem.state(taken.u)[1]
+    inside = [b for b in crossed if min(w_from, end) <= b.speed <= max(w_from, end)]
+    try:
+        u, _jac, v, _n, res = correct_at(problem.evaluate, taken.u, taken.u_new,
+                                         problem.n, end / problem.w_ref, tol)
+    except (ConvergenceError, SimulationError, np.linalg.LinAlgError):
+        u, v, res, inside = taken.u_new, taken.extra_new, taken.residual, crossed
+    if len(inside) == len(crossed):
+        bifurcations.extend(_counted(crossed, *counts, w_from, speed_tol))
+    else:  # the crossings past the end are not on this branch's range
+        n_end = outside_unit_circle(by_modulus(np.linalg.eigvals(v.phi)))
+        bifurcations.extend(_counted(inside, counts[0], n_end, w_from, speed_tol))
+    record(u, v, res)
 
 
 def _first_point(problem: _Problem, system: RotorSystem, case: Case | None, speed: float,

@@ -62,6 +62,21 @@ def correct(evaluate: Evaluate, predicted: np.ndarray, along: np.ndarray, tol: f
                            f"(scaled residual {res:.3g})", partial=u, residual=res)
 
 
+def correct_at(evaluate: Evaluate, u0: np.ndarray, u1: np.ndarray, row: int, value: float,
+               tol: float, max_iterations: int = 30
+               ) -> tuple[np.ndarray, np.ndarray, Any, int, float]:
+    """The branch's point where unknown ``row`` equals ``value``, between the points
+    ``u0`` and ``u1`` that bracket it: Newton from their linear interpolation with that
+    unknown held (where a branch leaves its range, its last point lands on the range's
+    end instead of past it). Returns what :func:`correct` does."""
+    s = (value - u0[row]) / (u1[row] - u0[row])
+    guess = u0 + s * (u1 - u0)
+    guess[row] = value
+    hold = np.zeros(guess.size)
+    hold[row] = 1.0
+    return correct(evaluate, guess, hold, tol, max_iterations)
+
+
 def locate_zero(evaluate: Evaluate, u: np.ndarray, along: np.ndarray, h: float,
                 g: Callable[[np.ndarray, np.ndarray, Any], float], g0: float, g1: float,
                 tol: float, parameter_tol: float, g_tol: float = 1e-10
