@@ -189,6 +189,21 @@ def test_subcritical_cycle_bounds_the_basin_below_the_threshold() -> None:
     assert outcome[1.5] > 3.0 * start
 
 
+def test_the_whirl_branch_ends_on_its_range() -> None:
+    """Down to 0.9 of the Hopf speed the branch's last point is the cycle at that
+    speed, not the step's point past it: integrated one period by simulate (not the
+    shooting's variational equations) it returns to its start to 1e-6 c."""
+    hp = hopf_point(PAPER)
+    branch = continue_whirl(PAPER, hopf=hp, speed_min=0.9 * hp.hopf_speed)
+    assert branch.speeds[-1] == pytest.approx(0.9 * hp.hopf_speed, rel=1e-13)
+    assert "left" in branch.message
+    assert branch.speeds.min() >= 0.9 * hp.hopf_speed * (1 - 1e-13)
+    c = PAPER.bearing.radial_clearance
+    sim = simulate(balanced(PAPER), float(branch.speeds[-1]), t_end=float(branch.periods[-1]),
+                   initial=branch.states[-1], rtol=1e-11, atol=1e-11, output="steps")
+    assert np.abs(sim.journal_position[-1] - branch.states[-1][:2]).max() < 1e-6 * c
+
+
 @pytest.mark.slow
 def test_commands_hopf_and_whirl_branch(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """Real processes: ``oilwhirl hopf --json`` and ``oilwhirl continue --orbit whirl``

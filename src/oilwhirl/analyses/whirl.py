@@ -30,6 +30,7 @@ References
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -51,7 +52,7 @@ from oilwhirl.model.options import (
     SPEED_TOL,
 )
 from oilwhirl.results.periodic import WhirlBifurcation, WhirlBranch
-from oilwhirl.solvers.arclength import correct, locate_zero, tangent
+from oilwhirl.solvers.arclength import correct, correct_at, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
 from oilwhirl.solvers.variational import Variational, monodromy
@@ -329,6 +330,13 @@ class _WhirlSteps:
         problem, points = self.problem, self.points
         p_new, size_new = taken.extra_new
         found, fold_point = self._bifurcations(taken, p_new)
+        (lo, hi), w_new = self.speed_range, problem.unpack(taken.u_new)[2]
+        left = not lo <= w_new <= hi
+        if left:  # the last point lands on the range's end
+            taken, p_new, size_new, found = self._landed(taken, hi if w_new > hi else lo,
+                                                         found)
+            if fold_point is not None and not lo <= problem.unpack(fold_point[0])[2] <= hi:
+                fold_point = None
         points.bifurcations.extend(found)
         self.point, self.eccentricity = p_new, size_new[1]
         if fold_point is not None:  # the fold itself is a point of the branch
@@ -343,11 +351,28 @@ class _WhirlSteps:
         if self.eccentricity > limit:
             return (f"the orbit reached e/c {self.eccentricity:.4f} (limit {limit:g}) at "
                     f"{w:.6g} rad/s")
-        if not lo <= w <= hi:
+        if left:
             return f"the branch left {lo:.6g}-{hi:.6g} rad/s at {w:.6g} rad/s"
         if self.stop_at_fold and any(b.kind == "fold" for b in points.bifurcations):
             return f"stopped after the fold of cycles, at {w:.6g} rad/s"
         return None
+
+    def _landed(self, taken: Step, end: float, found: list[WhirlBifurcation]
+                ) -> tuple[Step, _Point, tuple[float, float, float], list[WhirlBifurcation]]:
+        """The step ended at the speed ``end`` of the range it left (corrected there),
+        with its bifurcations before that speed; the step as it was where that
+        correction fails."""
+        problem = self.problem
+        w_from = problem.unpack(taken.u)[2]
+        try:
+            u, _jac, point, _n, res = correct_at(problem.evaluate, taken.u, taken.u_new,
+                                                 problem.n + 1, end / problem.w_ref, self.tol)
+        except (ConvergenceError, SimulationError, np.linalg.LinAlgError):
+            return taken, *taken.extra_new, found
+        size = _orbit_sizes(problem, end, point)
+        kept = [b for b in found if min(w_from, end) <= b.speed <= max(w_from, end)]
+        return (dataclasses.replace(taken, u_new=u, residual=res, extra_new=(point, size)),
+                point, size, kept)
 
     def _bifurcations(self, taken: Step, p_new: _Point
                       ) -> tuple[list[WhirlBifurcation],
