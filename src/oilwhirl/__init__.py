@@ -84,7 +84,7 @@ _EXPORTS: dict[str, str] = {
     "continue_periodic": "oilwhirl.analyses.continuation",
     "switch_at_period_doubling": "oilwhirl.analyses.continuation",
     "switch_at_period_doublings": "oilwhirl.analyses.continuation",
-    "HopfPoint": "oilwhirl.analyses.hopf",
+    "HopfPoint": "oilwhirl.results.hopf",
     "hopf_point": "oilwhirl.analyses.hopf",
     "WhirlBranch": "oilwhirl.results.periodic",
     "continue_whirl": "oilwhirl.analyses.whirl",
@@ -207,7 +207,7 @@ if TYPE_CHECKING:  # what static checkers and IDEs see
         find_equilibrium,
     )
     from oilwhirl.analyses.floquet import FloquetResult, floquet
-    from oilwhirl.analyses.hopf import HopfPoint, hopf_point
+    from oilwhirl.analyses.hopf import hopf_point
     from oilwhirl.analyses.linear import LinearModel, linearize
     from oilwhirl.analyses.modes import campbell, modes
     from oilwhirl.analyses.runup import RunUp, run_up
@@ -238,6 +238,7 @@ if TYPE_CHECKING:  # what static checkers and IDEs see
     )
     from oilwhirl.model.case import Bearing, Case, Controller, Rotor, jeffcott_case, paper_case
     from oilwhirl.model.study import Study, load_study
+    from oilwhirl.results.hopf import HopfPoint
     from oilwhirl.results.modes import CampbellDiagram, ModalAnalysis
     from oilwhirl.results.status import Status
     from oilwhirl.solvers.variational import Variational, integrate_variational

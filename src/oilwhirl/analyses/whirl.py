@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from oilwhirl.analyses.equilibrium import find_equilibrium
-from oilwhirl.analyses.hopf import HopfPoint, hopf_point
+from oilwhirl.analyses.hopf import hopf_point
 from oilwhirl.analyses.periodic import ORBIT_SAMPLES
 from oilwhirl.errors import ConvergenceError, InputError, SimulationError
 from oilwhirl.films import NOT_SMOOTH_AT_CENTRE
@@ -51,6 +51,7 @@ from oilwhirl.model.options import (
     MAX_POINTS_WHIRL,
     SPEED_TOL,
 )
+from oilwhirl.results.hopf import HopfPoint
 from oilwhirl.results.periodic import WhirlBifurcation, WhirlBranch
 from oilwhirl.solvers.arclength import correct, correct_at, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow

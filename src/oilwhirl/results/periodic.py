@@ -17,7 +17,7 @@ from oilwhirl.model.case import Case
 from oilwhirl.results.base import ComparableResult
 
 if TYPE_CHECKING:
-    from oilwhirl.analyses.hopf import HopfPoint
+    from oilwhirl.results.hopf import HopfPoint
     from oilwhirl.systems.protocol import RotorSystem
 
 __all__ = ["Bifurcation", "Branch", "FloquetResult", "WhirlBifurcation", "WhirlBranch"]
