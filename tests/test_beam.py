@@ -50,6 +50,7 @@ from oilwhirl.films.force import film_block
 from oilwhirl.model.beam import Disc, ShaftSection
 from oilwhirl.model.case import beam_case
 from oilwhirl.model.casefile import case_from_dict, case_to_toml
+from oilwhirl.report.paper_whip import pinned_bending_frequency
 from oilwhirl.systems.beam_matrices import assemble, element_matrices, reduce
 from oilwhirl.systems.protocol import ModalSystem
 from oilwhirl.systems.rigid import system_for
@@ -481,6 +482,9 @@ def test_oil_whip_locks_onto_the_first_bending_mode() -> None:
     keep = np.setdiff1d(np.arange(n), [0, 1, n - 4, n - 3])
     pinned = float(np.sqrt(np.sort(np.linalg.eigvals(np.linalg.solve(
         m[np.ix_(keep, keep)], k[np.ix_(keep, keep)])).real)[0]))
+    # the report's route to it: modes of the reduced shaft on 1e12 N/m supports (the
+    # shaft's ~1.5e6 N/m over that, and the reduction, below 2e-6)
+    assert pinned_bending_frequency(case) == pytest.approx(pinned, rel=2e-6)
     ru = run_up(case, 900.0, 1900.0, 300.0, bins=20)
     assert ru.complete, ru.message
     ramp = ru.up

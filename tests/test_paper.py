@@ -9,6 +9,7 @@ import pytest
 from oilwhirl import find_equilibrium, paper_case
 from oilwhirl.cli import main
 from oilwhirl.report.paper import FIGURES, MARKER
+from oilwhirl.report.paper_whip import WHIP_FIGURES
 
 
 def _run(capsys, *argv: str):  # type: ignore[no-untyped-def]
@@ -81,9 +82,25 @@ def test_paper_quick_end_to_end(capsys, tmp_path) -> None:  # type: ignore[no-un
     assert "src=\"fig" not in html  # self-contained
     assert not list(out.glob(".*.tmp"))
     assert "agrees" in text
-    # an earlier output directory is overwritten without --force
-    code, _, err = _run(capsys, "paper", "--quick", "--out", str(out))
+    # an earlier output directory is overwritten without --force; --flexible adds the
+    # oil-whip section: its figures, and the run-up's onset and lock-in against the
+    # two references it does not come from (tests/test_beam.py checks the same run-up)
+    code, _, err = _run(capsys, "paper", "--quick", "--flexible", "--out", str(out))
     assert code == 0, err
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(WHIP_FIGURES) <= set(summary["figures"])
+    assert summary["settings"]["flexible"] is True
+    for name in WHIP_FIGURES:
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+    whip = summary["numbers"]["flexible_rotor"]
+    assert whip["hopf_speed"] < whip["onset_speed"] < 1150.0
+    assert 0.47 < whip["onset_ratio"] < 0.53
+    assert whip["locked_frequency"] == pytest.approx(whip["bending_frequency_pinned"],
+                                                     rel=0.03)
+    assert whip["ratio_at_top_speed"] < 0.43
+    md = (out / "report.md").read_text()
+    assert "oil whip on a flexible rotor" in md
+    assert "](whip_frequency.png)" in md
 
 
 def test_paper_refuses_a_foreign_directory(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]

@@ -20,6 +20,10 @@ def register(sub: Any) -> None:
                    help="output directory (default ./oilwhirl-paper)")
     p.add_argument("--quick", action="store_true",
                    help="a fast smoke version: 5 s transients, coarse sweeps")
+    p.add_argument("--flexible", action="store_true",
+                   help="add the section on oil whip of a flexible rotor: the beam "
+                   "example's run-up into whip against its Hopf point and bending "
+                   "frequency (about a minute more, half of it compiling on first use)")
     p.add_argument("--force", action="store_true",
                    help="write into a non-empty directory that is not earlier output")
     p.set_defaults(handler=_cmd_paper)
@@ -35,7 +39,8 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     def show(msg: str) -> None:
         print(msg, file=sys.stderr, flush=True)
 
-    summary = reproduce_paper(args.out, quick=args.quick, force=args.force, progress=show)
+    summary = reproduce_paper(args.out, quick=args.quick, force=args.force,
+                              flexible=args.flexible, progress=show)
     print(f"oilwhirl paper: wrote {len(summary['figures'])} figures, report.md, report.html "
           f"and summary.json to {args.out} in {summary['wall_time_s']:.1f} s")
     for r in summary["comparison"]:

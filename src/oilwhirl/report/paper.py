@@ -40,6 +40,7 @@ from oilwhirl.report.paper_bifurcations import (
 )
 from oilwhirl.report.paper_output import MARKER, check_paper_output, mark_paper_output
 from oilwhirl.report.paper_values import PAPER_VALUES
+from oilwhirl.report.paper_whip import WHIP_FIGURES, whip_blocks, whip_numbers
 from oilwhirl.report.plot_runup import plot_amplitudes, plot_bifurcation, plot_waterfall
 from oilwhirl.report.plotting import (
     plot_eigenvalues,
@@ -83,6 +84,8 @@ class PaperSettings:
     """What the run covers; ``quick`` shortens the transients for a smoke test."""
 
     quick: bool = False
+    flexible: bool = False
+    """Add the section on oil whip of a flexible rotor (:mod:`oilwhirl.report.paper_whip`)."""
 
     @property
     def t_end(self) -> float:
@@ -134,7 +137,7 @@ def _rel(ours: float, paper: float) -> str:
 
 
 def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
-                    force: bool = False,
+                    force: bool = False, flexible: bool = False,
                     progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Run every analysis of the seed paper and write figures, report and summary.
 
@@ -145,6 +148,9 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
         output is refused unless ``force``).
     quick : bool
         Shorter transients (5 s, switch-off at 2.5 s) and coarser sweeps: a smoke test.
+    flexible : bool
+        Add the section on oil whip of a flexible rotor: the beam example's run-up into
+        whip against its Hopf point and its pinned bending frequency.
     progress : callable, optional
         Called with a one-line message as each piece is done.
 
@@ -156,7 +162,7 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     out = Path(out)
     check_paper_output(out, quick=quick, force=force)
     mark_paper_output(out, quick=quick, version=__version__)
-    st = PaperSettings(quick=quick)
+    st = PaperSettings(quick=quick, flexible=flexible)
     start = time.perf_counter()
     written: list[str] = []
     numbers: dict[str, Any] = {}
@@ -214,6 +220,8 @@ def _reproduce(out: Path, st: PaperSettings, numbers: dict[str, Any],
     # --- beyond the paper: continuation, Hopf point, whirl cycle, stability maps -----
     numbers["bifurcations"] = bifurcation_numbers(case, st.quick, fig, say)
     numbers["runup"] = _runup_section(case, st, fig, say)
+    if st.flexible:  # --- beyond the paper: oil whip on a flexible rotor ------------
+        numbers["flexible_rotor"] = whip_numbers(fig, say)
     # --- report --------------------------------------------------------------------
     comparison = _comparison(numbers, summaries, free, p_family, pd_family,
                              case.bearing.radial_clearance, st.quick)
@@ -223,9 +231,10 @@ def _reproduce(out: Path, st: PaperSettings, numbers: dict[str, Any],
         "status": "ok",
         "complete": True,
         "settings": {"t_end": st.t_end, "switch_off_at": st.switch_off, "kp": KP, "kd": KD,
-                     "rtol": st.rtol, "atol_in_clearances": st.atol},
+                     "rtol": st.rtol, "atol_in_clearances": st.atol,
+                     "flexible": st.flexible},
         "versions": _versions(),
-        "figures": FIGURES,
+        "figures": {**FIGURES, **(WHIP_FIGURES if st.flexible else {})},
         "comparison": comparison,
         "numbers": numbers,
         "wall_time_s": time.perf_counter() - start,
@@ -654,6 +663,7 @@ def _report_blocks(summary: dict[str, Any], comparison: list[dict[str, Any]],
                                          "(b, kd = 1 s, kp = 0, 1, 2, 5)."),
         *bifurcation_blocks(numbers["bifurcations"]),
         *_runup_blocks(numbers, stab["threshold_speed"], st),
+        *(whip_blocks(numbers["flexible_rotor"]) if st.flexible else []),
         Heading("Reproduce"),
         Paragraph("`oilwhirl paper --out DIR` (add `--quick` for the smoke version). Every "
                   "number above is in `summary.json`; the figures are the PNGs beside this "

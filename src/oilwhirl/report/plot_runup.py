@@ -9,10 +9,10 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from oilwhirl.report.style import COLORS, new_figure, styled
-from oilwhirl.results.runup import RunUp
+from oilwhirl.results.runup import RampResult, RunUp
 
-__all__ = ["plot_amplitudes", "plot_bifurcation", "plot_runup_history", "plot_waterfall",
-           "runup_figures"]
+__all__ = ["plot_amplitudes", "plot_bifurcation", "plot_oil_whip", "plot_runup_history",
+           "plot_waterfall", "runup_figures", "station_amplitudes"]
 
 _RAMP_COLOR = {"up": COLORS[0], "down": COLORS[1]}
 
@@ -197,6 +197,76 @@ def plot_runup_history(ru: RunUp) -> Figure:
     extra = ax_speed.get_legend_handles_labels()
     ax.legend(handles[0] + extra[0], handles[1] + extra[1], fontsize=8, loc="lower left")
     fig.suptitle(_title(ru, "Time history"), fontsize=11)
+    return fig
+
+
+def station_amplitudes(ramp: RampResult) -> dict[str, np.ndarray]:
+    """Each named station's (journals', discs') amplitude per bin of ``ramp``: half the
+    larger peak-to-peak of y and z over the bin's samples, m (NaN for an empty bin)."""
+    sim = ramp.simulation
+    if sim.station_position is None:
+        return {}
+    speeds = sim.speeds
+    lo, hi = np.minimum(ramp.edges[:-1], ramp.edges[1:]), np.maximum(ramp.edges[:-1],
+                                                                      ramp.edges[1:])
+    out = {}
+    for k, name in enumerate(sim.stations):
+        if name.startswith("node "):
+            continue
+        q = sim.station_position[:, k]
+        amp = np.full(ramp.speeds.size, np.nan)
+        for b in range(ramp.speeds.size):
+            inside = (speeds >= lo[b]) & (speeds < hi[b])
+            if inside.sum() > 1:
+                amp[b] = 0.5 * float(np.ptp(q[inside], axis=0).max())
+        out[name] = amp
+    return out
+
+
+@styled
+def plot_oil_whip(ru: RunUp, hopf_speed: float, bending_frequency: float) -> Figure:
+    """Oil whirl turning into oil whip on a run-up: (a) the frequency of the
+    subsynchronous vibration against speed, with half the speed, the equilibrium's Hopf
+    speed and the shaft's first bending frequency; (b) each journal's and disc's
+    amplitude per bin."""
+    ramp = ru.up if ru.up is not None else ru.ramps[0]
+    c = ru.case.bearing.radial_clearance if not ru.case.bearings else min(
+        b.radial_clearance for b in ru.case.bearings if b.is_film)
+    fig = new_figure(7.5, 6.8)
+    ax_f, ax_a = fig.subplots(2, 1, sharex=True)
+    whirl = ramp.subsynchronous_ratio * ramp.speeds
+    strong = ramp.subsynchronous_amplitude >= ru.onset_threshold * c
+    ax_f.plot(ramp.speeds[strong], whirl[strong], "o", color=COLORS[0], ms=5,
+              label=f"subsynchronous peak (amplitude above {ru.onset_threshold:g} c)")
+    ax_f.plot(ramp.speeds[~strong], whirl[~strong], "o", mfc="none", color=COLORS[0],
+              ms=4, alpha=0.6, label="subsynchronous peak, below that")
+    span = np.array([ramp.speeds.min(), ramp.speeds.max()])
+    ax_f.plot(span, 0.5 * span, ":", color="0.35", lw=1.2, label="0.5x (half the speed)")
+    ax_f.axhline(bending_frequency, color=COLORS[1], ls="--", lw=1.2,
+                 label=f"first bending frequency, pinned at the bearings "
+                 f"({bending_frequency:.0f} rad/s)")
+    for ax in (ax_f, ax_a):
+        ax.axvline(hopf_speed, color=COLORS[2], lw=1.0, ls="-.")
+        ax.axvline(2 * bending_frequency, color=COLORS[1], lw=0.8, ls=":")
+    ax_f.annotate(f"Hopf point {hopf_speed:.0f} rad/s", (hopf_speed, 0.5 * hopf_speed),
+                  xytext=(6, -30), textcoords="offset points", color=COLORS[2], fontsize=8)
+    ax_f.annotate("twice the bending frequency", (2 * bending_frequency,
+                                                  bending_frequency),
+                  xytext=(6, -40), textcoords="offset points", color=COLORS[1], fontsize=8)
+    ax_f.set_ylabel("whirl frequency [rad/s]")
+    ax_f.set_ylim(0.0, 1.15 * max(float(np.nanmax(whirl)), bending_frequency,
+                                  0.5 * float(span[1])))
+    ax_f.legend(fontsize=7.5, loc="upper left", framealpha=0.95)
+    for i, (name, amp) in enumerate(station_amplitudes(ramp).items()):
+        ax_a.plot(ramp.speeds, 1e6 * amp, "-o", ms=3, lw=1.4, color=COLORS[i % len(COLORS)],
+                  label=name)
+    ax_a.axhline(_um(c), color="0.4", lw=0.8, ls="--",
+                 label=f"radial clearance {_um(c):.1f} µm")
+    ax_a.set_ylabel("amplitude (half p-p) [µm]")
+    ax_a.set_xlabel("rotor speed [rad/s]")
+    ax_a.set_ylim(bottom=0.0)
+    ax_a.legend(fontsize=7.5, loc="upper left", framealpha=0.95)
+    fig.suptitle(_title(ru, "Oil whirl and oil whip"), fontsize=11)
     return fig
 
 

@@ -211,11 +211,20 @@ def window_label(sim: Simulation, t_start: float, t_end: float) -> str:
     return f"{_phase_label(sim, k)}, {t_start:g}-{t_end:g} s"
 
 
-def _speed_tag(sim: Simulation, *, law: bool = True) -> str:
+def _speed_tag(sim: Simulation, *, law: bool = True,
+               window: tuple[float, float] | None = None) -> str:
     """The run in words: rotor (and film model), speed and law, for every title (the
     law left out with ``law=False`` where the title names it already, unless it
-    switches)."""
-    tag = f"{sim.case.title}, ω = {sim.speed:g} rad/s"
+    switches). A ramp's speed is given over ``window`` (s), or as its law in time."""
+    if sim.acceleration == 0.0:
+        speed = f"ω = {sim.speed:g} rad/s"
+    elif window is not None:
+        lo, hi = sorted(sim.speed + sim.acceleration * np.clip(window, 0.0, sim.t_reached))
+        speed = f"ω = {lo:.0f}-{hi:.0f} rad/s (ramp at {sim.acceleration:g} rad/s²)"
+    else:
+        speed = f"ω = {sim.speed:g} {'+' if sim.acceleration > 0 else '-'} " \
+                f"{abs(sim.acceleration):g} t rad/s"
+    tag = f"{sim.case.title}, {speed}"
     switches = [f"{'off' if step.law == 'none' else 'on'} at {t:g} s"
                 for t, step in sim.schedule[1:]]
     if switches:
@@ -315,10 +324,16 @@ def _named_stations(sim: Simulation) -> list[int]:
     return [k for k, name in enumerate(sim.stations) if not name.startswith("node ")]
 
 
+_OWN_SCALE = 5.0
+"""A journal's panel takes its clearance's scale where the common one is this many
+clearances or more."""
+
+
 @styled
 def plot_station_orbits(sim: Simulation, window: tuple[float, float]) -> Figure:
     """The orbit of every journal and disc of a flexible rotor over one window, each in
-    its own panel at one scale (µm); a journal's in its bearing's clearance circle."""
+    its own panel at one scale (µm); a journal's in its bearing's clearance circle (at
+    the clearance's scale where a disc orbits more than 5 clearances out)."""
     if sim.station_position is None:
         raise ValueError("this simulation has no station positions")
     picked = _named_stations(sim)
@@ -343,9 +358,14 @@ def plot_station_orbits(sim: Simulation, window: tuple[float, float]) -> Figure:
             phi = np.linspace(0.0, 2.0 * np.pi, 361)
             ax.plot(c_um * np.cos(phi), c_um * np.sin(phi), color="0.75", lw=2.0,
                     zorder=0, label="clearance circle")
-            lim = max(1.1 * c_um, half)
+            # the common scale, unless a disc's orbit dwarfs the clearance (oil whip):
+            # then each journal in its clearance circle, said in its title
+            own = half > _OWN_SCALE * c_um
+            lim = 1.1 * c_um if own else max(1.1 * c_um, half)
             ax.set_xlim(-lim, lim)
             ax.set_ylim(-lim, lim)
+            if own:
+                name += " (its clearance's scale)"
             size = float(np.ptp(q[:, j], axis=0).max())
             if size < 0.1 * c_um:  # too small to see in the clearance: a zoomed inset
                 _orbit_inset(ax, q[:, j], size, col)
@@ -361,7 +381,7 @@ def plot_station_orbits(sim: Simulation, window: tuple[float, float]) -> Figure:
     fig.supxlabel("dot: the position at the window's start; a journal in its bearing's "
                   "clearance circle, a disc about the middle of its orbit", fontsize=8)
     fig.suptitle(f"Orbits of the journals and discs, {window_label(sim, *window)}, "
-                 f"{_speed_tag(sim, law=False)}", fontsize=10)
+                 f"{_speed_tag(sim, law=False, window=window)}", fontsize=10)
     return fig
 
 
