@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from oilwhirl.analyses.floquet import floquet
-from oilwhirl.analyses.periodic import ORBIT_SAMPLES, periodic_model, periodic_start
+from oilwhirl.analyses.periodic import ShootingProblem, periodic_model, periodic_start
 from oilwhirl.errors import ConvergenceError, InputError, SimulationError
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL, MAX_POINTS_FORCED, SPEED_TOL
@@ -41,7 +41,7 @@ from oilwhirl.results.periodic import Bifurcation, Branch
 from oilwhirl.solvers.arclength import correct, correct_at, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
-from oilwhirl.solvers.variational import Variational, explicit_method, integrate_system
+from oilwhirl.solvers.variational import Variational, explicit_method
 from oilwhirl.systems.protocol import RotorSystem, orbit_station
 
 __all__ = ["Bifurcation", "Branch", "already_followed", "continue_periodic",
@@ -53,44 +53,13 @@ _KINDS = {"period_doubling": "a multiplier through -1",
           "neimark_sacker": "a complex pair through the unit circle"}
 
 
-class _Problem:
-    """F and its Jacobian in scaled unknowns u = (x0 / S, w / w_ref)."""
-
-    def __init__(self, system: RotorSystem, case: Case | None, w_ref: float, rtol: float,
-                 atol: float, periods: int = 1) -> None:
-        self.case, self.w_ref, self.rtol, self.atol = case, w_ref, rtol, atol
-        self.periods = periods
-        self.system = system
-        self.n = self.system.size
-        self.scale = self.system.state_scale(w_ref)
-        self.equations = self.system.equations()
-
-    def state(self, u: np.ndarray) -> tuple[np.ndarray, float]:
-        return u[:self.n] * self.scale, float(u[self.n] * self.w_ref)
-
-    def integrate(self, w: float, x0: np.ndarray) -> Variational:
-        """Its periods from ``x0`` with the variational equations, the orbit sampled by
-        the same integration (:data:`ORBIT_SAMPLES` per period) for its measures."""
-        return integrate_system(self.system, w, x0, self.periods * 2 * math.pi / w,
-                                method=explicit_method(self.system), rtol=self.rtol, atol=self.atol,
-                                max_steps=200_000 * self.periods,
-                                samples=ORBIT_SAMPLES * self.periods)
-
-    def evaluate(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, Variational]:
-        x0, w = self.state(u)
-        if not w > 0:
-            raise ConvergenceError(f"the branch reached a non-positive speed ({w:g} rad/s)")
-        period = self.periods * 2 * math.pi / w
-        v = self.integrate(w, x0)
-        n = self.n
-        f_end = np.empty(n)
-        self.equations.rhs(period, v.state, self.system.parameters(w), f_end)
-        dfdw = v.d_state_d_speed + f_end * (-period / w)
-        residual = (v.state - x0) / self.scale
-        jac = np.empty((n, n + 1))
-        jac[:, :n] = (v.phi - np.eye(n)) * self.scale[None, :] / self.scale[:, None]
-        jac[:, n] = dfdw * self.w_ref / self.scale
-        return residual, jac, v
+def _forced(system: RotorSystem, case: Case | None, w_ref: float, rtol: float, atol: float,
+            periods: int = 1) -> ShootingProblem:
+    """The forced orbit's shooting problem, integrated by the system's explicit method
+    (a branch's points are accuracy-bound, not stiff, up to its end near the shell)."""
+    return ShootingProblem(system, w_ref, case=case, periods=periods,
+                           method=explicit_method(system), rtol=rtol, atol=atol,
+                           max_steps=200_000 * periods)
 
 
 def continue_periodic(model: Case | RotorSystem, speed_start: float, speed_end: float, *,
@@ -133,7 +102,7 @@ def continue_periodic(model: Case | RotorSystem, speed_start: float, speed_end: 
         raise InputError("need 0 < step <= max_step")
     system, case = periodic_model(model, control)
     direction = 1.0 if speed_end > speed_start else -1.0
-    problem = _Problem(system, case, float(speed_start), rtol, atol)
+    problem = _forced(system, case, float(speed_start), rtol, atol)
     u, jac, v, res = _first_point(problem, system, case, float(speed_start), tol)
     lo, hi = sorted((float(speed_start), float(speed_end)))
     return _follow(problem, u, v, res, tangent(jac, None, direction), lo, hi, step=step,
@@ -174,7 +143,7 @@ def switch_at_period_doubling(branch: Branch, bifurcation: Bifurcation, *,
     if not lo < w_pd < hi:
         raise InputError(f"the speed range {lo:g}-{hi:g} rad/s must contain the period "
                          f"doubling at {w_pd:.6g} rad/s")
-    one = _Problem(system, branch.case, w_pd, rtol, atol)
+    one = _forced(system, branch.case, w_pd, rtol, atol)
     u_pd = np.r_[bifurcation.initial_state / one.scale, 1.0]
     _r, jac1, v1 = one.evaluate(u_pd)
     old_tangent = tangent(jac1, None, 1.0)
@@ -189,7 +158,7 @@ def switch_at_period_doubling(branch: Branch, bifurcation: Bifurcation, *,
     e = np.r_[np.real(vecs[:, k]) / one.scale, 0.0]
     e -= (e @ old_tangent) * old_tangent
     e /= np.linalg.norm(e)
-    two = _Problem(system, branch.case, w_pd, rtol, atol, periods=2)
+    two = _forced(system, branch.case, w_pd, rtol, atol, periods=2)
     h = step
     while True:
         try:
@@ -228,7 +197,7 @@ def already_followed(switched: list[Branch], bifurcation: Bifurcation, speed_tol
     return any(abs(s.speeds[-1] - bifurcation.speed) <= 10 * speed_tol for s in switched)
 
 
-def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
+def _follow(problem: ShootingProblem, u: np.ndarray, v: Variational, res: float,
             along: np.ndarray, lo: float, hi: float, *, step: float, max_step: float,
             tol: float, speed_tol: float, max_points: int,
             progress: Callable[[float, float], None] | None,
@@ -318,7 +287,7 @@ def _follow(problem: _Problem, u: np.ndarray, v: Variational, res: float,
                   station=orbit_station(problem.system))
 
 
-def _land(problem: _Problem, taken: Step, end: float, tol: float,
+def _land(problem: ShootingProblem, taken: Step, end: float, tol: float,
           crossed: list[Bifurcation], record: Callable[..., np.ndarray],
           bifurcations: list[Bifurcation], counts: tuple[int, int],
           speed_tol: float) -> None:
@@ -340,7 +309,7 @@ def _land(problem: _Problem, taken: Step, end: float, tol: float,
     record(u, v, res)
 
 
-def _first_point(problem: _Problem, system: RotorSystem, case: Case | None, speed: float,
+def _first_point(problem: ShootingProblem, system: RotorSystem, case: Case | None, speed: float,
                  tol: float) -> tuple[np.ndarray, np.ndarray, Variational, float]:
     """The branch's first point: Newton at fixed speed (the tangent's speed row held)
     from the linearised response, or, where that start is not good enough (a heavily
@@ -383,7 +352,7 @@ def _counted(crossed: list[Bifurcation], n_prev: int, n_new: int, w_from: float,
     return out
 
 
-def _locate(problem: _Problem, u: np.ndarray, along: np.ndarray, h: float,
+def _locate(problem: ShootingProblem, u: np.ndarray, along: np.ndarray, h: float,
             mu_a: np.ndarray, mu_b: np.ndarray, k: int, tol: float, speed_tol: float
             ) -> Bifurcation:
     """Where ``|mu_k| = 1`` between ``u`` and ``u + h along``. With the multipliers sorted

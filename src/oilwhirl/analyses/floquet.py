@@ -25,7 +25,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from oilwhirl.analyses.periodic import periodic_model, periodic_start
+from oilwhirl.analyses.periodic import ShootingProblem, periodic_model, periodic_start
 from oilwhirl.errors import (
     ConvergenceError,
     InputError,
@@ -38,7 +38,7 @@ from oilwhirl.model.case import Case, Controller
 from oilwhirl.model.options import DEFAULT_ATOL, DEFAULT_RTOL
 from oilwhirl.results.periodic import FloquetResult
 from oilwhirl.solvers.multipliers import by_modulus
-from oilwhirl.solvers.variational import Variational, monodromy
+from oilwhirl.solvers.variational import Variational
 from oilwhirl.systems.protocol import RotorSystem, orbit_station
 
 __all__ = ["FloquetResult", "floquet"]
@@ -102,13 +102,11 @@ def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | No
     if not (math.isfinite(speed) and speed > 0):
         raise InputError(f"speed must be a positive angular speed, got {speed!r}")
     system, case = periodic_model(model, control)
-    scale = system.state_scale(speed)
+    problem = ShootingProblem(system, speed, case=case, method=method, rtol=rtol, atol=atol)
     if segments > 1:
-        return _multiple_shooting(system, case, speed, initial, segments, method, rtol,
-                                  atol, tol, max_iterations, scale)
+        return _multiple_shooting(problem, speed, initial, segments, tol, max_iterations)
     try:
-        return _single_shooting(system, case, speed, initial, method, rtol, atol, tol,
-                                max_iterations, scale)
+        return _single_shooting(problem, speed, initial, tol, max_iterations)
     except ConvergenceError as single:
         if initial is not None:
             raise
@@ -117,8 +115,7 @@ def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | No
         tried = [f"one arc: {single}"]
         for arcs in _FALLBACK_ARCS:
             try:
-                return _multiple_shooting(system, case, speed, None, arcs, method, rtol,
-                                          atol, tol, max_iterations, scale)
+                return _multiple_shooting(problem, speed, None, arcs, tol, max_iterations)
             except (ConvergenceError, SimulationError) as exc:
                 tried.append(f"{arcs} arcs: {exc}")
         raise ConvergenceError(
@@ -132,12 +129,11 @@ _FALLBACK_ARCS = (4, 16)
 not converge."""
 
 
-def _single_shooting(system: RotorSystem, case: Case | None, speed: float,
-                     initial: np.ndarray | None, method: str, rtol: float, atol: float,
-                     tol: float, max_iterations: int, scale: np.ndarray) -> FloquetResult:
+def _single_shooting(problem: ShootingProblem, speed: float, initial: np.ndarray | None,
+                     tol: float, max_iterations: int) -> FloquetResult:
     """Newton on the period map ``x(T; x0) - x0 = 0``, its steps damped to stay inside the
     system's domain."""
-    period = 2.0 * math.pi / speed
+    system, case, scale = problem.system, problem.case, problem.scale
     x0 = (periodic_start(system, case, speed, 0.0) if initial is None
           else np.asarray(initial, float).reshape(system.size))
     inside = _domain(system, speed)
@@ -156,8 +152,8 @@ def _single_shooting(system: RotorSystem, case: Case | None, speed: float,
         check_interrupt()
         factor = 100.0 if loose else 1.0
         try:
-            v = monodromy(system, speed, x0, period, method, rtol * factor, atol * factor,
-                          samples=0 if loose else _SAMPLES)
+            v = problem.integrate(speed, x0, samples=0 if loose else _SAMPLES,
+                                  tolerance_factor=factor)
         except (TrajectoryContactError, StepSizeError) as exc:
             if previous is None:  # the start itself
                 raise ConvergenceError(
@@ -227,12 +223,11 @@ def _result(system: RotorSystem, case: Case | None, speed: float, x0: np.ndarray
         station=orbit_station(system))
 
 
-def _multiple_shooting(system: RotorSystem, case: Case | None, speed: float,
-                       initial: np.ndarray | None, n: int, method: str, rtol: float,
-                       atol: float, tol: float, max_iterations: int, scale: np.ndarray
-                       ) -> FloquetResult:
+def _multiple_shooting(problem: ShootingProblem, speed: float, initial: np.ndarray | None,
+                       n: int, tol: float, max_iterations: int) -> FloquetResult:
     """Newton on the n arcs' continuity ``x(t_k+1; x_k) - x_k+1 = 0`` (cyclic), the
     (n m) x (n m) matrix of blocks Phi_k and -I solved densely (n <= 64, m states)."""
+    system, case, scale = problem.system, problem.case, problem.scale
     period = 2.0 * math.pi / speed
     arc = period / n
     phases = speed * arc * np.arange(n)
@@ -247,8 +242,8 @@ def _multiple_shooting(system: RotorSystem, case: Case | None, speed: float,
     while iterations < max_iterations:
         iterations += 1
         check_interrupt()
-        arcs = [monodromy(system, speed, xs[k], arc, method, rtol, atol,
-                          phase=float(phases[k]), samples=per_arc) for k in range(n)]
+        arcs = [problem.integrate(speed, xs[k], arc, phase=float(phases[k]), samples=per_arc)
+                for k in range(n)]
         r = np.array([(arcs[k].state - xs[(k + 1) % n]) / scale for k in range(n)])
         residual = float(np.abs(r).max())
         if residual < tol:

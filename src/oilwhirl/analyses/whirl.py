@@ -40,7 +40,7 @@ import numpy as np
 
 from oilwhirl.analyses.equilibrium import find_equilibrium
 from oilwhirl.analyses.hopf import hopf_point
-from oilwhirl.analyses.periodic import ORBIT_SAMPLES
+from oilwhirl.analyses.periodic import ShootingProblem
 from oilwhirl.errors import ConvergenceError, InputError, SimulationError
 from oilwhirl.films import NOT_SMOOTH_AT_CENTRE
 from oilwhirl.model.case import Case, Controller
@@ -56,8 +56,8 @@ from oilwhirl.results.periodic import WhirlBifurcation, WhirlBranch
 from oilwhirl.solvers.arclength import correct, correct_at, locate_zero, tangent
 from oilwhirl.solvers.continuation import Step, StepControl, follow
 from oilwhirl.solvers.multipliers import by_modulus, crossing_kind, outside_unit_circle
-from oilwhirl.solvers.variational import Variational, monodromy
-from oilwhirl.systems.protocol import orbit_station
+from oilwhirl.solvers.variational import Variational
+from oilwhirl.systems.protocol import ModalSystem, orbit_station
 from oilwhirl.systems.rigid import system_for
 
 __all__ = ["WhirlBifurcation", "WhirlBranch", "continue_whirl"]
@@ -70,60 +70,25 @@ class _Point:
     trivial_error: float
 
 
-class _CycleProblem:
-    """F and its Jacobian in scaled unknowns u = (x0 / S, T / T_H, w / w_H)."""
+class _CycleProblem(ShootingProblem):
+    """The whirl cycle's shooting problem (:class:`ShootingProblem`, autonomous: unknowns
+    ``(x0 / S, T / T_H, w / w_H)``, ``S`` the state scale at the Hopf point, whatever the
+    law), its points carrying their non-trivial multipliers."""
+
+    case: Case
+    system: ModalSystem
 
     def __init__(self, hopf: HopfPoint, method: str, rtol: float, atol: float) -> None:
-        self.case = hopf.case
-        self.w_ref = hopf.hopf_speed
-        self.t_ref = 2 * math.pi / hopf.whirl_frequency
-        self.system = system_for(self.case)
-        self.n = n = self.system.size
-        # the Hopf point's own measure: clearances and c w_H, whatever the law
-        self.scale = self.system.state_scale(self.w_ref)
-        self.method, self.rtol, self.atol = method, rtol, atol
-        self.equations = self.system.equations()
-        self.phase_normal = np.zeros(n)
-        self.phase_origin = np.zeros(n)
+        super().__init__(system_for(hopf.case), hopf.hopf_speed, case=hopf.case,
+                         t_ref=2 * math.pi / hopf.whirl_frequency, method=method,
+                         rtol=rtol, atol=atol)
+        self.t_ref: float = 2 * math.pi / hopf.whirl_frequency
 
-    def unpack(self, u: np.ndarray) -> tuple[np.ndarray, float, float]:
-        n = self.n
-        return u[:n] * self.scale, float(u[n] * self.t_ref), float(u[n + 1] * self.w_ref)
-
-    def flow(self, x: np.ndarray, w: float) -> np.ndarray:
-        out = np.empty(self.n)
-        self.equations.rhs(0.0, np.ascontiguousarray(x), self.system.parameters(w), out)
-        return out
-
-    def set_phase(self, u: np.ndarray) -> None:
-        """The phase condition's hyperplane: through u's start, normal to its flow."""
-        x0, _t, w = self.unpack(u)
-        n = self.flow(x0, w) / self.scale
-        self.phase_normal = n / np.linalg.norm(n)
-        self.phase_origin = u[:self.n].copy()
-
-    def evaluate(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, _Point]:
-        x0, period, w = self.unpack(u)
-        if not (w > 0 and period > 0):
-            raise ConvergenceError(f"the branch reached a non-positive speed or period "
-                                  f"({w:g} rad/s, {period:g} s)")
-        samples = max(2, round(ORBIT_SAMPLES * w * period / (2 * math.pi)))
-        v = monodromy(self.system, w, x0, period, self.method, self.rtol, self.atol,
-                      samples=samples)
-        if self.method == "auto" and v.method == "rodas4":
-            self.method = "rodas4"  # the branch has become stiff: no more dp5 attempts
-        f_end = self.flow(v.state, w)
-        n = self.n
-        r = np.r_[(v.state - x0) / self.scale, self.phase_normal @ (u[:n] - self.phase_origin)]
-        jac = np.zeros((n + 1, n + 2))
-        jac[:n, :n] = (v.phi - np.eye(n)) * self.scale[None, :] / self.scale[:, None]
-        jac[:n, n] = f_end * self.t_ref / self.scale
-        jac[:n, n + 1] = v.d_state_d_speed * self.w_ref / self.scale
-        jac[n, :n] = self.phase_normal
+    def evaluate(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, _Point]:  # type: ignore[override]
+        r, jac, v = super().evaluate(u)
         mu = np.linalg.eigvals(v.phi)
-        k = int(np.argmin(np.abs(mu - 1.0)))
-        rest = np.delete(mu, k)
-        return r, jac, _Point(v, by_modulus(rest), float(abs(mu[k] - 1.0)))
+        k = int(np.argmin(np.abs(mu - 1.0)))  # the trivial one: the phase along the orbit
+        return r, jac, _Point(v, by_modulus(np.delete(mu, k)), float(abs(mu[k] - 1.0)))
 
 
 def _at_rest(problem: _CycleProblem, positions: np.ndarray) -> dict[str, Any]:
