@@ -52,6 +52,9 @@ tolerances."""
 _SAMPLES = 256
 """Samples of the converged orbit, from the shooting's own dense output."""
 
+_SAMPLE_AFTER = 1e-4
+"""Scaled residual after which the next iterate's integration samples the orbit."""
+
 
 def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | None = None,
             initial: np.ndarray | None = None, method: str = "auto",
@@ -146,13 +149,18 @@ def _single_shooting(problem: ShootingProblem, speed: float, initial: np.ndarray
     # times the tolerances (less than half the steps of dp5); only an iterate integrated
     # at the full ones may end the iteration. Measured on the paper's rotor: 3 Newton
     # iterations and about 20 % less time than three at full accuracy.
-    loose = True
+    # The orbit is sampled (its measures, from the same integration) only where the
+    # iterate is likely the last: after a residual below _SAMPLE_AFTER, Newton's next
+    # is below the tolerance. The dense output's extra stages cost DOP853 40 % of a
+    # beam rotor's variational integration; a rare last iterate without samples takes
+    # one more Newton step, sampled.
+    loose, sample = True, False
     while iteration < max_iterations:
         iteration += 1
         check_interrupt()
         factor = 100.0 if loose else 1.0
         try:
-            v = problem.integrate(speed, x0, samples=0 if loose else _SAMPLES,
+            v = problem.integrate(speed, x0, samples=_SAMPLES if sample else 0,
                                   tolerance_factor=factor)
         except (TrajectoryContactError, StepSizeError) as exc:
             if previous is None:  # the start itself
@@ -165,9 +173,10 @@ def _single_shooting(problem: ShootingProblem, speed: float, initial: np.ndarray
         previous = x0
         r = v.state - x0
         residual = float(np.abs(r / scale).max())
-        if residual < tol and not loose:
+        if residual < tol and not loose and sample:
             break
         loose = loose and residual > _LOOSE_UNTIL
+        sample = not loose and (residual < _SAMPLE_AFTER or sample)
         if residual < tol:
             continue  # converged on the loose integration: confirm at full accuracy
         x0 = _damped(x0, np.linalg.solve(v.phi - np.eye(x0.size), -r), inside)
