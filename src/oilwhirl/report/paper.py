@@ -217,9 +217,12 @@ def _reproduce(out: Path, st: PaperSettings, numbers: dict[str, Any],
     numbers["floquet"] = _floquet_numbers(case)
     say(f"the unbalance response loses stability at "
         f"{numbers['floquet']['period_doubling_speed']:.1f} rad/s (Floquet)")
-    # --- beyond the paper: continuation, Hopf point, whirl cycle, stability maps -----
+    # --- beyond the paper: run-ups, continuation, Hopf point, whirl cycle, stability
+    # maps. The run-ups first: their four figures are drawn while the rest computes,
+    # instead of after it all (1.5-2 s of the cached run's end).
+    runup = _runup_section(case, st, fig, say)
     numbers["bifurcations"] = bifurcation_numbers(case, st.quick, fig, say)
-    numbers["runup"] = _runup_section(case, st, fig, say)
+    numbers["runup"] = runup
     if st.flexible:  # --- beyond the paper: oil whip on a flexible rotor ------------
         numbers["flexible_rotor"] = whip_numbers(fig, say)
     # --- report --------------------------------------------------------------------
