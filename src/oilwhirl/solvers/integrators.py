@@ -255,6 +255,37 @@ def _variational_solve(eb, piv, nb, jac, a, b, tmp):
     b[tau] = acc / a  # the integral of tr J does not enter its own rate
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _block_schur_factor(jac, a, e):
+    """For a second-order system of any size, y = (x, x') with J = [[0, I], [J1, J2]]:
+    the Schur complement ``S = a I - J2 - J1 / a`` of W = a I - J into ``e`` (half W's
+    size), LU-factored by the caller. An eighth of the work of factoring W: the whole
+    LU was most of a Rodas4 step of a 48-state beam rotor."""
+    half = e.shape[0]
+    ia = 1.0 / a
+    for i in range(half):
+        for j in range(half):
+            e[i, j] = -jac[half + i, half + j] - jac[half + i, j] * ia
+        e[i, i] += a
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _block_schur_solve(e, piv, jac, a, b, tmp):
+    """Solve W x = b in place from the LU factors of :func:`_block_schur_factor`'s S:
+    ``S x2 = b2 + J1 b1 / a``, then ``x1 = (b1 + x2) / a``."""
+    half = e.shape[0]
+    ia = 1.0 / a
+    for i in range(half):
+        acc = 0.0
+        for j in range(half):
+            acc += jac[half + i, j] * b[j]
+        tmp[i] = b[half + i] + acc * ia
+    _lu_solve(e, piv, tmp)
+    for i in range(half):
+        b[i] = (b[i] + tmp[i]) * ia
+        b[half + i] = tmp[i]
+
+
 @njit(cache=True, error_model="numpy")
 def _w_solve(second_order, nb, e, piv, jac, a, s00, s01, s10, s11, b, tmp):
     # An ordinary call, not inlined: Rodas4 solves six times a step, and six inlined
@@ -263,6 +294,8 @@ def _w_solve(second_order, nb, e, piv, jac, a, s00, s01, s10, s11, b, tmp):
         _schur_solve(jac, a, s00, s01, s10, s11, b)
     elif nb > 0:
         _variational_solve(e, piv, nb, jac, a, b, tmp)
+    elif 2 * e.shape[0] == b.size:  # the block Schur complement of a second-order system
+        _block_schur_solve(e, piv, jac, a, b, tmp)
     else:
         _lu_solve(e, piv, b)
 
@@ -629,10 +662,12 @@ def _rodas4(f, jac_fn, gap, second_order, nb, p, t, y, t_end, h, hmax, rtol, ato
     f0 = np.empty(n)
     fs = np.empty(n)
     ft = np.empty(n)
-    second_order = second_order and n == 4
     nb = nb if (nb > 0 and (nb + 1) * (nb + 1) == n) else 0
-    m = nb if nb > 0 else n  # the matrix that is factored: W's diagonal block, or W
-    jac = np.empty((n, m))  # a variational system's in compact form: its first nb columns
+    block = second_order and n > 4 and n % 2 == 0 and nb == 0
+    second_order = second_order and n == 4
+    # the matrix that is factored: W's diagonal block, the Schur complement, or W
+    m = nb if nb > 0 else (n // 2 if block else n)
+    jac = np.empty((n, nb if nb > 0 else n))  # a variational system's compact: nb columns
     e = np.empty((m, m))
     piv = np.empty(m, dtype=np.int64)
     tmp = np.empty(m)
@@ -676,6 +711,9 @@ def _rodas4(f, jac_fn, gap, second_order, nb, p, t, y, t_end, h, hmax, rtol, ato
         stats[S_NLU] += 1
         if second_order:
             ok, s00, s01, s10, s11 = _schur_factor(jac, fac_e)
+        elif block:
+            _block_schur_factor(jac, fac_e, e)
+            ok = _lu_factor(e, piv)
         else:
             for i in range(m):
                 for j in range(m):
