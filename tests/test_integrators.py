@@ -270,6 +270,63 @@ def test_second_order_solve_of_rodas4_equals_a_dense_solve() -> None:
         assert_allclose(w @ x, b, rtol=0, atol=1e-9 * np.abs(w).max() * np.abs(x).max())
 
 
+@pytest.mark.parametrize("n", [6, 12, 24, 48])
+def test_schur_complement_solve_of_any_second_order_system_equals_a_dense_solve(n) -> None:  # type: ignore[no-untyped-def]
+    """The block Schur complement of W = a I - J for J = [[0, I], [J1, J2]] of any size
+    (Jeffcott, tilting and beam rotors), factored at half W's size, against numpy's
+    dense solve of W, on random blocks over many decades."""
+    from oilwhirl.solvers.integrators import (  # noqa: PLC0415
+        _block_schur_factor,
+        _lu_factor,
+        _w_solve,
+    )
+
+    rng = np.random.default_rng(13)
+    half = n // 2
+    for _ in range(20):
+        jac = np.zeros((n, n))
+        jac[:half, half:] = np.eye(half)
+        jac[half:, :] = rng.normal(scale=10.0 ** rng.uniform(-2, 8), size=(half, n))
+        a = 10.0 ** rng.uniform(0, 7)
+        b = rng.normal(size=n)
+        e = np.empty((half, half))
+        piv = np.empty(half, dtype=np.int64)
+        _block_schur_factor(jac, a, e)
+        assert _lu_factor(e, piv)
+        x = b.copy()
+        _w_solve(False, 0, e, piv, jac, a, 0.0, 0.0, 0.0, 0.0, x, np.empty(half))
+        w = a * np.eye(n) - jac
+        assert_allclose(x, np.linalg.solve(w, b), rtol=1e-9,
+                        atol=1e-9 * np.abs(np.linalg.solve(w, b)).max())
+
+
+def test_rodas4_with_the_schur_complement_is_rodas4_with_the_whole_w() -> None:
+    """A beam rotor's transient by Rodas4 on its second-order structure (the half-size
+    Schur complement) and on the same equations declared first-order (the whole W
+    factored): the same steps and the same trajectory to rounding."""
+    import dataclasses  # noqa: PLC0415
+
+    from oilwhirl.model.case import beam_case  # noqa: PLC0415
+    from oilwhirl.systems.rigid import system_for  # noqa: PLC0415
+
+    case = beam_case()
+    rotor = system_for(case)
+    system = rotor.equations()
+    assert system.second_order
+    assert system.size > 4
+    whole = dataclasses.replace(system, second_order=False)
+    p = rotor.parameters(900.0)
+    y0 = np.r_[rotor.static_state(find_equilibrium(case, 900.0)), np.zeros(system.size // 2)]
+    scale = rotor.state_scale(900.0)
+    t_out = np.linspace(0.0, 0.05, 51)
+    runs = [run(s, "rodas4", p, y0, 0.05, rtol=1e-8, atol=1e-8, t_out=t_out)
+            for s in (system, whole)]
+    (status_a, _t, _y, ya, _yp, stats_a), (status_b, _t2, _y2, yb, _yp2, stats_b) = runs
+    assert status_a == status_b == DONE
+    assert stats_a[S_ACCEPTED] == stats_b[S_ACCEPTED]
+    assert np.abs((ya - yb) / scale).max() < 1e-9
+
+
 def test_block_solve_of_rodas4_equals_a_dense_solve() -> None:
     """The variational system's solve by blocks (one n x n LU for a (n + 1)^2 system)
     against numpy's dense solve of the whole W = a I - J_aug, on random J and couplings
