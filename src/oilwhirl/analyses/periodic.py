@@ -110,10 +110,6 @@ class ShootingProblem:
         self.phase_normal = np.zeros(n)
         self.phase_origin = np.zeros(n)
 
-    @property
-    def autonomous(self) -> bool:
-        return self.t_ref is not None
-
     def unpack(self, u: np.ndarray) -> tuple[np.ndarray, float, float]:
         """(x0, period, speed) of the unknowns ``u``."""
         n = self.n

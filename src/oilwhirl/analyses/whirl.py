@@ -77,12 +77,12 @@ class _CycleProblem(ShootingProblem):
 
     case: Case
     system: ModalSystem
+    t_ref: float
 
     def __init__(self, hopf: HopfPoint, method: str, rtol: float, atol: float) -> None:
         super().__init__(system_for(hopf.case), hopf.hopf_speed, case=hopf.case,
                          t_ref=2 * math.pi / hopf.whirl_frequency, method=method,
                          rtol=rtol, atol=atol)
-        self.t_ref: float = 2 * math.pi / hopf.whirl_frequency
 
     def evaluate(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, _Point]:  # type: ignore[override]
         r, jac, v = super().evaluate(u)
