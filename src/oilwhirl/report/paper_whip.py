@@ -94,7 +94,8 @@ def _ramp_numbers(ru: RunUp, bending: float) -> dict[str, Any]:
     whirl = ramp.subsynchronous_ratio * ramp.speeds
     locked = ramp.speeds > _LOCKED_ABOVE * 2 * bending
     onset = ramp.crossing_speed
-    first = int(np.flatnonzero(ramp.speeds > onset)[0]) if onset is not None else None
+    after = np.flatnonzero(ramp.speeds > onset) if onset is not None else np.arange(0)
+    first = int(after[0]) if after.size else None  # the first bin past the onset
     amplitudes = {name: float(a[-1]) for name, a in station_amplitudes(ramp).items()}
     return {
         "run_up": {"speed_min": ru.speed_min, "speed_max": ru.speed_max, "rate": ru.rate,
