@@ -42,6 +42,7 @@ BAD_INPUTS = [
     ["sweep", "{bad_case}", "--out", "r.nc", "--scheduler", "foo"],
 ]
 CACHED = ["equilibrium", "--speed", "314", "--json"]
+LINEARIZE = ["linearize", "--speed", "733", "--json"]
 IN_PROCESS = ("import time; from oilwhirl import find_equilibrium, paper_case; "
               "case = paper_case(); find_equilibrium(case, 314.0); t = time.perf_counter(); "
               "find_equilibrium(case, 314.0); print(time.perf_counter() - t)")
@@ -68,6 +69,8 @@ def measure(src: Path, repeat: int, bad_case: Path) -> dict[str, float]:
     rows["median bad-input error"] = statistics.median(bad)
     wall(src, CACHED, 1)  # fill the numba cache of this tree
     rows["cached equilibrium --json"] = wall(src, CACHED, repeat)
+    wall(src, LINEARIZE, 1)
+    rows["cached linearize --json"] = wall(src, LINEARIZE, repeat)
     env = dict(os.environ, PYTHONPATH=str(src))
     compute = float(subprocess.check_output([sys.executable, "-c", IN_PROCESS], env=env,
                                             text=True).split()[-1])

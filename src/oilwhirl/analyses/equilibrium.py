@@ -24,7 +24,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from oilwhirl.errors import EquilibriumError, InputError
 from oilwhirl.films.dispatch import closed_coefficients, film_coefficients
@@ -34,6 +33,7 @@ from oilwhirl.films.force import (
     shell_force_jacobian,
     shell_force_jacobian_entries,
 )
+from oilwhirl.kernels import kernel
 from oilwhirl.model.case import Bearing, Case, Controller
 from oilwhirl.results.statics import Equilibrium, EquilibriumLocus
 from oilwhirl.results.status import Status
@@ -267,7 +267,7 @@ def equilibrium_locus(case: Case, speeds: np.ndarray, *, control: Controller | N
     )
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _start_kernel(ly, lz, speed, k0, c, model, at, coefficients):
     """The closed-form start (see the module docstring), by bisection in log eps, with
     the film family's ``coefficients``."""
@@ -289,7 +289,7 @@ def _start_kernel(ly, lz, speed, k0, c, model, at, coefficients):
     return eps * c * math.cos(gamma), eps * c * math.sin(gamma)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _equilibria(speeds, ly, lz, k0, c, model, at, rtol, out, coefficients, entries):
     """Newton for each speed from the previous speed's solution (or the closed-form start
     for the first, or after a failure); ``out[i] = (d_y, d_z, iterations)``, -1
@@ -326,13 +326,13 @@ def _equilibria(speeds, ly, lz, k0, c, model, at, rtol, out, coefficients, entri
         have = done >= 0
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _closed_equilibria_kernel(speeds, ly, lz, k0, c, model, at, rtol, out):
     _equilibria(speeds, ly, lz, k0, c, model, at, rtol, out, closed_coefficients,
                 closed_jacobian_entries)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _any_equilibria_kernel(speeds, ly, lz, k0, c, model, at, rtol, out):
     _equilibria(speeds, ly, lz, k0, c, model, at, rtol, out, film_coefficients,
                 shell_force_jacobian_entries)

@@ -25,7 +25,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from oilwhirl.analyses.equilibrium import equilibria_over_speeds, find_equilibrium
 from oilwhirl.errors import ContactError
@@ -35,13 +34,17 @@ from oilwhirl.films.force import (
     shell_force_jacobian,
     shell_force_jacobian_entries,
 )
+from oilwhirl.kernels import kernel
 from oilwhirl.model.case import Bearing, Case, Controller
 from oilwhirl.results.statics import BearingCoefficients, Equilibrium, LinearModel
-from oilwhirl.systems.rigid import require_rigid, system_for
 
 __all__ = ["BearingCoefficients", "LinearModel", "eigenvalues_of", "linear_unbalance_response",
            "linearize", "state_matrices_over_speeds", "state_matrix", "system_state_matrix",
            "unbalance_response_state"]
+
+# The systems (and with them numba and the integrators) are imported where a
+# rotor other than the paper's needs its equations of motion, so that linearising the
+# paper's rotor at one point runs interpreted (:mod:`oilwhirl.kernels`).
 
 
 def state_matrix(mass: float, stiffness: np.ndarray, damping: np.ndarray,
@@ -151,6 +154,8 @@ def system_state_matrix(case: Case, speed: float, *, control: Controller | None 
     # balanced: the unbalance force does not enter the state matrix, but at t = 0 it
     # would accelerate the journal, and under PD the film would be linearised at that
     # acceleration's relative velocity instead of at rest
+    from oilwhirl.systems.rigid import system_for  # noqa: PLC0415 - numba off the paper's rotor only
+
     system = system_for(case.balanced())
     x = system.static_state(eq)
     y = np.ascontiguousarray(np.r_[x, np.zeros_like(x)])
@@ -173,6 +178,8 @@ def linear_unbalance_response(case: Case, speed: float, phase: float = 0.0) -> n
     """
     eq = find_equilibrium(case, speed)
     a = system_state_matrix(case, speed, equilibrium=eq)
+    from oilwhirl.systems.rigid import system_for  # noqa: PLC0415 - numba off the paper's rotor only
+
     system = system_for(case)
     balanced = system_for(case.balanced())
     x = system.static_state(eq)
@@ -208,7 +215,7 @@ def unbalance_response_state(case: Case, speed: float, phase: float = 0.0) -> np
     return np.r_[lm.equilibrium.journal_position + x.real, (1j * speed * x).real]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _state_matrices(speeds, d, mass, kp, kd, k0, c, model, at, out, entries):
     for i in range(speeds.size):
         (_fy, _fz, k00, k01, k10, k11, b00, b01, b10, b11) = entries(
@@ -238,12 +245,12 @@ def _state_matrices(speeds, d, mass, kp, kd, k0, c, model, at, out, entries):
 
 # One kernel for the closed-form films, one for any film: the closed forms' links no
 # table's code (the paper's first run would compile it).
-@njit(cache=True, error_model="numpy")
+@kernel
 def _closed_state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, at, out):
     _state_matrices(speeds, d, mass, kp, kd, k0, c, model, at, out, closed_jacobian_entries)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _any_state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, at, out):
     _state_matrices(speeds, d, mass, kp, kd, k0, c, model, at, out,
                     shell_force_jacobian_entries)
@@ -252,6 +259,8 @@ def _any_state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, at, out):
 def state_matrices_over_speeds(case: Case, speeds: np.ndarray) -> np.ndarray:
     """The state matrices (n, 4, 4) of :func:`linearize` at many speeds at once (batched
     equilibria and one compiled loop), for sweeps."""
+    from oilwhirl.systems.rigid import require_rigid  # noqa: PLC0415 - numba off the paper's rotor only
+
     require_rigid(case)
     speeds = np.ascontiguousarray(speeds, dtype=float)
     d = equilibria_over_speeds(case, speeds)

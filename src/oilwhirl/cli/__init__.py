@@ -72,6 +72,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     warnings.showwarning = _one_line_warning  # a user reads sentences, not source lines
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.program = argv is None  # the process is the command's own (see start_point_work)
     try:
         return _run(args)
     finally:

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
 from oilwhirl.errors import InputError
-from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODELS
+from oilwhirl.films import CLOSED_FORM_MODELS, FILM_MODEL_DOCS, FILM_MODELS
 from oilwhirl.model.case import (
     CONTROL_LAWS,
     MAX_SURFACE_SPEED,
@@ -251,6 +251,20 @@ def start_work() -> None:
 
 
 _COMPILE_STATE = {"listening": False, "said": False}
+
+
+def start_point_work(args: argparse.Namespace, case: Case) -> None:
+    """:func:`start_work` for a command that computes one static point. When the program
+    itself (not a caller of :func:`oilwhirl.cli.main`, whose process goes on) computes
+    it for the paper's rotor on a closed-form film, its kernels run as Python and numba
+    is never loaded (:mod:`oilwhirl.kernels`): microseconds of arithmetic instead of
+    0.7-1 s of loading compiled code."""
+    from oilwhirl import kernels  # noqa: PLC0415 - oilwhirl itself: its version is lazy
+
+    if (getattr(args, "program", False) and case.symmetric_rigid
+            and case.bearing.model in CLOSED_FORM_MODELS and kernels.interpret()):
+        return
+    start_work()
 
 
 def case_from_args(args: argparse.Namespace) -> Case:

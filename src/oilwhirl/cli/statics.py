@@ -15,7 +15,7 @@ from oilwhirl.cli.common import (
     case_from_args,
     emit_json,
     fmt_vec,
-    start_work,
+    start_point_work,
 )
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import ROTOR_MODELS, beam_case, jeffcott_case, paper_case
@@ -70,7 +70,7 @@ def _cmd_init(args: argparse.Namespace) -> int:
 
 def _cmd_equilibrium(args: argparse.Namespace) -> int:
     case = case_from_args(args)
-    start_work()
+    start_point_work(args, case)
     from oilwhirl.analyses.equilibrium import find_equilibrium  # noqa: PLC0415
 
     eq = find_equilibrium(case, args.speed)
@@ -116,7 +116,7 @@ _EIGENVALUES_SHOWN = 12
 
 def _cmd_linearize(args: argparse.Namespace) -> int:
     case = case_from_args(args)
-    start_work()
+    start_point_work(args, case)
     from oilwhirl.analyses.linear import linearize  # noqa: PLC0415
 
     lm = linearize(case, args.speed)

@@ -24,11 +24,14 @@ does not load numba.
 
 from __future__ import annotations
 
-__all__ = ["FILM_MODELS", "FILM_MODEL_DOCS", "FILM_MODEL_RANGES", "NOT_SMOOTH_AT_CENTRE",
-           "model_index"]
+__all__ = ["CLOSED_FORM_MODELS", "FILM_MODELS", "FILM_MODEL_DOCS", "FILM_MODEL_RANGES",
+           "NOT_SMOOTH_AT_CENTRE", "model_index"]
 
 FILM_MODELS: tuple[str, ...] = ("short", "long", "finite")
 """Names of the film models, in the order of their index in the compiled kernels."""
+
+CLOSED_FORM_MODELS: tuple[str, ...] = ("short", "long")
+"""The models whose coefficients are closed forms (no table to build or interpolate)."""
 
 FILM_MODEL_DOCS: dict[str, str] = {
     "short": "short-bearing pi-film of the seed paper (Ocvirk), for L/D up to about 0.5",

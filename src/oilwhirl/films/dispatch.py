@@ -10,15 +10,14 @@ parameter vector and in every kernel's arguments.
 
 from __future__ import annotations
 
-from numba import njit
-
 from oilwhirl.films import long, short, tabulated, tabulated_reynolds
+from oilwhirl.kernels import kernel
 
 __all__ = ["closed_coefficients", "closed_force_coefficients", "film_coefficients",
            "film_force_coefficients", "film_prefactor", "prefactor_of"]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def prefactor_of(index, viscosity, bore_radius, length, clearance):
     """The force scale K (N s) of the model with compiled ``index`` from eta (Pa s), R,
     L and c (m): the short film's, or the long film's scale, in which the long film and
@@ -28,13 +27,13 @@ def prefactor_of(index, viscosity, bore_radius, length, clearance):
     return short.prefactor(viscosity, bore_radius, length, clearance)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def film_prefactor(film, viscosity, bore_radius, length, clearance):
     """The model's force scale K (N s), its block's :func:`prefactor_of`."""
     return prefactor_of(film[0], viscosity, bore_radius, length, clearance)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def closed_force_coefficients(film, at, eps):
     """``(alpha, beta, a, b, cc)`` at eccentricity ratio ``eps`` of the closed-form films
     (short, long). The block starts at ``film[at]`` (the rotor passes its parameter
@@ -49,7 +48,7 @@ def closed_force_coefficients(film, at, eps):
     return short.force_coefficients(eps)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def film_force_coefficients(film, at, eps):
     """:func:`closed_force_coefficients` of any model; for the Reynolds-condition film,
     which is not affine in the velocity, only its rest (alpha, beta), for the callers
@@ -62,7 +61,7 @@ def film_force_coefficients(film, at, eps):
     return closed_force_coefficients(film, at, eps)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def closed_coefficients(film, at, eps):
     """The closed-form films' coefficient functions at eccentricity ratio ``eps``.
 
@@ -78,7 +77,7 @@ def closed_coefficients(film, at, eps):
     return short.coefficients(eps)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def film_coefficients(film, at, eps):
     """:func:`closed_coefficients` of any model (the finite pi-film's from its table);
     for the Reynolds-condition film, which is not affine, alpha and beta (all the

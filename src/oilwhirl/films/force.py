@@ -39,7 +39,6 @@ import math
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numba import njit
 
 from oilwhirl.errors import ContactError
 from oilwhirl.films import model_index, tabulated
@@ -50,6 +49,7 @@ from oilwhirl.films.dispatch import (
 )
 from oilwhirl.films.dispatch import film_coefficients as model_coefficients
 from oilwhirl.films.tabulated_reynolds import REYNOLDS_INDEX, reynolds_force
+from oilwhirl.kernels import kernel
 
 if TYPE_CHECKING:
     from oilwhirl.model.case import Bearing
@@ -72,7 +72,7 @@ _TINY = 1e-300
 # to numba, which compiles every film function again for each literal.
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _frame(dy: float, dz: float, c: float) -> tuple[float, float, float, float]:
     """(eps, e, n_y, n_z); an arbitrary direction when the journal is exactly centred."""
     e = math.sqrt(dy * dy + dz * dz)  # not hypot: |d| < c, no overflow, and 3x faster
@@ -82,7 +82,7 @@ def _frame(dy: float, dz: float, c: float) -> tuple[float, float, float, float]:
     return 0.0, 0.0, 1.0, 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def reynolds_entries(dy, dz, uy, uz, omega, k0, c, film, at):
     """The finite film under the Reynolds condition at ``(d, u)``: ``(fy, fz, k00, k01,
     k10, k11, b00, b01, b10, b11, wy, wz)`` with ``k = df/dd``, ``b = df/du`` (not
@@ -117,7 +117,7 @@ def reynolds_entries(dy, dz, uy, uz, omega, k0, c, film, at):
     return fy, fz, k00, k01, k10, k11, b00, b01, b10, b11, wy, wz
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def affine_force_split(dy, dz, omega, k0, c, film, at, force_coefficients):
     """A(d) and B(d) of ``f_shell = A + B u`` for a film affine in ``u`` (every model but
     the Reynolds-condition film): (ay, az, byy, byz, bzz); B is symmetric.
@@ -137,7 +137,7 @@ def affine_force_split(dy, dz, omega, k0, c, film, at, force_coefficients):
     return ay, az, byy, byz, bzz
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def shell_force_split(dy, dz, omega, k0, c, film, at):
     """:func:`affine_force_split` of any model; for the Reynolds-condition film, whose
     force is not affine in ``u``, its tangent at ``u = 0`` (B symmetrised)."""
@@ -148,7 +148,7 @@ def shell_force_split(dy, dz, omega, k0, c, film, at):
     return affine_force_split(dy, dz, omega, k0, c, film, at, film_force_coefficients)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
     """f_shell and its analytic Jacobians as a flat tuple (no allocation, for hot loops).
 
@@ -164,21 +164,21 @@ def shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
                                    model_coefficients)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def closed_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
     """:func:`shell_force_jacobian_entries` of the closed-form films (short, long)."""
     return affine_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at,
                                    closed_coefficients)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def tabulated_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
     """:func:`shell_force_jacobian_entries` of the finite pi-film (its table)."""
     return affine_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at,
                                    tabulated.coefficients)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def reynolds_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
     """:func:`shell_force_jacobian_entries` of the Reynolds-condition film."""
     (fy, fz, k00, k01, k10, k11, b00, b01, b10, b11, _wy,
@@ -186,7 +186,7 @@ def reynolds_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
     return fy, fz, k00, k01, k10, k11, b00, b01, b10, b11
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def affine_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at, coefficients):
     """:func:`shell_force_jacobian_entries` of a film affine in ``u`` (B symmetric), from
     its family's ``coefficients`` (:mod:`oilwhirl.films.dispatch`)."""
@@ -227,16 +227,16 @@ def _as_matrices(entries):
     return fy, fz, kd, bm
 
 
-_as_matrices_compiled = njit(cache=True, error_model="numpy", inline="always")(_as_matrices)
+_as_matrices_compiled = kernel(inline=True)(_as_matrices)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _closed_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at):
     return _as_matrices_compiled(closed_jacobian_entries(dy, dz, uy, uz, omega, k0, c,
                                                          film, at))
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _any_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at):
     return _as_matrices_compiled(shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c,
                                                               film, at))
@@ -370,12 +370,12 @@ def film_force_split(bearing: Bearing, speed: float,
 
 # Called from Python, a closed-form film goes to a kernel that links only the closed
 # forms (as in shell_force_jacobian): the paper's first run compiles no table's code.
-@njit(cache=True, error_model="numpy")
+@kernel
 def _closed_force_split(dy, dz, omega, k0, c, film, at):
     return affine_force_split(dy, dz, omega, k0, c, film, at, closed_force_coefficients)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _any_force_split(dy, dz, omega, k0, c, film, at):
     return shell_force_split(dy, dz, omega, k0, c, film, at)
 

@@ -35,20 +35,20 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from oilwhirl.kernels import kernel
 
 _PI = math.pi
 _EPS_FLOOR = 1e-8
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def prefactor(viscosity, bore_radius, length, clearance):
     """K = eta R^3 L / c^2, N s."""
     r_c = bore_radius / clearance
     return viscosity * bore_radius * length * r_c * r_c
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def force_coefficients(eps):
     """See :func:`oilwhirl.films.film_force_coefficients`."""
     e2 = eps * eps
@@ -60,7 +60,7 @@ def force_coefficients(eps):
             12.0 * _PI * inv_q * inv_rs)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def coefficients(eps):
     """See :func:`oilwhirl.films.film_coefficients` for the tuple returned."""
     e2 = eps * eps

@@ -17,19 +17,19 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from oilwhirl.kernels import kernel
 
 _PI = math.pi
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def prefactor(viscosity, bore_radius, length, clearance):
     """K = eta R L (L/c)^2, N s: the factor in front of eqs. (8)–(9)."""
     ell_c = length / clearance
     return viscosity * bore_radius * length * ell_c * ell_c
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def force_coefficients(eps):
     """See :func:`oilwhirl.films.film_force_coefficients`."""
     e2 = eps * eps
@@ -40,7 +40,7 @@ def force_coefficients(eps):
             0.5 * _PI * inv_s15)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def coefficients(eps):
     """See :func:`oilwhirl.films.film_coefficients` for the tuple returned."""
     e2 = eps * eps

@@ -22,9 +22,8 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from oilwhirl.films import long
+from oilwhirl.kernels import kernel
 
 __all__ = ["HEADER", "coefficients", "force_coefficients", "ratios"]
 
@@ -33,7 +32,7 @@ HEADER = 2
 _EPS_FLOOR = 1e-8
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _interval(film, at, v):
     """The node interval holding ``v``: the nodes are ``0`` and then uniform from the
     second node to 1, so the index is computed, not searched."""
@@ -45,7 +44,7 @@ def _interval(film, at, v):
     return min(i, n - 2)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _hermite(film, nodes, values, slopes, i, v):
     """A ratio and its v-derivative at ``v`` in node interval ``i``, from the offsets of
     the nodes, of the ratio's values and of its slopes (run-time integers, computed by
@@ -64,7 +63,7 @@ def _hermite(film, nodes, values, slopes, i, v):
     return value, slope
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def ratios(film, at, eps):
     """The five ratios (alpha, beta, a, b, cc) and their eps-derivatives at ``eps``."""
     v = math.sqrt(max(1.0 - eps * eps, 0.0))
@@ -81,7 +80,7 @@ def ratios(film, at, eps):
     return ga, gb, gaa, gbb, gc, sa * dv, sb * dv, saa * dv, sbb * dv, sc * dv
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def force_coefficients(film, at, eps):
     """``(alpha, beta, a, b, cc)``: see :func:`oilwhirl.films.dispatch.film_force_coefficients`.
     An ordinary call: inlined, its patches would be compiled into every kernel."""
@@ -90,7 +89,7 @@ def force_coefficients(film, at, eps):
     return ga * alpha, gb * beta, gaa * a, gbb * b, gc * cc
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def coefficients(film, at, eps):
     """See :func:`oilwhirl.films.dispatch.film_coefficients` for the tuple returned.
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from oilwhirl.kernels import kernel
 
 __all__ = ["HEADER", "REYNOLDS_INDEX", "reynolds_force", "static_coefficients"]
 
@@ -39,7 +39,7 @@ _TWO_PI = 2.0 * math.pi
 _R_FLOOR = 1e-300
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _basis(s):
     s2 = s * s
     s3 = s2 * s
@@ -47,7 +47,7 @@ def _basis(s):
             6.0 * s2 - 6.0 * s, -6.0 * s2 + 6.0 * s, 3.0 * s2 - 4.0 * s + 1.0, 3.0 * s2 - 2.0 * s)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _patch(film, at, base, w, psi):
     """``(g, dg/dw, dg/dpsi)`` of the component of ``v^3 G`` whose values start at
     ``film[base]`` (a run-time offset: a literal component would compile this twice)."""
@@ -88,7 +88,7 @@ def _patch(film, at, base, w, psi):
     return value, dw, dpsi
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _g(film, at, eps, psi):
     """``G`` (n, t) at ``(eps, psi)`` and its derivatives in eps and psi."""
     root = math.sqrt(max(1.0 - eps, 1e-300))
@@ -105,7 +105,7 @@ def _g(film, at, eps, psi):
             (gtw * dw + gt * dlog) * inv3, gnp * inv3, gtp * inv3)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def reynolds_force(film, at, eps, un, ut, omega):
     """The force on the shell over ``K`` in the frame (n, t), and its derivatives with
     respect to eps, u_n, u_t (clearances per second) and omega: a tuple of ten,
@@ -138,7 +138,7 @@ def reynolds_force(film, at, eps, un, ut, omega):
     return fn, ft, fn_eps, ft_eps, fn_un, ft_un, fn_ut, ft_ut, fn_w, ft_w
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def static_coefficients(film, at, eps):
     """``(alpha, beta)`` of the film at rest, ``F = K omega (alpha n + beta t)``: what
     the equilibrium's closed-form start needs. An ordinary call, not inlined (see
