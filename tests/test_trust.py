@@ -343,10 +343,11 @@ def test_compiling_is_announced_once_on_stderr_only(tmp_path) -> None:  # type: 
     """A fresh numba cache: the notice goes to stderr, once; stdout stays pure JSON.
     A second run on the same cache loads the kernels and says nothing."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
-    argv = [*OILWHIRL, "equilibrium", "--speed", "314", "--json"]
+    # a locus: one equilibrium runs interpreted, without numba (tests/test_kernels.py)
+    argv = [*OILWHIRL, "locus", "--points", "3", "--kp-values", "0", "--json"]
     first = subprocess.run(argv, capture_output=True, text=True, env=env, check=True)
     assert first.stderr.count("compiling numerical kernels (once, up to a minute)") == 1
-    assert json.loads(first.stdout)["speed"] == 314.0
+    assert json.loads(first.stdout)["loci"][0]["speeds"][0] == 10.0
     second = subprocess.run(argv, capture_output=True, text=True, env=env, check=True)
     assert second.stderr == ""
 
