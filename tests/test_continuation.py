@@ -183,22 +183,15 @@ def test_continue_starts_anywhere_on_the_corpus(corpus) -> None:  # type: ignore
     """Issue 17, item 1: `continue` starts at either end of 300-1500 rad/s, up or down,
     on every rotor of the corpus under no law, P and PD. The heavy rotor's linearised
     start at 1500 rad/s under P and PD leaves the clearance, and the long rotor's at
-    either end too; their first point now comes from floquet's damped and multiple
-    shooting. The one start still not found is the long pi-film's under PD at 1500 rad/s,
-    where floquet itself finds no orbit (test_floquet's corpus test)."""
+    either end too; their first point comes from floquet's damped and multiple shooting,
+    and the long pi-film's under PD at 1500 rad/s, which no start reaches, from floquet's
+    following of the orbit from a nearby speed."""
     from oilwhirl import Controller, continue_periodic  # noqa: PLC0415
-    from oilwhirl.errors import ConvergenceError  # noqa: PLC0415
 
-    failed = []
     for name, case in corpus.items():
         for law in (Controller.none(), Controller.p(1.0), Controller.pd(5.0, 1e-2)):
             for start, end in ((300.0, 1500.0), (1500.0, 300.0)):
-                try:
-                    branch = continue_periodic(case.with_control(law), start, end,
-                                               max_points=6)
-                except ConvergenceError:
-                    failed.append((name, law.law, start))
-                    continue
+                branch = continue_periodic(case.with_control(law), start, end,
+                                           max_points=6)
                 assert branch.speeds[0] == pytest.approx(start, rel=1e-12)
                 assert branch.speeds.size >= 2, (name, law.label, start, branch.message)
-    assert failed == [("long", "pd", 1500.0)]

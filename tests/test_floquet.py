@@ -14,7 +14,6 @@ from numpy.testing import assert_allclose
 from oilwhirl import (
     Case,
     Controller,
-    ConvergenceError,
     InputError,
     linearize,
     paper_case,
@@ -143,22 +142,37 @@ def test_shooting_converges_on_the_corpus_of_rotors(corpus: dict[str, Case]) -> 
     one arc is too sensitive) converges, with Liouville's check of the monodromy matrix;
     where it does not, it says so as a convergence failure, never as a contact."""
     laws = (Controller.none(), Controller.p(1.0), Controller.pd(5.0, 1e-3))
-    failed = []
     for name, case in corpus.items():
         for speed in (300.0, 600.0, 900.0, 1200.0, 1500.0):
             for law in laws:
-                try:
-                    result = floquet(case, speed, control=law)
-                except ConvergenceError:
-                    failed.append((name, speed, law.law))
-                    continue
-                assert result.shooting_residual < 1e-9
+                result = floquet(case, speed, control=law)
+                assert result.shooting_residual < 1e-9, (name, speed, law.law)
                 assert result.multiplier_check < 1e-6
                 assert result.max_eccentricity_ratio < 1.0
-    # the long pi-film's own orbits near its Hopf point (issue 17, item 8) are the only
-    # ones not found: 2 of 90
-    assert all(name == "long" for name, _w, _law in failed), failed
-    assert len(failed) <= 2
+
+
+@pytest.mark.parametrize(("law", "start", "speed"), [(Controller.p(1.0), 900.0, 1200.0),
+                                                     (Controller.pd(5.0, 1e-3), 1200.0,
+                                                      1500.0)], ids=["p", "pd"])
+def test_an_orbit_no_start_reaches_is_followed_from_a_nearby_speed(
+        corpus: dict[str, Case], law: Controller, start: float, speed: float) -> None:
+    """The long film's rotor of the corpus (100 kg, L/D 2.4) under P at 1200 rad/s and
+    under PD at 1500 rad/s: neither the linearised start nor multiple shooting from it
+    converges (issue 17, item 1: "a start that is valid where the linear response is
+    not"), but the forced branch passes through both speeds. floquet follows the orbit
+    from a speed where the start converges and finds the branch's orbit: the same one
+    that a shooting started on the branch's nearest point converges to."""
+    from oilwhirl import continue_periodic  # noqa: PLC0415
+
+    case = corpus["long"].with_control(law)
+    found = floquet(case, speed)
+    branch = continue_periodic(case, start, speed + 100.0)
+    nearest = int(np.argmin(np.abs(branch.speeds - speed)))
+    assert abs(branch.speeds[nearest] - speed) < 5.0
+    reference = floquet(case, speed, initial=branch.states[nearest])
+    scale = np.abs(reference.initial_state).max()
+    assert np.abs(found.initial_state - reference.initial_state).max() < 1e-9 * scale
+    assert np.abs(found.multipliers - reference.multipliers).max() < 1e-8
 
 
 def _scipy_multipliers(rhs_of: Any, case: Case, speed: float, x0: np.ndarray,

@@ -121,15 +121,64 @@ def floquet(model: Case | RotorSystem, speed: float, *, control: Controller | No
                 return _multiple_shooting(problem, speed, None, arcs, tol, max_iterations)
             except (ConvergenceError, SimulationError) as exc:
                 tried.append(f"{arcs} arcs: {exc}")
+        try:
+            return _followed(problem, speed, tol, max_iterations)
+        except (ConvergenceError, SimulationError) as exc:
+            tried.append(str(exc))
         raise ConvergenceError(
             f"the periodic response at {speed:g} rad/s was not found from the linearised "
-            f"start by single or multiple shooting ({'; '.join(tried)})",
+            f"start by single or multiple shooting, nor followed from a speed where that "
+            f"start converges ({'; '.join(tried)})",
             partial=single.partial, residual=single.residual) from single
 
 
 _FALLBACK_ARCS = (4, 16)
 """Multiple shootings tried, in order, when single shooting from the linearised start does
 not converge."""
+
+_APPROACH = (0.8, 1.25, 0.6, 1.6, 0.4)
+"""Speeds, as fractions of the one asked for, from which :func:`_followed` tries to follow
+the orbit when no shooting converges from the linearised start there."""
+
+_FOLLOW_STEPS = 8
+"""The first step of :func:`_followed` is this fraction of the way; it halves where a
+shooting fails and grows by half where one converges."""
+
+
+def _followed(problem: ShootingProblem, speed: float, tol: float, max_iterations: int
+              ) -> FloquetResult:
+    """The orbit at ``speed`` followed in speed from a nearby speed where the linearised
+    start converges: each shooting starts from the last orbits' secant, as a
+    continuation's predictor (the linearised response of a heavily loaded rotor can lie
+    far from the orbit at one speed and near it at another; issue 17 found the long
+    film's under P and PD orbits that the branch passes through but no start reached)."""
+    tried = []
+    for fraction in _APPROACH:
+        w = fraction * speed
+        try:
+            found = _single_shooting(problem, w, None, tol, max_iterations)
+        except (ConvergenceError, SimulationError) as exc:
+            tried.append(f"{w:g} rad/s: {exc}")
+            continue
+        ws, xs = [w], [found.initial_state]
+        step = (speed - w) / _FOLLOW_STEPS
+        while abs(step) > 1e-6 * speed:
+            target = speed if abs(speed - ws[-1]) <= abs(step) else ws[-1] + step
+            guess = xs[-1] if len(xs) == 1 else xs[-1] + (target - ws[-1]) * (
+                (xs[-1] - xs[-2]) / (ws[-1] - ws[-2]))
+            try:
+                found = _single_shooting(problem, target, guess, tol, max_iterations)
+            except (ConvergenceError, SimulationError):
+                step *= 0.5
+                continue
+            if target == speed:
+                return found
+            ws.append(target)
+            xs.append(found.initial_state)
+            step *= 1.5
+        tried.append(f"followed from {w:g} rad/s to {ws[-1]:g} rad/s, where the steps "
+                     "became too short")
+    raise ConvergenceError("following the orbit from a nearby speed: " + "; ".join(tried))
 
 
 def _single_shooting(problem: ShootingProblem, speed: float, initial: np.ndarray | None,
