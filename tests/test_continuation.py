@@ -70,12 +70,16 @@ def test_second_multiplier_crossing_is_found_too() -> None:
 
 
 def test_going_down_finds_the_same_point_regaining_stability() -> None:
-    branch = continue_periodic(CASE, 720.0, 650.0)
+    """Down from 720 rad/s, in the one spelling of a speed range (``direction``, as
+    run_up's) and in the order of travel that scripts wrote before it: one branch."""
+    branch = continue_periodic(CASE, 650.0, 720.0, direction="down")
+    assert branch.speeds[0] == 720.0
     assert np.all(np.diff(branch.speeds) < 0)
     (b,) = branch.bifurcations
     assert b.kind == "period_doubling"
     assert b.gains_stability
     assert b.speed == pytest.approx(687.304, abs=2e-3)
+    assert continue_periodic(CASE, 720.0, 650.0) == branch
 
 
 def test_bad_input() -> None:
@@ -83,6 +87,10 @@ def test_bad_input() -> None:
         continue_periodic(CASE, 500.0, 500.0)
     with pytest.raises(InputError, match="positive speed"):
         continue_periodic(CASE, -5.0, 500.0)
+    with pytest.raises(InputError, match="'up' or 'down'"):
+        continue_periodic(CASE, 500.0, 600.0, direction="both")
+    with pytest.raises(InputError, match="from speed_max down"):
+        continue_periodic(CASE, 600.0, 500.0, direction="down")
 
 
 @pytest.mark.slow
@@ -190,8 +198,8 @@ def test_continue_starts_anywhere_on_the_corpus(corpus) -> None:  # type: ignore
 
     for name, case in corpus.items():
         for law in (Controller.none(), Controller.p(1.0), Controller.pd(5.0, 1e-2)):
-            for start, end in ((300.0, 1500.0), (1500.0, 300.0)):
-                branch = continue_periodic(case.with_control(law), start, end,
-                                           max_points=6)
+            for start, direction in ((300.0, "up"), (1500.0, "down")):
+                branch = continue_periodic(case.with_control(law), 300.0, 1500.0,
+                                           direction=direction, max_points=6)
                 assert branch.speeds[0] == pytest.approx(start, rel=1e-12)
                 assert branch.speeds.size >= 2, (name, law.label, start, branch.message)

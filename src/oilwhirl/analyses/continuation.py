@@ -62,26 +62,32 @@ def _forced(system: RotorSystem, case: Case | None, w_ref: float, rtol: float, a
                            max_steps=200_000 * periods)
 
 
-def continue_periodic(model: Case | RotorSystem, speed_start: float, speed_end: float, *,
-                      control: Controller | None = None, step: float = 0.02,
-                      max_step: float = 0.1, tol: float = 1e-9, speed_tol: float = SPEED_TOL,
-                      max_points: int = MAX_POINTS_FORCED, rtol: float = DEFAULT_RTOL * 1e-2,
-                      atol: float = DEFAULT_ATOL * 1e-2,
+def continue_periodic(model: Case | RotorSystem, speed_min: float, speed_max: float, *,
+                      direction: str = "up", control: Controller | None = None,
+                      step: float = 0.02, max_step: float = 0.1, tol: float = 1e-9,
+                      speed_tol: float = SPEED_TOL, max_points: int = MAX_POINTS_FORCED,
+                      rtol: float = DEFAULT_RTOL * 1e-2, atol: float = DEFAULT_ATOL * 1e-2,
                       progress: Callable[[float, float], None] | None = None) -> Branch:
-    """Follow the periodic unbalance response from ``speed_start`` towards ``speed_end``.
+    """Follow the periodic unbalance response over ``[speed_min, speed_max]``, up from
+    ``speed_min`` or down from ``speed_max``.
 
     Parameters
     ----------
     model : Case or RotorSystem
         The rotor (a case) or any system of the protocol, forced at the speed.
-    speed_start, speed_end : float
-        rad/s; the branch starts at the first (by shooting from the linearised response)
-        and stops where it passes the second (or turns back beyond the start).
+    speed_min, speed_max : float
+        rad/s, as every analysis over a range of speeds spells it (:func:`run_up`,
+        :func:`hopf_point`, ...); the branch starts at one end (by shooting from the
+        linearised response) and stops where it passes the other (or turns back beyond
+        its start). Given in the order of travel, highest first (``continue_periodic(case,
+        720.0, 650.0)``, as scripts wrote it before ``direction``), it goes down.
+    direction : {"up", "down"}
+        From ``speed_min`` up, or from ``speed_max`` down (the command's ``--down``).
     control : Controller, optional
         Overrides the case's law.
     step, max_step : float
         First and largest arclength step, in the scaled unknowns (the speed is scaled by
-        ``speed_start``, so 0.02 is about 2 % of it along a flat branch).
+        the starting speed, so 0.02 is about 2 % of it along a flat branch).
     tol : float
         Scaled shooting residual of every corrected point.
     speed_tol : float
@@ -93,21 +99,30 @@ def continue_periodic(model: Case | RotorSystem, speed_start: float, speed_end: 
         ``status`` "contact" or "no_convergence" when the branch could not go on (the
         points up to there are kept).
     """
-    for name, value in (("speed_start", speed_start), ("speed_end", speed_end)):
+    for name, value in (("speed_min", speed_min), ("speed_max", speed_max)):
         if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
             raise InputError(f"{name} must be a positive speed in rad/s, got {value!r}")
-    if speed_start == speed_end:
-        raise InputError("speed_start and speed_end must differ")
+    if speed_min == speed_max:
+        raise InputError("speed_min and speed_max must differ")
+    if direction not in ("up", "down"):
+        raise InputError(f"direction must be 'up' or 'down', got {direction!r}")
+    if speed_min > speed_max:
+        if direction == "down":
+            raise InputError(f"direction 'down' goes from speed_max down to speed_min; "
+                             f"got speed_min {speed_min:g} > speed_max {speed_max:g}")
+        start, end = float(speed_min), float(speed_max)  # the order of travel
+    else:
+        start, end = ((float(speed_max), float(speed_min)) if direction == "down"
+                      else (float(speed_min), float(speed_max)))
     if not (0 < step <= max_step):
         raise InputError("need 0 < step <= max_step")
     system, case = periodic_model(model, control)
-    direction = 1.0 if speed_end > speed_start else -1.0
-    problem = _forced(system, case, float(speed_start), rtol, atol)
-    u, jac, v, res = _first_point(problem, system, case, float(speed_start), tol)
-    lo, hi = sorted((float(speed_start), float(speed_end)))
-    return _follow(problem, u, v, res, tangent(jac, None, direction), lo, hi, step=step,
-                   max_step=max_step, tol=tol, speed_tol=speed_tol, max_points=max_points,
-                   progress=progress)
+    problem = _forced(system, case, start, rtol, atol)
+    u, jac, v, res = _first_point(problem, system, case, start, tol)
+    lo, hi = sorted((start, end))
+    return _follow(problem, u, v, res, tangent(jac, None, 1.0 if end > start else -1.0), lo,
+                   hi, step=step, max_step=max_step, tol=tol, speed_tol=speed_tol,
+                   max_points=max_points, progress=progress)
 
 
 def switch_at_period_doubling(branch: Branch, bifurcation: Bifurcation, *,

@@ -120,7 +120,6 @@ def _follow_forced(args: argparse.Namespace, case: Any
     )
     from oilwhirl.errors import ConvergenceError, SimulationError, status_of  # noqa: PLC0415
 
-    start, end = _ends(args)
     progress = Progress(not args.json, what="continuing", unit="rad/s")
     switched: list[Any] = []
     failed: list[dict[str, Any]] = []
@@ -129,8 +128,10 @@ def _follow_forced(args: argparse.Namespace, case: Any
     # runs and every piece after it, and what finished is reported and drawn.
     with deferred_interrupt() as sigint:
         try:
-            branch = continue_periodic(case, start, end, speed_tol=args.speed_tol,
-                                       max_points=max_points, progress=progress)
+            branch = continue_periodic(case, args.speed_min, args.speed_max,
+                                       direction="down" if args.down else "up",
+                                       speed_tol=args.speed_tol, max_points=max_points,
+                                       progress=progress)
             for b in branch.bifurcations if args.switch else ():
                 if sigint.requested:
                     break

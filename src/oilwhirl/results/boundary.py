@@ -20,8 +20,8 @@ if TYPE_CHECKING:
 __all__ = ["BoundaryCurve", "StabilityBoundary"]
 
 
-@dataclass(frozen=True)
-class BoundaryCurve:
+@dataclass(frozen=True, eq=False)
+class BoundaryCurve(ComparableResult):
     """One traced curve of one bifurcation type.
 
     kind : {"period_doubling", "fold", "neimark_sacker", "hopf"}

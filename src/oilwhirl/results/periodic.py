@@ -98,8 +98,8 @@ class FloquetResult(ComparableResult):
         }
 
 
-@dataclass(frozen=True)
-class Bifurcation:
+@dataclass(frozen=True, eq=False)
+class Bifurcation(ComparableResult):
     """A loss or gain of stability on the branch.
 
     Attributes
