@@ -10,7 +10,10 @@ this run. Run: python benchmarks/bench_bearing.py
 - the paper's 40 s transient at 733 rad/s (PD off at 10 s) and one Floquet shooting at
   733 rad/s with the finite film against the short film; goals < 2x and < 20 ms;
 - one evaluation of the film force and its Jacobian inside compiled code (finite
-  against short); goal < 200 ns.
+  against short); goal < 200 ns;
+- a grooved bearing (two 20-degree grooves at the horizontal split) against the plain
+  one under the Reynolds condition: the table's build, a Floquet shooting at 733 rad/s
+  and a 2 s transient at 1300 rad/s.
 
 Medians of repeated runs: this machine is shared and noisy.
 """
@@ -145,6 +148,38 @@ def main() -> None:
     print(f"film force + Jacobian, compiled      {per['finite'] * 1e9:8.0f} ns   short "
           f"film {per['short'] * 1e9:8.0f} ns   ratio {per['finite'] / per['short']:6.2f}"
           "    goal < 200 ns")
+
+    grooved_rows()
+
+
+def grooved_rows() -> None:
+    """Two 20-degree grooves at the horizontal split against the plain bearing, both
+    under the Reynolds condition: the table's build, a Floquet shooting, a transient."""
+    from oilwhirl.films import reynolds_table  # noqa: PLC0415
+
+    plain = paper_case().replace_path("bearing.model", "finite").replace_path(
+        "bearing.cavitation", "reynolds")
+    grooved = plain.replace_path("bearing.grooves", 2)
+    b = grooved.bearing
+    t = time.perf_counter()
+    reynolds_table._build_grooved(b.length / (2 * b.bore_radius), b.groove_list)
+    build = time.perf_counter() - t
+    t = time.perf_counter()
+    reynolds_table._build(b.length / (2 * b.bore_radius))
+    build_plain = time.perf_counter() - t
+    print(f"grooved Reynolds table, one geometry {build:8.2f} s    plain bearing's "
+          f"{build_plain:8.2f} s    ratio {build / build_plain:6.1f}")
+    for case in (plain, grooved):
+        floquet(case, 733.0)
+        simulate(case, 1300.0, t_end=0.1)
+    shoot = {name: median_time(lambda c=case: floquet(c, 733.0), 7)
+             for name, case in (("plain", plain), ("grooved", grooved))}
+    print(f"Floquet shooting at 733, grooved     {shoot['grooved'] * 1e3:8.2f} ms   plain "
+          f"{shoot['plain'] * 1e3:8.2f} ms   ratio {shoot['grooved'] / shoot['plain']:6.2f}")
+    runs = {name: median_time(lambda c=case: simulate(c, 1300.0, t_end=2.0), 5)
+            for name, case in (("plain", plain), ("grooved", grooved))}
+    print(f"2 s transient at 1300, grooved       {runs['grooved']:8.3f} s    plain "
+          f"{runs['plain']:8.3f} s    ratio {runs['grooved'] / runs['plain']:6.2f}")
 
 
 if __name__ == "__main__":

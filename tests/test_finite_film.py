@@ -163,12 +163,12 @@ def test_reynolds_table_against_direct_solves() -> None:
         eps, psi = rng.uniform(0.0, 0.99), rng.uniform(-math.pi, math.pi)
         direct = reynolds_table.unit_squeeze_force(ld, eps, psi)
         table = tabulated_reynolds.reynolds_force(block, 0, eps, 0.5 * math.sin(psi),
-                                                  -0.5 * math.cos(psi), 0.0)[:2]
+                                                  -0.5 * math.cos(psi), 0.0, 0.0)[:2]
         errors.append(np.abs(np.array(table) - direct).max() / np.abs(direct).max())
     assert max(errors) < 2e-3
     assert float(np.median(errors)) < 2e-4
-    at_rest = tabulated_reynolds.reynolds_force(block, 0, 0.5, 0.0, 0.0, 300.0)[:2]
-    twice = tabulated_reynolds.reynolds_force(block, 0, 0.5, 0.0, 0.0, 600.0)[:2]
+    at_rest = tabulated_reynolds.reynolds_force(block, 0, 0.5, 0.0, 0.0, 300.0, 0.0)[:2]
+    twice = tabulated_reynolds.reynolds_force(block, 0, 0.5, 0.0, 0.0, 600.0, 0.0)[:2]
     assert_allclose(twice, 2 * np.array(at_rest), rtol=1e-12)
 
 

@@ -6,6 +6,7 @@ import argparse
 import math
 import re
 import sys
+from dataclasses import replace
 from typing import Any
 
 from oilwhirl.cli.common import (
@@ -21,7 +22,7 @@ from oilwhirl.cli.common import (
     start_work,
 )
 from oilwhirl.errors import InputError
-from oilwhirl.films.finite import STATIC_CONDITIONS, FilmGrid, FiniteFilm
+from oilwhirl.films.finite import LOAD_ANGLE, STATIC_CONDITIONS, FilmGrid, FiniteFilm
 
 _DEFAULT_GRID = (120, 20)
 
@@ -127,6 +128,11 @@ def _cmd_bearing(args: argparse.Namespace) -> int:
     chart_path = plot_target(args.chart, "bearing-chart", "--chart")
     pressure_path = plot_target(args.pressure, "bearing-pressure", "--pressure")
     film = _film_options(args, model)
+    b = case.bearing
+    if b.grooves and args.grooves is None:
+        # the case's grooves (fixed from +y) seen from this command's load line
+        film = replace(film, grooves=int(b.grooves), groove_width=b.groove_width,
+                       groove_angle=b.groove_angle - LOAD_ANGLE)
     load = args.load
     if args.eccentricity_ratio is None and load is None:
         load = float(math.hypot(*case.static_load_per_bearing))

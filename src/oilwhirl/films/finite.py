@@ -18,9 +18,11 @@ __all__ = [
     "MIN_AXIAL_CELLS",
     "MIN_CIRCUMFERENTIAL_CELLS",
     "STATIC_CONDITIONS",
+    "TABLE_GRID",
     "FilmGrid",
     "FiniteFilm",
     "Groove",
+    "even_grooves",
 ]
 
 CONDITIONS = ("reynolds", "gumbel")
@@ -77,6 +79,17 @@ class Groove:
 
     angle: float
     width: float
+
+
+def even_grooves(count: int, angle: float, width: float) -> tuple[Groove, ...]:
+    """``count`` axial grooves ``width`` wide (rad), evenly spaced, the first centred at
+    ``angle`` (rad from the y axis in the sense of rotation)."""
+    return tuple(Groove(angle + 2.0 * math.pi * i / count, width) for i in range(count))
+
+
+TABLE_GRID = FilmGrid(120, 20)
+"""The grid on which the rotor's dynamics tabulate the Reynolds condition's film
+(:mod:`oilwhirl.films.reynolds_table`)."""
 
 
 @dataclass(frozen=True)

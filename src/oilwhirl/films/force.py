@@ -48,7 +48,7 @@ from oilwhirl.films.dispatch import (
     film_force_coefficients,
 )
 from oilwhirl.films.dispatch import film_coefficients as model_coefficients
-from oilwhirl.films.tabulated_reynolds import REYNOLDS_INDEX, reynolds_force
+from oilwhirl.films.tabulated_reynolds import REYNOLDS_INDEX, grooved, reynolds_force
 from oilwhirl.kernels import kernel
 
 if TYPE_CHECKING:
@@ -92,17 +92,19 @@ def reynolds_entries(dy, dz, uy, uz, omega, k0, c, film, at):
     ty, tz = -nz, ny
     un = (ny * uy + nz * uz) / c
     ut = (ty * uy + tz * uz) / c
-    (fn, ft, fn_e, ft_e, fn_un, ft_un, fn_ut, ft_ut, fn_w,
-     ft_w) = reynolds_force(film, at, eps, un, ut, omega)
+    phi = math.atan2(nz, ny) if grooved(film, at) else 0.0
+    (fn, ft, fn_e, ft_e, fn_un, ft_un, fn_ut, ft_ut, fn_w, ft_w, fn_phi,
+     ft_phi) = reynolds_force(film, at, eps, un, ut, omega, phi)
     fy = k0 * (fn * ny + ft * ty)
     fz = k0 * (fn * nz + ft * tz)
     g = k0 / c
     # in the frame (n, t): columns along n (eps grows) and along t (n turns by dt / e:
-    # u_n and u_t turn with it, and so does the force's frame)
+    # u_n and u_t turn with it, and so does the force's frame; a grooved bearing's film
+    # changes with the angle phi of n too)
     inv_e = 1.0 / max(e, 1e-8 * c)
     c_nn, c_tn = g * fn_e, g * ft_e
-    c_nt = (k0 * (fn_un * ut - fn_ut * un) - k0 * ft) * inv_e
-    c_tt = (k0 * (ft_un * ut - ft_ut * un) + k0 * fn) * inv_e
+    c_nt = (k0 * (fn_un * ut - fn_ut * un) - k0 * ft + k0 * fn_phi) * inv_e
+    c_tt = (k0 * (ft_un * ut - ft_ut * un) + k0 * fn + k0 * ft_phi) * inv_e
     k00 = c_nn * ny * ny + c_nt * ny * ty + c_tn * ty * ny + c_tt * ty * ty
     k01 = c_nn * ny * nz + c_nt * ny * tz + c_tn * ty * nz + c_tt * ty * tz
     k10 = c_nn * nz * ny + c_nt * nz * ty + c_tn * tz * ny + c_tt * tz * ty
@@ -297,7 +299,7 @@ def film_block(bearing: Bearing) -> np.ndarray:
     if bearing.cavitation == "reynolds":
         from oilwhirl.films.reynolds_table import film_block as reynolds_block  # noqa: PLC0415
 
-        return reynolds_block(slenderness).copy()
+        return reynolds_block(slenderness, bearing.groove_list).copy()
     from oilwhirl.films.finite_table import film_block as finite_block  # noqa: PLC0415
 
     return finite_block(slenderness).copy()

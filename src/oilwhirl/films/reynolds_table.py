@@ -1,4 +1,4 @@
-"""The finite film's table under the Reynolds condition: built once per L/D, cached.
+"""The finite film's table under the Reynolds condition: built once per geometry, cached.
 
 ``v^3 G(eps, psi)`` (:mod:`oilwhirl.films.tabulated_reynolds`) is solved by the
 two-dimensional Reynolds solver (:mod:`oilwhirl.films.reynolds`) with no rotation and a
@@ -6,7 +6,10 @@ unit squeeze in the direction ``psi`` at ``NW`` values of ``w = 1 - sqrt(1 - eps
 0 to :data:`W_MAX` (eps = 0.995) and ``NPSI`` directions, on :data:`GRID` (its
 discretisation error is about 3e-3 of the force; the tests state the table's error
 against direct solves). Derivatives at the nodes come from cubic splines, periodic in
-``psi``. Cached as ``.npy`` under :func:`oilwhirl._caches.data_cache_dir`.
+``psi``. A bearing with evenly spaced axial grooves (at ambient pressure) adds the
+direction ``phi`` of the line of centres, over one spacing of the grooves:
+:data:`GROOVED_SIZES` nodes in (w, phi, psi), derivatives by splines periodic in phi
+and psi. Cached as ``.npy`` under :func:`oilwhirl._caches.data_cache_dir`.
 """
 
 from __future__ import annotations
@@ -16,30 +19,39 @@ import math
 
 import numpy as np
 
-from oilwhirl.films.finite import FilmGrid
+from oilwhirl.films.finite import TABLE_GRID, FilmGrid, Groove
 from oilwhirl.films.table_cache import cached_table, check_slenderness
 from oilwhirl.films.tabulated_reynolds import HEADER, REYNOLDS_INDEX
 
-__all__ = ["GRID", "NPSI", "NW", "W_MAX", "film_block", "unit_squeeze_force"]
+__all__ = ["GRID", "GROOVED_SIZES", "NPSI", "NW", "W_MAX", "film_block",
+           "unit_squeeze_force"]
 
 NW, NPSI = 40, 48
+GROOVED_SIZES = (32, 24, 32)
+"""Nodes of a grooved bearing's table in w, phi (over one spacing of the grooves) and
+psi."""
 W_MAX = 1.0 - math.sqrt(0.005)
-GRID = FilmGrid(120, 20)
+GRID = TABLE_GRID
 _CENTRE = 1e-4
-_LAYOUT = 2
+_LAYOUT = 3
 
 
 def unit_squeeze_force(slenderness: float, eps: float, psi: float,
-                       grid: FilmGrid = GRID) -> np.ndarray:
+                       grid: FilmGrid = GRID, grooves: tuple[Groove, ...] = (),
+                       phi: float = 0.0) -> np.ndarray:
     """``G(eps, psi)`` (n, t), solved directly: the force over ``K r`` for the unit
-    source in the direction ``psi``."""
+    source in the direction ``psi``; for a grooved bearing ``G(eps, phi, psi)``, the line
+    of centres at ``phi`` from the y axis."""
     from oilwhirl.films.reynolds import solve_film  # noqa: PLC0415
 
     # b = A sin T + B cos T with (-A, B) = (cos psi, sin psi): u_t = -cos(psi)/2,
     # u_n = sin(psi)/2 and no rotation
-    s = solve_film(slenderness, (eps, 0.0), (0.5 * math.sin(psi), -0.5 * math.cos(psi)),
-                   0.0, condition="reynolds", grid=grid)
-    return 6.0 * s.force
+    un, ut = 0.5 * math.sin(psi), -0.5 * math.cos(psi)
+    ny, nz = math.cos(phi), math.sin(phi)
+    s = solve_film(slenderness, (eps * ny, eps * nz), (un * ny - ut * nz, un * nz + ut * ny),
+                   0.0, condition="reynolds", grid=grid, grooves=grooves)
+    fy, fz = 6.0 * s.force
+    return np.array([fy * ny + fz * nz, -fy * nz + fz * ny])
 
 
 def _build(slenderness: float) -> np.ndarray:
@@ -58,18 +70,75 @@ def _build(slenderness: float) -> np.ndarray:
     g_psi = CubicSpline(around, closed, axis=2, bc_type="periodic")(psi, 1)
     g_w = CubicSpline(w, g, axis=1)(w, 1)
     g_wpsi = CubicSpline(w, g_psi, axis=1)(w, 1)
-    return np.concatenate([[float(REYNOLDS_INDEX), NW, NPSI, W_MAX],
+    return np.concatenate([[float(REYNOLDS_INDEX), NW, NPSI, W_MAX, 0.0, 0.0],
                            *(a.ravel() for a in (g, g_w, g_psi, g_wpsi))])
 
 
+def _periodic_derivative(values: np.ndarray, nodes: np.ndarray, period: float,
+                         axis: int) -> np.ndarray:
+    from scipy.interpolate import CubicSpline  # noqa: PLC0415
+
+    first = np.take(values, [0], axis=axis)
+    closed = np.concatenate([values, first], axis=axis)
+    return CubicSpline(np.append(nodes, nodes[0] + period), closed, axis=axis,
+                       bc_type="periodic")(nodes, 1)
+
+
+def _build_grooved(slenderness: float, grooves: tuple[Groove, ...]) -> np.ndarray:
+    from scipy.interpolate import CubicSpline  # noqa: PLC0415
+
+    nw, nphi, npsi = GROOVED_SIZES
+    period = 2.0 * math.pi / len(grooves)
+    w = np.linspace(0.0, W_MAX, nw)
+    phi = period * np.arange(nphi) / nphi
+    psi = -math.pi + 2 * math.pi * np.arange(npsi) / npsi
+    g = np.empty((2, nw, nphi, npsi))
+    for i, wi in enumerate(w):
+        eps = max(1.0 - (1.0 - wi) ** 2, _CENTRE)
+        v3 = (1.0 - eps * eps) ** 1.5
+        for j, fj in enumerate(phi):
+            for k, pk in enumerate(psi):
+                g[:, i, j, k] = v3 * unit_squeeze_force(slenderness, eps, float(pk),
+                                                        grooves=grooves, phi=float(fj))
+
+    def d_w(a: np.ndarray) -> np.ndarray:
+        return CubicSpline(w, a, axis=1)(w, 1)
+
+    def d_phi(a: np.ndarray) -> np.ndarray:
+        return _periodic_derivative(a, phi, period, 2)
+
+    def d_psi(a: np.ndarray) -> np.ndarray:
+        return _periodic_derivative(a, psi, 2.0 * math.pi, 3)
+
+    arrays = []
+    for d in range(8):  # bit 0: w, bit 1: phi, bit 2: psi (tabulated_reynolds' layout)
+        a = g
+        if d & 4:
+            a = d_psi(a)
+        if d & 2:
+            a = d_phi(a)
+        if d & 1:
+            a = d_w(a)
+        arrays.append(a.ravel())
+    return np.concatenate([[float(REYNOLDS_INDEX), nw, npsi, W_MAX, nphi, period], *arrays])
+
+
 @functools.lru_cache(maxsize=16)
-def _cached(slenderness: float) -> np.ndarray:
-    key = (_LAYOUT, round(slenderness, 12), NW, NPSI, W_MAX,
-           (GRID.n_circumferential, GRID.n_axial))
-    return cached_table("finite-reynolds", key, HEADER + 8 * NW * NPSI,
-                        lambda: _build(slenderness))
+def _cached(slenderness: float, grooves: tuple[Groove, ...]) -> np.ndarray:
+    grid = (GRID.n_circumferential, GRID.n_axial)
+    if not grooves:
+        key: tuple[object, ...] = (_LAYOUT, round(slenderness, 12), NW, NPSI, W_MAX, grid)
+        return cached_table("finite-reynolds", key, HEADER + 8 * NW * NPSI,
+                            lambda: _build(slenderness))
+    nw, nphi, npsi = GROOVED_SIZES
+    key = (_LAYOUT, round(slenderness, 12), GROOVED_SIZES, W_MAX, grid,
+           tuple((round(g.angle, 12), round(g.width, 12)) for g in grooves))
+    return cached_table("finite-reynolds-grooved", key, HEADER + 16 * nw * nphi * npsi,
+                        lambda: _build_grooved(slenderness, grooves))
 
 
-def film_block(slenderness: float) -> np.ndarray:
-    """The Reynolds-condition block for ``slenderness`` (L over the bore's diameter)."""
-    return _cached(check_slenderness(slenderness))
+def film_block(slenderness: float, grooves: tuple[Groove, ...] = ()) -> np.ndarray:
+    """The Reynolds-condition block for ``slenderness`` (L over the bore's diameter) and,
+    for a grooved bearing, its evenly spaced ``grooves``
+    (:func:`oilwhirl.films.finite.even_grooves`)."""
+    return _cached(check_slenderness(slenderness), tuple(grooves))

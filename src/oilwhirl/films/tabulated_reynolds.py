@@ -17,10 +17,21 @@ last node in ``w`` the table continues along its tangent. The force is not affin
 the velocity; :mod:`oilwhirl.systems.rigid` solves the acceleration under a PD law by
 Newton.
 
-Layout of the film block (float64): ``[index, nw, npsi, w_max, f (4 x 2 x nw x npsi)]``,
-the four arrays ``f, f_w, f_psi, f_wpsi`` of the two components (n, t). Every function
-takes the array holding the block and the block's offset ``at`` in it.
-:mod:`oilwhirl.films.reynolds_table` builds it.
+A bearing with axial grooves (at ambient pressure: with a feed pressure the problem is
+not homogeneous) is the same problem with the grooves' nodes held at ``P = 0``, fixed in
+the bearing while the line of centres turns: its ``G(eps, phi, psi)`` depends on the
+angle ``phi`` of ``n`` from the y axis too, periodically with the grooves' spacing, and
+is interpolated by tricubic Hermite patches; the derivative along ``phi`` enters the
+stiffness across the line of centres.
+
+Layout of the film block (float64): ``[index, nw, npsi, w_max, nphi, phi_period, f]``.
+A plain bearing has ``nphi = 0`` and ``f`` the four arrays ``f, f_w, f_psi, f_wpsi`` of
+the two components (n, t), each ``nw x npsi``; a grooved one has ``nphi`` nodes over
+``phi_period`` (from ``phi = 0``) and the eight arrays of the derivatives in w, phi and
+psi (array ``d`` holds the derivative ``d & 1`` in w, ``d & 2`` in phi, ``d & 4`` in psi)
+of both components, each ``nw x nphi x npsi``. Every function takes the array holding
+the block and the block's offset ``at`` in it. :mod:`oilwhirl.films.reynolds_table`
+builds it.
 """
 
 from __future__ import annotations
@@ -29,9 +40,9 @@ import math
 
 from oilwhirl.kernels import kernel
 
-__all__ = ["HEADER", "REYNOLDS_INDEX", "reynolds_force", "static_coefficients"]
+__all__ = ["HEADER", "REYNOLDS_INDEX", "grooved", "reynolds_force", "static_coefficients"]
 
-HEADER = 4
+HEADER = 6
 REYNOLDS_INDEX = 3
 """The compiled index of the finite film under the Reynolds condition (after the
 indices of :data:`oilwhirl.films.FILM_MODELS`)."""
@@ -88,28 +99,87 @@ def _patch(film, at, base, w, psi):
     return value, dw, dpsi
 
 
+@kernel
+def _patch3(film, at, base, w, phi, psi):
+    """``(g, dg/dw, dg/dphi, dg/dpsi)`` of a grooved bearing's component of ``v^3 G``
+    whose values start at ``film[base]``: the tricubic Hermite patch of its cell."""
+    nw, npsi, w_max = int(film[at + 1]), int(film[at + 2]), film[at + 3]
+    nphi, period = int(film[at + 4]), film[at + 5]
+    hw = w_max / (nw - 1)
+    hf = period / nphi
+    hp = _TWO_PI / npsi
+    x = w / hw
+    beyond = x > nw - 1
+    i = nw - 2 if beyond else min(int(x), nw - 2)
+    s = 1.0 if beyond else x - i
+    yf = phi / hf
+    j = math.floor(yf)
+    tf = yf - j
+    j = j % nphi
+    yp = (psi + math.pi) / hp
+    k = math.floor(yp)
+    tp = yp - k
+    k = k % npsi
+    size = nw * nphi * npsi
+    stride = 2 * size  # from one derivative's array to the next
+    bw, bf, bp = _basis(s), _basis(tf), _basis(tp)
+    value, dw, dphi, dpsi = 0.0, 0.0, 0.0, 0.0
+    for a in range(2):
+        # the 1-D weights of a corner's value and derivative, and their derivatives
+        vw0, vw1 = bw[a], bw[2 + a] * hw
+        dw0, dw1 = bw[4 + a] / hw, bw[6 + a]
+        for b in range(2):
+            vf0, vf1 = bf[b], bf[2 + b] * hf
+            df0, df1 = bf[4 + b] / hf, bf[6 + b]
+            jb = (j + b) % nphi
+            for c in range(2):
+                vp0, vp1 = bp[c], bp[2 + c] * hp
+                dp0, dp1 = bp[4 + c] / hp, bp[6 + c]
+                node = base + ((i + a) * nphi + jb) * npsi + (k + c) % npsi
+                for d in range(8):
+                    f = film[node + d * stride]
+                    uw, uf, up = d & 1, (d >> 1) & 1, (d >> 2) & 1
+                    ww, wf, wp = (vw1 if uw else vw0), (vf1 if uf else vf0), (vp1 if up else vp0)
+                    value += ww * wf * wp * f
+                    dw += (dw1 if uw else dw0) * wf * wp * f
+                    dphi += ww * (df1 if uf else df0) * wp * f
+                    dpsi += ww * wf * (dp1 if up else dp0) * f
+    if beyond:
+        value += dw * (w - w_max)
+    return value, dw, dphi, dpsi
+
+
 @kernel(inline=True)
-def _g(film, at, eps, psi):
-    """``G`` (n, t) at ``(eps, psi)`` and its derivatives in eps and psi."""
+def _g(film, at, eps, phi, psi):
+    """``G`` (n, t) at ``(eps, phi, psi)`` and its derivatives in eps, psi and phi (zero
+    for a plain bearing, whose film turns with the line of centres)."""
     root = math.sqrt(max(1.0 - eps, 1e-300))
     w = 1.0 - root
     v3 = (1.0 - eps * eps) * math.sqrt(max(1.0 - eps * eps, 1e-300))
-    size = int(film[at + 1]) * int(film[at + 2])
-    gn, gnw, gnp = _patch(film, at, at + HEADER, w, psi)
-    gt, gtw, gtp = _patch(film, at, at + HEADER + size, w, psi)
+    nphi = int(film[at + 4])
+    if nphi == 0:
+        size = int(film[at + 1]) * int(film[at + 2])
+        gn, gnw, gnp = _patch(film, at, at + HEADER, w, psi)
+        gt, gtw, gtp = _patch(film, at, at + HEADER + size, w, psi)
+        gnf, gtf = 0.0, 0.0
+    else:
+        size = int(film[at + 1]) * nphi * int(film[at + 2])
+        gn, gnw, gnf, gnp = _patch3(film, at, at + HEADER, w, phi, psi)
+        gt, gtw, gtf, gtp = _patch3(film, at, at + HEADER + size, w, phi, psi)
     inv3 = 1.0 / v3
     dw = 0.5 / root  # dw/deps
     dlog = 3.0 * eps / (1.0 - eps * eps)  # -d ln(v^3)/deps
     # G = g / v^3: dG/deps = (g_w dw + 3 eps g / v^2) / v^3
     return (gn * inv3, gt * inv3, (gnw * dw + gn * dlog) * inv3,
-            (gtw * dw + gt * dlog) * inv3, gnp * inv3, gtp * inv3)
+            (gtw * dw + gt * dlog) * inv3, gnp * inv3, gtp * inv3, gnf * inv3, gtf * inv3)
 
 
 @kernel
-def reynolds_force(film, at, eps, un, ut, omega):
+def reynolds_force(film, at, eps, un, ut, omega, phi):
     """The force on the shell over ``K`` in the frame (n, t), and its derivatives with
-    respect to eps, u_n, u_t (clearances per second) and omega: a tuple of ten,
-    ``(fn, ft, fn_eps, ft_eps, fn_un, ft_un, fn_ut, ft_ut, fn_w, ft_w)``.
+    respect to eps, u_n, u_t (clearances per second), omega and the angle ``phi`` of n
+    from the y axis (zero but for a grooved bearing): a tuple of twelve,
+    ``(fn, ft, fn_eps, ft_eps, fn_un, ft_un, fn_ut, ft_ut, fn_w, ft_w, fn_phi, ft_phi)``.
 
     An ordinary call, not inlined: every kernel that reaches the rotor's acceleration
     would otherwise compile its own copy of the table's patches."""
@@ -117,7 +187,7 @@ def reynolds_force(film, at, eps, un, ut, omega):
     y = 2.0 * un  # B
     r = math.sqrt(x * x + y * y)
     psi = math.atan2(y, x)
-    gn, gt, gn_e, gt_e, gn_p, gt_p = _g(film, at, eps, psi)
+    gn, gt, gn_e, gt_e, gn_p, gt_p, gn_f, gt_f = _g(film, at, eps, phi, psi)
     rr = max(r, _R_FLOOR)
     # r and psi against (x, y): dr = (x dx + y dy)/r, dpsi = (x dy - y dx)/r^2
     r_x, r_y = x / rr, y / rr
@@ -135,7 +205,14 @@ def reynolds_force(film, at, eps, un, ut, omega):
     fn_un, ft_un = along(0.0, 2.0)
     fn_ut, ft_ut = along(-2.0, 0.0)
     fn_w, ft_w = along(eps, 0.0)
-    return fn, ft, fn_eps, ft_eps, fn_un, ft_un, fn_ut, ft_ut, fn_w, ft_w
+    return (fn, ft, fn_eps, ft_eps, fn_un, ft_un, fn_ut, ft_ut, fn_w, ft_w, r * gn_f,
+            r * gt_f)
+
+
+@kernel(inline=True)
+def grooved(film, at):
+    """Whether the block is a grooved bearing's (its force depends on phi)."""
+    return film[at + 4] != 0.0
 
 
 @kernel
@@ -143,5 +220,15 @@ def static_coefficients(film, at, eps):
     """``(alpha, beta)`` of the film at rest, ``F = K omega (alpha n + beta t)``: what
     the equilibrium's closed-form start needs. An ordinary call, not inlined (see
     :func:`reynolds_force`)."""
-    gn, gt, _gne, _gte, _gnp, _gtp = _g(film, at, eps, 0.0)
-    return eps * gn, eps * gt
+    nphi = int(film[at + 4])
+    if nphi == 0:
+        gn, gt = _g(film, at, eps, 0.0, 0.0)[:2]
+        return eps * gn, eps * gt
+    # a grooved bearing's, averaged over the directions of the line of centres: the
+    # start of a Newton that finds the direction
+    sn, st = 0.0, 0.0
+    for j in range(nphi):
+        gn, gt = _g(film, at, eps, j * film[at + 5] / nphi, 0.0)[:2]
+        sn += gn
+        st += gt
+    return eps * sn / nphi, eps * st / nphi

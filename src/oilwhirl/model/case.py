@@ -20,6 +20,7 @@ from typing import Any, Literal
 from oilwhirl.errors import FilmModelRangeWarning, InputError
 from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODEL_RANGES, FILM_MODELS, model_index
 from oilwhirl.films.finite import CONDITIONS as CAVITATION_CONDITIONS
+from oilwhirl.films.finite import Groove, even_grooves
 from oilwhirl.model.beam import Disc, ShaftSection, check_node
 from oilwhirl.model.fields import check_all, check_choice, choice, param
 from oilwhirl.model.options import is_real_number
@@ -186,6 +187,15 @@ class Bearing:
         'cavitation condition: "gumbel" = the pi-film (the paper\'s, and the only one '
         'of the short and long models); "reynolds" = Swift-Stieber, for the finite '
         "film"))
+    grooves: float = param(0.0, kind="dimensionless", doc=(
+        'axial grooves over the whole length, evenly spaced, at ambient pressure (model = '
+        '"finite", cavitation = "reynolds"); 0 = a plain bearing fed at its line of '
+        "maximum film thickness"), display=(1.0, ""), zero_ok=True)
+    groove_angle: float = param(0.0, kind="angle", doc=(
+        "the first groove's centre, from +y (horizontal) in the sense of rotation: 0 with "
+        "2 grooves is the horizontal split"), display=(180 / math.pi, "deg"), signed=True)
+    groove_width: float = param(math.radians(20.0), kind="angle", doc="each groove's width",
+                                display=(180 / math.pi, "deg"))
     kyy: float = param(0.0, kind="stiffness", doc='model = "linear" only: force in y per '
                        "displacement in y (the support's force on the journal is -K q - C v)",
                        display=(1e-6, "MN/m"), signed=True)
@@ -228,6 +238,8 @@ class Bearing:
             raise InputError(f"bearing.cavitation = {self.cavitation!r} needs model = "
                              f"'finite': the {self.model} film is a pi-film (cavitation "
                              "'gumbel')")
+        if self.grooves:
+            self._check_grooves()
         linear_given = any(getattr(self, key) for key in LINEAR_COEFFICIENTS)
         if self.model == "linear":
             if self.control is not None:
@@ -256,6 +268,28 @@ class Bearing:
                 f"about {MAX_CLEARANCE_RATIO:g}), got {self.radial_clearance:g} m, "
                 f"c/R = {ratio:.3g} (bare numbers are SI: m; write '{self.radial_clearance:g} "
                 "um' for micrometres)")
+
+    def _check_grooves(self) -> None:
+        from oilwhirl.films.finite import MAX_GROOVES, TABLE_GRID, FiniteFilm  # noqa: PLC0415
+
+        if not (float(self.grooves).is_integer() and 0 < self.grooves <= MAX_GROOVES):
+            raise InputError(f"bearing.grooves must be a whole number from 0 to "
+                             f"{MAX_GROOVES}, got {self.grooves!r}")
+        object.__setattr__(self, "grooves", int(self.grooves))
+        if self.model != "finite" or self.cavitation != "reynolds":
+            raise InputError("bearing.grooves need model = 'finite' and cavitation = "
+                             f"'reynolds', got model = {self.model!r}, cavitation = "
+                             f"{self.cavitation!r} (the pi-film is a plain bearing's)")
+        try:
+            FiniteFilm(condition="reynolds", grid=TABLE_GRID, grooves=int(self.grooves),
+                       groove_width=self.groove_width)
+        except InputError as exc:
+            raise InputError(f"bearing.groove_width: {exc}") from None
+
+    @property
+    def groove_list(self) -> tuple[Groove, ...]:
+        """The bearing's grooves at their angles from +y (empty for a plain bearing)."""
+        return even_grooves(int(self.grooves), self.groove_angle, self.groove_width)
 
     @property
     def is_film(self) -> bool:

@@ -218,6 +218,8 @@ def _value(spec: Parameter, value: float) -> str:
 _BEAM_ROTOR_KEYS = ("model", "retained_modes")
 _LINEAR_KEYS = ("kyy", "kyz", "kzy", "kzz", "cyy", "cyz", "czy", "czz")
 """A linear bearing's keys: written commented out for a film."""
+_GROOVE_KEYS = ("grooves", "groove_angle", "groove_width")
+"""A grooved finite film's keys: written commented out for a plain bearing."""
 """The [rotor] keys a beam rotor uses (its masses are in its [[shaft]] and [[disc]] tables)."""
 
 
@@ -239,7 +241,8 @@ def _part_lines(section: str, part: object, specs: dict[str, Parameter]) -> list
                      "rotor's centre of mass (signed)")
     for key, spec in specs.items():
         value = getattr(part, key)
-        if key in _LINEAR_KEYS and getattr(part, "model", "") != "linear":
+        if (key in _LINEAR_KEYS and getattr(part, "model", "") != "linear") or (
+                key in _GROOVE_KEYS and not getattr(part, "grooves", 0)):
             lines.append(f"# {key} = {_value(spec, value)}   # {spec.doc}")
         elif key == "elements":
             lines.append(f"elements = {value}   # {spec.doc}")
@@ -293,7 +296,8 @@ def case_to_toml(case: Case) -> str:
             lines.append(f'{key} = "{case.get_path(spec.path)}"   # {spec.doc}')
             continue
         value = case.get_path(spec.path)
-        if sec == "bearing" and key in _LINEAR_KEYS:  # the paper's rotor runs in films
+        if sec == "bearing" and (key in _LINEAR_KEYS or (  # the paper's: plain films
+                key in _GROOVE_KEYS and not case.bearing.grooves)):
             lines.append(f"# {key} = {_value(spec, value)}   # {spec.doc}")
             continue
         used = sec != "control" or (key == "kp" and law in ("p", "pd")) or (

@@ -1,0 +1,253 @@
+"""Bearings with axial grooves in the rotor's dynamics (issue 19: "bearings with axial
+grooves (number, positions, widths...)" in every analysis): the Reynolds condition's
+film with its grooves fixed in the bearing, tabulated over e/c, the direction of the
+line of centres and the direction of the squeeze, against the direct solver of
+``oilwhirl bearing`` and against an integration apart from oilwhirl's kernels.
+
+The table of a geometry takes about 30 s to build once (24 576 solves); the tests that
+need it are in the slow tier and share it through the disk cache."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from oilwhirl import (
+    Bearing,
+    Controller,
+    FiniteFilm,
+    InputError,
+    bearing_state,
+    find_equilibrium,
+    floquet,
+    hopf_point,
+    linearize,
+    paper_case,
+    simulate,
+    stability_vs_speed,
+)
+from oilwhirl.analyses.linear import eigenvalues_of, state_matrix
+from oilwhirl.films import reynolds_table, tabulated_reynolds
+from oilwhirl.films.finite import LOAD_ANGLE
+from oilwhirl.films.force import film_block, reynolds_entries
+from oilwhirl.model.casefile import case_to_toml, load_case
+
+GROOVED = replace(paper_case(), bearing=Bearing(model="finite", cavitation="reynolds",
+                                                grooves=2, groove_angle=0.0),
+                  name="paper rotor, two-axial-groove bearings")
+"""The paper's rotor in two-axial-groove bearings, 20 degree grooves at the horizontal
+split (the classical design of Lund and Thomsen's tables)."""
+
+
+def _direct_film() -> FiniteFilm:
+    """The same grooves for ``oilwhirl bearing``'s direct solve, which places them from
+    the load line (-z) and solves on the table's grid."""
+    b = GROOVED.bearing
+    return FiniteFilm(condition="reynolds", grid=reynolds_table.GRID, grooves=2,
+                      groove_width=b.groove_width, groove_angle=b.groove_angle - LOAD_ANGLE)
+
+
+def _load() -> float:
+    return float(np.hypot(*GROOVED.static_load_per_bearing))
+
+
+@pytest.mark.slow
+def test_grooved_table_against_direct_solves() -> None:
+    """The table over (e/c, direction of the line of centres, direction of the squeeze)
+    against direct solves on its own grid at random points: 3e-3 of the force, the
+    median 3e-4 (observed 2.5e-3 and 1.8e-4; the plain bearing's table: 2e-3, 2e-4),
+    and periodic with the grooves' spacing."""
+    b = GROOVED.bearing
+    block = film_block(b)
+    rng = np.random.default_rng(5)
+    errors = []
+    for _ in range(40):
+        eps, phi, psi = (rng.uniform(0.0, 0.95), rng.uniform(-math.pi, math.pi),
+                         rng.uniform(-math.pi, math.pi))
+        direct = reynolds_table.unit_squeeze_force(b.length / (2.0 * b.bore_radius), eps,
+                                                   psi, grooves=b.groove_list, phi=phi)
+        table = tabulated_reynolds.reynolds_force(block, 0, eps, 0.5 * math.sin(psi),
+                                                  -0.5 * math.cos(psi), 0.0, phi)[:2]
+        errors.append(np.abs(np.array(table) - direct).max() / np.abs(direct).max())
+    assert max(errors) < 3e-3
+    assert float(np.median(errors)) < 3e-4
+    one = tabulated_reynolds.reynolds_force(block, 0, 0.4, 0.1, -0.3, 300.0, 0.3)
+    turned = tabulated_reynolds.reynolds_force(block, 0, 0.4, 0.1, -0.3, 300.0,
+                                               0.3 + math.pi)
+    np.testing.assert_allclose(turned, one, rtol=1e-12, atol=1e-12 * abs(one[0]))
+
+
+@pytest.mark.slow
+def test_grooved_jacobian_is_the_derivative_of_its_force() -> None:
+    """The analytic derivatives (with the term of the line of centres' direction, which
+    a plain bearing does not have) against central differences of the interpolated
+    force in position and velocity: 1e-6 of the largest entry."""
+    b = GROOVED.bearing
+    k0, c, block = b.film_coefficient, b.radial_clearance, film_block(b)
+    x0 = np.array([0.31 * c, -0.42 * c, 0.7 * c, -0.4 * c])
+    omega = 600.0
+    out = reynolds_entries(*x0, omega, k0, c, block, 0)
+    analytic = np.array([[out[2], out[3], out[6], out[7]], [out[4], out[5], out[8], out[9]]])
+    fd = np.empty((2, 4))
+    for j in range(4):
+        h = 1e-6 * c
+        up, down = x0.copy(), x0.copy()
+        up[j] += h
+        down[j] -= h
+        fp = np.array(reynolds_entries(*up, omega, k0, c, block, 0)[:2])
+        fm = np.array(reynolds_entries(*down, omega, k0, c, block, 0)[:2])
+        fd[:, j] = (fp - fm) / (2 * h)
+    assert np.abs(analytic - fd).max() < 1e-6 * np.abs(fd).max()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("speed", [314.0, 733.0, 1500.0])
+def test_grooved_statics_against_direct_solves(speed: float) -> None:
+    """Equilibrium and the film's stiffness and damping in the kernels (the table)
+    against oilwhirl bearing's direct solve of the same grooves on the same grid: e/c to
+    3e-4, the attitude to 0.01 deg, K to 1e-3 and C to 8e-3 of their largest entries
+    (observed 1.1e-4, 0.003 deg, 2.8e-4 and 5.8e-3; the plain table's bounds 2e-4, 1e-3,
+    5e-3: C is the table's derivative across the squeeze direction)."""
+    lm = linearize(GROOVED, speed)
+    st = bearing_state(GROOVED.bearing, speed, load=_load(), film=_direct_film())
+    eq = lm.equilibrium
+    assert eq.eccentricity_ratio == pytest.approx(st.eccentricity_ratio, rel=3e-4)
+    assert eq.attitude_angle_deg == pytest.approx(st.attitude_angle_deg, abs=0.01)
+    k, c = np.asarray(st.stiffness), np.asarray(st.damping)
+    assert np.abs(lm.film_stiffness - k).max() < 1e-3 * np.abs(k).max()
+    assert np.abs(lm.film_damping - c).max() < 8e-3 * np.abs(c).max()
+
+
+@pytest.mark.slow
+def test_grooved_threshold_against_the_direct_linear_analysis() -> None:
+    """The stability threshold of the kernels against the eigenvalues assembled from
+    oilwhirl bearing's direct equilibrium, K and C at the speed found: the growth rate
+    there is 0 to 1e-3 of the whirl frequency; the Hopf point is that threshold."""
+    sa = stability_vs_speed(GROOVED, np.linspace(600.0, 2500.0, 60))
+    assert sa.threshold_speed is not None
+    w = sa.threshold_speed
+    st = bearing_state(GROOVED.bearing, w, load=_load(), film=_direct_film())
+    lam = eigenvalues_of(state_matrix(GROOVED.rotor.mass, st.stiffness, st.damping,
+                                      np.zeros((2, 2))))
+    assert abs(lam[0].real) < 1e-3 * abs(lam[0].imag)
+    assert hopf_point(GROOVED).hopf_speed == pytest.approx(w, rel=1e-6)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law", [Controller.none(), Controller.p(1.0)], ids=["none", "p"])
+def test_grooved_transient_against_scipy(law: Controller, literal_rotor_rhs) -> None:  # type: ignore[no-untyped-def]
+    """The transient at 1300 rad/s (above the grooved film's Hopf point) with the film
+    force from oilwhirl.film_force, integrated by scipy apart from oilwhirl's kernels:
+    1e-6 c after 0.02 s."""
+    case = GROOVED.with_control(law)
+    speed, t_end = 1300.0, 0.02
+    run = simulate(case, speed, t_end=t_end, rtol=1e-10, atol=1e-12)
+    y0 = np.r_[run.journal_position[0], run.journal_velocity[0]]
+    ref = solve_ivp(literal_rotor_rhs(case, speed, law.kp, law.kd), (0.0, t_end), y0,
+                    method="DOP853", rtol=1e-11, atol=1e-14)
+    c = case.bearing.radial_clearance
+    assert np.abs(run.journal_position[-1] - ref.y[:2, -1]).max() < 1e-6 * c
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law", [Controller.none(), Controller.pd(4.0, 2e-4)],
+                         ids=["none", "pd"])
+def test_grooved_floquet_multipliers_against_differences_of_the_flow(law: Controller
+                                                                     ) -> None:
+    """The unbalance response's multipliers from oilwhirl's variational equations
+    against central differences of trajectories that scipy's DOP853 integrates on the
+    same right-hand side (its own step control, no variational equations): 1e-6."""
+    case = GROOVED.with_control(law)
+    result = floquet(case, 733.0)
+    assert result.shooting_residual < 1e-9
+    from oilwhirl.systems.rigid import system_for  # noqa: PLC0415
+
+    system = system_for(case)
+    rhs, p = system.equations().rhs, system.parameters(733.0)
+
+    def f(t: float, y: np.ndarray) -> np.ndarray:
+        out = np.empty(4)
+        rhs(t, np.ascontiguousarray(y), p, out)
+        return out
+
+    c = case.bearing.radial_clearance
+    scale = np.array([c, c, c * 733.0, c * 733.0])
+    phi = np.empty((4, 4))
+    for j in range(4):
+        h = 1e-5 * scale[j]
+        ends = []
+        for sign in (1.0, -1.0):
+            y0 = result.initial_state.copy()
+            y0[j] += sign * h
+            sol = solve_ivp(f, (0.0, result.period), y0, method="DOP853", rtol=1e-12,
+                            atol=1e-14 * scale)
+            ends.append(sol.y[:, -1])
+        phi[:, j] = (ends[0] - ends[1]) / (2 * h)
+    ref = np.linalg.eigvals(phi)
+    mu = result.multipliers
+    assert np.abs(np.sort_complex(mu) - np.sort_complex(ref)).max() < 1e-6
+
+
+@pytest.mark.slow
+def test_grooves_lower_the_papers_threshold() -> None:
+    """What the grooves do to the paper's rotor at its L/D = 0.5 (README): the film of a
+    plain bearing under the Reynolds condition loses stability at a higher speed, through
+    a subcritical Hopf point; with grooves at the horizontal split, lower and
+    supercritical (a small whirl grows from it)."""
+    plain = hopf_point(replace(GROOVED, bearing=replace(GROOVED.bearing, grooves=0)))
+    grooved = hopf_point(GROOVED)
+    assert grooved.hopf_speed < 0.85 * plain.hopf_speed
+    assert grooved.first_lyapunov_coefficient < 0.0 < plain.first_lyapunov_coefficient
+    eq = find_equilibrium(GROOVED, grooved.hopf_speed)
+    assert 0.0 < eq.eccentricity_ratio < 0.1
+
+
+def test_a_grooved_case_file_reads_back() -> None:
+    """The keys in a case file, written back by ``case_to_toml`` (and commented out for
+    a plain bearing, as ``oilwhirl init`` writes them)."""
+    text = case_to_toml(GROOVED)
+    assert "\ngrooves = 2" in text
+    assert 'groove_width = "20 deg"' in text
+    assert "# grooves = 0" in case_to_toml(paper_case())
+
+
+def test_a_grooved_case_file_round_trips(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    path = tmp_path / "g.toml"
+    path.write_text(case_to_toml(GROOVED))
+    back = load_case(str(path))
+    assert back.bearing.grooves == 2
+    for read, written in zip(back.bearing.groove_list, GROOVED.bearing.groove_list,
+                             strict=True):  # "20 deg" reads back to the last bit or two
+        assert (read.angle, read.width) == pytest.approx((written.angle, written.width),
+                                                         rel=1e-15, abs=1e-15)
+    assert np.array_equal(film_block(back.bearing), film_block(GROOVED.bearing))
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ('[bearing]\ngrooves = 2\n', "bearing.grooves need model = 'finite' and cavitation = "
+                                  "'reynolds'"),
+    ('[bearing]\nmodel = "finite"\ngrooves = 2\n', "bearing.grooves need model"),
+    ('[bearing]\nmodel = "finite"\ncavitation = "reynolds"\ngrooves = 2.5\n',
+     "bearing.grooves must be a whole number from 0 to 8"),
+    ('[bearing]\nmodel = "finite"\ncavitation = "reynolds"\ngrooves = 9\n',
+     "bearing.grooves must be a whole number from 0 to 8"),
+    ('[bearing]\nmodel = "finite"\ncavitation = "reynolds"\ngrooves = 2\n'
+     'groove_width = "200 deg"\n', "bearing.groove_width: 2 grooves 200 deg wide overlap"),
+    ('[bearing]\nmodel = "finite"\ncavitation = "reynolds"\ngrooves = 2\n'
+     'groove_width = "1 deg"\n', "narrower than one grid cell"),
+    ('[bearing]\nmodel = "finite"\ncavitation = "reynolds"\ngrooves = 2\n'
+     'groove_width = "20 mm"\n', "bearing.groove_width"),
+], ids=["short", "gumbel", "fraction", "too many", "overlap", "narrow", "unit"])
+def test_bad_grooves_are_one_line_and_exit_2(case_file_error, text: str,  # type: ignore[no-untyped-def]
+                                             message: str) -> None:
+    assert message in case_file_error(text, ("equilibrium", "--speed", "314"))
+
+
+def test_bearing_checks_its_grooves_in_python() -> None:
+    with pytest.raises(InputError, match="need model = 'finite'"):
+        Bearing(grooves=2)
+    assert Bearing(model="finite", cavitation="reynolds", grooves=3.0).grooves == 3
