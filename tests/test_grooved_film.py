@@ -251,3 +251,24 @@ def test_bearing_checks_its_grooves_in_python() -> None:
     with pytest.raises(InputError, match="need model = 'finite'"):
         Bearing(grooves=2)
     assert Bearing(model="finite", cavitation="reynolds", grooves=3.0).grooves == 3
+
+
+def test_the_table_rows_forked_to_every_core_are_the_rows_solved_here() -> None:
+    """A grooved table's rows are solved on forked workers, one per core (a real
+    process, so that nothing of pytest's threads stops the fork): the same numbers to
+    the bit as the same solves in the process itself."""
+    import subprocess  # noqa: PLC0415
+    import sys  # noqa: PLC0415
+
+    script = (
+        "import functools, math, numpy as np\n"
+        "from oilwhirl.films import reynolds_table as rt\n"
+        "from oilwhirl.films.finite import even_grooves\n"
+        "g = even_grooves(2, 0.0, math.radians(20))\n"
+        "f = functools.partial(rt.unit_squeeze_force, 0.5, psi=0.3, grooves=g, phi=0.2)\n"
+        "eps = np.array([0.1, 0.5, 0.8, 0.9])\n"
+        "forked = rt._each(f, eps)\n"
+        "print(all(np.array_equal(a, f(float(e))) for a, e in zip(forked, eps)))\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=300, check=True)
+    assert done.stdout.strip() == "True"

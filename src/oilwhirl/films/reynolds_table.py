@@ -16,6 +16,13 @@ from __future__ import annotations
 
 import functools
 import math
+import multiprocessing
+import os
+import sys
+import threading
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 
 import numpy as np
 
@@ -84,6 +91,40 @@ def _periodic_derivative(values: np.ndarray, nodes: np.ndarray, period: float,
                        bc_type="periodic")(nodes, 1)
 
 
+def _grooved_row(slenderness: float, grooves: tuple[Groove, ...], wi: float
+                 ) -> np.ndarray:
+    """``v^3 G`` (2 x nphi x npsi) of a grooved bearing at one node ``w``."""
+    _nw, nphi, npsi = GROOVED_SIZES
+    period = 2.0 * math.pi / len(grooves)
+    eps = max(1.0 - (1.0 - wi) ** 2, _CENTRE)
+    v3 = (1.0 - eps * eps) ** 1.5
+    row = np.empty((2, nphi, npsi))
+    for j in range(nphi):
+        for k in range(npsi):
+            row[:, j, k] = v3 * unit_squeeze_force(
+                slenderness, eps, -math.pi + 2 * math.pi * k / npsi, grooves=grooves,
+                phi=period * j / nphi)
+    return row
+
+
+def _each(function: Callable[[float], np.ndarray], values: np.ndarray
+          ) -> list[np.ndarray]:
+    """``function`` at every value, on forked workers, one per core (a grooved table is
+    24 576 solves, 20-27 s on one core): where this process may fork (Linux, a single
+    thread, not itself a pool's worker) and has more than one core; else here. The
+    workers inherit the compiled solver; the results are the same."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
+    if (cores < 2 or sys.platform != "linux" or threading.active_count() > 1
+            or multiprocessing.current_process().daemon):
+        return [function(float(v)) for v in values]
+    try:
+        with ProcessPoolExecutor(max_workers=min(cores, len(values)),
+                                 mp_context=multiprocessing.get_context("fork")) as pool:
+            return list(pool.map(function, [float(v) for v in values]))
+    except (OSError, BrokenProcessPool):  # no processes here, or a worker was lost
+        return [function(float(v)) for v in values]
+
+
 def _build_grooved(slenderness: float, grooves: tuple[Groove, ...]) -> np.ndarray:
     from scipy.interpolate import CubicSpline  # noqa: PLC0415
 
@@ -92,14 +133,8 @@ def _build_grooved(slenderness: float, grooves: tuple[Groove, ...]) -> np.ndarra
     w = np.linspace(0.0, W_MAX, nw)
     phi = period * np.arange(nphi) / nphi
     psi = -math.pi + 2 * math.pi * np.arange(npsi) / npsi
-    g = np.empty((2, nw, nphi, npsi))
-    for i, wi in enumerate(w):
-        eps = max(1.0 - (1.0 - wi) ** 2, _CENTRE)
-        v3 = (1.0 - eps * eps) ** 1.5
-        for j, fj in enumerate(phi):
-            for k, pk in enumerate(psi):
-                g[:, i, j, k] = v3 * unit_squeeze_force(slenderness, eps, float(pk),
-                                                        grooves=grooves, phi=float(fj))
+    rows = _each(functools.partial(_grooved_row, slenderness, grooves), w)
+    g = np.stack(rows, axis=1)
 
     def d_w(a: np.ndarray) -> np.ndarray:
         return CubicSpline(w, a, axis=1)(w, 1)
