@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from oilwhirl import find_equilibrium, paper_case
@@ -117,3 +118,48 @@ def test_paper_bad_out(capsys, bad) -> None:  # type: ignore[no-untyped-def]
     code, _, err = _run(capsys, "paper", "--quick", "--out", bad)
     assert code == 2
     assert "does not exist" in err
+
+
+@pytest.mark.slow
+def test_the_finite_film_section_reports_what_the_analyses_find(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """``oilwhirl paper --finite-film`` (issue 19, item 7): the paper's rotor at its own
+    L/D in four films. Its numbers are those of the analyses run on their own (the Hopf
+    points, the unbalance response's first loss of stability: the short film's period
+    doubling at 687.30 rad/s, test_floquet's), its figure is written and its text and
+    table say what the numbers say."""
+    from dataclasses import replace  # noqa: PLC0415
+
+    from oilwhirl import continue_periodic, hopf_point  # noqa: PLC0415
+    from oilwhirl.report.document import to_markdown  # noqa: PLC0415
+    from oilwhirl.report.paper_finite import (  # noqa: PLC0415
+        FILMS,
+        FINITE_FIGURES,
+        finite_blocks,
+        finite_numbers,
+    )
+    from oilwhirl.report.style import save_figure  # noqa: PLC0415
+
+    figures = {}
+    numbers = finite_numbers(figures.__setitem__, lambda _msg: None)
+    assert set(figures) == set(FINITE_FIGURES)
+    save_figure(figures["finite_film_stability.png"], tmp_path / "f.png")
+    assert (tmp_path / "f.png").stat().st_size > 20_000
+    rows = {r["film"]: r for r in numbers["films"]}
+    assert list(rows) == list(FILMS)
+    case = paper_case()
+    for label, changes in FILMS.items():
+        film = replace(case, bearing=replace(case.bearing, **changes))
+        assert rows[label]["hopf_speed"] == pytest.approx(hopf_point(film).hopf_speed,
+                                                          rel=1e-12)
+    short = rows["short pi-film (the paper's)"]
+    assert short["response_loses_stability_at"] == pytest.approx(687.304, abs=2e-3)
+    assert short["response_bifurcation"] == "period_doubling"
+    reynolds = rows["finite, Reynolds condition"]
+    branch = continue_periodic(replace(case, bearing=replace(case.bearing, model="finite",
+                                                             cavitation="reynolds")),
+                               300.0, reynolds["response_followed_to"])
+    assert reynolds["response_loses_stability_at"] is None
+    assert bool(np.all(branch.stable))
+    text = to_markdown(finite_blocks(numbers))
+    assert "stays stable past it" in text
+    assert "687.3 rad/s (period doubling; +0 %)" in text

@@ -24,6 +24,12 @@ def register(sub: Any) -> None:
                    help="add the section on oil whip of a flexible rotor: the beam "
                    "example's run-up into whip against its Hopf point and bending "
                    "frequency (about a minute more, half of it compiling on first use)")
+    p.add_argument("--finite-film", action="store_true",
+                   help="add the section on the paper's rotor in the finite-length film at "
+                   "its L/D = 0.5 (pi-film, Reynolds condition, two axial grooves): how "
+                   "far the threshold, the Hopf type and the unbalance response's loss of "
+                   "stability move (tables and kernels built once: about a minute on "
+                   "first use, 10-20 s after)")
     p.add_argument("--force", action="store_true",
                    help="write into a non-empty directory that is not earlier output")
     p.set_defaults(handler=_cmd_paper)
@@ -40,7 +46,8 @@ def _cmd_paper(args: argparse.Namespace) -> int:
         print(msg, file=sys.stderr, flush=True)
 
     summary = reproduce_paper(args.out, quick=args.quick, force=args.force,
-                              flexible=args.flexible, progress=show)
+                              flexible=args.flexible, finite_film=args.finite_film,
+                              progress=show)
     print(f"oilwhirl paper: wrote {len(summary['figures'])} figures, report.md, report.html "
           f"and summary.json to {args.out} in {summary['wall_time_s']:.1f} s")
     for r in summary["comparison"]:

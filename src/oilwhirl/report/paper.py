@@ -38,6 +38,7 @@ from oilwhirl.report.paper_bifurcations import (
     bifurcation_blocks,
     bifurcation_numbers,
 )
+from oilwhirl.report.paper_finite import FINITE_FIGURES, finite_blocks, finite_numbers
 from oilwhirl.report.paper_output import MARKER, check_paper_output, mark_paper_output
 from oilwhirl.report.paper_values import PAPER_VALUES
 from oilwhirl.report.paper_whip import WHIP_FIGURES, whip_blocks, whip_numbers
@@ -86,6 +87,9 @@ class PaperSettings:
     quick: bool = False
     flexible: bool = False
     """Add the section on oil whip of a flexible rotor (:mod:`oilwhirl.report.paper_whip`)."""
+    finite_film: bool = False
+    """Add the section on the finite-length film at the paper's L/D
+    (:mod:`oilwhirl.report.paper_finite`)."""
 
     @property
     def t_end(self) -> float:
@@ -138,6 +142,7 @@ def _rel(ours: float, paper: float) -> str:
 
 def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
                     force: bool = False, flexible: bool = False,
+                    finite_film: bool = False,
                     progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Run every analysis of the seed paper and write figures, report and summary.
 
@@ -151,6 +156,10 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     flexible : bool
         Add the section on oil whip of a flexible rotor: the beam example's run-up into
         whip against its Hopf point and its pinned bending frequency.
+    finite_film : bool
+        Add the section on the paper's rotor in the finite-length film at its L/D = 0.5
+        (the pi-film, the Reynolds condition, two axial grooves): how far the threshold,
+        the Hopf type and the unbalance response's loss of stability move.
     progress : callable, optional
         Called with a one-line message as each piece is done.
 
@@ -162,7 +171,7 @@ def reproduce_paper(out: str | Path = "oilwhirl-paper", *, quick: bool = False,
     out = Path(out)
     check_paper_output(out, quick=quick, force=force)
     mark_paper_output(out, quick=quick, version=__version__)
-    st = PaperSettings(quick=quick, flexible=flexible)
+    st = PaperSettings(quick=quick, flexible=flexible, finite_film=finite_film)
     start = time.perf_counter()
     written: list[str] = []
     numbers: dict[str, Any] = {}
@@ -225,6 +234,8 @@ def _reproduce(out: Path, st: PaperSettings, numbers: dict[str, Any],
     numbers["runup"] = runup
     if st.flexible:  # --- beyond the paper: oil whip on a flexible rotor ------------
         numbers["flexible_rotor"] = whip_numbers(fig, say)
+    if st.finite_film:  # --- beyond the paper: the finite-length film ---------------
+        numbers["finite_film"] = finite_numbers(fig, say)
     # --- report --------------------------------------------------------------------
     comparison = _comparison(numbers, summaries, free, p_family, pd_family,
                              case.bearing.radial_clearance, st.quick)
@@ -235,9 +246,10 @@ def _reproduce(out: Path, st: PaperSettings, numbers: dict[str, Any],
         "complete": True,
         "settings": {"t_end": st.t_end, "switch_off_at": st.switch_off, "kp": KP, "kd": KD,
                      "rtol": st.rtol, "atol_in_clearances": st.atol,
-                     "flexible": st.flexible},
+                     "flexible": st.flexible, "finite_film": st.finite_film},
         "versions": _versions(),
-        "figures": {**FIGURES, **(WHIP_FIGURES if st.flexible else {})},
+        "figures": {**FIGURES, **(WHIP_FIGURES if st.flexible else {}),
+                    **(FINITE_FIGURES if st.finite_film else {})},
         "comparison": comparison,
         "numbers": numbers,
         "wall_time_s": time.perf_counter() - start,
@@ -667,6 +679,7 @@ def _report_blocks(summary: dict[str, Any], comparison: list[dict[str, Any]],
         *bifurcation_blocks(numbers["bifurcations"]),
         *_runup_blocks(numbers, stab["threshold_speed"], st),
         *(whip_blocks(numbers["flexible_rotor"]) if st.flexible else []),
+        *(finite_blocks(numbers["finite_film"]) if st.finite_film else []),
         Heading("Reproduce"),
         Paragraph("`oilwhirl paper --out DIR` (add `--quick` for the smoke version). Every "
                   "number above is in `summary.json`; the figures are the PNGs beside this "

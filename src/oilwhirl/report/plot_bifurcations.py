@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 
 from oilwhirl.report.style import COLORS, new_figure, styled
 
-__all__ = ["plot_boundary", "plot_branch", "plot_hopf", "plot_whirl_branch"]
+__all__ = ["plot_boundary", "plot_branch", "plot_film_models", "plot_hopf", "plot_whirl_branch"]
 
 _NAMES = {"period_doubling": "period doubling", "fold": "fold",
           "neimark_sacker": "Neimark–Sacker", "hopf": "Hopf"}
@@ -352,4 +352,46 @@ def plot_hopf(hp: Any, stability: Any) -> Figure:
     ax_n.legend(fontsize=8, loc="best")
     fig.suptitle(f"Hopf point of the balanced rotor: {hp.case.control.label}, "
                  f"{hp.case.title}", fontsize=11)
+    return fig
+
+
+@styled
+def plot_film_models(labels: Sequence[str], stability: Sequence[Any],
+                     branches: Sequence[Any], hopf_speeds: Sequence[float]) -> Figure:
+    """One rotor in several film models: (a) the largest real part of the equilibrium's
+    eigenvalues against speed, each Hopf point marked; (b) the largest Floquet multiplier
+    of the unbalance response against speed, the points where it leaves the unit circle
+    marked. ``stability`` are StabilityAnalysis results, ``branches`` forced Branches."""
+    fig = new_figure(11.0, 4.6)
+    ax_lin, ax_flo = fig.subplots(1, 2)
+    for k, (label, sa, branch, hopf) in enumerate(zip(labels, stability, branches,
+                                                      hopf_speeds, strict=True)):
+        col = COLORS[k % len(COLORS)]
+        ax_lin.plot(sa.speeds, sa.max_real_part, color=col, lw=1.5,
+                    label=f"{label}: Hopf {hopf:.0f} rad/s")
+        ax_lin.plot(hopf, 0.0, "o", color=col, ms=5)
+        mu = np.abs(branch.multipliers).max(axis=1)
+        loss = next((b for b in branch.bifurcations if not b.gains_stability), None)
+        if loss is not None:  # the first loss of stability: what the comparison reads
+            ax_flo.plot(loss.speed, 1.0, "o", color=col, ms=5)
+            tag = f"{_NAMES.get(loss.kind, loss.kind)} at {loss.speed:.0f} rad/s"
+        else:
+            tag = f"stable to {branch.speeds.max():.0f} rad/s"
+        ax_flo.plot(branch.speeds, mu, color=col, lw=1.5, label=f"{label}: {tag}")
+    ax_lin.axhline(0.0, color="k", lw=0.8)
+    ax_lin.set_xlabel("angular speed ω [rad/s]")
+    ax_lin.set_ylabel("largest real part of the eigenvalues [1/s]")
+    ax_lin.set_title("(a) the equilibrium, linearised")
+    ax_lin.legend(fontsize=7.5, loc="upper left")
+    ax_flo.axhline(1.0, color="k", lw=0.8)
+    ax_flo.set_xlabel("angular speed ω [rad/s]")
+    ax_flo.set_ylabel("largest |Floquet multiplier| [1]")
+    ax_flo.set_title("(b) the unbalance response")
+    ax_flo.set_ylim(0.0, max(1.6, min(3.0, 1.1 * max(
+        float(np.abs(b.multipliers).max()) for b in branches))))
+    ax_flo.legend(fontsize=7.5, loc="upper left")
+    case = stability[0].case
+    title = case.title[:1].upper() + case.title[1:]
+    fig.suptitle(f"{title} in {len(labels)} film models of its bearing, uncontrolled "
+                 f"(L/D = {case.bearing.slenderness:.2f})", fontsize=11)
     return fig
