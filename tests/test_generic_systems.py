@@ -1,14 +1,16 @@
 """The periodic analyses on a system that is not a rotor: the forced Duffing oscillator
 ``x'' + delta x' + alpha x + beta x^3 = F cos(omega t + phi)``, written on the system
-protocol (issue 16, "proof that it is generic"). The same ``floquet`` and
-``continue_periodic`` that run the rotor run it, checked against closed forms, an
-independent scipy integration and the harmonic-balance frequency response.
+protocol (issue 16, "proof that it is generic"), with a parametric stiffness
+``- 2 q cos(omega t + phi) x`` for the damped Mathieu equation. The same ``floquet``,
+``continue_periodic`` and ``stability_boundary`` that run the rotor run it, checked
+against closed forms, an independent scipy integration and the harmonic-balance
+frequency response.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
 import numpy as np
@@ -18,7 +20,7 @@ from numpy.testing import assert_allclose, assert_array_equal
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from oilwhirl import continue_periodic, floquet
+from oilwhirl import InputError, continue_periodic, floquet, stability_boundary
 from oilwhirl.solvers.continuation import StepControl
 from oilwhirl.solvers.variational import monodromy
 from oilwhirl.systems.protocol import (
@@ -33,33 +35,35 @@ from oilwhirl.systems.variational import augmented_size, variational_jacobian, v
 # Compiled without numba's disk cache: a cached kernel of a test module records the name
 # pytest imported it under, and would not load under another.
 # parameter vector: delta, alpha, beta, F, omega, phi0
-_DELTA, _ALPHA, _BETA, _F, _OMEGA, _PHI0 = range(6)
+_DELTA, _ALPHA, _BETA, _F, _OMEGA, _PHI0, _PUMP = range(7)
 _N = 2
 
 
 @njit(cache=False)
 def _rhs(t, y, p, out):
+    c = math.cos(p[_OMEGA] * t + p[_PHI0])
     out[0] = y[1]
-    out[1] = (-p[_DELTA] * y[1] - p[_ALPHA] * y[0] - p[_BETA] * y[0] ** 3
-              + p[_F] * math.cos(p[_OMEGA] * t + p[_PHI0]))
+    out[1] = (-p[_DELTA] * y[1] - (p[_ALPHA] - 2.0 * p[_PUMP] * c) * y[0]
+              - p[_BETA] * y[0] ** 3 + p[_F] * c)
     return 0
 
 
 @njit(cache=False)
 def _jacobian(t, y, p, jac, dfdt):
+    c, s = math.cos(p[_OMEGA] * t + p[_PHI0]), math.sin(p[_OMEGA] * t + p[_PHI0])
     jac[0, 0] = 0.0
     jac[0, 1] = 1.0
-    jac[1, 0] = -p[_ALPHA] - 3.0 * p[_BETA] * y[0] ** 2
+    jac[1, 0] = -(p[_ALPHA] - 2.0 * p[_PUMP] * c) - 3.0 * p[_BETA] * y[0] ** 2
     jac[1, 1] = -p[_DELTA]
     dfdt[0] = 0.0
-    dfdt[1] = -p[_F] * p[_OMEGA] * math.sin(p[_OMEGA] * t + p[_PHI0])
+    dfdt[1] = -(p[_F] + 2.0 * p[_PUMP] * y[0]) * p[_OMEGA] * s
     return 0
 
 
 @njit(cache=False)
 def _sensitivity(t, y, p, out):
     out[0] = 0.0
-    out[1] = -p[_F] * t * math.sin(p[_OMEGA] * t + p[_PHI0])
+    out[1] = -(p[_F] + 2.0 * p[_PUMP] * y[0]) * t * math.sin(p[_OMEGA] * t + p[_PHI0])
 
 
 @njit(cache=False)
@@ -109,12 +113,20 @@ class Duffing:
     alpha: float
     beta: float
     force: float
+    pump: float = 0.0
     size: ClassVar[int] = _N
     name: ClassVar[str] = "duffing"
 
     def parameters(self, speed: float, *, acceleration: float = 0.0,
                    phase: float = 0.0) -> np.ndarray:
-        return np.array([self.delta, self.alpha, self.beta, self.force, speed, phase])
+        return np.array([self.delta, self.alpha, self.beta, self.force, speed, phase,
+                         self.pump])
+
+    def replace_path(self, path: str, value: float) -> Duffing:
+        """The oscillator at another value of one parameter (what a boundary varies)."""
+        if path not in ("delta", "alpha", "beta", "force", "pump"):
+            raise InputError(f"the Duffing oscillator has no parameter {path!r}")
+        return replace(self, **{path: float(value)})
 
     def equations(self) -> System:
         return _compiled("equations")
@@ -290,3 +302,54 @@ def test_rodas4_monodromy_by_blocks_is_the_dp5_one() -> None:
                   1e-10, 1e-13)
     assert_allclose(v.phi, _independent_monodromy(HARDENING, speed, result.initial_state),
                     rtol=1e-7, atol=1e-8)
+
+
+MATHIEU = Duffing(delta=0.1, alpha=1.0, beta=0.0, force=0.1)
+"""The damped Mathieu equation ``x'' + 0.1 x' + (a - 2 q cos 2t) x = 0.1 cos 2t`` at
+speed 2 (period pi), in the plane of a (alpha) and q (pump)."""
+
+
+def _mathieu_multiplier(a: float, q: float) -> float:
+    """The largest |multiplier| of the damped Mathieu equation over its period, by
+    scipy's DOP853 on its fundamental matrix written again in numpy."""
+    d = MATHIEU.delta
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        phi = y.reshape(2, 2)
+        jac = np.array([[0.0, 1.0], [-(a - 2 * q * math.cos(2 * t)), -d]])
+        return (jac @ phi).ravel()
+
+    sol = solve_ivp(rhs, (0.0, math.pi), np.eye(2).ravel(), method="DOP853", rtol=1e-12,
+                    atol=1e-14)
+    return float(np.abs(np.linalg.eigvals(sol.y[:, -1].reshape(2, 2))).max())
+
+
+def test_the_boundary_traces_the_first_mathieu_tongue() -> None:
+    """stability_boundary on a system that is not a rotor (issue 16: "the same floquet,
+    continuation, Hopf and boundary code"): the forced response's stability boundary in
+    the (a, q) plane at speed 2 is the first instability tongue of the damped Mathieu
+    equation around a = 1, one curve from the top edge round the tongue's tip and back,
+    a period doubling (multiplier -1) all along. Every traced point lies on the boundary
+    that scipy finds on its own (|mu| = 1 to 1e-6); the tongue's tip is above q = delta
+    / 2 (the averaged equation's threshold) and its edges at q = 0.5 bracket the undamped
+    tongue's, scipy.special.mathieu_b(1, q) and mathieu_a(1, q), from inside."""
+    from scipy.special import mathieu_a, mathieu_b  # noqa: PLC0415
+
+    result = stability_boundary(MATHIEU, "alpha", "pump", (0.3, 1.6), (0.02, 0.5),
+                                kinds=("forced",), speed=2.0)
+    assert result.status == "ok", result.message
+    (curve,) = result.curves
+    assert curve.kind == "period_doubling"
+    a, q = curve.points[:, 0], curve.points[:, 1]
+    assert q.min() > MATHIEU.delta / 2
+    for i in np.linspace(0, a.size - 1, 6).astype(int):
+        assert _mathieu_multiplier(float(a[i]), float(q[i])) == pytest.approx(1.0, abs=1e-6)
+    at_top = np.sort(a[np.abs(q - 0.5) < 1e-4])  # an end may overshoot the edge by a step
+    assert at_top.size == 2
+    assert mathieu_b(1, 0.5) < at_top[0] < at_top[1] < mathieu_a(1, 0.5)
+    with pytest.raises(InputError, match="forced curve only"):
+        stability_boundary(MATHIEU, "alpha", "pump", (0.5, 1.6), (0.02, 0.5),
+                           kinds=("hopf",), speed=2.0)
+    with pytest.raises(InputError, match="no parameter 'mass'"):
+        stability_boundary(MATHIEU, "mass", "pump", (0.5, 1.6), (0.02, 0.5),
+                           kinds=("forced",), speed=2.0)

@@ -22,6 +22,12 @@ Curves start where they cross the bottom or top edge of the y-range (found on a 
 of x and refined by Brent's method) and end where they leave the plane. The stable
 side is where ``G < 0``.
 
+The plane's model is a case, or any periodically forced system of the protocol
+(:class:`~oilwhirl.systems.protocol.RotorSystem`) that can be varied, one with a
+``replace_path(path, value)`` returning the system at another value of a parameter:
+the ``forced`` curve needs only floquet, so it is traced for such a system too
+(``tests/test_generic_systems.py`` traces the folds of the forced Duffing oscillator).
+
 References
 ----------
 .. [1] Yu. A. Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., Springer
@@ -63,7 +69,7 @@ def axis_unit(path: str) -> str:
 class _Plane:
     """Maps scaled unknowns u = (X, Y) to a case and a speed, and G with its gradient."""
 
-    def __init__(self, case: Case, x: str, y: str, x_range: tuple[float, float],
+    def __init__(self, case: Case | Any, x: str, y: str, x_range: tuple[float, float],
                  y_range: tuple[float, float], speed: float | None, kind: str,
                  log_x: bool, log_y: bool) -> None:
         self.case, self.x, self.y, self.kind, self.speed = case, x, y, kind, speed
@@ -89,7 +95,7 @@ class _Plane:
             return (math.log(value) - math.log(lo)) / (math.log(hi) - math.log(lo))
         return (value - lo) / (hi - lo)
 
-    def setup(self, u: np.ndarray) -> tuple[Case, float]:
+    def setup(self, u: np.ndarray) -> tuple[Case | Any, float]:
         case, speed = self.case, self.speed
         for i in (0, 1):
             path = self.maps[i][0]
@@ -255,7 +261,7 @@ def _near_traced(u: np.ndarray, traced: list[np.ndarray], gap: float) -> bool:
     return any(np.min(np.hypot(*(pts - u).T)) < gap for pts in traced)
 
 
-def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
+def stability_boundary(case: Case | Any, x: str, y: str, x_range: tuple[float, float],
                        y_range: tuple[float, float], *, control: Controller | None = None,
                        kinds: tuple[str, ...] = (
                            "forced", "hopf"), speed: float | None = None,
@@ -267,12 +273,15 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
 
     Parameters
     ----------
-    case : Case
+    case : Case, or a forced system with ``replace_path``
+        The model (module docstring: a system other than a case has the ``forced``
+        curve only).
     control : Controller, optional
         The shell law instead of the case's own.
     x, y : str
         ``"speed"`` or a dotted case path (``"rotor.unbalance_eccentricity"``,
-        ``"control.kp"``, ...); not the same twice.
+        ``"control.kp"``, ...), or a path the system's ``replace_path`` knows; not the
+        same twice.
     x_range, y_range : (float, float)
         SI units, increasing.
     kinds : tuple of {"forced", "hopf"}
@@ -287,7 +296,10 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
     tol : float
         Residual of G at every point.
     """
-    case = case if control is None else case.with_control(control)
+    if not isinstance(case, Case):
+        _check_system(case, x, y, x_range, y_range, kinds, control)
+    elif control is not None:
+        case = case.with_control(control)
     _check_plane(case, x, y, x_range, y_range, kinds, speed, log_x, log_y)
     curves: list[BoundaryCurve] = []
     messages: list[str] = []
@@ -323,12 +335,30 @@ def stability_boundary(case: Case, x: str, y: str, x_range: tuple[float, float],
                              message=stopped or "every curve found was traced")
 
 
-def _check_plane(case: Case, x: str, y: str, x_range: tuple[float, float],
+def _check_system(system: Any, x: str, y: str, x_range: tuple[float, float],
+                  y_range: tuple[float, float], kinds: tuple[str, ...],
+                  control: Controller | None) -> None:
+    """InputError for a system other than a case that this plane cannot vary."""
+    if not callable(getattr(system, "replace_path", None)):
+        raise InputError(f"a boundary varies its model's parameters: the {system!r} "
+                         "system has no replace_path(path, value)")
+    if control is not None:
+        raise InputError("control= is a case's shell law; this system has none")
+    if set(kinds) - {"forced"}:
+        raise InputError("a system other than a case has the forced curve only (the Hopf "
+                         "and cycle-fold curves linearise a rotor's equilibrium)")
+    for path, (lo, hi) in ((x, x_range), (y, y_range)):
+        if path != "speed":
+            for value in (lo, hi):
+                system.replace_path(path, value)  # its own InputError for a bad path
+
+
+def _check_plane(case: Case | Any, x: str, y: str, x_range: tuple[float, float],
                  y_range: tuple[float, float], kinds: tuple[str, ...], speed: float | None,
                  log_x: bool, log_y: bool) -> None:
     """InputError for a plane that cannot be traced, before anything is."""
     for path in (x, y):
-        if path != "speed":
+        if path != "speed" and isinstance(case, Case):
             spec = parameter(path)
             if spec.kind == "choice":
                 raise InputError(f"{path} is a choice, not a number to draw a boundary in")

@@ -92,6 +92,7 @@ class StabilityBoundary(ComparableResult):
                 "message": self.message, "x": self.x, "y": self.y,
                 "x_range": list(self.x_range),
                 "y_range": list(self.y_range), "speed": self.speed,
-                "control": self.case.control.as_dict(),
+                "control": (self.case.control.as_dict() if hasattr(self.case, "control")
+                            else None),
                 "curves": [c.as_dict() for c in self.curves],
                 "messages": list(self.messages)}
