@@ -330,9 +330,12 @@ def test_the_boundary_traces_the_first_mathieu_tongue() -> None:
     the (a, q) plane at speed 2 is the first instability tongue of the damped Mathieu
     equation around a = 1, one curve from the top edge round the tongue's tip and back,
     a period doubling (multiplier -1) all along. Every traced point lies on the boundary
-    that scipy finds on its own (|mu| = 1 to 1e-6); the tongue's tip is above q = delta
-    / 2 (the averaged equation's threshold) and its edges at q = 0.5 bracket the undamped
-    tongue's, scipy.special.mathieu_b(1, q) and mathieu_a(1, q), from inside."""
+    that scipy finds on its own (|mu| = 1 to 1e-6); the tongue's tip is at q = delta to
+    3 % (first-order averaging: a pump of relative depth h = 2q destabilises at h = 4
+    zeta, zeta = delta / 2; Nayfeh and Mook, *Nonlinear Oscillations*, 1979, Section
+    5.2; observed 0.1013 on the traced points, which sit just above the tip); its edges
+    at q = 0.5 lie inside the undamped tongue's, scipy.special.mathieu_b(1, q) and
+    mathieu_a(1, q)."""
     from scipy.special import mathieu_a, mathieu_b  # noqa: PLC0415
 
     result = stability_boundary(MATHIEU, "alpha", "pump", (0.3, 1.6), (0.02, 0.5),
@@ -341,7 +344,7 @@ def test_the_boundary_traces_the_first_mathieu_tongue() -> None:
     (curve,) = result.curves
     assert curve.kind == "period_doubling"
     a, q = curve.points[:, 0], curve.points[:, 1]
-    assert q.min() > MATHIEU.delta / 2
+    assert q.min() == pytest.approx(MATHIEU.delta, rel=0.03)
     for i in np.linspace(0, a.size - 1, 6).astype(int):
         assert _mathieu_multiplier(float(a[i]), float(q[i])) == pytest.approx(1.0, abs=1e-6)
     at_top = np.sort(a[np.abs(q - 0.5) < 1e-4])  # an end may overshoot the edge by a step
