@@ -84,7 +84,8 @@ class Groove:
 def even_grooves(count: int, angle: float, width: float) -> tuple[Groove, ...]:
     """``count`` axial grooves ``width`` wide (rad), evenly spaced, the first centred at
     ``angle`` (rad from the y axis in the sense of rotation)."""
-    return tuple(Groove(angle + 2.0 * math.pi * i / count, width) for i in range(count))
+    step = 2.0 * math.pi / max(count, 1)
+    return tuple(Groove(angle + k * step, width) for k in range(count))
 
 
 TABLE_GRID = FilmGrid(120, 20)
@@ -142,6 +143,4 @@ class FiniteFilm:
 
     def groove_list(self) -> tuple[Groove, ...]:
         """The grooves at their absolute angles (from the y axis)."""
-        step = 2 * math.pi / max(self.grooves, 1)
-        return tuple(Groove(LOAD_ANGLE + self.groove_angle + k * step, self.groove_width)
-                     for k in range(self.grooves))
+        return even_grooves(self.grooves, LOAD_ANGLE + self.groove_angle, self.groove_width)
