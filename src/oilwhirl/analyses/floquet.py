@@ -144,6 +144,11 @@ _FOLLOW_STEPS = 8
 """The first step of :func:`_followed` is this fraction of the way; it halves where a
 shooting fails and grows by half where one converges."""
 
+_FOLLOW_SHOOTINGS = 60
+"""Shootings per approach: a speed with no orbit is given up in bounded time (a step's
+Newton keeps its full iterations: the long pi-film's orbits, not smooth at the bearing
+centre, converge slowly even from a near start)."""
+
 
 def _followed(problem: ShootingProblem, speed: float, tol: float, max_iterations: int
               ) -> FloquetResult:
@@ -162,7 +167,9 @@ def _followed(problem: ShootingProblem, speed: float, tol: float, max_iterations
             continue
         ws, xs = [w], [found.initial_state]
         step = (speed - w) / _FOLLOW_STEPS
-        while abs(step) > 1e-6 * speed:
+        for _shooting in range(_FOLLOW_SHOOTINGS):
+            if abs(step) <= 1e-6 * speed:
+                break
             target = speed if abs(speed - ws[-1]) <= abs(step) else ws[-1] + step
             guess = xs[-1] if len(xs) == 1 else xs[-1] + (target - ws[-1]) * (
                 (xs[-1] - xs[-2]) / (ws[-1] - ws[-2]))
@@ -177,7 +184,7 @@ def _followed(problem: ShootingProblem, speed: float, tol: float, max_iterations
             xs.append(found.initial_state)
             step *= 1.5
         tried.append(f"followed from {w:g} rad/s to {ws[-1]:g} rad/s, where the steps "
-                     "became too short")
+                     "became too short or too many")
     raise ConvergenceError("following the orbit from a nearby speed: " + "; ".join(tried))
 
 
