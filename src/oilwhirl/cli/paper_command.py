@@ -28,8 +28,8 @@ def register(sub: Any) -> None:
                    help="add the section on the paper's rotor in the finite-length film at "
                    "its L/D = 0.5 (pi-film, Reynolds condition, two axial grooves): how "
                    "far the threshold, the Hopf type and the unbalance response's loss of "
-                   "stability move (tables and kernels built once: about a minute on "
-                   "first use, 10-20 s after)")
+                   "stability move (its tables and kernels are built once, about 20-40 s "
+                   "on first use; a few seconds after)")
     p.add_argument("--force", action="store_true",
                    help="write into a non-empty directory that is not earlier output")
     p.set_defaults(handler=_cmd_paper)
