@@ -135,6 +135,51 @@ def literal_rotor_rhs() -> Callable[..., Callable[[float, np.ndarray], np.ndarra
     return _literal_rotor_rhs
 
 
+def _transient_against_scipy(case, speed, t_end=0.02):  # type: ignore[no-untyped-def]
+    """The largest distance (m) after ``t_end`` between oilwhirl's transient (tight
+    tolerances) and scipy's DOP853 on :func:`_literal_rotor_rhs`, from the same start."""
+    from scipy.integrate import solve_ivp  # noqa: PLC0415
+
+    from oilwhirl import simulate  # noqa: PLC0415
+
+    law = case.control
+    run = simulate(case, speed, t_end=t_end, rtol=1e-10, atol=1e-12)
+    y0 = np.r_[run.journal_position[0], run.journal_velocity[0]]
+    ref = solve_ivp(_literal_rotor_rhs(case, speed, law.kp, law.kd), (0.0, t_end), y0,
+                    method="DOP853", rtol=1e-11, atol=1e-14)
+    return float(np.abs(run.journal_position[-1] - ref.y[:2, -1]).max())
+
+
+@pytest.fixture
+def transient_against_scipy() -> Callable[..., float]:
+    """:func:`_transient_against_scipy`: a transient checked apart from the kernels."""
+    return _transient_against_scipy
+
+
+def _threshold_against_direct(case, speeds, film):  # type: ignore[no-untyped-def]
+    """The kernels' linear threshold over ``speeds`` and the growth rate over the whirl
+    frequency there of the eigenvalues assembled from ``oilwhirl bearing``'s direct
+    equilibrium, K and C (``film``: its FiniteFilm)."""
+    from oilwhirl import bearing_state, stability_vs_speed  # noqa: PLC0415
+    from oilwhirl.analyses.linear import eigenvalues_of, state_matrix  # noqa: PLC0415
+
+    sa = stability_vs_speed(case, speeds)
+    assert sa.threshold_speed is not None
+    w = sa.threshold_speed
+    st = bearing_state(case.bearing, w, load=float(np.hypot(*case.static_load_per_bearing)),
+                       film=film)
+    lam = eigenvalues_of(state_matrix(case.rotor.mass, st.stiffness, st.damping,
+                                      np.zeros((2, 2))))
+    return w, abs(lam[0].real) / abs(lam[0].imag)
+
+
+@pytest.fixture
+def threshold_against_direct() -> Callable[..., tuple[float, float]]:
+    """:func:`_threshold_against_direct`: a finite film's threshold against the direct
+    solver's."""
+    return _threshold_against_direct
+
+
 def _rotor_jacobian_and_differences(case, speed, law):  # type: ignore[no-untyped-def]
     """The compiled rotor system's analytic Jacobian at a state off the equilibrium
     (0.05 c away, moving at 0.1 c omega, all divided by 3), and central differences of

@@ -25,7 +25,6 @@ from oilwhirl import (
     simulate,
     stability_vs_speed,
 )
-from oilwhirl.analyses.linear import eigenvalues_of, state_matrix
 from oilwhirl.errors import FilmModelRangeWarning
 from oilwhirl.films import finite_table, reynolds_table, tabulated, tabulated_reynolds
 from oilwhirl.films.finite import FilmGrid
@@ -207,36 +206,25 @@ def test_rotor_jacobian_with_the_reynolds_film(law: Controller,  # type: ignore[
 
 @pytest.mark.slow
 @pytest.mark.parametrize("law", [Controller.none(), Controller.p(1.0)], ids=["none", "p"])
-def test_reynolds_transient_against_scipy(law: Controller, literal_rotor_rhs) -> None:  # type: ignore[no-untyped-def]
+def test_reynolds_transient_against_scipy(law: Controller, transient_against_scipy) -> None:  # type: ignore[no-untyped-def]
     """The nonlinear transient at 1600 rad/s (above the Reynolds film's Hopf point) with
     the film force from oilwhirl.film_force, integrated by scipy apart from oilwhirl's
     kernels, to 1e-6 c after 0.02 s (five revolutions: scipy calls the Python force).
     (The conftest equations solve a PD law's acceleration from an affine force, so PD
     is checked by the Jacobian above and by Floquet's Liouville check.)"""
     case = PAPER_REYNOLDS.with_control(law)
-    speed, t_end = 1600.0, 0.02
-    run = simulate(case, speed, t_end=t_end, rtol=1e-10, atol=1e-12)
-    y0 = np.r_[run.journal_position[0], run.journal_velocity[0]]
-    ref = solve_ivp(literal_rotor_rhs(case, speed, law.kp, law.kd), (0.0, t_end), y0,
-                    method="DOP853", rtol=1e-11, atol=1e-14)
-    c = case.bearing.radial_clearance
-    assert np.abs(run.journal_position[-1] - ref.y[:2, -1]).max() < 1e-6 * c
+    assert transient_against_scipy(case, 1600.0) < 1e-6 * case.bearing.radial_clearance
 
 
-def test_reynolds_threshold_against_the_direct_linear_analysis() -> None:
+def test_reynolds_threshold_against_the_direct_linear_analysis(threshold_against_direct  # type: ignore[no-untyped-def]
+                                                               ) -> None:
     """The paper's rotor under the Reynolds condition: the stability threshold of the
     kernels (the table) against the eigenvalues assembled from oilwhirl bearing's
     direct equilibrium, K and C on the table's grid, at the speed found: the growth rate
     there is 0 to 1e-3 of the whirl frequency."""
-    sa = stability_vs_speed(PAPER_REYNOLDS, np.linspace(800.0, 2500.0, 60))
-    assert sa.threshold_speed is not None
-    w = sa.threshold_speed
-    load = float(np.hypot(*PAPER_REYNOLDS.static_load_per_bearing))
-    st = bearing_state(PAPER_REYNOLDS.bearing, w, load=load,
-                       film=FiniteFilm(grid=reynolds_table.GRID))
-    lam = eigenvalues_of(state_matrix(PAPER_REYNOLDS.rotor.mass, st.stiffness, st.damping,
-                                      np.zeros((2, 2))))
-    assert abs(lam[0].real) < 1e-3 * abs(lam[0].imag)
+    _w, growth = threshold_against_direct(PAPER_REYNOLDS, np.linspace(800.0, 2500.0, 60),
+                                          FiniteFilm(grid=reynolds_table.GRID))
+    assert growth < 1e-3
 
 
 def test_a_table_is_built_once_and_read_from_disk(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]

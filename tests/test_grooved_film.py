@@ -27,10 +27,7 @@ from oilwhirl import (
     hopf_point,
     linearize,
     paper_case,
-    simulate,
-    stability_vs_speed,
 )
-from oilwhirl.analyses.linear import eigenvalues_of, state_matrix
 from oilwhirl.films import reynolds_table, tabulated_reynolds
 from oilwhirl.films.finite import LOAD_ANGLE
 from oilwhirl.films.force import film_block, reynolds_entries
@@ -123,34 +120,25 @@ def test_grooved_statics_against_direct_solves(speed: float) -> None:
 
 
 @pytest.mark.slow
-def test_grooved_threshold_against_the_direct_linear_analysis() -> None:
+def test_grooved_threshold_against_the_direct_linear_analysis(threshold_against_direct  # type: ignore[no-untyped-def]
+                                                              ) -> None:
     """The stability threshold of the kernels against the eigenvalues assembled from
     oilwhirl bearing's direct equilibrium, K and C at the speed found: the growth rate
     there is 0 to 1e-3 of the whirl frequency; the Hopf point is that threshold."""
-    sa = stability_vs_speed(GROOVED, np.linspace(600.0, 2500.0, 60))
-    assert sa.threshold_speed is not None
-    w = sa.threshold_speed
-    st = bearing_state(GROOVED.bearing, w, load=_load(), film=_direct_film())
-    lam = eigenvalues_of(state_matrix(GROOVED.rotor.mass, st.stiffness, st.damping,
-                                      np.zeros((2, 2))))
-    assert abs(lam[0].real) < 1e-3 * abs(lam[0].imag)
+    w, growth = threshold_against_direct(GROOVED, np.linspace(600.0, 2500.0, 60),
+                                         _direct_film())
+    assert growth < 1e-3
     assert hopf_point(GROOVED).hopf_speed == pytest.approx(w, rel=1e-6)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("law", [Controller.none(), Controller.p(1.0)], ids=["none", "p"])
-def test_grooved_transient_against_scipy(law: Controller, literal_rotor_rhs) -> None:  # type: ignore[no-untyped-def]
+def test_grooved_transient_against_scipy(law: Controller, transient_against_scipy) -> None:  # type: ignore[no-untyped-def]
     """The transient at 1300 rad/s (above the grooved film's Hopf point) with the film
     force from oilwhirl.film_force, integrated by scipy apart from oilwhirl's kernels:
     1e-6 c after 0.02 s."""
     case = GROOVED.with_control(law)
-    speed, t_end = 1300.0, 0.02
-    run = simulate(case, speed, t_end=t_end, rtol=1e-10, atol=1e-12)
-    y0 = np.r_[run.journal_position[0], run.journal_velocity[0]]
-    ref = solve_ivp(literal_rotor_rhs(case, speed, law.kp, law.kd), (0.0, t_end), y0,
-                    method="DOP853", rtol=1e-11, atol=1e-14)
-    c = case.bearing.radial_clearance
-    assert np.abs(run.journal_position[-1] - ref.y[:2, -1]).max() < 1e-6 * c
+    assert transient_against_scipy(case, 1300.0) < 1e-6 * case.bearing.radial_clearance
 
 
 @pytest.mark.slow
