@@ -1,10 +1,21 @@
-"""What the machine can hold: memory available to this process, and byte counts for people."""
+"""What the machine can hold: memory available to this process, whether it may fork
+workers, and byte counts for people."""
 
 from __future__ import annotations
 
 import os
+import sys
+import threading
 
-__all__ = ["available_memory", "format_bytes"]
+__all__ = ["available_memory", "forking_is_safe", "format_bytes"]
+
+
+def forking_is_safe() -> bool:
+    """Whether a worker forked from this process inherits a consistent state: on Linux,
+    from a single-threaded process (a notebook or a threaded caller is not: a lock held
+    by another thread stays held in the child). Forked, not spawned: a spawned worker
+    runs the caller's main module again."""
+    return sys.platform == "linux" and threading.active_count() == 1
 
 
 def available_memory() -> int:

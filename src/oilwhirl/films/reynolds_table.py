@@ -18,8 +18,6 @@ import functools
 import math
 import multiprocessing
 import os
-import sys
-import threading
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -29,6 +27,7 @@ import numpy as np
 from oilwhirl.films.finite import TABLE_GRID, FilmGrid, Groove
 from oilwhirl.films.table_cache import cached_table, check_slenderness
 from oilwhirl.films.tabulated_reynolds import HEADER, REYNOLDS_INDEX
+from oilwhirl.resources import forking_is_safe
 
 __all__ = ["GRID", "GROOVED_SIZES", "NPSI", "NW", "W_MAX", "film_block",
            "unit_squeeze_force"]
@@ -72,9 +71,7 @@ def _build(slenderness: float) -> np.ndarray:
         v3 = (1.0 - eps * eps) ** 1.5
         for j, pj in enumerate(psi):
             g[:, i, j] = unit_squeeze_force(slenderness, eps, float(pj)) * v3
-    closed = np.concatenate([g, g[:, :, :1]], axis=2)
-    around = np.append(psi, math.pi)
-    g_psi = CubicSpline(around, closed, axis=2, bc_type="periodic")(psi, 1)
+    g_psi = _periodic_derivative(g, psi, 2.0 * math.pi, 2)
     g_w = CubicSpline(w, g, axis=1)(w, 1)
     g_wpsi = CubicSpline(w, g_psi, axis=1)(w, 1)
     return np.concatenate([[float(REYNOLDS_INDEX), NW, NPSI, W_MAX, 0.0, 0.0],
@@ -114,8 +111,7 @@ def _each(function: Callable[[float], np.ndarray], values: np.ndarray
     thread, not itself a pool's worker) and has more than one core; else here. The
     workers inherit the compiled solver; the results are the same."""
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
-    if (cores < 2 or sys.platform != "linux" or threading.active_count() > 1
-            or multiprocessing.current_process().daemon):
+    if cores < 2 or not forking_is_safe() or multiprocessing.current_process().daemon:
         return [function(float(v)) for v in values]
     try:
         with ProcessPoolExecutor(max_workers=min(cores, len(values)),

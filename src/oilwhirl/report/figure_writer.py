@@ -15,13 +15,13 @@ from __future__ import annotations
 
 import pickle
 import signal
-import sys
-import threading
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
 from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
+
+from oilwhirl.resources import forking_is_safe
 
 __all__ = ["FigureWriter"]
 
@@ -52,7 +52,7 @@ class FigureWriter:
         # user's script without a __main__ guard would run twice). Forking is safe only
         # from a single-threaded process (a notebook or a threaded caller is not):
         # otherwise, and off Linux, the figures are drawn here.
-        if background and sys.platform == "linux" and threading.active_count() == 1:
+        if background and forking_is_safe():
             try:
                 self._pool = ProcessPoolExecutor(max_workers=1, mp_context=get_context("fork"),
                                                  initializer=_worker_start)

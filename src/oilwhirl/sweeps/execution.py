@@ -27,8 +27,6 @@ import json
 import math
 import os
 import signal
-import sys
-import threading
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from multiprocessing import get_context
@@ -41,6 +39,7 @@ from oilwhirl import __version__
 from oilwhirl.errors import InputError, OilwhirlError, SimulationError, status_of
 from oilwhirl.model.options import DEFAULT_ONSET_THRESHOLD, DEFAULT_SAMPLES_PER_PERIOD
 from oilwhirl.model.study import Study
+from oilwhirl.resources import forking_is_safe
 from oilwhirl.results.status import Status
 
 __all__ = ["RESULTS", "STORE_SUFFIX", "ResultStore", "check_study", "evaluate_point",
@@ -332,8 +331,7 @@ def run_sweep(study: Study, store: ResultStore, *, workers: int | None = None,
     # read per worker). Forking is safe only from a single-threaded process (a notebook
     # or a threaded caller is not): otherwise, and off Linux, workers are spawned and load
     # the kernels in the initializer.
-    single = threading.active_count() == 1
-    context = get_context("fork" if sys.platform == "linux" and single else "spawn")
+    context = get_context("fork" if forking_is_safe() else "spawn")
     pool = ProcessPoolExecutor(max_workers=n_workers, mp_context=context,
                                initializer=warm_up, initargs=(study,))
     pending: set[Future[list[dict[str, Any]]]] = set()
