@@ -25,7 +25,7 @@ from oilwhirl.analyses.hopf import hopf_point
 from oilwhirl.analyses.stability import stability_vs_speed
 from oilwhirl.model.case import paper_case
 from oilwhirl.report.document import Figure, Heading, Paragraph, Table
-from oilwhirl.report.plot_bifurcations import plot_film_models
+from oilwhirl.report.plot_bifurcations import BIFURCATION_NAMES, plot_film_models
 
 __all__ = ["FILMS", "FINITE_FIGURES", "finite_blocks", "finite_numbers"]
 
@@ -94,8 +94,6 @@ def _relative(value: float | None, reference: float | None) -> str:
     return f"{100.0 * (value / reference - 1.0):+.0f} %"
 
 
-_NAMES = {"period_doubling": "period doubling", "neimark_sacker": "Neimark–Sacker",
-          "fold": "fold"}
 _PAPER_SPEED = 733.0
 """The speed of the paper's transients, where its controller is switched off."""
 
@@ -110,8 +108,8 @@ def _story(f: dict[str, Any]) -> str:
                        f"{f['response_followed_to']:.0f} rad/s, so at the paper's "
                        f"{_PAPER_SPEED:g} rad/s no self-excited vibration starts from it.")
     at_paper = "already unstable" if loss < _PAPER_SPEED else "still stable"
-    return head + (f"the unbalance response at {loss:.0f} rad/s "
-                   f"({_NAMES.get(f['response_bifurcation'], f['response_bifurcation'])}, "
+    kind = BIFURCATION_NAMES.get(f["response_bifurcation"], f["response_bifurcation"])
+    return head + (f"the unbalance response at {loss:.0f} rad/s ({kind}, "
                    f"{loss / hopf:.2f} of the Hopf speed), {at_paper} at the paper's "
                    f"{_PAPER_SPEED:g} rad/s.")
 
@@ -130,7 +128,7 @@ def finite_blocks(n: dict[str, Any]) -> list[Any]:
                                                         short["hopf_speed"]),
             f"{f['whirl_ratio']:.3f}",
             f"{f['hopf_type']} ({f['first_lyapunov_coefficient']:+.3g})",
-            (f"{loss:.1f} rad/s ({_NAMES.get(f['response_bifurcation'], '?')}; "
+            (f"{loss:.1f} rad/s ({BIFURCATION_NAMES.get(f['response_bifurcation'], '?')}; "
              f"{_relative(loss, short['response_loses_stability_at'])})" if loss is not None
              else f"nowhere up to {f['response_followed_to']:.0f} rad/s")))
     text = (

@@ -12,9 +12,10 @@ from matplotlib.figure import Figure
 
 from oilwhirl.report.style import COLORS, new_figure, styled
 
-__all__ = ["plot_boundary", "plot_branch", "plot_film_models", "plot_hopf", "plot_whirl_branch"]
+__all__ = ["BIFURCATION_NAMES", "plot_boundary", "plot_branch", "plot_film_models", "plot_hopf",
+           "plot_whirl_branch"]
 
-_NAMES = {"period_doubling": "period doubling", "fold": "fold",
+BIFURCATION_NAMES = {"period_doubling": "period doubling", "fold": "fold",
           "neimark_sacker": "Neimark–Sacker", "hopf": "Hopf"}
 
 
@@ -61,7 +62,8 @@ def plot_branch(branch: Any, threshold: float | None = None,
         for b in s.bifurcations:
             y = float(s.amplitudes[np.argmin(abs(s.speeds - b.speed))] / c)
             ax_a.plot([b.speed], [y], "D", ms=6, mfc="none", mec=COLORS[4], mew=1.4)
-            ax_a.annotate(f"{_NAMES[b.kind]} of the period-2 orbit\n{b.speed:.2f} rad/s",
+            ax_a.annotate(f"{BIFURCATION_NAMES[b.kind]} of the period-2 orbit\n"
+                          f"{b.speed:.2f} rad/s",
                           (b.speed, y), xytext=(12, -24), textcoords="offset points",
                           fontsize=8)
     for i, b in enumerate(branch.bifurcations):
@@ -70,7 +72,7 @@ def plot_branch(branch: Any, threshold: float | None = None,
             ax.plot([b.speed], [value], "s", ms=7, mfc="none", mec="k", mew=1.4)
         # Labels above the branch, staggered, so that they stay inside the axes and off
         # the curve they mark.
-        ax_a.annotate(f"{_NAMES[b.kind]}\n{b.speed:.2f} rad/s", (b.speed, y),
+        ax_a.annotate(f"{BIFURCATION_NAMES[b.kind]}\n{b.speed:.2f} rad/s", (b.speed, y),
                       xytext=(-70 if i % 2 == 0 else 12, 22 + 26 * (i % 2)),
                       textcoords="offset points", fontsize=8,
                       bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none",
@@ -136,7 +138,7 @@ def plot_whirl_branch(branch: Any) -> Figure:
         y = b.amplitude / c
         ax_a.plot([b.speed], [y], "s", ms=7, mfc="none", mec="k", mew=1.4,
                   clip_on=False)  # the Hopf point sits on the axis
-        text = f"{_NAMES[b.kind]}\n{b.speed:.2f} rad/s"
+        text = f"{BIFURCATION_NAMES[b.kind]}\n{b.speed:.2f} rad/s"
         if b.kind == "hopf":
             text = f"{hp.hopf_type} Hopf\n{b.speed:.2f} rad/s"
         ax_a.annotate(text, (b.speed, y), xytext=(-70, 20) if i % 2 == 0 else (10, 16),
@@ -246,7 +248,7 @@ def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
         label = None if curve.kind in seen else (
             "Hopf (balanced rotor's linear threshold)" if curve.kind == "hopf"
             else "fold of the balanced rotor's whirl cycles" if curve.kind == "cycle_fold"
-            else f"{_NAMES[curve.kind]} of the unbalance response")
+            else f"{BIFURCATION_NAMES[curve.kind]} of the unbalance response")
         seen.add(curve.kind)
         ax.plot(x * xs, y * ys, {"hopf": ":", "cycle_fold": "-."}.get(curve.kind, "-"),
                 color=colors[curve.kind], lw=1.8, label=label)
@@ -374,7 +376,7 @@ def plot_film_models(labels: Sequence[str], stability: Sequence[Any],
         loss = next((b for b in branch.bifurcations if not b.gains_stability), None)
         if loss is not None:  # the first loss of stability: what the comparison reads
             ax_flo.plot(loss.speed, 1.0, "o", color=col, ms=5)
-            tag = f"{_NAMES.get(loss.kind, loss.kind)} at {loss.speed:.0f} rad/s"
+            tag = f"{BIFURCATION_NAMES.get(loss.kind, loss.kind)} at {loss.speed:.0f} rad/s"
         else:
             tag = f"stable to {branch.speeds.max():.0f} rad/s"
         ax_flo.plot(branch.speeds, mu, color=col, lw=1.5, label=f"{label}: {tag}")
