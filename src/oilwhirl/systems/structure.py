@@ -82,7 +82,11 @@ def structure_parameters(mass: np.ndarray, damping: np.ndarray, gyroscopic: np.n
     size of each coordinate (for the variational equations' difference steps)."""
     n = mass.shape[0]
     minv = np.linalg.inv(mass)
-    blocks = [minv.ravel(), (minv @ stiffness).ravel(), (minv @ damping).ravel(),
+    # an undamped shaft (the usual beam rotor) stores no damping block: its kernels skip
+    # a third of the structure's arithmetic (H_AC < 0)
+    damped = bool(np.any(damping))
+    blocks = [minv.ravel(), (minv @ stiffness).ravel(),
+              (minv @ damping).ravel() if damped else np.zeros(0),
               (minv @ gyroscopic).ravel(), minv @ static_force]
     unbalance = [np.r_[me, angle, minv @ fy, minv @ fz] for me, angle, fy, fz in unbalances]
     header = np.zeros(_HEADER)
@@ -90,7 +94,7 @@ def structure_parameters(mass: np.ndarray, damping: np.ndarray, gyroscopic: np.n
     header[H_OMEGA], header[H_ALPHA], header[H_PHASE0] = speed, acceleration, phase
     at = _HEADER
     for slot, block in zip((H_MINV, H_AK, H_AC, H_AG, H_G0), blocks, strict=True):
-        header[slot] = at
+        header[slot] = at if block.size or slot != H_AC else -1
         at += block.size
     header[H_UNB] = at
     at += sum(u.size for u in unbalance)
@@ -148,9 +152,15 @@ def _structural_acceleration(t, y, p, a):
     for r in range(n):
         acc = p[g0 + r]
         row = r * n
-        for k in range(n):
-            acc -= (p[ak + row + k] * y[k] + (p[ac + row + k] + w * p[ag + row + k]) * y[n + k]
-                    + alpha * p[ag + row + k] * y[k])
+        if ac < 0:
+            for k in range(n):
+                acc -= (p[ak + row + k] * y[k]
+                        + p[ag + row + k] * (w * y[n + k] + alpha * y[k]))
+        else:
+            for k in range(n):
+                acc -= (p[ak + row + k] * y[k]
+                        + (p[ac + row + k] + w * p[ag + row + k]) * y[n + k]
+                        + alpha * p[ag + row + k] * y[k])
         a[r] = acc
     at = int(p[H_UNB])
     for _u in range(int(p[H_NU])):
@@ -160,26 +170,39 @@ def _structural_acceleration(t, y, p, a):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _affine_films(y, p, films, force_coefficients):
+    """Per bearing ``(a1y, a1z, byy, byz, bzy, bzz)`` into ``films``, for films affine in
+    the velocity, with their family's ``force_coefficients``."""
+    n = int(p[H_N])
+    for i in range(int(p[H_NB])):
+        k0, c, kp, kd, film_at, j = bearing_entries(p, i)
+        kp1 = 1.0 + kp
+        dy, dz = kp1 * y[j] + kd * y[n + j], kp1 * y[j + 1] + kd * y[n + j + 1]
+        a1y, a1z, byy, byz, bzz = affine_force_split(dy, dz, 1.0, k0, c, p, film_at,
+                                                     force_coefficients)
+        films[i, 0], films[i, 1], films[i, 2] = a1y, a1z, byy
+        films[i, 3], films[i, 4], films[i, 5] = byz, byz, bzz
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _free_acceleration(t, y, p, a, films, force_coefficients):
     """``M^-1 r`` into ``a`` (r: every force but the films' ``kd B a``) and, per bearing,
     ``(a1y, a1z, byy, byz, bzy, bzz)`` into ``films``; ``(w, alpha)``. For films affine
     in the velocity, with their family's ``force_coefficients``."""
     n, nb = int(p[H_N]), int(p[H_NB])
     w, alpha = _structural_acceleration(t, y, p, a)
+    _affine_films(y, p, films, force_coefficients)
     minv = int(p[H_MINV])
     for i in range(nb):
-        k0, c, kp, kd, film_at, j = bearing_entries(p, i)
+        _k0, _c, kp, _kd, _at, j = bearing_entries(p, i)
         kp1 = 1.0 + kp
-        dy, dz = kp1 * y[j] + kd * y[n + j], kp1 * y[j + 1] + kd * y[n + j + 1]
-        a1y, a1z, byy, byz, bzz = affine_force_split(dy, dz, 1.0, k0, c, p, film_at,
-                                                     force_coefficients)
+        a1y, a1z, byy, byz, bzz = (films[i, 0], films[i, 1], films[i, 2], films[i, 3],
+                                   films[i, 5])
         vy, vz = y[n + j], y[n + j + 1]
         ey = -(w * a1y + kp1 * (byy * vy + byz * vz))
         ez = -(w * a1z + kp1 * (byz * vy + bzz * vz))
         for r in range(n):
             a[r] += p[minv + r * n + j] * ey + p[minv + r * n + j + 1] * ez
-        films[i, 0], films[i, 1], films[i, 2] = a1y, a1z, byy
-        films[i, 3], films[i, 4], films[i, 5] = byz, byz, bzz
     return w, alpha
 
 
@@ -276,6 +299,21 @@ def _reynolds_free(t, y, p, a, films):
     return w, alpha
 
 
+@njit(cache=True, error_model="numpy")
+def _reynolds_films(t, y, p, films):
+    """:func:`_reynolds_free`'s ``films`` alone, for shells without a derivative gain
+    (then the films' velocity ``(1 + kp) v`` does not depend on the accelerations)."""
+    n = int(p[H_N])
+    w, alpha, _ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
+    for i in range(int(p[H_NB])):
+        k0, c, kp, _kd, film_at, j = bearing_entries(p, i)
+        kp1 = 1.0 + kp
+        (_fy, _fz, films[i, 2], films[i, 3], films[i, 4], films[i, 5], films[i, 0],
+         films[i, 1]) = _any_film(kp1 * y[j], kp1 * y[j + 1], kp1 * y[n + j],
+                                  kp1 * y[n + j + 1], w, k0, c, p, film_at)
+    return w, alpha
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def _any_derivative_gain(p):
     """Whether some bearing's shell law has a derivative gain (a film's ``kd B a`` to
@@ -358,30 +396,39 @@ def structure_rhs(t, y, p, out, free_acceleration):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def structure_jacobian(t, y, p, jac, dfdt, free_acceleration, jacobian_entries):
-    """Analytic d(dy/dt)/dy into ``jac`` (2n x 2n) and d(dy/dt)/dt into ``dfdt``."""
+def structure_jacobian(t, y, p, jac, dfdt, free_acceleration, film_terms, jacobian_entries):
+    """Analytic d(dy/dt)/dy into ``jac`` (2n x 2n) and d(dy/dt)/dt into ``dfdt``.
+
+    The accelerations enter only through a derivative gain's ``u = ... + kd a``: without
+    one only the films' terms are computed (``film_terms(t, y, p, films)``), not the
+    structure's forces."""
     if structure_gap(y, p) >= 1.0:
         return 1
     n, nb = int(p[H_N]), int(p[H_NB])
-    a = np.empty(n)
+    a = np.zeros(n)
     films = np.empty((nb, 6))
-    w, alpha = free_acceleration(t, y, p, a, films)
     coupled = _any_derivative_gain(p)
-    inv = _coupling(p, films) if coupled else np.empty((0, 0))
     if coupled:
+        w, alpha = free_acceleration(t, y, p, a, films)
+        inv = _coupling(p, films)
         _correct(p, films, inv, a, 1, 1)
+    else:
+        w, alpha = film_terms(t, y, p, films)
+        inv = np.empty((0, 0))
     ak, ac, ag, minv = int(p[H_AK]), int(p[H_AC]), int(p[H_AG]), int(p[H_MINV])
     _w, _alpha, ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
-    # the lower half of jac, before M_eff^-1's correction: M^-1 (dr/dx, dr/dv)
+    # the lower half of jac, before M_eff^-1's correction: M^-1 (dr/dx, dr/dv), written
+    # in place (views, no copies: a 24-state rotor's Jacobian is mostly memory traffic)
     m = 2 * n
-    low = np.empty(n * m)  # row-major n x 2n
-    rate = np.empty(n)
+    low = jac.reshape(m * m)[n * m:]  # row-major n x 2n
+    rate = dfdt[n:]
     for r in range(n):
         row = r * n
         acc = 0.0
         for k in range(n):
             low[r * m + k] = -(p[ak + row + k] + alpha * p[ag + row + k])
-            low[r * m + n + k] = -(p[ac + row + k] + w * p[ag + row + k])
+            low[r * m + n + k] = -((p[ac + row + k] if ac >= 0 else 0.0)
+                                   + w * p[ag + row + k])
             acc -= alpha * p[ag + row + k] * y[n + k]
         rate[r] = acc
     at = int(p[H_UNB])
@@ -407,15 +454,11 @@ def structure_jacobian(t, y, p, jac, dfdt, free_acceleration, jacobian_entries):
     if coupled:
         _correct(p, films, inv, low, m, m)
         _correct(p, films, inv, rate, 1, 1)
-    for r in range(m):
+    for r in range(n):
         for k in range(m):
             jac[r, k] = 0.0
-    for r in range(n):
         jac[r, n + r] = 1.0
         dfdt[r] = 0.0
-        dfdt[n + r] = rate[r]
-        for k in range(m):
-            jac[n + r, k] = low[r * m + k]
     return 0
 
 
@@ -474,6 +517,20 @@ def _mixed_free(t, y, p, a, films):
 
 
 @njit(cache=True, error_model="numpy")
+def _closed_films(t, y, p, films):
+    _affine_films(y, p, films, closed_force_coefficients)
+    w, alpha, _ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
+    return w, alpha
+
+
+@njit(cache=True, error_model="numpy")
+def _mixed_films(t, y, p, films):
+    _affine_films(y, p, films, film_force_coefficients)
+    w, alpha, _ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
+    return w, alpha
+
+
+@njit(cache=True, error_model="numpy")
 def _closed_rhs_at(t, y, p, out):
     return structure_rhs(t, y, p, out, _closed_free)
 
@@ -485,12 +542,14 @@ def _mixed_rhs_at(t, y, p, out):
 
 @njit(cache=True, error_model="numpy")
 def _closed_jacobian_at(t, y, p, jac, dfdt):
-    return structure_jacobian(t, y, p, jac, dfdt, _closed_free, closed_jacobian_entries)
+    return structure_jacobian(t, y, p, jac, dfdt, _closed_free, _closed_films,
+                              closed_jacobian_entries)
 
 
 @njit(cache=True, error_model="numpy")
 def _mixed_jacobian_at(t, y, p, jac, dfdt):
-    return structure_jacobian(t, y, p, jac, dfdt, _mixed_free, shell_force_jacobian_entries)
+    return structure_jacobian(t, y, p, jac, dfdt, _mixed_free, _mixed_films,
+                              shell_force_jacobian_entries)
 
 
 @njit(cache=True, error_model="numpy")
@@ -510,7 +569,7 @@ def _reynolds_rhs_at(t, y, p, out):
 
 @njit(cache=True, error_model="numpy")
 def _reynolds_jacobian_at(t, y, p, jac, dfdt):
-    return structure_jacobian(t, y, p, jac, dfdt, _reynolds_free,
+    return structure_jacobian(t, y, p, jac, dfdt, _reynolds_free, _reynolds_films,
                               shell_force_jacobian_entries)
 
 
