@@ -142,7 +142,11 @@ def _initial_step(f, p, t, y, f0, rtol, atol, order, hmax, tmp, f1):
 
 @njit(cache=True, error_model="numpy")
 def _lu_factor(a, piv):
-    """In-place LU with partial pivoting of a small dense matrix; False if singular."""
+    """In-place LU with partial pivoting of a small dense matrix; False if singular.
+
+    The diagonal holds U's reciprocals, so that :func:`_lu_solve` multiplies where it
+    would divide: Rodas4 solves six times per factorisation, and the divisions of a
+    back substitution are one dependent chain."""
     n = a.shape[0]
     for k in range(n):
         m = k
@@ -165,6 +169,7 @@ def _lu_factor(a, piv):
             lik = a[i, k]
             for j in range(k + 1, n):
                 a[i, j] -= lik * a[k, j]
+        a[k, k] = inv
     return True
 
 
@@ -186,7 +191,7 @@ def _lu_solve(a, piv, b):
         s = b[i]
         for j in range(i + 1, n):
             s -= a[i, j] * b[j]
-        b[i] = s / a[i, i]
+        b[i] = s * a[i, i]
 
 
 @njit(cache=True, error_model="numpy")
