@@ -85,9 +85,12 @@ def structure_parameters(mass: np.ndarray, damping: np.ndarray, gyroscopic: np.n
     # an undamped shaft (the usual beam rotor) stores no damping block: its kernels skip
     # a third of the structure's arithmetic (H_AC < 0)
     damped = bool(np.any(damping))
-    blocks = [minv.ravel(), (minv @ stiffness).ravel(),
-              (minv @ damping).ravel() if damped else np.zeros(0),
-              (minv @ gyroscopic).ravel(), minv @ static_force]
+    # M^-1 K, M^-1 C and M^-1 G column by column: the right-hand side adds them to the
+    # accelerations a column at a time, a loop over contiguous entries that vectorizes
+    # where a row's dot product of a dozen entries did not
+    blocks = [minv.ravel(), (minv @ stiffness).T.ravel(),
+              (minv @ damping).T.ravel() if damped else np.zeros(0),
+              (minv @ gyroscopic).T.ravel(), minv @ static_force]
     unbalance = [np.r_[me, angle, minv @ fy, minv @ fz] for me, angle, fy, fz in unbalances]
     header = np.zeros(_HEADER)
     header[H_N], header[H_NB], header[H_NU] = n, len(bearings), len(unbalances)
@@ -150,18 +153,17 @@ def _structural_acceleration(t, y, p, a):
     ak, ac, ag = int(p[H_AK]), int(p[H_AC]), int(p[H_AG])
     g0 = int(p[H_G0])
     for r in range(n):
-        acc = p[g0 + r]
-        row = r * n
+        a[r] = p[g0 + r]
+    for k in range(n):
+        x, v = y[k], y[n + k]
+        g = w * v + alpha * x
+        col = k * n
         if ac < 0:
-            for k in range(n):
-                acc -= (p[ak + row + k] * y[k]
-                        + p[ag + row + k] * (w * y[n + k] + alpha * y[k]))
+            for r in range(n):
+                a[r] -= p[ak + col + r] * x + p[ag + col + r] * g
         else:
-            for k in range(n):
-                acc -= (p[ak + row + k] * y[k]
-                        + (p[ac + row + k] + w * p[ag + row + k]) * y[n + k]
-                        + alpha * p[ag + row + k] * y[k])
-        a[r] = acc
+            for r in range(n):
+                a[r] -= p[ak + col + r] * x + p[ac + col + r] * v + p[ag + col + r] * g
     at = int(p[H_UNB])
     for _u in range(int(p[H_NU])):
         fy, fz, _dy, _dz = unbalance_with_rate(w, alpha, ph + p[at + 1], p[at])
@@ -423,13 +425,12 @@ def structure_jacobian(t, y, p, jac, dfdt, free_acceleration, film_terms, jacobi
     low = jac.reshape(m * m)[n * m:]  # row-major n x 2n
     rate = dfdt[n:]
     for r in range(n):
-        row = r * n
         acc = 0.0
-        for k in range(n):
-            low[r * m + k] = -(p[ak + row + k] + alpha * p[ag + row + k])
-            low[r * m + n + k] = -((p[ac + row + k] if ac >= 0 else 0.0)
-                                   + w * p[ag + row + k])
-            acc -= alpha * p[ag + row + k] * y[n + k]
+        for k in range(n):  # the blocks are stored column by column
+            at = k * n + r
+            low[r * m + k] = -(p[ak + at] + alpha * p[ag + at])
+            low[r * m + n + k] = -((p[ac + at] if ac >= 0 else 0.0) + w * p[ag + at])
+            acc -= alpha * p[ag + at] * y[n + k]
         rate[r] = acc
     at = int(p[H_UNB])
     for _u in range(int(p[H_NU])):
@@ -476,7 +477,7 @@ def structure_speed_sensitivity(t, y, p, out, free_acceleration):
     for r in range(n):
         acc = 0.0
         for k in range(n):
-            acc -= p[ag + r * n + k] * y[n + k]
+            acc -= p[ag + k * n + r] * y[n + k]
         s[r] = acc
     at = int(p[H_UNB])
     for _u in range(int(p[H_NU])):
