@@ -19,6 +19,7 @@ from oilwhirl import (
     linearize,
     paper_case,
 )
+from real_rotors import BEAM_ROTORS
 
 
 @pytest.mark.parametrize(("speed", "y", "z", "eps"), [
@@ -144,3 +145,18 @@ def test_batched_equilibria_and_state_matrices_match_the_single_ones(case) -> No
         assert np.abs(d[k] - find_equilibrium(case, float(w)).relative_position).max() < 1e-13 * c
         ref = linearize(case, float(w)).state_matrix
         assert np.abs(a[k] - ref).max() < 1e-13 * np.abs(ref).max()
+
+
+def test_the_json_names_the_film_of_every_rotor(corpus) -> None:  # type: ignore[no-untyped-def]
+    """Each equilibrium's JSON says what carries the journal: the rigid rotor's two
+    identical bearings in ``film``, a rotor with a list of bearings in each entry of
+    ``bearings`` (a linear support as ``model = "linear"`` alone)."""
+    for case in corpus.values():
+        film = find_equilibrium(case, 733.0).as_dict()["film"]
+        assert film == {"model": case.bearing.model, "cavitation": case.bearing.cavitation,
+                        "grooves": 0}
+    beam = BEAM_ROTORS["beam-linear-support"]
+    entries = find_equilibrium(beam, 733.0).as_dict()["bearings"]
+    assert [e["model"] for e in entries] == [b.model for b in beam.bearings]
+    for e, b in zip(entries, beam.bearings, strict=True):
+        assert ("cavitation" in e) == b.is_film

@@ -9,7 +9,10 @@ need it are in the slow tier and share it through the disk cache."""
 
 from __future__ import annotations
 
+import json
 import math
+import subprocess
+import sys
 from dataclasses import replace
 
 import numpy as np
@@ -192,6 +195,22 @@ def test_grooves_lower_the_papers_threshold() -> None:
     assert grooved.first_lyapunov_coefficient < 0.0 < plain.first_lyapunov_coefficient
     eq = find_equilibrium(GROOVED, grooved.hopf_speed)
     assert 0.0 < eq.eccentricity_ratio < 0.1
+
+
+@pytest.mark.slow
+def test_the_equilibriums_json_names_the_grooves(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """``oilwhirl equilibrium --json`` on a grooved case file, in a real process: its
+    ``film`` says which film carries the journal, grooves and their angles included
+    (a plain and a grooved bearing of one model gave the same keys before)."""
+    (tmp_path / "g.toml").write_text(case_to_toml(GROOVED))
+    run = subprocess.run([sys.executable, "-m", "oilwhirl", "equilibrium", "--speed", "733",
+                          "--case", "g.toml", "--json"], cwd=tmp_path, text=True,
+                         capture_output=True, timeout=600, check=False)
+    assert run.returncode == 0, run.stderr
+    film = json.loads(run.stdout)["film"]
+    assert film == {"model": "finite", "cavitation": "reynolds", "grooves": 2,
+                    "groove_angle_deg": 0.0,
+                    "groove_width_deg": pytest.approx(20.0, rel=1e-14)}
 
 
 def test_a_grooved_case_file_reads_back() -> None:

@@ -145,12 +145,12 @@ def _bearing_states(rotor: Any, x: np.ndarray, shaft: np.ndarray) -> list[dict[s
         load = -shaft[j:j + 2]
         if not b.is_film:
             states.append({"bearing": i, "node": b.node, "position": b.position,
-                           "model": "linear", "journal_position": q.tolist(),
+                           **b.film_description(), "journal_position": q.tolist(),
                            "load": load.tolist()})
             continue
         rel = (1.0 + law.kp) * q
         states.append({"bearing": i, "node": b.node, "position": b.position,
-                       "model": b.model, "journal_position": q.tolist(),
+                       **b.film_description(), "journal_position": q.tolist(),
                        "shell_position": (-law.kp * q + 0.0).tolist(),
                        "relative_position": rel.tolist(), "control": law.as_dict(),
                        "eccentricity_ratio": float(np.hypot(*rel) / b.radial_clearance),

@@ -219,7 +219,8 @@ def _jeffcott_equilibrium(case: Case, speed: float, rtol: float, max_iterations:
         journals.append(q)
         total, residual = total + iterations, max(residual, res)
         ang = math.atan2(d[1], d[0]) - math.atan2(load[1], load[0])
-        states.append({"bearing": i, "node": None, "position": None, "model": b.model,
+        states.append({"bearing": i, "node": None, "position": None,
+                       **b.film_description(),
                        "journal_position": q.tolist(),
                        "shell_position": (-law.kp * q + 0.0).tolist(),
                        "relative_position": d.tolist(), "control": law.as_dict(),

@@ -296,6 +296,17 @@ class Bearing:
         """Whether an oil film carries the journal (every model but ``"linear"``)."""
         return self.model != "linear"
 
+    def film_description(self) -> dict[str, object]:
+        """What carries the journal, for results' JSON: ``model`` and, for a film, its
+        ``cavitation`` condition and ``grooves`` (with their first centre's angle and
+        width in degrees, when there are any)."""
+        if not self.is_film:
+            return {"model": self.model}
+        grooves = int(self.grooves)
+        return {"model": self.model, "cavitation": self.cavitation, "grooves": grooves,
+                **({"groove_angle_deg": math.degrees(self.groove_angle),
+                    "groove_width_deg": math.degrees(self.groove_width)} if grooves else {})}
+
     @property
     def stiffness_matrix(self) -> Any:
         """A linear support's ``[[kyy, kyz], [kzy, kzz]]``, N/m (zeros for a film)."""

@@ -78,7 +78,8 @@ class Equilibrium(ComparableResult):
             "newton_iterations": self.iterations,
             "residual_N": self.residual,
             "control": self.case.control.as_dict(),
-            **({"bearings": [dict(b) for b in self.bearings]} if self.bearings else {}),
+            **({"bearings": [dict(b) for b in self.bearings]} if self.bearings
+               else {"film": self.case.bearing.film_description()}),
         }
 
 
