@@ -173,7 +173,9 @@ def _lu_factor(a, piv):
     return True
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+# An ordinary call: inlined, its loops were compiled into both solvers that use it and
+# into W's solve twice more (0.4 s of every first run), for a call of a few nanoseconds.
+@njit(cache=True, error_model="numpy")
 def _lu_solve(a, piv, b):
     n = a.shape[0]
     for k in range(n):
