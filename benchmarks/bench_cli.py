@@ -1,5 +1,5 @@
 """The command line's start: ``--help``, every subcommand's help, bad inputs, a cached
-``equilibrium``, and the overhead from start to the first computed number.
+``equilibrium`` and ``simulate``, and the overhead from start to the first computed number.
 
 Run: python benchmarks/bench_cli.py [--against REV] [--repeat N]
 
@@ -43,6 +43,18 @@ BAD_INPUTS = [
 ]
 CACHED = ["equilibrium", "--speed", "314", "--json"]
 LINEARIZE = ["linearize", "--speed", "733", "--json"]
+SIMULATE = ["simulate", "--speed", "733", "--t-end", "0.05", "--json"]
+IN_PROCESS_COMMAND = """
+import contextlib, io, sys, time
+from oilwhirl.cli import main
+argv = sys.argv[1:]
+with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+    main(argv)
+    t = time.perf_counter()
+    main(argv)
+    t = time.perf_counter() - t
+print(t)
+"""
 IN_PROCESS = ("import time; from oilwhirl import find_equilibrium, paper_case; "
               "case = paper_case(); find_equilibrium(case, 314.0); t = time.perf_counter(); "
               "find_equilibrium(case, 314.0); print(time.perf_counter() - t)")
@@ -76,6 +88,12 @@ def measure(src: Path, repeat: int, bad_case: Path) -> dict[str, float]:
                                             text=True).split()[-1])
     rows["  start overhead (cached equilibrium - its computation)"] = (
         rows["cached equilibrium --json"] - compute)
+    wall(src, SIMULATE, 1)
+    rows["cached simulate --t-end 0.05 --json"] = wall(src, SIMULATE, repeat)
+    compute = float(subprocess.check_output([sys.executable, "-c", IN_PROCESS_COMMAND,
+                                             *SIMULATE], env=env, text=True).split()[-1])
+    rows["  start overhead (the same command run again in its process)"] = (
+        rows["cached simulate --t-end 0.05 --json"] - compute)
     return rows
 
 

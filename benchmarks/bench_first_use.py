@@ -6,7 +6,7 @@ A fresh process with an empty numba cache runs the quick paper (every kernel the
 paper needs, on shorter transients) while a listener on numba's ``numba:compile`` events
 adds up the time spent compiling, each function's own time without the functions it
 compiles in turn; then a second process on the same cache runs it again, loading the
-kernels. Printed: wall times of both, compiling in all (goal: under 20 s), and the
+kernels. Printed: wall times of both, compiling in all (goal: at most 15 s, issue 20), and the
 functions that take longest. The machine's load moves these by 30 % or more: compare
 runs made one after the other.
 """
@@ -57,7 +57,7 @@ def main() -> None:
         warm = run(cache)
     print("oilwhirl paper --quick in a fresh process")
     print(f"   empty numba cache: {cold['wall']:6.1f} s, of which compiling "
-          f"{cold['compile']:.1f} s (goal: under 20 s)")
+          f"{cold['compile']:.1f} s (goal: at most 15 s)")
     print(f"   cache filled:      {warm['wall']:6.1f} s, compiling {warm['compile']:.1f} s")
     print("   longest compilations (own time):")
     for name, seconds in cold["top"]:

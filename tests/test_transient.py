@@ -11,6 +11,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from oilwhirl import Controller, InputError, find_equilibrium, paper_case
+from oilwhirl.analyses.tapers import hann
 from oilwhirl.analyses.transient import simulate
 from oilwhirl.analyses.windows import (
     Spectrum,
@@ -341,3 +342,38 @@ def test_the_drawn_envelope_keeps_every_peak() -> None:
     assert yy.min() == y.min()
     small = np.arange(10.0)
     assert _envelope(small, small)[0] is small  # few samples: drawn as they are
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 8, 101, 4096])
+def test_the_hann_taper_is_scipys(n: int) -> None:
+    """The spectra's and the run-up's taper against scipy.signal's ``get_window``, the
+    independent definition (periodic: ``fftbins=True``), to rounding."""
+    from scipy.signal import get_window  # noqa: PLC0415 - the reference only
+
+    assert_allclose(hann(n, periodic=True), get_window("hann", n, fftbins=True),
+                    rtol=0, atol=1e-15)
+    assert_allclose(hann(n, periodic=False), get_window("hann", n, fftbins=False),
+                    rtol=0, atol=1e-15)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("argv", [
+    ["simulate", "--speed", "733", "--t-end", "0.05", "--json"],
+    ["runup", "--speed-min", "700", "--speed-max", "800", "--rate", "50", "--bins", "4",
+     "--json"],
+], ids=["simulate", "runup"])
+def test_transient_commands_start_without_scipy_signal(argv: list[str], tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """A real process (``-X importtime``): the commands that compute spectra no longer
+    import scipy.signal (0.8 s of their start, for one window function)."""
+    import subprocess  # noqa: PLC0415
+    import sys  # noqa: PLC0415
+
+    done = subprocess.run([sys.executable, "-X", "importtime", "-m", "oilwhirl", *argv],
+                          capture_output=True, text=True, cwd=tmp_path, timeout=600,
+                          check=False)
+    assert done.returncode == 0, done.stderr[-2000:]
+    imported = {line.rsplit("|", 1)[-1].strip() for line in done.stderr.splitlines()
+                if line.startswith("import time:")}
+    assert "oilwhirl.analyses.tapers" in imported
+    assert not {m for m in imported if m.startswith("scipy.signal")}
+    assert json.loads(done.stdout)

@@ -45,9 +45,9 @@ from typing import Any
 import numpy as np
 from scipy.fft import next_fast_len, rfft
 from scipy.interpolate import CubicHermiteSpline
-from scipy.signal import get_window
 
 from oilwhirl.analyses.linear import linear_unbalance_response
+from oilwhirl.analyses.tapers import hann
 from oilwhirl.analyses.transient import Simulation, check_memory, output_samples, simulate
 from oilwhirl.errors import InputError
 from oilwhirl.model.case import Case, Controller
@@ -194,7 +194,7 @@ def _bins(sim: Simulation, edges: np.ndarray
         stats["max_transmitted_force"][i] = np.hypot(*sim.transmitted_force[mask].T).max()
         stats["max_shell_displacement"][i] = np.hypot(*sim.shell_position[mask].T).max()
         stats["max_shell_velocity"][i] = np.hypot(*sim.shell_velocity[mask].T).max()
-        w = get_window("hann", t.size, fftbins=False)
+        w = hann(t.size, periodic=False)
         rot = np.exp(-1j * phase[mask])
         sync = 2 * np.abs((w[:, None] * detrended * rot[:, None]).sum(axis=0)) / w.sum()
         stats["synchronous_amplitude"][i] = sync.max()

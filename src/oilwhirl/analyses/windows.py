@@ -17,8 +17,8 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.signal import get_window
 
+from oilwhirl.analyses.tapers import hann
 from oilwhirl.analyses.transient import Simulation
 from oilwhirl.errors import InputError
 from oilwhirl.model.options import MIN_SPECTRUM_REVOLUTIONS
@@ -58,7 +58,7 @@ def amplitude_spectrum(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.nda
     dt = np.diff(t)
     if np.ptp(dt) > 1e-6 * dt.mean():
         raise InputError("a spectrum needs uniformly sampled data")
-    w = get_window("hann", x.size, fftbins=True)
+    w = hann(x.size, periodic=True)
     spec = np.fft.rfft((x - x.mean()) * w)
     amp = np.abs(spec) / w.sum()
     amp[1:] *= 2.0
