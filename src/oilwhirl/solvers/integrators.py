@@ -262,7 +262,7 @@ def _variational_solve(eb, piv, nb, jac, a, b, tmp):
     b[tau] = acc / a  # the integral of tr J does not enter its own rate
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _block_schur_factor(jac, a, e):
     """For a second-order system of any size, y = (x, x') with J = [[0, I], [J1, J2]]:
     the Schur complement ``S = a I - J2 - J1 / a`` of W = a I - J into ``e`` (half W's
