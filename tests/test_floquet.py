@@ -109,7 +109,8 @@ def test_cli_floquet_plot(capsys, tmp_path) -> None:  # type: ignore[no-untyped-
     assert main(["floquet", "--speed", "314", "--plot", str(png)]) == 0
     out, err = capsys.readouterr()
     assert "stable" in out
-    assert err == ""
+    # nothing but the compile notice of a process with an empty numba cache
+    assert [line for line in err.splitlines() if "compiling numerical kernels" not in line] == []
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

@@ -175,7 +175,9 @@ def test_cli_simulate_json_and_files(capsys, tmp_path) -> None:  # type: ignore[
                            "--switch-off", "1.5", "--control", "pd", "--kp", "5", "--kd",
                            "1 s", "--json", "--out", str(out), "--plot", str(tmp_path / "f"))
     assert code == 0, err
-    assert err == ""  # no progress bar with --json or off a terminal
+    # no progress bar with --json or off a terminal (the first run in a process with an
+    # empty numba cache says that it compiles: tests/test_trust.py checks that notice)
+    assert [line for line in err.splitlines() if "compiling numerical kernels" not in line] == []
     d = json.loads(text)
     for key in ("windows", "status", "steps", "rejected_steps", "rhs_evaluations",
                 "wall_time_s"):

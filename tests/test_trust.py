@@ -287,7 +287,9 @@ def test_json_out_and_figures_are_separate_and_always_present(capsys, tmp_path) 
     code, out, err = cli(capsys, "simulate", "--speed", "733", "--t-end", "0.5", "--json",
                          "--out", str(npz), "--plot", str(prefix))
     assert code == 0
-    assert err == ""  # no stray library messages (matplotlib's aspect warning, ...)
+    # no stray library messages (matplotlib's aspect warning, ...); the compile notice
+    # of a process with an empty numba cache aside (checked below)
+    assert [line for line in err.splitlines() if "compiling numerical kernels" not in line] == []
     d = json.loads(out)
     assert d["out"] == [str(npz)]
     assert sorted(Path(f).name for f in d["figures"]) == [
