@@ -731,46 +731,52 @@ def _rodas4(f, jac_fn, gap, second_order, nb, p, t, y, t_end, h, hmax, rtol, ato
             h *= 0.5
             stats[S_REJECTED] += 1
             continue
+        # the stages' coefficients over h, once a step: a division per state and stage
+        # was a tenth of a 24-state step's arithmetic
+        ih = 1.0 / h
+        c21, c31, c32 = _RC21 * ih, _RC31 * ih, _RC32 * ih
+        c41, c42, c43 = _RC41 * ih, _RC42 * ih, _RC43 * ih
+        c51, c52, c53, c54 = _RC51 * ih, _RC52 * ih, _RC53 * ih, _RC54 * ih
+        c61, c62, c63, c64, c65 = _RC61 * ih, _RC62 * ih, _RC63 * ih, _RC64 * ih, _RC65 * ih
+        hd1, hd2, hd3, hd4 = h * _RD1, h * _RD2, h * _RD3, h * _RD4
         for i in range(n):
-            k1[i] = f0[i] + h * _RD1 * ft[i]
+            k1[i] = f0[i] + hd1 * ft[i]
         _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k1, tmp)
         for i in range(n):
             ys[i] = y[i] + _RA21 * k1[i]
         bad = f(t + _RC2 * h, ys, p, fs)
         if bad == 0:
             for i in range(n):
-                k2[i] = fs[i] + _RC21 * k1[i] / h + h * _RD2 * ft[i]
+                k2[i] = fs[i] + c21 * k1[i] + hd2 * ft[i]
             _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k2, tmp)
             for i in range(n):
                 ys[i] = y[i] + _RA31 * k1[i] + _RA32 * k2[i]
             bad = f(t + _RC3 * h, ys, p, fs)
         if bad == 0:
             for i in range(n):
-                k3[i] = fs[i] + (_RC31 * k1[i] + _RC32 * k2[i]) / h + h * _RD3 * ft[i]
+                k3[i] = fs[i] + c31 * k1[i] + c32 * k2[i] + hd3 * ft[i]
             _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k3, tmp)
             for i in range(n):
                 ys[i] = y[i] + _RA41 * k1[i] + _RA42 * k2[i] + _RA43 * k3[i]
             bad = f(t + _RC4 * h, ys, p, fs)
         if bad == 0:
             for i in range(n):
-                k4[i] = (fs[i] + (_RC41 * k1[i] + _RC42 * k2[i] + _RC43 * k3[i]) / h
-                         + h * _RD4 * ft[i])
+                k4[i] = fs[i] + c41 * k1[i] + c42 * k2[i] + c43 * k3[i] + hd4 * ft[i]
             _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k4, tmp)
             for i in range(n):
                 ys[i] = y[i] + _RA51 * k1[i] + _RA52 * k2[i] + _RA53 * k3[i] + _RA54 * k4[i]
             bad = f(t + h, ys, p, fs)
         if bad == 0:
             for i in range(n):
-                k5[i] = fs[i] + (_RC51 * k1[i] + _RC52 * k2[i] + _RC53 * k3[i]
-                                 + _RC54 * k4[i]) / h
+                k5[i] = fs[i] + c51 * k1[i] + c52 * k2[i] + c53 * k3[i] + c54 * k4[i]
             _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k5, tmp)
             for i in range(n):
                 ys[i] += k5[i]
             bad = f(t + h, ys, p, fs)
         if bad == 0:
             for i in range(n):
-                k6[i] = fs[i] + (_RC61 * k1[i] + _RC62 * k2[i] + _RC63 * k3[i]
-                                 + _RC64 * k4[i] + _RC65 * k5[i]) / h
+                k6[i] = (fs[i] + c61 * k1[i] + c62 * k2[i] + c63 * k3[i] + c64 * k4[i]
+                         + c65 * k5[i])
             _w_solve(second_order, nb, e, piv, jac, fac_e, s00, s01, s10, s11, k6, tmp)
             for i in range(n):
                 y_new[i] = ys[i] + k6[i]
