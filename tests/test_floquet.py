@@ -180,7 +180,11 @@ def _scipy_multipliers(rhs_of: Any, case: Case, speed: float, x0: np.ndarray,
                        period: float) -> np.ndarray:
     """Floquet multipliers computed independently of oilwhirl's kernels: the monodromy
     matrix by central differences of trajectories that scipy's DOP853 integrates at
-    rtol 1e-12 on the literal right-hand side of conftest (eqs. 2, 7-12)."""
+    rtol 1e-13 on the literal right-hand side of conftest (eqs. 2, 7-12). At rtol 1e-12
+    the integration's own error, over the difference step, reached 1.2e-6 of the
+    multipliers (the L/D = 1 Reynolds rotor at 1000 rad/s: a table rebuilt with entries
+    2e-13 apart moved this reference from 8e-8 to 1.2e-6 off oilwhirl's, which did not
+    move); at 1e-13 it is 6e-8."""
     from scipy.integrate import solve_ivp  # noqa: PLC0415
 
     law = case.control
@@ -194,8 +198,8 @@ def _scipy_multipliers(rhs_of: Any, case: Case, speed: float, x0: np.ndarray,
         for sign in (1.0, -1.0):
             y0 = x0.copy()
             y0[j] += sign * h
-            sol = solve_ivp(rhs, (0.0, period), y0, method="DOP853", rtol=1e-12,
-                            atol=1e-14 * scale, first_step=period / 2000,
+            sol = solve_ivp(rhs, (0.0, period), y0, method="DOP853", rtol=1e-13,
+                            atol=1e-15 * scale, first_step=period / 2000,
                             max_step=period / 40)
             assert sol.success
             ends.append(sol.y[:, -1])
