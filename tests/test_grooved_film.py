@@ -21,6 +21,7 @@ from scipy.integrate import solve_ivp
 
 from oilwhirl import (
     Bearing,
+    Case,
     Controller,
     FiniteFilm,
     InputError,
@@ -43,10 +44,10 @@ GROOVED = replace(paper_case(), bearing=Bearing(model="finite", cavitation="reyn
 split (the classical design of Lund and Thomsen's tables)."""
 
 
-def _direct_film() -> FiniteFilm:
+def _direct_film(case: Case = GROOVED) -> FiniteFilm:
     """The same grooves for ``oilwhirl bearing``'s direct solve, which places them from
     the load line (-z) and solves on the table's grid."""
-    b = GROOVED.bearing
+    b = case.bearing
     return FiniteFilm(condition="reynolds", grid=reynolds_table.GRID, grooves=2,
                       groove_width=b.groove_width, groove_angle=b.groove_angle - LOAD_ANGLE)
 
@@ -105,20 +106,27 @@ def test_grooved_jacobian_is_the_derivative_of_its_force() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("speed", [314.0, 733.0, 1500.0])
-def test_grooved_statics_against_direct_solves(speed: float) -> None:
+@pytest.mark.parametrize(("speed", "angle", "k_tol"), [
+    (314.0, 0.0, 1e-3), (733.0, 0.0, 1e-3), (1500.0, 0.0, 1e-3), (733.0, 0.3, 5e-3)])
+def test_grooved_statics_against_direct_solves(speed: float, angle: float,
+                                               k_tol: float) -> None:
     """Equilibrium and the film's stiffness and damping in the kernels (the table)
     against oilwhirl bearing's direct solve of the same grooves on the same grid: e/c to
     3e-4, the attitude to 0.01 deg, K to 1e-3 and C to 8e-3 of their largest entries
     (observed 1.1e-4, 0.003 deg, 2.8e-4 and 5.8e-3; the plain table's bounds 2e-4, 1e-3,
-    5e-3: C is the table's derivative across the squeeze direction)."""
-    lm = linearize(GROOVED, speed)
-    st = bearing_state(GROOVED.bearing, speed, load=_load(), film=_direct_film())
+    5e-3: C is the table's derivative across the squeeze direction). Grooves turned off
+    the horizontal split (0.3 rad) read the same table from their angle: their K to 5e-3
+    (observed 3.2e-3; over angles 0-1 rad 1e-4 to 3.2e-3, where the equilibrium falls
+    between the table's nodes in phi; a table built for those grooves alone, as before
+    the tables were shared, gave 4.7e-3)."""
+    case = replace(GROOVED, bearing=replace(GROOVED.bearing, groove_angle=angle))
+    lm = linearize(case, speed)
+    st = bearing_state(case.bearing, speed, load=_load(), film=_direct_film(case))
     eq = lm.equilibrium
     assert eq.eccentricity_ratio == pytest.approx(st.eccentricity_ratio, rel=3e-4)
     assert eq.attitude_angle_deg == pytest.approx(st.attitude_angle_deg, abs=0.01)
     k, c = np.asarray(st.stiffness), np.asarray(st.damping)
-    assert np.abs(lm.film_stiffness - k).max() < 1e-3 * np.abs(k).max()
+    assert np.abs(lm.film_stiffness - k).max() < k_tol * np.abs(k).max()
     assert np.abs(lm.film_damping - c).max() < 8e-3 * np.abs(c).max()
 
 
@@ -279,3 +287,40 @@ def test_the_table_rows_forked_to_every_core_are_the_rows_solved_here() -> None:
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                           timeout=300, check=True)
     assert done.stdout.strip() == "True"
+
+
+@pytest.mark.slow
+def test_turned_grooves_read_the_same_table() -> None:
+    """Grooves turned by 0.3 rad (not a multiple of the table's spacing in phi) hold the
+    same table, read from their first groove's angle, so that a sweep over groove_angle
+    builds it once. The solver's grid starts at the first groove, so the turned problem
+    is the same problem: direct solves of the turned grooves at phi equal the unturned
+    ones' at phi - 0.3 to rounding (observed 4e-15); the blocks differ only in that
+    angle; the turned table's force against the turned direct solves is the unturned
+    table's error (median below 3e-4; the largest of these 24 points 6.4e-3, at e/c
+    0.87, where the tables' error grows)."""
+    b = replace(GROOVED.bearing, groove_angle=0.3)
+    block, plain = film_block(b), film_block(GROOVED.bearing)
+    assert block[6] == 0.3
+    assert plain[6] == 0.0
+    assert np.array_equal(np.delete(block, 6), np.delete(plain, 6))
+    ld = b.length / (2.0 * b.bore_radius)
+    rng = np.random.default_rng(7)
+    errors = []
+    for _ in range(24):
+        eps, phi, psi = (rng.uniform(0.0, 0.95), rng.uniform(-math.pi, math.pi),
+                         rng.uniform(-math.pi, math.pi))
+        direct = reynolds_table.unit_squeeze_force(ld, eps, psi, grooves=b.groove_list,
+                                                   phi=phi)
+        unturned = reynolds_table.unit_squeeze_force(
+            ld, eps, psi, grooves=GROOVED.bearing.groove_list, phi=phi - 0.3)
+        np.testing.assert_allclose(direct, unturned, rtol=0,
+                                   atol=1e-13 * np.abs(direct).max())
+        table = tabulated_reynolds.reynolds_force(block, 0, eps, 0.5 * math.sin(psi),
+                                                  -0.5 * math.cos(psi), 0.0, phi)[:2]
+        errors.append(np.abs(np.array(table) - direct).max() / np.abs(direct).max())
+    assert max(errors) < 1e-2
+    assert float(np.median(errors)) < 3e-4
+    one = tabulated_reynolds.reynolds_force(plain, 0, 0.5, 0.1, -0.3, 300.0, 0.2)
+    turned = tabulated_reynolds.reynolds_force(block, 0, 0.5, 0.1, -0.3, 300.0, 0.5)
+    np.testing.assert_allclose(turned, one, rtol=1e-12, atol=1e-12 * abs(one[0]))

@@ -39,7 +39,7 @@ psi."""
 W_MAX = 1.0 - math.sqrt(0.005)
 GRID = TABLE_GRID
 _CENTRE = 1e-4
-_LAYOUT = 3
+_LAYOUT = 4
 
 
 def unit_squeeze_force(slenderness: float, eps: float, psi: float,
@@ -74,7 +74,7 @@ def _build(slenderness: float) -> np.ndarray:
     g_psi = _periodic_derivative(g, psi, 2.0 * math.pi, 2)
     g_w = CubicSpline(w, g, axis=1)(w, 1)
     g_wpsi = CubicSpline(w, g_psi, axis=1)(w, 1)
-    return np.concatenate([[float(REYNOLDS_INDEX), NW, NPSI, W_MAX, 0.0, 0.0],
+    return np.concatenate([[float(REYNOLDS_INDEX), NW, NPSI, W_MAX, 0.0, 0.0, 0.0],
                            *(a.ravel() for a in (g, g_w, g_psi, g_wpsi))])
 
 
@@ -151,7 +151,8 @@ def _build_grooved(slenderness: float, grooves: tuple[Groove, ...]) -> np.ndarra
         if d & 1:
             a = d_w(a)
         arrays.append(a.ravel())
-    return np.concatenate([[float(REYNOLDS_INDEX), nw, npsi, W_MAX, nphi, period], *arrays])
+    return np.concatenate([[float(REYNOLDS_INDEX), nw, npsi, W_MAX, nphi, period,
+                            grooves[0].angle], *arrays])
 
 
 @functools.lru_cache(maxsize=16)
@@ -171,5 +172,19 @@ def _cached(slenderness: float, grooves: tuple[Groove, ...]) -> np.ndarray:
 def film_block(slenderness: float, grooves: tuple[Groove, ...] = ()) -> np.ndarray:
     """The Reynolds-condition block for ``slenderness`` (L over the bore's diameter) and,
     for a grooved bearing, its evenly spaced ``grooves``
-    (:func:`oilwhirl.films.finite.even_grooves`)."""
-    return _cached(check_slenderness(slenderness), tuple(grooves))
+    (:func:`oilwhirl.films.finite.even_grooves`).
+
+    The grooves' table is built, and cached, with the first groove at phi = 0 and read
+    from its angle (:mod:`oilwhirl.films.tabulated_reynolds`): turning the grooves, as a
+    sweep over ``bearing.groove_angle`` does, reuses it instead of solving 24 576 films
+    again."""
+    slenderness = check_slenderness(slenderness)
+    if not grooves:
+        return _cached(slenderness, ())
+    first = grooves[0].angle
+    block = _cached(slenderness, tuple(Groove(g.angle - first, g.width) for g in grooves))
+    if first == 0.0:
+        return block
+    turned = block.copy()
+    turned[6] = first
+    return turned

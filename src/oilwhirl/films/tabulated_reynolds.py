@@ -24,10 +24,15 @@ angle ``phi`` of ``n`` from the y axis too, periodically with the grooves' spaci
 is interpolated by tricubic Hermite patches; the derivative along ``phi`` enters the
 stiffness across the line of centres.
 
-Layout of the film block (float64): ``[index, nw, npsi, w_max, nphi, phi_period, f]``.
-A plain bearing has ``nphi = 0`` and ``f`` the four arrays ``f, f_w, f_psi, f_wpsi`` of
-the two components (n, t), each ``nw x npsi``; a grooved one has ``nphi`` nodes over
-``phi_period`` (from ``phi = 0``) and the eight arrays of the derivatives in w, phi and
+The grooved film's solution turns with its grooves (the solver's grid starts at the
+first groove), so ``G(eps, phi, psi)`` of grooves whose first centre is at ``phi0`` is
+that of the same grooves from ``phi = 0`` at ``phi - phi0``: one table serves every
+angle of the same grooves, read at ``phi - phi0``.
+
+Layout of the film block (float64): ``[index, nw, npsi, w_max, nphi, phi_period, phi0,
+f]``. A plain bearing has ``nphi = 0`` and ``f`` the four arrays ``f, f_w, f_psi, f_wpsi``
+of the two components (n, t), each ``nw x npsi``; a grooved one has ``nphi`` nodes over
+``phi_period`` (from ``phi = phi0``) and the eight arrays of the derivatives in w, phi and
 psi (array ``d`` holds the derivative ``d & 1`` in w, ``d & 2`` in phi, ``d & 4`` in psi)
 of both components, each ``nw x nphi x npsi``. Every function takes the array holding
 the block and the block's offset ``at`` in it. :mod:`oilwhirl.films.reynolds_table`
@@ -42,7 +47,7 @@ from oilwhirl.kernels import kernel
 
 __all__ = ["HEADER", "REYNOLDS_INDEX", "grooved", "reynolds_force", "static_coefficients"]
 
-HEADER = 6
+HEADER = 7
 REYNOLDS_INDEX = 3
 """The compiled index of the finite film under the Reynolds condition (after the
 indices of :data:`oilwhirl.films.FILM_MODELS`)."""
@@ -164,6 +169,7 @@ def _g(film, at, eps, phi, psi):
         gnf, gtf = 0.0, 0.0
     else:
         size = int(film[at + 1]) * nphi * int(film[at + 2])
+        phi -= film[at + 6]  # from the first groove
         gn, gnw, gnf, gnp = _patch3(film, at, at + HEADER, w, phi, psi)
         gt, gtw, gtf, gtp = _patch3(film, at, at + HEADER + size, w, phi, psi)
     inv3 = 1.0 / v3
@@ -228,7 +234,7 @@ def static_coefficients(film, at, eps):
     # start of a Newton that finds the direction
     sn, st = 0.0, 0.0
     for j in range(nphi):
-        gn, gt = _g(film, at, eps, j * film[at + 5] / nphi, 0.0)[:2]
+        gn, gt = _g(film, at, eps, film[at + 6] + j * film[at + 5] / nphi, 0.0)[:2]
         sn += gn
         st += gt
     return eps * sn / nphi, eps * st / nphi
