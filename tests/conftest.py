@@ -233,3 +233,23 @@ def case_file_error(tmp_path: Path) -> Callable[..., str]:
     """:func:`_case_file_error` in the test's own directory."""
     return lambda text, argv=("modes", "--speed", "500"): _case_file_error(tmp_path, text,
                                                                            tuple(argv))
+
+
+def _importtime_run(argv: list[str], cwd: Path, timeout: float = 600
+                    ) -> tuple[subprocess.CompletedProcess[str], set[str]]:
+    """``python -X importtime -m oilwhirl ARGV`` in a real process, checked to exit 0:
+    the process and the modules it imported."""
+    done = subprocess.run([sys.executable, "-X", "importtime", "-m", "oilwhirl", *argv],
+                          capture_output=True, text=True, cwd=cwd, timeout=timeout,
+                          check=False)
+    assert done.returncode == 0, done.stderr[-2000:]
+    imported = {line.rsplit("|", 1)[-1].strip() for line in done.stderr.splitlines()
+                if line.startswith("import time:")}
+    return done, imported
+
+
+@pytest.fixture
+def importtime_run(tmp_path: Path) -> Callable[..., tuple[subprocess.CompletedProcess[str],
+                                                          set[str]]]:
+    """:func:`_importtime_run` in the test's own directory."""
+    return lambda argv, timeout=600: _importtime_run(list(argv), tmp_path, timeout)

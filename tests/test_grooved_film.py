@@ -56,6 +56,26 @@ def _load() -> float:
     return float(np.hypot(*GROOVED.static_load_per_bearing))
 
 
+def _table_against_direct(bearing: Bearing, block: np.ndarray, seed: int, count: int
+                          ) -> list[tuple[tuple[float, float, float], np.ndarray, float]]:
+    """The table's force against direct solves of ``bearing``'s grooves on its grid at
+    ``count`` random (e/c <= 0.95, phi, psi): each point, its direct ``G`` and the
+    table's error over the largest component."""
+    ld = bearing.length / (2.0 * bearing.bore_radius)
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(count):
+        eps, phi, psi = (rng.uniform(0.0, 0.95), rng.uniform(-math.pi, math.pi),
+                         rng.uniform(-math.pi, math.pi))
+        direct = reynolds_table.unit_squeeze_force(ld, eps, psi, grooves=bearing.groove_list,
+                                                   phi=phi)
+        table = tabulated_reynolds.reynolds_force(block, 0, eps, 0.5 * math.sin(psi),
+                                                  -0.5 * math.cos(psi), 0.0, phi)[:2]
+        error = float(np.abs(np.array(table) - direct).max() / np.abs(direct).max())
+        out.append(((eps, phi, psi), direct, error))
+    return out
+
+
 @pytest.mark.slow
 def test_grooved_table_against_direct_solves() -> None:
     """The table over (e/c, direction of the line of centres, direction of the squeeze)
@@ -64,16 +84,7 @@ def test_grooved_table_against_direct_solves() -> None:
     and periodic with the grooves' spacing."""
     b = GROOVED.bearing
     block = film_block(b)
-    rng = np.random.default_rng(5)
-    errors = []
-    for _ in range(40):
-        eps, phi, psi = (rng.uniform(0.0, 0.95), rng.uniform(-math.pi, math.pi),
-                         rng.uniform(-math.pi, math.pi))
-        direct = reynolds_table.unit_squeeze_force(b.length / (2.0 * b.bore_radius), eps,
-                                                   psi, grooves=b.groove_list, phi=phi)
-        table = tabulated_reynolds.reynolds_force(block, 0, eps, 0.5 * math.sin(psi),
-                                                  -0.5 * math.cos(psi), 0.0, phi)[:2]
-        errors.append(np.abs(np.array(table) - direct).max() / np.abs(direct).max())
+    errors = [error for _point, _direct, error in _table_against_direct(b, block, 5, 40)]
     assert max(errors) < 3e-3
     assert float(np.median(errors)) < 3e-4
     one = tabulated_reynolds.reynolds_force(block, 0, 0.4, 0.1, -0.3, 300.0, 0.3)
@@ -305,20 +316,13 @@ def test_turned_grooves_read_the_same_table() -> None:
     assert plain[6] == 0.0
     assert np.array_equal(np.delete(block, 6), np.delete(plain, 6))
     ld = b.length / (2.0 * b.bore_radius)
-    rng = np.random.default_rng(7)
-    errors = []
-    for _ in range(24):
-        eps, phi, psi = (rng.uniform(0.0, 0.95), rng.uniform(-math.pi, math.pi),
-                         rng.uniform(-math.pi, math.pi))
-        direct = reynolds_table.unit_squeeze_force(ld, eps, psi, grooves=b.groove_list,
-                                                   phi=phi)
+    points = _table_against_direct(b, block, 7, 24)
+    for (eps, phi, psi), direct, _error in points:
         unturned = reynolds_table.unit_squeeze_force(
             ld, eps, psi, grooves=GROOVED.bearing.groove_list, phi=phi - 0.3)
         np.testing.assert_allclose(direct, unturned, rtol=0,
                                    atol=1e-13 * np.abs(direct).max())
-        table = tabulated_reynolds.reynolds_force(block, 0, eps, 0.5 * math.sin(psi),
-                                                  -0.5 * math.cos(psi), 0.0, phi)[:2]
-        errors.append(np.abs(np.array(table) - direct).max() / np.abs(direct).max())
+    errors = [error for _point, _direct, error in points]
     assert max(errors) < 1e-2
     assert float(np.median(errors)) < 3e-4
     one = tabulated_reynolds.reynolds_force(plain, 0, 0.5, 0.1, -0.3, 300.0, 0.2)

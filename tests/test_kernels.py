@@ -91,15 +91,10 @@ def _assert_same(mine: dict, theirs: dict, where: str) -> None:  # type: ignore[
                                    "--kp", "4", "--kd", "2e-4", "--json"]],
                          ids=lambda a: " ".join(a[:2]))
 def test_the_command_line_computes_one_point_without_numba(argv: list[str],
-                                                           tmp_path: Path) -> None:
+                                                           importtime_run) -> None:  # type: ignore[no-untyped-def]
     """A real ``oilwhirl`` process: its imports (``-X importtime``) hold no numba and
     its JSON is the compiled API's."""
-    done = subprocess.run([sys.executable, "-X", "importtime", "-m", "oilwhirl", *argv],
-                          capture_output=True, text=True, cwd=tmp_path, timeout=120,
-                          check=False)
-    assert done.returncode == 0, done.stderr[-2000:]
-    imported = {line.rsplit("|", 1)[-1].strip() for line in done.stderr.splitlines()
-                if line.startswith("import time:")}
+    done, imported = importtime_run(argv, timeout=120)
     assert "oilwhirl.films.short" in imported
     assert "numpy" in imported
     assert not {m for m in imported if m.split(".")[0] in ("numba", "scipy", "llvmlite")}

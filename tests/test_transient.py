@@ -364,18 +364,11 @@ def test_the_hann_taper_is_scipys(n: int) -> None:
     ["runup", "--speed-min", "700", "--speed-max", "800", "--rate", "50", "--bins", "4",
      "--json"],
 ], ids=["simulate", "runup"])
-def test_transient_commands_start_without_scipy_signal(argv: list[str], tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_transient_commands_start_without_scipy_signal(argv: list[str],
+                                                       importtime_run) -> None:  # type: ignore[no-untyped-def]
     """A real process (``-X importtime``): the commands that compute spectra no longer
     import scipy.signal (0.8 s of their start, for one window function)."""
-    import subprocess  # noqa: PLC0415
-    import sys  # noqa: PLC0415
-
-    done = subprocess.run([sys.executable, "-X", "importtime", "-m", "oilwhirl", *argv],
-                          capture_output=True, text=True, cwd=tmp_path, timeout=600,
-                          check=False)
-    assert done.returncode == 0, done.stderr[-2000:]
-    imported = {line.rsplit("|", 1)[-1].strip() for line in done.stderr.splitlines()
-                if line.startswith("import time:")}
+    done, imported = importtime_run(argv)
     assert "oilwhirl.analyses.tapers" in imported
     assert not {m for m in imported if m.startswith("scipy.signal")}
     assert json.loads(done.stdout)
