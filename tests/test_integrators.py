@@ -378,3 +378,56 @@ def test_remembered_addresses_are_looked_up_once_and_any_function_still_works() 
     assert calls == ["f"]
     assert [remembered(["unhashable"], "sig") for _ in range(2)] == [42, 42]
     assert len(calls) == 3
+
+
+@njit(inline="always")
+def _negated_copy(t, y, p, out):  # type: ignore[no-untyped-def]
+    scratch = np.empty(y.size)
+    for i in range(y.size):
+        scratch[i] = -y[i]
+    out[:] = scratch
+    return 0
+
+
+def _allocating_rhs(t, y, p, out):  # type: ignore[no-untyped-def]
+    return _negated_copy(t, y, p, out)
+
+
+def _allocating_rhs_uncounted(t, y, p, out):  # type: ignore[no-untyped-def]
+    return _negated_copy(t, y, p, out)
+
+
+def test_system_functions_compile_without_reference_counting_unless_they_allocate() -> None:
+    """The rotor's functions and the integrators' step helpers allocate nothing and are
+    compiled without numba's reference counting (oilwhirl.kernels.UNCOUNTED: its atomic
+    counts on every array argument were most of a transient's time); the variational
+    equations and the structure, which make scratch arrays, keep it. A function that
+    does allocate cannot be compiled without it: the error comes at once, when the
+    system is built, not in a run."""
+    from numba.core.errors import TypingError  # noqa: PLC0415
+
+    from oilwhirl.solvers import integrators  # noqa: PLC0415
+    from oilwhirl.systems.jeffcott import jeffcott_system  # noqa: PLC0415
+    from oilwhirl.systems.protocol import compile_function  # noqa: PLC0415
+    from oilwhirl.systems.rigid import rotor_variational_system  # noqa: PLC0415
+    from oilwhirl.systems.structure import structure_system  # noqa: PLC0415
+
+    def counted(dispatcher: object) -> bool:
+        return dispatcher.targetoptions.get("_nrt", True)  # type: ignore[attr-defined]
+
+    for system in (rotor_system("closed"), rotor_system("tabulated"), jeffcott_system()):
+        assert not any(counted(f) for f in (system.rhs, system.jacobian, system.gap))
+    for helper in (integrators._w_solve, integrators._err_norm, integrators._record_step,
+                   integrators._lu_factor, integrators._lu_solve, integrators._dop853_stages):
+        assert not counted(helper)
+    variational = rotor_variational_system()
+    assert counted(variational.rhs)
+    assert counted(variational.jacobian)
+    assert not counted(variational.gap)
+    assert counted(structure_system().rhs)
+    assert counted(structure_system().jacobian)
+    assert counted(compile_function(RHS_SIGNATURE, _allocating_rhs, allocates=True))
+    # numba's disk cache does not key on the options: a function compiled once with
+    # the counting is loaded again without it, so each case has its own function
+    with pytest.raises(TypingError):
+        compile_function(RHS_SIGNATURE, _allocating_rhs_uncounted)

@@ -13,7 +13,8 @@ motion) cannot be imported in such a process: the import fails at once with a me
 naming this module, instead of a typing error deep in a compilation.
 
 Kernels of the integrators and systems, with explicit signatures and first-class
-function types, use ``numba.njit`` directly: they only ever run compiled.
+function types, use ``numba.njit`` directly: they only ever run compiled. Those that
+allocate no array add :data:`UNCOUNTED` to its options.
 """
 
 from __future__ import annotations
@@ -24,11 +25,20 @@ from importlib.machinery import ModuleSpec
 from types import ModuleType
 from typing import Any, TypeVar, cast, overload
 
-__all__ = ["interpret", "interpreted", "kernel"]
+__all__ = ["UNCOUNTED", "interpret", "interpreted", "kernel"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 _STATE = {"interpreted": False, "defined": False}
+
+UNCOUNTED: dict[str, Any] = {"_nrt": False}
+"""``numba.njit`` options of a compiled function that allocates no array: numba's
+reference counting (its NRT) off. Such a function only reads and writes the arrays it
+is given; with the counting on, every call raised and lowered each array argument's
+count by an atomic instruction that numba's pruning did not remove where the function
+branches (contact, film model), and in the integrators' helpers alike: 58 % of the
+time of the paper's 40 s transient (perf, 2026-12-18). Compiling such a function with
+it fails at once if it does allocate."""
 
 
 @overload

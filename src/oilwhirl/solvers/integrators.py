@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 from numba import njit, types
 
+from oilwhirl.kernels import UNCOUNTED
 from oilwhirl.results.status import Status as ResultStatus
 from oilwhirl.solvers.dop853_tableau import E3 as _E8_3
 from oilwhirl.solvers.dop853_tableau import E5 as _E8_5
@@ -85,7 +86,7 @@ N_STATS = 6
 METHODS = ("dp5", "dop853", "rodas4")
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _err_norm(err, y0, y1, rtol, atol, ew, eatol):
     """RMS of the local error, scaled, over the state and the monitored combinations.
 
@@ -114,7 +115,7 @@ def _err_norm(err, y0, y1, rtol, atol, ew, eatol):
     return math.sqrt(s / (n + m))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _initial_step(f, p, t, y, f0, rtol, atol, order, hmax, tmp, f1):
     """Hairer's HINIT: a first step that makes the local error about the tolerance."""
     n = y.size
@@ -140,7 +141,7 @@ def _initial_step(f, p, t, y, f0, rtol, atol, order, hmax, tmp, f1):
     return min(100.0 * h, h1, hmax)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _lu_factor(a, piv):
     """In-place LU with partial pivoting of a small dense matrix; False if singular.
 
@@ -175,7 +176,7 @@ def _lu_factor(a, piv):
 
 # An ordinary call: inlined, its loops were compiled into both solvers that use it and
 # into W's solve twice more (0.4 s of every first run), for a call of a few nanoseconds.
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _lu_solve(a, piv, b):
     n = a.shape[0]
     for k in range(n):
@@ -196,7 +197,7 @@ def _lu_solve(a, piv, b):
         b[i] = s * a[i, i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _schur_factor(jac, a):
     """For y = (x, x') in R^4 with J = [[0, I], [J1, J2]]: the inverse of the 2x2 Schur
     complement S = a I - J2 - J1 / a of W = a I - J (Hairer's M1 = M2 = 2 structure), as
@@ -227,7 +228,7 @@ def _schur_solve(jac, a, s00, s01, s10, s11, b):
     b[3] = x3
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _variational_solve(eb, piv, nb, jac, a, b, tmp):
     """Solve W x = b in place for the variational system of an ``nb``-state system
     (state x, Phi row by row, dx/d omega, the integral of tr J: size (nb + 1)^2), given
@@ -262,7 +263,7 @@ def _variational_solve(eb, piv, nb, jac, a, b, tmp):
     b[tau] = acc / a  # the integral of tr J does not enter its own rate
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _block_schur_factor(jac, a, e):
     """For a second-order system of any size, y = (x, x') with J = [[0, I], [J1, J2]]:
     the Schur complement ``S = a I - J2 - J1 / a`` of W = a I - J into ``e`` (half W's
@@ -293,7 +294,7 @@ def _block_schur_solve(e, piv, jac, a, b, tmp):
         b[half + i] = tmp[i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _w_solve(second_order, nb, e, piv, jac, a, s00, s01, s10, s11, b, tmp):
     # An ordinary call, not inlined: Rodas4 solves six times a step, and six inlined
     # copies of both solvers took 8 s of its compilation for no measurable speed.
@@ -307,7 +308,7 @@ def _w_solve(second_order, nb, e, piv, jac, a, s00, s01, s10, s11, b, tmp):
         _lu_solve(e, piv, b)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _begin(f, gap, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stats):
     """Common start of both methods: contact check, f(t0, y0), outputs at t <= t0.
 
@@ -323,7 +324,7 @@ def _begin(f, gap, p, t, y, f0, t_out, y_out, yp_out, i_out, contact_ratio, stat
     return True, i_out
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _next_step(t, h, hmax, t_end):
     """(h, last, collapsed): the step clipped to hmax and to land exactly on t_end."""
     h = min(h, hmax)
@@ -335,7 +336,7 @@ def _next_step(t, h, hmax, t_end):
     return h, last, collapsed
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _record_step(t, y, step_t, step_y, i_step):
     if step_t.size > 0:
         step_t[i_step] = t
@@ -493,7 +494,7 @@ def _dp5(f, gap, p, t, y, t_end, h, hmax, rtol, atol, ew, eatol, t_out, y_out, y
             reject = True
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _accumulate(out, base, h, coef, k, count):
     """``out = base + h sum_j coef[j] k[j]`` over the first ``count`` stages (``base``
     None: from zero), skipping the tableau's zeros, stage by stage (contiguous rows: the
@@ -509,7 +510,7 @@ def _accumulate(out, base, h, coef, k, count):
                 out[i] += a * k[j, i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _dop853_stages(f, p, t, y, h, k, first, last, ys):
     """Stages ``first`` to ``last - 1`` of DOP853 into the rows of ``k``; returns the
     first nonzero code of the right-hand side (a stage on the shell), else 0."""
@@ -953,8 +954,8 @@ def _derivatives(f, t, y, p, out):
 
 @functools.cache
 def _derivatives_kernel() -> Any:
-    return njit(types.void(_RHS, _V, _M, _V, _M), cache=True, error_model="numpy")(
-        _derivatives)
+    return njit(types.void(_RHS, _V, _M, _V, _M), cache=True, error_model="numpy",
+                **UNCOUNTED)(_derivatives)
 
 
 def system_derivatives(system: System, t: np.ndarray, y: np.ndarray, p: np.ndarray,

@@ -48,7 +48,13 @@ from oilwhirl.systems.kinematics import (
     unbalance_speed_sensitivity,
     unbalance_with_rate,
 )
-from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
+from oilwhirl.systems.protocol import (
+    GAP_SIGNATURE,
+    JACOBIAN_SIGNATURE,
+    RHS_SIGNATURE,
+    System,
+    compile_function,
+)
 from oilwhirl.systems.variational import augmented_size, variational_jacobian, variational_rhs
 
 if TYPE_CHECKING:
@@ -321,18 +327,14 @@ def _variational_gap(y, p):
     return jeffcott_gap(y[:_N], p)
 
 
-def _compiled(signature: Any, function: Any) -> Any:
-    return njit(signature, cache=True, error_model="numpy")(function)
-
-
 @functools.cache
 def jeffcott_system(family: str = "closed") -> System:
     """The Jeffcott rotor's equations of motion for a film ``family`` as a
     :class:`~oilwhirl.systems.protocol.System`, compiled on first use."""
     rhs, jacobian, gap, _v, _vj = _family_functions(FAMILIES.index(family))
-    return System(name=f"jeffcott-{family}", size=_N, rhs=_compiled(RHS_SIGNATURE, rhs),
-                  jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian),
-                  gap=_compiled(GAP_SIGNATURE, gap), second_order=True)
+    return System(name=f"jeffcott-{family}", size=_N, rhs=compile_function(RHS_SIGNATURE, rhs),
+                  jacobian=compile_function(JACOBIAN_SIGNATURE, jacobian),
+                  gap=compile_function(GAP_SIGNATURE, gap), second_order=True)
 
 
 @functools.cache
@@ -341,9 +343,10 @@ def jeffcott_variational_system(with_jacobian: bool = True,
     """The Jeffcott rotor with its variational equations ((12 + 1)^2 states)."""
     _r, _j, _g, rhs, jacobian = _family_functions(FAMILIES.index(family))
     return System(name=f"jeffcott-{family}-variational", size=N_VARIATIONAL,
-                  rhs=_compiled(RHS_SIGNATURE, rhs),
-                  jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian) if with_jacobian else None,
-                  gap=_compiled(GAP_SIGNATURE, _variational_gap), second_order=False,
+                  rhs=compile_function(RHS_SIGNATURE, rhs, allocates=True),
+                  jacobian=(compile_function(JACOBIAN_SIGNATURE, jacobian, allocates=True)
+                            if with_jacobian else None),
+                  gap=compile_function(GAP_SIGNATURE, _variational_gap), second_order=False,
                   variational_of=_N)
 
 

@@ -28,16 +28,32 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 import numpy as np
 from numba import types
 
+from oilwhirl.kernels import UNCOUNTED
+
 if TYPE_CHECKING:
     from oilwhirl.results.statics import Equilibrium
 
 __all__ = ["GAP_SIGNATURE", "JACOBIAN_SIGNATURE", "RHS_SIGNATURE", "ModalSystem", "RotorSystem",
-           "System"]
+           "System", "compile_function"]
 
 _V = types.float64[::1]
 RHS_SIGNATURE = types.int64(types.float64, _V, _V, _V)
 JACOBIAN_SIGNATURE = types.int64(types.float64, _V, _V, types.float64[:, ::1], _V)
 GAP_SIGNATURE = types.float64(_V, _V)
+
+
+def compile_function(signature: Any, function: Any, *, allocates: bool = False) -> Any:
+    """``function`` compiled by numba for exactly ``signature`` (cached on disk): one of a
+    :class:`System`'s functions.
+
+    A function that allocates no array is compiled without numba's reference counting
+    (:data:`oilwhirl.kernels.UNCOUNTED`); ``allocates=True`` (the variational equations,
+    which make their scratch) keeps it.
+    """
+    from numba import njit  # noqa: PLC0415 - numba's compiler only where a system is built
+
+    options: dict[str, Any] = {} if allocates else UNCOUNTED
+    return njit(signature, cache=True, error_model="numpy", **options)(function)
 
 
 @dataclass(frozen=True)

@@ -55,6 +55,7 @@ from oilwhirl.systems.protocol import (
     RHS_SIGNATURE,
     ModalSystem,
     System,
+    compile_function,
 )
 from oilwhirl.systems.variational import augmented_size, variational_jacobian, variational_rhs
 
@@ -511,10 +512,6 @@ def _variational_gap(y, p):
     return rotor_gap(y[:_N], p)
 
 
-def _compiled(signature: Any, function: Any) -> Any:
-    return njit(signature, cache=True, error_model="numpy")(function)
-
-
 @functools.cache
 def rotor_system(family: str = "closed") -> System:
     """The rotor's equations of motion for a film ``family`` (:func:`film_family`) as a
@@ -528,9 +525,9 @@ def rotor_system(family: str = "closed") -> System:
     """
     rhs, jacobian, gap, _v, _vj = _family_functions(FILM_FAMILIES.index(family))
     return System(name="rotor" if family == "closed" else f"rotor-{family}", size=_N,
-                  rhs=_compiled(RHS_SIGNATURE, rhs),
-                  jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian),
-                  gap=_compiled(GAP_SIGNATURE, gap), second_order=True)
+                  rhs=compile_function(RHS_SIGNATURE, rhs),
+                  jacobian=compile_function(JACOBIAN_SIGNATURE, jacobian),
+                  gap=compile_function(GAP_SIGNATURE, gap), second_order=True)
 
 
 @functools.cache
@@ -544,9 +541,11 @@ def rotor_variational_system(with_jacobian: bool = True, family: str = "closed")
     """
     _r, _j, _g, rhs, jacobian = _family_functions(FILM_FAMILIES.index(family))
     name = "rotor-variational" if family == "closed" else f"rotor-{family}-variational"
-    return System(name=name, size=N_VARIATIONAL, rhs=_compiled(RHS_SIGNATURE, rhs),
-                  jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian) if with_jacobian else None,
-                  gap=_compiled(GAP_SIGNATURE, _variational_gap), second_order=False,
+    return System(name=name, size=N_VARIATIONAL,
+                  rhs=compile_function(RHS_SIGNATURE, rhs, allocates=True),
+                  jacobian=(compile_function(JACOBIAN_SIGNATURE, jacobian, allocates=True)
+                            if with_jacobian else None),
+                  gap=compile_function(GAP_SIGNATURE, _variational_gap), second_order=False,
                   variational_of=_N)
 
 

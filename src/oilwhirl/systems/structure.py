@@ -50,7 +50,13 @@ from oilwhirl.systems.kinematics import (
     unbalance_speed_sensitivity,
     unbalance_with_rate,
 )
-from oilwhirl.systems.protocol import GAP_SIGNATURE, JACOBIAN_SIGNATURE, RHS_SIGNATURE, System
+from oilwhirl.systems.protocol import (
+    GAP_SIGNATURE,
+    JACOBIAN_SIGNATURE,
+    RHS_SIGNATURE,
+    System,
+    compile_function,
+)
 from oilwhirl.systems.variational import variational_jacobian, variational_rhs
 
 __all__ = ["FAMILIES", "bearing_entries", "structure_parameters", "structure_system",
@@ -629,18 +635,17 @@ def _variational_gap(y, p):
     return structure_gap(y[:2 * int(p[H_N])], p)
 
 
-def _compiled(signature: Any, function: Any) -> Any:
-    return njit(signature, cache=True, error_model="numpy")(function)
-
-
 @functools.cache
 def structure_system(family: str = "closed") -> System:
     """The structure's equations of motion for a film ``family`` (:data:`FAMILIES`), for
     any size (``System.size`` is set by the rotor that uses it)."""
     rhs, jacobian, gap, _v, _vj = _family_functions(FAMILIES.index(family))
-    return System(name=f"structure-{family}", size=0, rhs=_compiled(RHS_SIGNATURE, rhs),
-                  jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian),
-                  gap=_compiled(GAP_SIGNATURE, gap), second_order=True)
+    # the films' scratch is made in each call (and, under a derivative gain, the
+    # coupling's): the right-hand side and the Jacobian allocate
+    return System(name=f"structure-{family}", size=0,
+                  rhs=compile_function(RHS_SIGNATURE, rhs, allocates=True),
+                  jacobian=compile_function(JACOBIAN_SIGNATURE, jacobian, allocates=True),
+                  gap=compile_function(GAP_SIGNATURE, gap), second_order=True)
 
 
 @functools.cache
@@ -649,6 +654,7 @@ def structure_variational_system(with_jacobian: bool = True,
     """The structure with its variational equations (``size`` set by the rotor)."""
     _r, _j, _g, rhs, jacobian = _family_functions(FAMILIES.index(family))
     return System(name=f"structure-{family}-variational", size=0,
-                  rhs=_compiled(RHS_SIGNATURE, rhs),
-                  jacobian=_compiled(JACOBIAN_SIGNATURE, jacobian) if with_jacobian else None,
-                  gap=_compiled(GAP_SIGNATURE, _variational_gap), second_order=False)
+                  rhs=compile_function(RHS_SIGNATURE, rhs, allocates=True),
+                  jacobian=(compile_function(JACOBIAN_SIGNATURE, jacobian, allocates=True)
+                            if with_jacobian else None),
+                  gap=compile_function(GAP_SIGNATURE, _variational_gap), second_order=False)
