@@ -400,8 +400,9 @@ def _allocating_rhs_uncounted(t, y, p, out):  # type: ignore[no-untyped-def]
 def test_system_functions_compile_without_reference_counting_unless_they_allocate() -> None:
     """The rotor's functions and the integrators' step helpers allocate nothing and are
     compiled without numba's reference counting (oilwhirl.kernels.UNCOUNTED: its atomic
-    counts on every array argument were most of a transient's time); the variational
-    equations and the structure, which make scratch arrays, keep it. A function that
+    counts on every array argument were most of a transient's time), and so are the
+    rigid rotor's variational equations, which use their output as scratch; their
+    Jacobian and the structure, which make scratch arrays, keep it. A function that
     does allocate cannot be compiled without it: the error comes at once, when the
     system is built, not in a run."""
     from numba.core.errors import TypingError  # noqa: PLC0415
@@ -421,7 +422,7 @@ def test_system_functions_compile_without_reference_counting_unless_they_allocat
                    integrators._lu_factor, integrators._lu_solve, integrators._dop853_stages):
         assert not counted(helper)
     variational = rotor_variational_system()
-    assert counted(variational.rhs)
+    assert not counted(variational.rhs)  # its scratch is its output (variational_rhs)
     assert counted(variational.jacobian)
     assert not counted(variational.gap)
     assert counted(structure_system().rhs)

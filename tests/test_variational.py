@@ -1,6 +1,7 @@
 """Variational equations (issue 8, item 2): Phi and the speed sensitivity against finite
-differences of whole trajectories, Liouville's formula, and the closed form exp(A T) of
-the linear, time-invariant system at a balanced rotor's equilibrium."""
+differences of whole trajectories, Liouville's formula, the closed form exp(A T) of the
+linear, time-invariant system at a balanced rotor's equilibrium, and the augmented
+right-hand side itself against f, J and differences in the speed on the rotor corpus."""
 
 from __future__ import annotations
 
@@ -13,6 +14,9 @@ from numpy.testing import assert_allclose
 
 from oilwhirl import Controller, SimulationError, find_equilibrium, linearize, paper_case, simulate
 from oilwhirl.solvers.variational import integrate_variational
+from oilwhirl.systems.rigid import system_for
+from oilwhirl.systems.variational import augmented_size
+from real_rotors import REAL_ROTORS
 
 CASE = paper_case()
 C = CASE.bearing.radial_clearance
@@ -89,3 +93,42 @@ def test_contact_is_an_error_not_nan() -> None:
     x0 = np.r_[1.001 * C, 0.0, 0.0, 0.0]  # the journal outside the film
     with pytest.raises(SimulationError, match="journal touches the shell"):
         integrate_variational(CASE, 733.0, x0, 0.05, method="rodas4")
+
+
+@pytest.mark.parametrize("name", ["paper", "jeffcott-paper", "beam-example", "tilting-offset",
+                                  "beam-one-actuator"])
+def test_variational_right_hand_side_is_f_j_phi_and_the_speed_derivative(name) -> None:  # type: ignore[no-untyped-def]
+    """The augmented right-hand side, which for fewer than BLAS_FROM states uses its own
+    output as scratch (J in Phi's block, f_w in s's), is (f, J Phi, J s + df/d omega0,
+    tr J) at random Phi and s: against the system's own f and J (products to rounding,
+    1e-13) and against central differences of f in the starting speed (1e-6, the
+    differences' truncation and rounding). The rigid rotor and the tilting one are below
+    BLAS_FROM states, the beam at and above it (its BLAS product)."""
+    case = CASE if name == "paper" else REAL_ROTORS[name]
+    rotor = system_for(case)
+    speed, t = 700.0, 3.1e-3
+    equations, variational = rotor.equations(), rotor.variational(with_jacobian=False)
+    n = rotor.size
+    rng = np.random.default_rng(7)
+    q = rotor.static_state(find_equilibrium(case, speed))
+    q = q * (1.0 + 0.1 * rng.standard_normal(q.size))  # off equilibrium, in the film
+    x = np.concatenate([q, 1e-3 * speed * np.abs(q).max() * rng.standard_normal(q.size)])
+    phi, s = rng.standard_normal((n, n)), rng.standard_normal(n)
+    y = np.concatenate([x, phi.ravel(), s, [0.0]])
+    p = rotor.parameters(speed)
+    out = np.empty(augmented_size(n))
+    assert variational.rhs(t, y, p, out) == 0
+    f, jac, dfdt = np.empty(n), np.empty((n, n)), np.empty(n)
+    assert equations.rhs(t, x, p, f) == 0
+    assert equations.jacobian(t, x, p, jac, dfdt) == 0
+    step = 1e-4 * speed
+    f_hi, f_lo = np.empty(n), np.empty(n)
+    equations.rhs(t, x, rotor.parameters(speed + step), f_hi)
+    equations.rhs(t, x, rotor.parameters(speed - step), f_lo)
+    f_w = (f_hi - f_lo) / (2 * step)
+    assert_allclose(out[:n], f, rtol=0, atol=0)
+    assert_allclose(out[n:n + n * n].reshape(n, n), jac @ phi, rtol=1e-13,
+                    atol=1e-13 * np.abs(jac).max() * np.abs(phi).max())
+    assert_allclose(out[n + n * n:2 * n + n * n], jac @ s + f_w, rtol=1e-6,
+                    atol=1e-6 * np.abs(jac @ s + f_w).max())
+    assert out[-1] == pytest.approx(np.trace(jac), rel=1e-14)

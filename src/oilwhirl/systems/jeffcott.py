@@ -343,7 +343,7 @@ def jeffcott_variational_system(with_jacobian: bool = True,
     """The Jeffcott rotor with its variational equations ((12 + 1)^2 states)."""
     _r, _j, _g, rhs, jacobian = _family_functions(FAMILIES.index(family))
     return System(name=f"jeffcott-{family}-variational", size=N_VARIATIONAL,
-                  rhs=compile_function(RHS_SIGNATURE, rhs, allocates=True),
+                  rhs=compile_function(RHS_SIGNATURE, rhs),
                   jacobian=(compile_function(JACOBIAN_SIGNATURE, jacobian, allocates=True)
                             if with_jacobian else None),
                   gap=compile_function(GAP_SIGNATURE, _variational_gap), second_order=False,

@@ -542,7 +542,7 @@ def rotor_variational_system(with_jacobian: bool = True, family: str = "closed")
     _r, _j, _g, rhs, jacobian = _family_functions(FILM_FAMILIES.index(family))
     name = "rotor-variational" if family == "closed" else f"rotor-{family}-variational"
     return System(name=name, size=N_VARIATIONAL,
-                  rhs=compile_function(RHS_SIGNATURE, rhs, allocates=True),
+                  rhs=compile_function(RHS_SIGNATURE, rhs),
                   jacobian=(compile_function(JACOBIAN_SIGNATURE, jacobian, allocates=True)
                             if with_jacobian else None),
                   gap=compile_function(GAP_SIGNATURE, _variational_gap), second_order=False,
