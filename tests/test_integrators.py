@@ -401,8 +401,9 @@ def test_system_functions_compile_without_reference_counting_unless_they_allocat
     """The rotor's functions and the integrators' step helpers allocate nothing and are
     compiled without numba's reference counting (oilwhirl.kernels.UNCOUNTED: its atomic
     counts on every array argument were most of a transient's time), and so are the
-    rigid rotor's variational equations, which use their output as scratch; their
-    Jacobian and the structure, which make scratch arrays, keep it. A function that
+    rigid rotor's variational equations, which use their output as scratch, and the
+    structure's, whose scratch is at the end of its parameter vector; the variational
+    Jacobian and the Reynolds condition's structure, which make arrays, keep it. A function that
     does allocate cannot be compiled without it: the error comes at once, when the
     system is built, not in a run."""
     from numba.core.errors import TypingError  # noqa: PLC0415
@@ -425,8 +426,10 @@ def test_system_functions_compile_without_reference_counting_unless_they_allocat
     assert not counted(variational.rhs)  # its scratch is its output (variational_rhs)
     assert counted(variational.jacobian)
     assert not counted(variational.gap)
-    assert counted(structure_system().rhs)
-    assert counted(structure_system().jacobian)
+    assert not counted(structure_system("closed").rhs)  # its scratch is in p (_scratch)
+    assert not counted(structure_system("mixed").jacobian)
+    assert counted(structure_system("reynolds").rhs)  # its films' Newton makes arrays
+    assert counted(structure_system("reynolds").jacobian)
     assert counted(compile_function(RHS_SIGNATURE, _allocating_rhs, allocates=True))
     # numba's disk cache does not key on the options: a function compiled once with
     # the counting is loaded again without it, so each case has its own function

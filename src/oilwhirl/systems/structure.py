@@ -64,8 +64,8 @@ __all__ = ["FAMILIES", "bearing_entries", "structure_parameters", "structure_sys
 
 # Header of the parameter vector; the blocks follow at the offsets it holds.
 (H_N, H_NB, H_NU, H_OMEGA, H_ALPHA, H_PHASE0, H_MINV, H_AK, H_AC, H_AG, H_G0, H_UNB,
- H_BEARINGS, H_SCALE) = range(14)
-_HEADER = 14
+ H_BEARINGS, H_SCALE, H_SCRATCH) = range(15)
+_HEADER = 15
 (B_VISCOSITY, B_BORE_RADIUS, B_LENGTH, B_C, B_KP, B_KD, B_FILM_MODEL, B_FILM_AT,
  B_INDEX) = range(9)
 BEARING_SLOTS = 9
@@ -115,8 +115,18 @@ def structure_parameters(mass: np.ndarray, damping: np.ndarray, gyroscopic: np.n
     for (viscosity, radius, length, c, kp, kd, index), film in bearings:
         rows.append(np.array([viscosity, radius, length, c, kp, kd, film[0], at, index]))
         at += film.size
+    header[H_SCRATCH] = at
     return np.concatenate([header, *blocks, *unbalance, *rows, scale,
-                           *(film for _b, film in bearings)])
+                           *(film for _b, film in bearings),
+                           np.zeros(_scratch_size(n, len(bearings)))])
+
+
+def _scratch_size(n: int, nb: int) -> int:
+    """Values of the kernels' scratch at the end of the parameter vector: the films'
+    (a1y, a1z, B) per bearing, the accelerations, the coupling's matrix and its
+    Gauss-Jordan work (2 nb x 4 nb), and two vectors of 2 nb (:func:`_scratch`)."""
+    m = 2 * nb
+    return 6 * nb + n + m * m + 2 * m * m + 2 * m
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -126,6 +136,34 @@ def bearing_entries(p, i):
     k0 = prefactor_of(p[b + B_FILM_MODEL], p[b + B_VISCOSITY], p[b + B_BORE_RADIUS],
                       p[b + B_LENGTH], p[b + B_C])
     return k0, p[b + B_C], p[b + B_KP], p[b + B_KD], int(p[b + B_FILM_AT]), int(p[b + B_INDEX])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _scratch(p):
+    """The films' and the accelerations' scratch that :func:`structure_parameters` leaves
+    at the end of the parameter vector: views ``(films (nb x 6), accelerations (n))``.
+    The right-hand side and the Jacobian make no array of their own, so that they
+    compile without numba's reference counting (:data:`oilwhirl.kernels.UNCOUNTED`);
+    each call writes its scratch before it reads it, and numba's kernels hold the GIL,
+    so one vector is never in two calls at once."""
+    n, nb = int(p[H_N]), int(p[H_NB])
+    at = int(p[H_SCRATCH])
+    return p[at:at + 6 * nb].reshape((nb, 6)), p[at + 6 * nb:at + 6 * nb + n]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _coupling_scratch(p):
+    """The rest of the scratch, for shells with a derivative gain: views ``(coupling
+    (m x m), its work (m x 2m), dx (m), z (m))``, m = 2 nb (taken apart from
+    :func:`_scratch`: each view of a matrix costs the right-hand side a call)."""
+    n, nb = int(p[H_N]), int(p[H_NB])
+    m = 2 * nb
+    at = int(p[H_SCRATCH]) + 6 * nb + n
+    inv = p[at:at + m * m].reshape((m, m))
+    at += m * m
+    work = p[at:at + 2 * m * m].reshape((m, 2 * m))
+    at += 2 * m * m
+    return inv, work, p[at:at + m], p[at + m:at + 2 * m]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -333,41 +371,60 @@ def _any_derivative_gain(p):
 
 
 @njit(cache=True, error_model="numpy")
-def _coupling(p, films):
-    """The inverse of ``I + D S`` (2 nb square), ``D = diag(kd_i B_i)`` and ``S`` the
-    journals' block of ``M^-1``; empty when no bearing has a derivative gain."""
+def _coupling(p, films, inv, work):
+    """The inverse of ``I + D S`` (2 nb square) into ``inv``, ``D = diag(kd_i B_i)`` and
+    ``S`` the journals' block of ``M^-1``, for shells with a derivative gain. By
+    Gauss-Jordan with partial pivoting on ``[I + D S | I]`` in ``work`` (2 nb x 4 nb):
+    a matrix of four to eight rows, where LAPACK's inverse would make arrays."""
     n, nb = int(p[H_N]), int(p[H_NB])
-    mat = np.eye(2 * nb)
-    any_kd = False
+    m = 2 * nb
     minv = int(p[H_MINV])
+    for r in range(m):
+        for k in range(2 * m):
+            work[r, k] = 1.0 if k == r or k == r + m else 0.0
     for i in range(nb):
         _k0, _c, _kp, kd, _at, ji = bearing_entries(p, i)
         if kd == 0.0:
             continue
-        any_kd = True
         b00, b01, b10, b11 = films[i, 2], films[i, 3], films[i, 4], films[i, 5]
         for col in range(nb):
             jc = bearing_entries(p, col)[5]
             for dc in range(2):
                 s_y = p[minv + ji * n + jc + dc]
                 s_z = p[minv + (ji + 1) * n + jc + dc]
-                mat[2 * i, 2 * col + dc] += kd * (b00 * s_y + b01 * s_z)
-                mat[2 * i + 1, 2 * col + dc] += kd * (b10 * s_y + b11 * s_z)
-    if not any_kd:
-        return np.empty((0, 0))
-    return np.linalg.inv(mat)
+                work[2 * i, 2 * col + dc] += kd * (b00 * s_y + b01 * s_z)
+                work[2 * i + 1, 2 * col + dc] += kd * (b10 * s_y + b11 * s_z)
+    for col in range(m):
+        pivot = col
+        for r in range(col + 1, m):
+            if abs(work[r, col]) > abs(work[pivot, col]):
+                pivot = r
+        if pivot != col:
+            for k in range(2 * m):
+                work[col, k], work[pivot, k] = work[pivot, k], work[col, k]
+        scale = 1.0 / work[col, col]
+        for k in range(2 * m):
+            work[col, k] *= scale
+        for r in range(m):
+            if r == col:
+                continue
+            factor = work[r, col]
+            if factor == 0.0:
+                continue
+            for k in range(2 * m):
+                work[r, k] -= factor * work[col, k]
+    for r in range(m):
+        for k in range(m):
+            inv[r, k] = work[r, m + k]
 
 
 @njit(cache=True, error_model="numpy")
-def _correct(p, films, inv, x, stride, columns):
+def _correct(p, films, inv, x, stride, columns, dx, z):
     """``x <- x - M^-1 U z`` with ``z = inv D U' x``, column by column of ``x`` (n x
-    ``columns``, row stride ``stride``): the PD law's films' ``kd B a`` moved to the left."""
-    if inv.shape[0] == 0:
-        return
+    ``columns``, row stride ``stride``): the PD law's films' ``kd B a`` moved to the left
+    (``dx`` and ``z``, 2 nb each, its scratch)."""
     n, nb = int(p[H_N]), int(p[H_NB])
     minv = int(p[H_MINV])
-    dx = np.empty(2 * nb)
-    z = np.empty(2 * nb)
     for col in range(columns):
         for i in range(nb):
             _k0, _c, _kp, kd, _at, j = bearing_entries(p, i)
@@ -392,12 +449,14 @@ def structure_rhs(t, y, p, out, free_acceleration):
     """dy/dt into ``out``; 1 (``out`` untouched) if a journal touches its shell."""
     if structure_gap(y, p) >= 1.0:
         return 1
-    n, nb = int(p[H_N]), int(p[H_NB])
+    n = int(p[H_N])
     a = out[n:]  # the accelerations, in place (a view: no allocation in the hot loop)
-    films = np.empty((nb, 6))
+    films, _a = _scratch(p)
     free_acceleration(t, y, p, a, films)
     if _any_derivative_gain(p):
-        _correct(p, films, _coupling(p, films), a, 1, 1)
+        inv, work, dx, z = _coupling_scratch(p)
+        _coupling(p, films, inv, work)
+        _correct(p, films, inv, a, 1, 1, dx, z)
     for r in range(n):
         out[r] = y[n + r]
     return 0
@@ -413,16 +472,17 @@ def structure_jacobian(t, y, p, jac, dfdt, free_acceleration, film_terms, jacobi
     if structure_gap(y, p) >= 1.0:
         return 1
     n, nb = int(p[H_N]), int(p[H_NB])
-    a = np.zeros(n)
-    films = np.empty((nb, 6))
+    films, a = _scratch(p)
+    inv, work, dx, z = _coupling_scratch(p)
     coupled = _any_derivative_gain(p)
     if coupled:
         w, alpha = free_acceleration(t, y, p, a, films)
-        inv = _coupling(p, films)
-        _correct(p, films, inv, a, 1, 1)
+        _coupling(p, films, inv, work)
+        _correct(p, films, inv, a, 1, 1, dx, z)
     else:
+        for r in range(n):
+            a[r] = 0.0
         w, alpha = film_terms(t, y, p, films)
-        inv = np.empty((0, 0))
     ak, ac, ag, minv = int(p[H_AK]), int(p[H_AC]), int(p[H_AG]), int(p[H_MINV])
     _w, _alpha, ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
     # the lower half of jac, before M_eff^-1's correction: M^-1 (dr/dx, dr/dv), written
@@ -459,8 +519,8 @@ def structure_jacobian(t, y, p, jac, dfdt, free_acceleration, film_terms, jacobi
                 low[r * m + n + j + d] -= my * gv[0][d] + mz * gv[1][d]
             rate[r] -= alpha * (my * films[i, 0] + mz * films[i, 1])
     if coupled:
-        _correct(p, films, inv, low, m, m)
-        _correct(p, films, inv, rate, 1, 1)
+        _correct(p, films, inv, low, m, m, dx, z)
+        _correct(p, films, inv, rate, 1, 1, dx, z)
     for r in range(n):
         for k in range(m):
             jac[r, k] = 0.0
@@ -494,7 +554,9 @@ def structure_speed_sensitivity(t, y, p, out, free_acceleration):
         for r in range(n):
             s[r] -= p[minv + r * n + j] * films[i, 0] + p[minv + r * n + j + 1] * films[i, 1]
     if _any_derivative_gain(p):
-        _correct(p, films, _coupling(p, films), s, 1, 1)
+        inv, work, dx, z = _coupling_scratch(p)
+        _coupling(p, films, inv, work)
+        _correct(p, films, inv, s, 1, 1, dx, z)
     for r in range(n):
         out[r] = 0.0
         out[n + r] = s[r]
@@ -640,11 +702,13 @@ def structure_system(family: str = "closed") -> System:
     """The structure's equations of motion for a film ``family`` (:data:`FAMILIES`), for
     any size (``System.size`` is set by the rotor that uses it)."""
     rhs, jacobian, gap, _v, _vj = _family_functions(FAMILIES.index(family))
-    # the films' scratch is made in each call (and, under a derivative gain, the
-    # coupling's): the right-hand side and the Jacobian allocate
+    # their scratch is the parameter vector's (_scratch); the Reynolds condition's
+    # films make the arrays of their Newton solve
+    allocates = family == "reynolds"
     return System(name=f"structure-{family}", size=0,
-                  rhs=compile_function(RHS_SIGNATURE, rhs, allocates=True),
-                  jacobian=compile_function(JACOBIAN_SIGNATURE, jacobian, allocates=True),
+                  rhs=compile_function(RHS_SIGNATURE, rhs, allocates=allocates),
+                  jacobian=compile_function(JACOBIAN_SIGNATURE, jacobian,
+                                            allocates=allocates),
                   gap=compile_function(GAP_SIGNATURE, gap), second_order=True)
 
 
