@@ -24,7 +24,8 @@ accelerations are found by Newton on ``M a = r - sum_i U_i f_i(d_i, u_i)`` (the
 Linear bearings (``model = "linear"``) are part of ``K`` and ``C``; the films' bearings
 are the ones in the parameter vector. State ``(x, v)``, 2n values. One compiled kernel
 serves every size: ``n``, the number of films and the offsets of the matrices are read
-from the parameter vector.
+from the parameter vector, which ends in the kernels' scratch (:func:`_scratch`): they
+make no array of their own, and compile without numba's reference counting.
 """
 
 from __future__ import annotations
