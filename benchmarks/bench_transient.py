@@ -15,7 +15,8 @@ shells, to 40 s.
 4. Against what a user writes first: ``scipy.integrate.solve_ivp(method="RK45")`` with a
    numpy right-hand side at rtol 1e-6, atol 1e-12, over 0-1 s (PD to 0.5 s, then fixed
    shells), side by side in this run; both are compared with a reference (oilwhirl at
-   rtol = atol = 1e-11) so that the speed ratio is quoted at equal or better accuracy.
+   rtol = atol = 1e-11), and oilwhirl is run again at the loosest tolerance that is as
+   accurate as RK45, so that the speed ratio is quoted at equal or better accuracy.
 5. The per-law choice of ``method="auto"``: dp5 against rodas4 over 1 s for P and PD
    laws at 100-3000 rad/s (steps and time), the measurement behind ``auto_method``.
    ``--quick`` skips 3, 4 and 5.
@@ -230,6 +231,20 @@ def against_rk45() -> None:
     verdict = "equal or better accuracy" if e_ours <= e_ivp else "LESS accurate"
     print(f"   oilwhirl is {t_ivp / wall:.0f}x faster at {verdict} "
           "(reference: oilwhirl at rtol = atol = 1e-11)")
+    for tol in (5e-8, 3e-8, 2e-8, 1e-8, 5e-9, 2e-9, 1e-9):  # the loosest as accurate
+        walls = []
+        for _ in range(5):
+            t = time.perf_counter()
+            tight = simulate(CASE, W, t_end=t_end, control=PD, switch_off_at=switch,
+                             rtol=tol, atol=tol)
+            walls.append(time.perf_counter() - t)
+        e_tight = error(tight.t, tight.journal_position)
+        if e_tight <= e_ivp:
+            wall = statistics.median(walls)
+            print(f"   oilwhirl at rtol = atol = {tol:g} (median of 5):   {wall:8.4f} s, "
+                  f"{tight.totals()['steps']} steps, max |q - q_ref| = {e_tight:.1e} c: "
+                  f"{t_ivp / wall:.0f}x faster at equal or better accuracy (goal: 1000x)")
+            break
 
 
 def method_choice() -> None:
