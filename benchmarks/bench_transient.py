@@ -8,6 +8,8 @@ shells, to 40 s.
 2. The 40 s paper case at the default tolerances: median integration time of 5 runs, and,
    with ``--against REV``, the same measured in the same run for the commit REV checked
    out in a temporary ``git worktree`` (a subprocess importing that tree's ``src``).
+   Then (not with ``--quick``) the 40 s case's run summary at the default tolerances
+   against rtol = atol = 1e-10, every number (goal: within 0.1 %).
 3. Tolerance study: for speeds 100-3000 rad/s, uncontrolled, P and PD with kd from 1e-4
    to 10 s (a controlled first second, then fixed shells), every number of the run
    summary at the default tolerances against both divided by 100. Printed: the largest
@@ -114,6 +116,27 @@ def side_by_side(rev: str | None) -> None:
         print(f"   {name:<28} {wall:14.3f}   {steps:>7}")
     if len(rows) == 2:
         print(f"   ratio this/baseline: {rows[0][1] / rows[1][1]:.3f}")
+
+
+def paper_case_accuracy() -> float:
+    """The 40 s case's run summary at the defaults against rtol = atol = 1e-10 (issue
+    20: every number within 0.1 %); returns the largest relative difference."""
+    runs = [simulate(CASE, W, t_end=40.0, control=PD, switch_off_at=10.0, rtol=tol, atol=tol)
+            for tol in (DEFAULT_RTOL, 1e-10)]
+    a, b = (summarize(s) for s in runs)
+    worst, which = 0.0, ""
+    for k, (wa, wb) in enumerate(zip(a.windows, b.windows, strict=True)):
+        da, db = wa.as_dict(), wb.as_dict()
+        for key in KEYS:
+            x, y = float(da[key]), float(db[key])  # type: ignore[arg-type]
+            rel = 0.0 if x == y else abs(x - y) / abs(y)
+            if rel > worst:
+                worst, which = rel, f"w{k} {key}"
+    steps = [sum(p.accepted_steps for p in s.phases) for s in runs]
+    print(f"2b. the 40 s case at the defaults ({steps[0]} steps) against rtol = atol = 1e-10 "
+          f"({steps[1]} steps): largest relative difference of its summary {worst:.1e} "
+          f"({which}; {'meets' if worst < 1e-3 else 'MISSES'} the 0.1 % goal)")
+    return worst
 
 
 def study_cases() -> list[tuple[float, Controller]]:
@@ -282,6 +305,7 @@ def main() -> None:
     side_by_side(args.against)
     if args.quick:
         return
+    paper_case_accuracy()
     tolerance_study(args.full)
     against_rk45()
     method_choice()
