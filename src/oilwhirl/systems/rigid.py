@@ -39,6 +39,7 @@ from oilwhirl.films.force import (
     reynolds_jacobian_entries,
     tabulated_jacobian_entries,
 )
+from oilwhirl.kernels import UNCOUNTED
 from oilwhirl.model.case import Case, Controller
 from oilwhirl.systems.journal import journal_acceleration, journal_jacobian_rows
 from oilwhirl.systems.kinematics import (
@@ -395,34 +396,36 @@ def film_family(case: Case) -> str:
 
 # Each family's right-hand side, Jacobian and speed sensitivity as ordinary calls, for
 # the variational equations (the Jacobian is called ten times there, and inlining each
-# copy made its compilation take half a minute) and for the systems' Jacobians.
-@njit(cache=True, error_model="numpy")
+# copy made its compilation take half a minute); the right-hand side and the Jacobian are
+# the rotor's own protocol functions too (_RHS_AT, _JACOBIAN_AT), without reference
+# counting (they allocate nothing).
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _closed_rhs_at(t, y, p, out):
     return rotor_rhs(t, y, p, out, _closed_acceleration)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _tabulated_rhs_at(t, y, p, out):
     return rotor_rhs(t, y, p, out, _tabulated_acceleration)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _reynolds_rhs_at(t, y, p, out):
     return rotor_rhs(t, y, p, out, _reynolds_acceleration)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _closed_jacobian_at(t, y, p, jac, dfdt):
     return rotor_jacobian(t, y, p, jac, dfdt, _closed_acceleration, closed_jacobian_entries)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _tabulated_jacobian_at(t, y, p, jac, dfdt):
     return rotor_jacobian(t, y, p, jac, dfdt, _tabulated_acceleration,
                           tabulated_jacobian_entries)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _reynolds_jacobian_at(t, y, p, jac, dfdt):
     return rotor_jacobian(t, y, p, jac, dfdt, _reynolds_acceleration,
                           reynolds_jacobian_entries)
@@ -455,10 +458,19 @@ def _state_sizes(p, out):
     return 1.0 / w
 
 
-def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
-    """The protocol's functions of one film family (its index in :data:`FILM_FAMILIES`):
-    right-hand side, Jacobian and gap of the rotor, and right-hand side and Jacobian of
-    its variational equations.
+_RHS_AT = (_closed_rhs_at, _tabulated_rhs_at, _reynolds_rhs_at)
+_JACOBIAN_AT = (_closed_jacobian_at, _tabulated_jacobian_at, _reynolds_jacobian_at)
+"""Each film family's right-hand side and Jacobian (in :data:`FILM_FAMILIES`' order): the
+rotor's own protocol functions, and what its variational equations call. One kernel
+serves both, so that each compiles once (a wrapper of its own for the protocol took
+0.75 s more of every first run and a call more in every Jacobian: 113 -> 81 ns)."""
+
+
+def _family_functions(family: int) -> tuple[Any, Any, Any]:
+    """The protocol's other functions of one film family (its index in
+    :data:`FILM_FAMILIES`): the rotor's gap, and the right-hand side and Jacobian of its
+    variational equations (the rotor's own right-hand side and Jacobian are
+    :data:`_RHS_AT` and :data:`_JACOBIAN_AT`).
 
     ``family`` is a closure constant: numba prunes the other families' branches before
     typing them, so each family's kernels compile and link only its own film (and the
@@ -466,20 +478,6 @@ def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
     The variational equations call, not inline, the rotor's kernels: inlining them made
     theirs the longest compilation of all (10 s) for a few per cent of speed.
     """
-
-    def rhs(t, y, p, out):
-        if family == 0:
-            return rotor_rhs(t, y, p, out, _closed_acceleration)  # inlined: the hot loop
-        if family == 1:
-            return rotor_rhs(t, y, p, out, _tabulated_acceleration)
-        return _reynolds_rhs_at(t, y, p, out)
-
-    def jacobian(t, y, p, jac, dfdt):
-        if family == 0:
-            return _closed_jacobian_at(t, y, p, jac, dfdt)
-        if family == 1:
-            return _tabulated_jacobian_at(t, y, p, jac, dfdt)
-        return _reynolds_jacobian_at(t, y, p, jac, dfdt)
 
     def gap(y, p):
         return rotor_gap(y, p)
@@ -505,7 +503,7 @@ def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
         return variational_jacobian(_reynolds_jacobian_at, _reynolds_speed_sensitivity_at,
                                     _state_sizes, _N, t, y, p, jac, dfdt)
 
-    return rhs, jacobian, gap, variational, variational_jac
+    return gap, variational, variational_jac
 
 
 def _variational_gap(y, p):
@@ -523,10 +521,13 @@ def rotor_system(family: str = "closed") -> System:
     passed as a first-class function is compiled again in every process, outside
     numba's cache.
     """
-    rhs, jacobian, gap, _v, _vj = _family_functions(FILM_FAMILIES.index(family))
+    index = FILM_FAMILIES.index(family)
+    gap, _v, _vj = _family_functions(index)
+    rhs, jacobian = _RHS_AT[index], _JACOBIAN_AT[index]
+    rhs.compile(RHS_SIGNATURE)  # the same kernels the variational equations call
+    jacobian.compile(JACOBIAN_SIGNATURE)
     return System(name="rotor" if family == "closed" else f"rotor-{family}", size=_N,
-                  rhs=compile_function(RHS_SIGNATURE, rhs),
-                  jacobian=compile_function(JACOBIAN_SIGNATURE, jacobian),
+                  rhs=rhs, jacobian=jacobian,
                   gap=compile_function(GAP_SIGNATURE, gap), second_order=True)
 
 
@@ -539,7 +540,7 @@ def rotor_variational_system(with_jacobian: bool = True, family: str = "closed")
     Its Jacobian, which only Rodas4 needs, takes most of the compiling (about 10 s on
     first use): ``with_jacobian=False`` leaves it out, for DP5.
     """
-    _r, _j, _g, rhs, jacobian = _family_functions(FILM_FAMILIES.index(family))
+    _g, rhs, jacobian = _family_functions(FILM_FAMILIES.index(family))
     name = "rotor-variational" if family == "closed" else f"rotor-{family}-variational"
     return System(name=name, size=N_VARIATIONAL,
                   rhs=compile_function(RHS_SIGNATURE, rhs),
