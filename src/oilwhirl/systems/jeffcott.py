@@ -38,6 +38,7 @@ from oilwhirl.films.force import (
     film_block,
     tabulated_jacobian_entries,
 )
+from oilwhirl.kernels import UNCOUNTED
 from oilwhirl.model.case import Bearing, Case, Controller
 from oilwhirl.systems.journal import journal_acceleration, journal_jacobian_rows
 from oilwhirl.systems.kinematics import (
@@ -253,23 +254,23 @@ def _state_sizes(p, out):
 
 # Each family's kernels as ordinary calls (for the variational equations and the
 # Jacobians), as in oilwhirl.systems.rigid: the closed forms and the pi-film's table.
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _closed_rhs_at(t, y, p, out):
     return jeffcott_rhs(t, y, p, out, closed_force_coefficients)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _tabulated_rhs_at(t, y, p, out):
     return jeffcott_rhs(t, y, p, out, tabulated.force_coefficients)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _closed_jacobian_at(t, y, p, jac, dfdt):
     return jeffcott_jacobian(t, y, p, jac, dfdt, closed_force_coefficients,
                              closed_jacobian_entries)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _tabulated_jacobian_at(t, y, p, jac, dfdt):
     return jeffcott_jacobian(t, y, p, jac, dfdt, tabulated.force_coefficients,
                              tabulated_jacobian_entries)
@@ -288,20 +289,16 @@ def _tabulated_sensitivity_at(t, y, p, out):
 FAMILIES = ("closed", "tabulated")
 
 
-def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
-    """The protocol's functions of one film family, as in
+_RHS_AT = (_closed_rhs_at, _tabulated_rhs_at)
+_JACOBIAN_AT = (_closed_jacobian_at, _tabulated_jacobian_at)
+"""Each family's right-hand side and Jacobian: the rotor's protocol functions and what
+its variational equations call, compiled once (as :data:`oilwhirl.systems.rigid._RHS_AT`)."""
+
+
+def _family_functions(family: int) -> tuple[Any, Any, Any]:
+    """The protocol's other functions of one film family, as in
     :func:`oilwhirl.systems.rigid._family_functions` (``family`` a closure constant, so
     that each family compiles only its own film)."""
-
-    def rhs(t, y, p, out):
-        if family == 0:
-            return jeffcott_rhs(t, y, p, out, closed_force_coefficients)
-        return _tabulated_rhs_at(t, y, p, out)
-
-    def jacobian(t, y, p, jac, dfdt):
-        if family == 0:
-            return _closed_jacobian_at(t, y, p, jac, dfdt)
-        return _tabulated_jacobian_at(t, y, p, jac, dfdt)
 
     def gap(y, p):
         return jeffcott_gap(y, p)
@@ -320,7 +317,7 @@ def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
         return variational_jacobian(_tabulated_jacobian_at, _tabulated_sensitivity_at,
                                     _state_sizes, _N, t, y, p, jac, dfdt)
 
-    return rhs, jacobian, gap, variational, variational_jac
+    return gap, variational, variational_jac
 
 
 def _variational_gap(y, p):
@@ -331,9 +328,12 @@ def _variational_gap(y, p):
 def jeffcott_system(family: str = "closed") -> System:
     """The Jeffcott rotor's equations of motion for a film ``family`` as a
     :class:`~oilwhirl.systems.protocol.System`, compiled on first use."""
-    rhs, jacobian, gap, _v, _vj = _family_functions(FAMILIES.index(family))
-    return System(name=f"jeffcott-{family}", size=_N, rhs=compile_function(RHS_SIGNATURE, rhs),
-                  jacobian=compile_function(JACOBIAN_SIGNATURE, jacobian),
+    index = FAMILIES.index(family)
+    gap, _v, _vj = _family_functions(index)
+    rhs, jacobian = _RHS_AT[index], _JACOBIAN_AT[index]
+    rhs.compile(RHS_SIGNATURE)  # the same kernels the variational equations call
+    jacobian.compile(JACOBIAN_SIGNATURE)
+    return System(name=f"jeffcott-{family}", size=_N, rhs=rhs, jacobian=jacobian,
                   gap=compile_function(GAP_SIGNATURE, gap), second_order=True)
 
 
@@ -341,7 +341,7 @@ def jeffcott_system(family: str = "closed") -> System:
 def jeffcott_variational_system(with_jacobian: bool = True,
                                 family: str = "closed") -> System:
     """The Jeffcott rotor with its variational equations ((12 + 1)^2 states)."""
-    _r, _j, _g, rhs, jacobian = _family_functions(FAMILIES.index(family))
+    _g, rhs, jacobian = _family_functions(FAMILIES.index(family))
     return System(name=f"jeffcott-{family}-variational", size=N_VARIATIONAL,
                   rhs=compile_function(RHS_SIGNATURE, rhs),
                   jacobian=(compile_function(JACOBIAN_SIGNATURE, jacobian, allocates=True)

@@ -45,6 +45,7 @@ from oilwhirl.films.force import (
     shell_force_jacobian_entries,
 )
 from oilwhirl.films.tabulated_reynolds import REYNOLDS_INDEX
+from oilwhirl.kernels import UNCOUNTED
 from oilwhirl.systems.kinematics import (
     relative_motion,
     speed_and_phase,
@@ -600,23 +601,23 @@ def _mixed_films(t, y, p, films):
     return w, alpha
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _closed_rhs_at(t, y, p, out):
     return structure_rhs(t, y, p, out, _closed_free)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _mixed_rhs_at(t, y, p, out):
     return structure_rhs(t, y, p, out, _mixed_free)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _closed_jacobian_at(t, y, p, jac, dfdt):
     return structure_jacobian(t, y, p, jac, dfdt, _closed_free, _closed_films,
                               closed_jacobian_entries)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **UNCOUNTED)
 def _mixed_jacobian_at(t, y, p, jac, dfdt):
     return structure_jacobian(t, y, p, jac, dfdt, _mixed_free, _mixed_films,
                               shell_force_jacobian_entries)
@@ -648,23 +649,18 @@ def _reynolds_sensitivity_at(t, y, p, out):
     structure_speed_sensitivity(t, y, p, out, _reynolds_free)
 
 
-def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
-    """The protocol's functions of one film family, as in
+_RHS_AT = (_closed_rhs_at, _mixed_rhs_at, _reynolds_rhs_at)
+_JACOBIAN_AT = (_closed_jacobian_at, _mixed_jacobian_at, _reynolds_jacobian_at)
+"""Each family's right-hand side and Jacobian: the structure's protocol functions and what
+its variational equations call, compiled once (as :data:`oilwhirl.systems.rigid._RHS_AT`).
+The closed and mixed families' scratch is the parameter vector's (:func:`_scratch`) and
+they compile without reference counting; the Reynolds condition's films make the arrays
+of their Newton solve, and keep it."""
+
+
+def _family_functions(family: int) -> tuple[Any, Any, Any]:
+    """The protocol's other functions of one film family, as in
     :func:`oilwhirl.systems.rigid._family_functions`."""
-
-    def rhs(t, y, p, out):
-        if family == 0:
-            return _closed_rhs_at(t, y, p, out)
-        if family == 1:
-            return _mixed_rhs_at(t, y, p, out)
-        return _reynolds_rhs_at(t, y, p, out)
-
-    def jacobian(t, y, p, jac, dfdt):
-        if family == 0:
-            return _closed_jacobian_at(t, y, p, jac, dfdt)
-        if family == 1:
-            return _mixed_jacobian_at(t, y, p, jac, dfdt)
-        return _reynolds_jacobian_at(t, y, p, jac, dfdt)
 
     def gap(y, p):
         return structure_gap(y, p)
@@ -691,7 +687,7 @@ def _family_functions(family: int) -> tuple[Any, Any, Any, Any, Any]:
         return variational_jacobian(_reynolds_jacobian_at, _reynolds_sensitivity_at,
                                     _state_sizes, n, t, y, p, jac, dfdt)
 
-    return rhs, jacobian, gap, variational, variational_jac
+    return gap, variational, variational_jac
 
 
 def _variational_gap(y, p):
@@ -702,14 +698,12 @@ def _variational_gap(y, p):
 def structure_system(family: str = "closed") -> System:
     """The structure's equations of motion for a film ``family`` (:data:`FAMILIES`), for
     any size (``System.size`` is set by the rotor that uses it)."""
-    rhs, jacobian, gap, _v, _vj = _family_functions(FAMILIES.index(family))
-    # their scratch is the parameter vector's (_scratch); the Reynolds condition's
-    # films make the arrays of their Newton solve
-    allocates = family == "reynolds"
-    return System(name=f"structure-{family}", size=0,
-                  rhs=compile_function(RHS_SIGNATURE, rhs, allocates=allocates),
-                  jacobian=compile_function(JACOBIAN_SIGNATURE, jacobian,
-                                            allocates=allocates),
+    index = FAMILIES.index(family)
+    gap, _v, _vj = _family_functions(index)
+    rhs, jacobian = _RHS_AT[index], _JACOBIAN_AT[index]
+    rhs.compile(RHS_SIGNATURE)  # the same kernels the variational equations call
+    jacobian.compile(JACOBIAN_SIGNATURE)
+    return System(name=f"structure-{family}", size=0, rhs=rhs, jacobian=jacobian,
                   gap=compile_function(GAP_SIGNATURE, gap), second_order=True)
 
 
@@ -717,7 +711,7 @@ def structure_system(family: str = "closed") -> System:
 def structure_variational_system(with_jacobian: bool = True,
                                  family: str = "closed") -> System:
     """The structure with its variational equations (``size`` set by the rotor)."""
-    _r, _j, _g, rhs, jacobian = _family_functions(FAMILIES.index(family))
+    _g, rhs, jacobian = _family_functions(FAMILIES.index(family))
     return System(name=f"structure-{family}-variational", size=0,
                   rhs=compile_function(RHS_SIGNATURE, rhs, allocates=True),
                   jacobian=(compile_function(JACOBIAN_SIGNATURE, jacobian, allocates=True)
