@@ -475,9 +475,9 @@ def structure_jacobian(t, y, p, jac, dfdt, free_acceleration, film_terms, jacobi
         return 1
     n, nb = int(p[H_N]), int(p[H_NB])
     films, a = _scratch(p)
-    inv, work, dx, z = _coupling_scratch(p)
     coupled = _any_derivative_gain(p)
     if coupled:
+        inv, work, dx, z = _coupling_scratch(p)
         w, alpha = free_acceleration(t, y, p, a, films)
         _coupling(p, films, inv, work)
         _correct(p, films, inv, a, 1, 1, dx, z)
@@ -521,6 +521,7 @@ def structure_jacobian(t, y, p, jac, dfdt, free_acceleration, film_terms, jacobi
                 low[r * m + n + j + d] -= my * gv[0][d] + mz * gv[1][d]
             rate[r] -= alpha * (my * films[i, 0] + mz * films[i, 1])
     if coupled:
+        inv, _work, dx, z = _coupling_scratch(p)
         _correct(p, films, inv, low, m, m, dx, z)
         _correct(p, films, inv, rate, 1, 1, dx, z)
     for r in range(n):
