@@ -68,14 +68,13 @@ def variational_rhs(rhs, jacobian, sensitivity, n, t, y, p, out):
     leaves the domain. ``n`` is passed as the system's constant, so that the compiler
     sees fixed loop bounds once this is inlined.
 
-    Below :data:`BLAS_FROM` states ``out`` is the only scratch (no array is made, so
-    that the rigid and Jeffcott rotors' variational equations compile without numba's
-    reference counting): J is written into the block of Phi', df/dt into that of x'
-    and f_w into that of s', each overwritten by its own result once J's row is no
-    longer needed; the arithmetic, and so every bit of the result, is the product's."""
+    ``out`` is the only scratch: J is written into the block of Phi', df/dt into that of
+    x' and f_w into that of s', each overwritten by its own result once J's row is no
+    longer needed (x' = f comes last). Below :data:`BLAS_FROM` states no array is made,
+    so that the rigid and Jeffcott rotors' variational equations compile without
+    numba's reference counting (the branch to BLAS is pruned for their constant ``n``);
+    from it on, BLAS forms the product of J's lower rows and Phi."""
     phi0, sens0, tau = n, n + n * n, 2 * n + n * n
-    if n >= BLAS_FROM:
-        return _variational_rhs_blas(rhs, jacobian, sensitivity, n, t, y, p, out)
     x = y[:n]
     jac = out[phi0:sens0].reshape((n, n))
     if jacobian(t, x, p, jac, out[:n]) != 0:
@@ -95,59 +94,30 @@ def variational_rhs(rhs, jacobian, sensitivity, n, t, y, p, out):
         for k in range(n):
             acc += jac[i, k] * y[sens0 + k]
         out[sens0 + i] = acc
-    for i in range(h, n):
-        row = phi0 + n * i
-        for k in range(n):  # J's row, out of the way of Phi's (x' is written last)
-            out[k] = out[row + k]
-        for j in range(n):
-            out[row + j] = 0.0
-        for k in range(n):
-            a = out[k]
-            if a == 0.0:
-                continue
-            col = phi0 + n * k
+    if n >= BLAS_FROM:  # a flexible rotor's: BLAS's product is 3x faster at 24 states
+        product = np.dot(jac[h:], y[phi0:sens0].reshape((n, n)))
+        for i in range(h, n):
             for j in range(n):
-                out[row + j] += a * y[col + j]
+                out[phi0 + n * i + j] = product[i - h, j]
+    else:  # a rigid or Jeffcott rotor's: a call to BLAS costs more than the loops
+        for i in range(h, n):
+            row = phi0 + n * i
+            for k in range(n):  # J's row, out of the way of Phi's (x' is written last)
+                out[k] = out[row + k]
+            for j in range(n):
+                out[row + j] = 0.0
+            for k in range(n):
+                a = out[k]
+                if a == 0.0:
+                    continue
+                col = phi0 + n * k
+                for j in range(n):
+                    out[row + j] += a * y[col + j]
     for i in range(h):
         for j in range(n):
             out[phi0 + n * i + j] = y[phi0 + n * (i + h) + j]
     out[tau] = trace
     return rhs(t, x, p, out[:n])
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _variational_rhs_blas(rhs, jacobian, sensitivity, n, t, y, p, out):
-    """:func:`variational_rhs` from :data:`BLAS_FROM` states on (a flexible rotor's),
-    where BLAS's product J Phi is 3x faster than the loops: with scratch arrays."""
-    phi0, sens0, tau = n, n + n * n, 2 * n + n * n
-    if rhs(t, y[:n], p, out[:n]) != 0:
-        return 1
-    jac = np.empty((n, n))
-    dfdt = np.empty(n)
-    fw = np.empty(n)
-    jacobian(t, y[:n], p, jac, dfdt)
-    sensitivity(t, y[:n], p, fw)
-    h = n // 2
-    for i in range(h):
-        for j in range(n):
-            out[phi0 + n * i + j] = y[phi0 + n * (i + h) + j]
-        out[sens0 + i] = fw[i] + y[sens0 + i + h]
-    lower = np.empty((n - h, n))
-    for i in range(h, n):
-        for k in range(n):
-            lower[i - h, k] = jac[i, k]
-    product = np.dot(lower, y[phi0:phi0 + n * n].reshape((n, n)))
-    trace = 0.0
-    for i in range(h, n):
-        for j in range(n):
-            out[phi0 + n * i + j] = product[i - h, j]
-        trace += jac[i, i]
-        acc = fw[i]
-        for k in range(n):
-            acc += jac[i, k] * y[sens0 + k]
-        out[sens0 + i] = acc
-    out[tau] = trace
-    return 0
 
 
 @njit(cache=True, error_model="numpy", inline="always")
