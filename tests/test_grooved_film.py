@@ -4,7 +4,7 @@ film with its grooves fixed in the bearing, tabulated over e/c, the direction of
 line of centres and the direction of the squeeze, against the direct solver of
 ``oilwhirl bearing`` and against an integration apart from oilwhirl's kernels.
 
-The table of a geometry takes about 30 s to build once (24 576 solves); the tests that
+The table of a geometry takes 8-15 s to build once (12 352 solves); the tests that
 need it are in the slow tier and share it through the disk cache."""
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
 from oilwhirl import (
@@ -33,7 +34,7 @@ from oilwhirl import (
     paper_case,
 )
 from oilwhirl.films import reynolds_table, tabulated_reynolds
-from oilwhirl.films.finite import LOAD_ANGLE
+from oilwhirl.films.finite import LOAD_ANGLE, even_grooves
 from oilwhirl.films.force import film_block, reynolds_entries
 from oilwhirl.model.casefile import case_to_toml, load_case
 
@@ -74,6 +75,27 @@ def _table_against_direct(bearing: Bearing, block: np.ndarray, seed: int, count:
         error = float(np.abs(np.array(table) - direct).max() / np.abs(direct).max())
         out.append(((eps, phi, psi), direct, error))
     return out
+
+
+@pytest.mark.parametrize(("count", "width_deg"), [(0, 0.0), (1, 15.0), (2, 20.0), (3, 30.0)])
+def test_mirror_image_that_the_tables_are_built_on(count: int, width_deg: float) -> None:
+    """The symmetry that halves a table's solves (``reynolds_table._grooved_row``,
+    ``_plain_row``): evenly spaced grooves of one width, like a plain bearing, are their
+    own mirror image in the first groove's centre (the line of centres), which takes the
+    line of centres from phi to -phi and the squeeze from psi to pi - psi, so
+    ``G(eps, -phi, pi - psi) = (G_n, -G_t)(eps, phi, psi)``. A theorem of the
+    discretisation (the grid starts at the mirror's axis), so to rounding: 1e-12."""
+    grooves = even_grooves(count, 0.0, math.radians(width_deg))
+    rng = np.random.default_rng(count)
+    for _ in range(4):
+        eps, phi, psi = (rng.uniform(0.02, 0.97), rng.uniform(0.0, 2 * math.pi),
+                         rng.uniform(-math.pi, math.pi))
+        if not grooves:
+            phi = 0.0
+        one = reynolds_table.unit_squeeze_force(0.5, eps, psi, grooves=grooves, phi=phi)
+        image = reynolds_table.unit_squeeze_force(0.5, eps, math.pi - psi, grooves=grooves,
+                                                  phi=-phi)
+        assert_allclose(image * [1.0, -1.0], one, rtol=0, atol=1e-12 * np.abs(one).max())
 
 
 @pytest.mark.slow

@@ -9,7 +9,9 @@ against direct solves). Derivatives at the nodes come from cubic splines, period
 ``psi``. A bearing with evenly spaced axial grooves (at ambient pressure) adds the
 direction ``phi`` of the line of centres, over one spacing of the grooves:
 :data:`GROOVED_SIZES` nodes in (w, phi, psi), derivatives by splines periodic in phi
-and psi. Cached as ``.npy`` under :func:`oilwhirl._caches.data_cache_dir`.
+and psi. Only the nodes whose mirror image is not already solved are solved (the
+mirror symmetry of :func:`_plain_row` and :func:`_grooved_row`), on forked workers.
+Cached as ``.npy`` under :func:`oilwhirl._caches.data_cache_dir`.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ W_MAX = 1.0 - math.sqrt(0.005)
 GRID = TABLE_GRID
 _CENTRE = 1e-4
 _LAYOUT = 4
+_FLIP = np.array([1.0, -1.0])  # (n, t) of the mirror image
 
 
 def unit_squeeze_force(slenderness: float, eps: float, psi: float,
@@ -60,17 +63,36 @@ def unit_squeeze_force(slenderness: float, eps: float, psi: float,
     return np.array([fy * ny + fz * nz, -fy * nz + fz * ny])
 
 
+def _mirror(k: int, npsi: int) -> int:
+    """The node of ``pi - psi`` for the node ``k`` of ``psi`` (``npsi`` even)."""
+    return (npsi // 2 - k) % npsi
+
+
+def _plain_row(slenderness: float, wi: float) -> np.ndarray:
+    """``v^3 G`` (2 x npsi) of a plain bearing at one node ``w``.
+
+    A plain bearing is its own mirror image in the line of centres, and the mirror
+    takes the squeeze ``(-A, B)`` to ``(A, B)``: ``G(eps, pi - psi) = (G_n, -G_t)(eps,
+    psi)``, exactly on the solver's grid (it starts at the line of maximum film, whose
+    mirror it is): half the directions are solved, the others mirrored."""
+    eps = max(1.0 - (1.0 - wi) ** 2, _CENTRE)
+    v3 = (1.0 - eps * eps) ** 1.5
+    row = np.empty((2, NPSI))
+    for k in range(NPSI):
+        km = _mirror(k, NPSI)
+        if km < k:
+            row[:, k] = row[:, km] * _FLIP
+        else:
+            row[:, k] = v3 * unit_squeeze_force(slenderness, eps, -math.pi + 2 * math.pi * k / NPSI)
+    return row
+
+
 def _build(slenderness: float) -> np.ndarray:
     from scipy.interpolate import CubicSpline  # noqa: PLC0415
 
     w = np.linspace(0.0, W_MAX, NW)
     psi = -math.pi + 2 * math.pi * np.arange(NPSI) / NPSI
-    g = np.empty((2, NW, NPSI))
-    for i, wi in enumerate(w):
-        eps = max(1.0 - (1.0 - wi) ** 2, _CENTRE)
-        v3 = (1.0 - eps * eps) ** 1.5
-        for j, pj in enumerate(psi):
-            g[:, i, j] = unit_squeeze_force(slenderness, eps, float(pj)) * v3
+    g = np.stack(_each(functools.partial(_plain_row, slenderness), w), axis=1)
     g_psi = _periodic_derivative(g, psi, 2.0 * math.pi, 2)
     g_w = CubicSpline(w, g, axis=1)(w, 1)
     g_wpsi = CubicSpline(w, g_psi, axis=1)(w, 1)
@@ -90,24 +112,36 @@ def _periodic_derivative(values: np.ndarray, nodes: np.ndarray, period: float,
 
 def _grooved_row(slenderness: float, grooves: tuple[Groove, ...], wi: float
                  ) -> np.ndarray:
-    """``v^3 G`` (2 x nphi x npsi) of a grooved bearing at one node ``w``."""
+    """``v^3 G`` (2 x nphi x npsi) of a grooved bearing at one node ``w``.
+
+    Evenly spaced grooves of one width are their own mirror image in the first groove's
+    centre (``phi = 0``, where the solver's grid starts), and the mirror takes the line
+    of centres at ``phi`` to ``-phi`` and the squeeze ``psi`` to ``pi - psi``:
+    ``G(eps, -phi, pi - psi) = (G_n, -G_t)(eps, phi, psi)``, exactly on that grid. Each
+    node whose mirror image comes earlier (phi first, then psi) is mirrored instead of
+    solved: 386 solves a row instead of 768."""
     _nw, nphi, npsi = GROOVED_SIZES
     period = 2.0 * math.pi / len(grooves)
     eps = max(1.0 - (1.0 - wi) ** 2, _CENTRE)
     v3 = (1.0 - eps * eps) ** 1.5
     row = np.empty((2, nphi, npsi))
     for j in range(nphi):
+        jm = (nphi - j) % nphi
         for k in range(npsi):
-            row[:, j, k] = v3 * unit_squeeze_force(
-                slenderness, eps, -math.pi + 2 * math.pi * k / npsi, grooves=grooves,
-                phi=period * j / nphi)
+            km = _mirror(k, npsi)
+            if (jm, km) < (j, k):
+                row[:, j, k] = row[:, jm, km] * _FLIP
+            else:
+                row[:, j, k] = v3 * unit_squeeze_force(
+                    slenderness, eps, -math.pi + 2 * math.pi * k / npsi, grooves=grooves,
+                    phi=period * j / nphi)
     return row
 
 
 def _each(function: Callable[[float], np.ndarray], values: np.ndarray
           ) -> list[np.ndarray]:
     """``function`` at every value, on forked workers, one per core (a grooved table is
-    24 576 solves, 20-27 s on one core): where this process may fork (Linux, a single
+    12 352 solves): where this process may fork (Linux, a single
     thread, not itself a pool's worker) and has more than one core; else here. The
     workers inherit the compiled solver; the results are the same."""
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
@@ -176,7 +210,7 @@ def film_block(slenderness: float, grooves: tuple[Groove, ...] = ()) -> np.ndarr
 
     The grooves' table is built, and cached, with the first groove at phi = 0 and read
     from its angle (:mod:`oilwhirl.films.tabulated_reynolds`): turning the grooves, as a
-    sweep over ``bearing.groove_angle`` does, reuses it instead of solving 24 576 films
+    sweep over ``bearing.groove_angle`` does, reuses it instead of solving 12 352 films
     again."""
     slenderness = check_slenderness(slenderness)
     if not grooves:
