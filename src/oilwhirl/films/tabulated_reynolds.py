@@ -104,10 +104,21 @@ def _patch(film, at, base, w, psi):
     return value, dw, dpsi
 
 
+@kernel(inline=True)
+def _weights(s, h):
+    """A cubic Hermite cell's weights at ``s`` in [0, 1] (cell width ``h``): of the two
+    corners' values and derivatives ``(v0, d0, v1, d1)`` for the value and, divided by
+    ``h``, for the derivative."""
+    b = _basis(s)
+    return (b[0], b[2] * h, b[1], b[3] * h), (b[4] / h, b[6], b[5] / h, b[7])
+
+
 @kernel
-def _patch3(film, at, base, w, phi, psi):
-    """``(g, dg/dw, dg/dphi, dg/dpsi)`` of a grooved bearing's component of ``v^3 G``
-    whose values start at ``film[base]``: the tricubic Hermite patch of its cell."""
+def _patch3(film, at, w, phi, psi):
+    """``(g, dg/dw, dg/dphi, dg/dpsi)`` of both components (n, then t) of a grooved
+    bearing's ``v^3 G``: the tricubic Hermite patch of its cell, contracted one
+    direction at a time (psi, phi, then w: 190 products a component instead of the
+    1 000 of summing the 64 terms of the tensor product one by one)."""
     nw, npsi, w_max = int(film[at + 1]), int(film[at + 2]), film[at + 3]
     nphi, period = int(film[at + 4]), film[at + 5]
     hw = w_max / (nw - 1)
@@ -127,31 +138,51 @@ def _patch3(film, at, base, w, phi, psi):
     k = k % npsi
     size = nw * nphi * npsi
     stride = 2 * size  # from one derivative's array to the next
-    bw, bf, bp = _basis(s), _basis(tf), _basis(tp)
-    value, dw, dphi, dpsi = 0.0, 0.0, 0.0, 0.0
+    vw, dw = _weights(s, hw)
+    vf, df = _weights(tf, hf)
+    vp, dp = _weights(tp, hp)
+    kc = (k, (k + 1) % npsi)
+    jc = (j, (j + 1) % nphi)
+    base = at + HEADER
+    gn = gn_w = gn_f = gn_p = 0.0
+    gt = gt_w = gt_f = gt_p = 0.0
     for a in range(2):
-        # the 1-D weights of a corner's value and derivative, and their derivatives
-        vw0, vw1 = bw[a], bw[2 + a] * hw
-        dw0, dw1 = bw[4 + a] / hw, bw[6 + a]
-        for b in range(2):
-            vf0, vf1 = bf[b], bf[2 + b] * hf
-            df0, df1 = bf[4 + b] / hf, bf[6 + b]
-            jb = (j + b) % nphi
-            for c in range(2):
-                vp0, vp1 = bp[c], bp[2 + c] * hp
-                dp0, dp1 = bp[4 + c] / hp, bp[6 + c]
-                node = base + ((i + a) * nphi + jb) * npsi + (k + c) % npsi
-                for d in range(8):
-                    f = film[node + d * stride]
-                    uw, uf, up = d & 1, (d >> 1) & 1, (d >> 2) & 1
-                    ww, wf, wp = (vw1 if uw else vw0), (vf1 if uf else vf0), (vp1 if up else vp0)
-                    value += ww * wf * wp * f
-                    dw += (dw1 if uw else dw0) * wf * wp * f
-                    dphi += ww * (df1 if uf else df0) * wp * f
-                    dpsi += ww * wf * (dp1 if up else dp0) * f
+        for uw in range(2):  # the corner's value (0) or w-derivative (1)
+            ew = 2 * a + uw
+            n_v = n_f = n_p = t_v = t_f = t_p = 0.0
+            for b in range(2):
+                for uf in range(2):
+                    ef = 2 * b + uf
+                    n0 = n1 = t0 = t1 = 0.0
+                    for c in range(2):
+                        node = base + ((i + a) * nphi + jc[b]) * npsi + kc[c]
+                        for up in range(2):
+                            ep = 2 * c + up
+                            at_d = node + (uw + 2 * uf + 4 * up) * stride
+                            fn = film[at_d]
+                            ft = film[at_d + size]
+                            n0 += vp[ep] * fn
+                            n1 += dp[ep] * fn
+                            t0 += vp[ep] * ft
+                            t1 += dp[ep] * ft
+                    n_v += vf[ef] * n0
+                    n_f += df[ef] * n0
+                    n_p += vf[ef] * n1
+                    t_v += vf[ef] * t0
+                    t_f += df[ef] * t0
+                    t_p += vf[ef] * t1
+            gn += vw[ew] * n_v
+            gn_w += dw[ew] * n_v
+            gn_f += vw[ew] * n_f
+            gn_p += vw[ew] * n_p
+            gt += vw[ew] * t_v
+            gt_w += dw[ew] * t_v
+            gt_f += vw[ew] * t_f
+            gt_p += vw[ew] * t_p
     if beyond:
-        value += dw * (w - w_max)
-    return value, dw, dphi, dpsi
+        gn += gn_w * (w - w_max)
+        gt += gt_w * (w - w_max)
+    return gn, gn_w, gn_f, gn_p, gt, gt_w, gt_f, gt_p
 
 
 @kernel(inline=True)
@@ -168,10 +199,8 @@ def _g(film, at, eps, phi, psi):
         gt, gtw, gtp = _patch(film, at, at + HEADER + size, w, psi)
         gnf, gtf = 0.0, 0.0
     else:
-        size = int(film[at + 1]) * nphi * int(film[at + 2])
         phi -= film[at + 6]  # from the first groove
-        gn, gnw, gnf, gnp = _patch3(film, at, at + HEADER, w, phi, psi)
-        gt, gtw, gtf, gtp = _patch3(film, at, at + HEADER + size, w, phi, psi)
+        gn, gnw, gnf, gnp, gt, gtw, gtf, gtp = _patch3(film, at, w, phi, psi)
     inv3 = 1.0 / v3
     dw = 0.5 / root  # dw/deps
     dlog = 3.0 * eps / (1.0 - eps * eps)  # -d ln(v^3)/deps
