@@ -292,14 +292,19 @@ def film_block(bearing: Bearing) -> np.ndarray:
     closed-form films; for ``"finite"`` its table after its index, built once per L/D
     and cached: the pi-film's (:mod:`oilwhirl.films.finite_table`) or, under
     ``cavitation = "reynolds"``, the Reynolds condition's over the squeeze direction
-    (:mod:`oilwhirl.films.reynolds_table`)."""
+    (:mod:`oilwhirl.films.reynolds_table`).
+
+    The Reynolds condition's table is the cached array itself, not a copy (a grooved
+    bearing's is 3 MB, and a Floquet shooting packs its parameters nine times): read it,
+    never write it. The pi-film's, 5 kB, is a writeable copy of its read-only cache
+    (numba compiles a read-only array as another type)."""
     if bearing.model != "finite":
         return np.array([float(model_index(bearing.model))])
     slenderness = bearing.length / (2.0 * bearing.bore_radius)
     if bearing.cavitation == "reynolds":
         from oilwhirl.films.reynolds_table import film_block as reynolds_block  # noqa: PLC0415
 
-        return reynolds_block(slenderness, bearing.groove_list).copy()
+        return reynolds_block(slenderness, bearing.groove_list)
     from oilwhirl.films.finite_table import film_block as finite_block  # noqa: PLC0415
 
     return finite_block(slenderness).copy()

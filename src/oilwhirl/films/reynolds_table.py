@@ -216,7 +216,15 @@ def film_block(slenderness: float, grooves: tuple[Groove, ...] = ()) -> np.ndarr
     if not grooves:
         return _cached(slenderness, ())
     first = grooves[0].angle
-    block = _cached(slenderness, tuple(Groove(g.angle - first, g.width) for g in grooves))
+    return _turned(slenderness, tuple(Groove(g.angle - first, g.width) for g in grooves),
+                   first)
+
+
+@functools.lru_cache(maxsize=16)
+def _turned(slenderness: float, grooves: tuple[Groove, ...], first: float) -> np.ndarray:
+    """The table of ``grooves`` (the first at phi = 0) read from ``first``: a copy
+    with the angle in its header, made once per angle."""
+    block = _cached(slenderness, grooves)
     if first == 0.0:
         return block
     turned = block.copy()
