@@ -63,10 +63,19 @@ def _basis(s):
             6.0 * s2 - 6.0 * s, -6.0 * s2 + 6.0 * s, 3.0 * s2 - 4.0 * s + 1.0, 3.0 * s2 - 2.0 * s)
 
 
+@kernel(inline=True)
+def _weights(s, h):
+    """A cubic Hermite cell's weights at ``s`` in [0, 1] (cell width ``h``): of the two
+    corners' values and derivatives ``(v0, d0, v1, d1)`` for the value and, divided by
+    ``h``, for the derivative."""
+    b = _basis(s)
+    return (b[0], b[2] * h, b[1], b[3] * h), (b[4] / h, b[6], b[5] / h, b[7])
+
+
 @kernel
-def _patch(film, at, base, w, psi):
-    """``(g, dg/dw, dg/dpsi)`` of the component of ``v^3 G`` whose values start at
-    ``film[base]`` (a run-time offset: a literal component would compile this twice)."""
+def _patch(film, at, w, psi):
+    """``(g, dg/dw, dg/dpsi)`` of both components (n, then t) of a plain bearing's
+    ``v^3 G``: the bicubic Hermite patch of its cell."""
     nw, npsi, w_max = int(film[at + 1]), int(film[at + 2]), film[at + 3]
     hw = w_max / (nw - 1)
     hp = _TWO_PI / npsi
@@ -78,39 +87,38 @@ def _patch(film, at, base, w, psi):
     j = math.floor(y)
     t = y - j
     j = j % npsi
-    j1 = (j + 1) % npsi
     size = nw * npsi
     stride = 2 * size  # from f to f_w, f_psi, f_wpsi
-    h0, h1, g0, g1, dh0, dh1, dg0, dg1 = _basis(s)
-    k0, k1, l0, l1, dk0, dk1, dl0, dl1 = _basis(t)
-    value = 0.0
-    dw = 0.0
-    dpsi = 0.0
+    vw, dw = _weights(s, hw)
+    vp, dp = _weights(t, hp)
+    jc = (j, (j + 1) % npsi)
+    base = at + HEADER
+    gn = gn_w = gn_p = gt = gt_w = gt_p = 0.0
     for a in range(2):
-        ha, ga, dha, dga = (h0, g0, dh0, dg0) if a == 0 else (h1, g1, dh1, dg1)
-        row = (i + a) * npsi
-        for b in range(2):
-            kb, lb, dkb, dlb = (k0, l0, dk0, dl0) if b == 0 else (k1, l1, dk1, dl1)
-            at = base + row + (j if b == 0 else j1)
-            f = film[at]
-            fw = film[at + stride] * hw
-            fp = film[at + 2 * stride] * hp
-            fwp = film[at + 3 * stride] * hw * hp
-            value += ha * kb * f + ga * kb * fw + ha * lb * fp + ga * lb * fwp
-            dw += (dha * kb * f + dga * kb * fw + dha * lb * fp + dga * lb * fwp) / hw
-            dpsi += (ha * dkb * f + ga * dkb * fw + ha * dlb * fp + ga * dlb * fwp) / hp
+        for uw in range(2):  # the corner's value (0) or w-derivative (1)
+            ew = 2 * a + uw
+            n0 = n1 = t0 = t1 = 0.0
+            for b in range(2):
+                node = base + (i + a) * npsi + jc[b]
+                for up in range(2):
+                    ep = 2 * b + up
+                    at_d = node + (uw + 2 * up) * stride
+                    fn = film[at_d]
+                    ft = film[at_d + size]
+                    n0 += vp[ep] * fn
+                    n1 += dp[ep] * fn
+                    t0 += vp[ep] * ft
+                    t1 += dp[ep] * ft
+            gn += vw[ew] * n0
+            gn_w += dw[ew] * n0
+            gn_p += vw[ew] * n1
+            gt += vw[ew] * t0
+            gt_w += dw[ew] * t0
+            gt_p += vw[ew] * t1
     if beyond:
-        value += dw * (w - w_max)
-    return value, dw, dpsi
-
-
-@kernel(inline=True)
-def _weights(s, h):
-    """A cubic Hermite cell's weights at ``s`` in [0, 1] (cell width ``h``): of the two
-    corners' values and derivatives ``(v0, d0, v1, d1)`` for the value and, divided by
-    ``h``, for the derivative."""
-    b = _basis(s)
-    return (b[0], b[2] * h, b[1], b[3] * h), (b[4] / h, b[6], b[5] / h, b[7])
+        gn += gn_w * (w - w_max)
+        gt += gt_w * (w - w_max)
+    return gn, gn_w, gn_p, gt, gt_w, gt_p
 
 
 @kernel
@@ -194,9 +202,7 @@ def _g(film, at, eps, phi, psi):
     v3 = (1.0 - eps * eps) * math.sqrt(max(1.0 - eps * eps, 1e-300))
     nphi = int(film[at + 4])
     if nphi == 0:
-        size = int(film[at + 1]) * int(film[at + 2])
-        gn, gnw, gnp = _patch(film, at, at + HEADER, w, psi)
-        gt, gtw, gtp = _patch(film, at, at + HEADER + size, w, psi)
+        gn, gnw, gnp, gt, gtw, gtp = _patch(film, at, w, psi)
         gnf, gtf = 0.0, 0.0
     else:
         phi -= film[at + 6]  # from the first groove
