@@ -141,6 +141,25 @@ def test_onset_is_insensitive_to_bins_and_tolerances() -> None:
     assert np.allclose(base.subsynchronous_ratio[above], 0.5, atol=0.01)
 
 
+def test_ramp_starts_inside_the_clearance_where_the_linear_response_is_not() -> None:
+    """A 20 kg rotor in 150 um bearings at 300 rad/s sits at e/c 0.92, and its linear
+    unbalance response (where a ramp starts) swings past the shell (e/c 1.003): the ramp
+    starts where a periodic orbit's Newton does, on the segment from the equilibrium to
+    that state, inside the clearance (it reported contact at t = 0 before), and runs."""
+    heavy = (CASE.replace_path("rotor.mass", "20 kg")
+             .replace_path("bearing.radial_clearance", "150 um"))
+    from oilwhirl.analyses.linear import linear_unbalance_response  # noqa: PLC0415
+    from oilwhirl.systems.rigid import system_for  # noqa: PLC0415
+
+    system = system_for(heavy)
+    linear = linear_unbalance_response(heavy, 300.0)
+    assert system.equations().gap(linear, system.parameters(300.0)) > 1.0
+    ru = run_up(heavy, 300.0, 400.0, 100.0, bins=2)
+    sim = ru.up.simulation  # type: ignore[union-attr]
+    assert sim.complete, sim.message
+    assert 0.9 < sim.eccentricity_ratio[0] < 1.0
+
+
 def test_crossing_interpolates_between_bin_centres() -> None:
     """Onset on the way up, offset on the way down, between bin centres linearly in log
     amplitude (exact for exponential growth); None without a crossing, or when the bins

@@ -6,7 +6,11 @@ force carries the angular-acceleration term, and the film sees the instantaneous
 A run-down after a run-up starts from the state and the unbalance phase the run-up
 reached, so there is no restart transient. A ramp starts on the linearised rotor's
 steady unbalance response, so what decays at the start is only the small nonlinear
-correction, not a start from rest.
+correction, not a start from rest. Where that response comes near the shell (a heavy
+rotor's can swing past it) the ramp starts as a periodic orbit's Newton does: on the
+segment from the equilibrium towards it, as far as e/c 0.9 allows
+(:data:`~oilwhirl.analyses.periodic.START_ECCENTRICITY`; at the equilibrium if that
+is beyond).
 
 What each speed bin reports (the operators' view of a run-up):
 
@@ -46,7 +50,7 @@ import numpy as np
 from scipy.fft import next_fast_len, rfft
 from scipy.interpolate import CubicHermiteSpline
 
-from oilwhirl.analyses.linear import linear_unbalance_response
+from oilwhirl.analyses.periodic import periodic_start
 from oilwhirl.analyses.tapers import hann
 from oilwhirl.analyses.transient import Simulation, check_memory, output_samples, simulate
 from oilwhirl.errors import InputError
@@ -60,6 +64,7 @@ from oilwhirl.model.options import (
     DEFAULT_SAMPLES_PER_PERIOD,
 )
 from oilwhirl.results.runup import SUBSYNCHRONOUS_BAND, RampResult, RunUp
+from oilwhirl.systems.rigid import system_for
 
 __all__ = [
     "DEFAULT_BINS",
@@ -269,9 +274,9 @@ def _ramp(case: Case, start: float, end: float, rate: float, events: list[tuple[
           **solver: Any) -> RampResult:
     duration = abs(end - start) / rate
     schedule = _shift(events, t_offset, t_offset + duration)
-    if initial is None:
-        initial = linear_unbalance_response(case.with_control(schedule[0][1]), start,
-                                            initial_phase)
+    if initial is None:  # the linear response, pulled inside the clearance if it is not
+        first = case.with_control(schedule[0][1])
+        initial = periodic_start(system_for(first), first, start, initial_phase)
     sim = simulate(case, start, t_end=duration, schedule=schedule, initial=initial,
                    acceleration=math.copysign(rate, end - start), initial_phase=initial_phase,
                    progress=progress, **solver)
