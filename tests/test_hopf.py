@@ -103,6 +103,35 @@ def test_normal_form_predicts_the_small_cycles() -> None:
     assert errors[1] < 0.5 * errors[0]
 
 
+def test_whirl_branch_of_a_nearly_centred_rotor(literal_rotor_rhs) -> None:  # type: ignore[no-untyped-def]
+    """A 0.1 kg rotor in 15 um bearings sits at e/c 3e-4 at its Hopf point: the whirl
+    eigenvalue's real part hardly changes with speed there, so the normal form puts the
+    default first cycle (0.01 c) 26 Hopf speeds below it, at a negative speed (no branch
+    was found). The first cycle is now taken where the normal form puts it within 2 % of
+    the Hopf speed, and agrees with it (O(a), as for the paper's rotor); a cycle of the
+    branch integrated apart (scipy's DOP853 on the equations written apart) closes on
+    itself after its period to 1e-7 of its amplitude."""
+    from scipy.integrate import solve_ivp  # noqa: PLC0415
+
+    centred = (PAPER.replace_path("rotor.mass", "0.1 kg")
+               .replace_path("bearing.radial_clearance", "15 um"))
+    hp = hopf_point(centred)
+    assert abs(hp.cycle_speed_offset(0.01)) > 20 * hp.hopf_speed
+    branch = continue_whirl(centred, hopf=hp, max_points=8)
+    assert branch.residuals.max() < 1e-9
+    assert abs(branch.speeds[1] - hp.hopf_speed) < 0.03 * hp.hopf_speed
+    assert np.all(branch.speeds[1:] < hp.hopf_speed)  # subcritical: below it
+    k = len(branch.speeds) - 1
+    w, x0, period = branch.speeds[k], branch.states[k], branch.periods[k]
+    rhs = literal_rotor_rhs(centred.replace_path("rotor.unbalance_eccentricity", 0.0), w,
+                            0.0, 0.0)
+    end = solve_ivp(rhs, (0.0, period), x0, method="DOP853", rtol=1e-12, atol=1e-20,
+                    first_step=period / 1000, max_step=period / 50).y[:, -1]
+    c = centred.bearing.radial_clearance
+    assert np.abs(end[:2] - x0[:2]).max() < 1e-7 * branch.amplitudes[k] + 1e-12 * c
+    assert branch.amplitudes[k] > 5 * branch.amplitudes[1]  # grown from the first
+
+
 @pytest.mark.parametrize(("case", "hopf_type"), [(PAPER, "subcritical"),
                                                  (HEAVY, "supercritical")])
 def test_branch_leaves_the_hopf_point_as_l1_says(case, hopf_type) -> None:  # type: ignore[no-untyped-def]

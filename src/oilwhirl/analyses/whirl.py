@@ -62,6 +62,10 @@ from oilwhirl.systems.rigid import system_for
 
 __all__ = ["WhirlBifurcation", "WhirlBranch", "continue_whirl"]
 
+START_SPEED_OFFSET = 0.02
+"""The first cycle's speed at most this fraction of the Hopf speed from it, by the
+normal form (:func:`_first_cycle`)."""
+
 
 @dataclass
 class _Point:
@@ -197,8 +201,11 @@ def _first_cycle(problem: _CycleProblem, hp: HopfPoint, start_amplitude: float, 
     The normal form's cycle of amplitude a is ``x = x_eq + a (Re q cos w0 t - Im q sin w0
     t)`` in scaled state; it starts where the flow is along -Im q, held there by the
     amplitude (the projection on Re q) for its first correction. The normal form holds
-    for small cycles: if the first correction fails, smaller ones are tried before the
-    branch is given up."""
+    for small cycles, small meaning near the Hopf speed: the amplitude is lowered until
+    the normal form puts the cycle within :data:`START_SPEED_OFFSET` of it (a light rotor
+    nearly centred in its bearings has a cycle of 0.01 c at 26 times the Hopf speed below
+    it, at a negative speed), and if the first correction fails, smaller ones are tried
+    before the branch is given up."""
     q, w_h = hp.eigenvector, hp.hopf_speed
     xi_eq = hp.equilibrium_state / problem.scale
     problem.phase_normal = -q.imag / np.linalg.norm(q.imag)
@@ -206,6 +213,9 @@ def _first_cycle(problem: _CycleProblem, hp: HopfPoint, start_amplitude: float, 
     hold = np.zeros(n + 2)
     hold[:n] = q.real / np.linalg.norm(q.real)
     failures = []
+    offset = abs(hp.cycle_speed_offset(start_amplitude)) / w_h
+    if offset > START_SPEED_OFFSET:  # the offset grows as a^2: a smaller cycle is nearer
+        start_amplitude *= math.sqrt(START_SPEED_OFFSET / offset)
     for a in (start_amplitude, start_amplitude / 4, start_amplitude / 16):
         u = np.r_[xi_eq + a * q.real, 1.0, 1.0 + hp.cycle_speed_offset(a) / w_h]
         problem.phase_origin = u[:n].copy()
