@@ -289,7 +289,9 @@ def test_a_grooved_case_file_round_trips(tmp_path) -> None:  # type: ignore[no-u
      'groove_width = "1 deg"\n', "narrower than one grid cell"),
     ('[bearing]\nmodel = "finite"\ncavitation = "reynolds"\ngrooves = 2\n'
      'groove_width = "20 mm"\n', "bearing.groove_width"),
-], ids=["short", "gumbel", "fraction", "too many", "overlap", "narrow", "unit"])
+    ('[bearing]\nmodel = "finite"\ncavitation = "reynolds"\ngrooves = -1\n',
+     "bearing.grooves must be a non-negative finite number, got -1"),  # no "in 1"
+], ids=["short", "gumbel", "fraction", "too many", "overlap", "narrow", "unit", "negative"])
 def test_bad_grooves_are_one_line_and_exit_2(case_file_error, text: str,  # type: ignore[no-untyped-def]
                                              message: str) -> None:
     assert message in case_file_error(text, ("equilibrium", "--speed", "314"))

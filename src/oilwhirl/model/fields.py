@@ -28,7 +28,8 @@ def _check(owner: str, name: str, value: object, unit: str, *, allow_zero: bool 
     ok = math.isfinite(number) and (signed or (number >= 0 if allow_zero else number > 0))
     if not ok:
         need = "a" if signed else "a non-negative" if allow_zero else "a positive"
-        raise InputError(f"{owner}.{name} must be {need} finite number in {unit}, got {value!r}")
+        where = "" if unit == "1" else f" in {unit}"  # a plain number has no unit to name
+        raise InputError(f"{owner}.{name} must be {need} finite number{where}, got {value!r}")
     return number
 
 
