@@ -132,3 +132,38 @@ def test_variational_right_hand_side_is_f_j_phi_and_the_speed_derivative(name) -
     assert_allclose(out[n + n * n:2 * n + n * n], jac @ s + f_w, rtol=1e-6,
                     atol=1e-6 * np.abs(jac @ s + f_w).max())
     assert out[-1] == pytest.approx(np.trace(jac), rel=1e-14)
+
+
+def test_auto_races_rodas4_where_the_explicit_method_runs_out() -> None:
+    """``monodromy("auto")`` past the explicit method's budget: rodas4 races it over the
+    arc it covered in a quarter of its steps and takes the period only if it wins. The
+    paper's rotor at 733 rad/s, given a budget of 100 dp5 steps (it needs 401): rodas4
+    needs more steps than dp5 there, so dp5 integrates the period, the same integration
+    as dp5 alone (to the bit). In oil a thousand times as viscous the film's damping on
+    0.78 kg makes the orbit stiff (dp5 32 000 steps, rodas4 1 000): rodas4 takes it."""
+    from oilwhirl.analyses.linear import linear_unbalance_response  # noqa: PLC0415
+    from oilwhirl.analyses.periodic import ShootingProblem  # noqa: PLC0415
+    from oilwhirl.solvers.variational import integrate_system, monodromy  # noqa: PLC0415
+
+    w = 733.0
+    period = 2 * np.pi / w
+    case = paper_case()
+    system = system_for(case)
+    x0 = linear_unbalance_response(case, w)
+    alone = integrate_system(system, w, x0, period, method="dp5", rtol=1e-9, atol=1e-9)
+    raced = monodromy(system, w, x0, period, "auto", 1e-9, 1e-9, explicit_steps=100)
+    assert raced.method == "dp5"
+    assert raced.steps == alone.steps > 100
+    assert np.array_equal(raced.phi, alone.phi)
+    viscous = case.replace_path("bearing.viscosity", "4 Pa*s")
+    stiff = system_for(viscous)
+    v = monodromy(stiff, w, linear_unbalance_response(viscous, w), period, "auto", 1e-9,
+                  1e-9)
+    assert v.method == "rodas4"
+    assert v.steps < 2000
+    # A shooting whose explicit method won the race gives it twice its steps next time.
+    problem = ShootingProblem(system, w, case=case, rtol=1e-9, atol=1e-9)
+    problem.explicit_steps = 100
+    problem.integrate(w, x0)
+    assert problem.method == "auto"
+    assert problem.explicit_steps == 2 * (alone.steps + alone.rejected_steps)

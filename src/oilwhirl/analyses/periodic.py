@@ -21,7 +21,12 @@ from oilwhirl.analyses.equilibrium import find_equilibrium
 from oilwhirl.analyses.linear import linear_unbalance_response
 from oilwhirl.errors import ConvergenceError, InputError
 from oilwhirl.model.case import Case, Controller
-from oilwhirl.solvers.variational import Variational, integrate_system, monodromy
+from oilwhirl.solvers.variational import (
+    Variational,
+    explicit_step_limit,
+    integrate_system,
+    monodromy,
+)
 from oilwhirl.systems.protocol import RotorSystem
 from oilwhirl.systems.rigid import system_for
 
@@ -93,8 +98,10 @@ class ShootingProblem:
     ``S`` is the system's state scale at ``w_ref``.
 
     ``method`` "auto" integrates by :func:`~oilwhirl.solvers.variational.monodromy`
-    (the system's explicit method, rodas4 where that runs out of steps) and stays on
-    rodas4 once a point needed it (the branch has become stiff); a named method is
+    (the system's explicit method, rodas4 where that runs out of steps and rodas4 is
+    cheaper) and stays on rodas4 once a point needed it (the branch has become stiff);
+    where the explicit method won, its budget grows to twice the steps it took; a
+    named method is
     used throughout, within ``max_steps``.
     """
 
@@ -104,6 +111,8 @@ class ShootingProblem:
         self.system, self.case, self.w_ref, self.t_ref = system, case, w_ref, t_ref
         self.periods, self.method, self.rtol, self.atol = periods, method, rtol, atol
         self.max_steps = max_steps
+        self.explicit_steps: int | None = None  # "auto": the explicit method's budget, once
+        # raised above its stiffness limit
         self.n = n = system.size
         self.scale = system.state_scale(w_ref)
         self.equations = system.equations()
@@ -139,10 +148,15 @@ class ShootingProblem:
             samples = max(2, round(ORBIT_SAMPLES * w * period / (2 * math.pi)))
         rtol, atol = self.rtol * tolerance_factor, self.atol * tolerance_factor
         if self.method == "auto":
+            budget = self.explicit_steps or explicit_step_limit(self.system)
             v = monodromy(self.system, w, x0, period, "auto", rtol, atol, phase=phase,
-                          samples=samples)
+                          samples=samples, explicit_steps=budget)
             if v.method == "rodas4":
                 self.method = "rodas4"  # the branch has become stiff: no more retries
+            elif v.steps + v.rejected_steps > budget:
+                # the explicit method won the race against rodas4 (bound by accuracy,
+                # not stiffness): the next points give it room before racing again
+                self.explicit_steps = 2 * (v.steps + v.rejected_steps)
             return v
         return integrate_system(self.system, w, x0, period, method=self.method, rtol=rtol,
                                 atol=atol, max_steps=self.max_steps, phase=phase,

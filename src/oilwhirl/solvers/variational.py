@@ -52,7 +52,8 @@ from oilwhirl.systems.variational import (
     split_augmented_state,
 )
 
-__all__ = ["Variational", "explicit_method", "integrate_system", "integrate_variational",
+__all__ = ["Variational", "explicit_method", "explicit_step_limit", "integrate_system",
+           "integrate_variational",
            "monodromy"]
 
 
@@ -181,9 +182,20 @@ followed, not only damped), where dp5 is 10 times cheaper (24 states)."""
 
 _STAGES = {"dp5": 6, "dop853": 12}
 
+RODAS4_STEP_COST = 4
+"""A Rodas4 step of the variational equations against an explicit one, about (one
+period at 733 rad/s, rtol 1e-9, measured 2026-12-18): 2.3-3.4 for the rigid rotor, 4-8.4
+for the Jeffcott rotor, 3.4-4.8 for a beam rotor against DOP853's step."""
+
 
 def _explicit_step_limit(method: str, n: int) -> int:
     return _EXPLICIT_EVALUATIONS_PER_PERIOD // _STAGES[method] * max(1, n // 4)
+
+
+def explicit_step_limit(system: RotorSystem) -> int:
+    """The steps of :func:`explicit_method` beyond which "auto" suspects stiffness on
+    ``system`` (:data:`_EXPLICIT_EVALUATIONS_PER_PERIOD`)."""
+    return _explicit_step_limit(explicit_method(system), system.size)
 
 
 def explicit_method(system: RotorSystem) -> str:
@@ -199,19 +211,36 @@ def explicit_method(system: RotorSystem) -> str:
 
 
 def monodromy(system: RotorSystem, speed: float, x0: np.ndarray, period: float, method: str,
-              rtol: float, atol: float, phase: float = 0.0, samples: int = 0) -> Variational:
+              rtol: float, atol: float, phase: float = 0.0, samples: int = 0,
+              explicit_steps: int | None = None) -> Variational:
     """The variational equations of ``system`` over one period (or one arc of it,
-    starting at the unbalance angle ``phase``), sampled at ``samples`` instants; "auto"
-    tries :func:`explicit_method` and falls back on rodas4 when it runs out of steps on a
-    stiff orbit."""
+    starting at the unbalance angle ``phase``), sampled at ``samples`` instants.
+
+    "auto" tries :func:`explicit_method` within ``explicit_steps`` steps (default: the
+    stiffness limit, :func:`_explicit_step_limit`). Where it runs out, rodas4 races it
+    over the arc it covered, in :data:`RODAS4_STEP_COST` times fewer steps (what a step
+    costs more): rodas4 integrates the period if it covers the arc in those, else the
+    explicit method does, without a limit. A stiff orbit goes to rodas4 at once; one
+    whose explicit steps are bound by accuracy, not stability, stays explicit (a
+    Jeffcott rotor in grooved bearings near the shell took rodas4 290 000 steps and 33 s
+    a period, dp5 42 000 and 1.1 s). Deterministic: steps are compared, not times."""
     if method != "auto":
         return integrate_system(system, speed, x0, period, method=method, rtol=rtol,
                                 atol=atol, phase=phase, samples=samples)
     explicit = explicit_method(system)
+    limit = explicit_steps or explicit_step_limit(system)
     try:
         return integrate_system(system, speed, x0, period, method=explicit, rtol=rtol,
-                                atol=atol, max_steps=_explicit_step_limit(explicit, system.size),
-                                phase=phase, samples=samples)
+                                atol=atol, max_steps=limit, phase=phase, samples=samples)
+    except StepLimitError as exc:
+        covered = float(exc.time or 0.0)
+    try:
+        if covered > 0.0:
+            integrate_system(system, speed, x0, covered, method="rodas4", rtol=rtol,
+                             atol=atol, max_steps=max(1, limit // RODAS4_STEP_COST),
+                             phase=phase)
+        stiff = True
     except StepLimitError:
-        return integrate_system(system, speed, x0, period, method="rodas4", rtol=rtol,
-                                atol=atol, phase=phase, samples=samples)
+        stiff = False
+    return integrate_system(system, speed, x0, period, method="rodas4" if stiff else explicit,
+                            rtol=rtol, atol=atol, phase=phase, samples=samples)
