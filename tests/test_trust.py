@@ -454,3 +454,18 @@ def test_a_new_figure_directory_is_made_and_the_figures_named_inside_it(tmp_path
     assert deep.stderr.count("\n") == 1
     assert "does not exist" in deep.stderr
     assert not (tmp_path / "a").exists()
+
+
+def test_a_step_size_collapse_against_the_shell_says_so() -> None:
+    """A beam rotor whose whip orbit runs into two grooved bearings stopped with "step
+    size collapsed to 8.97e-16 s ... (eccentricity ratio 0.999998)" and nothing more:
+    there the message says that the orbit has run into the shell and how to end such a
+    run as contact instead; elsewhere it stays as it was."""
+    from oilwhirl.analyses.transient import _stop_message  # noqa: PLC0415
+    from oilwhirl.solvers.integrators import COLLAPSE  # noqa: PLC0415
+
+    near = _stop_message(COLLAPSE, 0.257, 8.97e-16, 0.999998, 1000, "rodas4")
+    assert "run into the shell" in near
+    assert "--contact-ratio" in near
+    assert "run into the shell" not in _stop_message(COLLAPSE, 0.257, 1e-15, 0.6, 1000,
+                                                     "rodas4")

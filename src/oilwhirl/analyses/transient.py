@@ -202,8 +202,11 @@ def _stop_message(status: int, t: float, h: float, eps: float, max_steps: int,
                 if method in ("dp5", "dop853") else "")
         return (f"step limit of {max_steps} steps per phase reached at t = {t:.9g} s "
                 f"(raise it with --max-steps / max_steps){hint}")
+    near = ("; the orbit has run into the shell, where the film's force outgrows any "
+            "step: a lower contact_ratio (--contact-ratio) ends such a run as contact"
+            if eps > 0.9999 else "")
     return (f"step size collapsed to {h:.3g} s at t = {t:.9g} s (eccentricity ratio "
-            f"{eps:.6f})")
+            f"{eps:.6f}){near}")
 
 
 @dataclass(frozen=True)
