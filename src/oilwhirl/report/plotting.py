@@ -68,8 +68,14 @@ def plot_equilibrium_locus(loci: Sequence[EquilibriumLocus], *,
     allq = np.concatenate([loc.journal_positions for loc in loci]) * 1e6
     span = max(np.ptp(allq[:, 0]), np.ptp(allq[:, 1]), 1e-3)
     pad = 0.12 * span
-    ax_a.set_xlim(min(allq[:, 0].min(), 0) - pad, allq[:, 0].max() + 2.5 * pad)
-    ax_a.set_ylim(allq[:, 1].min() - pad, max(allq[:, 1].max(), 0) + pad)
+    x_lim = [min(allq[:, 0].min(), 0) - pad, allq[:, 0].max() + 2.5 * pad]
+    y_lim = [allq[:, 1].min() - pad, max(allq[:, 1].max(), 0) + pad]
+    side = max(x_lim[1] - x_lim[0], y_lim[1] - y_lim[0])
+    for lim in (x_lim, y_lim):  # a square panel: a flat locus (a light rotor's) is no strip
+        grow = 0.5 * (side - (lim[1] - lim[0]))
+        lim[0], lim[1] = lim[0] - grow, lim[1] + grow
+    ax_a.set_xlim(*x_lim)
+    ax_a.set_ylim(*y_lim)
     ax_a.set_xlabel("journal centre $y_J$ [µm]")
     ax_a.set_ylabel("journal centre $z_J$ [µm]")
     ax_a.set_title(f"(a) locus of the journal centre (+: shell centre, c = {c_um:g} µm)",
