@@ -100,9 +100,8 @@ class ShootingProblem:
     ``method`` "auto" integrates by :func:`~oilwhirl.solvers.variational.monodromy`
     (the system's explicit method, rodas4 where that runs out of steps and rodas4 is
     cheaper) and stays on rodas4 once a point needed it (the branch has become stiff);
-    where the explicit method won, its budget grows to twice the steps it took; a
-    named method is
-    used throughout, within ``max_steps``.
+    where the explicit method won, its budget grows to twice the steps it took. A named
+    method is used throughout, within ``max_steps``.
     """
 
     def __init__(self, system: RotorSystem, w_ref: float, *, case: Case | None = None,
@@ -111,8 +110,8 @@ class ShootingProblem:
         self.system, self.case, self.w_ref, self.t_ref = system, case, w_ref, t_ref
         self.periods, self.method, self.rtol, self.atol = periods, method, rtol, atol
         self.max_steps = max_steps
-        self.explicit_steps: int | None = None  # "auto": the explicit method's budget, once
-        # raised above its stiffness limit
+        # "auto": the explicit method's step budget once raised above its stiffness limit
+        self.explicit_steps: int | None = None
         self.n = n = system.size
         self.scale = system.state_scale(w_ref)
         self.equations = system.equations()

@@ -53,8 +53,7 @@ from oilwhirl.systems.variational import (
 )
 
 __all__ = ["Variational", "explicit_method", "explicit_step_limit", "integrate_system",
-           "integrate_variational",
-           "monodromy"]
+           "integrate_variational", "monodromy"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -217,13 +216,14 @@ def monodromy(system: RotorSystem, speed: float, x0: np.ndarray, period: float, 
     starting at the unbalance angle ``phase``), sampled at ``samples`` instants.
 
     "auto" tries :func:`explicit_method` within ``explicit_steps`` steps (default: the
-    stiffness limit, :func:`_explicit_step_limit`). Where it runs out, rodas4 races it
+    stiffness limit, :func:`explicit_step_limit`). Where it runs out, rodas4 races it
     over the arc it covered, in :data:`RODAS4_STEP_COST` times fewer steps (what a step
     costs more): rodas4 integrates the period if it covers the arc in those, else the
     explicit method does, without a limit. A stiff orbit goes to rodas4 at once; one
     whose explicit steps are bound by accuracy, not stability, stays explicit (a
-    Jeffcott rotor in grooved bearings near the shell took rodas4 290 000 steps and 33 s
-    a period, dp5 42 000 and 1.1 s). Deterministic: steps are compared, not times."""
+    Jeffcott rotor in grooved bearings, its whirl cycle at e/c 0.96: rodas4 290 000
+    steps and 33 s a period, dp5 125 000 and 3.2 s). Deterministic: steps are compared,
+    not times."""
     if method != "auto":
         return integrate_system(system, speed, x0, period, method=method, rtol=rtol,
                                 atol=atol, phase=phase, samples=samples)
