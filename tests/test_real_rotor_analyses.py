@@ -266,3 +266,27 @@ def test_a_user_linearises_and_follows_the_whirl_of_a_jeffcott_rotor(tmp_path: P
     branch = json.loads(whirl.stdout)
     assert len(branch["speeds"]) >= 4
     assert (tmp_path / "w.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("name", sorted(REAL_ROTORS))
+def test_the_case_as_results_carry_it_is_json(name: str) -> None:
+    """Every result's metadata carries ``case.as_dict()``: a bearing's own shell law in it
+    is its ``Controller.as_dict()``, so that the metadata is JSON (it was the Controller
+    object, and writing a run of such a rotor ended in a TypeError)."""
+    case = REAL_ROTORS[name]
+    data = json.loads(json.dumps(case.as_dict(), allow_nan=False))
+    for part, bearing in zip(data.get("bearings", []), case.bearings, strict=True):
+        assert part["control"] == (None if bearing.control is None
+                                   else bearing.control.as_dict())
+
+
+def test_a_user_writes_a_run_of_a_rotor_whose_bearing_has_its_own_law(tmp_path: Path) -> None:
+    """``simulate --out`` on a case file whose second bearing has its own P law, in a real
+    process (before the fix: a traceback, exit 1, nothing written)."""
+    (tmp_path / "r.toml").write_text(case_to_toml(TWO_BEARINGS["jeffcott-two-bearings"]))
+    run = _oilwhirl("simulate", "--speed", "800", "--t-end", "0.02", "--out", "run.npz",
+                    "--case", "r.toml", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    meta = json.loads(str(np.load(tmp_path / "run.npz")["metadata"]))
+    assert [b["control"] for b in meta["case"]["bearings"]] == [
+        None, {"law": "p", "kp": 1.5, "kd": 0.0}]

@@ -414,6 +414,12 @@ class Controller:
         return f"PD kp={self.kp:g} kd={self.kd:g} s"
 
 
+def _plain(value: Any) -> Any:
+    """A part's field as JSON carries it: a bearing's own shell law as its
+    :meth:`Controller.as_dict`, numbers and names as they are."""
+    return value.as_dict() if isinstance(value, Controller) else value
+
+
 @dataclass(frozen=True, kw_only=True)
 class Case:
     """A rotor in its bearings, under gravity, with a shell controller.
@@ -587,7 +593,7 @@ class Case:
         if self.bearings:
             for name, parts in (("shafts", self.shafts), ("discs", self.discs),
                                 ("bearings", self.bearings)):
-                out[name] = [{f.name: getattr(part, f.name) for f in fields(part)}
+                out[name] = [{f.name: _plain(getattr(part, f.name)) for f in fields(part)}
                              for part in parts]
         return out
 
