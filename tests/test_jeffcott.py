@@ -298,15 +298,24 @@ def _jacobian_at_rest(system, eq, speed: float) -> np.ndarray:  # type: ignore[n
 def test_a_stiff_jeffcott_rotor_in_reynolds_films_is_the_rigid_rotor_in_them() -> None:
     """The Reynolds condition's film takes the structure's Newton on the journals'
     accelerations; the paper's rigid rotor has its own one-journal Newton
-    (``systems/rigid.py``). On a shaft 1e8 times stiffer than the films the Jeffcott
-    rotor's Hopf speed is the rigid rotor's of its total mass (the limit, as for the
-    affine films above) to 1e-8; on its own 1 MN/m shaft it is lower."""
+    (``systems/rigid.py``). As the shaft stiffens the Jeffcott rotor's Hopf speed tends
+    to the rigid rotor's of its total mass (the limit, as for the affine films above),
+    its offset proportional to the shaft's compliance (-2.4e-7 at 1e12 N/m, -2.4e-8 at
+    1e13, measured): Richardson's extrapolation in 1/k from those two is the rigid
+    rotor's to 1e-9 (observed 2e-11). A stiffer shaft only adds rounding (1e14 and
+    1e15 N/m land 1e-8 and 2.4e-8 above it). On its own 1 MN/m shaft it is lower."""
     film = replace(Bearing(), model="finite", cavitation="reynolds")
     case = replace(JEFFCOTT_ROTORS["jeffcott-paper"], bearing=film)
     assert isinstance(system_for(case), JeffcottStructure)
-    stiff = replace(case, rotor=replace(case.rotor, shaft_stiffness=1e14))
+
+    def on(stiffness: float) -> float:
+        return hopf_point(replace(case, rotor=replace(case.rotor,
+                                                      shaft_stiffness=stiffness))).hopf_speed
+
     rigid = hopf_point(_rigid_of(case)).hopf_speed
-    assert hopf_point(stiff).hopf_speed == pytest.approx(rigid, rel=1e-8)
+    w12, w13 = on(1e12), on(1e13)
+    assert w13 == pytest.approx(rigid, rel=1e-7)
+    assert w13 + (w13 - w12) / 9.0 == pytest.approx(rigid, rel=1e-9)
     assert hopf_point(case).hopf_speed < 0.9 * rigid
 
 

@@ -344,7 +344,8 @@ class _WhirlSteps:
             u, _jac, point, _n, res = correct_at(problem.evaluate, taken.u, taken.u_new,
                                                  problem.n + 1, end / problem.w_ref, self.tol)
         except (ConvergenceError, SimulationError, np.linalg.LinAlgError):
-            return taken, *taken.extra_new, found
+            point_new, size_new = taken.extra_new
+            return taken, point_new, size_new, found
         size = _orbit_sizes(problem, end, point)
         kept = [b for b in found if min(w_from, end) <= b.speed <= max(w_from, end)]
         return (dataclasses.replace(taken, u_new=u, residual=res, extra_new=(point, size)),

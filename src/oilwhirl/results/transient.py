@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -197,9 +197,9 @@ class Simulation(ComparableResult):
             raise ValueError(f"every must be a positive integer, got {every!r}")
         n = self.t.size
         keep = np.unique(np.r_[np.arange(0, n, every), n - 1]) if n else np.arange(0)
-        sliced = {name: value[keep] for name, value in vars(self).items()
-                  if isinstance(value, np.ndarray) and value.shape[:1] == (n,)
-                  and name != "final_state"}
+        sliced: dict[str, Any] = {name: value[keep] for name, value in vars(self).items()
+                                  if isinstance(value, np.ndarray) and value.shape[:1] == (n,)
+                                  and name != "final_state"}
         return replace(self, **sliced)
 
     def totals(self) -> dict[str, int]:
