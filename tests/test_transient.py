@@ -105,7 +105,10 @@ def test_switch_off_jump_is_explicit() -> None:
 
 
 def test_methods_agree_on_the_paper_case() -> None:
-    """dp5 alone and auto (dp5 then rodas4) give the same run at 314 rad/s to 12 s."""
+    """dp5 alone, rodas4 alone and auto give the same run at 314 rad/s to 12 s; auto
+    integrates the controlled phase with dp5 and starts the fixed shells' with rodas4
+    (at this tolerance, 1e-9, its steps are short enough for dp5 to take over: see
+    test_auto_hands_a_phase_that_is_not_stiff_to_dp5)."""
     runs = [simulate(paper_case(), 314.0, t_end=12.0, control=PD, switch_off_at=10.0,
                      method=m, rtol=1e-9, atol=1e-9) for m in ("dp5", "rodas4", "auto")]
     c = paper_case().bearing.radial_clearance
@@ -113,7 +116,7 @@ def test_methods_agree_on_the_paper_case() -> None:
         assert_allclose(other.journal_position, runs[0].journal_position, rtol=0,
                         atol=1e-5 * c)
         assert_allclose(other.film_force, runs[0].film_force, rtol=0, atol=1e-3)
-    assert [ph.method for ph in runs[2].phases] == ["dp5", "rodas4"]
+    assert [ph.method for ph in runs[2].phases] == ["dp5", "rodas4+dp5"]
 
 
 def test_default_initial_state_is_the_equilibrium_at_rest() -> None:
@@ -372,3 +375,90 @@ def test_transient_commands_start_without_scipy_signal(argv: list[str],
     assert "oilwhirl.analyses.tapers" in imported
     assert not {m for m in imported if m.startswith("scipy.signal")}
     assert json.loads(done.stdout)
+
+
+def _reynolds_case():  # type: ignore[no-untyped-def]
+    p = paper_case()
+    return replace(p, bearing=replace(p.bearing, model="finite", cavitation="reynolds"))
+
+
+def test_auto_hands_a_phase_that_is_not_stiff_to_dp5() -> None:
+    """The paper's rotor in its bearing solved under the Reynolds condition at 1300
+    rad/s (below its threshold, e/c <= 0.18): after the first chunk auto goes on with
+    dp5, and the run is the Rodas4-only run to the tolerances' accuracy (both were
+    measured within 3e-8 c of a rtol = atol = 1e-10 run over 2 s)."""
+    case = _reynolds_case()
+    auto = simulate(case, 1300.0, t_end=0.75)
+    alone = simulate(case, 1300.0, t_end=0.75, method="rodas4")
+    phase = auto.phases[0]
+    assert phase.method == "rodas4+dp5"
+    steps = dict(phase.steps_by_method)
+    assert steps["dp5"] > steps["rodas4"] > 0
+    assert sum(steps.values()) == phase.accepted_steps
+    assert phase.as_dict()["steps_by_method"] == steps
+    assert alone.phases[0].as_dict()["steps_by_method"] == {"rodas4": alone.totals()["steps"]}
+    c = case.bearing.radial_clearance
+    assert_allclose(auto.journal_position, alone.journal_position, rtol=0, atol=1e-6 * c)
+
+
+def test_auto_keeps_rodas4_where_the_film_is_stiff() -> None:
+    """The paper's rotor whipping at 1300 rad/s (e/c up to 0.98): its steps times the
+    Jacobian's largest eigenvalue stay far above AUTO_PROBE, so auto is Rodas4 alone,
+    step for step the run of method = "rodas4"."""
+    auto = simulate(paper_case(), 1300.0, t_end=0.75)
+    alone = simulate(paper_case(), 1300.0, t_end=0.75, method="rodas4")
+    assert [ph.method for ph in auto.phases] == ["rodas4"]
+    assert auto.phases[0].steps_by_method == ()
+    assert auto.totals() == alone.totals()
+    assert np.array_equal(auto.journal_position, alone.journal_position)
+
+
+class _Diagonal:
+    """A system whose Jacobian is ``-rate I``: the stiffness the switch reads."""
+
+    size = 2
+
+    def __init__(self, rate: float) -> None:
+        self.rate = rate
+
+    def jacobian(self, t, y, p, jac, dfdt):  # type: ignore[no-untyped-def]
+        jac[:] = -self.rate * np.eye(2)
+        return 0
+
+
+def test_auto_switch_races_dp5_against_rodas4_and_backs_off() -> None:
+    """:class:`_AutoSwitch`'s rules: dp5 after a Rodas4 chunk whose steps times the
+    Jacobian's spectral radius are below AUTO_PROBE; a dp5 chunk may take
+    RODAS4_TRANSIENT_STEP_COST times Rodas4's steps per second; dp5 that runs out gives
+    the phase back to rodas4 for 1, 2, 4, ... chunks (at most 64), and one that wins
+    resets the wait."""
+    from oilwhirl.analyses.transient import (  # noqa: PLC0415
+        AUTO_PROBE,
+        RODAS4_TRANSIENT_STEP_COST,
+        _AutoSwitch,
+    )
+
+    state = [(0.0, np.zeros(2))]
+    stiff = _AutoSwitch(_Diagonal(rate=2.0 * AUTO_PROBE * 1000.0), np.zeros(1))
+    stiff.after(0.0, 0.25, 250, False, state)  # h = 1 ms, h * rho = 2 AUTO_PROBE
+    assert stiff.method == "rodas4"
+    assert stiff.race(0.25, 0.5) is None
+    switch = _AutoSwitch(_Diagonal(rate=0.5 * AUTO_PROBE * 1000.0), np.zeros(1))
+    switch.after(0.0, 0.25, 250, False, state)
+    assert switch.method == "dp5"
+    assert switch.race(0.25, 0.5) == math.ceil(RODAS4_TRANSIENT_STEP_COST * 1000.0 * 0.25)
+    waits = []
+    for _ in range(9):
+        switch.after(0.25, 0.3, 375, True, state)  # dp5 ran out: rodas4 for a while
+        assert switch.method == "rodas4"
+        waits.append(switch.backoff)
+        while switch.method == "rodas4":
+            switch.after(0.3, 0.55, 250, False, state)
+    assert waits == [1, 2, 4, 8, 16, 32, 64, 64, 64]
+    switch.after(0.55, 0.8, 300, False, state)  # dp5 won a chunk
+    assert switch.method == "dp5"
+    assert switch.wait == 1
+    assert switch.label == "rodas4+dp5"
+    # Rodas4: the first chunk, then after each loss its wait and the chunk that probes
+    assert switch.steps == {"rodas4": 250 * (1 + sum(w + 1 for w in waits)),
+                            "dp5": 375 * 9 + 300}

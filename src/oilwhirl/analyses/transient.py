@@ -98,6 +98,23 @@ def auto_method(control: Controller, speed: float) -> str:
     return "rodas4"
 
 
+AUTO_PROBE = 1.0
+"""Where ``auto`` starts a phase with rodas4, it hands the next chunk to dp5 when the
+Rodas4 steps of the chunk just integrated times the largest modulus of the Jacobian's
+eigenvalues (at its samples) stay below this: dp5 is then stable at those steps (its
+region reaches about 3.3 along the negative real axis) and, of higher order, takes as
+few or fewer where it is not stiff."""
+RODAS4_TRANSIENT_STEP_COST = 1.5
+"""A Rodas4 step of a transient against a dp5 step, about (measured 2026-12-24 over the
+corpus of ``tests/real_rotors.py``: 1.2 for a grooved film, whose force is most of
+either step, 1.6 for the paper's rotor, 2.2 for a beam rotor). A dp5 chunk gets this
+many times the steps Rodas4 took per second in its last chunk; where it needs more, the
+film has become stiff, and Rodas4 takes over at the step where dp5 ran out."""
+_BACKOFF_MAX = 64
+"""Chunks at most that rodas4 keeps a phase after dp5 lost it, before dp5 is tried
+again (doubling from one after each loss)."""
+
+
 CHUNK_STEPS = 100_000
 """At most this many steps per compiled call, so that Ctrl-C and progress are prompt."""
 BYTES_PER_SAMPLE = 260
@@ -223,15 +240,95 @@ class _PhaseRun:
     stats: PhaseStats
 
 
+@dataclass
+class _AutoSwitch:
+    """``auto``'s integrator chunk by chunk within a phase that it starts with rodas4:
+    dp5 where the chunk just integrated says it is not stiff (:data:`AUTO_PROBE`),
+    rodas4 again from where dp5 runs out of the steps Rodas4 would have cost
+    (:data:`RODAS4_TRANSIENT_STEP_COST`), and dp5 tried again only after a wait that
+    doubles with each loss. Decided by step counts and eigenvalues, not times: a rerun
+    takes the same steps."""
+
+    system: Any
+    p: np.ndarray
+    method: str = "rodas4"
+    rodas4_rate: float = 0.0
+    """Accepted Rodas4 steps per simulated second in its last chunk."""
+    wait: int = 1
+    backoff: int = 0
+    steps: dict[str, int] = field(default_factory=lambda: {"rodas4": 0, "dp5": 0})
+
+    def race(self, t: float, stop: float) -> int | None:
+        """The steps dp5 may take from ``t`` to ``stop`` (None while rodas4 runs)."""
+        if self.method != "dp5":
+            return None
+        return max(1, math.ceil(RODAS4_TRANSIENT_STEP_COST * self.rodas4_rate * (stop - t)))
+
+    def after(self, t0: float, t1: float, accepted: int, lost: bool,
+              samples: list[tuple[float, np.ndarray]] | None) -> None:
+        """Account a chunk from ``t0`` to ``t1`` and choose the next one's method from
+        its ``samples`` (None: the phase stops here); ``lost``: dp5 ran out of its
+        race's steps."""
+        self.steps[self.method] += accepted
+        if samples is None:
+            return
+        if self.method == "dp5":
+            if lost:
+                self.method, self.backoff = "rodas4", self.wait
+                self.wait = min(2 * self.wait, _BACKOFF_MAX)
+            else:
+                self.wait = 1
+            return
+        if accepted == 0 or not t1 > t0:
+            return
+        self.rodas4_rate = accepted / (t1 - t0)
+        if self.backoff > 0:
+            self.backoff -= 1
+        elif (t1 - t0) / accepted * self._radius(samples) < AUTO_PROBE:
+            compile_kernels(("dp5",))
+            self.method = "dp5"
+
+    def _radius(self, samples: list[tuple[float, np.ndarray]]) -> float:
+        """The largest modulus of the Jacobian's eigenvalues at the states given."""
+        n = self.system.size
+        jac, dfdt = np.zeros((n, n)), np.zeros(n)
+        radius = 0.0
+        for t, y in samples:
+            self.system.jacobian(t, np.ascontiguousarray(y), self.p, jac, dfdt)
+            if not np.all(np.isfinite(jac)):
+                return math.inf
+            radius = max(radius, float(np.abs(np.linalg.eigvals(jac)).max()))
+        return radius
+
+    @property
+    def label(self) -> str:
+        """The methods the phase used, in the order first used ("rodas4+dp5")."""
+        return "+".join(m for m, k in self.steps.items() if k > 0) or self.method
+
+
+_PROBE_SAMPLES = 8
+"""States of a chunk at which :class:`_AutoSwitch` evaluates the Jacobian."""
+
+
+def _chunk_samples(t_out: np.ndarray, y_out: np.ndarray, i0: int, i1: int, t: float,
+                   y: np.ndarray) -> list[tuple[float, np.ndarray]]:
+    """Up to :data:`_PROBE_SAMPLES` output samples of rows ``[i0, i1)``, evenly
+    spaced, and the chunk's last state."""
+    if i1 <= i0:
+        return [(t, y)]
+    rows = np.unique(np.linspace(i0, i1 - 1, _PROBE_SAMPLES).astype(int))
+    return [*((float(t_out[k]), y_out[k]) for k in rows), (t, y)]
+
+
 def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float,
                y: np.ndarray, grid: tuple[np.ndarray, np.ndarray, np.ndarray], *,
                error_control: tuple[np.ndarray, np.ndarray, np.ndarray], method: str,
                output: str, rtol: float, chunk: float, max_steps: int, contact: float,
                sigint: Any, progress: Callable[[float, float], None] | None,
-               t_end: float) -> _PhaseRun:
+               t_end: float, switch: _AutoSwitch | None = None) -> _PhaseRun:
     """Integrate one interval in chunks (of simulated time and of steps), writing the
     dense output into ``grid`` (or collecting every step), until ``tb``, a stop, or
-    Ctrl-C between chunks."""
+    Ctrl-C between chunks; ``switch`` chooses the method of each chunk (``auto``)."""
     atol_vec, err_w, err_atol = error_control
     t_out, y_out, yp_out = grid
     stats = np.zeros(N_STATS, dtype=np.int64)
@@ -254,13 +351,23 @@ def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float
             stop = tb
         left = max_steps - int(stats[S_ACCEPTED] + stats[S_REJECTED])
         budget = min(left, CHUNK_STEPS)
+        race = switch.race(t, stop) if switch is not None else None
+        raced = race is not None and race < budget
+        if race is not None and raced:
+            budget = race
+        t_chunk, accepted, i_chunk = t, int(stats[S_ACCEPTED]), i_out
         status, t, y, h, i_out, i_step = integrate_chunk(
-            system, method, p, t, y, stop, h0=h, hmax=math.inf, rtol=rtol, atol=atol_vec,
-            error_weights=err_w, error_atol=err_atol, t_out=t_out, y_out=y_out,
-            yp_out=yp_out, i_out=i_out, step_t=step_t, step_y=step_y, i_step=i_step,
-            max_steps=budget, contact_ratio=contact, stats=stats)
+            system, method if switch is None else switch.method, p, t, y, stop, h0=h,
+            hmax=math.inf, rtol=rtol, atol=atol_vec, error_weights=err_w,
+            error_atol=err_atol, t_out=t_out, y_out=y_out, yp_out=yp_out, i_out=i_out,
+            step_t=step_t, step_y=step_y, i_step=i_step, max_steps=budget,
+            contact_ratio=contact, stats=stats)
         if status == MAX_STEPS and budget < left:  # the chunk's budget, not the run's
             status = DONE
+        if switch is not None:
+            switch.after(t_chunk, t, int(stats[S_ACCEPTED]) - accepted, raced and t < stop,
+                         _chunk_samples(t_out, y_out, i_chunk, i_out, t, y)
+                         if status == DONE else None)
         interrupted = sigint.requested
         if progress is not None and not interrupted:
             try:
@@ -285,11 +392,14 @@ def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float
     wall = time.perf_counter() - wall
     name = ResultStatus.INTERRUPTED if interrupted else Status(status).label
     phase_stats = PhaseStats(
-        control=law, method=method, t_start=ta, t_end=t, status=name,
+        control=law, method=method if switch is None else switch.label, t_start=ta,
+        t_end=t, status=name,
         accepted_steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]),
         rhs_evaluations=int(stats[S_NFEV]), jacobian_evaluations=int(stats[S_NJEV]),
         lu_decompositions=int(stats[S_NLU]), contact_rejections=int(stats[S_CONTACT_REJECTS]),
-        wall_time_s=wall)
+        wall_time_s=wall,
+        steps_by_method=() if switch is None or "+" not in switch.label else tuple(
+            (m, k) for m, k in switch.steps.items() if k > 0))
     return _PhaseRun(t=t_out[:i_out], y_out=y_out[:i_out], yp_out=yp_out[:i_out], y=y, h=h,
                      status=status, interrupted=interrupted, stats=phase_stats)
 
@@ -441,12 +551,14 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
             i1 = int(np.searchsorted(t_grid, tb, side="right" if last_phase else "left"))
             model = system_for(case, law)
             p = model.parameters(speed, acceleration=acceleration, phase=initial_phase)
+            chosen = method if method != "auto" else auto_method(law, top_speed)
             phase_run = _run_phase(
                 system, p, law, ta, tb, run.y, (t_grid[i0:i1], run.ys[i0:i1], run.yps[i0:i1]),
-                error_control=model.error_control(top_speed, atol),
-                method=method if method != "auto" else auto_method(law, top_speed),
+                error_control=model.error_control(top_speed, atol), method=chosen,
                 output=output, rtol=rtol, chunk=chunk, max_steps=max_steps,
-                contact=contact, sigint=sigint, progress=progress, t_end=t_end)
+                contact=contact, sigint=sigint, progress=progress, t_end=t_end,
+                switch=_AutoSwitch(system, p) if method == "auto" and chosen == "rodas4"
+                else None)
             if not run.record(phase_run, k, p, ta, law, model, system, max_steps):
                 break
     t_all, y_all, yp_all, phase, params = run.samples(output)

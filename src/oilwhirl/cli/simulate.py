@@ -79,8 +79,9 @@ def add_solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--method", choices=("auto", "dp5", "dop853", "rodas4"), default="auto",
                    help="integrator: dp5 (Dormand-Prince 5(4), the paper's), dop853 "
                    "(Dormand-Prince 8(5,3), for tight tolerances where the film is not "
-                   "stiff), rodas4 (L-stable Rosenbrock), auto = dp5 under control, rodas4 "
-                   "after (default)")
+                   "stiff), rodas4 (L-stable Rosenbrock), auto = dp5 under a derivative gain, "
+                   "else rodas4, handing each chunk of the run to dp5 where the film is "
+                   "not stiff (default)")
     lo, hi = TOLERANCE_RANGE
     p.add_argument("--rtol", type=tolerance("--rtol"), default=DEFAULT_RTOL, metavar="R",
                    help=f"relative tolerance, {lo:g} to {hi:g} (default {DEFAULT_RTOL:g})")

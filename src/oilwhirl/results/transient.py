@@ -37,6 +37,10 @@ class PhaseStats:
     lu_decompositions: int
     contact_rejections: int
     wall_time_s: float = field(compare=False)
+    steps_by_method: tuple[tuple[str, int], ...] = ()
+    """Where ``auto`` changed the integrator within the phase, the accepted steps of
+    each method, in the order first used (``method`` is then their names joined by
+    "+"); empty for a phase of one method."""
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready."""
@@ -48,6 +52,7 @@ class PhaseStats:
             "jacobian_evaluations": self.jacobian_evaluations,
             "lu_decompositions": self.lu_decompositions,
             "contact_rejections": self.contact_rejections, "wall_time_s": self.wall_time_s,
+            "steps_by_method": dict(self.steps_by_method) or {self.method: self.accepted_steps},
         }
 
 
