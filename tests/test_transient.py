@@ -428,7 +428,8 @@ class _Diagonal:
 
 def test_auto_switch_races_dp5_against_rodas4_and_backs_off() -> None:
     """:class:`_AutoSwitch`'s rules: dp5 after a Rodas4 chunk whose steps times the
-    Jacobian's spectral radius are below AUTO_PROBE; a dp5 chunk may take
+    Jacobian's spectral radius are below AUTO_PROBE, and where they are not the next
+    probe after 1, 2, 4, then every 8 chunks; a dp5 chunk may take
     RODAS4_TRANSIENT_STEP_COST times Rodas4's steps per second; dp5 that runs out gives
     the phase back to rodas4 for 1, 2, 4, ... chunks (at most 64), and one that wins
     resets the wait."""
@@ -439,10 +440,20 @@ def test_auto_switch_races_dp5_against_rodas4_and_backs_off() -> None:
     )
 
     state = [(0.0, np.zeros(2))]
-    stiff = _AutoSwitch(_Diagonal(rate=2.0 * AUTO_PROBE * 1000.0), np.zeros(1))
-    stiff.after(0.0, 0.25, 250, False, state)  # h = 1 ms, h * rho = 2 AUTO_PROBE
-    assert stiff.method == "rodas4"
+    chunks, probed = [0], []
+
+    class Counted(_AutoSwitch):
+        def _radius(self, samples):  # type: ignore[no-untyped-def]
+            probed.append(chunks[0])
+            return super()._radius(samples)
+
+    stiff = Counted(_Diagonal(rate=2.0 * AUTO_PROBE * 1000.0), np.zeros(1))
+    while chunks[0] < 40:  # h = 1 ms, h * rho = 2 AUTO_PROBE: stiff
+        chunks[0] += 1
+        stiff.after(0.0, 0.25, 250, False, state)
+        assert stiff.method == "rodas4"
     assert stiff.race(0.25, 0.5) is None
+    assert probed == [1, 3, 6, 11, 20, 29, 38]  # waits 1, 2, 4, 8, 8, ... between probes
     switch = _AutoSwitch(_Diagonal(rate=0.5 * AUTO_PROBE * 1000.0), np.zeros(1))
     switch.after(0.0, 0.25, 250, False, state)
     assert switch.method == "dp5"

@@ -113,6 +113,10 @@ film has become stiff, and Rodas4 takes over at the step where dp5 ran out."""
 _BACKOFF_MAX = 64
 """Chunks at most that rodas4 keeps a phase after dp5 lost it, before dp5 is tried
 again (doubling from one after each loss)."""
+_PROBE_WAIT_MAX = 8
+"""Chunks at most between two probes of a phase found stiff (doubling from one after
+each): a probe costs about 0.13 ms a state (the Jacobian and its eigenvalues), 12 % of
+the paper's 40 s run when made after each of its 120 chunks, 1 % so."""
 
 
 CHUNK_STEPS = 100_000
@@ -246,8 +250,9 @@ class _AutoSwitch:
     dp5 where the chunk just integrated says it is not stiff (:data:`AUTO_PROBE`),
     rodas4 again from where dp5 runs out of the steps Rodas4 would have cost
     (:data:`RODAS4_TRANSIENT_STEP_COST`), and dp5 tried again only after a wait that
-    doubles with each loss. Decided by step counts and eigenvalues, not times: a rerun
-    takes the same steps."""
+    doubles with each loss; a probe that finds the film stiff waits for the next one the
+    same way (:data:`_PROBE_WAIT_MAX`). Decided by step counts and eigenvalues, not
+    times: a rerun takes the same steps."""
 
     system: Any
     p: np.ndarray
@@ -255,7 +260,11 @@ class _AutoSwitch:
     rodas4_rate: float = 0.0
     """Accepted Rodas4 steps per simulated second in its last chunk."""
     wait: int = 1
+    """Rodas4 chunks to wait after dp5's next loss."""
+    probe_wait: int = 1
+    """Rodas4 chunks to wait after the next probe that finds the film stiff."""
     backoff: int = 0
+    """Rodas4 chunks still to wait before the next probe."""
     steps: dict[str, int] = field(default_factory=lambda: {"rodas4": 0, "dp5": 0})
 
     def race(self, t: float, stop: float) -> int | None:
@@ -286,7 +295,10 @@ class _AutoSwitch:
             self.backoff -= 1
         elif (t1 - t0) / accepted * self._radius(samples) < AUTO_PROBE:
             compile_kernels(("dp5",))
-            self.method = "dp5"
+            self.method, self.probe_wait = "dp5", 1
+        else:
+            self.backoff = self.probe_wait
+            self.probe_wait = min(2 * self.probe_wait, _PROBE_WAIT_MAX)
 
     def _radius(self, samples: list[tuple[float, np.ndarray]]) -> float:
         """The largest modulus of the Jacobian's eigenvalues at the states given."""
@@ -306,14 +318,16 @@ class _AutoSwitch:
         return "+".join(m for m, k in self.steps.items() if k > 0) or self.method
 
 
-_PROBE_SAMPLES = 8
-"""States of a chunk at which :class:`_AutoSwitch` evaluates the Jacobian."""
+_PROBE_SAMPLES = 3
+"""Output samples of a chunk at which :class:`_AutoSwitch` evaluates the Jacobian,
+besides its last state."""
 
 
 def _chunk_samples(t_out: np.ndarray, y_out: np.ndarray, i0: int, i1: int, t: float,
                    y: np.ndarray) -> list[tuple[float, np.ndarray]]:
     """Up to :data:`_PROBE_SAMPLES` output samples of rows ``[i0, i1)``, evenly
-    spaced, and the chunk's last state."""
+    spaced, and the chunk's last state: where the orbit is in its period is arbitrary
+    at each, and over the chunks that a phase probes they cover it."""
     if i1 <= i0:
         return [(t, y)]
     rows = np.unique(np.linspace(i0, i1 - 1, _PROBE_SAMPLES).astype(int))
