@@ -290,3 +290,34 @@ def test_a_user_writes_a_run_of_a_rotor_whose_bearing_has_its_own_law(tmp_path: 
     meta = json.loads(str(np.load(tmp_path / "run.npz")["metadata"]))
     assert [b["control"] for b in meta["case"]["bearings"]] == [
         None, {"law": "p", "kp": 1.5, "kd": 0.0}]
+
+
+def test_the_locus_of_a_rotor_in_several_bearings_follows_every_journal() -> None:
+    """Fig. 4 and ``oilwhirl locus`` on a rotor in three bearings of their own
+    clearances: each bearing's journal is the equilibrium's own (``find_equilibrium``'s
+    bearings, exactly), the first also the locus's fields, the JSON lists all three and
+    the figure draws one panel per journal with its clearance (it drew the first only,
+    and said nothing about it). The paper's rotor keeps its two panels."""
+    from oilwhirl.analyses.equilibrium import equilibrium_locus, find_equilibrium  # noqa: PLC0415
+    from oilwhirl.report.plotting import plot_equilibrium_locus  # noqa: PLC0415
+
+    case = BEAM_ROTORS["beam-three-bearings"]
+    speeds = np.array([50.0, 300.0, 2000.0])
+    locus = equilibrium_locus(case, speeds)
+    assert locus.bearing_journal_positions is not None
+    for i, w in enumerate(speeds):
+        for k, bearing in enumerate(find_equilibrium(case, float(w)).bearings):
+            assert_allclose(locus.bearing_journal_positions[i, k], bearing["journal_position"],
+                            rtol=0, atol=0)
+    assert_allclose(locus.bearing_journal_positions[:, 0], locus.journal_positions,
+                    rtol=0, atol=0)
+    data = json.loads(json.dumps(locus.as_dict()))
+    assert [len(b["journal_positions"]) for b in data["bearings"]] == [3, 3, 3]
+    titles = [ax.get_title() for ax in plot_equilibrium_locus([locus]).axes]
+    clearances = [f"c = {b.radial_clearance * 1e6:g} µm" for b in case.bearings]
+    assert len(titles) == 4
+    assert all(c in t for c, t in zip(clearances, titles, strict=False))
+    paper = equilibrium_locus(Case(), speeds)
+    assert paper.bearing_journal_positions is None
+    assert "bearings" not in paper.as_dict()
+    assert len(plot_equilibrium_locus([paper]).axes) == 2

@@ -257,6 +257,7 @@ def equilibrium_locus(case: Case, speeds: np.ndarray, *, control: Controller | N
     case = case if control is None else case.with_control(control)
     eqs = [find_equilibrium(case, float(w)) for w in speeds]
     nan = float("nan")
+    several = len(eqs[0].bearings) > 1
     return EquilibriumLocus(
         case=case,
         speeds=speeds,
@@ -265,6 +266,12 @@ def equilibrium_locus(case: Case, speeds: np.ndarray, *, control: Controller | N
         eccentricity_ratios=np.array([e.eccentricity_ratio for e in eqs]),
         attitude_angles_deg=np.array([nan if e.attitude_angle_deg is None
                                       else e.attitude_angle_deg for e in eqs]),
+        bearing_journal_positions=np.array(
+            [[b["journal_position"] for b in e.bearings] for e in eqs], dtype=float)
+        if several else None,
+        bearing_eccentricity_ratios=np.array(
+            [[b["eccentricity_ratio"] for b in e.bearings] for e in eqs], dtype=float)
+        if several else None,
     )
 
 

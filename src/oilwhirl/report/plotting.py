@@ -42,54 +42,93 @@ def plot_equilibrium_locus(loci: Sequence[EquilibriumLocus], *,
 
     (a) the locus of the journal centre in the (y, z) plane with the clearance circle;
     (b) its distance from the shell centre (the shell's position without load) vs speed.
+    A rotor in several bearings gets one locus panel per bearing's journal, and (b)
+    draws each bearing in its own line style.
     """
-    fig = new_figure(10.5, 4.6)
-    ax_a, ax_b = fig.subplots(1, 2, width_ratios=[1.0, 1.15])
-    c_um = loci[0].case.bearing.radial_clearance * 1e6
-    r_max = max(float(np.hypot(*loc.journal_positions.T).max()) for loc in loci) * 1e6
-    for k, loc in enumerate(loci):
-        col = COLORS[k % len(COLORS)]
-        q = loc.journal_positions * 1e6
-        lab = loc.case.control.label
-        ax_a.plot(q[:, 0], q[:, 1], color=col, lw=1.6, label=lab)
-        ax_b.semilogx(loc.speeds, np.hypot(q[:, 0], q[:, 1]), color=col, lw=1.6, label=lab)
-        for w in marked_speeds:
-            if loc.speeds[0] <= w <= loc.speeds[-1]:
-                y = np.interp(w, loc.speeds, q[:, 0])
-                z = np.interp(w, loc.speeds, q[:, 1])
-                ax_a.plot(y, z, "o", ms=3.5, color=col)
-                r = float(np.hypot(y, z))
-                if r > 0.13 * r_max:  # no labels where the dots crowd at the centre
-                    ax_a.annotate(f"{w:g}", (y, z), textcoords="offset points",
-                                  xytext=(6, -2), fontsize=7, color=col)
-                ax_b.plot(w, r, "o", ms=3.5, color=col)
-    ax_a.plot(0, 0, "+", color="k", ms=9)
-    ax_a.set_aspect("equal")
-    allq = np.concatenate([loc.journal_positions for loc in loci]) * 1e6
-    span = max(np.ptp(allq[:, 0]), np.ptp(allq[:, 1]), 1e-3)
-    pad = 0.12 * span
-    x_lim = [min(allq[:, 0].min(), 0) - pad, allq[:, 0].max() + 2.5 * pad]
-    y_lim = [allq[:, 1].min() - pad, max(allq[:, 1].max(), 0) + pad]
-    side = max(x_lim[1] - x_lim[0], y_lim[1] - y_lim[0])
-    for lim in (x_lim, y_lim):  # a square panel: a flat locus (a light rotor's) is no strip
-        grow = 0.5 * (side - (lim[1] - lim[0]))
-        lim[0], lim[1] = lim[0] - grow, lim[1] + grow
-    ax_a.set_xlim(*x_lim)
-    ax_a.set_ylim(*y_lim)
-    ax_a.set_xlabel("journal centre $y_J$ [µm]")
-    ax_a.set_ylabel("journal centre $z_J$ [µm]")
-    ax_a.set_title(f"(a) locus of the journal centre (+: shell centre, c = {c_um:g} µm)",
-                   fontsize=9.5)
-    ax_a.legend(fontsize=8, loc="lower left", title="dots: speed [rad/s]",
-                title_fontsize=7.5)
+    several = loci[0].bearing_journal_positions
+    bearings = 1 if several is None else several.shape[1]
+    fig = new_figure(10.5 if bearings == 1 else 3.9 * bearings + 5.2,
+                     4.6 if bearings == 1 else 5.0)
+    axes = fig.subplots(1, bearings + 1, width_ratios=[1.0] * bearings + [1.15])
+    styles = ("-", "--", ":", "-.")
+
+    def positions(loc: EquilibriumLocus, k: int) -> np.ndarray:
+        if loc.bearing_journal_positions is None:
+            return loc.journal_positions
+        return loc.bearing_journal_positions[:, k]
+
+    for k in range(bearings):
+        part = loci[0].case.bearings[k] if several is not None else loci[0].case.bearing
+        c_um = part.radial_clearance * 1e6
+        own = f", under its own law {part.control.label}" if part.control else ""
+        title = (f"(a) locus of the journal centre (+: shell centre, c = {c_um:g} µm)"
+                 if several is None else f"({chr(ord('a') + k)}) bearing {k + 1}'s journal "
+                 f"centre{own}\n(+: shell centre, c = {c_um:g} µm)")
+        _locus_panel(axes[k], loci, [positions(loc, k) for loc in loci], marked_speeds,
+                     title, legend=k == 0)
+    ax_b = axes[-1]
+    for j, loc in enumerate(loci):
+        col = COLORS[j % len(COLORS)]
+        for k in range(bearings):
+            q = positions(loc, k) * 1e6
+            r = np.hypot(q[:, 0], q[:, 1])
+            ax_b.semilogx(loc.speeds, r, color=col, lw=1.6, ls=styles[k % len(styles)],
+                          label=loc.case.control.label if k == 0 else None)
+            for w in marked_speeds:
+                if loc.speeds[0] <= w <= loc.speeds[-1]:
+                    ax_b.plot(w, np.interp(w, loc.speeds, r), "o", ms=3.5, color=col)
+    if bearings > 1:
+        for k in range(bearings):
+            ax_b.plot([], [], color="0.3", lw=1.4, ls=styles[k % len(styles)],
+                      label=f"bearing {k + 1}")
+    letter = "b" if bearings == 1 else chr(ord("a") + bearings)
     ax_b.set_xlabel("angular speed ω [rad/s]")
     ax_b.set_ylabel("journal displacement $|q_{JEQ}|$ [µm]")
-    ax_b.set_title("(b) distance of the journal centre from the shell centre", fontsize=9.5)
+    ax_b.set_title(f"({letter}) distance of the journal centre from the shell centre",
+                   fontsize=9.5)
     ax_b.legend(fontsize=8)
     ax_b.set_ylim(bottom=0)
     fig.suptitle(figure_title("Equilibrium position of the uncontrolled and P-controlled "
                               "rotor", loci[0].case.title, paper_figure))
     return fig
+
+
+def _locus_panel(ax: Any, loci: Sequence[EquilibriumLocus], journal: Sequence[np.ndarray],
+                 marked_speeds: Sequence[float], title: str, *, legend: bool = True) -> None:
+    """One journal's equilibrium locus (m) under each law, its speeds marked, in a square
+    panel (a flat locus, a light rotor's, is no strip)."""
+    r_max = max(float(np.hypot(*q.T).max()) for q in journal) * 1e6
+    for k, (loc, positions) in enumerate(zip(loci, journal, strict=True)):
+        col = COLORS[k % len(COLORS)]
+        q = positions * 1e6
+        ax.plot(q[:, 0], q[:, 1], color=col, lw=1.6, label=loc.case.control.label)
+        for w in marked_speeds:
+            if loc.speeds[0] <= w <= loc.speeds[-1]:
+                y = np.interp(w, loc.speeds, q[:, 0])
+                z = np.interp(w, loc.speeds, q[:, 1])
+                ax.plot(y, z, "o", ms=3.5, color=col)
+                if float(np.hypot(y, z)) > 0.13 * r_max:  # no labels where dots crowd
+                    ax.annotate(f"{w:g}", (y, z), textcoords="offset points",
+                                xytext=(6, -2), fontsize=7, color=col)
+    ax.plot(0, 0, "+", color="k", ms=9)
+    ax.set_aspect("equal")
+    allq = np.concatenate(journal) * 1e6
+    span = max(np.ptp(allq[:, 0]), np.ptp(allq[:, 1]), 1e-3)
+    pad = 0.12 * span
+    x_lim = [min(allq[:, 0].min(), 0) - pad, allq[:, 0].max() + 2.5 * pad]
+    y_lim = [allq[:, 1].min() - pad, max(allq[:, 1].max(), 0) + pad]
+    side = max(x_lim[1] - x_lim[0], y_lim[1] - y_lim[0])
+    for lim in (x_lim, y_lim):
+        grow = 0.5 * (side - (lim[1] - lim[0]))
+        lim[0], lim[1] = lim[0] - grow, lim[1] + grow
+    ax.set_xlim(*x_lim)
+    ax.set_ylim(*y_lim)
+    ax.set_xlabel("journal centre $y_J$ [µm]")
+    ax.set_ylabel("journal centre $z_J$ [µm]")
+    ax.set_title(title, fontsize=9.5)
+    if legend:
+        ax.legend(fontsize=8, loc="lower left", title="dots: speed [rad/s]",
+                  title_fontsize=7.5)
 
 
 def _mark_events(ax: Any, sa: StabilityAnalysis) -> None:

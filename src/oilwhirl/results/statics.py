@@ -98,6 +98,10 @@ class EquilibriumLocus(ComparableResult):
         m.
     eccentricity_ratios : ndarray, shape (n,)
     attitude_angles_deg : ndarray, shape (n,)
+        Of the first bearing's journal (the rotor's only pair for the paper's rotor).
+    bearing_journal_positions : ndarray, shape (n, bearings, 2), or None
+        A rotor in several ``[[bearing]]`` tables: each bearing's journal, m.
+    bearing_eccentricity_ratios : ndarray, shape (n, bearings), or None
     """
 
     case: Case
@@ -106,10 +110,13 @@ class EquilibriumLocus(ComparableResult):
     shell_positions: np.ndarray
     eccentricity_ratios: np.ndarray
     attitude_angles_deg: np.ndarray
+    bearing_journal_positions: np.ndarray | None = None
+    bearing_eccentricity_ratios: np.ndarray | None = None
 
     def as_dict(self) -> dict[str, object]:
-        """JSON-ready, SI units."""
-        return {
+        """JSON-ready, SI units; a rotor in several bearings adds ``"bearings"``, each
+        ``{"journal_positions", "eccentricity_ratios"}`` over the speeds."""
+        out: dict[str, object] = {
             "control": self.case.control.as_dict(),
             "speeds": self.speeds.tolist(),
             "journal_positions": self.journal_positions.tolist(),
@@ -117,6 +124,13 @@ class EquilibriumLocus(ComparableResult):
             "eccentricity_ratios": self.eccentricity_ratios.tolist(),
             "attitude_angles_deg": self.attitude_angles_deg.tolist(),
         }
+        if self.bearing_journal_positions is not None:
+            assert self.bearing_eccentricity_ratios is not None
+            out["bearings"] = [
+                {"journal_positions": self.bearing_journal_positions[:, k].tolist(),
+                 "eccentricity_ratios": self.bearing_eccentricity_ratios[:, k].tolist()}
+                for k in range(self.bearing_journal_positions.shape[1])]
+        return out
 
 
 @dataclass(frozen=True, eq=False)
