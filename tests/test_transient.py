@@ -473,3 +473,25 @@ def test_auto_switch_races_dp5_against_rodas4_and_backs_off() -> None:
     # Rodas4: the first chunk, then after each loss its wait and the chunk that probes
     assert switch.steps == {"rodas4": 250 * (1 + sum(w + 1 for w in waits)),
                             "dp5": 375 * 9 + 300}
+
+
+def test_auto_starts_with_rodas4_where_a_bearing_has_its_own_law_without_kd() -> None:
+    """A Jeffcott rotor whose second bearing has its own P law, under a PD law at the
+    case: that bearing's film stays stiff, so auto starts with Rodas4 (0.2 s at 1000
+    rad/s: 2 740 steps, where dp5 took 117 982; a run-up under that PD law ran dp5
+    into its 50 M step limit at 1.9 s). Under the same law in bearings without laws of
+    their own auto keeps dp5."""
+    from oilwhirl.analyses.transient import auto_method  # noqa: PLC0415
+    from real_rotors import JEFFCOTT_ROTORS, TWO_BEARINGS  # noqa: PLC0415
+
+    law = Controller.pd(2.0, 1e-3)
+    mixed = TWO_BEARINGS["jeffcott-two-bearings"]
+    assert auto_method(law, 1000.0) == "dp5"
+    assert auto_method(law, 1000.0, JEFFCOTT_ROTORS["jeffcott-paper"]) == "dp5"
+    assert auto_method(law, 1000.0, mixed) == "rodas4"
+    auto = simulate(mixed, 1000.0, t_end=0.2, control=law)
+    dp5 = simulate(mixed, 1000.0, t_end=0.2, control=law, method="dp5")
+    assert auto.phases[0].method.startswith("rodas4")
+    assert 20 * auto.totals()["steps"] < dp5.totals()["steps"]
+    c = mixed.bearings[0].radial_clearance
+    assert_allclose(auto.journal_position, dp5.journal_position, rtol=0, atol=1e-6 * c)

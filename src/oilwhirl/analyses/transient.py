@@ -82,8 +82,9 @@ AUTO_STIFFNESS_RATIO = 100.0
 """``auto`` takes dp5 while the fastest film mode is slower than this many times omega."""
 
 
-def auto_method(control: Controller, speed: float) -> str:
-    """The integrator ``method="auto"`` uses for one shell law at one speed.
+def auto_method(control: Controller, speed: float, case: Case | None = None) -> str:
+    """The integrator ``method="auto"`` starts a phase with, for one shell law at one
+    speed (on ``case``, whose bearings may have laws of their own).
 
     Without a derivative gain the film damping ``B`` acts on the rotor's own 0.78 kg and
     grows without bound towards the shell: the equations are stiff, and the L-stable
@@ -91,11 +92,15 @@ def auto_method(control: Controller, speed: float) -> str:
     ``benchmarks/bench_transient.py``). A derivative gain adds the mass ``2 kd B``, which
     caps the fastest film mode at ``(1 + kp) / kd`` whatever ``B`` is; while that is below
     ``AUTO_STIFFNESS_RATIO`` times the speed, Dormand–Prince 5(4) (the paper's method) is
-    cheaper per step and takes about as few.
-    """
-    if control.kd > 0.0 and (1.0 + control.kp) / control.kd < AUTO_STIFFNESS_RATIO * speed:
-        return "dp5"
-    return "rodas4"
+    cheaper per step and takes about as few. Every bearing must be so: one whose own law
+    (``[[bearing]]`` ``law``) has no derivative gain keeps its film stiff, whatever the
+    law of the phase (a Jeffcott rotor with one bearing under its own P law and the
+    other under PD ran dp5 into its 50 M step limit)."""
+    laws = [b.control or control for b in case.bearings] if case is not None else []
+    for law in laws or [control]:
+        if not (law.kd > 0.0 and (1.0 + law.kp) / law.kd < AUTO_STIFFNESS_RATIO * speed):
+            return "rodas4"
+    return "dp5"
 
 
 AUTO_PROBE = 1.0
@@ -219,7 +224,8 @@ def _stop_message(status: int, t: float, h: float, eps: float, max_steps: int,
                 f"{eps:.10f}); results up to that time are kept")
     if status == MAX_STEPS:
         hint = (f"; {method} is limited by stability where the film is stiff: method "
-                "'auto' (the default) or 'rodas4' is the method for this"
+                "'rodas4' is the method for this ('auto' starts with dp5 only where "
+                "every bearing's derivative gain keeps its film slow)"
                 if method in ("dp5", "dop853") else "")
         return (f"step limit of {max_steps} steps per phase reached at t = {t:.9g} s "
                 f"(raise it with --max-steps / max_steps){hint}")
@@ -552,7 +558,8 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
                    zip(events, [*events[1:], (t_end, events[-1][1])], strict=True)]
     compile_start = time.perf_counter()
     system = system_for(case).equations()
-    compile_kernels(tuple(sorted({method if method != "auto" else auto_method(law, top_speed)
+    compile_kernels(tuple(sorted({method if method != "auto"
+                                  else auto_method(law, top_speed, case)
                                   for _ta, _tb, law in phases_spec})))
     compile_time = time.perf_counter() - compile_start
     run = _Phases(t_grid=t_grid, ys=np.empty((t_grid.size, system.size)),
@@ -565,7 +572,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
             i1 = int(np.searchsorted(t_grid, tb, side="right" if last_phase else "left"))
             model = system_for(case, law)
             p = model.parameters(speed, acceleration=acceleration, phase=initial_phase)
-            chosen = method if method != "auto" else auto_method(law, top_speed)
+            chosen = method if method != "auto" else auto_method(law, top_speed, case)
             phase_run = _run_phase(
                 system, p, law, ta, tb, run.y, (t_grid[i0:i1], run.ys[i0:i1], run.yps[i0:i1]),
                 error_control=model.error_control(top_speed, atol), method=chosen,
