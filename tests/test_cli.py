@@ -130,6 +130,8 @@ def test_bad_input_one_line_exit_2(capsys, argv, message) -> None:  # type: igno
 BAD_FILES = [
     ("[bearing]\nradial_clearance = '40.5 kg'\n", "is a mass, expected a length"),
     ("[bearing]\nclearance = 4e-5\n", "did you mean 'radial_clearance'"),
+    ("[bearing]\nmodel = 'finite'\ncavitation = 'reynolds'\ngrooves = 2\n"
+     "feed_pressure = '1 bar'\n", "`oilwhirl bearing --feed-pressure P`"),
     ("[rotor]\nmass = -0.78\n", "rotor.mass must be a positive"),
     ("[rotor]\nmass = 'nan kg'\n", "not finite"),
     ("[rotor]\nmass = 'lots'\n", "cannot read"),

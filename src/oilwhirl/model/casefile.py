@@ -46,7 +46,18 @@ _LISTS = ("shaft", "disc")
 """A beam rotor's lists of tables ([[shaft]], [[disc]]; [[bearing]] is a list too)."""
 
 
+_NOT_IN_CASES = {
+    "feed_pressure": "the rotor's analyses take axial grooves at ambient pressure (with a "
+                     "feed pressure the film's table would need a fourth dimension, which "
+                     "oilwhirl does not build); `oilwhirl bearing --feed-pressure P` solves "
+                     "one bearing's statics, K and C under it",
+}
+"""Keys a user may reasonably write that a case does not take, and why."""
+
+
 def _unknown(what: str, key: str, valid: list[str]) -> InputError:
+    if key in _NOT_IN_CASES:
+        return InputError(f"unknown {what} {key!r}: {_NOT_IN_CASES[key]}")
     hint = difflib.get_close_matches(key, valid, n=1)
     suggestion = f" (did you mean {hint[0]!r}?)" if hint else ""
     return InputError(f"unknown {what} {key!r}{suggestion}; valid: {', '.join(valid)}")
