@@ -155,3 +155,29 @@ def test_regions_nest_and_share_one_flag() -> None:
     assert signal.getsignal(signal.SIGINT) is before
     assert not interrupt_requested()
     check_interrupt()  # outside a region: nothing pending, nothing raised
+
+
+def test_a_ctrl_c_inside_an_extension_modules_import_is_an_interrupt(capsys) -> None:  # type: ignore[no-untyped-def]
+    """A SIGINT that lands while CPython initialises an extension module (matplotlib's
+    ``_image``, first imported when ``bearing --chart`` draws) surfaces as ``ImportError:
+    initialization failed`` caused by the KeyboardInterrupt: CI's fresh clone met it in
+    ``test_jfo.py``'s real-SIGINT test (a traceback, exit 1). The command reports it as
+    the interrupt it is, one line, exit 130; an ImportError of its own stays an error."""
+    import argparse  # noqa: PLC0415
+
+    from oilwhirl.cli import _run  # noqa: PLC0415
+
+    def interrupted_import(_args: argparse.Namespace) -> int:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise ImportError("initialization failed") from exc
+
+    def broken_import(_args: argparse.Namespace) -> int:
+        raise ImportError("no module named nowhere")
+
+    args = argparse.Namespace(command="bearing", handler=interrupted_import)
+    assert _run(args) == 130
+    assert capsys.readouterr().err == "oilwhirl bearing: interrupted\n"
+    with pytest.raises(ImportError, match="nowhere"):
+        _run(argparse.Namespace(command="bearing", handler=broken_import))

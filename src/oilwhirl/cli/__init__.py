@@ -99,10 +99,12 @@ def _run(args: argparse.Namespace) -> int:
         kept = f"; {exc}" if str(exc) else ""
         print(f"oilwhirl {args.command}: interrupted{kept}", file=sys.stderr)
         return EXIT_INTERRUPTED
-    except SystemError as exc:
+    except (SystemError, ImportError) as exc:
         # A Ctrl-C that landed while a compiled kernel returned (outside the regions of
         # oilwhirl.interrupt, or a second Ctrl-C): numba reports it as a SystemError whose
-        # context is the KeyboardInterrupt.
+        # context is the KeyboardInterrupt. One that lands while an extension module
+        # initialises (matplotlib's _image, imported when a figure is first drawn) is an
+        # ImportError "initialization failed" caused by it.
         if isinstance(exc.__context__ or exc.__cause__, KeyboardInterrupt):
             print(f"oilwhirl {args.command}: interrupted", file=sys.stderr)
             return EXIT_INTERRUPTED
