@@ -319,6 +319,13 @@ class _AutoSwitch:
         return radius
 
     @property
+    def split(self) -> tuple[tuple[str, int], ...]:
+        """Each method's accepted steps, in the order first used, where the phase used
+        both; empty where it used one."""
+        used = tuple((m, k) for m, k in self.steps.items() if k > 0)
+        return used if len(used) > 1 else ()
+
+    @property
     def label(self) -> str:
         """The methods the phase used, in the order first used ("rodas4+dp5")."""
         return "+".join(m for m, k in self.steps.items() if k > 0) or self.method
@@ -372,9 +379,9 @@ def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float
         left = max_steps - int(stats[S_ACCEPTED] + stats[S_REJECTED])
         budget = min(left, CHUNK_STEPS)
         race = switch.race(t, stop) if switch is not None else None
-        raced = race is not None and race < budget
-        if race is not None and raced:
-            budget = race
+        raced = False
+        if race is not None and race < budget:
+            budget, raced = race, True
         t_chunk, accepted, i_chunk = t, int(stats[S_ACCEPTED]), i_out
         status, t, y, h, i_out, i_step = integrate_chunk(
             system, method if switch is None else switch.method, p, t, y, stop, h0=h,
@@ -417,9 +424,7 @@ def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float
         accepted_steps=int(stats[S_ACCEPTED]), rejected_steps=int(stats[S_REJECTED]),
         rhs_evaluations=int(stats[S_NFEV]), jacobian_evaluations=int(stats[S_NJEV]),
         lu_decompositions=int(stats[S_NLU]), contact_rejections=int(stats[S_CONTACT_REJECTS]),
-        wall_time_s=wall,
-        steps_by_method=() if switch is None or "+" not in switch.label else tuple(
-            (m, k) for m, k in switch.steps.items() if k > 0))
+        wall_time_s=wall, steps_by_method=() if switch is None else switch.split)
     return _PhaseRun(t=t_out[:i_out], y_out=y_out[:i_out], yp_out=yp_out[:i_out], y=y, h=h,
                      status=status, interrupted=interrupted, stats=phase_stats)
 
