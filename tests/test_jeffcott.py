@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from conftest import OTHER_ROTORS
 from oilwhirl import (
     Bearing,
     Case,
@@ -42,6 +43,7 @@ from oilwhirl import (
 )
 from oilwhirl.analyses.linear import state_matrix, system_state_matrix
 from oilwhirl.errors import InputError
+from oilwhirl.model.casefile import case_to_toml
 from oilwhirl.systems.jeffcott import JeffcottRotor
 from oilwhirl.systems.jeffcott_structure import JeffcottStructure
 from oilwhirl.systems.rigid import system_for
@@ -409,8 +411,8 @@ def test_campbell_follows_the_modes_and_finds_the_critical_speed() -> None:
     assert cd.critical_speeds[0][0] == pytest.approx(bending, rel=1e-3)
     sa = stability_vs_speed(case, speeds)
     assert sa.threshold_speed is not None
-    growing = speeds[np.nanmin(cd.log_decrements, axis=1) < 0]
-    assert growing[0] >= sa.threshold_speed > growing[0] - (speeds[1] - speeds[0])
+    assert cd.growing_from is not None
+    assert cd.growing_from >= sa.threshold_speed > cd.growing_from - (speeds[1] - speeds[0])
     assert cd.as_dict()["critical_speeds"][0]["mode"] == cd.critical_speeds[0][1] + 1
 
 
@@ -429,6 +431,23 @@ def test_campbell_command(tmp_path) -> None:  # type: ignore[no-untyped-def]
     bad = _oilwhirl("campbell", "--speed-min", "2000", "--speed-max", "200", cwd=tmp_path)
     assert bad.returncode == 2
     assert len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_campbell_from_overdamped_speeds_warns_of_nothing(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """The 100 kg rotor in long bearings has no oscillating mode below about 60 rad/s: its
+    rows of the diagram are all NaN, which once leaked numpy's "All-NaN slice" warning
+    to the user's terminal."""
+    (tmp_path / "long.toml").write_text(case_to_toml(OTHER_ROTORS["long"]))
+    run = _oilwhirl("campbell", "--speed-min", "31", "--speed-max", "619", "--points", "40",
+                    "--case", "long.toml", "--json", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert "warning" not in run.stderr.lower(), run.stderr
+    out = json.loads(run.stdout)
+    assert all(x is None for x in out["natural_frequencies"][0])  # overdamped at 31 rad/s
+    cd = campbell(OTHER_ROTORS["long"], np.linspace(31.0, 619.0, 40))
+    assert cd.growing_from is not None
+    assert out["log_decrements"][-1] == [None if np.isnan(x) else x
+                                         for x in cd.log_decrements[-1]]
 
 
 def _literal_jeffcott_rhs(case: Case, w: float):  # type: ignore[no-untyped-def]

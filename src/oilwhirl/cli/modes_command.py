@@ -101,9 +101,9 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
                   "(forward) crosses 1x")
     else:
         print("  no forward mode crosses 1x in the range")
-    unstable = np.flatnonzero(np.nanmin(cd.log_decrements, axis=1) < 0)
-    print("  every mode is damped over the range" if unstable.size == 0 else
-          f"  a mode grows from {cd.speeds[unstable[0]]:g} rad/s on (negative log decrement)")
+    growing = cd.growing_from
+    print("  every mode is damped over the range" if growing is None else
+          f"  a mode grows from {growing:g} rad/s on (negative log decrement)")
     if target is not None:
         print(f"  figure: {target}")
     return EXIT_OK

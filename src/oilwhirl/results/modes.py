@@ -132,6 +132,13 @@ class CampbellDiagram(ComparableResult):
     whirl_directions: np.ndarray
     critical_speeds: tuple[tuple[float, int], ...]
 
+    @property
+    def growing_from(self) -> float | None:
+        """The first grid speed where a mode has a negative log decrement (rad/s), or
+        None; a speed where every mode is overdamped (a row of NaN) has none."""
+        growing = np.flatnonzero((self.log_decrements < 0).any(axis=1))
+        return float(self.speeds[growing[0]]) if growing.size else None
+
     def as_dict(self) -> dict[str, object]:
         """JSON-ready, SI units (the ``oilwhirl campbell --json`` keys); no mode is
         ``null``."""
