@@ -19,6 +19,7 @@ from oilwhirl import (
     FiniteFilm,
     Rotor,
     bearing_state,
+    film_force,
     find_equilibrium,
     linearize,
     paper_case,
@@ -202,6 +203,47 @@ def test_rotor_jacobian_with_the_reynolds_film(law: Controller,  # type: ignore[
     # the Jacobian's B is the table's symmetric part (the interpolated dF/du is not
     # exactly symmetric): 1e-3 of the largest entry
     assert np.abs(jac - fd).max() < 1e-3 * np.abs(fd).max()
+
+
+def test_newtons_stop_on_its_contraction() -> None:
+    """The stop of the journals' Newton (Hairer & Wanner's theta / (1 - theta) |step|
+    below the tolerance): never after the first step alone, at once below the
+    tolerance, after a quadratic step of 1e-9 following one of 1e-5 (the next would be
+    1e-18), never while the steps grow."""
+    from oilwhirl.systems.journal import NEWTON_RTOL, newton_converged  # noqa: PLC0415
+
+    assert not newton_converged(1e-3, math.inf, 1.0)
+    assert newton_converged(0.5 * NEWTON_RTOL, math.inf, 1.0)
+    assert newton_converged(1e-9, 1e-5, 10.0)  # theta 1e-4: the next about 1e-13 of 10
+    assert not newton_converged(1e-9, 1e-6, 1.0)  # theta 1e-3: the next 1e-12 of 1
+    assert not newton_converged(2e-13, 1e-13, 1.0)
+
+
+def test_the_pd_laws_acceleration_solves_the_equation_of_motion() -> None:
+    """Under PD the Reynolds film's right-hand side finds the journal's acceleration by
+    Newton and stops on its contraction estimate (systems.journal.newton_converged), a
+    film evaluation before the step itself is small: the acceleration it returns still
+    satisfies ``m a = -m g e_z - 2 f_shell(d, (1 + kp) v + kd a)`` (eq. 2 with eqs. 11-12)
+    to 1e-12 of the weight, at states from the equilibrium out to e/c 0.8."""
+    from oilwhirl.systems.rigid import rotor_parameters, system_for  # noqa: PLC0415
+
+    law = Controller.pd(2.0, 1e-3)
+    case = PAPER_REYNOLDS.replace_path("rotor.unbalance_eccentricity", 0.0).with_control(law)
+    w, m, g, c = 700.0, case.rotor.mass, case.gravity, case.bearing.radial_clearance
+    p = rotor_parameters(case, w, law)
+    system = system_for(case, law).equations()
+    eq = find_equilibrium(case, w).journal_position
+    rng = np.random.default_rng(7)
+    for reach in (0.0, 0.2, 0.5, 0.8):
+        q = eq + reach * c * np.array([0.6, -0.8]) / 3.0
+        v = rng.normal(size=2) * 0.1 * c * w / 3.0
+        out = np.empty(4)
+        assert system.rhs(0.0, np.r_[q, v], p, out) == 0
+        a = out[2:]
+        d, u = 3.0 * q + 1e-3 * v, 3.0 * v + 1e-3 * a
+        shell = film_force(case.bearing, w, d, u).on_journal
+        residual = m * a - (np.array([0.0, -m * g]) + 2.0 * shell)
+        assert np.abs(residual).max() < 1e-12 * m * g, (reach, residual)
 
 
 @pytest.mark.slow

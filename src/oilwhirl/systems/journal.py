@@ -19,11 +19,13 @@ each rotor model's compiled right-hand side and Jacobian.
 
 from __future__ import annotations
 
+import math
+
 from numba import njit
 
 from oilwhirl.films.force import affine_force_split
 
-__all__ = ["journal_acceleration", "journal_jacobian_rows"]
+__all__ = ["NEWTON_RTOL", "journal_acceleration", "journal_jacobian_rows", "newton_converged"]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -68,3 +70,26 @@ def journal_jacobian_rows(jac, row, col_q, col_v, count, kp1, kd, i11, i12, i21,
         jac[row + 1, col_q + j] = i21 * gq0 + i22 * gq1
         jac[row, col_v + j] = i11 * gv0 + i12 * gv1
         jac[row + 1, col_v + j] = i21 * gv0 + i22 * gv1
+
+
+NEWTON_RTOL = 1e-13
+"""Relative accuracy of the journals' accelerations solved by Newton where a film is not
+affine in the velocity (the Reynolds condition)."""
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def newton_converged(size, last, scale):
+    """Whether a Newton on the journals' accelerations may stop after a step of 1-norm
+    ``size`` (the one before: ``last``, infinite after the first step) at an iterate of
+    1-norm ``scale``: the step is below the tolerance, or the contraction
+    ``theta = size / last`` says the next one would be, ``theta / (1 - theta) size``
+    (Hairer & Wanner, *Solving ODEs II*, Sec. IV.8). Under Newton's quadratic
+    convergence that saves the last film evaluation, whose step is some 1e-18 of the
+    acceleration."""
+    tol = NEWTON_RTOL * scale + 1e-300
+    if size <= tol:
+        return True
+    if not last < math.inf:  # the first step: no contraction to go by
+        return False
+    theta = size / last
+    return theta < 1.0 and theta / (1.0 - theta) * size <= tol

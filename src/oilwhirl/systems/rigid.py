@@ -41,7 +41,11 @@ from oilwhirl.films.force import (
 )
 from oilwhirl.kernels import UNCOUNTED
 from oilwhirl.model.case import Case, Controller
-from oilwhirl.systems.journal import journal_acceleration, journal_jacobian_rows
+from oilwhirl.systems.journal import (
+    journal_acceleration,
+    journal_jacobian_rows,
+    newton_converged,
+)
 from oilwhirl.systems.kinematics import (
     kinematic_gain,
     relative_motion,
@@ -218,6 +222,7 @@ def _reynolds_acceleration(t, y, p):
     ay, az = 0.0, 0.0
     i11, i12, i21, i22 = 1.0 / m, 0.0, 0.0, 1.0 / m
     wy, wz = 0.0, 0.0
+    last = math.inf
     for _ in range(30):
         uy, uz = kp1 * y[2] + kd * ay, kp1 * y[3] + kd * az
         (fy, fz, _k00, _k01, _k10, _k11, b00, b01, b10, b11, wy,
@@ -231,8 +236,10 @@ def _reynolds_acceleration(t, y, p):
         ay -= sy
         az -= sz
         i11, i12, i21, i22 = m22 * inv_det, -m12 * inv_det, -m21 * inv_det, m11 * inv_det
-        if kd == 0.0 or abs(sy) + abs(sz) <= 1e-13 * (abs(ay) + abs(az)) + 1e-300:
+        size = abs(sy) + abs(sz)
+        if kd == 0.0 or newton_converged(size, last, abs(ay) + abs(az)):
             break
+        last = size
     return ay, az, i11, i12, i21, i22, wy, wz
 
 

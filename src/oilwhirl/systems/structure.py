@@ -31,6 +31,7 @@ make no array of their own, and compile without numba's reference counting.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -46,6 +47,7 @@ from oilwhirl.films.force import (
 )
 from oilwhirl.films.tabulated_reynolds import REYNOLDS_INDEX
 from oilwhirl.kernels import UNCOUNTED
+from oilwhirl.systems.journal import newton_converged
 from oilwhirl.systems.kinematics import (
     relative_motion,
     speed_and_phase,
@@ -300,6 +302,7 @@ def _reynolds_free(t, y, p, a, films):
     f = np.empty(m)
     newton = np.empty((m, m))
     residual = np.empty(m)
+    last = math.inf
     for _iteration in range(30):
         for i in range(nb):
             k0, c, kp, kd, film_at, j = bearing_entries(p, i)
@@ -335,8 +338,9 @@ def _reynolds_free(t, y, p, a, films):
             aj[r] -= step[r]
             size += abs(step[r])
             scale += abs(aj[r])
-        if size <= 1e-13 * scale + 1e-300:
+        if newton_converged(size, last, scale):
             break
+        last = size
     # every film's force on the structure, then the convention's kd B a back in
     for i in range(nb):
         _k0, _c, _kp, kd, _at, j = bearing_entries(p, i)
