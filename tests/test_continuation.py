@@ -203,3 +203,39 @@ def test_continue_starts_anywhere_on_the_corpus(corpus) -> None:  # type: ignore
                                            direction=direction, max_points=6)
                 assert branch.speeds[0] == pytest.approx(start, rel=1e-12)
                 assert branch.speeds.size >= 2, (name, law.label, start, branch.message)
+
+
+def test_many_bifurcations_of_period_two_orbits_share_one_legend_entry() -> None:
+    """The three-bearing beam's period-2 orbits doubled again and again (six points
+    within 150 rad/s): one label each piled up into an unreadable block. A few keep
+    their labels (the paper's one fold); more are marked and summed up in the legend."""
+    from types import SimpleNamespace  # noqa: PLC0415
+
+    from oilwhirl.report.plot_bifurcations import plot_branch  # noqa: PLC0415
+
+    case = paper_case()
+    c = case.bearing.radial_clearance
+    speeds = np.linspace(400.0, 1000.0, 31)
+
+    def bif(kind: str, speed: float) -> SimpleNamespace:
+        return SimpleNamespace(kind=kind, speed=speed, multiplier=complex(-1.0, 0.0))
+
+    def branch(s: np.ndarray, n_bifurcations: int) -> SimpleNamespace:
+        return SimpleNamespace(
+            case=case, speeds=s, amplitudes=0.1 * c + 0.0 * s, stable=s < 700.0,
+            multipliers=np.column_stack([0.5 + s / 1400.0, 0.4 + 0.0 * s]),
+            status="ok", station="journal",
+            bifurcations=[bif("period_doubling", float(v))
+                          for v in np.linspace(s.min() + 10, s.max() - 10, n_bifurcations)])
+
+    for count, labelled in ((1, True), (6, False)):
+        side = branch(np.linspace(700.0, 900.0, 21), count)
+        side.amplitudes = np.linspace(0.1, 0.4, 21) * c
+        fig = plot_branch(branch(speeds, 1), None, [side])
+        ax = fig.axes[0]
+        texts = [t.get_text() for t in ax.texts]
+        own = [t for t in texts if "of the period-2 orbit" in t]
+        legend = [t.get_text() for t in ax.get_legend().get_texts()]
+        assert len(own) == (count if labelled else 0), texts
+        assert any(f"{count} bifurcations of the period-2 orbits" in t for t in legend) \
+            is not labelled, legend

@@ -19,6 +19,10 @@ BIFURCATION_NAMES = {"period_doubling": "period doubling", "fold": "fold",
           "neimark_sacker": "Neimark–Sacker", "hopf": "Hopf"}
 
 
+_LABELLED_PERIOD_TWO = 3
+"""At most this many bifurcations of the period-2 orbits get a label of their own."""
+
+
 def _stability_line(ax: Any, x: np.ndarray, y: np.ndarray, stable: np.ndarray, color: str,
                     label: str) -> None:
     """One line per run of points of equal stability: solid stable, dashed unstable (a run
@@ -55,17 +59,28 @@ def plot_branch(branch: Any, threshold: float | None = None,
     c = branch.case.bearing.radial_clearance
     amp = branch.amplitudes / c
     _stability_line(ax_a, branch.speeds, amp, branch.stable, COLORS[0], "periodic response")
+    # A period-2 orbit's own bifurcations are labelled one by one only while they are
+    # few: a rotor whose period-2 orbits double again and again (the three-bearing beam:
+    # nine of them within 350 rad/s) gets one legend entry instead of a pile of labels.
+    marks = [(b, float(s.amplitudes[np.argmin(abs(s.speeds - b.speed))] / c))
+             for s in switched for b in s.bifurcations]
     for i, s in enumerate(switched):
         stable = np.r_[s.stable[1:2], s.stable[1:]]  # the switch point itself is neutral
         _stability_line(ax_a, s.speeds, s.amplitudes / c, stable, COLORS[4],
                         "period-2 orbit" if i == 0 else "")
-        for b in s.bifurcations:
-            y = float(s.amplitudes[np.argmin(abs(s.speeds - b.speed))] / c)
-            ax_a.plot([b.speed], [y], "D", ms=6, mfc="none", mec=COLORS[4], mew=1.4)
+    for b, y in marks:
+        ax_a.plot([b.speed], [y], "D", ms=6, mfc="none", mec=COLORS[4], mew=1.4)
+        if len(marks) <= _LABELLED_PERIOD_TWO:
             ax_a.annotate(f"{BIFURCATION_NAMES[b.kind]} of the period-2 orbit\n"
                           f"{b.speed:.2f} rad/s",
                           (b.speed, y), xytext=(12, -24), textcoords="offset points",
                           fontsize=8)
+    if len(marks) > _LABELLED_PERIOD_TWO:
+        kinds = sorted({BIFURCATION_NAMES[b.kind] for b, _y in marks})
+        ax_a.plot([], [], "D", ms=6, mfc="none", mec=COLORS[4], mew=1.4, ls="none",
+                  label=f"{len(marks)} bifurcations of the period-2 orbits "
+                        f"({', '.join(kinds)}), {min(b.speed for b, _y in marks):.0f}–"
+                        f"{max(b.speed for b, _y in marks):.0f} rad/s")
     for i, b in enumerate(branch.bifurcations):
         y = _nearest(branch.speeds, amp, b.speed)
         for ax, value in ((ax_a, y), (ax_m, abs(b.multiplier))):
@@ -90,7 +105,10 @@ def plot_branch(branch: Any, threshold: float | None = None,
         ax_a.plot([], [], ":", color=COLORS[1],
                   label=f"linear threshold of the equilibrium, {threshold:.0f} rad/s"
                   + ("" if inside else " (beyond this range)"))
-    ax_a.set_ylim(bottom=0.0, top=1.25 * float(np.nanmax(np.concatenate(
+    # room above the branches for a legend of five entries when the period-2 orbits'
+    # bifurcations are summed up in it
+    headroom = 1.7 if len(marks) > _LABELLED_PERIOD_TWO else 1.25
+    ax_a.set_ylim(bottom=0.0, top=headroom * float(np.nanmax(np.concatenate(
         [amp, *[s.amplitudes / c for s in switched]]))))
     ax_a.set_ylabel(f"{_station_of(branch)}'s orbit, half peak-to-peak / c [-]")
     ax_a.legend(fontsize=8, loc="upper right" if switched else "upper left")
