@@ -181,3 +181,36 @@ def test_a_ctrl_c_inside_an_extension_modules_import_is_an_interrupt(capsys) -> 
     assert capsys.readouterr().err == "oilwhirl bearing: interrupted\n"
     with pytest.raises(ImportError, match="nowhere"):
         _run(argparse.Namespace(command="bearing", handler=broken_import))
+
+
+_CAUGHT_IN_EVAL = '''
+import ctypes, sys
+import oilwhirl.cli.floquet_command as command
+
+def interrupted(args):
+    exec("raise KeyboardInterrupt")  # as numba's import does in namedtuple's eval
+
+command._cmd_floquet = interrupted
+from oilwhirl.cli import main
+
+sys.argv = ["oilwhirl", "floquet", "--speed", "733"]
+status = main()
+flag = ctypes.c_int.in_dll(ctypes.pythonapi, "_Py_UnhandledKeyboardInterrupt").value
+print(f"unhandled flag {flag}", file=sys.stderr)
+sys.exit(status)
+'''
+
+
+def test_an_interrupt_caught_after_it_left_an_eval_exits_130(tmp_path: Path) -> None:
+    """A Ctrl-C 0.5 s into `python -m oilwhirl floquet` lands in numba's import, inside
+    the ``eval`` of ``collections.namedtuple``; oilwhirl catches it and returns 130, but
+    CPython 3.11 had marked the interrupt unhandled as it left the eval and, under -m,
+    killed itself with SIGINT at exit (status -2, 5 of 12 tries at 0.5-0.55 s). main()
+    now clears that mark: the program run as a module, its handler interrupted inside
+    an exec of a string, ends with the mark cleared and exit 130."""
+    (tmp_path / "caught_in_eval.py").write_text(_CAUGHT_IN_EVAL)
+    run = subprocess.run([sys.executable, "-m", "caught_in_eval"], cwd=tmp_path, text=True,
+                         capture_output=True, timeout=120, check=False)
+    assert run.returncode == 130, (run.returncode, run.stderr)
+    assert run.stderr.splitlines() == ["oilwhirl floquet: interrupted",
+                                       "unhandled flag 0"], run.stderr

@@ -79,6 +79,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         if argv is None:  # the program itself, not a caller's test: its output is out, and
             # a late Ctrl-C must not turn a finished run into a death by signal at exit
             signal.signal(signal.SIGINT, signal.SIG_IGN)
+            _forget_handled_interrupt()
+
+
+def _forget_handled_interrupt() -> None:
+    """Clear CPython's record of a KeyboardInterrupt that left code run by ``eval`` or
+    ``exec`` of a string (``collections.namedtuple`` does it while numba is imported):
+    CPython 3.11 sets ``_Py_UnhandledKeyboardInterrupt`` there even when the program
+    catches the interrupt later, and at exit kills itself with SIGINT instead of
+    returning the program's status (130 for an interrupted run). An interrupt that
+    really escapes :func:`main` sets it again on its way out of ``runpy``."""
+    import ctypes  # noqa: PLC0415 - only at exit
+
+    try:
+        ctypes.c_int.in_dll(ctypes.pythonapi, "_Py_UnhandledKeyboardInterrupt").value = 0
+    except (AttributeError, ValueError, OSError):  # another interpreter, or a later one
+        pass
 
 
 def _run(args: argparse.Namespace) -> int:
