@@ -109,9 +109,8 @@ def main() -> None:
     print(f"static Reynolds solve, 100x20        {ours * 1e3:8.3f} ms   scipy.sparse "
           f"active set {base * 1e3:8.1f} ms   ratio {base / ours:6.0f}x   goal < 1 ms")
 
-    finite_table._cached.cache_clear()
     t = time.perf_counter()
-    finite_table._build(0.5)
+    finite_table._series(0.5)  # the table with its series in (D/L)^2, as built
     table = time.perf_counter() - t
     t = time.perf_counter()
     grids = (FilmGrid(480, 40), FilmGrid(960, 80))
@@ -162,10 +161,10 @@ def grooved_rows() -> None:
     grooved = plain.replace_path("bearing.grooves", 2)
     b = grooved.bearing
     t = time.perf_counter()
-    reynolds_table._build_grooved(b.length / (2 * b.bore_radius), b.groove_list)
+    reynolds_table._grooved_series(b.slenderness, b.groove_list)
     build = time.perf_counter() - t
     t = time.perf_counter()
-    reynolds_table._build(b.length / (2 * b.bore_radius))
+    reynolds_table._series(b.slenderness)
     build_plain = time.perf_counter() - t
     print(f"grooved Reynolds table, one geometry {build:8.2f} s    plain bearing's "
           f"{build_plain:8.2f} s    ratio {build / build_plain:6.1f}")

@@ -31,6 +31,8 @@ from oilwhirl.films import finite_table, reynolds_table, tabulated, tabulated_re
 from oilwhirl.films.finite import FilmGrid
 from oilwhirl.films.force import film_block
 from oilwhirl.films.modal import pi_film_coefficients
+from oilwhirl.films.reynolds import solve_film
+from oilwhirl.films.table_cache import series_sum
 from oilwhirl.model.case import Controller
 
 PAPER_FINITE = paper_case().replace_path("bearing.model", "finite")
@@ -269,20 +271,87 @@ def test_reynolds_threshold_against_the_direct_linear_analysis(threshold_against
     assert growth < 1e-3
 
 
+@pytest.mark.parametrize(("ld", "eps"), [(0.25, 0.1), (0.5, 0.6), (1.0, 0.95)])
+def test_the_modal_series_in_the_slenderness(ld: float, eps: float) -> None:
+    """The pi-film's coefficients summed from their third-order Taylor series in
+    (D/L)^2 against the modal solution solved at the new L/D: 1e-8 at a relative change
+    delta = 5.4e-3 of (D/L)^2 (the paper's bore against its journal, 4c/D), 1e-6 at
+    2e-2; row 0 is the solution itself."""
+    series = pi_film_coefficients(ld, eps, orders=finite_table.SERIES_ORDERS)
+    assert_allclose(series[0], pi_film_coefficients(ld, eps), rtol=1e-14)
+    for delta, tol in ((5.4e-3, 1e-8), (2e-2, 1e-6)):
+        direct = pi_film_coefficients(ld / math.sqrt(1 + delta), eps)
+        summed = series_sum(series, ld / math.sqrt(1 + delta), ld)
+        assert np.abs(summed - direct).max() < tol * np.abs(direct).max(), delta
+
+
+@pytest.mark.parametrize("grooved", [False, True], ids=["plain", "grooved"])
+def test_the_reynolds_series_in_the_slenderness(grooved: bool) -> None:
+    """The Reynolds film's force summed from its third-order series in (D/L)^2 (each
+    order a back substitution with the solver's LU) against direct solves at the bore's
+    L/D, delta = 5.4e-3 from the journal's: within 1e-5 of the force (observed 2e-6).
+    What is left is the active set: a node that would change sides of the cavitation
+    boundary between the two L/D keeps the reference's side (where none does, the first
+    two points, the sum misses by its truncation, 3e-10)."""
+    from oilwhirl.films.finite import even_grooves  # noqa: PLC0415
+
+    grooves = even_grooves(2, 0.0, math.radians(20.0)) if grooved else ()
+    ld = 0.5
+    bore = ld / math.sqrt(1.0 + 5.4e-3)
+    points = [((0.5, -0.3), (0.0, 0.0)), ((0.2, 0.75), (0.3, -0.2)),
+              ((0.3, -0.6), (0.1, 0.2)), ((-0.7, 0.1), (0.05, -0.3))]
+    for position, velocity in points:
+        series = solve_film(ld, position, velocity, 1.0, grooves=grooves,
+                            slenderness_orders=reynolds_table.SERIES_ORDERS).force_series
+        assert series is not None
+        direct = solve_film(bore, position, velocity, 1.0, grooves=grooves).force
+        error = np.abs(series_sum(series, bore, ld) - direct).max() / np.abs(direct).max()
+        assert error < 1e-5, (position, error)
+
+
+def test_every_clearance_of_a_bearing_reads_one_table(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """A boundary in (speed, clearance) on a finite film built a table at each of 156
+    of its 422 evaluations (L/D = L/(D_J + 2c) moves with c; 188-281 s on the corpus
+    against 3-6 s in short films). The table is built at the journal's L/D and summed to
+    the bore's: three clearances write one file, and the widest's block (c/R = 5.3e-3,
+    delta = 1.07e-2) equals the one built at its own L/D to 1e-4 of the table's largest
+    entry (observed 5.4e-5; 2.3e-5 at the paper's 40.5 um: the active set's share,
+    above, growing with delta; the table itself is 2e-3 from direct solves)."""
+    monkeypatch.setenv("OILWHIRL_CACHE_DIR", str(tmp_path))
+    reynolds_table._cached.cache_clear()
+    reynolds_table._at.cache_clear()
+    blocks = {}
+    for c in (30e-6, 40.5e-6, 80e-6):
+        bearing = PAPER_REYNOLDS.replace_path("bearing.radial_clearance", c).bearing
+        blocks[c] = (film_block(bearing), _slenderness(bearing))
+    assert len(list((tmp_path / "films").glob("*.npy"))) == 1
+    block, ld = blocks[80e-6]
+    own = reynolds_table.film_block(ld)  # the table solved at the bore's own L/D
+    assert np.abs(block - own).max() < 1e-4 * np.abs(own).max()
+    assert len(list((tmp_path / "films").glob("*.npy"))) == 2
+    reynolds_table._cached.cache_clear()
+    reynolds_table._at.cache_clear()
+
+
+def _forget_pi_film_tables() -> None:
+    finite_table._cached.cache_clear()
+    finite_table._at.cache_clear()
+
+
 def test_a_table_is_built_once_and_read_from_disk(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
     """A second process (here: a cleared memory cache) reads the table from disk; a
     damaged file is rebuilt, not trusted."""
     monkeypatch.setenv("OILWHIRL_CACHE_DIR", str(tmp_path))
-    finite_table._cached.cache_clear()
+    _forget_pi_film_tables()
     first = finite_table.film_block(0.7)
     files = list((tmp_path / "films").glob("*.npy"))
     assert len(files) == 1
-    finite_table._cached.cache_clear()
+    _forget_pi_film_tables()
     assert_allclose(finite_table.film_block(0.7), first, rtol=0, atol=0)
     files[0].write_bytes(b"not a table")
-    finite_table._cached.cache_clear()
+    _forget_pi_film_tables()
     assert_allclose(finite_table.film_block(0.7), first, rtol=0, atol=0)
-    finite_table._cached.cache_clear()
+    _forget_pi_film_tables()
 
 
 def test_heavy_rotor_in_a_long_finite_bearing() -> None:

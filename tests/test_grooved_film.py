@@ -317,7 +317,8 @@ def test_the_table_rows_forked_to_every_core_are_the_rows_solved_here() -> None:
         "g = even_grooves(2, 0.0, math.radians(20))\n"
         "f = functools.partial(rt.unit_squeeze_force, 0.5, psi=0.3, grooves=g, phi=0.2)\n"
         "eps = np.array([0.1, 0.5, 0.8, 0.9])\n"
-        "forked = rt._each(f, eps)\n"
+        "from oilwhirl.films.table_cache import each_node\n"
+        "forked = each_node(f, eps)\n"
         "print(all(np.array_equal(a, f(float(e))) for a, e in zip(forked, eps)))\n")
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                           timeout=300, check=True)

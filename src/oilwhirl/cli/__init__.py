@@ -89,12 +89,12 @@ def _forget_handled_interrupt() -> None:
     catches the interrupt later, and at exit kills itself with SIGINT instead of
     returning the program's status (130 for an interrupted run). An interrupt that
     really escapes :func:`main` sets it again on its way out of ``runpy``."""
-    import ctypes  # noqa: PLC0415 - only at exit
+    import contextlib  # noqa: PLC0415 - only at exit
+    import ctypes  # noqa: PLC0415
 
-    try:
+    # another interpreter, or a later CPython, may not have it
+    with contextlib.suppress(AttributeError, ValueError, OSError):
         ctypes.c_int.in_dll(ctypes.pythonapi, "_Py_UnhandledKeyboardInterrupt").value = 0
-    except (AttributeError, ValueError, OSError):  # another interpreter, or a later one
-        pass
 
 
 def _run(args: argparse.Namespace) -> int:

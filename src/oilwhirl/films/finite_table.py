@@ -6,7 +6,10 @@ condition are solved by separation into axial modes (:mod:`oilwhirl.films.modal`
 about 1e-6; the two-dimensional solver of :mod:`oilwhirl.films.reynolds` agrees, and the
 tests check it) at ``NODES`` values of ``v = sqrt(1 - eps^2)`` from :data:`V_MIN` to 1,
 divided by the long film's closed forms and splined with the exact limit ``g = 1`` at
-the shell (:mod:`oilwhirl.films.tabulated`). The block is cached as ``.npy`` under
+the shell (:mod:`oilwhirl.films.tabulated`). The ratios are solved with their Taylor
+series in ``(D/L)^2`` at the journal's L/D and summed to the bore's
+(:func:`oilwhirl.films.table_cache.series_sum`), so that every clearance of a bearing
+reads one table. The series is cached as ``.npy`` under
 :func:`oilwhirl._caches.data_cache_dir`, keyed by L/D, the grids and the table's layout,
 so a second run loads it in microseconds.
 """
@@ -21,8 +24,7 @@ import numpy as np
 from oilwhirl.films import long, model_index
 from oilwhirl.films.finite import FilmGrid
 from oilwhirl.films.modal import pi_film_coefficients
-from oilwhirl.films.table_cache import cached_table, check_slenderness
-from oilwhirl.films.tabulated import HEADER
+from oilwhirl.films.table_cache import cached_table, check_slenderness, each_node, series_sum
 
 __all__ = ["CELLS", "MODES", "NODES", "V_MIN", "direct_coefficients", "film_block",
            "nodes"]
@@ -36,7 +38,11 @@ CELLS, MODES = 1600, 120
 """Cells over the arc (and twice as many, for Richardson) and axial modes of the modal
 solution."""
 _CENTRE = 1e-4  # the ratios are even in eps: at 1e-4 they are their limit to 1e-8
-_LAYOUT = 3  # bump when the block's layout or construction changes
+SERIES_ORDERS = 3
+"""The ratios' Taylor series in ``(D/L)^2`` to the third order: a clearance's ``delta`` of
+5e-3 leaves 1e-9 (each order is another solve of every mode, so the table takes
+``SERIES_ORDERS + 1`` times as long)."""
+_LAYOUT = 4  # bump when the block's layout or construction changes
 
 
 def nodes() -> np.ndarray:
@@ -56,28 +62,53 @@ def direct_coefficients(slenderness: float, eps: float, grid: FilmGrid) -> np.nd
     return 6.0 * np.array([f[0], f[1], jac[0, 2], jac[0, 3], jac[1, 3]])
 
 
-def _build(slenderness: float) -> np.ndarray:
+def _series(reference: float) -> np.ndarray:
+    """The ratios' Taylor series in ``(D/L)^2`` about ``reference`` at every node,
+    ``(SERIES_ORDERS + 1, 5, NODES)``; the shell's node holds the exact limit 1."""
+    series = np.zeros((SERIES_ORDERS + 1, 5, NODES))
+    series[0, :, 0] = 1.0  # the shell's node: the long film's limit, for every L/D
+    series[:, :, 1:] = np.stack(each_node(functools.partial(_node, reference),
+                                          nodes()[1:]), axis=2)
+    return series
+
+
+def _node(reference: float, v: float) -> np.ndarray:
+    """The ratios' series at the node ``v``, ``(SERIES_ORDERS + 1, 5)``."""
+    eps = max(math.sqrt(max(1.0 - v * v, 0.0)), _CENTRE)
+    value = pi_film_coefficients(reference, eps, cells=CELLS, modes=MODES,
+                                 orders=SERIES_ORDERS)
+    return value / np.array(long.force_coefficients(eps))[None, :]
+
+
+def _block(ratio: np.ndarray) -> np.ndarray:
     from scipy.interpolate import CubicSpline  # noqa: PLC0415 - only to build a table
 
     v = nodes()
-    ratio = np.ones((5, NODES))  # the shell's node: the long film's limit
-    for i in range(1, NODES):
-        eps = max(math.sqrt(max(1.0 - v[i] ** 2, 0.0)), _CENTRE)
-        value = pi_film_coefficients(slenderness, eps, cells=CELLS, modes=MODES)
-        ratio[:, i] = value / np.array(long.force_coefficients(eps))
     slopes = CubicSpline(v, ratio, axis=1)(v, 1)
     return np.concatenate([[float(model_index("finite")), NODES], v, ratio.ravel(),
                            slopes.ravel()])
 
 
 @functools.lru_cache(maxsize=16)
-def _cached(slenderness: float) -> np.ndarray:
-    key = (_LAYOUT, round(slenderness, 12), NODES, V_MIN, CELLS, MODES)
-    return cached_table("finite-pi-film", key, HEADER + 11 * NODES, lambda: _build(slenderness))
+def _cached(reference: float) -> np.ndarray:
+    key = (_LAYOUT, round(reference, 12), NODES, V_MIN, CELLS, MODES, SERIES_ORDERS)
+    size = (SERIES_ORDERS + 1) * 5 * NODES
+    return cached_table("finite-pi-film", key, size,
+                        lambda: _series(reference).ravel()).reshape(SERIES_ORDERS + 1, 5,
+                                                                    NODES)
 
 
-def film_block(slenderness: float) -> np.ndarray:
-    """The finite pi-film's block for ``slenderness`` (L over the bore's diameter)."""
-    block = _cached(check_slenderness(slenderness))
+@functools.lru_cache(maxsize=64)
+def _at(slenderness: float, reference: float) -> np.ndarray:
+    block = _block(series_sum(_cached(reference), slenderness, reference))
     block.setflags(write=False)
     return block
+
+
+def film_block(slenderness: float, reference: float | None = None) -> np.ndarray:
+    """The finite pi-film's block for ``slenderness`` (L over the bore's diameter), from
+    the table built at ``reference`` (default: ``slenderness`` itself; a bearing's is
+    its journal's L/D, so that one table serves every clearance, :func:`series_sum`)."""
+    slenderness = check_slenderness(slenderness)
+    reference = slenderness if reference is None else check_slenderness(reference)
+    return _at(slenderness, reference)

@@ -290,8 +290,9 @@ def sommerfeld_number(bearing: Bearing, speed: float, load: float) -> float:
 def film_block(bearing: Bearing) -> np.ndarray:
     """The bearing's film block (:mod:`oilwhirl.films.dispatch`): ``[index]`` for the
     closed-form films; for ``"finite"`` its table after its index, built once per L/D
-    and cached: the pi-film's (:mod:`oilwhirl.films.finite_table`) or, under
-    ``cavitation = "reynolds"``, the Reynolds condition's over the squeeze direction
+    of the journal (every clearance reads it) and cached: the pi-film's
+    (:mod:`oilwhirl.films.finite_table`) or, under ``cavitation = "reynolds"``, the
+    Reynolds condition's over the squeeze direction
     (:mod:`oilwhirl.films.reynolds_table`).
 
     The Reynolds condition's table is the cached array itself, not a copy (a grooved
@@ -301,13 +302,16 @@ def film_block(bearing: Bearing) -> np.ndarray:
     if bearing.model != "finite":
         return np.array([float(model_index(bearing.model))])
     slenderness = bearing.length / (2.0 * bearing.bore_radius)
+    # the table is built at the journal's L/D and summed to the bore's: one table for
+    # every clearance (oilwhirl.films.table_cache.series_sum)
+    reference = bearing.slenderness
     if bearing.cavitation == "reynolds":
         from oilwhirl.films.reynolds_table import film_block as reynolds_block  # noqa: PLC0415
 
-        return reynolds_block(slenderness, bearing.groove_list)
+        return reynolds_block(slenderness, bearing.groove_list, reference=reference)
     from oilwhirl.films.finite_table import film_block as finite_block  # noqa: PLC0415
 
-    return finite_block(slenderness).copy()
+    return finite_block(slenderness, reference=reference).copy()
 
 
 def film_scale(bearing: Bearing) -> tuple[float, float, np.ndarray]:

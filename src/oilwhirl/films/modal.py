@@ -28,8 +28,13 @@ __all__ = ["pi_film_coefficients"]
 
 
 @njit(cache=True, error_model="numpy")
-def _modal(lam, eps, n, n_modes):
-    """``(alpha, beta, a, b, cc)`` in the long film's scale on ``n`` cells over the arc."""
+def _modal(lam, eps, n, n_modes, orders):
+    """``(alpha, beta, a, b, cc)`` in the long film's scale on ``n`` cells over the arc,
+    row 0; rows ``1 .. orders`` their Taylor coefficients in ``delta = lam' / lam - 1``
+    (``lam = (D/L)^2``). Mode ``k``'s operator is ``T - lam kappa_k^2 H^3``, so the
+    coefficients ``p_j = lam^j / j! d^j p / d lam^j`` solve
+    ``(T - lam kappa^2 H^3) p_j = lam kappa^2 H^3 p_(j-1)`` with the same elimination;
+    the tail's ``1/lam`` gives ``(-1)^j`` times its value."""
     dth = math.pi / n
     m = n - 1  # interior nodes
     aw = np.empty(m)
@@ -50,9 +55,11 @@ def _modal(lam, eps, n, n_modes):
         src[0, j] = (he - hw) / dth
         src[1, j] = 2.0 * cos_t[j]
         src[2, j] = 2.0 * sin_t[j]
-    # I[s, g] = int_0^1 int P_s g dtheta dZ for the sources s and weights g = cos, sin
-    total = np.zeros((3, 2))
+    # I[order, s, g] = int_0^1 int P_s g dtheta dZ for the sources s and weights g = cos,
+    # sin
+    total = np.zeros((orders + 1, 3, 2))
     diag = np.empty(m)
+    factor = np.empty(m)
     rhs = np.empty((3, m))
     tail = 1.0 / 6.0
     for k in range(n_modes):
@@ -61,43 +68,57 @@ def _modal(lam, eps, n, n_modes):
         weight = 2.0 / (kappa * kappa)  # c_k (-1)^k / kappa_k
         for j in range(m):
             diag[j] = -(aw[j] + ae[j]) - lam * kappa * kappa * h3[j]
-            for s in range(3):
-                rhs[s, j] = src[s, j]
         # Thomas: sub-diagonal aw[j] (j >= 1), super-diagonal ae[j] (j < m - 1)
         for j in range(1, m):
-            f = aw[j] / diag[j - 1]
-            diag[j] -= f * ae[j - 1]
+            factor[j] = aw[j] / diag[j - 1]
+            diag[j] -= factor[j] * ae[j - 1]
+        for order in range(orders + 1):
             for s in range(3):
-                rhs[s, j] -= f * rhs[s, j - 1]
-        for s in range(3):
-            rhs[s, m - 1] /= diag[m - 1]
-            for j in range(m - 2, -1, -1):
-                rhs[s, j] = (rhs[s, j] - ae[j] * rhs[s, j + 1]) / diag[j]
-            ic, is_ = 0.0, 0.0
-            for j in range(m):
-                ic += rhs[s, j] * cos_t[j]
-                is_ += rhs[s, j] * sin_t[j]
-            total[s, 0] += weight * ic * dth
-            total[s, 1] += weight * is_ * dth
+                for j in range(m):
+                    # rhs holds the previous order's solution
+                    rhs[s, j] = (src[s, j] if order == 0
+                                 else lam * kappa * kappa * h3[j] * rhs[s, j])
+                for j in range(1, m):
+                    rhs[s, j] -= factor[j] * rhs[s, j - 1]
+                rhs[s, m - 1] /= diag[m - 1]
+                for j in range(m - 2, -1, -1):
+                    rhs[s, j] = (rhs[s, j] - ae[j] * rhs[s, j + 1]) / diag[j]
+                ic, is_ = 0.0, 0.0
+                for j in range(m):
+                    ic += rhs[s, j] * cos_t[j]
+                    is_ += rhs[s, j] * sin_t[j]
+                total[order, s, 0] += weight * ic * dth
+                total[order, s, 1] += weight * is_ * dth
     # the modes beyond: p_k = -c_k s / (lam kappa_k^2 H^3), summed over k >= n_modes
     for s in range(3):
         ic, is_ = 0.0, 0.0
         for j in range(m):
             ic += src[s, j] * cos_t[j] / h3[j]
             is_ += src[s, j] * sin_t[j] / h3[j]
-        total[s, 0] -= 2.0 * tail / lam * ic * dth
-        total[s, 1] -= 2.0 * tail / lam * is_ * dth
+        for order in range(orders + 1):
+            sign = -1.0 if order % 2 else 1.0
+            total[order, s, 0] -= sign * 2.0 * tail / lam * ic * dth
+            total[order, s, 1] -= sign * 2.0 * tail / lam * is_ * dth
     # F_shell = -6 K int int P (cos n + sin t) in the long film's scale K = eta R^3 L / c^2
-    return (-6.0 * total[0, 0], -6.0 * total[0, 1], -6.0 * total[1, 0],
-            -6.0 * total[1, 1], -6.0 * total[2, 1])
+    out = np.empty((orders + 1, 5))
+    for order in range(orders + 1):
+        out[order, 0] = -6.0 * total[order, 0, 0]
+        out[order, 1] = -6.0 * total[order, 0, 1]
+        out[order, 2] = -6.0 * total[order, 1, 0]
+        out[order, 3] = -6.0 * total[order, 1, 1]
+        out[order, 4] = -6.0 * total[order, 2, 1]
+    return out
 
 
 def pi_film_coefficients(slenderness: float, eps: float, *, cells: int = 1600,
-                         modes: int = 120) -> np.ndarray:
+                         modes: int = 120, orders: int = 0) -> np.ndarray:
     """The finite pi-film's ``(alpha, beta, a, b, cc)`` at ``eps`` for ``slenderness``
     (L over the bore's diameter), in the long film's scale ``K = eta R^3 L / c^2``:
-    ``cells`` and ``2 cells`` over the arc, extrapolated (Richardson, second order)."""
+    ``cells`` and ``2 cells`` over the arc, extrapolated (Richardson, second order).
+    With ``orders > 0``, shape ``(orders + 1, 5)``: row 0 those, the rows after their
+    Taylor coefficients in ``delta = (D/L)'^2 / (D/L)^2 - 1``."""
     lam = 1.0 / slenderness ** 2
-    coarse = np.array(_modal(lam, eps, cells, modes))
-    fine = np.array(_modal(lam, eps, 2 * cells, modes))
-    return (4.0 * fine - coarse) / 3.0
+    coarse = _modal(lam, eps, cells, modes, orders)
+    fine = _modal(lam, eps, 2 * cells, modes, orders)
+    series = (4.0 * fine - coarse) / 3.0
+    return series if orders > 0 else series[0]

@@ -84,6 +84,10 @@ class FilmSolution:
     cavitated_fraction: float
     lcp_residual: float = field(default=0.0)
     fill_fraction: np.ndarray | None = None
+    force_series: np.ndarray | None = None
+    """When asked for (``slenderness_orders``), ``(orders + 1, 2)``: the force's Taylor
+    coefficients in ``delta = lam / lam_0 - 1`` with ``lam = (D/L)^2`` on the converged
+    active set, row 0 the force itself: ``force(lam) = sum_j series[j] delta^j``."""
 
 
 def _domain(grid: FilmGrid, condition: str, dy: float, dz: float,
@@ -113,14 +117,17 @@ def solve_film(length_to_diameter: float, position: tuple[float, float],
                velocity: tuple[float, float], omega: float, *,
                condition: str = "reynolds", grid: FilmGrid | None = None,
                grooves: tuple[Groove, ...] = (), feed: float = 0.0,
-               jacobian: bool = False, start_angle: float | None = None) -> FilmSolution:
+               jacobian: bool = False, start_angle: float | None = None,
+               slenderness_orders: int = 0) -> FilmSolution:
     """Solve the film at ``position`` (clearances) and ``velocity`` (clearances per
     second) for a journal turning at ``omega`` (rad/s).
 
     ``feed`` is the feed pressure in the solver's units (``p_feed / (6 eta (R/c)^2)``);
     ``start_angle`` holds the plain bearing's feed line where it is (the perturbation
-    of a converged film keeps its boundary). Raises :class:`ContactError` when the
-    journal reaches the shell and :class:`InputError` for a film it cannot solve.
+    of a converged film keeps its boundary); ``slenderness_orders > 0`` adds the
+    force's Taylor series in ``(D/L)^2`` (:attr:`FilmSolution.force_series`). Raises
+    :class:`ContactError` when the journal reaches the shell and :class:`InputError` for
+    a film it cannot solve.
     """
     grid = grid or FilmGrid()
     if condition not in CONDITIONS:
@@ -142,8 +149,9 @@ def solve_film(length_to_diameter: float, position: tuple[float, float],
     cavitate = condition == "reynolds"
     active = (_coarse_guess(length_to_diameter, start, span, n, m, grooves, feed, args)
               if cavitate else np.zeros((n + 1, m), dtype=np.bool_))
-    p, dforce, iterations, residual = _solve(theta, fixed, lam, m, dy, dz, args[2], args[3],
-                                             args[4], cavitate, jacobian, active)
+    p, dforce, iterations, residual, series = _solve(
+        theta, fixed, lam, m, dy, dz, args[2], args[3], args[4], cavitate, jacobian, active,
+        int(slenderness_orders))
     if iterations < 0:
         raise InputError("the Reynolds complementarity problem did not settle in "
                          f"{_MAX_ACTIVE_SET_ITERATIONS} active-set iterations "
@@ -154,7 +162,8 @@ def solve_film(length_to_diameter: float, position: tuple[float, float],
     free = np.isnan(fixed)
     cavitated = float(np.mean(p[free, :m] <= 0.0)) if condition == "reynolds" else 0.0
     return FilmSolution(theta, zeta, p, film, force, dforce if jacobian else None,
-                        condition, int(iterations), cavitated, float(residual))
+                        condition, int(iterations), cavitated, float(residual),
+                        force_series=series if slenderness_orders > 0 else None)
 
 
 def check_gap(position: tuple[float, float]) -> None:
@@ -188,9 +197,9 @@ def _coarse_guess(length_to_diameter: float, start: float, span: float, n: int, 
     coarse = _coarse_guess(length_to_diameter, start, span, nc, mc, grooves, feed, args)
     theta = start + span * np.arange(nc + 1) / nc
     dy, dz, uy, uz, omega = args
-    p, _, _, _ = _solve(theta, fixed_nodes(theta, grooves, feed),
-                        1.0 / length_to_diameter ** 2, mc, dy, dz, uy, uz, omega, True,
-                        False, coarse)
+    p, _, _, _, _ = _solve(theta, fixed_nodes(theta, grooves, feed),
+                           1.0 / length_to_diameter ** 2, mc, dy, dz, uy, uz, omega, True,
+                           False, coarse, 0)
     # the coarse pressure at the fine nodes, linear in each halved direction; cavitated
     # where it is not positive
     if mc != m:
@@ -382,9 +391,11 @@ def _linear_solve(aw, ae, az, b, fixed, active, m, band, p):
 
 
 @njit(cache=True, error_model="numpy")
-def _solve(theta, fixed, lam, m, dy, dz, uy, uz, omega, cavitate, want_jacobian, active):
-    """Pressure field, force derivatives, iterations (-1 if the active set cycled) and
-    the complementarity residual (relative to the largest pressure), from the first
+def _solve(theta, fixed, lam, m, dy, dz, uy, uz, omega, cavitate, want_jacobian, active,
+           orders):
+    """Pressure field, force derivatives, iterations (-1 if the active set cycled), the
+    complementarity residual (relative to the largest pressure) and the force's Taylor
+    series in ``(D/L)^2`` to ``orders`` (:func:`_slenderness_series`), from the first
     guess ``active`` of the cavitated nodes (updated in place)."""
     n = theta.size
     aw, ae, az = _coefficients(theta, dy, dz, lam, m)
@@ -412,7 +423,7 @@ def _solve(theta, fixed, lam, m, dy, dz, uy, uz, omega, cavitate, want_jacobian,
             if not changed:
                 break
             if iterations > _MAX_ACTIVE_SET_ITERATIONS:
-                return p, np.zeros((2, 4)), -1, math.inf
+                return p, np.zeros((2, 4)), -1, math.inf, np.zeros((orders + 1, 2))
             _linear_solve(aw, ae, az, b, fixed, active, m, band, p)
     scale = 0.0
     residual = 0.0
@@ -430,7 +441,47 @@ def _solve(theta, fixed, lam, m, dy, dz, uy, uz, omega, cavitate, want_jacobian,
     dforce = np.zeros((2, 4))
     if want_jacobian:
         dforce = _force_derivatives(theta, fixed, active, lam, m, dy, dz, omega, p, band)
-    return p, dforce, iterations, residual
+    series = _slenderness_series(theta, fixed, active, az, m, p, band, orders)
+    return p, dforce, iterations, residual, series
+
+
+@njit(cache=True, error_model="numpy")
+def _slenderness_series(theta, fixed, active, az, m, p, band, orders):
+    """The force's Taylor coefficients in ``delta = lam / lam_0 - 1`` (``lam = (D/L)^2``)
+    on the converged active set, rows ``0 .. orders``. The operator is
+    ``M = M_T + lam M_1`` with ``lam_0 M_1 = A_Z`` its axial part (the ``az`` terms), so
+    the coefficients ``P_j = lam_0^j / j! d^j P / d lam^j`` solve ``M P_j = -A_Z P_(j-1)``
+    on the free nodes, each a back substitution with the LU of the last solve. (The
+    fixed and cavitated nodes stay where they are: a node that would change sides within
+    ``delta`` is not followed; its pressure is near zero there.)"""
+    n = theta.size
+    dth = theta[1] - theta[0]
+    out = np.zeros((orders + 1, 2))
+    zero = np.zeros(n)
+    previous = p.copy()
+    wz0 = 0.5 / m
+    for order in range(orders + 1):
+        if order > 0:
+            rhs = np.zeros(n * m)
+            for i in range(n):
+                if not math.isnan(fixed[i]):
+                    continue
+                for j in range(m):
+                    if not active[i, j]:
+                        rhs[i * m + j] = -_apply(zero, zero, az, previous, m, i, j)
+            _band_solve(band, m, rhs)
+            for i in range(n):
+                for j in range(m):
+                    previous[i, j] = rhs[i * m + j]
+                previous[i, m] = 0.0
+        for i in range(n):
+            wt = dth * (0.5 if i == 0 or i == n - 1 else 1.0)
+            ct, st = math.cos(theta[i]), math.sin(theta[i])
+            for j in range(m):
+                w = wt * (wz0 if j == 0 else 1.0 / m)
+                out[order, 0] += w * previous[i, j] * ct
+                out[order, 1] += w * previous[i, j] * st
+    return out
 
 
 @njit(cache=True, error_model="numpy")

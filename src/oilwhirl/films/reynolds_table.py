@@ -18,18 +18,12 @@ from __future__ import annotations
 
 import functools
 import math
-import multiprocessing
-import os
-from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
 
 import numpy as np
 
 from oilwhirl.films.finite import TABLE_GRID, FilmGrid, Groove
-from oilwhirl.films.table_cache import cached_table, check_slenderness
-from oilwhirl.films.tabulated_reynolds import HEADER, REYNOLDS_INDEX
-from oilwhirl.resources import forking_is_safe
+from oilwhirl.films.table_cache import cached_table, check_slenderness, each_node, series_sum
+from oilwhirl.films.tabulated_reynolds import REYNOLDS_INDEX
 
 __all__ = ["GRID", "GROOVED_SIZES", "NPSI", "NW", "W_MAX", "film_block",
            "unit_squeeze_force"]
@@ -41,16 +35,22 @@ psi."""
 W_MAX = 1.0 - math.sqrt(0.005)
 GRID = TABLE_GRID
 _CENTRE = 1e-4
-_LAYOUT = 4
+_LAYOUT = 5
+SERIES_ORDERS = 3
+"""The nodes' Taylor series in ``(D/L)^2`` to the third order (each order one back
+substitution with the solver's LU): at a clearance's ``delta`` of 5e-3 it leaves 1e-9,
+below what the active set leaves (2e-6, :func:`oilwhirl.films.table_cache.series_sum`)."""
 _FLIP = np.array([1.0, -1.0])  # (n, t) of the mirror image
 
 
 def unit_squeeze_force(slenderness: float, eps: float, psi: float,
                        grid: FilmGrid = GRID, grooves: tuple[Groove, ...] = (),
-                       phi: float = 0.0) -> np.ndarray:
+                       phi: float = 0.0, orders: int = 0) -> np.ndarray:
     """``G(eps, psi)`` (n, t), solved directly: the force over ``K r`` for the unit
     source in the direction ``psi``; for a grooved bearing ``G(eps, phi, psi)``, the line
-    of centres at ``phi`` from the y axis."""
+    of centres at ``phi`` from the y axis. With ``orders > 0``, shape
+    ``(orders + 1, 2)``: row 0 that, the rows after its Taylor coefficients in
+    ``(D/L)^2`` (:func:`oilwhirl.films.table_cache.series_sum`)."""
     from oilwhirl.films.reynolds import solve_film  # noqa: PLC0415
 
     # b = A sin T + B cos T with (-A, B) = (cos psi, sin psi): u_t = -cos(psi)/2,
@@ -58,9 +58,12 @@ def unit_squeeze_force(slenderness: float, eps: float, psi: float,
     un, ut = 0.5 * math.sin(psi), -0.5 * math.cos(psi)
     ny, nz = math.cos(phi), math.sin(phi)
     s = solve_film(slenderness, (eps * ny, eps * nz), (un * ny - ut * nz, un * nz + ut * ny),
-                   0.0, condition="reynolds", grid=grid, grooves=grooves)
-    fy, fz = 6.0 * s.force
-    return np.array([fy * ny + fz * nz, -fy * nz + fz * ny])
+                   0.0, condition="reynolds", grid=grid, grooves=grooves,
+                   slenderness_orders=orders)
+    forces = 6.0 * (s.force_series if s.force_series is not None else s.force[None, :])
+    fy, fz = forces[:, 0], forces[:, 1]
+    out = np.stack([fy * ny + fz * nz, -fy * nz + fz * ny], axis=1)
+    return out if orders > 0 else out[0]
 
 
 def _mirror(k: int, npsi: int) -> int:
@@ -77,22 +80,30 @@ def _plain_row(slenderness: float, wi: float) -> np.ndarray:
     mirror it is): half the directions are solved, the others mirrored."""
     eps = max(1.0 - (1.0 - wi) ** 2, _CENTRE)
     v3 = (1.0 - eps * eps) ** 1.5
-    row = np.empty((2, NPSI))
+    row = np.empty((SERIES_ORDERS + 1, 2, NPSI))
     for k in range(NPSI):
         km = _mirror(k, NPSI)
         if km < k:
-            row[:, k] = row[:, km] * _FLIP
+            row[:, :, k] = row[:, :, km] * _FLIP
         else:
-            row[:, k] = v3 * unit_squeeze_force(slenderness, eps, -math.pi + 2 * math.pi * k / NPSI)
+            row[:, :, k] = v3 * unit_squeeze_force(
+                slenderness, eps, -math.pi + 2 * math.pi * k / NPSI, orders=SERIES_ORDERS)
     return row
 
 
-def _build(slenderness: float) -> np.ndarray:
+def _series(reference: float) -> np.ndarray:
+    """``v^3 G`` and its Taylor series in ``(D/L)^2`` about ``reference`` at every node:
+    ``(SERIES_ORDERS + 1, 2, NW, NPSI)``."""
+    w = np.linspace(0.0, W_MAX, NW)
+    return np.stack(each_node(functools.partial(_plain_row, reference), w), axis=2)
+
+
+def _build(g: np.ndarray) -> np.ndarray:
+    """The plain bearing's block from ``v^3 G`` on its nodes (2, NW, NPSI)."""
     from scipy.interpolate import CubicSpline  # noqa: PLC0415
 
     w = np.linspace(0.0, W_MAX, NW)
     psi = -math.pi + 2 * math.pi * np.arange(NPSI) / NPSI
-    g = np.stack(_each(functools.partial(_plain_row, slenderness), w), axis=1)
     g_psi = _periodic_derivative(g, psi, 2.0 * math.pi, 2)
     g_w = CubicSpline(w, g, axis=1)(w, 1)
     g_wpsi = CubicSpline(w, g_psi, axis=1)(w, 1)
@@ -124,38 +135,28 @@ def _grooved_row(slenderness: float, grooves: tuple[Groove, ...], wi: float
     period = 2.0 * math.pi / len(grooves)
     eps = max(1.0 - (1.0 - wi) ** 2, _CENTRE)
     v3 = (1.0 - eps * eps) ** 1.5
-    row = np.empty((2, nphi, npsi))
+    row = np.empty((SERIES_ORDERS + 1, 2, nphi, npsi))
     for j in range(nphi):
         jm = (nphi - j) % nphi
         for k in range(npsi):
             km = _mirror(k, npsi)
             if (jm, km) < (j, k):
-                row[:, j, k] = row[:, jm, km] * _FLIP
+                row[:, :, j, k] = row[:, :, jm, km] * _FLIP
             else:
-                row[:, j, k] = v3 * unit_squeeze_force(
+                row[:, :, j, k] = v3 * unit_squeeze_force(
                     slenderness, eps, -math.pi + 2 * math.pi * k / npsi, grooves=grooves,
-                    phi=period * j / nphi)
+                    phi=period * j / nphi, orders=SERIES_ORDERS)
     return row
 
 
-def _each(function: Callable[[float], np.ndarray], values: np.ndarray
-          ) -> list[np.ndarray]:
-    """``function`` at every value, on forked workers, one per core (a grooved table is
-    12 352 solves): where this process may fork (Linux, a single
-    thread, not itself a pool's worker) and has more than one core; else here. The
-    workers inherit the compiled solver; the results are the same."""
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
-    if cores < 2 or not forking_is_safe() or multiprocessing.current_process().daemon:
-        return [function(float(v)) for v in values]
-    try:
-        with ProcessPoolExecutor(max_workers=min(cores, len(values)),
-                                 mp_context=multiprocessing.get_context("fork")) as pool:
-            return list(pool.map(function, [float(v) for v in values]))
-    except (OSError, BrokenProcessPool):  # no processes here, or a worker was lost
-        return [function(float(v)) for v in values]
+def _grooved_series(reference: float, grooves: tuple[Groove, ...]) -> np.ndarray:
+    """:func:`_series` of a grooved bearing: ``(SERIES_ORDERS + 1, 2, nw, nphi, npsi)``."""
+    w = np.linspace(0.0, W_MAX, GROOVED_SIZES[0])
+    return np.stack(each_node(functools.partial(_grooved_row, reference, grooves), w), axis=2)
 
 
-def _build_grooved(slenderness: float, grooves: tuple[Groove, ...]) -> np.ndarray:
+def _build_grooved(g: np.ndarray, grooves: tuple[Groove, ...]) -> np.ndarray:
+    """The grooved bearing's block from ``v^3 G`` on its nodes (2, nw, nphi, npsi)."""
     from scipy.interpolate import CubicSpline  # noqa: PLC0415
 
     nw, nphi, npsi = GROOVED_SIZES
@@ -163,8 +164,6 @@ def _build_grooved(slenderness: float, grooves: tuple[Groove, ...]) -> np.ndarra
     w = np.linspace(0.0, W_MAX, nw)
     phi = period * np.arange(nphi) / nphi
     psi = -math.pi + 2 * math.pi * np.arange(npsi) / npsi
-    rows = _each(functools.partial(_grooved_row, slenderness, grooves), w)
-    g = np.stack(rows, axis=1)
 
     def d_w(a: np.ndarray) -> np.ndarray:
         return CubicSpline(w, a, axis=1)(w, 1)
@@ -190,41 +189,57 @@ def _build_grooved(slenderness: float, grooves: tuple[Groove, ...]) -> np.ndarra
 
 
 @functools.lru_cache(maxsize=16)
-def _cached(slenderness: float, grooves: tuple[Groove, ...]) -> np.ndarray:
+def _cached(reference: float, grooves: tuple[Groove, ...]) -> np.ndarray:
+    """The nodes' series about ``reference`` (:func:`_series`, :func:`_grooved_series`),
+    from the disk cache or solved."""
     grid = (GRID.n_circumferential, GRID.n_axial)
     if not grooves:
-        key: tuple[object, ...] = (_LAYOUT, round(slenderness, 12), NW, NPSI, W_MAX, grid)
-        return cached_table("finite-reynolds", key, HEADER + 8 * NW * NPSI,
-                            lambda: _build(slenderness))
-    nw, nphi, npsi = GROOVED_SIZES
-    key = (_LAYOUT, round(slenderness, 12), GROOVED_SIZES, W_MAX, grid,
+        key: tuple[object, ...] = (_LAYOUT, round(reference, 12), NW, NPSI, W_MAX, grid,
+                                   SERIES_ORDERS)
+        shape: tuple[int, ...] = (SERIES_ORDERS + 1, 2, NW, NPSI)
+        return cached_table("finite-reynolds", key, math.prod(shape),
+                            lambda: _series(reference).ravel()).reshape(shape)
+    key = (_LAYOUT, round(reference, 12), GROOVED_SIZES, W_MAX, grid, SERIES_ORDERS,
            tuple((round(g.angle, 12), round(g.width, 12)) for g in grooves))
-    return cached_table("finite-reynolds-grooved", key, HEADER + 16 * nw * nphi * npsi,
-                        lambda: _build_grooved(slenderness, grooves))
+    shape = (SERIES_ORDERS + 1, 2, *GROOVED_SIZES)
+    return cached_table("finite-reynolds-grooved", key, math.prod(shape),
+                        lambda: _grooved_series(reference, grooves).ravel()).reshape(shape)
 
 
-def film_block(slenderness: float, grooves: tuple[Groove, ...] = ()) -> np.ndarray:
+def film_block(slenderness: float, grooves: tuple[Groove, ...] = (),
+               reference: float | None = None) -> np.ndarray:
     """The Reynolds-condition block for ``slenderness`` (L over the bore's diameter) and,
     for a grooved bearing, its evenly spaced ``grooves``
-    (:func:`oilwhirl.films.finite.even_grooves`).
+    (:func:`oilwhirl.films.finite.even_grooves`), from the table built at ``reference``
+    (default: ``slenderness`` itself; a bearing's is its journal's L/D, so that one table
+    serves every clearance, :func:`oilwhirl.films.table_cache.series_sum`).
 
     The grooves' table is built, and cached, with the first groove at phi = 0 and read
     from its angle (:mod:`oilwhirl.films.tabulated_reynolds`): turning the grooves, as a
     sweep over ``bearing.groove_angle`` does, reuses it instead of solving 12 352 films
     again."""
     slenderness = check_slenderness(slenderness)
+    reference = slenderness if reference is None else check_slenderness(reference)
     if not grooves:
-        return _cached(slenderness, ())
+        return _at(slenderness, reference, ())
     first = grooves[0].angle
-    return _turned(slenderness, tuple(Groove(g.angle - first, g.width) for g in grooves),
-                   first)
+    return _turned(slenderness, reference,
+                   tuple(Groove(g.angle - first, g.width) for g in grooves), first)
 
 
 @functools.lru_cache(maxsize=16)
-def _turned(slenderness: float, grooves: tuple[Groove, ...], first: float) -> np.ndarray:
+def _at(slenderness: float, reference: float, grooves: tuple[Groove, ...]) -> np.ndarray:
+    """The block at ``slenderness`` from the series about ``reference``, made once."""
+    g = series_sum(_cached(reference, grooves), slenderness, reference)
+    return _build(g) if not grooves else _build_grooved(g, grooves)
+
+
+@functools.lru_cache(maxsize=16)
+def _turned(slenderness: float, reference: float, grooves: tuple[Groove, ...],
+            first: float) -> np.ndarray:
     """The table of ``grooves`` (the first at phi = 0) read from ``first``: a copy
     with the angle in its header, made once per angle."""
-    block = _cached(slenderness, grooves)
+    block = _at(slenderness, reference, grooves)
     if first == 0.0:
         return block
     turned = block.copy()
