@@ -11,7 +11,10 @@ direction ``phi`` of the line of centres, over one spacing of the grooves:
 :data:`GROOVED_SIZES` nodes in (w, phi, psi), derivatives by splines periodic in phi
 and psi. Only the nodes whose mirror image is not already solved are solved (the
 mirror symmetry of :func:`_plain_row` and :func:`_grooved_row`), on forked workers.
-Cached as ``.npy`` under :func:`oilwhirl._caches.data_cache_dir`.
+Each node is solved at the journal's L/D with its Taylor series in ``(D/L)^2``, which
+:func:`film_block` sums to the bore's (:func:`oilwhirl.films.table_cache.series_sum`):
+one table for every clearance. Cached as ``.npy`` under
+:func:`oilwhirl._caches.data_cache_dir`.
 """
 
 from __future__ import annotations
