@@ -441,7 +441,8 @@ def _solve(theta, fixed, lam, m, dy, dz, uy, uz, omega, cavitate, want_jacobian,
     dforce = np.zeros((2, 4))
     if want_jacobian:
         dforce = _force_derivatives(theta, fixed, active, lam, m, dy, dz, omega, p, band)
-    series = _slenderness_series(theta, fixed, active, az, m, p, band, orders)
+    series = (_slenderness_series(theta, fixed, active, az, m, p, band, orders)
+              if orders > 0 else np.zeros((1, 2)))
     return p, dforce, iterations, residual, series
 
 
