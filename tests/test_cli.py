@@ -166,3 +166,18 @@ def test_installed_command_as_a_new_user(tmp_path) -> None:  # type: ignore[no-u
                         "300", "--json"], capture_output=True, text=True, check=False)
     assert p.returncode == 0
     assert json.loads(p.stdout)["speed"] == 300.0
+
+
+def test_the_time_left_leaves_out_what_came_before_the_first_work(monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """A continuation that compiled its kernels for 59 s before its first point said
+    "5846 s left" at 1 % and took 68 s: the rate is taken from the first report of work
+    done on, so the 59 s of start do not count."""
+    from oilwhirl.cli.common import Progress  # noqa: PLC0415
+
+    clock = iter([0.0, 59.0, 60.0, 61.0])
+    monkeypatch.setattr("oilwhirl.cli.common.time.perf_counter", lambda: next(clock))
+    progress = Progress(enabled=False, what="continuing", unit="rad/s")  # starts at 0 s
+    progress(0.0, 1200.0)  # at 59 s, compiled: nothing done yet
+    assert progress.time_left(60.0, 12.0, 1200.0) == math.inf  # no rate before work
+    progress(12.0, 1200.0)  # 60 s: the first point
+    assert progress.time_left(61.0, 24.0, 1200.0) == pytest.approx(98.0)  # 12 per s

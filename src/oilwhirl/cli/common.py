@@ -367,6 +367,7 @@ class Progress:
         self.start = time.perf_counter()
         self.last = 0.0
         self.shown = False
+        self.first: tuple[float, float] | None = None  # the first report of some work
         try:
             self.interval = float(os.environ.get("OILWHIRL_PROGRESS_INTERVAL",
                                                  PROGRESS_INTERVAL))
@@ -375,6 +376,8 @@ class Progress:
 
     def __call__(self, done: float, total: float) -> None:
         now = time.perf_counter()
+        if self.first is None and done > 0:
+            self.first = (now, done)
         if self.terminal:
             if not self.enabled or now - self.start < 1.0 or now - self.last < 0.1:
                 return
@@ -382,7 +385,7 @@ class Progress:
             return
         self.last = now
         frac = min(1.0, done / total) if total > 0 else 0.0
-        eta = (now - self.start) * (1.0 - frac) / frac if frac > 0 else math.inf
+        eta = self.time_left(now, done, total)
         eta_text = f"{eta:6.0f} s left" if math.isfinite(eta) else ""
         digits = ".0f" if total >= 100 else ".3f"
         count = (f"t = {done:7.3f} / {total:g} s" if self.unit == "s"
@@ -397,6 +400,18 @@ class Progress:
                          f"{eta_text}")
         sys.stderr.flush()
         self.shown = True
+
+    def time_left(self, now: float, done: float, total: float) -> float:
+        """Seconds left at the rate since the first report of some work done: what came
+        before it (loading or compiling the kernels, the first point's setup) is not work
+        the rest repeats, and counting it made a continuation that compiled for 59 s say
+        5846 s left when 68 s were enough. Infinite until there is a rate."""
+        if self.first is None:
+            return math.inf
+        since, base = now - self.first[0], done - self.first[1]
+        if since <= 0.0 or base <= 0.0:
+            return math.inf
+        return max(total - done, 0.0) * since / base
 
     def close(self) -> None:
         if self.shown:
