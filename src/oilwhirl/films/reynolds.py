@@ -456,11 +456,9 @@ def _slenderness_series(theta, fixed, active, az, m, p, band, orders):
     fixed and cavitated nodes stay where they are: a node that would change sides within
     ``delta`` is not followed; its pressure is near zero there.)"""
     n = theta.size
-    dth = theta[1] - theta[0]
     out = np.zeros((orders + 1, 2))
     zero = np.zeros(n)
     previous = p.copy()
-    wz0 = 0.5 / m
     for order in range(orders + 1):
         if order > 0:
             rhs = np.zeros(n * m)
@@ -475,13 +473,7 @@ def _slenderness_series(theta, fixed, active, az, m, p, band, orders):
                 for j in range(m):
                     previous[i, j] = rhs[i * m + j]
                 previous[i, m] = 0.0
-        for i in range(n):
-            wt = dth * (0.5 if i == 0 or i == n - 1 else 1.0)
-            ct, st = math.cos(theta[i]), math.sin(theta[i])
-            for j in range(m):
-                w = wt * (wz0 if j == 0 else 1.0 / m)
-                out[order, 0] += w * previous[i, j] * ct
-                out[order, 1] += w * previous[i, j] * st
+        out[order, 0], out[order, 1] = _integrated(theta, previous, m)
     return out
 
 
@@ -523,12 +515,23 @@ def _force_derivatives(theta, fixed, active, lam, m, dy, dz, omega, p, band):
         for i in range(n):
             for j in range(m):
                 dp[i, j] = rhs[i * m + j]
-        wz0 = 0.5 / m
-        for i in range(n):
-            wt = dth * (0.5 if i == 0 or i == n - 1 else 1.0)
-            ct, st = math.cos(theta[i]), math.sin(theta[i])
-            for j in range(m):
-                w = wt * (wz0 if j == 0 else 1.0 / m)
-                out[0, k] += w * dp[i, j] * ct
-                out[1, k] += w * dp[i, j] * st
+        out[0, k], out[1, k] = _integrated(theta, dp, m)
     return out
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _integrated(theta, field, m):
+    """``int_0^1 int field (cos T, sin T) dT dZ`` over the free rows ``j < m`` (the edge
+    row is 0), trapezoidal in both directions, as :func:`pressure_force`."""
+    n = theta.size
+    dth = theta[1] - theta[0]
+    wz0 = 0.5 / m
+    fy, fz = 0.0, 0.0
+    for i in range(n):
+        wt = dth * (0.5 if i == 0 or i == n - 1 else 1.0)
+        ct, st = math.cos(theta[i]), math.sin(theta[i])
+        for j in range(m):
+            w = wt * (wz0 if j == 0 else 1.0 / m)
+            fy += w * field[i, j] * ct
+            fz += w * field[i, j] * st
+    return fy, fz
