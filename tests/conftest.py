@@ -115,14 +115,13 @@ def _literal_rotor_rhs(case, w, kp, kd):  # type: ignore[no-untyped-def]
         q, v = y[:2], y[2:]
         d = (1 + kp) * q + kd * v
         ext = np.array([me * math.cos(w * t), me * math.sin(w * t) - m * case.gravity])
-        f0 = film_force(case.bearing, w, d, (1 + kp) * v).on_journal
+        film = film_force(case.bearing, w, d, (1 + kp) * v)
+        f0 = film.on_journal
         if kd == 0.0:  # no acceleration in the film's velocity: m a = 2 F + ext
             return np.array([v[0], v[1], *((2 * f0 + ext) / m)])
-        # F(u + kd a) = F(u) + kd dF/du a, dF/du = -B from two probes of the affine force.
-        bcols = [film_force(case.bearing, w, d, (1 + kp) * v + e).on_journal - f0
-                 for e in np.eye(2)]
-        dfdu = np.column_stack(bcols)
-        a = np.linalg.solve(m * np.eye(2) - 2 * kd * dfdu, 2 * f0 + ext)
+        # F(u + kd a) = F(u) + kd dF/du a for a film affine in u: on the journal
+        # F = -(A + B u), so dF/du = -B (one call instead of two probes of F).
+        a = np.linalg.solve(m * np.eye(2) + 2 * kd * film.velocity_matrix, 2 * f0 + ext)
         return np.r_[v, a]
 
     return rhs
@@ -133,6 +132,42 @@ def literal_rotor_rhs() -> Callable[..., Callable[[float, np.ndarray], np.ndarra
     """:func:`_literal_rotor_rhs`: the rotor's equations written apart from its kernels,
     for scipy to integrate."""
     return _literal_rotor_rhs
+
+
+def _monodromy_by_differences(rhs, x0, period, steps, **solver):  # type: ignore[no-untyped-def]
+    """The monodromy matrix of ``dy/dt = rhs(t, y)`` over ``period`` from ``x0``, by
+    central differences of steps ``steps`` (one per state) of the flow that scipy's
+    DOP853 integrates (``solver``: its rtol, atol per state, max_step, ...).
+
+    The 2 n perturbed trajectories are integrated as one system of 2 n^2 states, so that
+    scipy's per-step work is paid once, not 2 n times, and every pair of the difference
+    shares one step sequence (their error then cancels in the difference, as in internal
+    numerical differentiation); ``rhs`` is still called once per trajectory."""
+    from scipy.integrate import solve_ivp  # noqa: PLC0415
+
+    n = x0.size
+    starts = np.repeat(x0[:, None], 2 * n, axis=1)
+    for j in range(n):
+        starts[j, 2 * j] += steps[j]
+        starts[j, 2 * j + 1] -= steps[j]
+
+    def batched(t, y):  # type: ignore[no-untyped-def]
+        states = y.reshape(n, 2 * n)
+        return np.column_stack([rhs(t, states[:, k]) for k in range(2 * n)]).ravel()
+
+    if "atol" in solver:
+        solver["atol"] = np.repeat(np.broadcast_to(solver["atol"], n), 2 * n)
+    sol = solve_ivp(batched, (0.0, period), starts.ravel(), method="DOP853", **solver)
+    assert sol.success, sol.message
+    ends = sol.y[:, -1].reshape(n, 2 * n)
+    return (ends[:, 0::2] - ends[:, 1::2]) / (2 * np.asarray(steps))
+
+
+@pytest.fixture
+def monodromy_by_differences() -> Callable[..., np.ndarray]:
+    """:func:`_monodromy_by_differences`: a monodromy matrix independent of the
+    variational equations."""
+    return _monodromy_by_differences
 
 
 def _transient_against_scipy(case, speed, t_end=0.02):  # type: ignore[no-untyped-def]

@@ -25,6 +25,7 @@ import sys
 import tomllib
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -422,11 +423,10 @@ def test_a_stiff_beam_is_the_papers_rigid_rotor() -> None:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["beam-example", "beam-one-actuator", "beam-linear-support"])
-def test_floquet_multipliers_against_an_independent_monodromy(name: str) -> None:
+def test_floquet_multipliers_against_an_independent_monodromy(
+        name: str, monodromy_by_differences: Any) -> None:
     """The variational equations' multipliers against the monodromy matrix of central
     differences of scipy's DOP853 flow (rtol 1e-13), on a 2-mode reduction."""
-    from scipy.integrate import solve_ivp  # noqa: PLC0415
-
     base = BEAM_ROTORS[name]
     case = replace(base, rotor=replace(base.rotor, retained_modes=2))
     speed = 0.5 * hopf_point(case).hopf_speed  # where the forced orbit is stable
@@ -439,17 +439,10 @@ def test_floquet_multipliers_against_an_independent_monodromy(name: str) -> None
         rhs(t, np.ascontiguousarray(y), p, out)
         return out
 
-    def flow(y0: np.ndarray) -> np.ndarray:
-        return solve_ivp(f, (0.0, fl.period), y0, method="DOP853", rtol=1e-13,
-                         atol=1e-24).y[:, -1]
-
     x0 = np.asarray(fl.initial_state)
     scale = system.state_scale(speed)
-    phi = np.empty((x0.size, x0.size))
-    for k in range(x0.size):
-        h = np.zeros(x0.size)
-        h[k] = 1e-7 * scale[k]  # the difference's error falls as h^2: 4e-8 here
-        phi[:, k] = (flow(x0 + h) - flow(x0 - h)) / (2 * h[k])
+    # the difference's error falls as h^2: 4e-8 here
+    phi = monodromy_by_differences(f, x0, fl.period, 1e-7 * scale, rtol=1e-13, atol=1e-24)
     reference = np.linalg.eigvals(phi)
     found = np.asarray(fl.multipliers)
     for mu in found[np.abs(found) > 1e-3]:

@@ -176,8 +176,8 @@ def test_an_orbit_no_start_reaches_is_followed_from_a_nearby_speed(
     assert np.abs(found.multipliers - reference.multipliers).max() < 1e-8
 
 
-def _scipy_multipliers(rhs_of: Any, case: Case, speed: float, x0: np.ndarray,
-                       period: float) -> np.ndarray:
+def _scipy_multipliers(rhs_of: Any, monodromy: Any, case: Case, speed: float,
+                       x0: np.ndarray, period: float) -> np.ndarray:
     """Floquet multipliers computed independently of oilwhirl's kernels: the monodromy
     matrix by central differences of trajectories that scipy's DOP853 integrates at
     rtol 1e-13 on the literal right-hand side of conftest (eqs. 2, 7-12). At rtol 1e-12
@@ -185,32 +185,20 @@ def _scipy_multipliers(rhs_of: Any, case: Case, speed: float, x0: np.ndarray,
     multipliers (the L/D = 1 Reynolds rotor at 1000 rad/s: a table rebuilt with entries
     2e-13 apart moved this reference from 8e-8 to 1.2e-6 off oilwhirl's, which did not
     move); at 1e-13 it is 6e-8."""
-    from scipy.integrate import solve_ivp  # noqa: PLC0415
-
     law = case.control
     rhs = rhs_of(case, speed, law.kp, law.kd)
     c = case.bearing.radial_clearance
     scale = np.array([c, c, c * speed, c * speed])
-    phi = np.empty((4, 4))
-    for j in range(4):
-        h = 1e-5 * scale[j]
-        ends = []
-        for sign in (1.0, -1.0):
-            y0 = x0.copy()
-            y0[j] += sign * h
-            sol = solve_ivp(rhs, (0.0, period), y0, method="DOP853", rtol=1e-13,
-                            atol=1e-15 * scale, first_step=period / 2000,
-                            max_step=period / 40)
-            assert sol.success
-            ends.append(sol.y[:, -1])
-        phi[:, j] = (ends[0] - ends[1]) / (2 * h)
+    phi = monodromy(rhs, x0, period, 1e-5 * scale, rtol=1e-13, atol=1e-15 * scale,
+                    first_step=period / 2000, max_step=period / 40)
     mu = np.linalg.eigvals(phi)
     return mu[np.lexsort((np.angle(mu), -np.abs(mu)))]
 
 
 @pytest.mark.slow
 def test_multipliers_on_the_corpus_against_scipy(corpus: dict[str, Case],
-                                                 literal_rotor_rhs: Any) -> None:
+                                                 literal_rotor_rhs: Any,
+                                                 monodromy_by_differences: Any) -> None:
     """Issue 17, item 1: at two speeds per rotor of the corpus, the multipliers of
     oilwhirl's shooting (its own variational equations) agree with the independent
     scipy computation above to 1e-6 (central differences of 1e-5 of the state's scale
@@ -220,6 +208,7 @@ def test_multipliers_on_the_corpus_against_scipy(corpus: dict[str, Case],
             result = floquet(case, speed)
             mu = result.multipliers[np.lexsort((np.angle(result.multipliers),
                                                 -np.abs(result.multipliers)))]
-            ref = _scipy_multipliers(literal_rotor_rhs, case, speed, result.initial_state,
+            ref = _scipy_multipliers(literal_rotor_rhs, monodromy_by_differences, case, speed,
+                                     result.initial_state,
                                      result.period)
             assert np.abs(mu - ref).max() < 1e-6, (name, speed, mu, ref)

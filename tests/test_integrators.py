@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -192,6 +193,24 @@ def test_stiff_linear_system_favours_rodas4() -> None:
     assert res["dop853"][5][S_ACCEPTED] > 1e6 / 6.2 * 0.9
 
 
+_SCIPY_REFERENCES: dict[tuple[str, str], np.ndarray] = {}
+
+
+def _scipy_reference(law: Controller, scipy_method: str, y0: np.ndarray, t_out: np.ndarray,
+                     rhs_of: Any) -> np.ndarray:
+    """scipy's solution (rtol 1e-12) of the test below, solved once per law and method
+    for the three integrators it is compared with (the start is the same for all)."""
+    key = (repr(law), scipy_method)
+    if key not in _SCIPY_REFERENCES:
+        case = paper_case()
+        c = case.bearing.radial_clearance
+        ref = solve_ivp(rhs_of(case, 733.0, law.kp, law.kd), (0, t_out[-1]), y0,
+                        method=scipy_method, rtol=1e-12, atol=1e-14 * c, t_eval=t_out)
+        assert ref.success
+        _SCIPY_REFERENCES[key] = ref.y
+    return _SCIPY_REFERENCES[key]
+
+
 @pytest.mark.parametrize(("law", "scipy_method"), [
     (Controller.none(), "DOP853"), (Controller.pd(5.0, 1.0), "Radau")])
 @pytest.mark.parametrize("method", METHODS)
@@ -210,10 +229,8 @@ def test_rotor_against_scipy(method, law, scipy_method, literal_rotor_rhs) -> No
     status, _t, _y, yo, _yp, _stats = run(ROTOR, method, p, y0, 0.04, rtol=1e-10,
                                           atol=1e-10 * c, t_out=t_out)
     assert status == DONE
-    ref = solve_ivp(literal_rotor_rhs(case, w, law.kp, law.kd), (0, 0.04), y0,
-                    method=scipy_method, rtol=1e-12, atol=1e-14 * c, t_eval=t_out)
-    assert ref.success
-    assert_allclose(yo[:, :2], ref.y[:2].T, rtol=0, atol=1e-6 * c)
+    ref = _scipy_reference(law, scipy_method, y0, t_out, literal_rotor_rhs)
+    assert_allclose(yo[:, :2], ref[:2].T, rtol=0, atol=1e-6 * c)
 
 
 def test_contact_stops_with_a_status_and_no_nan() -> None:

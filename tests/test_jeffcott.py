@@ -500,7 +500,7 @@ def test_jeffcott_kernels_are_the_literal_equations(law) -> None:  # type: ignor
 @pytest.mark.slow
 @pytest.mark.parametrize("law", [Controller.none(), Controller.pd(5.0, 1.0)],
                          ids=["none", "pd5-1"])
-def test_jeffcott_floquet_against_scipy(law) -> None:  # type: ignore[no-untyped-def]
+def test_jeffcott_floquet_against_scipy(law, monodromy_by_differences) -> None:  # type: ignore[no-untyped-def]
     """The shooting's orbit is periodic and its multipliers (oilwhirl's variational
     equations, 12 + 144 + 12 + 1 states, by its own integrators) agree with the
     monodromy matrix of central differences of trajectories that scipy's DOP853
@@ -521,17 +521,10 @@ def test_jeffcott_floquet_against_scipy(law) -> None:  # type: ignore[no-untyped
 
     scale = system.state_scale(speed)
     x0, period = result.initial_state, result.period
-
-    def flow(y0: np.ndarray) -> np.ndarray:
-        sol = solve_ivp(rhs, (0.0, period), y0, method="DOP853", rtol=1e-12,
-                        atol=1e-14 * scale, max_step=period / 2000)
-        assert sol.success
-        return sol.y[:, -1]
-
-    assert np.abs((flow(x0) - x0) / scale).max() < 1e-8
-    phi = np.column_stack([(flow(x0 + 1e-5 * scale[j] * np.eye(12)[j])
-                            - flow(x0 - 1e-5 * scale[j] * np.eye(12)[j]))
-                           / (2e-5 * scale[j]) for j in range(12)])
+    tolerances = {"rtol": 1e-12, "atol": 1e-14 * scale, "max_step": period / 2000}
+    end = solve_ivp(rhs, (0.0, period), x0, method="DOP853", **tolerances).y[:, -1]
+    assert np.abs((end - x0) / scale).max() < 1e-8
+    phi = monodromy_by_differences(rhs, x0, period, 1e-5 * scale, **tolerances)
     ref = np.linalg.eigvals(phi)
     for mu in result.multipliers[np.abs(result.multipliers) > 1e-3]:
         assert np.min(np.abs(ref - mu)) < 1e-6, (mu, ref)
