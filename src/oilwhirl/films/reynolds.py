@@ -45,6 +45,7 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -103,14 +104,32 @@ def _domain(grid: FilmGrid, condition: str, dy: float, dz: float,
 
 
 def fixed_nodes(theta: np.ndarray, grooves: tuple[Groove, ...], feed: float
-                 ) -> np.ndarray:
+                ) -> np.ndarray:
     """The value of ``P`` at each circumferential node held fixed (NaN where free)."""
-    fixed = np.full(theta.size, np.nan)
-    fixed[0] = fixed[-1] = feed
-    for g in grooves:
-        off = np.angle(np.exp(1j * (theta - g.angle)))
-        fixed[np.abs(off) <= 0.5 * g.width + 1e-12] = feed
-    return fixed
+    angles, widths = _groove_arrays(grooves)
+    return _fixed(np.asarray(theta, dtype=float), angles, widths, float(feed))
+
+
+def _groove_arrays(grooves: tuple[Groove, ...]) -> tuple[np.ndarray, np.ndarray]:
+    return (np.array([g.angle for g in grooves], dtype=float),
+            np.array([g.width for g in grooves], dtype=float))
+
+
+@functools.lru_cache(maxsize=64)
+def _levels(n: int, m: int) -> tuple[np.ndarray, np.ndarray]:
+    """The grids of the nested iteration, coarsest first and ``(n, m)`` last: each
+    direction halved while it can be (an even count, above its least)."""
+    sizes = [(n, m)]
+    while True:
+        nk, mk = sizes[-1]
+        nc = nk // 2 if nk % 2 == 0 and nk // 2 >= MIN_CIRCUMFERENTIAL_CELLS // 2 else nk
+        mc = mk // 2 if mk % 2 == 0 and mk >= 4 else mk
+        if (nc, mc) == (nk, mk):
+            break
+        sizes.append((nc, mc))
+    sizes.reverse()
+    return (np.array([a for a, _ in sizes], dtype=np.int64),
+            np.array([b for _, b in sizes], dtype=np.int64))
 
 
 def solve_film(length_to_diameter: float, position: tuple[float, float],
@@ -141,17 +160,16 @@ def solve_film(length_to_diameter: float, position: tuple[float, float],
     start, span, n = _domain(grid, condition, dy, dz, grooves)
     if start_angle is not None:
         start = float(start_angle)
-    theta = start + span * np.arange(n + 1) / n
-    fixed = fixed_nodes(theta, grooves, feed)
-    m = grid.n_axial // 2
     lam = 1.0 / length_to_diameter ** 2  # (2R/L)^2 from Z = 2z/L
-    args = (dy, dz, float(velocity[0]), float(velocity[1]), float(omega))
     cavitate = condition == "reynolds"
-    active = (_coarse_guess(length_to_diameter, start, span, n, m, grooves, feed, args)
-              if cavitate else np.zeros((n + 1, m), dtype=np.bool_))
-    p, dforce, iterations, residual, series = _solve(
-        theta, fixed, lam, m, dy, dz, args[2], args[3], args[4], cavitate, jacobian, active,
+    levels_n, levels_m = _levels(n, grid.n_axial // 2) if cavitate else (
+        np.array([n]), np.array([grid.n_axial // 2]))
+    angles, widths = _groove_arrays(grooves)
+    p, dforce, iterations, residual, series, theta, fixed = _nested_solve(
+        start, span, levels_n, levels_m, angles, widths, float(feed), lam, dy, dz,
+        float(velocity[0]), float(velocity[1]), float(omega), cavitate, jacobian,
         int(slenderness_orders))
+    m = grid.n_axial // 2
     if iterations < 0:
         raise InputError("the Reynolds complementarity problem did not settle in "
                          f"{_MAX_ACTIVE_SET_ITERATIONS} active-set iterations "
@@ -181,40 +199,6 @@ def pressure_force(theta: np.ndarray, pressure: np.ndarray) -> np.ndarray:
     weights = _weights(theta, pressure.shape[1] - 1)
     return np.array([np.sum(weights * pressure * np.cos(theta)[:, None]),
                      np.sum(weights * pressure * np.sin(theta)[:, None])])
-
-
-def _coarse_guess(length_to_diameter: float, start: float, span: float, n: int, m: int,
-                  grooves: tuple[Groove, ...], feed: float, args: tuple[float, ...]
-                  ) -> np.ndarray:
-    """The cavitated nodes of the film solved on a grid half as fine, recursively
-    (nested iteration): the active set then needs only a few corrections, each one
-    LU, instead of moving the cavitation boundary node by node from a full film. Each
-    direction is halved while it can be (an even count, above its least)."""
-    nc = n // 2 if n % 2 == 0 and n // 2 >= MIN_CIRCUMFERENTIAL_CELLS // 2 else n
-    mc = m // 2 if m % 2 == 0 and m >= 4 else m
-    if (nc, mc) == (n, m):
-        return np.zeros((n + 1, m), dtype=np.bool_)
-    coarse = _coarse_guess(length_to_diameter, start, span, nc, mc, grooves, feed, args)
-    theta = start + span * np.arange(nc + 1) / nc
-    dy, dz, uy, uz, omega = args
-    p, _, _, _, _ = _solve(theta, fixed_nodes(theta, grooves, feed),
-                           1.0 / length_to_diameter ** 2, mc, dy, dz, uy, uz, omega, True,
-                           False, coarse, 0)
-    # the coarse pressure at the fine nodes, linear in each halved direction; cavitated
-    # where it is not positive
-    if mc != m:
-        pz = np.empty((nc + 1, m + 1))
-        pz[:, ::2] = p
-        pz[:, 1::2] = 0.5 * (p[:, :-1] + p[:, 1:])
-    else:
-        pz = p
-    if nc != n:
-        pf = np.empty((n + 1, m + 1))
-        pf[::2] = pz
-        pf[1::2] = 0.5 * (pz[:-1] + pz[1:])
-    else:
-        pf = pz
-    return pf[:, :m] <= 0.0
 
 
 def trapezoid_weights(theta: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray]:
@@ -388,6 +372,59 @@ def _linear_solve(aw, ae, az, b, fixed, active, m, band, p):
         for j in range(m):
             p[i, j] = rhs[i * m + j]
         p[i, m] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _fixed(theta, angles, widths, feed):
+    """:func:`fixed_nodes` on arrays of the grooves' centres and widths."""
+    fixed = np.full(theta.size, np.nan)
+    fixed[0] = fixed[-1] = feed
+    for g in range(angles.size):
+        for i in range(theta.size):
+            x = theta[i] - angles[g]
+            if abs(math.atan2(math.sin(x), math.cos(x))) <= 0.5 * widths[g] + 1e-12:
+                fixed[i] = feed
+    return fixed
+
+
+@njit(cache=True, error_model="numpy")
+def _nested_solve(start, span, levels_n, levels_m, angles, widths, feed, lam, dy, dz, uy,
+                  uz, omega, cavitate, want_jacobian, orders):
+    """:func:`_solve` on the last of the grids ``levels``, its first active set from the
+    same problem on the grids before it, each half as fine (nested iteration: the
+    active set then needs only a few corrections, each one LU, instead of moving the
+    cavitation boundary node by node from a full film). Returns what :func:`_solve`
+    does and the last grid's angles and fixed values. One compiled call: the solver's
+    Python around it had cost as much as its arithmetic."""
+    active = np.zeros((levels_n[0] + 1, levels_m[0]), dtype=np.bool_)
+    for k in range(levels_n.size - 1):
+        nk, mk = levels_n[k], levels_m[k]
+        theta = start + span * np.arange(nk + 1) / nk
+        p, _, _, _, _ = _solve(theta, _fixed(theta, angles, widths, feed), lam, mk, dy, dz,
+                               uy, uz, omega, True, False, active, 0)
+        # the coarse pressure at the finer nodes, linear in each halved direction;
+        # cavitated where it is not positive
+        nf, mf = levels_n[k + 1], levels_m[k + 1]
+        pz = np.empty((nk + 1, mf + 1))
+        if mf != mk:
+            pz[:, ::2] = p
+            pz[:, 1::2] = 0.5 * (p[:, :-1] + p[:, 1:])
+        else:
+            pz[:, :] = p
+        pf = np.empty((nf + 1, mf + 1))
+        if nf != nk:
+            pf[::2] = pz
+            pf[1::2] = 0.5 * (pz[:-1] + pz[1:])
+        else:
+            pf[:, :] = pz
+        active = pf[:, :mf] <= 0.0
+    n, m = levels_n[-1], levels_m[-1]
+    theta = start + span * np.arange(n + 1) / n
+    fixed = _fixed(theta, angles, widths, feed)
+    p, dforce, iterations, residual, series = _solve(theta, fixed, lam, m, dy, dz, uy, uz,
+                                                     omega, cavitate, want_jacobian,
+                                                     active, orders)
+    return p, dforce, iterations, residual, series, theta, fixed
 
 
 @njit(cache=True, error_model="numpy")
