@@ -32,7 +32,7 @@ from oilwhirl.films.finite import FilmGrid
 from oilwhirl.films.force import film_block
 from oilwhirl.films.modal import pi_film_coefficients
 from oilwhirl.films.reynolds import solve_film
-from oilwhirl.films.table_cache import series_sum
+from oilwhirl.films.table_cache import NODES_PER_OCTAVE, reference_slenderness, series_sum
 from oilwhirl.model.case import Controller
 
 PAPER_FINITE = paper_case().replace_path("bearing.model", "finite")
@@ -276,10 +276,12 @@ def test_the_modal_series_in_the_slenderness(ld: float, eps: float) -> None:
     """The pi-film's coefficients summed from their third-order Taylor series in
     (D/L)^2 against the modal solution solved at the new L/D: 1e-8 at a relative change
     delta = 5.4e-3 of (D/L)^2 (the paper's bore against its journal, 4c/D), 1e-6 at
-    2e-2; row 0 is the solution itself."""
+    2e-2, 1e-5 at +-5e-2, the farthest a bearing is read from its table's node (half the
+    nodes' 4.4 % and the bore's 5e-3; observed 5.6e-6 at L/D 0.25); row 0 is the
+    solution itself."""
     series = pi_film_coefficients(ld, eps, orders=finite_table.SERIES_ORDERS)
     assert_allclose(series[0], pi_film_coefficients(ld, eps), rtol=1e-14)
-    for delta, tol in ((5.4e-3, 1e-8), (2e-2, 1e-6)):
+    for delta, tol in ((5.4e-3, 1e-8), (2e-2, 1e-6), (5e-2, 1e-5), (-5e-2, 1e-5)):
         direct = pi_film_coefficients(ld / math.sqrt(1 + delta), eps)
         summed = series_sum(series, ld / math.sqrt(1 + delta), ld)
         assert np.abs(summed - direct).max() < tol * np.abs(direct).max(), delta
@@ -289,24 +291,28 @@ def test_the_modal_series_in_the_slenderness(ld: float, eps: float) -> None:
 def test_the_reynolds_series_in_the_slenderness(grooved: bool) -> None:
     """The Reynolds film's force summed from its third-order series in (D/L)^2 (each
     order a back substitution with the solver's LU) against direct solves at the bore's
-    L/D, delta = 5.4e-3 from the journal's: within 1e-5 of the force (observed 2e-6).
-    What is left is the active set: a node that would change sides of the cavitation
-    boundary between the two L/D keeps the reference's side (where none does, the first
-    two points, the sum misses by its truncation, 3e-10)."""
+    L/D, delta = 5.4e-3 from the journal's: within 1e-5 of the force (observed 2e-6);
+    at delta = +5e-2 and -4e-2, the farthest a bearing is read from its table's node,
+    within 2e-4 (observed 1.2e-4 at most, 1e-6 to 1e-5 at most points). What is left is
+    the active set: a node that would change sides of the cavitation boundary between
+    the two L/D keeps the reference's side (where none does, the first two points at
+    5.4e-3, the sum misses by its truncation, 3e-10)."""
     from oilwhirl.films.finite import even_grooves  # noqa: PLC0415
 
     grooves = even_grooves(2, 0.0, math.radians(20.0)) if grooved else ()
     ld = 0.5
-    bore = ld / math.sqrt(1.0 + 5.4e-3)
     points = [((0.5, -0.3), (0.0, 0.0)), ((0.2, 0.75), (0.3, -0.2)),
               ((0.3, -0.6), (0.1, 0.2)), ((-0.7, 0.1), (0.05, -0.3))]
     for position, velocity in points:
         series = solve_film(ld, position, velocity, 1.0, grooves=grooves,
                             slenderness_orders=reynolds_table.SERIES_ORDERS).force_series
         assert series is not None
-        direct = solve_film(bore, position, velocity, 1.0, grooves=grooves).force
-        error = np.abs(series_sum(series, bore, ld) - direct).max() / np.abs(direct).max()
-        assert error < 1e-5, (position, error)
+        for delta, tol in ((5.4e-3, 1e-5), (5e-2, 2e-4), (-4e-2, 2e-4)):
+            bore = ld / math.sqrt(1.0 + delta)
+            direct = solve_film(bore, position, velocity, 1.0, grooves=grooves).force
+            error = (np.abs(series_sum(series, bore, ld) - direct).max()
+                     / np.abs(direct).max())
+            assert error < tol, (position, delta, error)
 
 
 def test_every_clearance_of_a_bearing_reads_one_table(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
@@ -329,6 +335,44 @@ def test_every_clearance_of_a_bearing_reads_one_table(tmp_path, monkeypatch) -> 
     own = reynolds_table.film_block(ld)  # the table solved at the bore's own L/D
     assert np.abs(block - own).max() < 1e-4 * np.abs(own).max()
     assert len(list((tmp_path / "films").glob("*.npy"))) == 2
+    reynolds_table._cached.cache_clear()
+    reynolds_table._at.cache_clear()
+
+
+def test_the_tables_nodes_in_the_slenderness() -> None:
+    """Tables are built at the nodes 2^(k/16) of L/D: the nearest in ratio, 0.25, 0.5,
+    1 and 2 among them, no L/D farther than 2^(1/32) from its node."""
+    assert [reference_slenderness(x) for x in (0.25, 0.5, 1.0, 2.0)] == [0.25, 0.5, 1.0, 2.0]
+    for x in np.geomspace(0.05, 20.0, 997):
+        node = reference_slenderness(float(x))
+        assert abs(math.log2(node / x)) <= 0.5 / NODES_PER_OCTAVE + 1e-12
+        assert node in {2.0 ** (k / NODES_PER_OCTAVE) for k in range(-70, 71)}
+
+
+def test_the_lengths_near_a_node_read_its_table(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """A boundary in (speed, bearing length) on the 12 kg rotor's L/D = 1 Reynolds film
+    took 335 s: each of its evaluations at a new length built a table. Tables are built
+    at the node of L/D nearest the journal's: three lengths around the paper's 15 mm
+    (L/D_J 0.494-0.508, the node 0.5) write one file, and the block of the one farthest
+    from the node (delta = -2.5e-2) equals the table solved at its bore's own L/D: its
+    force at the nodes to 1e-5 of the largest (observed 2.8e-6), the derivatives its
+    splines take from them to 5e-4 of theirs (observed 2.2e-4: they amplify the
+    series' active-set share, above); the table itself is 2e-3 from direct solves."""
+    monkeypatch.setenv("OILWHIRL_CACHE_DIR", str(tmp_path))
+    reynolds_table._cached.cache_clear()
+    reynolds_table._at.cache_clear()
+    blocks = {}
+    for length in (14.8e-3, 15e-3, 15.2e-3):
+        bearing = PAPER_REYNOLDS.replace_path("bearing.length", length).bearing
+        blocks[length] = (film_block(bearing), _slenderness(bearing))
+    assert len(list((tmp_path / "films").glob("*.npy"))) == 1
+    block, ld = blocks[15.2e-3]
+    own = reynolds_table.film_block(ld)
+    part = 2 * reynolds_table.NW * reynolds_table.NPSI  # G, G_w, G_psi, G_wpsi after a header
+    header = block.size - 4 * part
+    for k, tol in enumerate((1e-5, 5e-4, 5e-4, 5e-4)):
+        ours, theirs = (b[header + k * part: header + (k + 1) * part] for b in (block, own))
+        assert np.abs(ours - theirs).max() < tol * np.abs(theirs).max(), k
     reynolds_table._cached.cache_clear()
     reynolds_table._at.cache_clear()
 

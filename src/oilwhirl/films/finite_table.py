@@ -1,4 +1,4 @@
-"""The finite pi-film's coefficient table: built once per L/D, cached on disk.
+"""The finite pi-film's coefficient table: built once per node of L/D, cached on disk.
 
 For a bearing of slenderness ``L/D`` (D the bore's diameter, as in every force scale of
 :mod:`oilwhirl.films`) the five coefficient functions of the finite film with the pi-film
@@ -7,9 +7,10 @@ about 1e-6; the two-dimensional solver of :mod:`oilwhirl.films.reynolds` agrees,
 tests check it) at ``NODES`` values of ``v = sqrt(1 - eps^2)`` from :data:`V_MIN` to 1,
 divided by the long film's closed forms and splined with the exact limit ``g = 1`` at
 the shell (:mod:`oilwhirl.films.tabulated`). The ratios are solved with their Taylor
-series in ``(D/L)^2`` at the journal's L/D and summed to the bore's
-(:func:`oilwhirl.films.table_cache.series_sum`), so that every clearance of a bearing
-reads one table. The series is cached as ``.npy`` under
+series in ``(D/L)^2`` at the node of L/D nearest the journal's
+(:func:`oilwhirl.films.table_cache.reference_slenderness`) and summed to the bore's
+(:func:`oilwhirl.films.table_cache.series_sum`), so that every clearance of a bearing,
+and every length near the node, reads one table. The series is cached as ``.npy`` under
 :func:`oilwhirl._caches.data_cache_dir`, keyed by L/D, the grids and the table's layout,
 so a second run loads it in microseconds.
 """
@@ -108,7 +109,8 @@ def _at(slenderness: float, reference: float) -> np.ndarray:
 def film_block(slenderness: float, reference: float | None = None) -> np.ndarray:
     """The finite pi-film's block for ``slenderness`` (L over the bore's diameter), from
     the table built at ``reference`` (default: ``slenderness`` itself; a bearing's is
-    its journal's L/D, so that one table serves every clearance, :func:`series_sum`)."""
+    the node of L/D nearest its journal's, so that one table serves every clearance and
+    every length near it, :func:`series_sum`)."""
     slenderness = check_slenderness(slenderness)
     reference = slenderness if reference is None else check_slenderness(reference)
     return _at(slenderness, reference)

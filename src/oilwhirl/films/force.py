@@ -289,8 +289,9 @@ def sommerfeld_number(bearing: Bearing, speed: float, load: float) -> float:
 
 def film_block(bearing: Bearing) -> np.ndarray:
     """The bearing's film block (:mod:`oilwhirl.films.dispatch`): ``[index]`` for the
-    closed-form films; for ``"finite"`` its table after its index, built once per L/D
-    of the journal (every clearance reads it) and cached: the pi-film's
+    closed-form films; for ``"finite"`` its table after its index, built once per node
+    of L/D near the journal's (every clearance and every L/D near it read that node's)
+    and cached: the pi-film's
     (:mod:`oilwhirl.films.finite_table`) or, under ``cavitation = "reynolds"``, the
     Reynolds condition's over the squeeze direction
     (:mod:`oilwhirl.films.reynolds_table`).
@@ -302,9 +303,12 @@ def film_block(bearing: Bearing) -> np.ndarray:
     if bearing.model != "finite":
         return np.array([float(model_index(bearing.model))])
     slenderness = bearing.length / (2.0 * bearing.bore_radius)
-    # the table is built at the journal's L/D and summed to the bore's: one table for
-    # every clearance (oilwhirl.films.table_cache.series_sum)
-    reference = bearing.slenderness
+    # the table is built at the node nearest the journal's L/D and summed to the
+    # bore's: one table for every clearance and every L/D near its node
+    # (oilwhirl.films.table_cache.series_sum)
+    from oilwhirl.films.table_cache import reference_slenderness  # noqa: PLC0415
+
+    reference = reference_slenderness(bearing.slenderness)
     if bearing.cavitation == "reynolds":
         from oilwhirl.films.reynolds_table import film_block as reynolds_block  # noqa: PLC0415
 

@@ -11,9 +11,11 @@ direction ``phi`` of the line of centres, over one spacing of the grooves:
 :data:`GROOVED_SIZES` nodes in (w, phi, psi), derivatives by splines periodic in phi
 and psi. Only the nodes whose mirror image is not already solved are solved (the
 mirror symmetry of :func:`_plain_row` and :func:`_grooved_row`), on forked workers.
-Each node is solved at the journal's L/D with its Taylor series in ``(D/L)^2``, which
-:func:`film_block` sums to the bore's (:func:`oilwhirl.films.table_cache.series_sum`):
-one table for every clearance. Cached as ``.npy`` under
+Each node is solved at the node of L/D nearest the journal's
+(:func:`oilwhirl.films.table_cache.reference_slenderness`) with its Taylor series in
+``(D/L)^2``, which :func:`film_block` sums to the bore's
+(:func:`oilwhirl.films.table_cache.series_sum`): one table for every clearance and every
+length near the node. Cached as ``.npy`` under
 :func:`oilwhirl._caches.data_cache_dir`.
 """
 
@@ -214,8 +216,9 @@ def film_block(slenderness: float, grooves: tuple[Groove, ...] = (),
     """The Reynolds-condition block for ``slenderness`` (L over the bore's diameter) and,
     for a grooved bearing, its evenly spaced ``grooves``
     (:func:`oilwhirl.films.finite.even_grooves`), from the table built at ``reference``
-    (default: ``slenderness`` itself; a bearing's is its journal's L/D, so that one table
-    serves every clearance, :func:`oilwhirl.films.table_cache.series_sum`).
+    (default: ``slenderness`` itself; a bearing's is the node of L/D nearest its
+    journal's, so that one table serves every clearance and every length near it,
+    :func:`oilwhirl.films.table_cache.series_sum`).
 
     The grooves' table is built, and cached, with the first groove at phi = 0 and read
     from its angle (:mod:`oilwhirl.films.tabulated_reynolds`): turning the grooves, as a

@@ -23,7 +23,13 @@ from oilwhirl._caches import data_cache_dir
 from oilwhirl.resources import forking_is_safe
 from oilwhirl.results.atomic import write_atomic
 
-__all__ = ["cached_table", "check_slenderness", "each_node", "series_sum"]
+__all__ = ["NODES_PER_OCTAVE", "cached_table", "check_slenderness", "each_node",
+           "reference_slenderness", "series_sum"]
+
+NODES_PER_OCTAVE = 16
+"""The slenderness nodes ``2^(k/16)`` at which the tables are built
+(:func:`reference_slenderness`): 4.4 % apart, so that a table serves the L/D within
+2.2 % of its node, and 0.25, 0.5, 1 and 2 are nodes."""
 
 
 def check_slenderness(slenderness: float) -> float:
@@ -33,15 +39,31 @@ def check_slenderness(slenderness: float) -> float:
     return float(slenderness)
 
 
+def reference_slenderness(slenderness: float) -> float:
+    """The node ``2^(k/16)`` nearest ``slenderness`` in ratio: the L/D at which the table
+    of a bearing of that L/D is built (:func:`series_sum` carries it to the bearing's).
+
+    A sweep or a stability boundary over a bearing's length or diameter builds one
+    table per node it crosses instead of one per value (a boundary in (speed, length)
+    had built 235 tables); a bearing whose journal's L/D is a node (0.5, 1) is read at
+    the same distance from its table as before the nodes."""
+    k = round(NODES_PER_OCTAVE * math.log2(check_slenderness(slenderness)))
+    return 2.0 ** (k / NODES_PER_OCTAVE)
+
+
 def series_sum(series: np.ndarray, slenderness: float, reference: float) -> np.ndarray:
     """The table at ``slenderness`` from its Taylor series (axis 0) in ``lam = (D/L)^2``
     about ``reference``: ``sum_j series[j] delta^j`` with ``delta = lam / lam_ref - 1``.
 
-    A table is built at the journal's slenderness ``L/D_J`` and read at the bore's,
-    ``L/(D_J + 2c)``: the clearance moves ``lam`` by ``(1 + 2c/D_J)^2 - 1``, about 5e-3,
-    and a series of the third order misses by 1e-9 of it (a node's side of the
-    cavitation boundary stays the reference's, which leaves 2e-6 of the Reynolds film's
-    force: the tests state it): one table serves every clearance of a bearing."""
+    A table is built at the node nearest the journal's slenderness ``L/D_J``
+    (:func:`reference_slenderness`) and read at the bore's, ``L/(D_J + 2c)``: the
+    node is within 4.4 % of ``lam`` and the clearance moves it by
+    ``(1 + 2c/D_J)^2 - 1``, about 5e-3 more. At the third order the pi-film's series
+    misses by 3e-6 of its largest coefficient at ``delta = 4.5e-2`` (2e-9 at 5e-3);
+    the Reynolds film's by 1e-4 at most and 3e-6 in the median (8e-6 and 4e-10 at
+    5e-3), which is where nodes of the grid change sides of the cavitation boundary
+    (they stay on the reference's): the tests state both. One table serves every
+    clearance of a bearing and every L/D near its node."""
     delta = (reference / slenderness) ** 2 - 1.0
     total = np.zeros_like(series[0])
     for coefficient in series[::-1]:  # Horner
