@@ -214,3 +214,48 @@ def test_an_interrupt_caught_after_it_left_an_eval_exits_130(tmp_path: Path) -> 
     assert run.returncode == 130, (run.returncode, run.stderr)
     assert run.stderr.splitlines() == ["oilwhirl floquet: interrupted",
                                        "unhandled flag 0"], run.stderr
+
+
+def _alive(pid: int) -> bool:
+    """Whether ``pid`` is a process that still runs (a zombie waiting to be reaped by
+    whoever adopted it does not)."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+_SLOW_NODES = """
+import sys, time
+from oilwhirl.films.table_cache import each_node
+
+def node(v):
+    if v == 0.0:
+        print("started", flush=True)
+    time.sleep(60.0)
+    return v
+
+each_node(node, [0.0, 1.0, 2.0, 3.0])
+"""
+
+
+@pytest.mark.skipif(sys.platform != "linux" or len(os.sched_getaffinity(0)) < 2,
+                    reason="forked table workers: Linux with two cores")
+def test_a_table_builder_killed_outright_leaves_no_worker(tmp_path: Path) -> None:
+    """A command killed by SIGKILL (kill -9, the OOM killer, a scheduler's time limit)
+    while its forked workers build a table: they held both ends of the pool's pipes and
+    waited for work forever (two of 90 MB each, minutes later); now they end with it."""
+    proc = subprocess.Popen([sys.executable, "-c", _SLOW_NODES], stdout=subprocess.PIPE,
+                            text=True, cwd=tmp_path)
+    assert proc.stdout is not None
+    assert proc.stdout.readline().strip() == "started"
+    with open(f"/proc/{proc.pid}/task/{proc.pid}/children", encoding="ascii") as fh:
+        workers = [int(p) for p in fh.read().split()]
+    assert len(workers) >= 2
+    proc.kill()
+    proc.wait(timeout=10)
+    deadline = time.monotonic() + 10.0
+    while any(_alive(p) for p in workers) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not any(_alive(p) for p in workers)

@@ -1,5 +1,5 @@
 """What the machine can hold: memory available to this process, whether it may fork
-workers, and byte counts for people."""
+workers (and how they end with it), and byte counts for people."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import os
 import sys
 import threading
 
-__all__ = ["available_memory", "forking_is_safe", "format_bytes"]
+__all__ = ["available_memory", "die_with_parent", "forking_is_safe", "format_bytes"]
 
 
 def forking_is_safe() -> bool:
@@ -16,6 +16,27 @@ def forking_is_safe() -> bool:
     by another thread stays held in the child). Forked, not spawned: a spawned worker
     runs the caller's main module again."""
     return sys.platform == "linux" and threading.active_count() == 1
+
+
+def die_with_parent(parent: int) -> None:
+    """In a pool's worker process (its initializer): be killed when the process
+    ``parent`` that started it dies.
+
+    A parent killed outright (``kill -9``, the OOM killer, a job scheduler's time limit)
+    cannot stop its pool, and its forked workers hold both ends of the pool's pipes, so
+    they wait for work forever (found: two table builders' workers of 90 MB each, still
+    there minutes after their command was killed). Linux's ``PR_SET_PDEATHSIG`` sends
+    them SIGKILL instead; a parent already gone when this runs ends the worker at once.
+    Elsewhere nothing is done (workers are spawned there, and end with their pipes)."""
+    if sys.platform != "linux":
+        return
+    import ctypes  # noqa: PLC0415 - only in workers
+    import signal  # noqa: PLC0415
+
+    pr_set_pdeathsig = 1
+    ctypes.CDLL(None, use_errno=True).prctl(pr_set_pdeathsig, int(signal.SIGKILL), 0, 0, 0)
+    if os.getppid() != parent:  # the parent died before the request was made
+        os._exit(1)
 
 
 def available_memory() -> int:

@@ -20,7 +20,7 @@ from concurrent.futures.process import BrokenProcessPool
 import numpy as np
 
 from oilwhirl._caches import data_cache_dir
-from oilwhirl.resources import forking_is_safe
+from oilwhirl.resources import die_with_parent, forking_is_safe
 from oilwhirl.results.atomic import write_atomic
 
 __all__ = ["NODES_PER_OCTAVE", "cached_table", "check_slenderness", "each_node",
@@ -103,7 +103,9 @@ def each_node(function: Callable[[float], np.ndarray], values: np.ndarray
         return [function(float(v)) for v in values]
     try:
         with ProcessPoolExecutor(max_workers=min(cores, len(values)),
-                                 mp_context=multiprocessing.get_context("fork")) as pool:
+                                 mp_context=multiprocessing.get_context("fork"),
+                                 initializer=die_with_parent,
+                                 initargs=(os.getpid(),)) as pool:
             return list(pool.map(function, [float(v) for v in values]))
     except (OSError, BrokenProcessPool):  # no processes here, or a worker was lost
         return [function(float(v)) for v in values]

@@ -13,6 +13,7 @@ a second) and keeps them.
 
 from __future__ import annotations
 
+import os
 import pickle
 import signal
 from collections.abc import Callable
@@ -21,12 +22,13 @@ from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
-from oilwhirl.resources import forking_is_safe
+from oilwhirl.resources import die_with_parent, forking_is_safe
 
 __all__ = ["FigureWriter"]
 
 
-def _worker_start() -> None:
+def _worker_start(parent: int) -> None:
+    die_with_parent(parent)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     from oilwhirl.report import style  # noqa: F401, PLC0415 - matplotlib and the style, once
 
@@ -55,7 +57,8 @@ class FigureWriter:
         if background and forking_is_safe():
             try:
                 self._pool = ProcessPoolExecutor(max_workers=1, mp_context=get_context("fork"),
-                                                 initializer=_worker_start)
+                                                 initializer=_worker_start,
+                                                 initargs=(os.getpid(),))
             except (OSError, ValueError):  # no processes here: draw in this one
                 self._pool = None
 

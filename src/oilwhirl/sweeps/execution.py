@@ -39,7 +39,7 @@ from oilwhirl import __version__
 from oilwhirl.errors import InputError, OilwhirlError, SimulationError, status_of
 from oilwhirl.model.options import DEFAULT_ONSET_THRESHOLD, DEFAULT_SAMPLES_PER_PERIOD
 from oilwhirl.model.study import Study
-from oilwhirl.resources import forking_is_safe
+from oilwhirl.resources import die_with_parent, forking_is_safe
 from oilwhirl.results.status import Status
 
 __all__ = ["RESULTS", "STORE_SUFFIX", "ResultStore", "check_study", "evaluate_point",
@@ -190,11 +190,14 @@ def run_batch(study: Study, indices: Sequence[int]) -> list[dict[str, Any]]:
     return [evaluate_point(study, int(i)) for i in indices]
 
 
-def warm_up(study: Study) -> None:
-    """A local worker's initializer: leave Ctrl-C to the command (a terminal sends it to
-    the whole process group; the command stops the pool and keeps the finished points,
-    while a worker that took it would die with a traceback), then load (or compile) the
-    kernels the study's analysis uses."""
+def warm_up(study: Study, parent: int | None = None) -> None:
+    """A worker's initializer: for a local pool's, end with the command ``parent`` if it
+    is killed outright (a Dask worker's life is its nanny's), leave Ctrl-C to it (a terminal sends it to the whole process group; the
+    command stops the pool and keeps the finished points, while a worker that took it
+    would die with a traceback), then load (or compile) the kernels the study's
+    analysis uses."""
+    if parent is not None:
+        die_with_parent(parent)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     evaluate_point(study, 0)
 
@@ -333,7 +336,7 @@ def run_sweep(study: Study, store: ResultStore, *, workers: int | None = None,
     # the kernels in the initializer.
     context = get_context("fork" if forking_is_safe() else "spawn")
     pool = ProcessPoolExecutor(max_workers=n_workers, mp_context=context,
-                               initializer=warm_up, initargs=(study,))
+                               initializer=warm_up, initargs=(study, os.getpid()))
     pending: set[Future[list[dict[str, Any]]]] = set()
     queue = list(batches)
     try:
