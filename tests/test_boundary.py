@@ -192,3 +192,31 @@ def test_a_crossing_without_a_curve_is_reported_not_shaded() -> None:
     assert curves == []
     assert missed
     assert all("where no curve was traced" in m for m in missed)
+
+
+@pytest.mark.parametrize(("path", "span", "label", "shown"), [
+    ("bearing.length", (32e-3, 48e-3), "bearing.length [mm]", (32.0, 48.0)),
+    ("bearing.radial_clearance", (30e-6, 80e-6), "bearing.radial_clearance [µm]",
+     (30.0, 80.0)),
+    ("bearing[1].journal_diameter", (0.8, 1.2), "bearing[1].journal_diameter [m]",
+     (0.8, 1.2))])
+def test_a_length_axis_is_shown_in_a_unit_of_its_size(path, span, label, shown) -> None:  # type: ignore[no-untyped-def]
+    """A boundary over the bearing's length (typed "32 mm:48 mm") was drawn from 32000 to
+    48000 µm: lengths are shown in µm below a millimetre, mm below a metre, else m."""
+    from types import SimpleNamespace  # noqa: PLC0415
+
+    import matplotlib.pyplot as plt  # noqa: PLC0415
+
+    from oilwhirl.report.plot_bifurcations import draw_boundary  # noqa: PLC0415
+
+    curve = SimpleNamespace(kind="hopf", points=np.array([[1000.0, span[0]], [2000.0, span[1]]]),
+                            stable_below_x=np.array([True, True]),
+                            stable_below_y=np.array([False, False]))
+    boundary = SimpleNamespace(x="speed", y=path, x_range=(500.0, 3000.0), y_range=span,
+                               curves=(curve,), log_x=False, log_y=False, status="ok")
+    fig, ax = plt.subplots()
+    draw_boundary(ax, boundary, "rad/s", "m")
+    assert ax.get_ylabel() == label
+    assert ax.get_xlabel() == "rotor speed [rad/s]"
+    np.testing.assert_allclose(ax.get_ylim(), shown, rtol=1e-12)
+    plt.close(fig)

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from oilwhirl.report.style import COLORS, new_figure, styled
+from oilwhirl.report.style import COLORS, length_unit, new_figure, styled
 
 __all__ = ["BIFURCATION_NAMES", "plot_boundary", "plot_branch", "plot_film_models", "plot_hopf",
            "plot_whirl_branch"]
@@ -193,12 +193,13 @@ def _partial(status: str) -> str:
         else f"\n(partial: stopped early, {status.replace('_', ' ')})"
 
 
-def _axis_label(path: str, unit: str) -> tuple[str, float, str]:
-    """Label, scale and unit to show an axis in (micrometres for lengths)."""
+def _axis_label(path: str, unit: str, span: tuple[float, float]) -> tuple[str, float, str]:
+    """Label, scale and unit to show an axis over ``span`` in (lengths in µm, mm or m
+    by their size)."""
     if path == "speed":
         return "rotor speed", 1.0, "rad/s"
     if unit == "m":
-        return path, 1e6, "µm"
+        return (path, *length_unit(max(abs(span[0]), abs(span[1]))))
     return path, 1.0, unit or "-"
 
 
@@ -253,8 +254,8 @@ def draw_boundary(ax: Any, boundary: Any, x_unit: str, y_unit: str, *,
     """The traced curves of one plane into ``ax``, the region that every curve's stable
     side covers shaded."""
     (x0, x1), (y0, y1) = boundary.x_range, boundary.y_range
-    xl, xs, xu = _axis_label(boundary.x, x_unit)
-    yl, ys, yu = _axis_label(boundary.y, y_unit)
+    xl, xs, xu = _axis_label(boundary.x, x_unit, boundary.x_range)
+    yl, ys, yu = _axis_label(boundary.y, y_unit, boundary.y_range)
     colors = {"period_doubling": COLORS[0], "fold": COLORS[2],
               "neimark_sacker": COLORS[3], "hopf": COLORS[1], "cycle_fold": COLORS[4]}
     seen: set[str] = set()

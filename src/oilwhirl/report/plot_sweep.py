@@ -17,7 +17,7 @@ import numpy as np
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 
-from oilwhirl.report.style import COLORS, new_figure, styled
+from oilwhirl.report.style import COLORS, length_unit, new_figure, styled
 
 __all__ = ["sweep_figures"]
 
@@ -38,11 +38,12 @@ def _is_log(values: np.ndarray) -> bool:
 
 
 def _scaled(ds: Any, name: str) -> tuple[np.ndarray, str]:
-    """Coordinate values and axis label, lengths in micrometres."""
+    """Coordinate values and axis label, lengths in µm, mm or m by their size."""
     unit = ds[name].attrs.get("units", "")
     values = np.asarray(ds[name].values, dtype=float)
     if unit == "m":
-        return values * 1e6, f"{name} [µm]"
+        scale, shown = length_unit(float(np.nanmax(np.abs(values), initial=0.0)))
+        return values * scale, f"{name} [{shown}]"
     return values, f"{name} [{unit if unit not in ('', '1') else '-'}]"
 
 

@@ -17,7 +17,8 @@ from matplotlib.figure import Figure
 
 from oilwhirl.results.atomic import write_atomic
 
-__all__ = ["COLORS", "STYLE", "figure_title", "new_figure", "save_figure", "styled"]
+__all__ = ["COLORS", "STYLE", "figure_title", "length_unit", "new_figure", "save_figure",
+           "styled"]
 
 P = ParamSpec("P")
 R = TypeVar("R")
@@ -43,6 +44,18 @@ def styled(func: Callable[P, R]) -> Callable[P, R]:
 def new_figure(width: float, height: float) -> Figure:
     """A figure of ``width`` x ``height`` inches at 150 dpi, laid out by matplotlib."""
     return Figure(figsize=(width, height), dpi=150, layout="constrained")
+
+
+def length_unit(largest: float) -> tuple[float, str]:
+    """The factor and unit to show lengths of up to ``largest`` metres in: micrometres
+    below a millimetre (clearances, eccentricities), millimetres below a metre (a
+    bearing's length, a journal's diameter), else metres."""
+    largest = abs(largest)
+    if largest < 1e-3:
+        return 1e6, "µm"
+    if largest < 1.0:
+        return 1e3, "mm"
+    return 1.0, "m"
 
 
 def figure_title(what: str, case_name: str, paper_figure: str | None) -> str:

@@ -192,10 +192,10 @@ def run_batch(study: Study, indices: Sequence[int]) -> list[dict[str, Any]]:
 
 def warm_up(study: Study, parent: int | None = None) -> None:
     """A worker's initializer: for a local pool's, end with the command ``parent`` if it
-    is killed outright (a Dask worker's life is its nanny's), leave Ctrl-C to it (a terminal sends it to the whole process group; the
-    command stops the pool and keeps the finished points, while a worker that took it
-    would die with a traceback), then load (or compile) the kernels the study's
-    analysis uses."""
+    is killed outright (a Dask worker's life is its nanny's); leave Ctrl-C to the
+    command (a terminal sends it to the whole process group; the command stops the pool
+    and keeps the finished points, while a worker that took it would die with a
+    traceback); then load (or compile) the kernels the study's analysis uses."""
     if parent is not None:
         die_with_parent(parent)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
