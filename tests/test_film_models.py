@@ -263,6 +263,29 @@ def test_a_model_outside_its_range_says_so_once(tmp_path) -> None:  # type: igno
                      "bearing's"]
 
 
+def test_a_study_over_the_length_warns_once_per_model(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """A sweep or boundary over a bearing's length meets the range warning at every L/D,
+    each with its own text (43 lines in one boundary): a real `oilwhirl sweep` says the
+    first, and at the end how many more and their L/D."""
+    import subprocess  # noqa: PLC0415
+    import sys  # noqa: PLC0415
+
+    (tmp_path / "study.toml").write_text(
+        'analysis = "stability"\n[grid]\n'
+        '"bearing.length" = ["30 mm", "35 mm", "40 mm", "45 mm"]\n'
+        '[options]\nspeed_min = "300 rad/s"\nspeed_max = "3000 rad/s"\npoints = 20\n')
+    done = subprocess.run([sys.executable, "-m", "oilwhirl", "sweep", "study.toml", "--out",
+                           "s.nc", "--workers", "1"], capture_output=True, text=True,
+                          cwd=tmp_path, timeout=300, check=False)
+    assert done.returncode == 0, done.stderr
+    lines = [line for line in done.stderr.splitlines() if "warning" in line]
+    assert lines == ["oilwhirl: warning: the short film model is meant for L/D <= 1; this "
+                     "bearing has L/D = 1.002, so its numbers are the model's, not the "
+                     "bearing's",
+                     "oilwhirl: warning: and 6 more of the short film model outside its "
+                     "range (L/D 1.169 to 1.503), not shown"], done.stderr
+
+
 def test_the_long_films_whirl_branch_starts_next_to_the_centre() -> None:
     """Issue 17, item 8: under the long model the paper's rotor sits 0.007 c from the
     bearing centre at its Hopf point, where that model's force is not smooth; the cycle

@@ -127,7 +127,13 @@ class NotFoundError(OilwhirlError):
 class FilmModelRangeWarning(UserWarning):
     """A film model used outside the bearing proportions it was derived for (the short
     bearing for large L/D, the long bearing for small): the numbers are the model's, and
-    the model is not the bearing's."""
+    the model is not the bearing's. ``model`` and ``slenderness`` (L/D) say which."""
+
+    def __init__(self, message: str, model: str = "", slenderness: float = float("nan")
+                 ) -> None:
+        super().__init__(message)
+        self.model = model
+        self.slenderness = slenderness
 
 
 def status_of(exc: BaseException) -> Status:

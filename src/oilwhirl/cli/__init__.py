@@ -10,6 +10,7 @@ share are defined once in :mod:`oilwhirl.cli.common`.
 from __future__ import annotations
 
 import argparse
+import math
 import signal
 import sys
 import warnings
@@ -62,20 +63,44 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _one_line_warning(message: Warning | str, category: type[Warning], *_: Any,
-                      **__: Any) -> None:
-    print(f"oilwhirl: warning: {message}", file=sys.stderr)
+class _OneLineWarnings:
+    """Each warning as one line (a user reads sentences, not source lines); of a film
+    model's range warnings only the first, and at the end how many more and their L/D:
+    a sweep or a boundary over a bearing's length meets one per L/D (43 lines once)."""
+
+    def __init__(self) -> None:
+        self.held: dict[str, list[float]] = {}
+
+    def __call__(self, message: Warning | str, category: type[Warning], *_: Any,
+                 **__: Any) -> None:
+        model = getattr(message, "model", "")
+        if model:
+            if model in self.held:
+                self.held[model].append(float(getattr(message, "slenderness", math.nan)))
+                return
+            self.held[model] = []
+        print(f"oilwhirl: warning: {message}", file=sys.stderr)
+
+    def summary(self) -> None:
+        for model, values in self.held.items():
+            if values:
+                more = "1 more" if len(values) == 1 else f"{len(values)} more"
+                print(f"oilwhirl: warning: and {more} of the {model} film model outside its "
+                      f"range (L/D {min(values):.4g} to {max(values):.4g}), not shown",
+                      file=sys.stderr)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``oilwhirl`` command; returns the exit status."""
-    warnings.showwarning = _one_line_warning  # a user reads sentences, not source lines
+    shown = _OneLineWarnings()
+    warnings.showwarning = shown
     parser = build_parser()
     args = parser.parse_args(argv)
     args.program = argv is None  # the process is the command's own (see start_point_work)
     try:
         return _run(args)
     finally:
+        shown.summary()
         if argv is None:  # the program itself, not a caller's test: its output is out, and
             # a late Ctrl-C must not turn a finished run into a death by signal at exit
             signal.signal(signal.SIGINT, signal.SIG_IGN)

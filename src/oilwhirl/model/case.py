@@ -255,11 +255,12 @@ class Bearing:
         lo, hi = FILM_MODEL_RANGES[self.model]
         if not lo <= self.slenderness <= hi:
             # Python shows a warning once per message: a sweep says it once, not per point
+            # (and the command line one per model, where the L/D varies)
             meant = f"L/D >= {lo:g}" if hi == math.inf else f"L/D <= {hi:g}"
-            warnings.warn(f"the {self.model} film model is meant for {meant}; "
-                          f"this bearing has L/D = {self.slenderness:.3g}, so its numbers "
-                          "are the model's, not the bearing's", FilmModelRangeWarning,
-                          stacklevel=2)
+            warnings.warn(FilmModelRangeWarning(
+                f"the {self.model} film model is meant for {meant}; this bearing has "
+                f"L/D = {self.slenderness:.4g}, so its numbers are the model's, not the "
+                "bearing's", model=self.model, slenderness=self.slenderness), stacklevel=2)
         ratio = self.radial_clearance / (self.journal_diameter / 2)
         if ratio > MAX_CLEARANCE_RATIO:
             raise InputError(
