@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from oilwhirl.films.raimondi_boyd import FULL_BEARING
@@ -102,3 +103,49 @@ def test_a_load_beyond_the_film_is_exit_3(tmp_path: Path) -> None:
     assert "cannot carry" in done.stderr
     assert "Traceback" not in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
+
+
+def _oilwhirl(argv: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([*CLI, *argv], capture_output=True, text=True, cwd=cwd,
+                          timeout=600, check=False)
+
+
+def test_each_bearing_of_a_beam_under_what_its_statics_put_on_it(tmp_path: Path) -> None:
+    """`oilwhirl bearing` on a beam rotor answered for the paper's 0.78 kg (3.83 N) on
+    whichever bearing came first. ``--bearing K`` picks a [[bearing]] table, and its
+    default load is what the rotor's equilibrium at that speed puts on it: here the beam
+    example with its disc moved off centre, whose two short bearings carry different
+    shares; each bearing's load and e/c are the equilibrium's (the short film's closed
+    form in both: 1e-9)."""
+    from oilwhirl import find_equilibrium  # noqa: PLC0415
+    from oilwhirl.model.casefile import load_case  # noqa: PLC0415
+
+    assert _oilwhirl(["init", "--rotor", "beam", "beam.toml"], tmp_path).returncode == 0
+    text = (tmp_path / "beam.toml").read_text()
+    assert text.count("node = 5 ") == 1
+    (tmp_path / "beam.toml").write_text(text.replace("node = 5 ", "node = 3 "))
+    equilibrium = find_equilibrium(load_case(str(tmp_path / "beam.toml")), 600.0)
+    loads = []
+    for k in (0, 1):
+        done = _oilwhirl(["bearing", "--speed", "600", "--case", "beam.toml", "--bearing",
+                          str(k), "--json"], tmp_path)
+        assert done.returncode == 0, done.stderr
+        state = json.loads(done.stdout)
+        statics = equilibrium.bearings[k]
+        assert state["bearing_index"] == k
+        assert state["load"] == pytest.approx(float(np.hypot(*statics["load"])), rel=1e-9)
+        assert state["eccentricity_ratio"] == pytest.approx(statics["eccentricity_ratio"],
+                                                            rel=1e-9)
+        loads.append(state["load"])
+    assert loads[0] > 1.2 * loads[1]
+    for argv, says in ((["--bearing", "2"], "has 2 [[bearing]] tables, 0 to 1"),
+                       (["--bearing", "-1"], "expected at least 0")):
+        done = _oilwhirl(["bearing", "--speed", "600", "--case", "beam.toml", *argv],
+                        tmp_path)
+        assert done.returncode == 2
+        assert says in done.stderr
+        assert "Traceback" not in done.stderr
+        assert len(done.stderr.strip().splitlines()) == 1
+    done = _oilwhirl(["bearing", "--speed", "600", "--bearing", "1"], tmp_path)
+    assert done.returncode == 2
+    assert "two identical bearings" in done.stderr

@@ -64,7 +64,11 @@ def register(sub: Any) -> None:
                     help="the journal's eccentricity ratio e/c, between 0 and 1")
     at.add_argument("--load", type=positive("force", "--load", "load"), metavar="F",
                     help="the load on this bearing, N or with a unit ('2 kN'); default: "
-                    "its share of the rotor's weight")
+                    "its share of the rotor's weight (with [[bearing]] tables: what the "
+                    "rotor's static equilibrium at this speed puts on it)")
+    p.add_argument("--bearing", type=count(0), default=0, metavar="K",
+                   help="which of the case's [[bearing]] tables, 0 for the first (as in "
+                   "'bearing[0].length'); default 0")
     add_case_options(p, gains=False)
     g = p.add_argument_group("finite film (--bearing-model finite)")
     g.add_argument("--condition", choices=STATIC_CONDITIONS, default=None,
@@ -122,42 +126,81 @@ def _film_options(args: argparse.Namespace, model: str) -> FiniteFilm:
     return FiniteFilm(**options)
 
 
+def _chosen_bearing(case: Any, index: int) -> Any:
+    """The bearing ``--bearing`` names: one of the case's [[bearing]] tables, or its
+    two identical bearings' ``[bearing]``."""
+    if not case.bearings:
+        if index:
+            raise InputError(f"--bearing {index}: this case has two identical bearings "
+                             "([bearing]); --bearing picks one of a case's [[bearing]] "
+                             "tables")
+        return case.bearing
+    if index >= len(case.bearings):
+        raise InputError(f"--bearing {index}: this case has {len(case.bearings)} "
+                         f"[[bearing]] tables, 0 to {len(case.bearings) - 1}")
+    bearing = case.bearings[index]
+    if not bearing.is_film:
+        raise InputError(f"--bearing {index} is a linear support (model 'linear'): it has "
+                         "no film to solve; pick one of the film bearings")
+    return bearing
+
+
+def _static_load(case: Any, index: int, speed: float) -> tuple[float, float]:
+    """The static load (y, z) on the bearing's film, N: half the weight of a rotor in
+    two identical bearings; else what the rotor's equilibrium at ``speed`` puts on it
+    (the share of a beam's or a tilting rotor's weight depends on where its bearings
+    are and, with three or more, on their films; it need not be vertical)."""
+    if not case.bearings:
+        return case.static_load_per_bearing  # type: ignore[no-any-return]
+    from oilwhirl.analyses.equilibrium import find_equilibrium  # noqa: PLC0415
+
+    load = find_equilibrium(case, speed).bearings[index]["load"]
+    return float(load[0]), float(load[1])
+
+
 def _cmd_bearing(args: argparse.Namespace) -> int:
     case = case_from_args(args)
-    model = case.bearing.model
+    b = _chosen_bearing(case, args.bearing)
+    model = b.model
     chart_path = plot_target(args.chart, "bearing-chart", "--chart")
     pressure_path = plot_target(args.pressure, "bearing-pressure", "--pressure")
     film = _film_options(args, model)
-    b = case.bearing
-    if b.grooves and args.grooves is None:
-        # the case's grooves (fixed from +y) seen from this command's load line
-        film = replace(film, grooves=int(b.grooves), groove_width=b.groove_width,
-                       groove_angle=b.groove_angle - LOAD_ANGLE)
-    load = args.load
-    if args.eccentricity_ratio is None and load is None:
-        load = float(math.hypot(*case.static_load_per_bearing))
     start_work()
+    load = args.load
+    load_angle = LOAD_ANGLE
+    if args.eccentricity_ratio is None and load is None:
+        vector = _static_load(case, args.bearing, args.speed)
+        load = float(math.hypot(*vector))
+        if load > 0.0:
+            load_angle = math.atan2(vector[1], vector[0])
+    if b.grooves and args.grooves is None:
+        # the case's grooves (fixed from +y) seen from the load line
+        film = replace(film, grooves=int(b.grooves), groove_width=b.groove_width,
+                       groove_angle=b.groove_angle - load_angle)
     from oilwhirl.analyses.bearing import bearing_chart, bearing_state  # noqa: PLC0415
 
-    state = bearing_state(case.bearing, args.speed, eccentricity_ratio=args.eccentricity_ratio,
+    state = bearing_state(b, args.speed, eccentricity_ratio=args.eccentricity_ratio,
                           load=None if args.eccentricity_ratio is not None else load,
                           model=model, film=film)
     if args.json:
-        written = _figures(state, case, args.speed, model, film, chart_path, pressure_path,
+        written = _figures(state, b, args.speed, model, film, chart_path, pressure_path,
                            bearing_chart)
-        emit_json({**state.as_dict(), "figures": written})
+        emit_json({**state.as_dict(), "bearing_index": args.bearing,
+                   "load_angle_deg": math.degrees(load_angle), "figures": written})
         return EXIT_OK
     # the state first: a Ctrl-C during a chart (seconds for a grooved film) keeps it
-    _print_state(state, case.title)
+    title = case.title + (f", bearing {args.bearing} of {len(case.bearings)}"
+                          if case.bearings else "")
+    _print_state(state, title)
     sys.stdout.flush()
-    for path in _figures(state, case, args.speed, model, film, chart_path, pressure_path,
+    for path in _figures(state, b, args.speed, model, film, chart_path, pressure_path,
                          bearing_chart):
         print(f"figure written to {path}")
     return EXIT_OK
 
 
-def _figures(state: Any, case: Any, speed: float, model: str, film: Any, chart_path: Any,
-             pressure_path: Any, bearing_chart: Any) -> list[str]:
+def _figures(state: Any, bearing: Any, speed: float, model: str, film: Any,
+             chart_path: Any, pressure_path: Any, bearing_chart: Any) -> list[str]:
     if chart_path is None and pressure_path is None:
         return []
     from oilwhirl.report.plot_bearing import plot_bearing_chart, plot_pressure_field  # noqa: PLC0415
@@ -165,7 +208,7 @@ def _figures(state: Any, case: Any, speed: float, model: str, film: Any, chart_p
 
     written = []
     if chart_path is not None:
-        chart = bearing_chart(case.bearing, speed, operating_point=state, model=model,
+        chart = bearing_chart(bearing, speed, operating_point=state, model=model,
                               film=film)
         written.append(str(save_figure(plot_bearing_chart(chart), chart_path)))
     if pressure_path is not None:
