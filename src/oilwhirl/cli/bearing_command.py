@@ -151,10 +151,10 @@ def _static_load(case: Any, index: int, speed: float) -> tuple[float, float]:
     (the share of a beam's or a tilting rotor's weight depends on where its bearings
     are and, with three or more, on their films; it need not be vertical)."""
     if not case.bearings:
-        return case.static_load_per_bearing  # type: ignore[no-any-return]
+        return case.static_load_per_bearing
     from oilwhirl.analyses.equilibrium import find_equilibrium  # noqa: PLC0415
 
-    load = find_equilibrium(case, speed).bearings[index]["load"]
+    load: Any = find_equilibrium(case, speed).bearings[index]["load"]
     return float(load[0]), float(load[1])
 
 
