@@ -35,6 +35,7 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import TYPE_CHECKING
 
@@ -318,9 +319,15 @@ def film_block(bearing: Bearing) -> np.ndarray:
     return finite_block(slenderness, reference=reference).copy()
 
 
+@functools.lru_cache(maxsize=16)  # as the tables' own caches: a grooved block is 3 MB
 def film_scale(bearing: Bearing) -> tuple[float, float, np.ndarray]:
     """``(K, c, film)``: the bearing's force scale (N s), clearance (m) and film block,
-    the three bearing arguments of the compiled film kernels."""
+    the three bearing arguments of the compiled film kernels; read them, never write
+    them.
+
+    Made once per bearing (a frozen dataclass, hashed by its fields): :func:`film_force`
+    called from Python, as scipy's references in the tests and users' scripts call it,
+    spent a quarter of its 30 us rebuilding them."""
     return bearing.film_coefficient, bearing.radial_clearance, film_block(bearing)
 
 
