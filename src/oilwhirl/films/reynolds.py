@@ -396,34 +396,38 @@ def _nested_solve(start, span, levels_n, levels_m, angles, widths, feed, lam, dy
     cavitation boundary node by node from a full film). Returns what :func:`_solve`
     does and the last grid's angles and fixed values. One compiled call: the solver's
     Python around it had cost as much as its arithmetic."""
+    # one call of _solve for every grid (two call sites had LLVM compile it twice over,
+    # 12 s on first use): the coarse ones without derivatives or series
     active = np.zeros((levels_n[0] + 1, levels_m[0]), dtype=np.bool_)
-    for k in range(levels_n.size - 1):
+    last = levels_n.size - 1
+    k = 0
+    while True:
         nk, mk = levels_n[k], levels_m[k]
         theta = start + span * np.arange(nk + 1) / nk
-        p, _, _, _, _ = _solve(theta, _fixed(theta, angles, widths, feed), lam, mk, dy, dz,
-                               uy, uz, omega, True, False, active, 0)
-        # the coarse pressure at the finer nodes, linear in each halved direction;
-        # cavitated where it is not positive
+        fixed = _fixed(theta, angles, widths, feed)
+        p, dforce, iterations, residual, series = _solve(
+            theta, fixed, lam, mk, dy, dz, uy, uz, omega, cavitate,
+            want_jacobian and k == last, active, orders if k == last else 0)
+        if k == last:
+            break
+        # cavitated at a finer node where the coarse pressure, linear in each halved
+        # direction (first axially, then around), is not positive; loops, as numba
+        # compiles strided slices slowly
         nf, mf = levels_n[k + 1], levels_m[k + 1]
-        pz = np.empty((nk + 1, mf + 1))
-        if mf != mk:
-            pz[:, ::2] = p
-            pz[:, 1::2] = 0.5 * (p[:, :-1] + p[:, 1:])
-        else:
-            pz[:, :] = p
-        pf = np.empty((nf + 1, mf + 1))
-        if nf != nk:
-            pf[::2] = pz
-            pf[1::2] = 0.5 * (pz[:-1] + pz[1:])
-        else:
-            pf[:, :] = pz
-        active = pf[:, :mf] <= 0.0
-    n, m = levels_n[-1], levels_m[-1]
-    theta = start + span * np.arange(n + 1) / n
-    fixed = _fixed(theta, angles, widths, feed)
-    p, dforce, iterations, residual, series = _solve(theta, fixed, lam, m, dy, dz, uy, uz,
-                                                     omega, cavitate, want_jacobian,
-                                                     active, orders)
+        active = np.empty((nf + 1, mf), dtype=np.bool_)
+        for i in range(nf + 1):
+            i0 = i // 2 if nf != nk else i
+            for j in range(mf):
+                j0 = j // 2 if mf != mk else j
+                lo = p[i0, j0] if mf == mk or j % 2 == 0 else 0.5 * (p[i0, j0] + p[i0, j0 + 1])
+                if nf == nk or i % 2 == 0:
+                    value = lo
+                else:
+                    hi = (p[i0 + 1, j0] if mf == mk or j % 2 == 0
+                          else 0.5 * (p[i0 + 1, j0] + p[i0 + 1, j0 + 1]))
+                    value = 0.5 * (lo + hi)
+                active[i, j] = value <= 0.0
+        k += 1
     return p, dforce, iterations, residual, series, theta, fixed
 
 
