@@ -315,28 +315,41 @@ def test_the_reynolds_series_in_the_slenderness(grooved: bool) -> None:
             assert error < tol, (position, delta, error)
 
 
-def test_every_clearance_of_a_bearing_reads_one_table(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
-    """A boundary in (speed, clearance) on a finite film built a table at each of 156
-    of its 422 evaluations (L/D = L/(D_J + 2c) moves with c; 188-281 s on the corpus
-    against 3-6 s in short films). The table is built at the journal's L/D and summed to
-    the bore's: three clearances write one file, and the widest's block (c/R = 5.3e-3,
-    delta = 1.07e-2) equals the one built at its own L/D to 1e-4 of the table's largest
-    entry (observed 5.4e-5; 2.3e-5 at the paper's 40.5 um: the active set's share,
-    above, growing with delta; the table itself is 2e-3 from direct solves)."""
+@pytest.fixture
+def empty_table_cache(tmp_path, monkeypatch):  # type: ignore[no-untyped-def]
+    """An empty disk cache for the Reynolds tables (its directory), which their memory
+    caches forget before and after."""
     monkeypatch.setenv("OILWHIRL_CACHE_DIR", str(tmp_path))
     reynolds_table._cached.cache_clear()
     reynolds_table._at.cache_clear()
-    blocks = {}
-    for c in (30e-6, 40.5e-6, 80e-6):
-        bearing = PAPER_REYNOLDS.replace_path("bearing.radial_clearance", c).bearing
-        blocks[c] = (film_block(bearing), _slenderness(bearing))
-    assert len(list((tmp_path / "films").glob("*.npy"))) == 1
+    yield tmp_path / "films"
+    reynolds_table._cached.cache_clear()
+    reynolds_table._at.cache_clear()
+
+
+def _paper_reynolds_blocks(path: str, values: tuple[float, ...]
+                           ) -> dict[float, tuple[np.ndarray, float]]:
+    """The film block and bore L/D of the paper's bearing in the Reynolds film at each
+    of ``values`` of ``path``."""
+    bearings = {v: PAPER_REYNOLDS.replace_path(path, v).bearing for v in values}
+    return {v: (film_block(b), _slenderness(b)) for v, b in bearings.items()}
+
+
+def test_every_clearance_of_a_bearing_reads_one_table(empty_table_cache) -> None:  # type: ignore[no-untyped-def]
+    """A boundary in (speed, clearance) on a finite film built a table at each of 156
+    of its 422 evaluations (L/D = L/(D_J + 2c) moves with c; 188-281 s on the corpus
+    against 3-6 s in short films). The table is built at the node of L/D nearest the
+    journal's and summed to the bore's: three clearances write one file, and the
+    widest's block (c/R = 5.3e-3) equals the one built at its own L/D to 1e-4 of the
+    table's largest entry (observed 5.4e-5; 2.3e-5 at the paper's 40.5 um: the active
+    set's share, above, growing with delta; the table itself is 2e-3 from direct
+    solves)."""
+    blocks = _paper_reynolds_blocks("bearing.radial_clearance", (30e-6, 40.5e-6, 80e-6))
+    assert len(list(empty_table_cache.glob("*.npy"))) == 1
     block, ld = blocks[80e-6]
     own = reynolds_table.film_block(ld)  # the table solved at the bore's own L/D
     assert np.abs(block - own).max() < 1e-4 * np.abs(own).max()
-    assert len(list((tmp_path / "films").glob("*.npy"))) == 2
-    reynolds_table._cached.cache_clear()
-    reynolds_table._at.cache_clear()
+    assert len(list(empty_table_cache.glob("*.npy"))) == 2
 
 
 def test_the_tables_nodes_in_the_slenderness() -> None:
@@ -349,7 +362,7 @@ def test_the_tables_nodes_in_the_slenderness() -> None:
         assert node in {2.0 ** (k / NODES_PER_OCTAVE) for k in range(-70, 71)}
 
 
-def test_the_lengths_near_a_node_read_its_table(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+def test_the_lengths_near_a_node_read_its_table(empty_table_cache) -> None:  # type: ignore[no-untyped-def]
     """A boundary in (speed, bearing length) on the 12 kg rotor's L/D = 1 Reynolds film
     took 335 s: each of its evaluations at a new length built a table. Tables are built
     at the node of L/D nearest the journal's: three lengths around the paper's 15 mm
@@ -358,14 +371,8 @@ def test_the_lengths_near_a_node_read_its_table(tmp_path, monkeypatch) -> None: 
     force at the nodes to 1e-5 of the largest (observed 2.8e-6), the derivatives its
     splines take from them to 5e-4 of theirs (observed 2.2e-4: they amplify the
     series' active-set share, above); the table itself is 2e-3 from direct solves."""
-    monkeypatch.setenv("OILWHIRL_CACHE_DIR", str(tmp_path))
-    reynolds_table._cached.cache_clear()
-    reynolds_table._at.cache_clear()
-    blocks = {}
-    for length in (14.8e-3, 15e-3, 15.2e-3):
-        bearing = PAPER_REYNOLDS.replace_path("bearing.length", length).bearing
-        blocks[length] = (film_block(bearing), _slenderness(bearing))
-    assert len(list((tmp_path / "films").glob("*.npy"))) == 1
+    blocks = _paper_reynolds_blocks("bearing.length", (14.8e-3, 15e-3, 15.2e-3))
+    assert len(list(empty_table_cache.glob("*.npy"))) == 1
     block, ld = blocks[15.2e-3]
     own = reynolds_table.film_block(ld)
     part = 2 * reynolds_table.NW * reynolds_table.NPSI  # G, G_w, G_psi, G_wpsi after a header
@@ -373,8 +380,6 @@ def test_the_lengths_near_a_node_read_its_table(tmp_path, monkeypatch) -> None: 
     for k, tol in enumerate((1e-5, 5e-4, 5e-4, 5e-4)):
         ours, theirs = (b[header + k * part: header + (k + 1) * part] for b in (block, own))
         assert np.abs(ours - theirs).max() < tol * np.abs(theirs).max(), k
-    reynolds_table._cached.cache_clear()
-    reynolds_table._at.cache_clear()
 
 
 def _forget_pi_film_tables() -> None:
