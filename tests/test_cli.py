@@ -131,7 +131,8 @@ BAD_FILES = [
     ("[bearing]\nradial_clearance = '40.5 kg'\n", "is a mass, expected a length"),
     ("[bearing]\nclearance = 4e-5\n", "did you mean 'radial_clearance'"),
     ("[bearing]\nmodel = 'finite'\ncavitation = 'reynolds'\ngrooves = 2\n"
-     "feed_pressure = '1 bar'\n", "`oilwhirl bearing --feed-pressure P`"),
+     "feed_pressure = '1 bar'\n", "bearing.feed_pressure above 0 needs bearing.forces = "
+     "'direct'"),
     ("[rotor]\nmass = -0.78\n", "rotor.mass must be a positive"),
     ("[rotor]\nmass = 'nan kg'\n", "not finite"),
     ("[rotor]\nmass = 'lots'\n", "cannot read"),

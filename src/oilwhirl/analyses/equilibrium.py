@@ -26,6 +26,7 @@ import math
 import numpy as np
 
 from oilwhirl.errors import EquilibriumError, InputError
+from oilwhirl.films.direct import DIRECT_INDEX
 from oilwhirl.films.dispatch import closed_coefficients, film_coefficients
 from oilwhirl.films.force import (
     closed_jacobian_entries,
@@ -61,6 +62,11 @@ def _load_function(model: np.ndarray, eps: float) -> float:
 
 def _closed_form_start(load: np.ndarray, speed: float, k0: float, c: float,
                        model: np.ndarray) -> np.ndarray:
+    if model[0] == DIRECT_INDEX:
+        # a directly solved film has no closed form to start from (with a feed pressure
+        # its force at rest is not even proportional to the speed): the short film's
+        # start, in its own scale eta R L (L/c)^2 = 4 K / lam, lam = (D/L)^2
+        return _closed_form_start(load, speed, 4.0 * k0 / model[1], c, np.zeros(1))
     w = float(np.hypot(*load))
     if w == 0.0:
         return np.zeros(2)
@@ -359,6 +365,16 @@ def equilibria_over_speeds(case: Case, speeds: np.ndarray, *, rtol: float = 1e-1
     if speeds.ndim != 1 or not np.all(np.isfinite(speeds)) or np.any(speeds <= 0):
         raise InputError("speeds must be a 1-D array of positive finite speeds in rad/s")
     k0, c, model = film_scale(case.bearing)
+    if model[0] == DIRECT_INDEX:
+        # each speed a few solves of the film, from the last speed's position: a loop
+        # here costs nothing beside them (and links no solver into the batched kernel)
+        d = np.empty((speeds.size, 2))
+        last = None
+        for k, speed in enumerate(speeds):
+            last = find_equilibrium(case, float(speed), initial=last,
+                                    rtol=rtol).relative_position
+            d[k] = last
+        return d
     ly, lz = case.static_load_per_bearing
     out = np.empty((speeds.size, 3))
     kernel = _closed_equilibria_kernel if model[0] <= 1 else _any_equilibria_kernel

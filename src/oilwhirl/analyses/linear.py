@@ -28,8 +28,10 @@ import numpy as np
 
 from oilwhirl.analyses.equilibrium import equilibria_over_speeds, find_equilibrium
 from oilwhirl.errors import ContactError
+from oilwhirl.films.direct import DIRECT_INDEX
 from oilwhirl.films.force import (
     closed_jacobian_entries,
+    direct_jacobian_entries,
     film_scale,
     shell_force_jacobian,
     shell_force_jacobian_entries,
@@ -256,6 +258,12 @@ def _any_state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, at, out):
                     shell_force_jacobian_entries)
 
 
+@kernel
+def _direct_state_matrices_kernel(speeds, d, mass, kp, kd, k0, c, model, at, out):
+    _state_matrices(speeds, d, mass, kp, kd, k0, c, model, at, out,
+                    direct_jacobian_entries)
+
+
 def state_matrices_over_speeds(case: Case, speeds: np.ndarray) -> np.ndarray:
     """The state matrices (n, 4, 4) of :func:`linearize` at many speeds at once (batched
     equilibria and one compiled loop), for sweeps."""
@@ -266,7 +274,10 @@ def state_matrices_over_speeds(case: Case, speeds: np.ndarray) -> np.ndarray:
     d = equilibria_over_speeds(case, speeds)
     k0, c, model = film_scale(case.bearing)
     out = np.empty((speeds.size, 4, 4))
+    if model[0] == DIRECT_INDEX:
+        model = model.copy()  # it keeps its last evaluation; film_scale's is shared
     kernel = (_closed_state_matrices_kernel if model[0] <= 1
+              else _direct_state_matrices_kernel if model[0] == DIRECT_INDEX
               else _any_state_matrices_kernel)
     kernel(speeds, d, case.rotor.mass, case.control.kp, case.control.kd, k0, c, model, 0,
            out)

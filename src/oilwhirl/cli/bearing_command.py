@@ -91,7 +91,7 @@ def register(sub: Any) -> None:
                    "the sense of rotation ('90 deg', the default)")
     g.add_argument("--feed-pressure", type=quantity("pressure", "--feed-pressure"),
                    default=None, metavar="P", help="gauge feed pressure at the grooves "
-                   "('0.1 MPa'; default 0)")
+                   "('0.1 MPa'; default the case's [bearing] feed_pressure, or 0)")
     p.add_argument("--chart", metavar="FILE.png",
                    help="write the design chart: S, attitude, friction, stiffness and "
                    "damping against e/c")
@@ -174,9 +174,11 @@ def _cmd_bearing(args: argparse.Namespace) -> int:
         if load > 0.0:
             load_angle = math.atan2(vector[1], vector[0])
     if b.grooves and args.grooves is None:
-        # the case's grooves (fixed from +y) seen from the load line
+        # the case's grooves (fixed from +y) seen from the load line, at its feed
         film = replace(film, grooves=int(b.grooves), groove_width=b.groove_width,
-                       groove_angle=b.groove_angle - load_angle)
+                       groove_angle=b.groove_angle - load_angle,
+                       feed_pressure=(b.feed_pressure if args.feed_pressure is None
+                                      else args.feed_pressure))
     from oilwhirl.analyses.bearing import bearing_chart, bearing_state  # noqa: PLC0415
 
     state = bearing_state(b, args.speed, eccentricity_ratio=args.eccentricity_ratio,

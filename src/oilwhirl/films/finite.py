@@ -13,6 +13,7 @@ from oilwhirl.errors import InputError
 
 __all__ = [
     "CONDITIONS",
+    "FORCE_EVALUATIONS",
     "GROOVES_NEED_REYNOLDS",
     "LOAD_ANGLE",
     "MIN_AXIAL_CELLS",
@@ -28,6 +29,10 @@ __all__ = [
 CONDITIONS = ("reynolds", "gumbel")
 """Cavitation conditions of the film in the rotor's dynamics: Swift–Stieber (Reynolds) or
 the pi-film (Guembel)."""
+FORCE_EVALUATIONS = ("table", "direct")
+"""How the rotor's dynamics evaluate the Reynolds condition's film: interpolated in its
+table (:mod:`oilwhirl.films.tabulated_reynolds`) or solved each time
+(:mod:`oilwhirl.films.direct`)."""
 STATIC_CONDITIONS = (*CONDITIONS, "jfo")
 """And for one bearing's statics also the mass-conserving film (Jakobsson–Floberg–Olsson,
 :mod:`oilwhirl.films.jfo`), whose cavities carry a memory of their oil that a force

@@ -43,6 +43,7 @@ import numpy as np
 
 from oilwhirl.errors import ContactError
 from oilwhirl.films import model_index, tabulated
+from oilwhirl.films.direct import DIRECT_INDEX, direct_entries
 from oilwhirl.films.dispatch import (
     closed_coefficients,
     closed_force_coefficients,
@@ -189,6 +190,12 @@ def reynolds_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
     return fy, fz, k00, k01, k10, k11, b00, b01, b10, b11
 
 
+@kernel
+def direct_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
+    """:func:`shell_force_jacobian_entries` of the directly solved film."""
+    return direct_entries(dy, dz, uy, uz, omega, k0, c, film, at)[:10]
+
+
 @kernel(inline=True)
 def affine_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at, coefficients):
     """:func:`shell_force_jacobian_entries` of a film affine in ``u`` (B symmetric), from
@@ -240,6 +247,12 @@ def _closed_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at):
 
 
 @kernel
+def _direct_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at):
+    return _as_matrices_compiled(direct_jacobian_entries(dy, dz, uy, uz, omega, k0, c,
+                                                         film, at))
+
+
+@kernel
 def _any_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at):
     return _as_matrices_compiled(shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c,
                                                               film, at))
@@ -253,10 +266,15 @@ def shell_force_jacobian(dy: float, dz: float, uy: float, uz: float, omega: floa
     Returns ``(fy, fz, Kd, B)`` with ``Kd[i, j] = d f_i / d d_j`` (2x2 array) and
     ``B[i, j] = d f_i / d u_j`` (2x2 array). A closed-form film (short, long) goes to a
     kernel that links only the closed forms: one that links every model made the
-    paper's first run compile the tables' and the Reynolds film's code too (3-4 s).
+    paper's first run compile the tables' and the Reynolds film's code too (3-4 s); the
+    directly solved film to one of its own, which links the solver. NaN where the
+    direct solve fails (:func:`oilwhirl.films.direct.direct_entries`).
     """
     if film[at] <= 1:
         return _closed_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at)
+    if film[at] == DIRECT_INDEX:
+        # a copy: the block keeps its last evaluation, and film_scale's is shared
+        return _direct_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film.copy(), at)
     return _any_shell_force_jacobian(dy, dz, uy, uz, omega, k0, c, film, at)
 
 
@@ -300,7 +318,8 @@ def film_block(bearing: Bearing) -> np.ndarray:
     The Reynolds condition's table is the cached array itself, not a copy (a grooved
     bearing's is 3 MB, and a Floquet shooting packs its parameters nine times): read it,
     never write it. The pi-film's, 5 kB, is a writeable copy of its read-only cache
-    (numba compiles a read-only array as another type)."""
+    (numba compiles a read-only array as another type). Under ``forces = "direct"`` the
+    block holds what a solve needs (:mod:`oilwhirl.films.direct`): no table."""
     if bearing.model != "finite":
         return np.array([float(model_index(bearing.model))])
     slenderness = bearing.length / (2.0 * bearing.bore_radius)
@@ -309,6 +328,13 @@ def film_block(bearing: Bearing) -> np.ndarray:
     # (oilwhirl.films.table_cache.series_sum)
     from oilwhirl.films.table_cache import reference_slenderness  # noqa: PLC0415
 
+    if bearing.forces == "direct":
+        from oilwhirl.films.direct import direct_block  # noqa: PLC0415
+
+        # p = 6 eta (R/c)^2 P: the feed in the solver's units (R the bore's)
+        feed = bearing.feed_pressure / (6.0 * bearing.viscosity
+                                        * (bearing.bore_radius / bearing.radial_clearance) ** 2)
+        return direct_block(slenderness, bearing.groove_list, feed)
     reference = reference_slenderness(bearing.slenderness)
     if bearing.cavitation == "reynolds":
         from oilwhirl.films.reynolds_table import film_block as reynolds_block  # noqa: PLC0415
@@ -385,6 +411,11 @@ def film_force_split(bearing: Bearing, speed: float,
     d = np.asarray(relative_position, dtype=float)
     _require_film(bearing, d)
     k0, c, film = film_scale(bearing)
+    if film[0] == DIRECT_INDEX:
+        # its tangent at u = 0, B symmetrised, as shell_force_split's for the table
+        fy, fz, _kd, bm = shell_force_jacobian(d[0], d[1], 0.0, 0.0, float(speed), k0, c,
+                                               film, 0)
+        return np.array([fy, fz]), 0.5 * (bm + bm.T)
     split = _closed_force_split if film[0] <= 1 else _any_force_split
     ay, az, byy, byz, bzz = split(d[0], d[1], float(speed), k0, c, film, 0)
     return np.array([ay, az]), np.array([[byy, byz], [byz, bzz]])

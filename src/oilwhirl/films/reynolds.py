@@ -50,10 +50,10 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
 
 from oilwhirl.errors import ContactError, InputError
 from oilwhirl.films.finite import CONDITIONS, MIN_CIRCUMFERENTIAL_CELLS, FilmGrid, Groove
+from oilwhirl.kernels import kernel
 
 __all__ = ["FilmSolution", "check_gap", "fixed_nodes", "pressure_force", "solve_film",
            "trapezoid_weights"]
@@ -69,7 +69,8 @@ class FilmSolution:
     mid-plane ``zeta = 0`` to the edge ``zeta = 1``); ``force`` is
     ``int_0^1 int P (cos T, sin T) dT dZ`` (multiply by ``6 eta R^3 L / c^2`` for newtons
     on the shell); ``force_jacobian`` its derivatives with respect to ``(dy, dz, uy, uz)``
-    (clearances and clearances per second) when asked for; ``fill_fraction`` the
+    (clearances and clearances per second) and ``force_speed_derivative`` with respect
+    to ``omega`` when asked for; ``fill_fraction`` the
     fraction of the gap the oil fills, on the same grid (the mass-conserving film of
     :mod:`oilwhirl.films.jfo` only).
     """
@@ -89,6 +90,7 @@ class FilmSolution:
     """When asked for (``slenderness_orders``), ``(orders + 1, 2)``: the force's Taylor
     coefficients in ``delta = lam / lam_0 - 1`` with ``lam = (D/L)^2`` on the converged
     active set, row 0 the force itself: ``force(lam) = sum_j series[j] delta^j``."""
+    force_speed_derivative: np.ndarray | None = None
 
 
 def _domain(grid: FilmGrid, condition: str, dy: float, dz: float,
@@ -179,9 +181,10 @@ def solve_film(length_to_diameter: float, position: tuple[float, float],
     film = 1.0 - dy * np.cos(theta) - dz * np.sin(theta)
     free = np.isnan(fixed)
     cavitated = float(np.mean(p[free, :m] <= 0.0)) if condition == "reynolds" else 0.0
-    return FilmSolution(theta, zeta, p, film, force, dforce if jacobian else None,
+    return FilmSolution(theta, zeta, p, film, force, dforce[:, :4] if jacobian else None,
                         condition, int(iterations), cavitated, float(residual),
-                        force_series=series if slenderness_orders > 0 else None)
+                        force_series=series if slenderness_orders > 0 else None,
+                        force_speed_derivative=dforce[:, 4] if jacobian else None)
 
 
 def check_gap(position: tuple[float, float]) -> None:
@@ -222,7 +225,7 @@ def _weights(theta: np.ndarray, m: int) -> np.ndarray:
 # ----------------------------------------------------------------------------------------
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _coefficients(theta, dy, dz, lam, m):
     """``(a_w, a_e, a_z)`` of each circumferential node: the west and east conductances
     ``H^3`` at the cell faces over dT^2 and the axial one ``lam H^3`` over dZ^2."""
@@ -242,7 +245,7 @@ def _coefficients(theta, dy, dz, lam, m):
     return aw, ae, az
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _coefficient_derivatives(theta, dy, dz, lam, m, direction):
     """Derivatives of :func:`_coefficients` along ``dy`` (direction 0) or ``dz`` (1)."""
     n = theta.size
@@ -265,7 +268,7 @@ def _coefficient_derivatives(theta, dy, dz, lam, m, direction):
     return out_w, out_e, out_z
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _source(theta, dy, dz, uy, uz, omega):
     """``b = -(omega dH/dT + 2 dH/dt)`` at each circumferential node, the wedge term as
     the difference of the face thicknesses (conservative)."""
@@ -281,7 +284,7 @@ def _source(theta, dy, dz, uy, uz, omega):
     return b
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _apply(aw, ae, az, p, m, i, j):
     """``(M p)`` at node ``(i, j)``: the discrete operator, sign flipped to an M-matrix;
     the mid-plane ``j = 0`` mirrors its axial neighbour, the edge ``j = m`` is 0."""
@@ -291,7 +294,7 @@ def _apply(aw, ae, az, p, m, i, j):
             - ae[i] * p[i + 1, j] - az[i] * (north + south))
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _assemble(aw, ae, az, fixed, active, m, band):
     """The band (rows = unknowns, ``band[r, k]`` the coefficient of unknown
     ``r + k - m``) of the operator with fixed and cavitated nodes as identity rows."""
@@ -312,7 +315,7 @@ def _assemble(aw, ae, az, fixed, active, m, band):
                 band[r, m - 1] = -az[i]
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _factor(band, m):
     """In-place LU of the band matrix without pivoting (an M-matrix needs none); the
     pivot row is copied out so that the row updates do not alias it and vectorise."""
@@ -334,7 +337,7 @@ def _factor(band, m):
                 band[r, base + q] -= factor * pivot_row[q]
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _band_solve(band, m, rhs):
     """Solve with the factors of :func:`_factor`; ``rhs`` is overwritten."""
     rows = band.shape[0]
@@ -350,7 +353,7 @@ def _band_solve(band, m, rhs):
         rhs[r] = acc / band[r, m]
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _linear_solve(aw, ae, az, b, fixed, active, m, band, p):
     """``p`` on the free nodes from ``M p = b``, ``p`` fixed and 0 where cavitated."""
     n = fixed.size
@@ -374,7 +377,7 @@ def _linear_solve(aw, ae, az, b, fixed, active, m, band, p):
         p[i, m] = 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _fixed(theta, angles, widths, feed):
     """:func:`fixed_nodes` on arrays of the grooves' centres and widths."""
     fixed = np.full(theta.size, np.nan)
@@ -387,7 +390,7 @@ def _fixed(theta, angles, widths, feed):
     return fixed
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _nested_solve(start, span, levels_n, levels_m, angles, widths, feed, lam, dy, dz, uy,
                   uz, omega, cavitate, want_jacobian, orders):
     """:func:`_solve` on the last of the grids ``levels``, its first active set from the
@@ -431,7 +434,7 @@ def _nested_solve(start, span, levels_n, levels_m, angles, widths, feed, lam, dy
     return p, dforce, iterations, residual, series, theta, fixed
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _solve(theta, fixed, lam, m, dy, dz, uy, uz, omega, cavitate, want_jacobian, active,
            orders):
     """Pressure field, force derivatives, iterations (-1 if the active set cycled), the
@@ -464,7 +467,7 @@ def _solve(theta, fixed, lam, m, dy, dz, uy, uz, omega, cavitate, want_jacobian,
             if not changed:
                 break
             if iterations > _MAX_ACTIVE_SET_ITERATIONS:
-                return p, np.zeros((2, 4)), -1, math.inf, np.zeros((orders + 1, 2))
+                return p, np.zeros((2, 5)), -1, math.inf, np.zeros((orders + 1, 2))
             _linear_solve(aw, ae, az, b, fixed, active, m, band, p)
     scale = 0.0
     residual = 0.0
@@ -479,7 +482,7 @@ def _solve(theta, fixed, lam, m, dy, dz, uy, uz, omega, cavitate, want_jacobian,
             r = min(p[i, j], w) if cavitate else w
             residual = max(residual, abs(r))
     residual /= max(scale * (aw.max() + ae.max() + 2.0 * az.max()), 1e-300)
-    dforce = np.zeros((2, 4))
+    dforce = np.zeros((2, 5))
     if want_jacobian:
         dforce = _force_derivatives(theta, fixed, active, lam, m, dy, dz, omega, p, band)
     series = (_slenderness_series(theta, fixed, active, az, m, p, band, orders)
@@ -487,7 +490,7 @@ def _solve(theta, fixed, lam, m, dy, dz, uy, uz, omega, cavitate, want_jacobian,
     return p, dforce, iterations, residual, series
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _slenderness_series(theta, fixed, active, az, m, p, band, orders):
     """The force's Taylor coefficients in ``delta = lam / lam_0 - 1`` (``lam = (D/L)^2``)
     on the converged active set, rows ``0 .. orders``. The operator is
@@ -518,22 +521,27 @@ def _slenderness_series(theta, fixed, active, az, m, p, band, orders):
     return out
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _force_derivatives(theta, fixed, active, lam, m, dy, dz, omega, p, band):
-    """``d force / d (dy, dz, uy, uz)`` on the converged active set: the perturbed
+    """``d force / d (dy, dz, uy, uz, omega)`` on the converged active set: the perturbed
     equations ``M dP = db - dM P`` on the free nodes, with the LU of the last solve."""
     n = theta.size
     dth = theta[1] - theta[0]
-    out = np.zeros((2, 4))
+    out = np.zeros((2, 5))
     dp = np.zeros((n, m + 1))
     dwy, dey, dzy = _coefficient_derivatives(theta, dy, dz, lam, m, 0)
     dwz, dez, dzz = _coefficient_derivatives(theta, dy, dz, lam, m, 1)
-    for k in range(4):
+    for k in range(5):
         rhs = np.zeros(n * m)
         for i in range(n):
             if not math.isnan(fixed[i]):
                 continue
-            if k < 2:
+            if k == 4:
+                # the wedge term per unit speed, -(H_e - H_w) / dT
+                tw, te = theta[i] - 0.5 * dth, theta[i] + 0.5 * dth
+                db = (dy * (math.cos(te) - math.cos(tw))
+                      + dz * (math.sin(te) - math.sin(tw))) / dth
+            elif k < 2:
                 tw, te = theta[i] - 0.5 * dth, theta[i] + 0.5 * dth
                 # b = -omega (H_e - H_w) / dT: dH/d(dy) = -cos T, dH/d(dz) = -sin T
                 if k == 0:
@@ -560,7 +568,7 @@ def _force_derivatives(theta, fixed, active, lam, m, dy, dz, omega, p, band):
     return out
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _integrated(theta, field, m):
     """``int_0^1 int field (cos T, sin T) dT dZ`` over the free rows ``j < m`` (the edge
     row is 0), trapezoidal in both directions, as :func:`pressure_force`."""

@@ -20,7 +20,7 @@ from typing import Any, Literal
 from oilwhirl.errors import FilmModelRangeWarning, InputError
 from oilwhirl.films import FILM_MODEL_DOCS, FILM_MODEL_RANGES, FILM_MODELS, model_index
 from oilwhirl.films.finite import CONDITIONS as CAVITATION_CONDITIONS
-from oilwhirl.films.finite import Groove, even_grooves
+from oilwhirl.films.finite import FORCE_EVALUATIONS, Groove, even_grooves
 from oilwhirl.model.beam import Disc, ShaftSection, check_node
 from oilwhirl.model.fields import check_all, check_choice, choice, param
 from oilwhirl.model.options import is_real_number
@@ -188,7 +188,7 @@ class Bearing:
         'of the short and long models); "reynolds" = Swift-Stieber, for the finite '
         "film"))
     grooves: float = param(0.0, kind="dimensionless", doc=(
-        'axial grooves over the whole length, evenly spaced, at ambient pressure (model = '
+        'axial grooves over the whole length, evenly spaced, at feed_pressure (model = '
         '"finite", cavitation = "reynolds"); 0 = a plain bearing fed at its line of '
         "maximum film thickness"), display=(1.0, ""), zero_ok=True)
     groove_angle: float = param(0.0, kind="angle", doc=(
@@ -196,6 +196,15 @@ class Bearing:
         "2 grooves is the horizontal split"), display=(180 / math.pi, "deg"), signed=True)
     groove_width: float = param(math.radians(20.0), kind="angle", doc="each groove's width",
                                 display=(180 / math.pi, "deg"))
+    feed_pressure: float = param(0.0, kind="pressure", doc=(
+        "gauge pressure of the oil fed to the grooves; above 0 needs forces = \"direct\" "
+        "(a table cannot hold a fed film)"), display=(1e-3, "kPa"), zero_ok=True)
+    forces: str = choice("table", choices=FORCE_EVALUATIONS, doc=(
+        'how the Reynolds condition\'s film force is evaluated (model = "finite", '
+        'cavitation = "reynolds"): "table" = interpolated in a table built once per '
+        'geometry (0.2 us); "direct" = the film solved at every evaluation (about 1 ms: '
+        "statics and linear analyses at once, transients and Floquet slowly), for any "
+        "feed pressure, or to check the table"))
     kyy: float = param(0.0, kind="stiffness", doc='model = "linear" only: force in y per '
                        "displacement in y (the support's force on the journal is -K q - C v)",
                        display=(1e-6, "MN/m"), signed=True)
@@ -240,6 +249,7 @@ class Bearing:
                              "'gumbel')")
         if self.grooves:
             self._check_grooves()
+        self._check_forces()
         linear_given = any(getattr(self, key) for key in LINEAR_COEFFICIENTS)
         if self.model == "linear":
             if self.control is not None:
@@ -287,6 +297,23 @@ class Bearing:
         except InputError as exc:
             raise InputError(f"bearing.groove_width: {exc}") from None
 
+    def _check_forces(self) -> None:
+        if self.forces == "direct" and (self.model != "finite"
+                                        or self.cavitation != "reynolds"):
+            raise InputError("bearing.forces = 'direct' solves the Reynolds condition's "
+                             "film: it needs model = 'finite' and cavitation = 'reynolds', "
+                             f"got model = {self.model!r}, cavitation = {self.cavitation!r}")
+        if self.feed_pressure > 0.0:
+            if not self.grooves:
+                raise InputError("bearing.feed_pressure needs grooves to feed (bearing."
+                                 "grooves >= 1): a plain bearing is fed at ambient pressure "
+                                 "at its line of maximum film thickness")
+            if self.forces != "direct":
+                raise InputError("bearing.feed_pressure above 0 needs bearing.forces = "
+                                 "'direct': a fed film is not homogeneous in the squeeze "
+                                 "velocity, so no table over it is exact (each force is "
+                                 "then a solve, about 1 ms)")
+
     @property
     def groove_list(self) -> tuple[Groove, ...]:
         """The bearing's grooves at their angles from +y (empty for a plain bearing)."""
@@ -300,13 +327,16 @@ class Bearing:
     def film_description(self) -> dict[str, object]:
         """What carries the journal, for results' JSON: ``model`` and, for a film, its
         ``cavitation`` condition and ``grooves`` (with their first centre's angle and
-        width in degrees, when there are any)."""
+        width in degrees, when there are any); a directly solved film adds ``forces``
+        and ``feed_pressure`` (Pa)."""
         if not self.is_film:
             return {"model": self.model}
         grooves = int(self.grooves)
         return {"model": self.model, "cavitation": self.cavitation, "grooves": grooves,
                 **({"groove_angle_deg": math.degrees(self.groove_angle),
-                    "groove_width_deg": math.degrees(self.groove_width)} if grooves else {})}
+                    "groove_width_deg": math.degrees(self.groove_width)} if grooves else {}),
+                **({"forces": "direct", "feed_pressure": self.feed_pressure}
+                   if self.forces == "direct" else {})}
 
     @property
     def stiffness_matrix(self) -> Any:

@@ -46,12 +46,7 @@ _LISTS = ("shaft", "disc")
 """A beam rotor's lists of tables ([[shaft]], [[disc]]; [[bearing]] is a list too)."""
 
 
-_NOT_IN_CASES = {
-    "feed_pressure": "the rotor's analyses take axial grooves at ambient pressure (with a "
-                     "feed pressure the film's table would need a fourth dimension, which "
-                     "oilwhirl does not build); `oilwhirl bearing --feed-pressure P` solves "
-                     "one bearing's statics, K and C under it",
-}
+_NOT_IN_CASES: dict[str, str] = {}
 """Keys a user may reasonably write that a case does not take, and why."""
 
 

@@ -155,6 +155,8 @@ class BeamRotor:
 
     @property
     def _family(self) -> str:
+        if any(b.is_film and b.forces == "direct" for b in self.bearings):
+            return "direct"
         if any(b.is_film and b.cavitation == "reynolds" for b in self.bearings):
             return "reynolds"
         closed = all(b.model in ("short", "long", "linear") for b in self.bearings)

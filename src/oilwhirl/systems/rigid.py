@@ -31,9 +31,11 @@ from numba import njit
 
 from oilwhirl.errors import InputError
 from oilwhirl.films import tabulated
+from oilwhirl.films.direct import direct_entries
 from oilwhirl.films.dispatch import closed_force_coefficients, prefactor_of
 from oilwhirl.films.force import (
     closed_jacobian_entries,
+    direct_jacobian_entries,
     film_block,
     reynolds_entries,
     reynolds_jacobian_entries,
@@ -206,13 +208,13 @@ def rotor_gap(y, p):
     return math.sqrt(dy * dy + dz * dz) / p[P_C]
 
 
-@njit(cache=True, error_model="numpy")
-def _reynolds_acceleration(t, y, p):
+@njit(cache=True, error_model="numpy", inline="always")
+def _solved_acceleration(t, y, p, entries):
     """:func:`_affine_acceleration` for a film whose force is not affine in the velocity
-    (the Reynolds condition): ``m a + 2 F(d, (1 + kp) v + kd a) = f`` solved for ``a`` by
-    Newton with the film's own ``dF/du`` (at once without a derivative gain). Returns
-    the same as :func:`_affine_acceleration`, with ``dF/domega`` at the solution for
-    ``A1``."""
+    (the Reynolds condition, its table's or solved directly by ``entries``):
+    ``m a + 2 F(d, (1 + kp) v + kd a) = f`` solved for ``a`` by Newton with the film's
+    own ``dF/du`` (at once without a derivative gain). Returns the same as
+    :func:`_affine_acceleration`, with ``dF/domega`` at the solution for ``A1``."""
     m, c, k0 = p[P_MASS], p[P_C], _film_coefficient(p)
     kp1, kd = 1.0 + p[P_KP], p[P_KD]
     w, _alpha, _ph = speed_at(t, p)
@@ -226,7 +228,7 @@ def _reynolds_acceleration(t, y, p):
     for _ in range(30):
         uy, uz = kp1 * y[2] + kd * ay, kp1 * y[3] + kd * az
         (fy, fz, _k00, _k01, _k10, _k11, b00, b01, b10, b11, wy,
-         wz) = reynolds_entries(dy, dz, uy, uz, w, k0, c, p, int(p[P_FILM_AT]))
+         wz) = entries(dy, dz, uy, uz, w, k0, c, p, int(p[P_FILM_AT]))
         ry, rz = m * ay + 2.0 * fy - ey, m * az + 2.0 * fz - ez
         m11, m12 = m + 2.0 * kd * b00, 2.0 * kd * b01
         m21, m22 = 2.0 * kd * b10, m + 2.0 * kd * b11
@@ -241,6 +243,18 @@ def _reynolds_acceleration(t, y, p):
             break
         last = size
     return ay, az, i11, i12, i21, i22, wy, wz
+
+
+@njit(cache=True, error_model="numpy")
+def _reynolds_acceleration(t, y, p):
+    """:func:`_solved_acceleration` of the Reynolds condition's table."""
+    return _solved_acceleration(t, y, p, reynolds_entries)
+
+
+@njit(cache=True, error_model="numpy")
+def _direct_acceleration(t, y, p):
+    """:func:`_solved_acceleration` of the Reynolds condition's film solved directly."""
+    return _solved_acceleration(t, y, p, direct_entries)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -390,7 +404,7 @@ N_VARIATIONAL = augmented_size(_N)
 # right-hand side a sixth slower, and every process that loads the kernels paid for the
 # code of films it does not use.
 # ----------------------------------------------------------------------------------------
-FILM_FAMILIES = ("closed", "tabulated", "reynolds")
+FILM_FAMILIES = ("closed", "tabulated", "reynolds", "direct")
 
 
 def film_family(case: Case) -> str:
@@ -398,7 +412,9 @@ def film_family(case: Case) -> str:
     b = case.bearing
     if b.model != "finite":
         return "closed"
-    return "reynolds" if b.cavitation == "reynolds" else "tabulated"
+    if b.cavitation != "reynolds":
+        return "tabulated"
+    return "direct" if b.forces == "direct" else "reynolds"
 
 
 # Each family's right-hand side, Jacobian and speed sensitivity as ordinary calls, for
@@ -438,6 +454,17 @@ def _reynolds_jacobian_at(t, y, p, jac, dfdt):
                           reynolds_jacobian_entries)
 
 
+# the directly solved film allocates its solver's arrays: counted references
+@njit(cache=True, error_model="numpy")
+def _direct_rhs_at(t, y, p, out):
+    return rotor_rhs(t, y, p, out, _direct_acceleration)
+
+
+@njit(cache=True, error_model="numpy")
+def _direct_jacobian_at(t, y, p, jac, dfdt):
+    return rotor_jacobian(t, y, p, jac, dfdt, _direct_acceleration, direct_jacobian_entries)
+
+
 @njit(cache=True, error_model="numpy")
 def _closed_speed_sensitivity_at(t, y, p, out):
     speed_sensitivity(t, y, p, out, _closed_acceleration)
@@ -454,6 +481,11 @@ def _reynolds_speed_sensitivity_at(t, y, p, out):
 
 
 @njit(cache=True, error_model="numpy")
+def _direct_speed_sensitivity_at(t, y, p, out):
+    speed_sensitivity(t, y, p, out, _direct_acceleration)
+
+
+@njit(cache=True, error_model="numpy")
 def _state_sizes(p, out):
     """(c, c, c w, c w) into ``out`` and 1/w, w = max(|omega0|, 1 rad/s): the scales of
     the difference steps in the variational Jacobian."""
@@ -465,8 +497,9 @@ def _state_sizes(p, out):
     return 1.0 / w
 
 
-_RHS_AT = (_closed_rhs_at, _tabulated_rhs_at, _reynolds_rhs_at)
-_JACOBIAN_AT = (_closed_jacobian_at, _tabulated_jacobian_at, _reynolds_jacobian_at)
+_RHS_AT = (_closed_rhs_at, _tabulated_rhs_at, _reynolds_rhs_at, _direct_rhs_at)
+_JACOBIAN_AT = (_closed_jacobian_at, _tabulated_jacobian_at, _reynolds_jacobian_at,
+                _direct_jacobian_at)
 """Each film family's right-hand side and Jacobian (in :data:`FILM_FAMILIES`' order): the
 rotor's own protocol functions, and what its variational equations call. One kernel
 serves both, so that each compiles once (a wrapper of its own for the protocol took
@@ -496,8 +529,11 @@ def _family_functions(family: int) -> tuple[Any, Any, Any]:
         if family == 1:
             return variational_rhs(_tabulated_rhs_at, _tabulated_jacobian_at,
                                    _tabulated_speed_sensitivity_at, _N, t, y, p, out)
-        return variational_rhs(_reynolds_rhs_at, _reynolds_jacobian_at,
-                               _reynolds_speed_sensitivity_at, _N, t, y, p, out)
+        if family == 2:
+            return variational_rhs(_reynolds_rhs_at, _reynolds_jacobian_at,
+                                   _reynolds_speed_sensitivity_at, _N, t, y, p, out)
+        return variational_rhs(_direct_rhs_at, _direct_jacobian_at,
+                               _direct_speed_sensitivity_at, _N, t, y, p, out)
 
     def variational_jac(t, y, p, jac, dfdt):
         if family == 0:
@@ -507,7 +543,11 @@ def _family_functions(family: int) -> tuple[Any, Any, Any]:
             return variational_jacobian(_tabulated_jacobian_at,
                                         _tabulated_speed_sensitivity_at, _state_sizes, _N,
                                         t, y, p, jac, dfdt)
-        return variational_jacobian(_reynolds_jacobian_at, _reynolds_speed_sensitivity_at,
+        if family == 2:
+            return variational_jacobian(_reynolds_jacobian_at,
+                                        _reynolds_speed_sensitivity_at, _state_sizes, _N,
+                                        t, y, p, jac, dfdt)
+        return variational_jacobian(_direct_jacobian_at, _direct_speed_sensitivity_at,
                                     _state_sizes, _N, t, y, p, jac, dfdt)
 
     return gap, variational, variational_jac

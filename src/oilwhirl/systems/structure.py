@@ -38,10 +38,13 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from oilwhirl.films.direct import DIRECT_INDEX
 from oilwhirl.films.dispatch import closed_force_coefficients, film_force_coefficients, prefactor_of
 from oilwhirl.films.force import (
     affine_force_split,
     closed_jacobian_entries,
+    direct_entries,
+    direct_jacobian_entries,
     reynolds_entries,
     shell_force_jacobian_entries,
 )
@@ -73,9 +76,11 @@ _HEADER = 15
 (B_VISCOSITY, B_BORE_RADIUS, B_LENGTH, B_C, B_KP, B_KD, B_FILM_MODEL, B_FILM_AT,
  B_INDEX) = range(9)
 BEARING_SLOTS = 9
-FAMILIES = ("closed", "mixed", "reynolds")
-"""The closed-form films only (short, long), any film affine in the velocity, or any
-film (the Reynolds condition's too, by a Newton solve of the journals' accelerations)."""
+FAMILIES = ("closed", "mixed", "reynolds", "direct")
+"""The closed-form films only (short, long), any film affine in the velocity, any
+tabulated film (the Reynolds condition's too, by a Newton solve of the journals'
+accelerations), or any film with the directly solved one among them (its kernels alone
+link the Reynolds solver)."""
 
 
 def structure_parameters(mass: np.ndarray, damping: np.ndarray, gyroscopic: np.ndarray,
@@ -272,7 +277,36 @@ def _any_film(dy, dz, uy, uz, w, k0, c, p, at):
 
 
 @njit(cache=True, error_model="numpy")
+def _any_or_direct_film(dy, dz, uy, uz, w, k0, c, p, at):
+    """:func:`_any_film` and the directly solved film."""
+    if p[at] == DIRECT_INDEX:
+        (fy, fz, _k00, _k01, _k10, _k11, b00, b01, b10, b11, wy,
+         wz) = direct_entries(dy, dz, uy, uz, w, k0, c, p, at)
+        return fy, fz, b00, b01, b10, b11, wy, wz
+    return _any_film(dy, dz, uy, uz, w, k0, c, p, at)
+
+
+@njit(cache=True, error_model="numpy")
+def _any_or_direct_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at):
+    """:func:`oilwhirl.films.force.shell_force_jacobian_entries` and the directly solved
+    film's."""
+    if film[at] == DIRECT_INDEX:
+        return direct_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at)
+    return shell_force_jacobian_entries(dy, dz, uy, uz, omega, k0, c, film, at)
+
+
+@njit(cache=True, error_model="numpy")
 def _reynolds_free(t, y, p, a, films):
+    return _solved_free(t, y, p, a, films, _any_film)
+
+
+@njit(cache=True, error_model="numpy")
+def _direct_free(t, y, p, a, films):
+    return _solved_free(t, y, p, a, films, _any_or_direct_film)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _solved_free(t, y, p, a, films, any_film):
     """:func:`_free_acceleration` for films that need not be affine in the velocity:
     ``M a = r - sum_i U_i f_i(d_i, (1 + kp_i) v_i + kd_i a_i)`` solved for the journals'
     accelerations by Newton (its matrix ``I + S diag(kd_i B_i)``, ``S`` the journals'
@@ -311,7 +345,7 @@ def _reynolds_free(t, y, p, a, films):
             uy = kp1 * y[n + j] + kd * aj[2 * i]
             uz = kp1 * y[n + j + 1] + kd * aj[2 * i + 1]
             (f[2 * i], f[2 * i + 1], b00, b01, b10, b11, films[i, 0],
-             films[i, 1]) = _any_film(dy, dz, uy, uz, w, k0, c, p, film_at)
+             films[i, 1]) = any_film(dy, dz, uy, uz, w, k0, c, p, film_at)
             films[i, 2], films[i, 3], films[i, 4], films[i, 5] = b00, b01, b10, b11
         if not any_kd:
             for r in range(m):
@@ -353,7 +387,17 @@ def _reynolds_free(t, y, p, a, films):
 
 @njit(cache=True, error_model="numpy")
 def _reynolds_films(t, y, p, films):
-    """:func:`_reynolds_free`'s ``films`` alone, for shells without a derivative gain
+    return _solved_films(t, y, p, films, _any_film)
+
+
+@njit(cache=True, error_model="numpy")
+def _direct_films(t, y, p, films):
+    return _solved_films(t, y, p, films, _any_or_direct_film)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _solved_films(t, y, p, films, any_film):
+    """:func:`_solved_free`'s ``films`` alone, for shells without a derivative gain
     (then the films' velocity ``(1 + kp) v`` does not depend on the accelerations)."""
     n = int(p[H_N])
     w, alpha, _ph = speed_and_phase(t, p[H_OMEGA], p[H_ALPHA], p[H_PHASE0])
@@ -361,8 +405,8 @@ def _reynolds_films(t, y, p, films):
         k0, c, kp, _kd, film_at, j = bearing_entries(p, i)
         kp1 = 1.0 + kp
         (_fy, _fz, films[i, 2], films[i, 3], films[i, 4], films[i, 5], films[i, 0],
-         films[i, 1]) = _any_film(kp1 * y[j], kp1 * y[j + 1], kp1 * y[n + j],
-                                  kp1 * y[n + j + 1], w, k0, c, p, film_at)
+         films[i, 1]) = any_film(kp1 * y[j], kp1 * y[j + 1], kp1 * y[n + j],
+                                 kp1 * y[n + j + 1], w, k0, c, p, film_at)
     return w, alpha
 
 
@@ -654,8 +698,25 @@ def _reynolds_sensitivity_at(t, y, p, out):
     structure_speed_sensitivity(t, y, p, out, _reynolds_free)
 
 
-_RHS_AT = (_closed_rhs_at, _mixed_rhs_at, _reynolds_rhs_at)
-_JACOBIAN_AT = (_closed_jacobian_at, _mixed_jacobian_at, _reynolds_jacobian_at)
+@njit(cache=True, error_model="numpy")
+def _direct_rhs_at(t, y, p, out):
+    return structure_rhs(t, y, p, out, _direct_free)
+
+
+@njit(cache=True, error_model="numpy")
+def _direct_jacobian_at(t, y, p, jac, dfdt):
+    return structure_jacobian(t, y, p, jac, dfdt, _direct_free, _direct_films,
+                              _any_or_direct_jacobian_entries)
+
+
+@njit(cache=True, error_model="numpy")
+def _direct_sensitivity_at(t, y, p, out):
+    structure_speed_sensitivity(t, y, p, out, _direct_free)
+
+
+_RHS_AT = (_closed_rhs_at, _mixed_rhs_at, _reynolds_rhs_at, _direct_rhs_at)
+_JACOBIAN_AT = (_closed_jacobian_at, _mixed_jacobian_at, _reynolds_jacobian_at,
+                _direct_jacobian_at)
 """Each family's right-hand side and Jacobian: the structure's protocol functions and what
 its variational equations call, compiled once (as :data:`oilwhirl.systems.rigid._RHS_AT`).
 The closed and mixed families' scratch is the parameter vector's (:func:`_scratch`) and
@@ -678,8 +739,11 @@ def _family_functions(family: int) -> tuple[Any, Any, Any]:
         if family == 1:
             return variational_rhs(_mixed_rhs_at, _mixed_jacobian_at, _mixed_sensitivity_at,
                                    n, t, y, p, out)
-        return variational_rhs(_reynolds_rhs_at, _reynolds_jacobian_at,
-                               _reynolds_sensitivity_at, n, t, y, p, out)
+        if family == 2:
+            return variational_rhs(_reynolds_rhs_at, _reynolds_jacobian_at,
+                                   _reynolds_sensitivity_at, n, t, y, p, out)
+        return variational_rhs(_direct_rhs_at, _direct_jacobian_at, _direct_sensitivity_at,
+                               n, t, y, p, out)
 
     def variational_jac(t, y, p, jac, dfdt):
         n = 2 * int(p[H_N])
@@ -689,7 +753,10 @@ def _family_functions(family: int) -> tuple[Any, Any, Any]:
         if family == 1:
             return variational_jacobian(_mixed_jacobian_at, _mixed_sensitivity_at,
                                         _state_sizes, n, t, y, p, jac, dfdt)
-        return variational_jacobian(_reynolds_jacobian_at, _reynolds_sensitivity_at,
+        if family == 2:
+            return variational_jacobian(_reynolds_jacobian_at, _reynolds_sensitivity_at,
+                                        _state_sizes, n, t, y, p, jac, dfdt)
+        return variational_jacobian(_direct_jacobian_at, _direct_sensitivity_at,
                                     _state_sizes, n, t, y, p, jac, dfdt)
 
     return gap, variational, variational_jac
