@@ -13,9 +13,15 @@ this run. Run: python benchmarks/bench_bearing.py
   against short); goal < 200 ns;
 - a grooved bearing (two 20-degree grooves at the horizontal split) against the plain
   one under the Reynolds condition: the table's build, a Floquet shooting at 733 rad/s
-  and a 2 s transient at 1300 rad/s.
+  and a 2 s transient at 1300 rad/s;
+- the same grooves solved at every evaluation (``forces = "direct"``, what a feed
+  pressure needs) against their table: one evaluation, the linear threshold over 17
+  speeds, a 0.01 s transient at 1300 rad/s and one period of the variational equations
+  at 733 rad/s (dp5 at rtol 1e-7 and 1e-9: the active set's node-by-node moves are
+  kinks in the force, which cost a tight tolerance rejected steps).
 
-Medians of repeated runs: this machine is shared and noisy.
+Medians of repeated runs: this machine is shared and noisy. ``--direct`` runs the last
+rows alone.
 """
 
 from __future__ import annotations
@@ -149,6 +155,57 @@ def main() -> None:
           "    goal < 200 ns")
 
     grooved_rows()
+    direct_rows()
+
+
+def direct_rows() -> None:
+    """The grooved film solved at every evaluation against its table (module doc)."""
+    from oilwhirl import integrate_variational, stability_vs_speed  # noqa: PLC0415
+    from oilwhirl.analyses.linear import unbalance_response_state  # noqa: PLC0415
+    from oilwhirl.films.direct import direct_entries  # noqa: PLC0415
+    from oilwhirl.films.force import film_scale, reynolds_entries  # noqa: PLC0415
+
+    table = paper_case().replace_path("bearing.model", "finite").replace_path(
+        "bearing.cavitation", "reynolds").replace_path("bearing.grooves", 2)
+    direct = table.replace_path("bearing.forces", "direct")
+    k0, c, block = film_scale(direct.bearing)
+    block = block.copy()
+    _k, _c, tab = film_scale(table.bearing)
+    rng = np.random.default_rng(1)
+    points = [(*(0.5 * c * rng.uniform(-1, 1, 2)), *(0.01 * rng.uniform(-1, 1, 2)))
+              for _ in range(40)]
+    per = {}
+    for name, entries, film in (("direct", direct_entries, block),
+                                ("table", reynolds_entries, tab)):
+        entries(*points[0], 733.0, k0, c, film, 0)
+        per[name] = median_time(lambda e=entries, f=film: [e(*x, 733.0, k0, c, f, 0)
+                                                           for x in points], 5) / 40
+    print(f"\ngrooved film, one evaluation        direct {per['direct'] * 1e3:8.3f} ms   table "
+          f"{per['table'] * 1e6:8.2f} us   ratio {per['direct'] / per['table']:8.0f}"
+          "    (from Python)")
+    speeds = np.linspace(400.0, 2000.0, 17)
+    for case in (table, direct):
+        stability_vs_speed(case, speeds)
+        simulate(case, 1300.0, t_end=1e-3)
+    thr = {name: median_time(lambda c=case: stability_vs_speed(c, speeds), 3)
+           for name, case in (("table", table), ("direct", direct))}
+    print(f"threshold over 17 speeds            direct {thr['direct']:8.3f} s    table "
+          f"{thr['table']:8.3f} s    ratio {thr['direct'] / thr['table']:8.1f}")
+    run = {name: median_time(lambda c=case: simulate(c, 1300.0, t_end=0.01), 3)
+           for name, case in (("table", table), ("direct", direct))}
+    print(f"0.01 s transient at 1300            direct {run['direct']:8.3f} s    table "
+          f"{run['table']:8.3f} s    ratio {run['direct'] / run['table']:8.0f}")
+    x0 = unbalance_response_state(table, 733.0)
+    for rtol in (1e-7, 1e-9):
+        row = {}
+        for name, case in (("table", table), ("direct", direct)):
+            t = time.perf_counter()
+            v = integrate_variational(case, 733.0, x0, 2 * math.pi / 733.0, rtol=rtol,
+                                      atol=rtol)
+            row[name] = (time.perf_counter() - t, v.steps, v.rejected_steps)
+        d, tb = row["direct"], row["table"]
+        print(f"one period, variational, rtol {rtol:.0e} direct {d[0]:8.3f} s ({d[1]} steps, "
+              f"{d[2]} rejected)   table {tb[0]:8.4f} s ({tb[1]}, {tb[2]})")
 
 
 def grooved_rows() -> None:
@@ -182,4 +239,6 @@ def grooved_rows() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    direct_rows() if sys.argv[1:] == ["--direct"] else main()
