@@ -196,6 +196,8 @@ def direct_rows() -> None:
     print(f"0.01 s transient at 1300            direct {run['direct']:8.3f} s    table "
           f"{run['table']:8.3f} s    ratio {run['direct'] / run['table']:8.0f}")
     x0 = unbalance_response_state(table, 733.0)
+    for case in (table, direct):  # compiled before the clock starts
+        integrate_variational(case, 733.0, x0, 1e-5)
     for rtol in (1e-7, 1e-9):
         row = {}
         for name, case in (("table", table), ("direct", direct)):

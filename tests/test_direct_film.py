@@ -212,6 +212,20 @@ def test_bad_feed_or_forces_are_one_line_and_exit_2(case_file_error, text: str, 
     assert message in case_file_error(text, ("equilibrium", "--speed", "314"))
 
 
+def test_a_fed_case_file_round_trips(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """``oilwhirl init``'s writer keeps the feed and the forces (a plain bearing's file
+    has them commented out, beside its grooves' keys)."""
+    from oilwhirl.model.casefile import case_to_toml, load_case  # noqa: PLC0415
+
+    path = tmp_path / "fed.toml"
+    path.write_text(case_to_toml(FED))
+    back = load_case(str(path)).bearing
+    assert (back.feed_pressure, back.forces, back.grooves) == (FEED, "direct", 2)
+    plain = case_to_toml(paper_case())
+    assert '# feed_pressure = "0 kPa"' in plain
+    assert '# forces = "table"' in plain
+
+
 @pytest.mark.slow
 def test_a_fed_case_file_runs_from_the_command_line(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """A user's case file with a feed pressure, in real processes: ``equilibrium`` says

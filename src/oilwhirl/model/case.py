@@ -202,7 +202,7 @@ class Bearing:
     forces: str = choice("table", choices=FORCE_EVALUATIONS, doc=(
         'how the Reynolds condition\'s film force is evaluated (model = "finite", '
         'cavitation = "reynolds"): "table" = interpolated in a table built once per '
-        'geometry (0.2 us); "direct" = the film solved at every evaluation (about 1 ms: '
+        'geometry (0.2 us); "direct" = the film solved at every evaluation (about 2 ms: '
         "statics and linear analyses at once, transients and Floquet slowly), for any "
         "feed pressure, or to check the table"))
     kyy: float = param(0.0, kind="stiffness", doc='model = "linear" only: force in y per '
@@ -312,7 +312,7 @@ class Bearing:
                 raise InputError("bearing.feed_pressure above 0 needs bearing.forces = "
                                  "'direct': a fed film is not homogeneous in the squeeze "
                                  "velocity, so no table over it is exact (each force is "
-                                 "then a solve, about 1 ms)")
+                                 "then a solve, about 2 ms)")
 
     @property
     def groove_list(self) -> tuple[Groove, ...]:

@@ -216,7 +216,9 @@ def _num(x: float) -> str:
     return repr(tidy if abs(tidy - x) <= 2 * math.ulp(x) else x).removesuffix(".0")
 
 
-def _value(spec: Parameter, value: float) -> str:
+def _value(spec: Parameter, value: Any) -> str:
+    if spec.kind == "choice":
+        return f'"{value}"'
     scale, unit = spec.display or (1.0, spec.unit)
     return _num(value * scale) if not unit else f'"{_num(value * scale)} {unit}"'
 
@@ -224,8 +226,17 @@ def _value(spec: Parameter, value: float) -> str:
 _BEAM_ROTOR_KEYS = ("model", "retained_modes")
 _LINEAR_KEYS = ("kyy", "kyz", "kzy", "kzz", "cyy", "cyz", "czy", "czz")
 """A linear bearing's keys: written commented out for a film."""
-_GROOVE_KEYS = ("grooves", "groove_angle", "groove_width")
+_GROOVE_KEYS = ("grooves", "groove_angle", "groove_width", "feed_pressure")
 """A grooved finite film's keys: written commented out for a plain bearing."""
+
+
+def _left_out(part: Any, key: str) -> bool:
+    """Whether a bearing's ``key`` is written commented out: a linear support's
+    coefficients for a film, the grooves' keys for a plain bearing, how the Reynolds
+    condition's film is evaluated for any other film."""
+    return ((key in _LINEAR_KEYS and getattr(part, "model", "") != "linear")
+            or (key in _GROOVE_KEYS and not getattr(part, "grooves", 0))
+            or (key == "forces" and getattr(part, "cavitation", "") != "reynolds"))
 """The [rotor] keys a beam rotor uses (its masses are in its [[shaft]] and [[disc]] tables)."""
 
 
@@ -247,8 +258,7 @@ def _part_lines(section: str, part: object, specs: dict[str, Parameter]) -> list
                      "rotor's centre of mass (signed)")
     for key, spec in specs.items():
         value = getattr(part, key)
-        if (key in _LINEAR_KEYS and getattr(part, "model", "") != "linear") or (
-                key in _GROOVE_KEYS and not getattr(part, "grooves", 0)):
+        if _left_out(part, key):
             lines.append(f"# {key} = {_value(spec, value)}   # {spec.doc}")
         elif key == "elements":
             lines.append(f"elements = {value}   # {spec.doc}")
@@ -298,13 +308,12 @@ def case_to_toml(case: Case) -> str:
         if sec != section:
             lines += ["", f"[{sec}]"]
             section = sec
-        if spec.kind == "choice":
-            lines.append(f'{key} = "{case.get_path(spec.path)}"   # {spec.doc}')
-            continue
         value = case.get_path(spec.path)
-        if sec == "bearing" and (key in _LINEAR_KEYS or (  # the paper's: plain films
-                key in _GROOVE_KEYS and not case.bearing.grooves)):
+        if sec == "bearing" and _left_out(case.bearing, key):
             lines.append(f"# {key} = {_value(spec, value)}   # {spec.doc}")
+            continue
+        if spec.kind == "choice":
+            lines.append(f'{key} = "{value}"   # {spec.doc}')
             continue
         used = sec != "control" or (key == "kp" and law in ("p", "pd")) or (
             key == "kd" and law == "pd")
