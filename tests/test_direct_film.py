@@ -298,3 +298,27 @@ def test_a_beam_with_one_fed_bearing() -> None:
     # at rest on the centre lines only the weight pulls (a centred film, fed evenly at
     # both grooves, pushes nowhere)
     assert np.abs(accelerations[0]).max() < 1e-9 * np.abs(accelerations[1]).max()
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_a_transient_in_a_solved_film_promptly(tmp_path,  # type: ignore[no-untyped-def]
+                                                            interrupt_on_a_terminal) -> None:
+    """A real SIGINT on a terminal to ``oilwhirl simulate`` of the fed rotor ends it with
+    130 within the fixture's 60 s, keeping what it integrated: a compiled call of the
+    directly solved film takes at most 50 steps (about a second). With 100 000 a call,
+    the first progress line (after the first call) and the answer to the Ctrl-C came
+    after about 4 minutes (this test then took 265 s with a 300 s wait for the line;
+    it waits 150 s)."""
+    path = tmp_path / "fed.toml"
+    path.write_text('[bearing]\nmodel = "finite"\ncavitation = "reynolds"\ngrooves = 2\n'
+                    'groove_angle = "0 deg"\nforces = "direct"\nfeed_pressure = "1 bar"\n')
+    out = tmp_path / "run.npz"
+    code, text, _stdout = interrupt_on_a_terminal(
+        [sys.executable, "-m", "oilwhirl", "simulate", "--case", str(path), "--speed",
+         "1300", "--t-end", "1", "--out", str(out)], tmp_path, after=3.0, timeout=150.0)
+    assert code == 130, text
+    assert "Traceback" not in text
+    assert "stopped early: interrupted at t =" in text
+    meta = json.loads(str(np.load(out)["metadata"]))
+    assert meta["status"] == "interrupted"
+    assert 0.0 < meta["t_reached"] < 1.0

@@ -126,6 +126,17 @@ the paper's 40 s run when made after each of its 120 chunks, 1 % so."""
 
 CHUNK_STEPS = 100_000
 """At most this many steps per compiled call, so that Ctrl-C and progress are prompt."""
+SOLVED_FILM_CHUNK_STEPS = 50
+"""The same for a rotor with a film solved at every evaluation (``forces = "direct"``,
+about 2 ms each: 50 steps are a second, where 100 000 were 20 minutes of waiting for a
+Ctrl-C)."""
+
+
+def chunk_steps(case: Case) -> int:
+    """The most steps of one compiled call for ``case``'s films."""
+    bearings = case.bearings or (case.bearing,)
+    solved = any(b.is_film and b.forces == "direct" for b in bearings)
+    return SOLVED_FILM_CHUNK_STEPS if solved else CHUNK_STEPS
 BYTES_PER_SAMPLE = 260
 """Memory one output sample takes through the run and its analysis (state, derivative,
 film and shell outputs, masks), measured; used to refuse runs that cannot fit."""
@@ -352,7 +363,8 @@ def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float
                error_control: tuple[np.ndarray, np.ndarray, np.ndarray], method: str,
                output: str, rtol: float, chunk: float, max_steps: int, contact: float,
                sigint: Any, progress: Callable[[float, float], None] | None,
-               t_end: float, switch: _AutoSwitch | None = None) -> _PhaseRun:
+               t_end: float, switch: _AutoSwitch | None = None,
+               steps_per_call: int = CHUNK_STEPS) -> _PhaseRun:
     """Integrate one interval in chunks (of simulated time and of steps), writing the
     dense output into ``grid`` (or collecting every step), until ``tb``, a stop, or
     Ctrl-C between chunks; ``switch`` chooses the method of each chunk (``auto``)."""
@@ -377,7 +389,7 @@ def _run_phase(system: Any, p: np.ndarray, law: Controller, ta: float, tb: float
         if tb - stop <= 1e-12 * max(abs(tb), chunk):  # no sliver of rounding left over
             stop = tb
         left = max_steps - int(stats[S_ACCEPTED] + stats[S_REJECTED])
-        budget = min(left, CHUNK_STEPS)
+        budget = min(left, steps_per_call)
         race = switch.race(t, stop) if switch is not None else None
         raced = False
         if race is not None and race < budget:
@@ -584,7 +596,7 @@ def simulate(case: Case, speed: float, *, t_end: float, control: Controller | No
                 output=output, rtol=rtol, chunk=chunk, max_steps=max_steps,
                 contact=contact, sigint=sigint, progress=progress, t_end=t_end,
                 switch=_AutoSwitch(system, p) if method == "auto" and chosen == "rodas4"
-                else None)
+                else None, steps_per_call=chunk_steps(case))
             if not run.record(phase_run, k, p, ta, law, model, system, max_steps):
                 break
     t_all, y_all, yp_all, phase, params = run.samples(output)
